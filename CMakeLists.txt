@@ -1,0 +1,48 @@
+cmake_minimum_required(VERSION 3.25)
+project(vf2 VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "VF2 haptic teleoperation controller for a sandblasting robot")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(GNUInstallDirs)
+include(Vf2Warnings)
+include(Vf2Helpers)
+
+# VF2_CORE_ONLY: build only core/ and its tests (used by the aarch64 cross build, where the
+# device libraries are not installed for the target architecture).
+option(VF2_CORE_ONLY "Build only the pure core and its tests" OFF)
+option(VF2_BUILD_TESTS "Build the test suite" ON)
+option(VF2_BUILD_BENCHMARKS "Build vf2bench" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+if(VF2_BUILD_TESTS)
+  enable_testing()
+  find_package(Catch2 2 REQUIRED)
+  include(Catch)
+  include(Vf2Testing)
+endif()
+
+# Repository-relative data (default configuration, fixtures) for tests and tools run from the build tree.
+set(VF2_SOURCE_CONFIG_DIR "${CMAKE_CURRENT_SOURCE_DIR}/config")
+
+add_subdirectory(core)
+if(NOT VF2_CORE_ONLY)
+  find_package(tomlplusplus REQUIRED)
+  find_package(CLI11 REQUIRED)
+  add_subdirectory(hal)
+  add_subdirectory(drivers)
+  add_subdirectory(rtos_port)
+  add_subdirectory(boards)
+  add_subdirectory(tools)
+endif()
+if(VF2_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()
+
+include(Vf2Install)

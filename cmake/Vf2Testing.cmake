@@ -1,0 +1,19 @@
+# vf2_add_catch_test(NAME name SOURCES ... LIBS ...)
+# One Catch2 (v2) executable; each TEST_CASE becomes its own CTest test through catch_discover_tests.
+add_library(vf2_catch_main STATIC "${CMAKE_CURRENT_LIST_DIR}/catch_main.cpp")
+target_link_libraries(vf2_catch_main PUBLIC Catch2::Catch2)
+target_compile_definitions(vf2_catch_main PUBLIC VF2_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+function(vf2_add_catch_test)
+  cmake_parse_arguments(T "" "NAME" "SOURCES;LIBS" ${ARGN})
+  add_executable(${T_NAME} ${T_SOURCES})
+  target_link_libraries(${T_NAME} PRIVATE vf2_catch_main vf2::warnings ${T_LIBS})
+  if(CMAKE_CROSSCOMPILING)
+    # Target binaries cannot be listed on the build host: register the whole executable as one test.
+    add_test(NAME ${T_NAME} COMMAND ${T_NAME})
+  else()
+    catch_discover_tests(${T_NAME} TEST_PREFIX "${T_NAME}: " PROPERTIES TIMEOUT 600
+                         WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
+  endif()
+endfunction()
+

@@ -1,0 +1,1 @@
+vf2_add_child_directories()

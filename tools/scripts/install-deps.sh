@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Installs every build, test and tool dependency of vf2 on Debian 12 (bookworm), as root.
+# Idempotent: packages already present are left alone; apt is only touched when something is missing.
+set -euo pipefail
+
+PACKAGES=(
+  build-essential cmake ninja-build pkg-config git
+  g++ clang lld
+  libeigen3-dev catch2 libtomlplusplus-dev libcli11-dev libbenchmark-dev
+  libserialport-dev libftdi1-dev libsodium-dev libnanoflann-dev
+  g++-aarch64-linux-gnu
+  rt-tests socat
+  python3 python3-matplotlib
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#PACKAGES[@]} packages present"
+  exit 0
+fi
+
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+echo "install-deps: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
