@@ -15,6 +15,9 @@ using Vec6 = Eigen::Matrix<double, 6, 1>;
 using JointVec = Eigen::Matrix<double, kJoints, 1>;
 using Jacobian = Eigen::Matrix<double, 6, kJoints>;     // rows [ω; v], moment first like F = [σ; f] (3.11)
 using ForceMap = Eigen::Matrix<double, kJoints, 6>;     // H_i(q, p_f) of (3.14): Γ = H_i F
+// A point of the obstacle map, metres in the robot base frame. float: a 10 M-point bridge scan in
+// 120 MB, and 0.1 µm resolution over a 10 m scene, far below the scanner's own noise.
+using MapPoint = Eigen::Vector3f;
 
 // A rigid transform kept as rotation + translation (cheaper and clearer than a 4×4 in the hot path).
 struct Pose {
