@@ -31,10 +31,13 @@ endif()
 # Repository-relative data (default configuration, fixtures) for tests and tools run from the build tree.
 set(VF2_SOURCE_CONFIG_DIR "${CMAKE_CURRENT_SOURCE_DIR}/config")
 
-add_subdirectory(core)
 if(NOT VF2_CORE_ONLY)
   find_package(tomlplusplus REQUIRED)
   find_package(CLI11 REQUIRED)
+endif()
+
+add_subdirectory(core)
+if(NOT VF2_CORE_ONLY)
   add_subdirectory(hal)
   add_subdirectory(drivers)
   add_subdirectory(rtos_port)
