@@ -2,10 +2,11 @@
 # (Eigen, toml++, Catch2 come in through imported targets), so their warnings never stop the build.
 #   -Wconversion/-Wsign-conversion: silent narrowing between double/float/int is how SI-unit and
 #     encoder-count bugs hide; -Wshadow: shadowed state in a control loop is a classic bug source;
-#   -Wold-style-cast, -Wnon-virtual-dtor, -Woverloaded-virtual: the HAL is built on interfaces.
+#   -Wnon-virtual-dtor, -Woverloaded-virtual: the HAL is built on interfaces.
+# Not used: -Wnull-dereference (GCC 12 reports false positives that depend on inlining at -O2).
 add_library(vf2_warnings INTERFACE)
 add_library(vf2::warnings ALIAS vf2_warnings)
 target_compile_options(vf2_warnings INTERFACE
   $<BUILD_INTERFACE:-Wall -Wextra -Wpedantic -Wconversion -Wsign-conversion -Wshadow
-    -Wnon-virtual-dtor -Woverloaded-virtual -Wdouble-promotion -Wnull-dereference -Werror>)
+    -Wnon-virtual-dtor -Woverloaded-virtual -Wdouble-promotion -Werror>)
 install(TARGETS vf2_warnings EXPORT vf2Targets)

@@ -63,7 +63,7 @@ void SchemaSink::record(KeyDoc k) {
 std::string render(const toml::node& n) {
   if (auto s = n.as_string()) return "\"" + s->get() + "\"";
   std::ostringstream os;
-  os << n;
+  n.visit([&os](const auto& v) { os << v; });
   std::string s = os.str();
   if (s.size() > 80) s = s.substr(0, 77) + "...";
   return s;

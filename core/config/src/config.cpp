@@ -1,0 +1,47 @@
+#include "vf2/config/config.hpp"
+
+#include "vf2/config/robot_config.hpp"
+
+namespace vf2::config {
+
+namespace {
+
+// The known top-level sections; each reader consumes its own.
+void read_sections(const toml::table* root, const std::string& file, Diagnostics& diag, SchemaSink* schema,
+                   Config& out) {
+  Section top(root, "", file, &diag, schema);
+  Section robot = top.sub({"robot", "", "the extended manipulator model (Table 3.1, (3.1)-(3.10))"});
+  out.robot = read_robot(robot);  // calls robot.finish()
+  top.finish();
+}
+
+}  // namespace
+
+LoadResult load_config(std::string_view text, const std::string& file) {
+  LoadResult r;
+  auto table = parse_toml(text, file, r.diagnostics);
+  if (!table) return r;
+  read_sections(&*table, file, r.diagnostics, nullptr, r.config);
+  return r;
+}
+
+SchemaSink config_schema() {
+  SchemaSink sink;
+  Diagnostics scratch;
+  Config c;
+  read_sections(nullptr, "<schema>", scratch, &sink, c);
+  return sink;
+}
+
+std::string schema_markdown(const SchemaSink& schema) {
+  std::string out = "| key | type | unit | default | allowed | meaning |\n|---|---|---|---|---|---|\n";
+  for (const auto& k : schema.keys) {
+    if (k.type == "table") continue;
+    out += "| `" + k.path + "` | " + k.type + " | " + k.unit + " | " +
+           (k.default_value.empty() ? "required" : "`" + k.default_value + "`") + " | " + k.allowed + " | " + k.doc +
+           " |\n";
+  }
+  return out;
+}
+
+}  // namespace vf2::config
