@@ -62,6 +62,7 @@ void SchemaSink::record(KeyDoc k) {
 
 std::string render(const toml::node& n) {
   if (auto s = n.as_string()) return "\"" + s->get() + "\"";
+  if (n.is_table()) return "(a table)";
   std::ostringstream os;
   n.visit([&os](const auto& v) { os << v; });
   std::string s = os.str();
