@@ -1,0 +1,83 @@
+// vf2ctl kin fk [--config FILE] q1 … q7
+// World pose of every frame of the model at the given joints (degrees for revolute joints, mm for
+// prismatic), as JSON: positions in mm, rotation matrices row by row. Used at commissioning to compare
+// the model with the teach pendant.
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "command_registry.hpp"
+#include "config_file.hpp"
+#include "vf2/core/kinematics.hpp"
+
+namespace vf2ctl {
+namespace {
+
+void print_pose(const vf2::Pose& p) {
+  // Members only: the caller opens and closes the object.
+  std::printf("\"position_mm\": [%.4f, %.4f, %.4f], \"rotation\": [", p.p.x() * 1e3, p.p.y() * 1e3, p.p.z() * 1e3);
+  for (int r = 0; r < 3; ++r)
+    std::printf("%s[%.9f, %.9f, %.9f]", r ? ", " : "", p.R(r, 0), p.R(r, 1), p.R(r, 2));
+  std::printf("]");
+}
+
+int run_fk(const std::string& config_path, const std::vector<double>& values) {
+  if (values.size() != static_cast<std::size_t>(vf2::kJoints)) {
+    std::fprintf(stderr, "vf2ctl kin fk: expected %d joint values (q1..q6 in degrees, q7 in mm), got %zu\n",
+                 vf2::kJoints, values.size());
+    return kExitUsage;
+  }
+  const auto cfg = load_config_file(config_path);
+  if (!cfg) return kExitFailed;
+  const vf2::RobotModel& m = cfg->robot;
+  vf2::JointVec q;
+  bool within = true;
+  std::string outside;
+  for (int j = 0; j < vf2::kJoints; ++j) {
+    const auto& spec = m.joints[static_cast<std::size_t>(j)];
+    const double unit = spec.type == vf2::JointType::Revolute ? vf2::kDegToRad : vf2::kMmToM;
+    q[j] = values[static_cast<std::size_t>(j)] * unit;
+    if (!std::isfinite(q[j])) {
+      std::fprintf(stderr, "vf2ctl kin fk: q%d is not a finite number\n", j + 1);
+      return kExitUsage;
+    }
+    if (q[j] < spec.min || q[j] > spec.max) {
+      within = false;
+      outside += (outside.empty() ? "" : ", ") + std::string("q") + std::to_string(j + 1);
+    }
+  }
+  vf2::FrameSet fk;
+  if (vf2::forward_kinematics(m, q, fk) != vf2::Status::Ok) {
+    std::fprintf(stderr, "vf2ctl kin fk: forward kinematics failed\n");
+    return kExitFailed;
+  }
+  if (!within) std::fprintf(stderr, "vf2ctl kin fk: warning: %s outside the joint limits\n", outside.c_str());
+  std::printf("{\n  \"config\": \"%s\",\n  \"joints\": [", config_path.empty() ? "<built-in default>" : config_path.c_str());
+  for (int j = 0; j < vf2::kJoints; ++j) std::printf("%s%.6g", j ? ", " : "", values[static_cast<std::size_t>(j)]);
+  std::printf("],\n  \"within_limits\": %s,\n  \"frames\": [\n", within ? "true" : "false");
+  for (int k = 0; k <= m.frame_count; ++k) {
+    std::printf("    {\"frame\": %d, ", k);
+    print_pose(fk[k]);
+    std::printf("}%s\n", k < m.frame_count ? "," : "");
+  }
+  std::printf("  ],\n  \"end_effector\": {\"frame\": %d, ", m.end_effector_frame);
+  print_pose(fk[m.end_effector_frame]);
+  const vf2::Vec3 n = vf2::end_effector_direction(m, fk);
+  std::printf(", \"direction\": [%.9f, %.9f, %.9f]}\n}\n", n.x(), n.y(), n.z());
+  return kExitOk;
+}
+
+const Registrar kin_registrar([](CLI::App& app, int& exit_code) {
+  CLI::App* kin = app.add_subcommand("kin", "kinematics diagnostics");
+  kin->require_subcommand(1);
+  CLI::App* fk = kin->add_subcommand("fk", "world pose of every frame at joints q1..q6 (deg) and q7 (mm), as JSON");
+  auto config = std::make_shared<std::string>();
+  auto values = std::make_shared<std::vector<double>>();
+  fk->add_option("--config", *config, "configuration file (default: the built-in thesis model)");
+  fk->add_option("q", *values, "joint values: q1 … q6 in degrees, q7 (stream length) in mm")->required()->expected(-1);
+  fk->callback([config, values, &exit_code] { exit_code = run_fk(*config, *values); });
+});
+
+}  // namespace
+}  // namespace vf2ctl
