@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 #include "vf2/core/dynamics.hpp"
 
@@ -125,7 +126,7 @@ TEST_CASE("Non-finite Γ, dt or state is refused and the state is held", "[dynam
   JointVec bad = JointVec::Constant(1.0);
   bad[2] = std::nan("");
   REQUIRE(r.step(bad, 1e-3) == Status::NonFiniteInput);
-  bad[2] = -INFINITY;
+  bad[2] = -std::numeric_limits<double>::infinity();
   REQUIRE(r.step(bad, 1e-3) == Status::NonFiniteInput);
   REQUIRE(r.step(JointVec::Constant(1.0), std::nan("")) == Status::NonFiniteInput);
   REQUIRE(r.step(JointVec::Constant(1.0), 0.0) == Status::InvalidArgument);
@@ -135,7 +136,7 @@ TEST_CASE("Non-finite Γ, dt or state is refused and the state is held", "[dynam
   REQUIRE(r.state().q == before.q);
   REQUIRE(r.state().qd == before.qd);
   bad = q;
-  bad[0] = INFINITY;
+  bad[0] = std::numeric_limits<double>::infinity();
   REQUIRE(r.reset(bad) == Status::NonFiniteInput);
   REQUIRE(r.reseat(bad, true) == Status::NonFiniteInput);
   REQUIRE(r.state().q == before.q);

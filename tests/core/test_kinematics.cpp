@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "vf2/core/kinematics.hpp"
@@ -105,7 +106,7 @@ TEST_CASE("FK refuses non-finite joints and leaves the frames untouched", "[kine
   JointVec q = JointVec::Zero();
   q[3] = std::nan("");
   REQUIRE(forward_kinematics(m, q, fk) == Status::NonFiniteInput);
-  q[3] = INFINITY;
+  q[3] = std::numeric_limits<double>::infinity();
   REQUIRE(forward_kinematics(m, q, fk) == Status::NonFiniteInput);
   REQUIRE(fk[13].p == before);
 }
