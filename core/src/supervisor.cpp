@@ -1,0 +1,191 @@
+#include "vf2/core/supervisor.hpp"
+
+namespace vf2 {
+
+const char* to_string(SafetyState s) {
+  switch (s) {
+    case SafetyState::Boot: return "Boot";
+    case SafetyState::Configured: return "Configured";
+    case SafetyState::Homing: return "Homing";
+    case SafetyState::Ready: return "Ready";
+    case SafetyState::Teleop: return "Teleop";
+    case SafetyState::PathFollow: return "PathFollow";
+    case SafetyState::Hold: return "Hold";
+    case SafetyState::Stopping: return "Stopping";
+    case SafetyState::EStopLatched: return "EStopLatched";
+    case SafetyState::Fault: return "Fault";
+  }
+  return "?";
+}
+
+const char* to_string(SafetyReason r) {
+  switch (r) {
+    case SafetyReason::None: return "none";
+    case SafetyReason::ConfigValid: return "configuration valid";
+    case SafetyReason::ConfigInvalid: return "configuration invalid";
+    case SafetyReason::DevicePresent: return "haptic device present";
+    case SafetyReason::Homed: return "haptic device homed";
+    case SafetyReason::OperatorRequest: return "operator request";
+    case SafetyReason::EnableReleased: return "enable (dead-man) released";
+    case SafetyReason::PauseRequest: return "pause requested";
+    case SafetyReason::StaleCommand: return "stale command";
+    case SafetyReason::HapticLost: return "haptic device lost";
+    case SafetyReason::EStop: return "e-stop";
+    case SafetyReason::HeartbeatLost: return "safety-node heartbeat lost";
+    case SafetyReason::OverrunBudget: return "deadline overruns beyond budget";
+    case SafetyReason::RobotError: return "robot controller error";
+    case SafetyReason::RobotLinkLost: return "robot link lost";
+    case SafetyReason::AtRest: return "at rest";
+    case SafetyReason::StopTimeout: return "stop timeout";
+    case SafetyReason::Reset: return "reset";
+  }
+  return "?";
+}
+
+void Supervisor::go(SafetyState s, SafetyReason r) {
+  if (s == state_) return;
+  if (s == SafetyState::Stopping) stopping_for_s_ = 0.0;
+  state_ = s;
+  reason_ = r;
+  ++transitions_;
+}
+
+namespace {
+bool robot_in_use(SafetyState s) {
+  return s == SafetyState::Ready || s == SafetyState::Teleop || s == SafetyState::PathFollow ||
+         s == SafetyState::Hold || s == SafetyState::Stopping;
+}
+bool moving_or_powered(SafetyState s) {
+  return s == SafetyState::Ready || s == SafetyState::Teleop || s == SafetyState::PathFollow ||
+         s == SafetyState::Hold;
+}
+}  // namespace
+
+SupervisorOutputs Supervisor::step(const SupervisorInputs& in, double dt) {
+  const SafetyState s = state_;
+  const bool latched = s == SafetyState::EStopLatched || s == SafetyState::Fault;
+
+  // 1. Conditions that override every state (highest priority first).
+  if (s != SafetyState::Boot && s != SafetyState::Fault && !in.config_valid) {
+    go(SafetyState::Fault, SafetyReason::ConfigInvalid);
+  } else if (s != SafetyState::Boot && s != SafetyState::Fault && in.robot_error != 0) {
+    go(SafetyState::Fault, SafetyReason::RobotError);
+  } else if (robot_in_use(s) && !in.robot_link_ok) {
+    go(SafetyState::Fault, SafetyReason::RobotLinkLost);
+  } else if (s != SafetyState::Boot && !latched && s != SafetyState::Stopping && (!in.estop_ok || !in.heartbeat_ok)) {
+    const SafetyReason why = in.estop_ok ? SafetyReason::HeartbeatLost : SafetyReason::EStop;
+    stop_target_ = SafetyState::EStopLatched;
+    go(moving_or_powered(s) ? SafetyState::Stopping : SafetyState::EStopLatched, why);
+  } else if (s != SafetyState::Boot && !latched && s != SafetyState::Stopping && in.overrun_budget_exceeded) {
+    stop_target_ = SafetyState::Fault;
+    go(moving_or_powered(s) ? SafetyState::Stopping : SafetyState::Fault, SafetyReason::OverrunBudget);
+  } else {
+    // 2. The state's own transitions.
+    switch (s) {
+      case SafetyState::Boot:
+        if (in.config_valid) go(SafetyState::Configured, SafetyReason::ConfigValid);
+        break;
+      case SafetyState::Configured:
+        if (in.haptic_ok) go(SafetyState::Homing, SafetyReason::DevicePresent);
+        break;
+      case SafetyState::Homing:
+        if (!in.haptic_ok) {
+          go(SafetyState::Configured, SafetyReason::HapticLost);
+        } else if (in.haptic_homed && in.robot_link_ok) {
+          needs_rehome_ = false;
+          go(SafetyState::Ready, SafetyReason::Homed);
+        }
+        break;
+      case SafetyState::Ready:
+        if (!in.haptic_ok) {
+          go(SafetyState::Configured, SafetyReason::HapticLost);
+        } else if (in.enable_held && !in.command_stale && in.request_teleop && in.haptic_homed) {
+          go(SafetyState::Teleop, SafetyReason::OperatorRequest);
+        } else if (in.enable_held && !in.command_stale && in.request_path) {
+          go(SafetyState::PathFollow, SafetyReason::OperatorRequest);
+        }
+        break;
+      case SafetyState::Teleop:
+      case SafetyState::PathFollow:
+        if (!in.haptic_ok) {
+          needs_rehome_ = true;
+          resume_to_ = s;
+          go(SafetyState::Hold, SafetyReason::HapticLost);
+        } else if (!in.enable_held) {
+          resume_to_ = s;
+          go(SafetyState::Hold, SafetyReason::EnableReleased);
+        } else if (in.request_pause) {
+          resume_to_ = s;
+          go(SafetyState::Hold, SafetyReason::PauseRequest);
+        } else if (in.command_stale) {
+          resume_to_ = s;
+          go(SafetyState::Hold, SafetyReason::StaleCommand);
+        }
+        break;
+      case SafetyState::Hold:
+        if (in.request_reset && in.haptic_ok) {
+          go(needs_rehome_ ? SafetyState::Homing : SafetyState::Ready, SafetyReason::Reset);
+        } else if (in.request_resume && in.enable_held && !in.command_stale && in.haptic_ok && !needs_rehome_) {
+          go(resume_to_, SafetyReason::OperatorRequest);
+        }
+        break;
+      case SafetyState::Stopping:
+        stopping_for_s_ += dt;
+        if (in.robot_at_rest) {
+          go(stop_target_, SafetyReason::AtRest);
+        } else if (stopping_for_s_ >= cfg_.stop_timeout_s) {
+          go(stop_target_, SafetyReason::StopTimeout);
+        }
+        break;
+      case SafetyState::EStopLatched:
+        if (in.request_reset && in.estop_ok && in.heartbeat_ok && in.config_valid) {
+          needs_rehome_ = true;
+          go(SafetyState::Configured, SafetyReason::Reset);
+        }
+        break;
+      case SafetyState::Fault:
+        if (in.request_reset && in.config_valid && in.robot_error == 0 && in.robot_link_ok &&
+            !in.overrun_budget_exceeded && in.estop_ok && in.heartbeat_ok) {
+          needs_rehome_ = true;
+          go(SafetyState::Configured, SafetyReason::Reset);
+        }
+        break;
+    }
+  }
+  return outputs(in);
+}
+
+SupervisorOutputs Supervisor::outputs(const SupervisorInputs& in) const {
+  SupervisorOutputs o;
+  o.state = state_;
+  o.reason = reason_;
+  switch (state_) {
+    case SafetyState::Ready:
+    case SafetyState::Hold:
+      o.drive_enable = true;
+      o.robot_hold = true;
+      break;
+    case SafetyState::Teleop:
+    case SafetyState::PathFollow:
+      o.drive_enable = true;
+      o.motion_from_operator = true;
+      o.send_robot_command = true;
+      o.haptic_force = true;
+      o.blast_valve = in.enable_held;
+      break;
+    case SafetyState::Stopping:
+      o.drive_enable = true;
+      o.decelerate = true;
+      o.send_robot_command = true;
+      break;
+    case SafetyState::Boot:
+    case SafetyState::Configured:
+    case SafetyState::Homing:
+    case SafetyState::EStopLatched:
+    case SafetyState::Fault:
+      break;
+  }
+  return o;
+}
+
+}  // namespace vf2
