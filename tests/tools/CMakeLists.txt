@@ -17,3 +17,17 @@ add_test(NAME "vf2ctl: kin fk with a bad config fails (1)"
                  -DEXPECT=1 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
 add_test(NAME "vf2ctl: an unknown command is a usage error (2)"
          COMMAND ${CMAKE_COMMAND} -DCMD=${VF2CTL} "-DARGS=frobnicate" -DEXPECT=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+
+add_test(NAME "vf2ctl: validate accepts the shipped default" COMMAND vf2ctl validate ${VF2_SOURCE_CONFIG_DIR}/vm6083.toml)
+add_test(NAME "vf2ctl: validate refuses a bad file with exit 1"
+         COMMAND ${CMAKE_COMMAND} -DCMD=${VF2CTL} "-DARGS=validate;${CMAKE_SOURCE_DIR}/tests/config/fixtures/out_of_range.toml"
+                 -DEXPECT=1 "-DMATCH=key 'robot.frames\\[0\\].joint' = 9: out of range"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+add_test(NAME "vf2ctl: show lists defaults" COMMAND vf2ctl show ${VF2_SOURCE_CONFIG_DIR}/vm6083.toml)
+set_tests_properties("vf2ctl: show lists defaults" PROPERTIES PASS_REGULAR_EXPRESSION "robot.frames\\[0\\].alpha_deg +\\= 0   # default")
+add_test(NAME "vf2ctl: diff of a file with itself is empty" COMMAND vf2ctl diff --json ${VF2_SOURCE_CONFIG_DIR}/vm6083.toml ${VF2_SOURCE_CONFIG_DIR}/vm6083.toml)
+set_tests_properties("vf2ctl: diff of a file with itself is empty" PROPERTIES PASS_REGULAR_EXPRESSION "\"identical\": true")
+# The key reference is generated from the schema: the committed copy must match what the code says.
+add_test(NAME "docs: core/config/REFERENCE.md matches the schema"
+         COMMAND ${CMAKE_COMMAND} -DCMD=${VF2CTL} -DDOC=${CMAKE_SOURCE_DIR}/core/config/REFERENCE.md
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_reference.cmake)

@@ -8,8 +8,9 @@ namespace {
 
 // The known top-level sections; each reader consumes its own.
 void read_sections(const toml::table* root, const std::string& file, Diagnostics& diag, SchemaSink* schema,
-                   Config& out) {
+                   ValueSink* values, Config& out) {
   Section top(root, "", file, &diag, schema);
+  top.set_value_sink(values);
   Section robot = top.sub({"robot", "", "the extended manipulator model (Table 3.1, (3.1)-(3.10))"});
   out.robot = read_robot(robot);  // calls robot.finish()
   top.finish();
@@ -17,11 +18,11 @@ void read_sections(const toml::table* root, const std::string& file, Diagnostics
 
 }  // namespace
 
-LoadResult load_config(std::string_view text, const std::string& file) {
+LoadResult load_config(std::string_view text, const std::string& file, ValueSink* values) {
   LoadResult r;
   auto table = parse_toml(text, file, r.diagnostics);
   if (!table) return r;
-  read_sections(&*table, file, r.diagnostics, nullptr, r.config);
+  read_sections(&*table, file, r.diagnostics, nullptr, values, r.config);
   return r;
 }
 
@@ -29,7 +30,7 @@ SchemaSink config_schema() {
   SchemaSink sink;
   Diagnostics scratch;
   Config c;
-  read_sections(nullptr, "<schema>", scratch, &sink, c);
+  read_sections(nullptr, "<schema>", scratch, &sink, nullptr, c);
   return sink;
 }
 

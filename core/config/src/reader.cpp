@@ -124,7 +124,17 @@ void Section::doc(Key k, std::string type, std::string def, std::string allowed)
                          std::move(allowed), std::string(k.doc)});
 }
 
+void Section::value(std::string_view key, std::string rendered, bool defaulted) {
+  if (values_ != nullptr) values_->values.push_back(EffectiveValue{full(key), std::move(rendered), defaulted});
+}
+
 double Section::number(Key k, std::optional<double> def, Range r) {
+  const double v = number_impl(k, def, r);
+  value(k.name, format_number(v), !has(k.name));
+  return v;
+}
+
+double Section::number_impl(Key k, std::optional<double> def, Range r) {
   doc(k, "number", def ? format_number(*def) : "", r.describe());
   const toml::node* n = lookup(k.name);
   if (n == nullptr) {
@@ -148,6 +158,12 @@ double Section::number(Key k, std::optional<double> def, Range r) {
 }
 
 std::int64_t Section::integer(Key k, std::optional<std::int64_t> def, Range r) {
+  const std::int64_t v = integer_impl(k, def, r);
+  value(k.name, std::to_string(v), !has(k.name));
+  return v;
+}
+
+std::int64_t Section::integer_impl(Key k, std::optional<std::int64_t> def, Range r) {
   doc(k, "integer", def ? std::to_string(*def) : "", r.describe());
   const toml::node* n = lookup(k.name);
   if (n == nullptr) {
@@ -167,6 +183,12 @@ std::int64_t Section::integer(Key k, std::optional<std::int64_t> def, Range r) {
 }
 
 bool Section::boolean(Key k, std::optional<bool> def) {
+  const bool v = boolean_impl(k, def);
+  value(k.name, v ? "true" : "false", !has(k.name));
+  return v;
+}
+
+bool Section::boolean_impl(Key k, std::optional<bool> def) {
   doc(k, "bool", def ? (*def ? "true" : "false") : "", "true | false");
   const toml::node* n = lookup(k.name);
   if (n == nullptr) {
@@ -182,6 +204,12 @@ bool Section::boolean(Key k, std::optional<bool> def) {
 }
 
 std::string Section::string(Key k, std::optional<std::string> def) {
+  std::string v = string_impl(k, std::move(def));
+  value(k.name, "\"" + v + "\"", !has(k.name));
+  return v;
+}
+
+std::string Section::string_impl(Key k, std::optional<std::string> def) {
   doc(k, "string", def ? "\"" + *def + "\"" : "", "text");
   const toml::node* n = lookup(k.name);
   if (n == nullptr) {
@@ -197,6 +225,12 @@ std::string Section::string(Key k, std::optional<std::string> def) {
 }
 
 std::size_t Section::choice(Key k, const std::vector<std::string_view>& choices, std::optional<std::size_t> def) {
+  const std::size_t v = choice_impl(k, choices, def);
+  if (v < choices.size()) value(k.name, "\"" + std::string(choices[v]) + "\"", !has(k.name));
+  return v;
+}
+
+std::size_t Section::choice_impl(Key k, const std::vector<std::string_view>& choices, std::optional<std::size_t> def) {
   std::string allowed;
   for (std::size_t i = 0; i < choices.size(); ++i) allowed += (i ? " | " : "") + std::string(choices[i]);
   doc(k, "string", def ? "\"" + std::string(choices[*def]) + "\"" : "", allowed);
@@ -215,6 +249,14 @@ std::size_t Section::choice(Key k, const std::vector<std::string_view>& choices,
 }
 
 std::vector<double> Section::numbers(Key k, std::size_t count, std::optional<std::vector<double>> def, Range r) {
+  std::vector<double> v = numbers_impl(k, count, std::move(def), r);
+  std::string text = "[";
+  for (std::size_t i = 0; i < v.size(); ++i) text += (i ? ", " : "") + format_number(v[i]);
+  value(k.name, text + "]", !has(k.name));
+  return v;
+}
+
+std::vector<double> Section::numbers_impl(Key k, std::size_t count, std::optional<std::vector<double>> def, Range r) {
   std::string def_text;
   if (def) {
     def_text = "[";
@@ -264,7 +306,9 @@ Section Section::sub(Key k) {
     t = n->as_table();
     if (t == nullptr) error(k.name, "expected a table", render(*n));
   }
-  return Section(t, full(k.name), file_, diag_, schema_, t ? 0 : line_);
+  Section child(t, full(k.name), file_, diag_, schema_, t ? 0 : line_);
+  child.values_ = values_;
+  return child;
 }
 
 std::size_t Section::tables(Key k, std::size_t max_count, const std::function<void(Section&, std::size_t)>& each,
@@ -292,6 +336,7 @@ std::size_t Section::tables(Key k, std::size_t max_count, const std::function<vo
   }
   for (std::size_t i = 0; i < arr->size(); ++i) {
     Section s(arr->get(i)->as_table(), full(k.name) + "[" + std::to_string(i) + "]", file_, diag_, schema_);
+    s.values_ = values_;
     each(s, i);
     s.finish();
   }

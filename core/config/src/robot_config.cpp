@@ -46,6 +46,7 @@ RobotModel read_robot(Section& s) {
         spec.a = f.number({"a_mm", "mm", "a_i: length along x_i"}, 0.0, Range{-1e4, 1e4}) * kMm;
         spec.b = f.number({"b_mm", "mm", "b_i: length along z_(i-1); the offset when slot = \"b\""}, 0.0,
                           Range{-1e4, 1e4}) * kMm;
+        const auto errors_before_joint = f.diagnostics().errors.size();
         const auto joint = f.integer({"joint", "", "joint number 1-7 driving this frame, 0 for a fixed frame"}, 0,
                                      Range{0, kJoints});
         const std::size_t slot = f.choice({"slot", "", "which parameter the joint variable drives"},
@@ -58,7 +59,8 @@ RobotModel read_robot(Section& s) {
         spec.joint = static_cast<std::int8_t>(joint - 1);
         if (joint > 0 && spec.slot == JointSlot::None)
           f.error("slot", "a frame driven by a joint needs slot = \"theta\", \"alpha\" or \"b\"", "\"none\"");
-        if (joint == 0 && spec.slot != JointSlot::None)
+        const bool joint_was_bad = f.diagnostics().errors.size() != errors_before_joint;
+        if (joint == 0 && spec.slot != JointSlot::None && !joint_was_bad)
           f.error("slot", "a fixed frame (joint = 0) must have slot = \"none\"");
         if (i < m.frames.size()) m.frames[i] = spec;
       },

@@ -20,7 +20,8 @@ struct LoadResult {
 
 // Parses and checks a configuration. Never throws for bad content: every problem is a Diagnostic
 // (file, line, key, value, what is allowed). `file` names the source in messages.
-[[nodiscard]] LoadResult load_config(std::string_view toml_text, const std::string& file);
+// `values`, when given, receives the effective value of every key (defaults included).
+[[nodiscard]] LoadResult load_config(std::string_view toml_text, const std::string& file, ValueSink* values = nullptr);
 
 // Runs every section reader against an empty document, recording every key (the schema).
 [[nodiscard]] SchemaSink config_schema();

@@ -67,6 +67,16 @@ struct SchemaSink {
   void record(KeyDoc k);
 };
 
+// The effective value of every key read (given or defaulted): `vf2ctl show` and `vf2ctl diff`.
+struct EffectiveValue {
+  std::string path;   // dotted, with [i] for array elements
+  std::string value;  // TOML-like rendering
+  bool defaulted = false;
+};
+struct ValueSink {
+  std::vector<EffectiveValue> values;
+};
+
 struct Key {
   std::string_view name;
   std::string_view unit = "";
@@ -108,8 +118,17 @@ class Section {
   [[nodiscard]] Diagnostics& diagnostics() { return *diag_; }
   [[nodiscard]] SchemaSink* schema() { return schema_; }
   [[nodiscard]] std::int64_t line_of(std::string_view key) const;
+  // Records the effective value of every key read from here on (children inherit the sink).
+  void set_value_sink(ValueSink* sink) { values_ = sink; }
 
  private:
+  void value(std::string_view key, std::string rendered, bool defaulted);
+  double number_impl(Key k, std::optional<double> def, Range r);
+  std::int64_t integer_impl(Key k, std::optional<std::int64_t> def, Range r);
+  bool boolean_impl(Key k, std::optional<bool> def);
+  std::string string_impl(Key k, std::optional<std::string> def);
+  std::size_t choice_impl(Key k, const std::vector<std::string_view>& choices, std::optional<std::size_t> def);
+  std::vector<double> numbers_impl(Key k, std::size_t count, std::optional<std::vector<double>> def, Range r);
   const toml::node* lookup(std::string_view key);
   std::string full(std::string_view key) const;
   void doc(Key k, std::string type, std::string def, std::string allowed);
@@ -121,6 +140,7 @@ class Section {
   SchemaSink* schema_;
   std::int64_t line_;
   std::vector<std::string> seen_;
+  ValueSink* values_ = nullptr;
 };
 
 // Parses TOML text. On a syntax error, returns nullopt and records a Diagnostic with its line.

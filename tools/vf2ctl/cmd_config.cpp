@@ -1,0 +1,164 @@
+// vf2ctl validate | show | diff | schema — the configuration as a technician sees it.
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "command_registry.hpp"
+#include "config_file.hpp"
+
+namespace vf2ctl {
+namespace {
+
+std::string json_escape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", c);
+      out += buf;
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+void print_diagnostics_json(const vf2::config::Diagnostics& d) {
+  auto list = [](const std::vector<vf2::config::Diagnostic>& v) {
+    std::printf("[");
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      const auto& e = v[i];
+      std::printf("%s{\"file\": \"%s\", \"line\": %lld, \"key\": \"%s\", \"value\": \"%s\", \"message\": \"%s\"}",
+                  i ? ", " : "", json_escape(e.file).c_str(), static_cast<long long>(e.line),
+                  json_escape(e.key).c_str(), json_escape(e.value).c_str(), json_escape(e.message).c_str());
+    }
+    std::printf("]");
+  };
+  std::printf("{\"ok\": %s, \"errors\": ", d.ok() ? "true" : "false");
+  list(d.errors);
+  std::printf(", \"warnings\": ");
+  list(d.warnings);
+  std::printf("}\n");
+}
+
+struct Loaded {
+  vf2::config::LoadResult result;
+  vf2::config::ValueSink values;
+  bool readable = false;
+};
+
+Loaded load(const std::string& path) {
+  Loaded l;
+  std::string error;
+  const auto text = read_text_file(path, error);
+  if (!text) {
+    l.result.diagnostics.errors.push_back({path, 0, "", "", error});
+    return l;
+  }
+  l.readable = true;
+  l.result = vf2::config::load_config(*text, path, &l.values);
+  return l;
+}
+
+int run_validate(const std::string& path, bool json) {
+  const Loaded l = load(path);
+  if (json) {
+    print_diagnostics_json(l.result.diagnostics);
+  } else {
+    std::fputs(l.result.diagnostics.to_string().c_str(), stdout);
+    std::printf("%s: %s (%zu error(s), %zu warning(s))\n", path.c_str(), l.result.ok() ? "valid" : "INVALID",
+                l.result.diagnostics.errors.size(), l.result.diagnostics.warnings.size());
+  }
+  return l.result.ok() ? kExitOk : kExitFailed;
+}
+
+int run_show(const std::string& path, bool json) {
+  const Loaded l = load(path);
+  if (!l.result.ok()) {
+    std::fputs(l.result.diagnostics.to_string().c_str(), stderr);
+    return kExitFailed;
+  }
+  if (json) {
+    std::printf("{");
+    for (std::size_t i = 0; i < l.values.values.size(); ++i) {
+      const auto& v = l.values.values[i];
+      std::printf("%s\n  \"%s\": {\"value\": \"%s\", \"default\": %s}", i ? "," : "", json_escape(v.path).c_str(),
+                  json_escape(v.value).c_str(), v.defaulted ? "true" : "false");
+    }
+    std::printf("\n}\n");
+  } else {
+    for (const auto& v : l.values.values)
+      std::printf("%-48s = %s%s\n", v.path.c_str(), v.value.c_str(), v.defaulted ? "   # default" : "");
+  }
+  return kExitOk;
+}
+
+int run_diff(const std::string& a_path, const std::string& b_path, bool json) {
+  const Loaded a = load(a_path), b = load(b_path);
+  if (!a.result.ok() || !b.result.ok()) {
+    std::fputs(a.result.diagnostics.to_string().c_str(), stderr);
+    std::fputs(b.result.diagnostics.to_string().c_str(), stderr);
+    return kExitFailed;
+  }
+  std::map<std::string, std::string> av, bv;
+  for (const auto& v : a.values.values) av[v.path] = v.value;
+  for (const auto& v : b.values.values) bv[v.path] = v.value;
+  struct Change { std::string key, from, to; };
+  std::vector<Change> changes;
+  for (const auto& [k, v] : av) {
+    auto it = bv.find(k);
+    if (it == bv.end()) changes.push_back({k, v, ""});
+    else if (it->second != v) changes.push_back({k, v, it->second});
+  }
+  for (const auto& [k, v] : bv)
+    if (!av.count(k)) changes.push_back({k, "", v});
+  if (json) {
+    std::printf("{\"identical\": %s, \"changes\": [", changes.empty() ? "true" : "false");
+    for (std::size_t i = 0; i < changes.size(); ++i)
+      std::printf("%s{\"key\": \"%s\", \"from\": \"%s\", \"to\": \"%s\"}", i ? ", " : "",
+                  json_escape(changes[i].key).c_str(), json_escape(changes[i].from).c_str(),
+                  json_escape(changes[i].to).c_str());
+    std::printf("]}\n");
+  } else {
+    for (const auto& c : changes)
+      std::printf("%-48s %s -> %s\n", c.key.c_str(), c.from.empty() ? "(absent)" : c.from.c_str(),
+                  c.to.empty() ? "(absent)" : c.to.c_str());
+    std::printf("%zu difference(s)\n", changes.size());
+  }
+  return kExitOk;  // a difference is information, not a failed check
+}
+
+const Registrar config_registrar([](CLI::App& app, int& exit_code) {
+  auto json = std::make_shared<bool>(false);
+  auto file = std::make_shared<std::string>();
+  auto other = std::make_shared<std::string>();
+
+  CLI::App* validate = app.add_subcommand("validate", "check a configuration: types, ranges and the cross-section rules");
+  validate->add_option("config", *file, "configuration file")->required();
+  validate->add_flag("--json", *json, "machine-readable diagnostics");
+  validate->callback([=, &exit_code] { exit_code = run_validate(*file, *json); });
+
+  CLI::App* show = app.add_subcommand("show", "the effective configuration, defaults included");
+  show->add_option("config", *file, "configuration file")->required();
+  show->add_flag("--json", *json, "as JSON");
+  show->callback([=, &exit_code] { exit_code = run_show(*file, *json); });
+
+  CLI::App* diff = app.add_subcommand("diff", "semantic difference between two configurations (effective values)");
+  diff->add_option("a", *file, "first configuration")->required();
+  diff->add_option("b", *other, "second configuration")->required();
+  diff->add_flag("--json", *json, "as JSON");
+  diff->callback([=, &exit_code] { exit_code = run_diff(*file, *other, *json); });
+
+  CLI::App* schema = app.add_subcommand("schema", "the reference of every configuration key (Markdown), from the schema");
+  schema->callback([&exit_code] {
+    std::fputs(vf2::config::schema_markdown(vf2::config::config_schema()).c_str(), stdout);
+    exit_code = kExitOk;
+  });
+});
+
+}  // namespace
+}  // namespace vf2ctl
