@@ -1,0 +1,254 @@
+#include "vf2/drivers/falcon/falcon_device.hpp"
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+
+#include "vf2/hal/falcon_kinematics.hpp"
+
+namespace vf2::drivers::falcon {
+
+namespace fp = vf2::hal::falcon;
+using hal::HapticResult;
+using hal::HapticState;
+using hal::LinkStatus;
+using hal::Nanoseconds;
+
+namespace {
+Nanoseconds seconds_to_ns(double s) { return static_cast<Nanoseconds>(std::llround(s * 1e9)); }
+}  // namespace
+
+FalconDevice::FalconDevice(hal::FtdiLink& link, config::FalconConfig config)
+    : link_(link), cfg_(std::move(config)), loader_(link_, cfg_.io), position_kin_(fp::kDeviceOriginInKinematic) {}
+
+hal::HapticCapabilities FalconDevice::capabilities() const {
+  hal::HapticCapabilities c;
+  c.has_velocity = true;
+  c.has_orientation = false;
+  c.has_torque = false;
+  c.button_count = 4;
+  c.needs_homing = cfg_.homing.required;
+  c.max_force_n = Vec3(cfg_.max_force_xy_n, cfg_.max_force_xy_n, cfg_.max_force_z_n);
+  c.workspace_min_m = Vec3::Constant(-fp::kWorkspaceHalfSide);
+  c.workspace_max_m = Vec3::Constant(fp::kWorkspaceHalfSide);
+  c.nominal_rate_hz = 1000.0;
+  return c;
+}
+
+HapticResult FalconDevice::enter_fault(HapticResult why, std::string message, Nanoseconds now) {
+  state_ = HapticState::Fault;
+  error_ = std::move(message);
+  health_.connected = false;
+  if (why == HapticResult::DeviceLost && lost_at_ < 0) lost_at_ = now;
+  return why;
+}
+
+HapticResult FalconDevice::configure(Nanoseconds now) {
+  if (state_ == HapticState::Active || state_ == HapticState::Inactive) return HapticResult::WrongState;
+  if (state_ == HapticState::Unconfigured || state_ == HapticState::Fault) {
+    link_.close();
+    const LinkStatus s = link_.open();
+    if (s != LinkStatus::Ok) {
+      state_ = HapticState::Fault;
+      error_ = std::string("Falcon: ") + link_.last_error();
+      return s == LinkStatus::NotFound ? HapticResult::DeviceNotFound : HapticResult::IoError;
+    }
+    firmware_.clear();
+    if (!cfg_.firmware_path.empty()) {
+      // Init time: file I/O is allowed here, never in read()/write().
+      std::ifstream in(cfg_.firmware_path, std::ios::binary);
+      if (!in) {
+        state_ = HapticState::Fault;
+        error_ = "Falcon: [falcon] firmware_path '" + cfg_.firmware_path + "' cannot be opened (" +
+                 std::strerror(errno) + "): put the Falcon firmware image from Novint's driver/SDK there, "
+                 "readable by the controller's user, or correct the path";
+        return HapticResult::FirmwareMissing;
+      }
+      firmware_.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+      if (firmware_.empty()) {
+        state_ = HapticState::Fault;
+        error_ = "Falcon: firmware image '" + cfg_.firmware_path + "' is empty";
+        return HapticResult::FirmwareMissing;
+      }
+    }
+    loader_.start(firmware_, cfg_.firmware_path.empty() ? "(none)" : "'" + cfg_.firmware_path + "'", now);
+    lost_at_ = -1;
+    state_ = HapticState::Configuring;
+  }
+  const LoaderOutcome o = loader_.step(now);
+  switch (o) {
+    case LoaderOutcome::Pending: return HapticResult::Pending;
+    case LoaderOutcome::Failed:
+      state_ = HapticState::Fault;
+      error_ = loader_.error();
+      return loader_.failure();
+    case LoaderOutcome::AlreadyRunning:
+    case LoaderOutcome::Loaded: break;
+  }
+  firmware_uploaded_ = o == LoaderOutcome::Loaded;
+  framer_ = fp::PacketFramer{};
+  decode_failures_ = 0;
+  health_ = hal::HapticHealth{};
+  health_.connected = true;
+  health_.last_valid_ns = now;
+  have_position_ = false;
+  velocity_.setZero();
+  position_kin_ = fp::kDeviceOriginInKinematic;
+  on_packet(loader_.probe_packet(), now);
+  state_ = HapticState::Inactive;
+  error_.clear();
+  return HapticResult::Ok;
+}
+
+HapticResult FalconDevice::activate(Nanoseconds /*now*/) {
+  if (state_ == HapticState::Active) return HapticResult::Ok;
+  if (state_ != HapticState::Inactive) return HapticResult::WrongState;
+  state_ = HapticState::Active;
+  return HapticResult::Ok;
+}
+
+HapticResult FalconDevice::deactivate(Nanoseconds /*now*/) {
+  if (state_ == HapticState::Active) {
+    state_ = HapticState::Inactive;
+    return send(idle_packet());
+  }
+  if (state_ == HapticState::Inactive) (void)send(idle_packet());
+  link_.close();
+  state_ = HapticState::Unconfigured;
+  return HapticResult::Ok;
+}
+
+void FalconDevice::on_packet(const fp::DevicePacket& p, Nanoseconds now) {
+  ++health_.packets_received;
+  encoders_ = p.encoder;
+  buttons_ = p.buttons;
+  homed_ = p.homed;
+  Vec3 theta;
+  for (std::size_t i = 0; i < 3; ++i) theta[static_cast<Eigen::Index>(i)] = fp::encoder_to_angle(p.encoder[i]);
+  Vec3 solved = position_kin_;
+  const fp::FkResult fk = fp::forward_kinematics(theta, position_kin_, solved);
+  if (fk.status != fp::KinStatus::Ok) {
+    ++health_.kinematics_failures;  // keep the last position; e.g. unhomed counts far off
+  } else {
+    if (have_position_) {
+      const double dt = static_cast<double>(now - last_packet_ns_) * 1e-9;
+      if (dt > 0.0) {
+        // First-order low-pass of the backward difference.
+        const double alpha = 1.0 - std::exp(-2.0 * kPi * cfg_.velocity_cutoff_hz * dt);
+        velocity_ += alpha * ((solved - position_kin_) / dt - velocity_);
+      }
+    }
+    position_kin_ = solved;
+    have_position_ = true;
+  }
+  last_packet_ns_ = now;
+  health_.last_valid_ns = now;
+}
+
+HapticResult FalconDevice::drain(Nanoseconds now, bool& fresh) {
+  std::array<std::uint8_t, 256> buf{};
+  for (int guard = 0; guard < 16; ++guard) {  // at most 4 KiB per tick: bounded
+    const hal::IoResult r = link_.read(buf);
+    if (r.status != LinkStatus::Ok) {
+      return enter_fault(r.status == LinkStatus::Disconnected ? HapticResult::DeviceLost : HapticResult::IoError,
+                         std::string("Falcon: USB read failed: ") + link_.last_error(), now);
+    }
+    if (r.bytes == 0) break;
+    for (std::size_t i = 0; i < r.bytes; ++i) {
+      if (!framer_.push(buf[i])) continue;
+      fp::DevicePacket p;
+      if (fp::decode(framer_.frame(), p) != fp::PacketError::Ok) {
+        ++decode_failures_;
+        continue;
+      }
+      on_packet(p, now);
+      fresh = true;
+    }
+  }
+  health_.bad_packets = decode_failures_ + framer_.broken_frames();
+  return HapticResult::Ok;
+}
+
+HapticResult FalconDevice::read(Nanoseconds now, hal::HapticSample& out) {
+  if (state_ == HapticState::Fault) return HapticResult::DeviceLost;
+  if (state_ != HapticState::Inactive && state_ != HapticState::Active) return HapticResult::WrongState;
+  bool fresh = false;
+  if (const HapticResult r = drain(now, fresh); r != HapticResult::Ok) return r;
+  health_.discarded_bytes = framer_.discarded_bytes();
+  if (!fresh) {
+    ++health_.late_reads;
+    if (now - health_.last_valid_ns >= seconds_to_ns(cfg_.io.lost_timeout_s)) {
+      return enter_fault(HapticResult::DeviceLost,
+                         "Falcon: no valid packet for " +
+                             std::to_string(static_cast<double>(now - health_.last_valid_ns) * 1e-6) +
+                             " ms (lost-device timeout " + std::to_string(cfg_.io.lost_timeout_s * 1e3) +
+                             " ms): unplugged, powered off, or sending garbage (" +
+                             std::to_string(health_.bad_packets) + " bad packets)",
+                         now);
+    }
+  }
+  out.stamp_ns = health_.last_valid_ns;
+  out.fresh = fresh;
+  out.position_m = fp::kinematic_to_device(position_kin_);
+  out.velocity_mps = velocity_;
+  out.orientation = Eigen::Quaterniond::Identity();
+  out.angular_velocity_rps = Vec3::Zero();
+  out.buttons = buttons_;
+  out.homed = all_homed();
+  out.health = health_;
+  return HapticResult::Ok;
+}
+
+bool FalconDevice::forces_allowed() const {
+  return state_ == HapticState::Active && have_position_ && (all_homed() || !cfg_.homing.required);
+}
+
+fp::HostPacket FalconDevice::idle_packet() const {
+  fp::HostPacket p;
+  const bool homing = cfg_.homing.required && !all_homed();
+  p.homing = homing;
+  p.leds = homing ? fp::kLedRed : fp::kLedGreen;
+  return p;
+}
+
+HapticResult FalconDevice::send(const fp::HostPacket& p) {
+  const fp::PacketBytes bytes = fp::encode(p);
+  const hal::IoResult r = link_.write(bytes);
+  if (r.status != LinkStatus::Ok) {
+    state_ = HapticState::Fault;
+    error_ = std::string("Falcon: USB write failed: ") + link_.last_error();
+    return r.status == LinkStatus::Disconnected ? HapticResult::DeviceLost : HapticResult::IoError;
+  }
+  last_sent_ = p;
+  if (r.bytes != bytes.size()) return HapticResult::IoError;  // a torn packet; the framer on the far side resyncs
+  return HapticResult::Ok;
+}
+
+HapticResult FalconDevice::write(Nanoseconds now, const hal::HapticCommand& command) {
+  if (state_ == HapticState::Fault) return HapticResult::DeviceLost;
+  if (state_ != HapticState::Inactive && state_ != HapticState::Active) return HapticResult::WrongState;
+  fp::HostPacket p = idle_packet();
+  HapticResult result = HapticResult::Ok;
+  if (!command.force_n.allFinite() || !command.torque_nm.allFinite()) {
+    result = HapticResult::InvalidCommand;  // zero force goes out instead
+  } else if (forces_allowed()) {
+    const Vec3 cap(cfg_.max_force_xy_n, cfg_.max_force_xy_n, cfg_.max_force_z_n);
+    const Vec3 force = command.force_n.cwiseMax(-cap).cwiseMin(cap);
+    Vec3 torque;
+    if (fp::force_to_joint_torque(position_kin_, force, torque) == fp::KinStatus::Ok) {
+      bool saturated = false;
+      p.motor = fp::torque_to_motor_commands(torque, &saturated);
+      if (saturated) ++health_.saturated_writes;
+    } else {
+      ++health_.kinematics_failures;  // near a singularity: no force rather than a wild one
+    }
+  }
+  (void)now;
+  const HapticResult s = send(p);
+  return s != HapticResult::Ok ? s : result;
+}
+
+}  // namespace vf2::drivers::falcon

@@ -1,0 +1,3 @@
+#include <catch2/catch.hpp>
+#include "vf2/hal/falcon_protocol.hpp"
+TEST_CASE("placeholder compile") { REQUIRE(true); }
