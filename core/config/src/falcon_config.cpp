@@ -29,6 +29,9 @@ FalconConfig read_falcon(Section& s) {
   c.io.chunk_bytes = io.integer({"chunk_bytes", "bytes", "firmware bytes per write"}, 64, Range{1, 4096});
   c.io.usb_read_timeout_ms =
       io.integer({"usb_read_timeout_ms", "ms", "libftdi1 bulk-read timeout (bounds one read call)"}, 1, Range{1, 100});
+  c.io.max_counts_per_ms = io.integer({"max_counts_per_ms", "counts/ms",
+                                      "largest plausible encoder step per ms (64 ≈ 2.4 m/s at the knee); 0 = off"},
+                                     64, Range{0, 32767});
   io.finish();
 
   Section force = s.sub({"force", "", "force capacity used to clamp commands"});

@@ -91,6 +91,8 @@ HapticResult FalconDevice::configure(Nanoseconds now) {
   firmware_uploaded_ = o == LoaderOutcome::Loaded;
   framer_ = fp::PacketFramer{};
   decode_failures_ = 0;
+  implausible_packets_ = 0;
+  have_rejected_ = false;
   health_ = hal::HapticHealth{};
   health_.connected = true;
   health_.last_valid_ns = now;
@@ -119,6 +121,34 @@ HapticResult FalconDevice::deactivate(Nanoseconds /*now*/) {
   link_.close();
   state_ = HapticState::Unconfigured;
   return HapticResult::Ok;
+}
+
+// The wire has no checksum: a flipped bit in a high nibble would teleport the grip. Reject an
+// encoder step larger than max_counts_per_ms × elapsed ms from the last accepted packet, unless
+// the previous packet (also rejected) agrees with this one — a real fast motion re-anchors after
+// one packet. Homing makes the counters absolute (a legitimate jump), so a change of the homed
+// flags is always accepted.
+bool FalconDevice::plausible(const fp::DevicePacket& p, Nanoseconds now) {
+  const std::int64_t per_ms = cfg_.io.max_counts_per_ms;
+  if (per_ms <= 0 || p.homed != homed_) return true;
+  const double elapsed_ms = std::max(1.0, static_cast<double>(now - last_packet_ns_) * 1e-6);
+  const auto limit = static_cast<double>(per_ms) * elapsed_ms;
+  auto close = [limit](const std::array<std::int16_t, 3>& a, const std::array<std::int16_t, 3>& b) {
+    for (std::size_t i = 0; i < 3; ++i)
+      if (std::abs(static_cast<double>(a[i]) - static_cast<double>(b[i])) > limit) return false;
+    return true;
+  };
+  if (close(p.encoder, encoders_)) {
+    have_rejected_ = false;
+    return true;
+  }
+  if (have_rejected_ && close(p.encoder, rejected_.encoder)) {
+    have_rejected_ = false;
+    return true;
+  }
+  rejected_ = p;
+  have_rejected_ = true;
+  return false;
 }
 
 void FalconDevice::on_packet(const fp::DevicePacket& p, Nanoseconds now) {
@@ -164,11 +194,15 @@ HapticResult FalconDevice::drain(Nanoseconds now, bool& fresh) {
         ++decode_failures_;
         continue;
       }
+      if (!plausible(p, now)) {
+        ++implausible_packets_;
+        continue;
+      }
       on_packet(p, now);
       fresh = true;
     }
   }
-  health_.bad_packets = decode_failures_ + framer_.broken_frames();
+  health_.bad_packets = decode_failures_ + implausible_packets_ + framer_.broken_frames();
   return HapticResult::Ok;
 }
 

@@ -214,7 +214,7 @@ void MockFalcon::emit(std::span<const std::uint8_t> bytes, Nanoseconds now) {
       --faults_.corrupt_next_bytes;
       b = static_cast<std::uint8_t>(b ^ 0x20U);
     } else if (chance(faults_.corrupt_probability)) {
-      b = static_cast<std::uint8_t>(b ^ 0x20U);
+      b = static_cast<std::uint8_t>(b ^ (1U << (rng_ % 8U)));  // any one bit: may still look valid
     }
     outbox_.emplace_back(now + faults_.reply_delay_ns, b);
   }

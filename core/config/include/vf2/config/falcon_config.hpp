@@ -21,6 +21,9 @@ struct FalconIoConfig {
   std::int64_t load_attempts = 3;       // whole-procedure retries after an echo mismatch/timeout
   std::int64_t chunk_bytes = 64;        // firmware bytes per write ("small writes")
   std::int64_t usb_read_timeout_ms = 1; // libftdi1 bulk-read bound (real hardware only)
+  // Plausibility: an encoder that moved more than this per millisecond since the last accepted
+  // packet is rejected unless the next packet confirms it (the protocol has no checksum). 0 = off.
+  std::int64_t max_counts_per_ms = 64;
 };
 
 struct FalconConfig {

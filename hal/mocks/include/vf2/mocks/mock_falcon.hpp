@@ -26,9 +26,9 @@ namespace vf2::mocks {
 struct MockFalconFaults {
   // Device → host bytes.
   double drop_probability = 0.0;     // per byte
-  double corrupt_probability = 0.0;  // per byte (one bit flipped)
+  double corrupt_probability = 0.0;  // per byte: one random bit flipped (the result may still decode)
   std::uint32_t drop_next_bytes = 0;
-  std::uint32_t corrupt_next_bytes = 0;
+  std::uint32_t corrupt_next_bytes = 0;     // bit 0x20 flipped: never a valid packet byte
   std::uint32_t truncate_next_replies = 0;  // runtime replies cut to truncate_keep_bytes
   std::uint32_t truncate_keep_bytes = 9;
   std::uint32_t skip_next_replies = 0;      // runtime packets answered with nothing (late packets)

@@ -49,6 +49,7 @@ class FalconDevice final : public hal::HapticDevice {
  private:
   hal::HapticResult enter_fault(hal::HapticResult why, std::string message, hal::Nanoseconds now);
   hal::HapticResult drain(hal::Nanoseconds now, bool& fresh);
+  [[nodiscard]] bool plausible(const hal::falcon::DevicePacket& p, hal::Nanoseconds now);
   void on_packet(const hal::falcon::DevicePacket& p, hal::Nanoseconds now);
   hal::HapticResult send(const hal::falcon::HostPacket& p);
   [[nodiscard]] bool forces_allowed() const;
@@ -63,7 +64,10 @@ class FalconDevice final : public hal::HapticDevice {
   bool firmware_uploaded_ = false;
 
   hal::falcon::PacketFramer framer_;
-  std::uint64_t decode_failures_ = 0;
+  std::uint64_t decode_failures_ = 0;     // framed but malformed
+  std::uint64_t implausible_packets_ = 0; // well-formed but an impossible encoder jump
+  bool have_rejected_ = false;
+  hal::falcon::DevicePacket rejected_;    // the last implausible packet (a confirmation re-anchors)
   std::array<std::int16_t, 3> encoders_{0, 0, 0};
   std::uint8_t buttons_ = 0;
   std::uint8_t homed_ = 0;
