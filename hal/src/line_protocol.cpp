@@ -1,0 +1,340 @@
+// vf2 line protocol v1 codec. Fixed layouts: every field sits at a known offset, so parsing is a
+// sequence of position checks with no allocation and no library number parsing.
+#include "vf2/hal/line_protocol.hpp"
+
+#include <cmath>
+
+namespace vf2::hal::line {
+namespace {
+
+constexpr std::uint8_t kStart = '$';
+constexpr std::uint8_t kStar = '*';
+constexpr std::uint8_t kCR = '\r';
+constexpr char kHex[] = "0123456789ABCDEF";
+
+// Layout offsets shared by all frames: "$T,sssss" occupies bytes 0–7.
+constexpr std::size_t kSeqOffset = 3;
+constexpr std::size_t kSeqDigits = 5;
+constexpr std::size_t kFirstFieldOffset = kSeqOffset + kSeqDigits;  // the ',' after the sequence (or '*')
+constexpr std::size_t kJointChars = 8;                              // ±ddd.ddd
+
+bool is_digit(std::uint8_t c) { return c >= '0' && c <= '9'; }
+int hex_value(std::uint8_t c) {  // upper-case only: the protocol is strict
+  if (c >= '0' && c <= '9') return c - '0';
+  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+  return -1;
+}
+
+bool parse_decimal(std::span<const std::uint8_t> s, std::uint32_t& out) {
+  std::uint32_t v = 0;
+  for (std::uint8_t c : s) {
+    if (!is_digit(c)) return false;
+    v = v * 10 + static_cast<std::uint32_t>(c - '0');
+  }
+  out = v;
+  return true;
+}
+
+bool parse_hex(std::span<const std::uint8_t> s, std::uint32_t& out) {
+  std::uint32_t v = 0;
+  for (std::uint8_t c : s) {
+    const int h = hex_value(c);
+    if (h < 0) return false;
+    v = (v << 4) | static_cast<std::uint32_t>(h);
+  }
+  out = v;
+  return true;
+}
+
+// ±ddd.ddd → millidegrees.
+bool parse_joint(std::span<const std::uint8_t> s, std::int32_t& out) {
+  if (s.size() != kJointChars) return false;
+  if (s[0] != '+' && s[0] != '-') return false;
+  if (s[4] != '.') return false;
+  std::uint32_t whole = 0;
+  std::uint32_t frac = 0;
+  if (!parse_decimal(s.subspan(1, 3), whole) || !parse_decimal(s.subspan(5, 3), frac)) return false;
+  const auto magnitude = static_cast<std::int32_t>(whole * 1000 + frac);
+  out = s[0] == '-' ? -magnitude : magnitude;
+  return true;
+}
+
+class Writer {
+ public:
+  explicit Writer(std::span<std::uint8_t> out) : out_(out) {}
+  void put(std::uint8_t c) {
+    if (pos_ < out_.size()) out_[pos_] = c;
+    ++pos_;
+  }
+  void put(char c) { put(static_cast<std::uint8_t>(c)); }
+  void decimal(std::uint32_t v, std::size_t digits) {
+    for (std::size_t i = digits; i-- > 0;) {
+      std::uint32_t d = v;
+      for (std::size_t k = 0; k < i; ++k) d /= 10;
+      put(static_cast<char>('0' + d % 10));
+    }
+  }
+  void hex(std::uint32_t v, std::size_t digits) {
+    for (std::size_t i = digits; i-- > 0;) put(kHex[(v >> (4 * i)) & 0xF]);
+  }
+  void joint(std::int32_t mdeg) {
+    put(mdeg < 0 ? '-' : '+');
+    const auto mag = static_cast<std::uint32_t>(mdeg < 0 ? -static_cast<std::int64_t>(mdeg) : mdeg);
+    decimal(mag / 1000, 3);
+    put('.');
+    decimal(mag % 1000, 3);
+  }
+  void header(FrameType t, std::uint32_t seq) {
+    put(kStart);
+    put(type_letter(t));
+    put(',');
+    decimal(seq, kSeqDigits);
+  }
+  // Appends "*HH\r" and returns the size, or 0 if the buffer was too small.
+  std::size_t finish() {
+    if (pos_ + 4 > out_.size()) return 0;
+    const std::uint8_t cs = xor_checksum(out_.subspan(1, pos_ - 1));
+    put(kStar);
+    hex(cs, 2);
+    put(kCR);
+    return pos_;
+  }
+
+ private:
+  std::span<std::uint8_t> out_;
+  std::size_t pos_ = 0;
+};
+
+bool joints_sendable(const JointsMilliDeg& q) {
+  for (std::int32_t v : q)
+    if (v > kMaxAbsJointMilliDeg || v < -kMaxAbsJointMilliDeg) return false;
+  return true;
+}
+
+
+}  // namespace
+
+const char* to_string(ParseError e) {
+  switch (e) {
+    case ParseError::Ok: return "ok";
+    case ParseError::Empty: return "empty line";
+    case ParseError::MissingStart: return "frame does not start with '$'";
+    case ParseError::MissingCR: return "frame not terminated by CR";
+    case ParseError::NonAscii: return "non-printable or non-ASCII byte in frame";
+    case ParseError::UnknownType: return "unknown frame type";
+    case ParseError::WrongLength: return "wrong length for the frame type";
+    case ParseError::MissingChecksum: return "no '*' before the checksum";
+    case ParseError::BadChecksumDigits: return "checksum is not two upper-case hex digits";
+    case ParseError::BadChecksum: return "checksum mismatch";
+    case ParseError::BadSeparator: return "missing ',' between fields";
+    case ParseError::BadSequence: return "sequence number is not 5 decimal digits";
+    case ParseError::BadJoint: return "joint value is not +ddd.ddd";
+    case ParseError::JointOutOfRange: return "joint value beyond +-360.000 degrees";
+    case ParseError::BadSpeed: return "speed override is not 3 digits in 001-100";
+    case ParseError::BadFlags: return "status flags are not 4 upper-case hex digits";
+    case ParseError::BadCode: return "error code is not 8 upper-case hex digits";
+  }
+  return "unknown parse error";
+}
+
+std::uint8_t xor_checksum(std::span<const std::uint8_t> bytes) {
+  std::uint8_t cs = 0;
+  for (std::uint8_t b : bytes) cs = static_cast<std::uint8_t>(cs ^ b);
+  return cs;
+}
+
+ParseResult parse_frame(std::string_view line) {
+  return parse_frame(std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(line.data()), line.size()));
+}
+
+ParseResult parse_frame(std::span<const std::uint8_t> s) {
+  ParseResult r;
+  const std::size_t n = s.size();
+  if (n == 0) { r.error = ParseError::Empty; return r; }
+  if (s[0] != kStart) { r.error = ParseError::MissingStart; return r; }
+  if (s[n - 1] != kCR) { r.error = ParseError::MissingCR; return r; }
+  for (std::size_t i = 0; i + 1 < n; ++i)
+    if (s[i] < 0x20 || s[i] > 0x7E) { r.error = ParseError::NonAscii; return r; }
+  if (n < 2) { r.error = ParseError::UnknownType; return r; }
+
+  Frame& f = r.frame;
+  switch (s[1]) {
+    case 'J': f.type = FrameType::Joint; break;
+    case 'Q': f.type = FrameType::Query; break;
+    case 'H': f.type = FrameType::Hold; break;
+    case 'V': f.type = FrameType::Speed; break;
+    case 'S': f.type = FrameType::State; break;
+    case 'E': f.type = FrameType::Error; break;
+    case 'A': f.type = FrameType::Ack; break;
+    default: r.error = ParseError::UnknownType; return r;
+  }
+  if (n != frame_bytes(f.type)) { r.error = ParseError::WrongLength; return r; }
+
+  // Checksum: "*HH" just before the CR, over bytes 1 .. n-5.
+  const std::size_t star = n - 4;
+  if (s[star] != kStar) { r.error = ParseError::MissingChecksum; return r; }
+  std::uint32_t sent_cs = 0;
+  if (!parse_hex(s.subspan(star + 1, 2), sent_cs)) { r.error = ParseError::BadChecksumDigits; return r; }
+  if (xor_checksum(s.subspan(1, star - 1)) != sent_cs) { r.error = ParseError::BadChecksum; return r; }
+
+  if (s[2] != ',') { r.error = ParseError::BadSeparator; return r; }
+  if (!parse_decimal(s.subspan(kSeqOffset, kSeqDigits), f.seq)) { r.error = ParseError::BadSequence; return r; }
+
+  std::size_t pos = kFirstFieldOffset;
+  auto expect_comma = [&]() {
+    if (s[pos] != ',') return false;
+    ++pos;
+    return true;
+  };
+
+  if (f.type == FrameType::Joint || f.type == FrameType::State) {
+    for (std::size_t j = 0; j < kArmJoints; ++j) {
+      if (!expect_comma()) { r.error = ParseError::BadSeparator; return r; }
+      if (!parse_joint(s.subspan(pos, kJointChars), f.joints_mdeg[j])) { r.error = ParseError::BadJoint; return r; }
+      if (f.joints_mdeg[j] > kMaxAbsJointMilliDeg || f.joints_mdeg[j] < -kMaxAbsJointMilliDeg) {
+        r.error = ParseError::JointOutOfRange;
+        return r;
+      }
+      pos += kJointChars;
+    }
+  }
+  if (f.type == FrameType::State) {
+    if (!expect_comma()) { r.error = ParseError::BadSeparator; return r; }
+    std::uint32_t flags = 0;
+    if (!parse_hex(s.subspan(pos, 4), flags)) { r.error = ParseError::BadFlags; return r; }
+    f.flags = static_cast<std::uint16_t>(flags);
+    pos += 4;
+  }
+  if (f.type == FrameType::Speed) {
+    if (!expect_comma()) { r.error = ParseError::BadSeparator; return r; }
+    std::uint32_t pct = 0;
+    if (!parse_decimal(s.subspan(pos, 3), pct) || pct < kMinSpeedPercent || pct > kMaxSpeedPercent) {
+      r.error = ParseError::BadSpeed;
+      return r;
+    }
+    f.speed_percent = static_cast<int>(pct);
+    pos += 3;
+  }
+  if (f.type == FrameType::Error) {
+    if (!expect_comma()) { r.error = ParseError::BadSeparator; return r; }
+    if (!parse_hex(s.subspan(pos, 8), f.code)) { r.error = ParseError::BadCode; return r; }
+    pos += 8;
+  }
+  // With fixed lengths the fields must end exactly at the '*'; anything else is a misplaced separator.
+  if (pos != star) { r.error = ParseError::BadSeparator; return r; }
+  r.error = ParseError::Ok;
+  return r;
+}
+
+bool degrees_to_mdeg(double deg, std::int32_t& out) {
+  if (!std::isfinite(deg)) return false;
+  const double mdeg = std::round(deg * 1000.0);  // round half away from zero
+  if (mdeg > kMaxAbsJointMilliDeg || mdeg < -kMaxAbsJointMilliDeg) return false;
+  out = static_cast<std::int32_t>(mdeg);
+  return true;
+}
+
+std::size_t format_joint(std::span<std::uint8_t> out, std::uint32_t seq, const JointsMilliDeg& q) {
+  if (seq > kMaxSequence || !joints_sendable(q) || out.size() < kJointFrameBytes) return 0;
+  Writer w(out);
+  w.header(FrameType::Joint, seq);
+  for (std::int32_t v : q) { w.put(','); w.joint(v); }
+  return w.finish();
+}
+
+namespace {
+std::size_t format_seq_only(std::span<std::uint8_t> out, FrameType t, std::uint32_t seq) {
+  if (seq > kMaxSequence || out.size() < frame_bytes(t)) return 0;
+  Writer w(out);
+  w.header(t, seq);
+  return w.finish();
+}
+}  // namespace
+
+std::size_t format_query(std::span<std::uint8_t> out, std::uint32_t seq) {
+  return format_seq_only(out, FrameType::Query, seq);
+}
+std::size_t format_hold(std::span<std::uint8_t> out, std::uint32_t seq) {
+  return format_seq_only(out, FrameType::Hold, seq);
+}
+std::size_t format_ack(std::span<std::uint8_t> out, std::uint32_t seq) {
+  return format_seq_only(out, FrameType::Ack, seq);
+}
+
+std::size_t format_speed(std::span<std::uint8_t> out, std::uint32_t seq, int percent) {
+  if (seq > kMaxSequence || percent < kMinSpeedPercent || percent > kMaxSpeedPercent ||
+      out.size() < kSpeedFrameBytes)
+    return 0;
+  Writer w(out);
+  w.header(FrameType::Speed, seq);
+  w.put(',');
+  w.decimal(static_cast<std::uint32_t>(percent), 3);
+  return w.finish();
+}
+
+std::size_t format_state(std::span<std::uint8_t> out, std::uint32_t seq, const JointsMilliDeg& q,
+                         std::uint16_t flags) {
+  if (seq > kMaxSequence || !joints_sendable(q) || out.size() < kStateFrameBytes) return 0;
+  Writer w(out);
+  w.header(FrameType::State, seq);
+  for (std::int32_t v : q) { w.put(','); w.joint(v); }
+  w.put(',');
+  w.hex(flags, 4);
+  return w.finish();
+}
+
+std::size_t format_error(std::span<std::uint8_t> out, std::uint32_t seq, std::uint32_t code) {
+  if (seq > kMaxSequence || out.size() < kErrorFrameBytes) return 0;
+  Writer w(out);
+  w.header(FrameType::Error, seq);
+  w.put(',');
+  w.hex(code, 8);
+  return w.finish();
+}
+
+std::size_t format_frame(std::span<std::uint8_t> out, const Frame& f) {
+  switch (f.type) {
+    case FrameType::Joint: return format_joint(out, f.seq, f.joints_mdeg);
+    case FrameType::Query: return format_query(out, f.seq);
+    case FrameType::Hold: return format_hold(out, f.seq);
+    case FrameType::Speed: return format_speed(out, f.seq, f.speed_percent);
+    case FrameType::State: return format_state(out, f.seq, f.joints_mdeg, f.flags);
+    case FrameType::Error: return format_error(out, f.seq, f.code);
+    case FrameType::Ack: return format_ack(out, f.seq);
+  }
+  return 0;
+}
+
+bool LineAssembler::push(std::uint8_t byte) {
+  if (complete_) {  // the previous line was handed out; start afresh
+    len_ = 0;
+    in_line_ = false;
+    complete_ = false;
+  }
+  if (byte == kStart) {
+    if (in_line_) ++dropped_lines_;  // a new '$' inside a line: the earlier one was truncated
+    in_line_ = true;
+    len_ = 0;
+    buf_[len_++] = byte;
+    return false;
+  }
+  if (!in_line_) {
+    ++garbage_bytes_;
+    return false;
+  }
+  if (len_ >= buf_.size()) {  // overlong: cannot be a frame
+    ++dropped_lines_;
+    garbage_bytes_ += len_ + 1;
+    len_ = 0;
+    in_line_ = false;
+    return false;
+  }
+  buf_[len_++] = byte;
+  if (byte == kCR) {
+    complete_ = true;
+    return true;
+  }
+  return false;
+}
+
+}  // namespace vf2::hal::line
