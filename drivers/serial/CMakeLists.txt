@@ -1,0 +1,8 @@
+# vf2::drivers_serial — ByteStream backends for serial links and the serial-port lister:
+#  * libserialport for real UARTs and USB-serial adapters (8N1, baud, no flow control, timeouts);
+#  * termios for pseudo-terminals and socat-bridged links (libserialport 0.1.1 cannot open a pty:
+#    it asks for modem-control lines a pty does not have).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBSERIALPORT REQUIRED IMPORTED_TARGET libserialport)
+vf2_glob_library(NAME vf2_drivers_serial EXPORT_NAME drivers_serial PUBLIC vf2::hal vf2::config
+                 PRIVATE PkgConfig::LIBSERIALPORT)
