@@ -1,0 +1,41 @@
+#pragma once
+// A CAN channel over one end of an AF_UNIX SOCK_SEQPACKET socketpair: each datagram is one
+// `struct can_frame` (16 bytes), exactly what a CAN_RAW socket reads and writes. The receive side
+// behaves like a kernel CAN socket (filters, error mask, bus-off from error frames) through
+// hal::CanSoftwareFilter. For tests and HIL on machines without SocketCAN; real time (it waits
+// in ppoll for the receive timeout). Closing one end reads as Disconnected at the other.
+#include "vf2/drivers/estop_can/fd_can_io.hpp"
+#include "vf2/hal/can_channel.hpp"
+
+namespace vf2::drivers::estop_can {
+
+class SocketpairCanChannel final : public hal::CanChannel {
+ public:
+  SocketpairCanChannel() = default;
+  ~SocketpairCanChannel() override;
+  SocketpairCanChannel(const SocketpairCanChannel&) = delete;
+  SocketpairCanChannel& operator=(const SocketpairCanChannel&) = delete;
+
+  // Connects `a` and `b` (closing whatever they had). Both are open on success.
+  static hal::CanStatus create_pair(SocketpairCanChannel& a, SocketpairCanChannel& b);
+
+  hal::CanStatus open() override;  // Ok if this end is connected; it cannot reconnect by itself
+  void close() override;
+  [[nodiscard]] bool is_open() const override { return fd_ >= 0; }
+  hal::CanStatus send(const hal::CanFrame& frame) override;
+  hal::CanStatus receive(hal::CanFrame& out, hal::Nanoseconds timeout) override;
+  hal::CanStatus set_filters(std::span<const hal::CanFilter> filters) override;
+  hal::CanStatus set_error_mask(std::uint32_t error_classes) override;
+  [[nodiscard]] hal::CanBusState bus_state() const override { return filter_.bus_state(); }
+  [[nodiscard]] const hal::CanChannelStats& stats() const override { return stats_; }
+  [[nodiscard]] const char* last_error() const override { return error_.text; }
+  [[nodiscard]] int fd() const { return fd_; }
+
+ private:
+  int fd_ = -1;
+  hal::CanSoftwareFilter filter_;
+  hal::CanChannelStats stats_;
+  ErrorText error_;
+};
+
+}  // namespace vf2::drivers::estop_can
