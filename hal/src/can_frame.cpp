@@ -74,12 +74,19 @@ const char* describe_error_frame(const CanFrame& f, char* buf, std::size_t size)
   for (const Name& n : kNames) {
     if ((f.id & n.bit) == 0) continue;
     append(n.text);
-    if (n.bit == kCanErrController) {
+    if (n.bit == kCanErrController && used + 1 < size) {
       const std::uint8_t c = f.data[1];
-      if (c & (kCanCtrlRxPassive | kCanCtrlTxPassive)) append("(error-passive)");
-      else if (c & (kCanCtrlRxWarning | kCanCtrlTxWarning)) append("(error-warning)");
-      if (c & (kCanCtrlRxOverflow | kCanCtrlTxOverflow)) append("(buffer overflow)");
-      if (c & kCanCtrlActive) append("(back to error-active)");
+      const char* state = (c & (kCanCtrlRxPassive | kCanCtrlTxPassive))   ? "error-passive"
+                          : (c & (kCanCtrlRxWarning | kCanCtrlTxWarning)) ? "error-warning"
+                          : (c & kCanCtrlActive)                          ? "back to error-active"
+                                                                          : "";
+      const bool overflow = (c & (kCanCtrlRxOverflow | kCanCtrlTxOverflow)) != 0;
+      if (*state != '\0' || overflow) {
+        const int w = std::snprintf(buf + used, size - used, " (%s%s%s)", state,
+                                    (*state != '\0' && overflow) ? ", " : "", overflow ? "buffer overflow" : "");
+        if (w > 0) used += static_cast<std::size_t>(w);
+        if (used >= size) used = size - 1;
+      }
     }
   }
   if (used == 0) append("error frame without a known class");

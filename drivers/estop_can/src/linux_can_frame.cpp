@@ -1,8 +1,24 @@
 #include "vf2/drivers/estop_can/linux_can_frame.hpp"
 
+#include <linux/can/error.h>
+
 #include <cstring>
 
 namespace vf2::drivers::estop_can {
+
+// The hal keeps its own copies of the kernel's numbers so it needs no Linux header; they must agree.
+static_assert(hal::kCanErrTxTimeout == CAN_ERR_TX_TIMEOUT && hal::kCanErrLostArbitration == CAN_ERR_LOSTARB &&
+              hal::kCanErrController == CAN_ERR_CRTL && hal::kCanErrProtocol == CAN_ERR_PROT &&
+              hal::kCanErrTransceiver == CAN_ERR_TRX && hal::kCanErrNoAck == CAN_ERR_ACK &&
+              hal::kCanErrBusOff == CAN_ERR_BUSOFF && hal::kCanErrBusError == CAN_ERR_BUSERROR &&
+              hal::kCanErrRestarted == CAN_ERR_RESTARTED && hal::kCanErrAllClasses == CAN_ERR_MASK &&
+              hal::kCanErrorFrameDlc == CAN_ERR_DLC);
+static_assert(hal::kCanCtrlRxOverflow == CAN_ERR_CRTL_RX_OVERFLOW && hal::kCanCtrlTxOverflow == CAN_ERR_CRTL_TX_OVERFLOW &&
+              hal::kCanCtrlRxWarning == CAN_ERR_CRTL_RX_WARNING && hal::kCanCtrlTxWarning == CAN_ERR_CRTL_TX_WARNING &&
+              hal::kCanCtrlRxPassive == CAN_ERR_CRTL_RX_PASSIVE && hal::kCanCtrlTxPassive == CAN_ERR_CRTL_TX_PASSIVE &&
+              hal::kCanCtrlActive == CAN_ERR_CRTL_ACTIVE);
+static_assert(hal::kCanStandardIdMask == CAN_SFF_MASK && hal::kCanExtendedIdMask == CAN_EFF_MASK &&
+              hal::kCanMaxDlc == CAN_MAX_DLEN && sizeof(struct can_frame) == 16);
 
 struct can_frame to_linux(const hal::CanFrame& f) {
   struct can_frame out;

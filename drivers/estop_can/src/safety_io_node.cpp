@@ -191,6 +191,7 @@ void SafetyIoNode::handle(const CanFrame& f, Nanoseconds now) {
       inputs_.last_emcy_stamp = now;
       ++inputs_.emcy_count;
       emergency_active_ = !e.is_reset();
+      if (emergency_active_) inputs_.last_emcy_error = e;
       if (emergency_active_)
         std::snprintf(error_.text, sizeof error_.text,
                       "safety I/O: node %u emergency 0x%04X (%s), error register 0x%02X", config_.node_id,
@@ -232,6 +233,9 @@ void SafetyIoNode::evaluate(Nanoseconds now) {
     drive_kept_during_stop_ = commanded_.drive_enable;
     ++counters_.stops_latched;
   }
+  // A node that is not operational has its outputs off: during a stop, drive enable may only be
+  // kept, never re-asserted, so it stays off from here on.
+  if ((causes & hal::kCauseNodeNotOperational) != 0) drive_kept_during_stop_ = false;
   const bool fresh = (causes & (hal::kCauseNoInputs | hal::kCauseInputsStale)) == 0;
   inputs_.stamp = now;
   inputs_.estop_chain_healthy = fresh && last_inputs_.estop_chain_healthy;

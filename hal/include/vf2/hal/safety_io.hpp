@@ -57,6 +57,8 @@ struct SafetyInputs {
   canopen::Emergency last_emcy{};
   Nanoseconds last_emcy_stamp = 0;
   std::uint32_t emcy_count = 0;
+  // The most recent EMCY with a non-zero code: what went wrong, kept when a reset (0x0000) follows.
+  canopen::Emergency last_emcy_error{};
 };
 
 struct SafetyOutputRequest {
