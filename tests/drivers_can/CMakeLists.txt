@@ -5,3 +5,8 @@ vf2_add_catch_test(NAME vf2_drivers_can_tests SOURCES ${VF2_DRIVERS_CAN_TEST_SOU
                    LIBS vf2::drivers_estop_can vf2::mocks vf2::config)
 target_compile_definitions(vf2_drivers_can_tests PRIVATE
   VF2_CAN_FIXTURES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures")
+
+# The kernel SocketCAN tests once more as one CTest entry that CTest reports as "Skipped" (not
+# "Passed") when they WARN "SKIPPED: ..." because this kernel has no AF_CAN or no vcan interface.
+add_test(NAME vf2_drivers_can_tests_kernel_can COMMAND vf2_drivers_can_tests "[kernel-can]")
+set_tests_properties(vf2_drivers_can_tests_kernel_can PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:" TIMEOUT 60)
