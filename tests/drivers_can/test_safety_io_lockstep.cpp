@@ -635,3 +635,27 @@ TEST_CASE("Fail-safe invariant under random faults: never healthy without fresh,
   }
   CHECK(healthy_ticks > 100);  // the storm left room for healthy operation, so the check had teeth
 }
+
+TEST_CASE("Deactivate: outputs off at the node, inputs read as e-stop", "[safety-io]") {
+  LockstepRig rig;
+  rig.bring_up();
+  rig.io.set_outputs({true, true});
+  rig.run_for(10 * kMs);
+  REQUIRE(rig.node.relay_outputs() == co::DigitalOutputs{true, true});
+  REQUIRE(rig.io.deactivate(rig.now) == SafetyIoStatus::Ok);
+  CHECK(rig.io.commanded_outputs() == co::DigitalOutputs{false, false});
+  CHECK(rig.in().estop);
+  CHECK((rig.in().causes & hal::kCauseNotActive) != 0);
+  rig.node.step(rig.now + kMs);
+  CHECK(rig.node.relay_outputs() == co::DigitalOutputs{false, false});
+  CHECK(rig.io.poll(rig.now + kMs) == SafetyIoStatus::NotActive);
+  CHECK(rig.io.set_outputs({true, true}) == SafetyIoStatus::NotActive);
+  CHECK(rig.io.reset_latch(rig.now) == SafetyIoStatus::NotActive);
+  // Activate again: a fresh start, latched until reset.
+  REQUIRE(rig.io.activate(rig.now) == SafetyIoStatus::Ok);
+  rig.io.set_outputs({false, false});
+  rig.run_for(50 * kMs);
+  CHECK(rig.in().causes == 0);
+  CHECK(rig.in().stop_latched);
+  CHECK(rig.io.reset_latch(rig.now) == SafetyIoStatus::Ok);
+}
