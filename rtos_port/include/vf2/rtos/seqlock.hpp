@@ -45,7 +45,7 @@ class Seqlock {
     std::array<std::uint64_t, kWords> words{};
     for (std::size_t i = 0; i < kWords; ++i) words[i] = words_[i].load(std::memory_order_acquire);
     if (seq_.load(std::memory_order_relaxed) != before) return false;
-    std::memcpy(&out, words.data(), sizeof(T));
+    std::memcpy(static_cast<void*>(&out), words.data(), sizeof(T));  // T is trivially copyable
     return true;
   }
 

@@ -1,0 +1,82 @@
+// Histogram: nearest-rank percentiles on 1 µs buckets, hand-worked.
+#include <catch2/catch.hpp>
+
+#include <stdexcept>
+
+#include "vf2/rtos/histogram.hpp"
+
+using vf2::rtos::Histogram;
+
+TEST_CASE("Histogram of 1..1000 us: min, max, mean and nearest-rank percentiles", "[rtos][histogram]") {
+  Histogram h(1000, 10'000);  // 1 µs buckets up to 10 ms
+  for (int us = 1; us <= 1000; ++us) h.record(us * 1000LL);
+  const auto s = h.summary();
+  CHECK(s.count == 1000);
+  CHECK(s.overflow == 0);
+  CHECK(s.min == 1000);
+  CHECK(s.max == 1'000'000);
+  CHECK(s.mean == Approx(500'500.0));  // (1 + 1000)/2 µs
+  // rank ⌈0.5·1000⌉ = 500 → the 500th smallest value is 500 µs; ⌈0.99·1000⌉ = 990; ⌈0.999·1000⌉ = 999.
+  CHECK(s.p50 == 500'000);
+  CHECK(s.p99 == 990'000);
+  CHECK(s.p999 == 999'000);
+  CHECK(h.percentile(1.0) == 1'000'000);
+}
+
+TEST_CASE("Histogram percentiles report the bucket's lower edge, clamped to the observed range",
+          "[rtos][histogram]") {
+  Histogram h(1000, 100);
+  // 10 samples at 12.3 µs, 12.9 µs …: all in bucket 12 → the lower edge 12 µs is below min 12.3 µs,
+  // so the percentile is clamped up to min.
+  for (int i = 0; i < 10; ++i) h.record(12'300 + 60 * i);
+  CHECK(h.percentile(0.5) == 12'300);
+  h.record(55'500);  // one in bucket 55
+  CHECK(h.percentile(1.0) == 55'000);
+  CHECK(h.summary().max == 55'500);
+}
+
+TEST_CASE("Histogram overflow: counted, and a percentile inside it reports the exact max", "[rtos][histogram]") {
+  Histogram h(1000, 100);  // 100 µs range
+  for (int i = 0; i < 998; ++i) h.record(10'000);
+  h.record(250'000);
+  h.record(400'000);
+  const auto s = h.summary();
+  CHECK(s.count == 1000);
+  CHECK(s.overflow == 2);
+  CHECK(s.p50 == 10'000);
+  CHECK(s.p99 == 10'000);   // rank 990 ≤ 998
+  CHECK(s.p999 == 400'000); // rank 999 falls into the overflow → max
+  CHECK(s.max == 400'000);
+}
+
+TEST_CASE("Histogram imported bucket by bucket (cyclictest's format) gives the same percentiles",
+          "[rtos][histogram]") {
+  Histogram h(1000, 50);
+  h.add_to_bucket(5, 10);   // ten samples of 5 µs
+  h.add_to_bucket(7, 89);
+  h.add_to_bucket(40, 1);
+  h.add_to_bucket(80, 3);   // beyond the 50 µs range: overflow
+  h.set_extremes(5000, 93'000);
+  const auto s = h.summary();
+  CHECK(s.count == 103);
+  CHECK(s.overflow == 3);
+  CHECK(s.p50 == 7000);      // rank 52
+  CHECK(s.p99 == 93'000);    // rank ⌈101.97⌉ = 102 → overflow → max
+  CHECK(h.percentile(100.0 / 103.0) == 40'000);  // rank 100
+  CHECK(s.min == 5000);
+}
+
+TEST_CASE("Histogram: empty summary is zero; invalid shapes are refused", "[rtos][histogram]") {
+  Histogram h;
+  const auto s = h.summary();
+  CHECK(s.count == 0);
+  CHECK(s.p999 == 0);
+  CHECK(h.percentile(0.5) == 0);
+  CHECK_THROWS_AS(Histogram(0, 10), std::invalid_argument);
+  CHECK_THROWS_AS(Histogram(1000, 0), std::invalid_argument);
+  h.record(-5);  // impossible on a monotonic clock; counted in bucket 0, min keeps the truth
+  CHECK(h.bucket(0) == 1);
+  CHECK(h.summary().min == -5);
+  h.reset();
+  CHECK(h.count() == 0);
+}
