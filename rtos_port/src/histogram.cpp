@@ -61,6 +61,23 @@ void Histogram::set_extremes(Nanoseconds min, Nanoseconds max) noexcept {
   max_.store(max, std::memory_order_relaxed);
 }
 
+void Histogram::merge(const Histogram& other) {
+  if (other.width_ != width_ || other.buckets_count_ != buckets_count_)
+    throw std::invalid_argument("vf2::rtos::Histogram::merge: shapes differ (" + std::to_string(width_) + " ns x " +
+                                std::to_string(buckets_count_) + " vs " + std::to_string(other.width_) + " ns x " +
+                                std::to_string(other.buckets_count_) + ")");
+  if (other.count() == 0) return;
+  for (std::size_t i = 0; i < buckets_count_; ++i) bump(buckets_[i], other.bucket(i));
+  bump(overflow_, other.overflow());
+  bump(count_, other.count());
+  sum_.store(sum_.load(std::memory_order_relaxed) + other.sum_.load(std::memory_order_relaxed),
+             std::memory_order_relaxed);
+  const Nanoseconds omin = other.min_.load(std::memory_order_relaxed);
+  const Nanoseconds omax = other.max_.load(std::memory_order_relaxed);
+  if (omin < min_.load(std::memory_order_relaxed)) min_.store(omin, std::memory_order_relaxed);
+  if (omax > max_.load(std::memory_order_relaxed)) max_.store(omax, std::memory_order_relaxed);
+}
+
 std::uint64_t Histogram::bucket(std::size_t index) const noexcept {
   return index < buckets_count_ ? buckets_[index].load(std::memory_order_relaxed) : overflow();
 }

@@ -1,5 +1,6 @@
 #include "vf2/rtos/realtime.hpp"
 
+#include <alloca.h>
 #include <fcntl.h>
 #include <pthread.h>
 #include <sched.h>
@@ -9,6 +10,7 @@
 
 #include <cerrno>
 #include <cstdint>
+#include <algorithm>
 #include <cstring>
 #include <fstream>
 #include <limits>
@@ -172,14 +174,28 @@ RtReport apply_realtime(const RtThreadConfig& config, const RtSystem& system) {
 }
 
 // ---------------------------------------------------------------------------------------------------
+namespace {
+// Touches `bytes` of this thread's stack, page by page, below the caller's frame (alloca: freed on
+// return), so the loop never takes a first-touch page fault on its stack; with mlockall
+// (MCL_FUTURE) the pages then stay resident. noinline: the frame must really be this deep.
+[[gnu::noinline]] std::size_t prefault_stack(std::size_t bytes) {
+  if (bytes == 0) return 0;
+  auto* area = static_cast<volatile unsigned char*>(alloca(bytes));
+  const auto page = static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
+  for (std::size_t i = 0; i < bytes; i += page) area[i] = 0;
+  area[bytes - 1] = 0;
+  return bytes;
+}
+// Stack headroom kept beyond the prefaulted part (the body's own frames above the prefault, the
+// sanitizers' and libc's use).
+constexpr std::size_t kStackHeadroom = 64 * 1024;
+}  // namespace
+
 struct RtThread::State {
   RtThreadConfig config;
   std::function<void()> body;
   const RtSystem* system = nullptr;
   RtReport report;
-  void* stack = nullptr;
-  std::size_t stack_size = 0;  // including the guard page
-  std::size_t guard = 0;
   pthread_t thread{};
   bool started = false;
   bool joined = false;
@@ -189,8 +205,9 @@ struct RtThread::State {
 
   static void* trampoline(void* arg) {
     auto* self = static_cast<State*>(arg);
+    // Memory lock first (MCL_FUTURE covers the stack pages touched next), then the stack.
     RtReport r = apply_realtime(self->config, *self->system);
-    r.stack_prefaulted_bytes = self->stack_size - self->guard;
+    r.stack_prefaulted_bytes = prefault_stack(self->config.stack_bytes);
     if (!self->config.name.empty()) pthread_setname_np(pthread_self(), self->config.name.substr(0, 15).c_str());
     {
       const std::lock_guard<std::mutex> lock(self->mutex);
@@ -210,37 +227,23 @@ RtThread::RtThread(const RtThreadConfig& config, std::function<void()> body, con
   s.body = std::move(body);
   s.system = &system;
   const auto page = static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
-  const std::size_t wanted = std::max<std::size_t>(config.stack_bytes, static_cast<std::size_t>(PTHREAD_STACK_MIN));
-  const std::size_t usable = (wanted + page - 1) / page * page;
-  s.guard = page;
-  s.stack_size = usable + page;
-  s.stack = mmap(nullptr, s.stack_size, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS | MAP_STACK, -1, 0);
-  if (s.stack == MAP_FAILED)
-    throw std::runtime_error("vf2::rtos::RtThread '" + config.name + "': cannot map a " +
-                             std::to_string(usable / 1024) + " KiB stack: " + std::strerror(errno));
-  // Guard page at the low end (stacks grow down); then touch every usable page so the loop never
-  // takes a first-touch page fault on its stack.
-  mprotect(s.stack, page, PROT_NONE);
-  std::memset(static_cast<unsigned char*>(s.stack) + page, 0, usable);
-
+  const std::size_t wanted = std::max<std::size_t>(config.stack_bytes + kStackHeadroom,
+                                                   static_cast<std::size_t>(PTHREAD_STACK_MIN));
+  const std::size_t stack_size = (wanted + page - 1) / page * page;
   pthread_attr_t attr;
   pthread_attr_init(&attr);
-  pthread_attr_setstack(&attr, static_cast<unsigned char*>(s.stack) + page, usable);
-  const int rc = pthread_create(&s.thread, &attr, &State::trampoline, &s);
+  int rc = pthread_attr_setstacksize(&attr, stack_size);
+  if (rc == 0) rc = pthread_create(&s.thread, &attr, &State::trampoline, &s);
   pthread_attr_destroy(&attr);
-  if (rc != 0) {
-    munmap(s.stack, s.stack_size);
-    throw std::runtime_error("vf2::rtos::RtThread '" + config.name + "': pthread_create failed: " + std::strerror(rc));
-  }
+  if (rc != 0)
+    throw std::runtime_error("vf2::rtos::RtThread '" + config.name + "': cannot start a thread with a " +
+                             std::to_string(stack_size / 1024) + " KiB stack: " + std::strerror(rc));
   s.started = true;
   std::unique_lock<std::mutex> lock(s.mutex);
   s.ready_cv.wait(lock, [&s] { return s.ready; });
 }
 
-RtThread::~RtThread() {
-  join();
-  if (state_->stack != nullptr) munmap(state_->stack, state_->stack_size);
-}
+RtThread::~RtThread() { join(); }
 
 const RtReport& RtThread::report() const noexcept { return state_->report; }
 

@@ -80,3 +80,21 @@ TEST_CASE("Histogram: empty summary is zero; invalid shapes are refused", "[rtos
   h.reset();
   CHECK(h.count() == 0);
 }
+
+TEST_CASE("Histogram merge adds counts and widens the extremes; shapes must match", "[rtos][histogram]") {
+  Histogram a(1000, 100);
+  Histogram b(1000, 100);
+  for (int i = 1; i <= 10; ++i) a.record(i * 1000);         // 1..10 µs
+  for (int i = 11; i <= 20; ++i) b.record(i * 1000);        // 11..20 µs
+  b.record(500'000);                                         // overflow
+  a.merge(b);
+  const auto s = a.summary();
+  CHECK(s.count == 21);
+  CHECK(s.overflow == 1);
+  CHECK(s.min == 1000);
+  CHECK(s.max == 500'000);
+  CHECK(s.p50 == 11'000);  // rank 11
+  CHECK(s.mean == Approx((210'000.0 + 500'000.0) / 21.0));
+  Histogram other_shape(2000, 100);
+  CHECK_THROWS_AS(a.merge(other_shape), std::invalid_argument);
+}

@@ -149,6 +149,8 @@ class RealtimeRunner {
   // Live while running (approximate), exact after stop(). Empty before the first start().
   [[nodiscard]] ExecutorStats stats() const noexcept;
   [[nodiscard]] const RtReport& report() const noexcept { return report_; }
+  // The histograms and counters themselves (nullptr before the first start()).
+  [[nodiscard]] const DeadlineAccounting* accounting() const noexcept { return accounting_.get(); }
 
  private:
   void loop();

@@ -49,6 +49,9 @@ class Histogram {
   // set_extremes(). Single writer.
   void add_to_bucket(std::size_t index, std::uint64_t n) noexcept;
   void set_extremes(Nanoseconds min, Nanoseconds max) noexcept;
+  // Adds another histogram of the same shape (bucket width and count) to this one, e.g. the rounds
+  // of a benchmark. std::invalid_argument on a shape mismatch. Not while either is being written.
+  void merge(const Histogram& other);
   // Writer-side reset (not while another thread writes).
   void reset() noexcept;
 

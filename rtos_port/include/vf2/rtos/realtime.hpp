@@ -19,7 +19,7 @@ struct RtThreadConfig {
   // 99 for the kernel's own watchdog threads; the control loop uses 80 (cyclictest's usual choice).
   int priority = 80;
   int cpu = -1;                          // pin to this CPU; -1 = no affinity request
-  std::size_t stack_bytes = 512 * 1024;  // allocated, touched page by page before the thread starts
+  std::size_t stack_bytes = 512 * 1024;  // touched page by page when the thread starts (+64 KiB headroom)
   bool lock_memory = true;               // mlockall(MCL_CURRENT | MCL_FUTURE): process-wide
   std::string name = "vf2-rt";           // pthread name (truncated to 15 characters)
 };
@@ -75,9 +75,9 @@ void reset_rt_warning_for_tests();
 // is not touched here (see RtThread). Does not print; call warn_once_if_degraded.
 [[nodiscard]] RtReport apply_realtime(const RtThreadConfig& config, const RtSystem& system = posix_rt_system());
 
-// A thread started with a real-time configuration: its stack is allocated and prefaulted before the
-// thread starts, the settings are applied inside the thread before `body` runs, and the constructor
-// returns only once they are (so report() is final). Joins on destruction.
+// A thread started with a real-time configuration: inside the new thread, before `body` runs, the
+// settings are applied and `stack_bytes` of its stack are prefaulted; the constructor returns only
+// once that is done (so report() is final). Joins on destruction.
 class RtThread {
  public:
   RtThread(const RtThreadConfig& config, std::function<void()> body, const RtSystem& system = posix_rt_system());

@@ -1,0 +1,314 @@
+// vf2bench loop: the 1 kHz periodic loop of vf2::rtos on this machine against cyclictest's floor.
+//
+//   vf2bench loop [--seconds N] [--json] [--priority P] [--cpu C] [--rounds R] [--no-cyclictest]
+//
+// Our side: a RealtimeRunner (SCHED_FIFO P, mlockall, prefaulted stack, /dev/cpu_dma_latency held at
+// 0 like cyclictest does) running an empty task at 1 kHz for N seconds; the wake-up latency is
+// wake − release on CLOCK_MONOTONIC into 1 µs buckets, "overruns" is the executor's counter (a tick
+// finished after the next release).
+// cyclictest side: `cyclictest -m -p P -i 1000 -D N -q -h 10000` (one thread, absolute
+// clock_nanosleep on CLOCK_MONOTONIC — the same measurement), its histogram parsed into the same
+// Histogram class so both sides get the same percentile definition. cyclictest has no overrun
+// counter; ours is reported for it as the number of samples with latency ≥ the 1000 µs interval
+// (a wake-up a whole period late: for an empty task that is exactly when ours counts an overrun).
+//
+// The two run one after the other, never concurrently: both are 1 kHz SCHED_FIFO threads at the same
+// priority, and on a 2-core machine running them together would make each the other's main source of
+// latency — the point is to compare our loop with the machine's floor, not with a loaded machine. To
+// spread slow drifts of the background load evenly over both, --rounds R alternates them in R slices
+// (ours, cyclictest, ours, …) of N/R seconds each and merges the histograms.
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cinttypes>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <optional>
+#include <sstream>
+#include <string>
+
+#include "bench_registry.hpp"
+#include "vf2/rtos/executor.hpp"
+#include "vf2/rtos/histogram.hpp"
+#include "vf2/rtos/monotonic_clock.hpp"
+#include "vf2/rtos/realtime.hpp"
+
+namespace {
+
+using vf2::hal::Nanoseconds;
+using vf2::rtos::Histogram;
+
+constexpr Nanoseconds kPeriod = 1'000'000;           // 1 kHz
+constexpr Nanoseconds kBucket = 1'000;               // 1 µs, as cyclictest
+constexpr std::size_t kBuckets = 10'000;             // 10 ms range (cyclictest -h 10000)
+constexpr int kCyclictestIntervalUs = 1000;
+
+struct Options {
+  double seconds = 10.0;
+  bool json = false;
+  int priority = 80;
+  int cpu = -1;
+  int rounds = 1;
+  bool cyclictest = true;
+};
+
+void usage(std::FILE* out) {
+  std::fprintf(out,
+               "usage: vf2bench loop [--seconds N] [--json] [--priority P] [--cpu C] [--rounds R] [--no-cyclictest]\n"
+               "  Runs the vf2 1 kHz periodic loop for N seconds (default 10) at SCHED_FIFO priority P (default 80;\n"
+               "  0 = SCHED_OTHER), then cyclictest for N seconds at the same priority (the machine's floor), and\n"
+               "  reports wake-up latency p50/p99/p99.9/max, overruns and the ratio of the p99.9s.\n"
+               "  --cpu C pins both to CPU C; --rounds R alternates the two in R slices of N/R s each.\n"
+               "  --json prints {\"ours\": {...}, \"cyclictest\": {...} | null, \"ratio_p999\": x | null}.\n");
+}
+
+bool parse_number(const char* text, double& out) {
+  char* end = nullptr;
+  errno = 0;
+  out = std::strtod(text, &end);
+  return errno == 0 && end != text && *end == '\0';
+}
+
+// Returns an error message, or nothing when the options are valid.
+std::optional<std::string> parse(int argc, char** argv, Options& o, bool& help) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    auto value = [&](double lo, double hi, double& out) -> std::optional<std::string> {
+      if (i + 1 >= argc) return arg + " needs a value";
+      const char* text = argv[++i];
+      if (!parse_number(text, out) || out < lo || out > hi)
+        return arg + ": '" + text + "' is not a number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+      return std::nullopt;
+    };
+    double v = 0;
+    if (arg == "--help" || arg == "-h") {
+      help = true;
+    } else if (arg == "--json") {
+      o.json = true;
+    } else if (arg == "--no-cyclictest") {
+      o.cyclictest = false;
+    } else if (arg == "--seconds") {
+      if (auto e = value(1, 86'400, v)) return e;
+      o.seconds = v;
+    } else if (arg == "--priority") {
+      if (auto e = value(0, 99, v)) return e;
+      o.priority = static_cast<int>(v);
+    } else if (arg == "--cpu") {
+      if (auto e = value(0, 4095, v)) return e;
+      o.cpu = static_cast<int>(v);
+    } else if (arg == "--rounds") {
+      if (auto e = value(1, 1000, v)) return e;
+      o.rounds = static_cast<int>(v);
+    } else {
+      return "unknown option '" + arg + "'";
+    }
+  }
+  if (o.seconds / o.rounds < 1.0) return "--seconds / --rounds must be at least 1 s per slice";
+  return std::nullopt;
+}
+
+class EmptyTask final : public vf2::rtos::Task {
+ public:
+  void tick(Nanoseconds) override {}
+};
+
+struct Side {
+  bool ok = false;
+  std::string error;         // why not, when !ok
+  std::string sched;         // what it ran with
+  Histogram latency{kBucket, kBuckets};
+  std::uint64_t overruns = 0;
+  std::uint64_t cycles = 0;
+};
+
+// One slice of our loop; its histogram is merged into `side`.
+void run_ours(const Options& o, Nanoseconds duration, Side& side) {
+  EmptyTask task;
+  vf2::rtos::RealtimeRunnerConfig config;
+  config.schedule.period = kPeriod;
+  config.schedule.histogram_bucket = kBucket;
+  config.schedule.histogram_buckets = kBuckets;
+  config.thread.priority = o.priority;
+  config.thread.cpu = o.cpu;
+  config.thread.name = "vf2bench-loop";
+  vf2::rtos::RealtimeRunner runner(task, config);
+  const vf2::rtos::CpuDmaLatencyGuard dma_latency;
+  runner.start();
+  vf2::rtos::sleep_until(vf2::rtos::monotonic_now() + duration);
+  runner.stop();
+  const auto stats = runner.stats();  // exact after stop()
+  side.sched = runner.report().describe() + (dma_latency.active() ? ", cpu_dma_latency 0" : "");
+  side.overruns += stats.counters.overruns;
+  side.cycles += stats.counters.cycles;
+  side.latency.merge(runner.accounting()->wake_latency());
+  side.ok = true;
+}
+
+std::string find_cyclictest() {
+  const char* path = std::getenv("PATH");
+  std::string dirs = std::string(path != nullptr ? path : "") + ":/usr/bin:/usr/sbin:/usr/local/bin";
+  std::stringstream ss(dirs);
+  for (std::string dir; std::getline(ss, dir, ':');) {
+    if (dir.empty()) continue;
+    const std::string candidate = dir + "/cyclictest";
+    if (access(candidate.c_str(), X_OK) == 0) return candidate;
+  }
+  return {};
+}
+
+// One slice of cyclictest; parses its -h histogram and summary into `side`.
+void run_cyclictest(const Options& o, const std::string& exe, int seconds, Side& side) {
+  const std::string err_path = "/tmp/vf2bench-cyclictest-" + std::to_string(getpid()) + ".err";
+  std::string cmd = exe + " -m -i " + std::to_string(kCyclictestIntervalUs) + " -D " + std::to_string(seconds) +
+                    " -q -h " + std::to_string(kBuckets);
+  cmd += o.priority > 0 ? " -p " + std::to_string(o.priority) : std::string(" --policy=other -p 0");
+  if (o.cpu >= 0) cmd += " -a " + std::to_string(o.cpu);
+  cmd += " 2>" + err_path;
+  std::FILE* pipe = popen(cmd.c_str(), "r");
+  if (pipe == nullptr) {
+    side.error = "cannot start '" + cmd + "': " + std::strerror(errno);
+    return;
+  }
+  Histogram slice(kBucket, kBuckets);
+  long long min_us = -1, max_us = -1, overflows = 0;
+  char line[256];
+  while (std::fgets(line, sizeof line, pipe) != nullptr) {
+    unsigned long long bucket = 0, count = 0;
+    if (line[0] != '#' && std::sscanf(line, "%llu %llu", &bucket, &count) == 2) {
+      slice.add_to_bucket(static_cast<std::size_t>(bucket), count);
+    } else {
+      std::sscanf(line, "# Min Latencies: %lld", &min_us);
+      std::sscanf(line, "# Max Latencies: %lld", &max_us);
+      std::sscanf(line, "# Histogram Overflows: %lld", &overflows);
+    }
+  }
+  const int status = pclose(pipe);
+  std::string err_text;
+  {
+    std::ifstream err(err_path);
+    std::stringstream buf;
+    buf << err.rdbuf();
+    err_text = buf.str();
+    while (!err_text.empty() && (err_text.back() == '\n' || err_text.back() == ' ')) err_text.pop_back();
+    std::remove(err_path.c_str());
+  }
+  if (status != 0 || slice.count() + static_cast<std::uint64_t>(overflows) == 0) {
+    side.error = "cyclictest failed (exit status " + std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) +
+                 ")" + (err_text.empty() ? std::string() : ": " + err_text);
+    return;
+  }
+  if (overflows > 0) slice.add_to_bucket(kBuckets, static_cast<std::uint64_t>(overflows));
+  if (min_us >= 0 && max_us >= 0) slice.set_extremes(min_us * 1000, max_us * 1000);
+  // Samples a whole interval late (≥ 1000 µs) are what our executor calls overruns.
+  std::uint64_t late = slice.overflow();
+  for (std::size_t b = kCyclictestIntervalUs; b < kBuckets; ++b) late += slice.bucket(b);
+  side.overruns += late;
+  side.cycles += slice.count();
+  side.latency.merge(slice);
+  side.sched = o.priority > 0 ? "SCHED_FIFO " + std::to_string(o.priority) + ", mlockall" : "SCHED_OTHER";
+  side.ok = true;
+}
+
+double us(Nanoseconds ns) { return static_cast<double>(ns) / 1000.0; }
+
+std::string json_side(const Side& s) {
+  if (!s.ok) return "null";
+  const auto h = s.latency.summary();
+  char buf[256];
+  std::snprintf(buf, sizeof buf,
+                "{\"p50_us\": %.3f, \"p99_us\": %.3f, \"p999_us\": %.3f, \"max_us\": %.3f, \"overruns\": %" PRIu64 "}",
+                us(h.p50), us(h.p99), us(h.p999), us(h.max), s.overruns);
+  return buf;
+}
+
+void print_side(const char* name, const Side& s) {
+  if (!s.ok) {
+    std::printf("  %-11s not measured: %s\n", name, s.error.c_str());
+    return;
+  }
+  const auto h = s.latency.summary();
+  std::printf("  %-11s p50 %8.1f us  p99 %8.1f us  p99.9 %8.1f us  max %8.1f us  overruns %" PRIu64
+              "  (%" PRIu64 " samples, %" PRIu64 " beyond %zu us; %s)\n",
+              name, us(h.p50), us(h.p99), us(h.p999), us(h.max), s.overruns, h.count, h.overflow,
+              static_cast<std::size_t>(kBuckets), s.sched.c_str());
+}
+
+int run_loop_bench(int argc, char** argv) {
+  Options o;
+  bool help = false;
+  if (auto error = parse(argc, argv, o, help)) {
+    std::fprintf(stderr, "vf2bench loop: %s\n", error->c_str());
+    usage(stderr);
+    return 2;
+  }
+  if (help) {
+    usage(stdout);
+    return 0;
+  }
+  const int slice_s = static_cast<int>(o.seconds / o.rounds);
+  const Nanoseconds slice_ns = static_cast<Nanoseconds>(slice_s) * vf2::hal::kNsPerSec;
+
+  Side ours;
+  Side ct;
+  std::string ct_exe;
+  if (o.cyclictest) {
+    ct_exe = find_cyclictest();
+    if (ct_exe.empty()) ct.error = "cyclictest not found (Debian: apt-get install rt-tests)";
+  } else {
+    ct.error = "skipped (--no-cyclictest)";
+  }
+  if (!o.json)
+    std::printf("vf2bench loop: 1 kHz for %d x %d s each, priority %d%s — %s\n", o.rounds, slice_s, o.priority,
+                o.cpu >= 0 ? (", cpu " + std::to_string(o.cpu)).c_str() : "", vf2bench::machine_description().c_str());
+  for (int round = 0; round < o.rounds; ++round) {
+    run_ours(o, slice_ns, ours);
+    if (!ct_exe.empty() && ct.error.empty()) {
+      Side attempt;
+      run_cyclictest(o, ct_exe, slice_s, attempt);
+      if (!attempt.ok) {
+        ct.ok = false;
+        ct.error = attempt.error;
+      } else {
+        ct.latency.merge(attempt.latency);
+        ct.overruns += attempt.overruns;
+        ct.cycles += attempt.cycles;
+        ct.sched = attempt.sched;
+        ct.ok = true;
+      }
+    }
+  }
+  if (!ct.error.empty()) ct.ok = false;
+
+  const auto ours_h = ours.latency.summary();
+  const auto ct_h = ct.latency.summary();
+  std::optional<double> ratio;
+  if (ct.ok && ct_h.p999 > 0) ratio = static_cast<double>(ours_h.p999) / static_cast<double>(ct_h.p999);
+
+  if (o.json) {
+    char ratio_text[32] = "null";
+    if (ratio) std::snprintf(ratio_text, sizeof ratio_text, "%.3f", *ratio);
+    std::printf("{\"ours\": %s, \"cyclictest\": %s, \"ratio_p999\": %s}\n", json_side(ours).c_str(),
+                json_side(ct).c_str(), ratio_text);
+    if (!ct.ok) std::fprintf(stderr, "vf2bench loop: cyclictest not measured: %s\n", ct.error.c_str());
+    return 0;
+  }
+  std::printf("wake-up latency (wake - release, CLOCK_MONOTONIC, 1 us buckets):\n");
+  print_side("ours", ours);
+  print_side("cyclictest", ct);
+  if (ratio) {
+    std::printf("ratio p99.9 ours/cyclictest: %.2f  (target <= 1.5: %s)\n", *ratio, *ratio <= 1.5 ? "met" : "NOT met");
+  } else {
+    std::printf("ratio p99.9: not available (%s)\n", ct.ok ? "cyclictest p99.9 is 0" : "no cyclictest floor");
+  }
+  if (ours.sched.rfind("SCHED_FIFO", 0) != 0)
+    std::printf("note: our loop did not get SCHED_FIFO; the numbers above are not real-time numbers.\n");
+  return 0;
+}
+
+const vf2bench::Registrar kLoopRegistrar{
+    "loop", "1 kHz periodic loop wake-up latency vs cyclictest (--seconds N --json --priority P)", run_loop_bench};
+
+}  // namespace
