@@ -1,0 +1,245 @@
+// Workspace mapping (4.22)–(4.29) and the scenarios of Fig. 4.11 a–d and Fig. 4.12–4.13.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "vf2/core/haptic/workspace.hpp"
+
+using namespace vf2;
+using namespace vf2::haptic;
+
+namespace {
+constexpr double kDt = 1e-3;
+
+WorkspaceParams plain() {
+  WorkspaceParams p;
+  p.scaling_enabled = p.drifting_enabled = p.edge_motion_enabled = false;
+  p.k_sc_initial = 25.0;
+  return p;
+}
+
+// Largest world step the cursor may take in one tick: hand motion × k_sc, drift and edge velocity.
+double allowed_step(const WorkspaceParams& p, double hand_step, double hand_speed) {
+  return p.k_sc_max * hand_step + (p.k_dp * p.k_sc_max * hand_speed + p.k_em_m_per_s) * kDt + 1e-12;
+}
+}  // namespace
+
+TEST_CASE("(4.22) camera rotation Rz(yaw)·Rx(pitch)·Ry(roll)", "[haptic][workspace]") {
+  CHECK(camera_rotation(0, 0, 0).isApprox(Mat3::Identity()));
+  // yaw 90°: x → y
+  CHECK((camera_rotation(kPi / 2, 0, 0) * Vec3::UnitX()).isApprox(Vec3::UnitY(), 1e-12));
+  // pitch 90° about x: y → z
+  CHECK((camera_rotation(0, kPi / 2, 0) * Vec3::UnitY()).isApprox(Vec3::UnitZ(), 1e-12));
+  // roll 90° about y: z → x
+  CHECK((camera_rotation(0, 0, kPi / 2) * Vec3::UnitZ()).isApprox(Vec3::UnitX(), 1e-12));
+  // order: yaw 90° then pitch 90° (applied right to left: pitch first): y → z → z (yaw keeps z)
+  CHECK((camera_rotation(kPi / 2, kPi / 2, 0) * Vec3::UnitY()).isApprox(Vec3::UnitZ(), 1e-12));
+  // and x → x (pitch) → y (yaw)
+  CHECK((camera_rotation(kPi / 2, kPi / 2, 0) * Vec3::UnitX()).isApprox(Vec3::UnitY(), 1e-12));
+}
+
+TEST_CASE("(4.25)/(4.26) cursor = origin + k_sc·R·h_p_a, direction (4.24)", "[haptic][workspace]") {
+  WorkspaceParams p = plain();
+  p.yaw_rad = kPi / 2;
+  p.initial_origin_m = Vec3{1, 2, 3};
+  WorkspaceMapper m(p);
+  REQUIRE(m.update(Vec3{0.01, 0, 0}, Vec3::UnitX(), kDt) == Status::Ok);
+  CHECK(m.state().cursor_world.isApprox(Vec3{1, 2.25, 3}, 1e-12));
+  CHECK(m.state().direction_world.isApprox(Vec3::UnitY(), 1e-12));
+  // 3-DOF device: zero direction
+  REQUIRE(m.update(Vec3{0.01, 0, 0}, Vec3::Zero(), kDt) == Status::Ok);
+  CHECK(m.state().direction_world.isZero(0.0));
+  CHECK(m.to_device(Vec3::UnitY()).isApprox(Vec3::UnitX(), 1e-12));
+  CHECK(m.state().g_h() == Approx(0.04));  // (5.10)
+}
+
+TEST_CASE("non-finite grip samples are refused and the state held", "[haptic][workspace]") {
+  WorkspaceMapper m(plain());
+  REQUIRE(m.update(Vec3{0.01, 0, 0}, Vec3::Zero(), kDt) == Status::Ok);
+  const Vec3 before = m.state().cursor_world;
+  CHECK(m.update(Vec3{std::nan(""), 0, 0}, Vec3::Zero(), kDt) == Status::NonFiniteInput);
+  CHECK(m.update(Vec3{0, 0, 0}, Vec3::Zero(), -1.0) == Status::NonFiniteInput);
+  CHECK(m.state().cursor_world == before);
+}
+
+TEST_CASE("velocity filter: first-order, cut-off f_c, time constant 1/(2π f_c)", "[haptic][workspace]") {
+  WorkspaceParams p = plain();
+  p.filter_cutoff_hz = 15.0;
+  WorkspaceMapper m(p);
+  const double v = 0.1;
+  const double tau = 1.0 / (2 * kPi * 15.0);  // 10.61 ms
+  double x = 0.0;
+  REQUIRE(m.update(Vec3::Zero(), Vec3::Zero(), kDt) == Status::Ok);
+  const int n = static_cast<int>(std::round(tau / kDt));  // 11 ticks
+  for (int i = 0; i < n; ++i) {
+    x += v * kDt;
+    REQUIRE(m.update(Vec3{x, 0, 0}, Vec3::Zero(), kDt) == Status::Ok);
+  }
+  // After ≈ one time constant a ramp's speed estimate is ≈ 1 − e^{−11 ms/10.61 ms} = 64.5 %.
+  const double alpha = 1.0 - std::exp(-2 * kPi * 15.0 * kDt);
+  CHECK(m.state().hand_velocity.x() == Approx(v * (1.0 - std::pow(1.0 - alpha, n))).epsilon(1e-9));
+  CHECK(m.state().hand_velocity.x() / v == Approx(0.645).margin(0.01));
+}
+
+TEST_CASE("encoder-quantised cursor at v_ht does not make scaling chatter", "[haptic][workspace]") {
+  // Falcon ≥ 400 dpi: one count = 25.4 mm/400 = 63.5 µm. Hand at exactly v_ht for 5 s.
+  const double count = 0.0254 / 400.0;
+  auto switches = [&](double cutoff_hz, double hysteresis) {
+    WorkspaceParams p;
+    p.filter_cutoff_hz = cutoff_hz;
+    p.v_hysteresis_m_per_s = hysteresis;
+    p.edge_motion_enabled = false;
+    WorkspaceMapper m(p);
+    int toggles = 0;
+    bool last = false;
+    for (int i = 0; i < 5000; ++i) {
+      const double x = -0.03 + p.v_ht_m_per_s * kDt * i * 0.999;  // hovering just under v_ht
+      const double quantised = std::floor(x / count) * count;
+      REQUIRE(m.update(Vec3{quantised, 0, 0}, Vec3::Zero(), kDt) == Status::Ok);
+      if (i > 200 && m.state().fast != last) ++toggles;
+      last = m.state().fast;
+    }
+    return toggles;
+  };
+  const int raw = switches(5000.0, 0.0);       // practically no filter, no band
+  const int filtered = switches(15.0, 0.005);  // defaults
+  CHECK(raw > 100);
+  CHECK(filtered == 0);
+}
+
+TEST_CASE("Fig. 4.11 a: fast hand → workspace scales up and drifts, cursor continuous", "[haptic][workspace]") {
+  WorkspaceParams p;  // defaults: k_sc 25 ∈ [11.1, 43.5]
+  p.edge_motion_enabled = false;
+  WorkspaceMapper m(p);
+  const double v = 0.2;  // m/s, four times v_ht
+  Vec3 h{-0.04, 0, 0};
+  REQUIRE(m.update(h, Vec3::Zero(), kDt) == Status::Ok);
+  Vec3 last_cursor = m.state().cursor_world;
+  const Vec3 origin0 = m.state().origin_world;
+  double max_step = 0.0;
+  for (int i = 0; i < 300; ++i) {  // 60 mm of hand travel
+    h.x() += v * kDt;
+    REQUIRE(m.update(h, Vec3::Zero(), kDt) == Status::Ok);
+    const double step = (m.state().cursor_world - last_cursor).norm();
+    max_step = std::max(max_step, step);
+    REQUIRE(step <= allowed_step(p, v * kDt, v));
+    last_cursor = m.state().cursor_world;
+  }
+  CHECK(m.state().fast);
+  CHECK(m.state().k_sc > 25.0);
+  CHECK(m.state().origin_world.x() > origin0.x());  // drifted along the motion
+  // dk_sc/dt = k_sp·‖v‖ = 200·0.2 = 40/s once the filter has settled
+  CHECK(m.state().k_sc_rate == Approx(40.0).epsilon(0.02));
+}
+
+TEST_CASE("Fig. 4.11 b: at k_sc_max the workspace only drifts", "[haptic][workspace]") {
+  WorkspaceParams p;
+  p.edge_motion_enabled = false;
+  p.k_sc_initial = p.k_sc_max;
+  WorkspaceMapper m(p);
+  const double v = 0.2;
+  Vec3 h{-0.04, 0, 0};
+  REQUIRE(m.update(h, Vec3::Zero(), kDt) == Status::Ok);
+  for (int i = 0; i < 100; ++i) { h.x() += v * kDt; REQUIRE(m.update(h, Vec3::Zero(), kDt) == Status::Ok); }
+  const Vec3 o1 = m.state().origin_world;
+  const Vec3 c1 = m.state().cursor_world;
+  for (int i = 0; i < 100; ++i) { h.x() += v * kDt; REQUIRE(m.update(h, Vec3::Zero(), kDt) == Status::Ok); }
+  CHECK(m.state().k_sc == p.k_sc_max);
+  CHECK(m.state().k_sc_rate == 0.0);
+  // Over 0.1 s: drift k_dp·k_sc·v·t = 0.5·43.5·0.2·0.1 = 0.435 m; hand 43.5·0.02 = 0.87 m.
+  CHECK((m.state().origin_world - o1).x() == Approx(0.435).epsilon(0.01));
+  CHECK((m.state().cursor_world - c1).x() == Approx(0.435 + 0.87).epsilon(0.01));
+}
+
+TEST_CASE("Fig. 4.11 c: grip held at the edge → the cursor keeps moving at k_em", "[haptic][workspace]") {
+  WorkspaceParams p;
+  p.scaling_enabled = p.drifting_enabled = false;
+  p.yaw_rad = kPi / 2;  // device x = world y
+  WorkspaceMapper m(p);
+  const Vec3 h{0.046, 0, 0};  // 92 % of the 50 mm radius: beyond 90 %
+  REQUIRE(m.update(h, Vec3::Zero(), kDt) == Status::Ok);
+  const Vec3 c0 = m.state().cursor_world;
+  for (int i = 0; i < 1000; ++i) REQUIRE(m.update(h, Vec3::Zero(), kDt) == Status::Ok);
+  CHECK(m.state().edge_active);
+  // 1 s at k_em = 0.1 m/s along world +y
+  CHECK((m.state().cursor_world - c0).isApprox(Vec3{0, 0.1, 0}, 1e-9));
+  // Inside 90 % nothing moves
+  const Vec3 inside{0.044, 0, 0};
+  REQUIRE(m.update(inside, Vec3::Zero(), kDt) == Status::Ok);
+  REQUIRE(m.update(inside, Vec3::Zero(), kDt) == Status::Ok);
+  const Vec3 c1 = m.state().cursor_world;
+  REQUIRE(m.update(inside, Vec3::Zero(), kDt) == Status::Ok);
+  CHECK_FALSE(m.state().edge_active);
+  CHECK(m.state().cursor_world == c1);
+  // The threshold is configurable
+  p.edge_fraction = 0.8;
+  WorkspaceMapper m2(p);
+  REQUIRE(m2.update(inside, Vec3::Zero(), kDt) == Status::Ok);
+  CHECK(m2.state().edge_active);
+}
+
+TEST_CASE("Fig. 4.11 d: hand stops → workspace scales down about the cursor, no jump", "[haptic][workspace]") {
+  WorkspaceParams p;
+  p.edge_motion_enabled = false;
+  p.k_sc_initial = 40.0;
+  WorkspaceMapper m(p);
+  const Vec3 h{0.03, -0.02, 0.01};  // off-centre: a scale change would move an uncompensated cursor
+  REQUIRE(m.update(h, Vec3::Zero(), kDt) == Status::Ok);
+  const Vec3 c0 = m.state().cursor_world;
+  for (int i = 0; i < 2000; ++i) {
+    REQUIRE(m.update(h, Vec3::Zero(), kDt) == Status::Ok);
+    REQUIRE((m.state().cursor_world - c0).norm() < 1e-12);
+  }
+  // k_sn = −20/s: 40 → 11.1 (bounded) after 1.445 s
+  CHECK(m.state().k_sc == p.k_sc_min);
+  CHECK_FALSE(m.state().fast);
+}
+
+TEST_CASE("changing 0_p_h or k_sc never makes the cursor jump (random scenario)", "[haptic][workspace]") {
+  WorkspaceParams p;
+  p.yaw_rad = 0.3;
+  p.pitch_rad = -0.4;
+  p.roll_rad = 0.2;
+  WorkspaceMapper m(p);
+  Vec3 h = Vec3::Zero();
+  REQUIRE(m.update(h, Vec3::Zero(), kDt) == Status::Ok);
+  Vec3 last = m.state().cursor_world;
+  double t = 0.0;
+  for (int i = 0; i < 20000; ++i) {
+    t += kDt;
+    // bursts of fast motion, pauses, and excursions to the edge (Fig. 4.12/4.13 style speed profile)
+    const double speed_gain = std::sin(t * 1.3) > 0.3 ? 1.0 : 0.05;
+    const Vec3 h_new{0.047 * std::sin(t * 2.1), 0.03 * std::cos(t * 1.7), 0.02 * std::sin(t * 0.9)};
+    h += speed_gain * (h_new - h);
+    const Vec3 h_prev = m.state().cursor_world;
+    (void)h_prev;
+    REQUIRE(m.update(h, Vec3::Zero(), kDt) == Status::Ok);
+    const double step = (m.state().cursor_world - last).norm();
+    const double hand_speed = m.state().hand_velocity.norm();
+    REQUIRE(step <= p.k_sc_max * 0.005 + (p.k_dp * p.k_sc_max * hand_speed + p.k_em_m_per_s) * kDt);
+    last = m.state().cursor_world;
+    REQUIRE(m.state().k_sc >= p.k_sc_min);
+    REQUIRE(m.state().k_sc <= p.k_sc_max);
+  }
+}
+
+TEST_CASE("Fig. 4.12/4.13: fast phase enlarges, slow phase shrinks and stays small", "[haptic][workspace]") {
+  WorkspaceParams p;
+  p.edge_motion_enabled = false;
+  WorkspaceMapper m(p);
+  Vec3 h{-0.045, 0, 0};
+  REQUIRE(m.update(h, Vec3::Zero(), kDt) == Status::Ok);
+  double k_peak = 0.0;
+  for (int i = 0; i < 400; ++i) {  // a → b: 0.2 m/s, above v_ht
+    h.x() += 0.2 * kDt;
+    REQUIRE(m.update(h, Vec3::Zero(), kDt) == Status::Ok);
+    k_peak = std::max(k_peak, m.state().k_sc);
+  }
+  CHECK(k_peak > 35.0);
+  for (int i = 0; i < 3000; ++i) {  // then 0.02 m/s, under v_ht
+    h.x() -= 0.02 * kDt;
+    REQUIRE(m.update(h, Vec3::Zero(), kDt) == Status::Ok);
+  }
+  CHECK(m.state().k_sc == p.k_sc_min);
+  CHECK_FALSE(m.state().fast);
+}
