@@ -16,7 +16,7 @@ TEST_CASE("Appendix C: φ/2σ = 2 gives φ = 0.9544 and IP = 0.9544·speed/σ", 
   CHECK(two_sided_probability(width, sigma) == Approx(two_sided_probability_z(2.0)));
   // 0.9544 is the 4-digit table's rounding of 0.95450: agreement to 2e-4 relative.
   CHECK(index_of_performance(speed, width, sigma) == Approx(0.9544 * speed / sigma).epsilon(2e-4));
-  CHECK(index_of_performance(speed, width, sigma) == Approx(0.9544997361 * speed / sigma).epsilon(1e-12));
+  CHECK(index_of_performance(speed, width, sigma) == Approx(0.9544997361036416 * speed / sigma).epsilon(1e-12));
 }
 
 TEST_CASE("(5.2) matches Table C.1 cumulative values at several z", "[haptic][hf]") {
