@@ -1,0 +1,490 @@
+// Occupancy voxel grid and nearest-point queries. Construction allocates; load and the queries do not.
+#include "vf2/core/field/occupancy_map.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "vf2/core/field/geometry.hpp"
+
+namespace vf2::field {
+namespace {
+
+Vec3 to_vec(const MapPoint& p) { return p.cast<double>(); }
+Vec3 node_lo(const OccupancyMap::Node& n) { return Vec3(n.lo[0], n.lo[1], n.lo[2]); }
+Vec3 node_hi(const OccupancyMap::Node& n) { return Vec3(n.hi[0], n.hi[1], n.hi[2]); }
+
+// Rounding in the bound computations is far below this; subtracting it keeps every bound conservative.
+constexpr double kBoundMargin = 1e-9;
+
+double point_aabb_distance(const Vec3& p, const Vec3& lo, const Vec3& hi) {
+  const Vec3 d = (lo - p).cwiseMax(p - hi).cwiseMax(Vec3::Zero());
+  return d.norm();
+}
+
+// Squared distance to the segment; the value the search minimises for SSB links.
+struct SegmentMetric {
+  Vec3 a, b, ab;
+  double len_sq;
+  [[nodiscard]] double value(const Vec3& p) const { return point_segment_distance_sq(p, a, ab, len_sq); }
+  [[nodiscard]] double bound(const OccupancyMap::Node& n) const {
+    const double lb = segment_aabb_lower_bound(a, b, ab, len_sq, node_lo(n), node_hi(n)) - kBoundMargin;
+    return lb > 0.0 ? lb * lb : 0.0;
+  }
+  [[nodiscard]] double distance(double v) const { return std::sqrt(v); }
+};
+
+// ‖p − a‖ + ‖p − b‖, the numerator of Cx (3.41), for EB links.
+struct EllipsoidMetric {
+  Vec3 a, b;
+  [[nodiscard]] double value(const Vec3& p) const { return (p - a).norm() + (p - b).norm(); }
+  [[nodiscard]] double bound(const OccupancyMap::Node& n) const {
+    const Vec3 lo = node_lo(n);
+    const Vec3 hi = node_hi(n);
+    return point_aabb_distance(a, lo, hi) + point_aabb_distance(b, lo, hi) - kBoundMargin;
+  }
+  [[nodiscard]] double distance(double v) const { return v; }
+};
+
+// Brute force with the same value function and the same tie rule (smaller value, then smaller index).
+template <typename Metric>
+NearestResult brute(std::span<const MapPoint> pts, const Metric& m, double limit) {
+  NearestResult r;
+  double best = limit;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const double v = m.value(to_vec(pts[i]));
+    if (v < best || (v == best && !r.found)) {
+      best = v;
+      r.found = true;
+      r.index = static_cast<std::uint32_t>(i);
+    }
+  }
+  r.visited = static_cast<std::uint32_t>(pts.size());
+  if (r.found) {
+    r.point = to_vec(pts[r.index]);
+    r.distance = m.distance(best);
+  }
+  return r;
+}
+
+}  // namespace
+
+OccupancyMap::OccupancyMap(const MapConfig& config) : config_(config) {
+  if (!(config.voxel_size > 0.0) || !std::isfinite(config.voxel_size))
+    throw std::invalid_argument("map: voxel_size must be > 0, got " + std::to_string(config.voxel_size));
+  if (!config.bounds_min.allFinite() || !config.bounds_max.allFinite() ||
+      (config.bounds_max - config.bounds_min).minCoeff() <= 0.0)
+    throw std::invalid_argument("map: bounds_max must exceed bounds_min on every axis");
+  if (config.leaf_size < 1 || config.leaf_size > 256)
+    throw std::invalid_argument("map: leaf_size must be in [1, 256], got " + std::to_string(config.leaf_size));
+  if (config.max_points < 1 || config.max_points >= std::numeric_limits<std::uint32_t>::max() / 2)
+    throw std::invalid_argument("map: max_points must be in [1, 2^31), got " + std::to_string(config.max_points));
+  const Vec3 extent = (config.bounds_max - config.bounds_min) / config.voxel_size;
+  const double cells_d = std::ceil(extent.x()) * std::ceil(extent.y()) * std::ceil(extent.z());
+  if (cells_d > static_cast<double>(config.max_voxels))
+    throw std::invalid_argument("map: the bounds need " + std::to_string(static_cast<long long>(cells_d)) +
+                                " voxels of " + std::to_string(config.voxel_size) + " m, more than max_voxels = " +
+                                std::to_string(config.max_voxels));
+  nx_ = static_cast<std::int64_t>(std::ceil(extent.x()));
+  ny_ = static_cast<std::int64_t>(std::ceil(extent.y()));
+  nz_ = static_cast<std::int64_t>(std::ceil(extent.z()));
+  cells_ = static_cast<std::size_t>(nx_ * ny_ * nz_);
+  const std::size_t prefix_cells = static_cast<std::size_t>((nx_ + 1) * (ny_ + 1) * (nz_ + 1));
+  // Leaves: at most one per occupied voxel with ≤ leaf_size points, plus, for bigger voxels, median
+  // splits leave ≥ leaf_size/2 points per leaf. Nodes of a binary tree: < 2 × leaves.
+  const std::size_t half_leaf = std::max<std::size_t>(1, config.leaf_size / 2);
+  const std::size_t leaves = std::min(config.max_points, cells_) + config.max_points / half_leaf + 1;
+  node_capacity_ = 2 * leaves;
+  points_ = std::make_unique<MapPoint[]>(config.max_points);
+  voxel_begin_ = std::make_unique<std::uint32_t[]>(cells_ + 1);
+  occupied_list_ = std::make_unique<std::uint32_t[]>(std::min(cells_, config.max_points));
+  scratch_ = std::make_unique<std::uint32_t[]>(std::max(cells_ + 1, prefix_cells));
+  nodes_ = std::make_unique<Node[]>(node_capacity_);
+  std::fill_n(voxel_begin_.get(), cells_ + 1, 0u);
+}
+
+OccupancyMap::~OccupancyMap() = default;
+
+std::size_t OccupancyMap::reserved_bytes() const {
+  const std::size_t prefix_cells = static_cast<std::size_t>((nx_ + 1) * (ny_ + 1) * (nz_ + 1));
+  return config_.max_points * sizeof(MapPoint) + (cells_ + 1) * 4 + std::min(cells_, config_.max_points) * 4 +
+         std::max(cells_ + 1, prefix_cells) * 4 + node_capacity_ * sizeof(Node);
+}
+
+bool OccupancyMap::voxel_of(const Vec3& p, std::array<std::int64_t, 3>& g) const {
+  const Vec3 r = (p - config_.bounds_min) / config_.voxel_size;  // (4.39): floor(p / d_vx), offset by the bounds
+  if (!r.allFinite()) return false;
+  for (int k = 0; k < 3; ++k) g[static_cast<std::size_t>(k)] = static_cast<std::int64_t>(std::floor(r[k]));
+  return g[0] >= 0 && g[1] >= 0 && g[2] >= 0 && g[0] < nx_ && g[1] < ny_ && g[2] < nz_;
+}
+
+std::span<const MapPoint> OccupancyMap::voxel_points(const std::array<std::int64_t, 3>& g) const {
+  if (g[0] < 0 || g[1] < 0 || g[2] < 0 || g[0] >= nx_ || g[1] >= ny_ || g[2] >= nz_) return {};
+  const auto c = static_cast<std::size_t>(linear(g[0], g[1], g[2]));
+  return {points_.get() + voxel_begin_[c], voxel_begin_[c + 1] - voxel_begin_[c]};
+}
+
+LoadReport OccupancyMap::load(std::span<const MapPoint> cloud) {
+  LoadReport rep;
+  rep.requested = cloud.size();
+  rep.capacity = config_.max_points;
+  size_ = 0;
+  occupied_ = 0;
+  node_count_ = 0;
+  max_points_per_query_ = 0;
+  max_points_per_voxel_ = 0;
+  std::fill_n(voxel_begin_.get(), cells_ + 1, 0u);
+  if (cloud.size() > config_.max_points) {
+    rep.status = Status::CapacityExceeded;
+    rep.message = "map: cloud of " + std::to_string(cloud.size()) + " points exceeds the capacity of " +
+                  std::to_string(config_.max_points) + " points ([map] max_points); refused, map left empty";
+    return rep;
+  }
+  // Counting sort by voxel: count, prefix, scatter.
+  std::uint32_t* count = scratch_.get();
+  std::fill_n(count, cells_ + 1, 0u);
+  std::array<std::int64_t, 3> g{};
+  for (const MapPoint& p : cloud) {
+    if (!p.allFinite()) {
+      ++rep.non_finite;
+      continue;
+    }
+    if (!voxel_of(to_vec(p), g)) {
+      ++rep.outside;
+      continue;
+    }
+    ++count[linear(g[0], g[1], g[2])];
+  }
+  std::uint32_t running = 0;
+  for (std::size_t c = 0; c < cells_; ++c) {
+    voxel_begin_[c] = running;
+    running += count[c];
+    if (count[c] > 0) {
+      occupied_list_[occupied_++] = static_cast<std::uint32_t>(c);
+      max_points_per_voxel_ = std::max<std::size_t>(max_points_per_voxel_, count[c]);
+    }
+    count[c] = voxel_begin_[c];  // becomes the scatter cursor
+  }
+  voxel_begin_[cells_] = running;
+  for (const MapPoint& p : cloud) {
+    if (!p.allFinite() || !voxel_of(to_vec(p), g)) continue;
+    points_[count[linear(g[0], g[1], g[2])]++] = p;
+  }
+  size_ = running;
+  rep.accepted = size_;
+
+  if (occupied_ > 0) {
+    bool ok = true;
+    build_voxels(0, static_cast<std::uint32_t>(occupied_), 0, ok);
+    if (!ok) {
+      size_ = 0;
+      occupied_ = 0;
+      node_count_ = 0;
+      std::fill_n(voxel_begin_.get(), cells_ + 1, 0u);
+      rep.status = Status::CapacityExceeded;
+      rep.accepted = 0;
+      rep.message = "map: hierarchy exceeds its node capacity or depth " + std::to_string(kMaxDepth) +
+                    "; refused, map left empty";
+      return rep;
+    }
+  }
+
+  // Visit bound: the largest number of points in any w×w×w window of voxels, w = ⌈E/h⌉ + 1.
+  const auto w = static_cast<std::int64_t>(std::ceil(config_.max_query_extent / config_.voxel_size)) + 1;
+  const std::int64_t px = nx_ + 1, py = ny_ + 1;
+  std::uint32_t* prefix = scratch_.get();  // S[x][y][z] = points in voxels [0,x)×[0,y)×[0,z)
+  auto S = [&](std::int64_t x, std::int64_t y, std::int64_t z) -> std::uint32_t& {
+    return prefix[static_cast<std::size_t>(x + px * (y + py * z))];
+  };
+  for (std::int64_t z = 0; z <= nz_; ++z)
+    for (std::int64_t y = 0; y <= ny_; ++y)
+      for (std::int64_t x = 0; x <= nx_; ++x) {
+        if (x == 0 || y == 0 || z == 0) {
+          S(x, y, z) = 0;
+          continue;
+        }
+        const auto c = static_cast<std::size_t>(linear(x - 1, y - 1, z - 1));
+        const std::uint32_t here = voxel_begin_[c + 1] - voxel_begin_[c];
+        S(x, y, z) = here + S(x - 1, y, z) + S(x, y - 1, z) + S(x, y, z - 1) - S(x - 1, y - 1, z) -
+                     S(x - 1, y, z - 1) - S(x, y - 1, z - 1) + S(x - 1, y - 1, z - 1);
+      }
+  const std::int64_t wx = std::min(w, nx_), wy = std::min(w, ny_), wz = std::min(w, nz_);
+  std::uint32_t best = 0;
+  for (std::int64_t z = wz; z <= nz_; ++z)
+    for (std::int64_t y = wy; y <= ny_; ++y)
+      for (std::int64_t x = wx; x <= nx_; ++x) {
+        const std::uint32_t s = S(x, y, z) - S(x - wx, y, z) - S(x, y - wy, z) - S(x, y, z - wz) +
+                                S(x - wx, y - wy, z) + S(x - wx, y, z - wz) + S(x, y - wy, z - wz) -
+                                S(x - wx, y - wy, z - wz);
+        best = std::max(best, s);
+      }
+  max_points_per_query_ = best;
+
+  rep.message = "map: " + std::to_string(size_) + " of " + std::to_string(cloud.size()) + " points loaded (" +
+                std::to_string(rep.outside) + " outside the bounds, " + std::to_string(rep.non_finite) +
+                " non-finite), " + std::to_string(occupied_) + " occupied voxels, " + std::to_string(node_count_) +
+                " nodes; at most " + std::to_string(max_points_per_query_) + " points per query";
+  return rep;
+}
+
+std::uint32_t OccupancyMap::build_voxels(std::uint32_t first, std::uint32_t count, int depth, bool& ok) {
+  if (!ok) return 0;
+  if (count == 1) {
+    const std::uint32_t c = occupied_list_[first];
+    return build_points(voxel_begin_[c], voxel_begin_[c + 1] - voxel_begin_[c], depth, ok);
+  }
+  if (node_count_ >= node_capacity_ || depth >= kMaxDepth - 2) {
+    ok = false;
+    return 0;
+  }
+  const auto idx = static_cast<std::uint32_t>(node_count_++);
+  auto coord = [this](std::uint32_t cell, int axis) -> std::int64_t {
+    const std::int64_t c = cell;
+    if (axis == 0) return c % nx_;
+    if (axis == 1) return (c / nx_) % ny_;
+    return c / (nx_ * ny_);
+  };
+  std::array<std::int64_t, 3> lo{std::numeric_limits<std::int64_t>::max(), std::numeric_limits<std::int64_t>::max(),
+                                 std::numeric_limits<std::int64_t>::max()};
+  std::array<std::int64_t, 3> hi{-1, -1, -1};
+  for (std::uint32_t i = first; i < first + count; ++i)
+    for (int k = 0; k < 3; ++k) {
+      const auto kk = static_cast<std::size_t>(k);
+      lo[kk] = std::min(lo[kk], coord(occupied_list_[i], k));
+      hi[kk] = std::max(hi[kk], coord(occupied_list_[i], k));
+    }
+  int axis = 0;
+  for (int k = 1; k < 3; ++k)
+    if (hi[static_cast<std::size_t>(k)] - lo[static_cast<std::size_t>(k)] >
+        hi[static_cast<std::size_t>(axis)] - lo[static_cast<std::size_t>(axis)])
+      axis = k;
+  const std::uint32_t half = count / 2;
+  std::uint32_t* base = occupied_list_.get() + first;
+  std::nth_element(base, base + half, base + count, [&](std::uint32_t x, std::uint32_t y) {
+    const std::int64_t cx = coord(x, axis), cy = coord(y, axis);
+    return cx != cy ? cx < cy : x < y;
+  });
+  const std::uint32_t left = build_voxels(first, half, depth + 1, ok);
+  const std::uint32_t right = build_voxels(first + half, count - half, depth + 1, ok);
+  if (!ok) return 0;
+  Node& n = nodes_[idx];
+  for (int k = 0; k < 3; ++k) {
+    n.lo[k] = std::min(nodes_[left].lo[k], nodes_[right].lo[k]);
+    n.hi[k] = std::max(nodes_[left].hi[k], nodes_[right].hi[k]);
+  }
+  n.first_or_right = right;
+  n.count = 0;
+  return idx;
+}
+
+std::uint32_t OccupancyMap::build_points(std::uint32_t first, std::uint32_t count, int depth, bool& ok) {
+  if (!ok) return 0;
+  if (node_count_ >= node_capacity_ || depth >= kMaxDepth - 2) {
+    ok = false;
+    return 0;
+  }
+  const auto idx = static_cast<std::uint32_t>(node_count_++);
+  MapPoint lo = points_[first];
+  MapPoint hi = points_[first];
+  for (std::uint32_t i = first + 1; i < first + count; ++i) {
+    lo = lo.cwiseMin(points_[i]);
+    hi = hi.cwiseMax(points_[i]);
+  }
+  if (count <= config_.leaf_size) {
+    Node& n = nodes_[idx];
+    for (int k = 0; k < 3; ++k) {
+      n.lo[k] = lo[k];
+      n.hi[k] = hi[k];
+    }
+    n.first_or_right = first;
+    n.count = count;
+    return idx;
+  }
+  int axis = 0;
+  const MapPoint ext = hi - lo;
+  if (ext[1] > ext[axis]) axis = 1;
+  if (ext[2] > ext[axis]) axis = 2;
+  const std::uint32_t half = count / 2;
+  MapPoint* base = points_.get() + first;
+  // Ties broken by the other coordinates so the order is a pure function of the point set.
+  std::nth_element(base, base + half, base + count, [axis](const MapPoint& x, const MapPoint& y) {
+    if (x[axis] != y[axis]) return x[axis] < y[axis];
+    if (x[0] != y[0]) return x[0] < y[0];
+    if (x[1] != y[1]) return x[1] < y[1];
+    return x[2] < y[2];
+  });
+  const std::uint32_t left = build_points(first, half, depth + 1, ok);
+  const std::uint32_t right = build_points(first + half, count - half, depth + 1, ok);
+  if (!ok) return 0;
+  Node& n = nodes_[idx];
+  for (int k = 0; k < 3; ++k) {
+    n.lo[k] = lo[k];
+    n.hi[k] = hi[k];
+  }
+  (void)left;
+  n.first_or_right = right;
+  n.count = 0;
+  return idx;
+}
+
+namespace {
+// Branch and bound, nearer child first; a node is skipped when its lower bound exceeds the best value so
+// far (ties are still explored, so the smallest index among equal values wins as in brute force).
+template <typename Metric>
+NearestResult branch_and_bound(const OccupancyMap::Node* nodes, std::size_t node_count, const MapPoint* pts,
+                               const Metric& m, double limit) {
+  NearestResult r;
+  if (node_count == 0) return r;
+  struct Entry {
+    std::uint32_t node;
+    double bound;
+  };
+  std::array<Entry, OccupancyMap::kMaxDepth + 2> stack{};
+  std::size_t top = 0;
+  double best = limit;
+  const double root_bound = m.bound(nodes[0]);
+  if (root_bound > best) return r;
+  stack[top++] = Entry{0, root_bound};
+  std::uint32_t visited = 0;
+  while (top > 0) {
+    const Entry e = stack[--top];
+    if (e.bound > best) continue;
+    const OccupancyMap::Node& n = nodes[e.node];
+    if (n.count > 0) {
+      for (std::uint32_t i = n.first_or_right; i < n.first_or_right + n.count; ++i) {
+        const double v = m.value(to_vec(pts[i]));
+        if (v < best || (v == best && (!r.found || i < r.index))) {
+          best = v;
+          r.found = true;
+          r.index = i;
+        }
+      }
+      visited += n.count;
+      continue;
+    }
+    const std::uint32_t left = e.node + 1;
+    const std::uint32_t right = n.first_or_right;
+    const double bl = m.bound(nodes[left]);
+    const double br = m.bound(nodes[right]);
+    // Push the farther child first so the nearer one is searched first. Depth-first with two pushes per
+    // level keeps the stack ≤ depth + 1 ≤ kMaxDepth entries (checked at load).
+    const bool left_first = bl <= br;
+    const Entry near_e = left_first ? Entry{left, bl} : Entry{right, br};
+    const Entry far_e = left_first ? Entry{right, br} : Entry{left, bl};
+    if (far_e.bound <= best) stack[top++] = far_e;
+    if (near_e.bound <= best) stack[top++] = near_e;
+  }
+  r.visited = visited;
+  if (r.found) {
+    r.point = to_vec(pts[r.index]);
+    r.distance = m.distance(best);
+  }
+  return r;
+}
+}  // namespace
+
+NearestResult OccupancyMap::nearest(const Vec3& a, const Vec3& b, double radius) const {
+  const Vec3 ab = b - a;
+  const SegmentMetric m{a, b, ab, ab.squaredNorm()};
+  return branch_and_bound(nodes_.get(), size_ > 0 ? node_count_ : 0, points_.get(), m, radius * radius);
+}
+
+NearestResult OccupancyMap::nearest_ellipsoid(const Vec3& a, const Vec3& b, double max_sum) const {
+  const EllipsoidMetric m{a, b};
+  return branch_and_bound(nodes_.get(), size_ > 0 ? node_count_ : 0, points_.get(), m, max_sum);
+}
+
+NearestResult OccupancyMap::nearest_brute_force(const Vec3& a, const Vec3& b, double radius) const {
+  const Vec3 ab = b - a;
+  const SegmentMetric m{a, b, ab, ab.squaredNorm()};
+  return brute(points(), m, radius * radius);
+}
+
+NearestResult OccupancyMap::nearest_ellipsoid_brute_force(const Vec3& a, const Vec3& b, double max_sum) const {
+  return brute(points(), EllipsoidMetric{a, b}, max_sum);
+}
+
+NearestResult OccupancyMap::nearest_thesis(const Vec3& a, const Vec3& b, double radius) const {
+  // g1: voxels crossed by the centre line (3-D DDA), then g2: their 26 neighbours (§4.4.3).
+  constexpr std::size_t kMaxLine = 160;
+  constexpr std::size_t kMaxCells = kMaxLine * 27;
+  std::array<std::int64_t, kMaxCells> cells{};
+  std::size_t n_cells = 0;
+  const double h = config_.voxel_size;
+  const Vec3 ra = (a - config_.bounds_min) / h;
+  const Vec3 rb = (b - config_.bounds_min) / h;
+  std::array<std::int64_t, 3> g{static_cast<std::int64_t>(std::floor(ra.x())),
+                                static_cast<std::int64_t>(std::floor(ra.y())),
+                                static_cast<std::int64_t>(std::floor(ra.z()))};
+  const std::array<std::int64_t, 3> g_end{static_cast<std::int64_t>(std::floor(rb.x())),
+                                          static_cast<std::int64_t>(std::floor(rb.y())),
+                                          static_cast<std::int64_t>(std::floor(rb.z()))};
+  const Vec3 d = rb - ra;
+  std::array<std::int64_t, 3> step{};
+  Vec3 t_max, t_delta;
+  for (int k = 0; k < 3; ++k) {
+    const auto kk = static_cast<std::size_t>(k);
+    if (d[k] > 0.0) {
+      step[kk] = 1;
+      t_max[k] = (static_cast<double>(g[kk]) + 1.0 - ra[k]) / d[k];
+      t_delta[k] = 1.0 / d[k];
+    } else if (d[k] < 0.0) {
+      step[kk] = -1;
+      t_max[k] = (ra[k] - static_cast<double>(g[kk])) / -d[k];
+      t_delta[k] = -1.0 / d[k];
+    } else {
+      step[kk] = 0;
+      t_max[k] = std::numeric_limits<double>::infinity();
+      t_delta[k] = std::numeric_limits<double>::infinity();
+    }
+  }
+  std::array<std::array<std::int64_t, 3>, kMaxLine> line{};
+  std::size_t n_line = 0;
+  for (std::size_t it = 0; it < kMaxLine; ++it) {
+    line[n_line++] = g;
+    if (g == g_end) break;
+    int axis = 0;
+    if (t_max[1] < t_max[axis]) axis = 1;
+    if (t_max[2] < t_max[axis]) axis = 2;
+    if (t_max[axis] > 1.0) break;
+    g[static_cast<std::size_t>(axis)] += step[static_cast<std::size_t>(axis)];
+    t_max[axis] += t_delta[axis];
+  }
+  for (std::size_t i = 0; i < n_line; ++i)
+    for (std::int64_t dz = -1; dz <= 1; ++dz)
+      for (std::int64_t dy = -1; dy <= 1; ++dy)
+        for (std::int64_t dx = -1; dx <= 1; ++dx) {
+          const std::int64_t x = line[i][0] + dx, y = line[i][1] + dy, z = line[i][2] + dz;
+          if (x < 0 || y < 0 || z < 0 || x >= nx_ || y >= ny_ || z >= nz_) continue;
+          if (n_cells < kMaxCells) cells[n_cells++] = linear(x, y, z);
+        }
+  std::sort(cells.begin(), cells.begin() + static_cast<std::ptrdiff_t>(n_cells));
+  const Vec3 ab = b - a;
+  const SegmentMetric m{a, b, ab, ab.squaredNorm()};
+  NearestResult r;
+  double best = radius * radius;
+  std::uint32_t visited = 0;
+  for (std::size_t i = 0; i < n_cells; ++i) {
+    if (i > 0 && cells[i] == cells[i - 1]) continue;
+    const auto c = static_cast<std::size_t>(cells[i]);
+    for (std::uint32_t p = voxel_begin_[c]; p < voxel_begin_[c + 1]; ++p) {
+      const double v = m.value(to_vec(points_[p]));
+      ++visited;
+      if (v < best || (v == best && (!r.found || p < r.index))) {
+        best = v;
+        r.found = true;
+        r.index = p;
+      }
+    }
+  }
+  r.visited = visited;
+  if (r.found) {
+    r.point = to_vec(points_[r.index]);
+    r.distance = std::sqrt(best);
+  }
+  return r;
+}
+
+}  // namespace vf2::field

@@ -1,0 +1,204 @@
+// Occupancy voxel grid (4.37)–(4.39): capacity, bounds, and the exactness of our nearest-point query
+// against brute force (same point, same distance) on random clouds and poses.
+#include <catch2/catch.hpp>
+
+#include <atomic>
+#include <chrono>
+#include <random>
+#include <thread>
+#include <vector>
+
+#include "vf2/core/field/map_exchange.hpp"
+#include "vf2/core/field/occupancy_map.hpp"
+#include "vf2/core/scene/bridge_scene.hpp"
+
+using vf2::MapPoint;
+using vf2::Vec3;
+using namespace vf2::field;
+
+namespace {
+MapConfig small_config(std::size_t max_points) {
+  MapConfig c;
+  c.bounds_min = Vec3(-2, -2, -1);
+  c.bounds_max = Vec3(2, 2, 2.5);
+  c.voxel_size = 0.1;
+  c.max_points = max_points;
+  c.max_voxels = 1'000'000;
+  c.max_query_extent = 1.6;
+  return c;
+}
+std::vector<MapPoint> random_cloud(std::mt19937_64& rng, std::size_t n, int kind) {
+  std::uniform_real_distribution<float> u(-1.8f, 1.8f);
+  std::vector<MapPoint> pts;
+  pts.reserve(n);
+  if (kind == 0) {  // uniform volume
+    for (std::size_t i = 0; i < n; ++i) pts.emplace_back(u(rng), u(rng), u(rng) * 0.9f + 0.7f);
+  } else if (kind == 1) {  // clustered planes, with duplicates (ties)
+    for (std::size_t i = 0; i < n; ++i) {
+      const float a = u(rng), b = u(rng);
+      pts.emplace_back(a, b, (i % 3 == 0) ? 1.5f : 0.2f);
+      if (i % 50 == 0) pts.push_back(pts.back());
+    }
+  } else {  // the bridge scene
+    pts = vf2::scene::default_bridge_cloud(n, rng());
+  }
+  return pts;
+}
+}  // namespace
+
+TEST_CASE("field map: voxel index of (4.39) and bucketing") {
+  OccupancyMap map(small_config(100));
+  std::array<std::int64_t, 3> g{};
+  REQUIRE(map.voxel_of(Vec3(-2.0, -2.0, -1.0), g));
+  CHECK(g == std::array<std::int64_t, 3>{0, 0, 0});
+  REQUIRE(map.voxel_of(Vec3(0.05, -0.05, 0.0), g));  // floor((0.05+2)/0.1) = 20, floor(19.5)=19, floor(10)=10
+  CHECK(g == std::array<std::int64_t, 3>{20, 19, 10});
+  CHECK_FALSE(map.voxel_of(Vec3(2.0, 0, 0), g));  // upper bound is exclusive
+  std::vector<MapPoint> pts{{0.01f, 0.01f, 0.01f}, {0.02f, 0.03f, 0.04f}, {0.5f, 0.5f, 0.5f}};
+  const auto rep = map.load(pts);
+  REQUIRE(rep.status == vf2::Status::Ok);
+  REQUIRE(map.voxel_of(Vec3(0.01, 0.01, 0.01), g));
+  CHECK(map.voxel_points(g).size() == 2);
+  CHECK(map.occupied_voxels() == 2);
+  CHECK(map.max_points_per_voxel() == 2);
+}
+
+TEST_CASE("field map: a cloud over capacity is refused with the numbers; outside points are counted") {
+  OccupancyMap map(small_config(10));
+  std::vector<MapPoint> big(11, MapPoint(0, 0, 0));
+  auto rep = map.load(big);
+  CHECK(rep.status == vf2::Status::CapacityExceeded);
+  CHECK(rep.message.find("11") != std::string::npos);
+  CHECK(rep.message.find("10") != std::string::npos);
+  CHECK(map.size() == 0);
+  std::vector<MapPoint> some{{0, 0, 0}, {5, 0, 0}, {0, -3, 0}, {std::nanf(""), 0, 0}, {0.1f, 0.1f, 0.1f}};
+  rep = map.load(some);
+  CHECK(rep.status == vf2::Status::Ok);
+  CHECK(rep.accepted == 2);
+  CHECK(rep.outside == 2);
+  CHECK(rep.non_finite == 1);
+  CHECK(map.size() == 2);
+}
+
+TEST_CASE("field map: inconsistent configuration is refused at init") {
+  auto c = small_config(10);
+  c.voxel_size = 0.0;
+  CHECK_THROWS_AS(OccupancyMap(c), std::invalid_argument);
+  c = small_config(10);
+  c.max_voxels = 1000;  // the bounds need 40·40·35 = 56,000
+  CHECK_THROWS_WITH(OccupancyMap(c), Catch::Contains("56000"));
+}
+
+TEST_CASE("field map: nearest equals brute force on 500 random poses and clouds (same point, 1e-9 m)") {
+  std::mt19937_64 rng(2026);
+  std::uniform_real_distribution<double> u(-1.6, 1.6);
+  std::uniform_real_distribution<double> rad(0.02, 0.5);
+  OccupancyMap map(small_config(30'000));
+  std::size_t found = 0;
+  for (int cloud = 0; cloud < 25; ++cloud) {
+    const auto pts = random_cloud(rng, 2000 + static_cast<std::size_t>(cloud) * 900, cloud % 3);
+    REQUIRE(map.load(pts).status == vf2::Status::Ok);
+    for (int pose = 0; pose < 20; ++pose) {
+      const Vec3 a(u(rng), u(rng), u(rng) + 0.5);
+      Vec3 b = a + Vec3(u(rng), u(rng), u(rng)) * 0.4;
+      if (pose % 9 == 0) b = a;  // degenerate segment = sphere
+      const double r = rad(rng);
+      const auto ours = map.nearest(a, b, r);
+      const auto ref = map.nearest_brute_force(a, b, r);
+      REQUIRE(ours.found == ref.found);
+      if (ref.found) {
+        ++found;
+        CHECK(ours.index == ref.index);
+        CHECK(ours.point == ref.point);
+        CHECK(std::abs(ours.distance - ref.distance) <= 1e-9);
+        CHECK(ours.distance <= r);
+      }
+      // The visit bound known at load holds (extent of every query here ≤ 0.8 + 1.0 < 1.6).
+      CHECK(ours.visited <= map.max_points_per_query());
+      // Ellipsoid metric (3.41)/(3.42), exact as well.
+      if ((b - a).norm() > 0.05) {
+        const double max_sum = (1.05 + 0.5) * (b - a).norm();
+        const auto e = map.nearest_ellipsoid(a, b, max_sum);
+        const auto eref = map.nearest_ellipsoid_brute_force(a, b, max_sum);
+        REQUIRE(e.found == eref.found);
+        if (eref.found) {
+          CHECK(e.index == eref.index);
+          CHECK(std::abs(e.distance - eref.distance) <= 1e-9);
+        }
+      }
+    }
+  }
+  CHECK(found > 200);  // most queries do find a point: the test is not vacuous
+}
+
+TEST_CASE("field map: the thesis voxel query equals brute force when the radius is ≤ one voxel") {
+  // Any point within d_vx of the centre line lies in a neighbour (g2) of a crossed voxel (g1).
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1.5, 1.5);
+  OccupancyMap map(small_config(50'000));
+  REQUIRE(map.load(vf2::scene::default_bridge_cloud(40'000, 9)).status == vf2::Status::Ok);
+  int compared = 0, missed_beyond = 0;
+  for (int k = 0; k < 300; ++k) {
+    const Vec3 a(u(rng), u(rng), u(rng) + 0.6);
+    const Vec3 b = a + Vec3(u(rng), u(rng), u(rng)) * 0.3;
+    const auto t = map.nearest_thesis(a, b, 0.1);
+    const auto ref = map.nearest_brute_force(a, b, 0.1);
+    REQUIRE(t.found == ref.found);
+    if (ref.found) {
+      ++compared;
+      CHECK(t.index == ref.index);
+    }
+    // With a larger radius the baseline may miss points: never better than brute force.
+    const auto t2 = map.nearest_thesis(a, b, 0.35);
+    const auto ref2 = map.nearest_brute_force(a, b, 0.35);
+    if (t2.found) CHECK(t2.distance >= ref2.distance);
+    if (ref2.found && !t2.found) ++missed_beyond;
+  }
+  CHECK(compared > 20);
+  INFO("thesis misses beyond one voxel: " << missed_beyond);
+  CHECK(missed_beyond > 0);  // the baseline's known limitation is real on this scene
+}
+
+TEST_CASE("field map: load is deterministic (same cloud → same storage order and answers)") {
+  const auto pts = vf2::scene::default_bridge_cloud(20'000, 3);
+  OccupancyMap m1(small_config(20'000)), m2(small_config(20'000));
+  REQUIRE(m1.load(pts).status == vf2::Status::Ok);
+  REQUIRE(m2.load(pts).status == vf2::Status::Ok);
+  REQUIRE(m1.size() == m2.size());
+  for (std::size_t i = 0; i < m1.size(); ++i) REQUIRE(m1.points()[i] == m2.points()[i]);
+  const auto r1 = m1.nearest(Vec3(0.8, 0, 1.2), Vec3(1.0, 0, 1.5), 0.4);
+  const auto r2 = m2.nearest(Vec3(0.8, 0, 1.2), Vec3(1.0, 0, 1.5), 0.4);
+  CHECK(r1.index == r2.index);
+}
+
+TEST_CASE("field map: swapping maps while a control thread ticks; the old map is freed off that thread") {
+  auto make = [](float z) {
+    auto m = std::make_unique<OccupancyMap>(small_config(1000));
+    std::vector<MapPoint> pts(500, MapPoint(0.0f, 0.0f, z));
+    (void)m->load(pts);
+    return m;
+  };
+  MapExchange ex(make(1.0f));
+  std::atomic<bool> stop{false};
+  std::atomic<long> bad{0}, ticks{0};
+  std::thread control([&] {
+    while (!stop.load()) {
+      const OccupancyMap* m = ex.begin_tick();
+      const auto r = m->nearest(Vec3(0, 0, 0), Vec3(0, 0, 0), 10.0);
+      // Every published map is consistent: 500 identical points at one height.
+      if (!r.found || m->size() != 500 || r.point.z() < 0.5) ++bad;
+      ex.end_tick();
+      ++ticks;
+    }
+  });
+  for (int k = 0; k < 50; ++k) {
+    auto next = make(1.0f + 0.01f * static_cast<float>(k));
+    while (!ex.publish(next)) std::this_thread::sleep_for(std::chrono::microseconds(50));
+  }
+  while (!ex.try_reclaim()) std::this_thread::sleep_for(std::chrono::microseconds(50));
+  stop = true;
+  control.join();
+  CHECK(bad.load() == 0);
+  CHECK(ticks.load() > 0);
+  CHECK_FALSE(ex.reclaim_pending());
+}
