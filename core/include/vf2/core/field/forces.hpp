@@ -10,10 +10,10 @@ inline constexpr double kDefaultEpsilon0 = 0.0001;  // ε0 of (3.28)/(3.29), as 
 
 // ---- Attractive Force method -------------------------------------------------------------------
 struct AttractiveParams {
-  double k_att1 = 20.0;     // N, amplitude limit of f_att (3.28)
-  double k_att2 = 2.0;      // N·m, amplitude limit of σ_att (3.29)
-  double k_s = 40.0;        // 1/m, slope of the position sigmoid (Fig. 3.6)
-  double k_s_orient = 8.0;  // 1/rad, slope of the orientation sigmoid (the K_s of (3.29))
+  double k_att1 = 5.0;       // N, amplitude limit of f_att (3.28)
+  double k_att2 = 1.0;       // N·m, amplitude limit of σ_att (3.29)
+  double k_s = 200.0;        // 1/m, slope of the position sigmoid (Fig. 3.6): half amplitude at 46 mm
+  double k_s_orient = 40.0;  // 1/rad, slope of the orientation sigmoid (the K_s of (3.29)): half at 13°
   double epsilon0 = kDefaultEpsilon0;
 };
 

@@ -1,0 +1,138 @@
+#pragma once
+// vf2::Controller — one VF² control tick (Fig. 3.23), allocation-free and deterministic:
+//
+//   FK of the virtual robot q (3.1)–(3.6) → the capsule axes of every link → nearest obstacle point
+//   per capsule from the map → repulsive (3.53)/(3.45)–(3.46), self (3.64)–(3.66) and platform
+//   (3.69)–(3.71) forces → attractive forces (3.27)–(3.35) → Γ = Σ H_i F (3.14), (3.23) → the virtual
+//   robot Γ = I q̈ + β q̇ + κ q with joint limits (3.7) → new q.
+//
+// Everything is sized at construction (capsules, pairs, force records); step() never allocates, never
+// throws and has loops bounded by those capacities and by the map's visit bound.
+#include <array>
+#include <cstdint>
+
+#include "vf2/core/dynamics.hpp"
+#include "vf2/core/field/field_params.hpp"
+#include "vf2/core/field/occupancy_map.hpp"
+#include "vf2/core/kinematics.hpp"
+
+namespace vf2 {
+
+// Which nearest-point query the environment fields use.
+enum class NearestMethod : std::uint8_t {
+  Ours,        // exact, bounded (OccupancyMap::nearest)
+  Thesis,      // the thesis's voxel index (approximate baseline)
+  BruteForce,  // every point
+  External,    // a caller-supplied query (used by vf2bench for the kd-tree baseline)
+};
+using ExternalNearestFn = field::NearestResult (*)(const void* context, const Vec3& a, const Vec3& b, double radius);
+
+struct ControllerConfig {
+  RobotModel model = thesis_vm6083_model();
+  field::CapsuleSet capsules = field::thesis_capsules();
+  field::PlatformSpec platform = field::thesis_platform();
+  field::Vf2Params vf2{};
+  NearestMethod nearest = NearestMethod::Ours;
+  ExternalNearestFn external = nullptr;
+  const void* external_context = nullptr;
+  // Frames of the three points of the end-effector link (3.34): p_e1 = spot (13), p_e2 = nozzle exit on
+  // the stream axis (12), p_e3 = off-axis point above the bend (11). See README-field.md.
+  std::array<int, 3> af_frames{13, 12, 11};
+  JointVec q_initial = (JointVec() << 0, 0, 0, 0, 0, 0, 0.2).finished();
+};
+
+enum class TargetMode : std::uint8_t {
+  Position,             // (3.30): one point, no orientation
+  PositionOrientation,  // (3.27): point + direction n_t at the spot
+  Stream,               // (3.31)–(3.33): two points, the spot and the nozzle exit l_s behind it
+  Full,                 // (3.34)–(3.35): three points, 6-DOF
+};
+
+struct Targets {
+  TargetMode mode = TargetMode::Position;
+  Vec3 point = Vec3::Zero();             // ⁰p_t, the desired blasting spot
+  Vec3 direction = Vec3::UnitX();        // ⁰n_t, the desired stream direction (toward the surface)
+  double stream_length = 0.2;            // m, the desired q7 (Stream/Full)
+  Vec3 roll_reference = Vec3::Zero();    // Full: where the nozzle's bend should point (0 = keep current)
+};
+
+struct StepInput {
+  Targets targets{};
+  double dt = 0.001;  // s
+};
+
+enum class ForceKind : std::uint8_t { Attractive, Repulsive, Self, Platform };
+
+struct ForceRecord {
+  ForceKind kind = ForceKind::Attractive;
+  std::int8_t capsule = -1;  // capsule index (Repulsive/Self/Platform); AF point number 0-2 (Attractive)
+  std::int8_t other = -1;    // Self: the other capsule
+  std::int8_t link = 0;      // frame number whose H_i carries the force
+  Vec3 point = Vec3::Zero(); // where it acts (p_cl3, or the AF point)
+  Vec6 wrench = Vec6::Zero();  // F = [σ; f]
+  Vec3 source = Vec3::Zero();  // the obstacle point / other link point / platform point / target
+  double clearance = 0.0;      // d0 (m) for field forces; distance to target for attractive ones
+};
+
+inline constexpr int kMaxForceRecords = 3 + 2 * field::kMaxCapsules + field::kMaxSelfPairs;
+
+struct StepOutput {
+  Status status = Status::Ok;
+  JointVec q = JointVec::Zero();
+  JointVec qd = JointVec::Zero();
+  JointVec torque = JointVec::Zero();  // Γ applied this tick
+  Pose end_effector{};                  // ⁰T_13 after the step
+  Vec3 end_effector_velocity = Vec3::Zero();
+  double end_effector_speed = 0.0;
+  LimitFlags limits{};
+  std::array<ForceRecord, kMaxForceRecords> forces{};
+  int force_count = 0;
+  // Per capsule: distance from D_min to the nearest obstacle point (m), +influence when none is within
+  // the influence radius; the field depth used; the nearest obstacle point.
+  std::array<double, field::kMaxCapsules> clearance{};
+  std::array<double, field::kMaxCapsules> er{};
+  std::array<bool, field::kMaxCapsules> obstacle_found{};
+  double min_self_clearance = 0.0;      // smallest d0 between configured pairs
+  double min_platform_clearance = 0.0;  // smallest d0 to the platform
+  std::uint32_t points_visited = 0;     // by the nearest-point queries this tick
+  bool map_present = false;
+};
+
+class Controller {
+ public:
+  // Validates the configuration; throws std::invalid_argument (init time only) naming what is wrong.
+  explicit Controller(const ControllerConfig& config);
+
+  // Places the virtual robot at rest at q (clamped to the joint limits).
+  [[nodiscard]] Status reset(const JointVec& q);
+  // One tick. `map` may be null (no environment forces). On a refused input the state is held and
+  // output().status says why.
+  const StepOutput& step(const StepInput& in, const field::OccupancyMap* map);
+
+  [[nodiscard]] const StepOutput& output() const { return out_; }
+  [[nodiscard]] const VirtualRobot& robot() const { return robot_; }
+  VirtualRobot& robot() { return robot_; }
+  [[nodiscard]] const ControllerConfig& config() const { return cfg_; }
+  [[nodiscard]] const FrameSet& frames() const { return fk_; }
+  // The capsule axis endpoints at the current q (world).
+  void capsule_axis(int capsule, Vec3& a, Vec3& b) const;
+  // Points the nearest-point queries of one tick can visit at most with `map` (Ours): the map's
+  // per-query window bound times the environment capsules (README-field.md).
+  [[nodiscard]] std::size_t max_points_per_tick(const field::OccupancyMap& map) const;
+  // Largest extent (axis length + 2 × influence radius) of any capsule query: the map's
+  // max_query_extent must be at least this for the bound to hold.
+  [[nodiscard]] double max_query_extent() const;
+
+ private:
+  void add_record(const ForceRecord& r);
+  void apply(int link, const Vec3& point, const Vec6& wrench, JointVec& torque) const;
+
+  ControllerConfig cfg_;
+  VirtualRobot robot_;
+  FrameSet fk_{};
+  StepOutput out_{};
+  double stream_offset_ = 0.0;  // b offset of the prismatic frame: l_s = offset + stream length
+  std::array<double, field::kMaxCapsules> max_length_{};
+};
+
+}  // namespace vf2

@@ -1,0 +1,340 @@
+// The composed VF² tick. No allocation, no exceptions after construction.
+#include "vf2/core/controller.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "vf2/core/field/forces.hpp"
+#include "vf2/core/field/geometry.hpp"
+
+namespace vf2 {
+namespace {
+using field::CapsuleSpec;
+
+std::string capsule_name(const CapsuleSpec& c) { return std::string(c.name.data()); }
+
+Vec3 unit_or(const Vec3& v, const Vec3& fallback) {
+  const double n = v.norm();
+  return n > 1e-12 ? Vec3(v / n) : fallback;
+}
+}  // namespace
+
+Controller::Controller(const ControllerConfig& config) : cfg_(config) {
+  int offender = 0;
+  if (check_model(cfg_.model, &offender) != Status::Ok)
+    throw std::invalid_argument("controller: robot model invalid at " +
+                                (offender >= 100 ? "joint " + std::to_string(offender - 99)
+                                                 : "frame " + std::to_string(offender)));
+  const int nf = cfg_.model.frame_count;
+  const auto& cs = cfg_.capsules;
+  if (cs.count < 0 || cs.count > field::kMaxCapsules)
+    throw std::invalid_argument("controller: " + std::to_string(cs.count) + " capsules, at most " +
+                                std::to_string(field::kMaxCapsules));
+  for (int i = 0; i < cs.count; ++i) {
+    const CapsuleSpec& c = cs.capsules[static_cast<std::size_t>(i)];
+    const std::string who = "controller: capsule " + std::to_string(i) + " (" + capsule_name(c) + ")";
+    if (c.frame_a < 0 || c.frame_a > nf || c.frame_b < 0 || c.frame_b > nf || c.link < 0 || c.link > nf)
+      throw std::invalid_argument(who + ": frame or link outside 0.." + std::to_string(nf));
+    if (!(c.radius >= 0.0) || !c.local_a.allFinite() || !c.local_b.allFinite())
+      throw std::invalid_argument(who + ": radius must be ≥ 0 and offsets finite");
+    if (c.shape == field::FieldShape::Ellipsoid && !(c.k_p > 1.0))
+      throw std::invalid_argument(who + ": ellipsoid K_p must be > 1 (3.39)");
+  }
+  if (cs.pair_count < 0 || cs.pair_count > field::kMaxSelfPairs)
+    throw std::invalid_argument("controller: too many self-collision pairs");
+  for (int p = 0; p < cs.pair_count; ++p) {
+    const auto& pr = cs.pairs[static_cast<std::size_t>(p)];
+    if (pr.a >= cs.count || pr.b >= cs.count || pr.a == pr.b)
+      throw std::invalid_argument("controller: self-collision pair " + std::to_string(p) + " names capsules " +
+                                  std::to_string(pr.a) + "/" + std::to_string(pr.b) + " of " +
+                                  std::to_string(cs.count));
+  }
+  const auto& er = cfg_.vf2.er;
+  if (!(er.er_min > 0.0) || !(er.er_max >= er.er_min) || !(er.ve_max > 0.0) || !(er.er_fixed > 0.0))
+    throw std::invalid_argument("controller: Er needs 0 < er_min ≤ er_max, er_fixed > 0 and ve_max > 0");
+  if (!(cfg_.vf2.self_er > 0.0) || !(cfg_.vf2.platform_er > 0.0))
+    throw std::invalid_argument("controller: self_er and platform_er must be > 0");
+  if (!(cfg_.vf2.attractive.epsilon0 > 0.0))
+    throw std::invalid_argument("controller: epsilon0 must be > 0");
+  for (int f : cfg_.af_frames)
+    if (f < 1 || f > nf) throw std::invalid_argument("controller: af_frames entry " + std::to_string(f) + " outside 1.." + std::to_string(nf));
+  if (cfg_.nearest == NearestMethod::External && cfg_.external == nullptr)
+    throw std::invalid_argument("controller: nearest = External needs a query function");
+  const int ee = cfg_.model.end_effector_frame;
+  const FrameSpec& ee_spec = cfg_.model.frames[static_cast<std::size_t>(ee - 1)];
+  stream_offset_ = ee_spec.slot == JointSlot::B ? ee_spec.b : 0.0;
+
+  robot_.configure(cfg_.model);
+  if (robot_.reset(cfg_.q_initial) != Status::Ok) throw std::invalid_argument("controller: q_initial not finite");
+  (void)forward_kinematics(cfg_.model, robot_.state().q, fk_);
+  // Longest axis of each capsule: its length now plus the travel of any prismatic joint between its frames.
+  for (int i = 0; i < cs.count; ++i) {
+    Vec3 a, b;
+    capsule_axis(i, a, b);
+    const CapsuleSpec& c = cs.capsules[static_cast<std::size_t>(i)];
+    double len = (b - a).norm();
+    for (int j = 0; j < kJoints; ++j) {
+      const int k = cfg_.model.joint_frame[static_cast<std::size_t>(j)];
+      const auto& js = cfg_.model.joints[static_cast<std::size_t>(j)];
+      if (js.type == JointType::Prismatic && k > std::min(c.frame_a, c.frame_b) && k <= std::max(c.frame_a, c.frame_b))
+        len += js.max - js.min;
+    }
+    max_length_[static_cast<std::size_t>(i)] = len;
+  }
+  out_.q = robot_.state().q;
+  out_.end_effector = fk_[ee];
+}
+
+Status Controller::reset(const JointVec& q) {
+  const Status s = robot_.reset(q);
+  if (s != Status::Ok) return s;
+  (void)forward_kinematics(cfg_.model, robot_.state().q, fk_);
+  out_ = StepOutput{};
+  out_.q = robot_.state().q;
+  out_.end_effector = fk_[cfg_.model.end_effector_frame];
+  return Status::Ok;
+}
+
+void Controller::capsule_axis(int i, Vec3& a, Vec3& b) const {
+  const CapsuleSpec& c = cfg_.capsules.capsules[static_cast<std::size_t>(i)];
+  a = fk_[c.frame_a].apply(c.local_a);  // (3.37)
+  b = fk_[c.frame_b].apply(c.local_b);  // (3.38)
+}
+
+double Controller::max_query_extent() const {
+  double e = 0.0;
+  const double er_max = cfg_.vf2.er.mode == field::ErMode::Fixed ? cfg_.vf2.er.er_fixed : cfg_.vf2.er.er_max;
+  for (int i = 0; i < cfg_.capsules.count; ++i) {
+    const CapsuleSpec& c = cfg_.capsules.capsules[static_cast<std::size_t>(i)];
+    const double L = max_length_[static_cast<std::size_t>(i)];
+    const double reach = c.shape == field::FieldShape::Ellipsoid ? field::ellipsoid_reach(L, c.k_p, er_max)
+                                                                  : c.radius + er_max;
+    e = std::max(e, L + 2.0 * reach);
+  }
+  return e;
+}
+
+std::size_t Controller::max_points_per_tick(const field::OccupancyMap& map) const {
+  std::size_t n = 0;
+  for (int i = 0; i < cfg_.capsules.count; ++i)
+    if (cfg_.capsules.capsules[static_cast<std::size_t>(i)].environment) ++n;
+  return n * map.max_points_per_query();
+}
+
+void Controller::add_record(const ForceRecord& r) {
+  if (out_.force_count < kMaxForceRecords) out_.forces[static_cast<std::size_t>(out_.force_count++)] = r;
+}
+
+void Controller::apply(int link, const Vec3& point, const Vec6& wrench, JointVec& torque) const {
+  torque += joint_torque(cfg_.model, fk_, link, point, wrench);  // Γ += H_i(q, p_f) F, (3.14)
+}
+
+const StepOutput& Controller::step(const StepInput& in, const field::OccupancyMap* map) {
+  const Targets& t = in.targets;
+  if (!t.point.allFinite() || !t.direction.allFinite() || !std::isfinite(t.stream_length) ||
+      !t.roll_reference.allFinite() || !std::isfinite(in.dt)) {
+    out_.status = Status::NonFiniteInput;
+    return out_;
+  }
+  if (!(in.dt > 0.0)) {
+    out_.status = Status::InvalidArgument;
+    return out_;
+  }
+  const field::Vf2Params& k = cfg_.vf2;
+  const RobotModel& model = cfg_.model;
+  const int ee = model.end_effector_frame;
+  const JointState s0 = robot_.state();
+  out_.force_count = 0;
+  out_.points_visited = 0;
+  out_.map_present = map != nullptr;
+
+  // 1. FK of the virtual robot (3.4) and the end-effector speed ṗ_e = J q̇.
+  if (forward_kinematics(model, s0.q, fk_) != Status::Ok) {
+    out_.status = Status::NonFiniteState;
+    return out_;
+  }
+  const Jacobian j_ee = point_jacobian(model, fk_, ee, fk_[ee].p);
+  const Vec3 v_ee = j_ee.bottomRows<3>() * s0.qd;
+
+  // 2. Field depth Er: (3.54) or (3.57)–(3.59), floored at er_min.
+  JointVec er_joint = JointVec::Constant(k.er.er_min);
+  double er_scalar = k.er.er_fixed;
+  if (k.er.mode == field::ErMode::EndEffectorSpeed) er_scalar = field::er_from_speed(v_ee.norm(), k.er);
+  if (k.er.mode == field::ErMode::JointVelocity) er_joint = field::er_from_joint_velocity(j_ee, s0.qd, k.er);
+
+  JointVec torque = JointVec::Zero();
+  const auto& cs = cfg_.capsules;
+  std::array<Vec3, field::kMaxCapsules> axis_a{}, axis_b{};
+  for (int i = 0; i < cs.count; ++i) capsule_axis(i, axis_a[static_cast<std::size_t>(i)], axis_b[static_cast<std::size_t>(i)]);
+
+  // 3. Environment: nearest obstacle point per capsule and its repulsive force.
+  for (int i = 0; i < cs.count; ++i) {
+    const auto ii = static_cast<std::size_t>(i);
+    const CapsuleSpec& c = cs.capsules[ii];
+    double er = er_scalar;
+    if (k.er.mode == field::ErMode::JointVelocity) {
+      er = k.er.er_min;  // the largest Er of the joints that move this link
+      for (int j = 0; j < kJoints; ++j)
+        if (joint_moves_link(model, j, c.link)) er = std::max(er, er_joint[j]);
+    }
+    out_.er[ii] = er;
+    out_.clearance[ii] = er;
+    out_.obstacle_found[ii] = false;
+    if (!c.environment || map == nullptr) continue;
+    const Vec3& a = axis_a[ii];
+    const Vec3& b = axis_b[ii];
+    if (c.shape == field::FieldShape::SweptSphere) {
+      const double influence = c.radius + er;  // D_max = r_c + Er
+      field::NearestResult nr;
+      switch (cfg_.nearest) {
+        case NearestMethod::Ours: nr = map->nearest(a, b, influence); break;
+        case NearestMethod::Thesis: nr = map->nearest_thesis(a, b, influence); break;
+        case NearestMethod::BruteForce: nr = map->nearest_brute_force(a, b, influence); break;
+        case NearestMethod::External: nr = cfg_.external(cfg_.external_context, a, b, influence); break;
+      }
+      out_.points_visited += nr.visited;
+      if (!nr.found) continue;
+      const field::PointSegment ps = field::closest_point_segment(nr.point, a, b);  // p_cl3 (3.47)–(3.49)
+      const double d0 = ps.distance - c.radius;                                     // (3.51)
+      out_.clearance[ii] = d0;
+      out_.obstacle_found[ii] = true;
+      const Vec3 f = field::repulsive_force(ps.point, nr.point, d0, er, k.k_f, Vec3::UnitZ());  // (3.53)
+      if (f.squaredNorm() == 0.0) continue;
+      ForceRecord r;
+      r.kind = ForceKind::Repulsive;
+      r.capsule = static_cast<std::int8_t>(i);
+      r.link = static_cast<std::int8_t>(c.link);
+      r.point = ps.point;
+      r.wrench.tail<3>() = f;  // (3.52): no moment
+      r.source = nr.point;
+      r.clearance = d0;
+      apply(c.link, r.point, r.wrench, torque);
+      add_record(r);
+    } else {
+      const double len = (b - a).norm();
+      const double max_sum = (c.k_p + er) * len;  // d_max (3.40)
+      field::NearestResult nr = cfg_.nearest == NearestMethod::BruteForce
+                                    ? map->nearest_ellipsoid_brute_force(a, b, max_sum)
+                                    : map->nearest_ellipsoid(a, b, max_sum);  // min Cx (3.42)
+      out_.points_visited += nr.visited;
+      if (!nr.found) continue;
+      const field::EllipsoidField ef = field::ellipsoid_field(nr.point, a, b, c.k_p, er, k.k_f);
+      const double d0 = 0.5 * (nr.distance - ef.d_min);  // gap to D_min along the major axis
+      out_.clearance[ii] = d0;
+      out_.obstacle_found[ii] = true;
+      if (ef.magnitude == 0.0) continue;
+      ForceRecord r;
+      r.kind = ForceKind::Repulsive;
+      r.capsule = static_cast<std::int8_t>(i);
+      r.link = static_cast<std::int8_t>(c.link);
+      r.point = ef.p_cl3;
+      r.wrench.tail<3>() = ef.magnitude * unit_or(ef.p_cl3 - nr.point, Vec3::UnitZ());  // (3.46)
+      r.source = nr.point;
+      r.clearance = d0;
+      apply(c.link, r.point, r.wrench, torque);
+      add_record(r);
+    }
+  }
+
+  // 4. Self-collision between the configured pairs, on the distal link (3.60)–(3.66).
+  out_.min_self_clearance = std::numeric_limits<double>::infinity();
+  for (int p = 0; p < cs.pair_count; ++p) {
+    const auto& pr = cs.pairs[static_cast<std::size_t>(p)];
+    const int hi = std::max(pr.a, pr.b), lo = std::min(pr.a, pr.b);
+    const auto ih = static_cast<std::size_t>(hi), il = static_cast<std::size_t>(lo);
+    const field::SegmentSegment ss = field::closest_segment_segment(axis_a[ih], axis_b[ih], axis_a[il], axis_b[il]);
+    const double d0 = ss.distance - cs.capsules[ih].radius - cs.capsules[il].radius;  // (3.63)
+    out_.min_self_clearance = std::min(out_.min_self_clearance, d0);
+    if (d0 >= k.self_er) continue;
+    const Vec3 dir = unit_or(ss.point1 - ss.point2, Vec3::UnitZ());
+    ForceRecord r;
+    r.kind = ForceKind::Self;
+    r.capsule = static_cast<std::int8_t>(hi);
+    r.other = static_cast<std::int8_t>(lo);
+    r.link = static_cast<std::int8_t>(cs.capsules[ih].link);
+    r.point = ss.point1;
+    r.wrench.tail<3>() = field::repulsive_magnitude(d0, k.self_er, k.k_f_self) * dir;  // (3.66)
+    r.source = ss.point2;
+    r.clearance = d0;
+    apply(r.link, r.point, r.wrench, torque);
+    add_record(r);
+  }
+
+  // 5. Platform (3.67)–(3.71).
+  out_.min_platform_clearance = std::numeric_limits<double>::infinity();
+  if (cfg_.platform.enabled) {
+    for (int i = 0; i < cs.count; ++i) {
+      const auto ii = static_cast<std::size_t>(i);
+      const CapsuleSpec& c = cs.capsules[ii];
+      if (!c.platform) continue;
+      const field::SegmentBox sb = field::closest_segment_box(axis_a[ii], axis_b[ii], cfg_.platform.box);
+      const double d0 = sb.distance - c.radius - cfg_.platform.radius;  // (3.69)
+      out_.min_platform_clearance = std::min(out_.min_platform_clearance, d0);
+      if (d0 >= k.platform_er) continue;
+      ForceRecord r;
+      r.kind = ForceKind::Platform;
+      r.capsule = static_cast<std::int8_t>(i);
+      r.link = static_cast<std::int8_t>(c.link);
+      r.point = sb.segment_point;
+      r.wrench.tail<3>() = field::repulsive_magnitude(d0, k.platform_er, k.k_f_platform) *
+                           unit_or(sb.segment_point - sb.box_point, cfg_.platform.box.axes.col(2));  // (3.71)
+      r.source = sb.box_point;
+      r.clearance = d0;
+      apply(r.link, r.point, r.wrench, torque);
+      add_record(r);
+    }
+  }
+
+  // 6. Attractive forces (3.27)–(3.35), each at its own point through its own H_i.
+  {
+    const auto& af = cfg_.af_frames;
+    const Vec3 n_e = end_effector_direction(model, fk_);  // (3.26)
+    const Vec3 n_t = unit_or(t.direction, n_e);
+    const Vec3 p_e1 = fk_[af[0]].p;
+    std::array<Vec3, 3> pe{p_e1, fk_[af[1]].p, fk_[af[2]].p};
+    std::array<Vec3, 3> pt{t.point, Vec3::Zero(), Vec3::Zero()};
+    int n_points = 1;
+    bool orientation = t.mode == TargetMode::PositionOrientation;
+    if (t.mode == TargetMode::Stream || t.mode == TargetMode::Full) {
+      const double l_s = stream_offset_ + t.stream_length;  // nozzle exit to spot
+      pt[1] = field::stream_target(t.point, n_t, l_s);      // (3.33)
+      n_points = 2;
+    }
+    if (t.mode == TargetMode::Full) {
+      pt[2] = field::roll_target(pt[1], n_t, pe[1], pe[2], unit_or(pe[0] - pe[1], n_e), t.roll_reference);  // (3.35)
+      n_points = 3;
+    }
+    for (int n = 0; n < n_points; ++n) {
+      const auto nn = static_cast<std::size_t>(n);
+      ForceRecord r;
+      r.kind = ForceKind::Attractive;
+      r.capsule = static_cast<std::int8_t>(n);
+      r.link = static_cast<std::int8_t>(af[nn]);
+      r.point = pe[nn];
+      r.wrench = field::attractive_wrench(pe[nn], pt[nn], n_e, n_t, orientation && n == 0, k.attractive);
+      r.source = pt[nn];
+      r.clearance = (pt[nn] - pe[nn]).norm();
+      apply(r.link, r.point, r.wrench, torque);
+      add_record(r);
+    }
+  }
+
+  // 7. The virtual robot (3.7), (3.23) with limits.
+  out_.torque = torque;
+  const Status ds = robot_.step(torque, in.dt);
+  out_.status = ds;
+  out_.limits = robot_.last_limits();
+  out_.q = robot_.state().q;
+  out_.qd = robot_.state().qd;
+  if (forward_kinematics(model, out_.q, fk_) == Status::Ok) {
+    out_.end_effector = fk_[ee];
+    out_.end_effector_velocity = point_jacobian(model, fk_, ee, fk_[ee].p).bottomRows<3>() * out_.qd;
+    out_.end_effector_speed = out_.end_effector_velocity.norm();
+  }
+  return out_;
+}
+
+}  // namespace vf2

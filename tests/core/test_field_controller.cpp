@@ -1,0 +1,254 @@
+// The composed VF² tick: Γ = Σ H_i F bookkeeping, every target mode, limits, determinism, exactness of
+// the environment forces (ours ≡ brute force bit for bit), bad input.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+#include "vf2/core/controller.hpp"
+#include "vf2/core/scene/bridge_scene.hpp"
+
+using namespace vf2;
+using vf2::field::MapConfig;
+using vf2::field::OccupancyMap;
+
+namespace {
+MapConfig scene_map_config(std::size_t n) {
+  MapConfig c;
+  c.bounds_min = Vec3(-2.5, -2.5, -1.0);
+  c.bounds_max = Vec3(2.5, 2.5, 2.5);
+  c.max_points = n;
+  return c;
+}
+double run_to(Controller& c, const Targets& t, int ticks, const OccupancyMap* map = nullptr) {
+  StepInput in;
+  in.targets = t;
+  for (int i = 0; i < ticks; ++i) c.step(in, map);
+  return (c.output().end_effector.p - t.point).norm();
+}
+}  // namespace
+
+TEST_CASE("controller: the initial pose has no self or platform contact") {
+  Controller c(ControllerConfig{});
+  StepInput in;
+  in.targets.point = c.output().end_effector.p;
+  const auto& o = c.step(in, nullptr);
+  CHECK(o.min_self_clearance > c.config().vf2.self_er);
+  CHECK(o.min_platform_clearance > c.config().vf2.platform_er);
+  for (int i = 0; i < o.force_count; ++i) CHECK(o.forces[static_cast<std::size_t>(i)].kind == ForceKind::Attractive);
+}
+
+TEST_CASE("controller: Γ equals the sum of H_i F over every recorded force (3.14), (3.23)") {
+  const auto cloud = scene::default_bridge_cloud(20'000, 4);
+  OccupancyMap map(scene_map_config(20'000));
+  REQUIRE(map.load(cloud).status == Status::Ok);
+  ControllerConfig cfg;
+  cfg.vf2.er.mode = field::ErMode::Fixed;
+  cfg.vf2.er.er_fixed = 0.25;
+  Controller c(cfg);
+  StepInput in;
+  in.targets.point = Vec3(1.0, 0.0, 1.1);
+  in.targets.mode = TargetMode::Full;
+  in.targets.direction = Vec3::UnitX();
+  int with_repulsion = 0;
+  for (int k = 0; k < 400; ++k) {
+    const FrameSet before = [&] {
+      FrameSet f;
+      (void)forward_kinematics(cfg.model, c.robot().state().q, f);
+      return f;
+    }();
+    const auto& o = c.step(in, &map);
+    JointVec sum = JointVec::Zero();
+    bool rep = false;
+    for (int i = 0; i < o.force_count; ++i) {
+      const ForceRecord& r = o.forces[static_cast<std::size_t>(i)];
+      sum += force_map(cfg.model, before, r.link, r.point) * r.wrench;
+      if (r.kind == ForceKind::Repulsive) {
+        rep = true;
+        // (3.53): along p_cl3 − p_obs, magnitude from the sigmoid.
+        const Vec3 dir = (r.point - r.source).normalized();
+        CHECK(r.wrench.tail<3>().normalized().dot(dir) == Approx(1.0));
+        CHECK(r.wrench.tail<3>().norm() == Approx(field::repulsive_magnitude(r.clearance, 0.25, cfg.vf2.k_f)));
+        CHECK(r.wrench.head<3>().norm() == 0.0);
+      }
+    }
+    if (rep) ++with_repulsion;
+    REQUIRE((sum - o.torque).norm() <= 1e-9 * (1.0 + o.torque.norm()));
+  }
+  CHECK(with_repulsion > 0);  // the scene is close enough to produce repulsion: not vacuous
+}
+
+TEST_CASE("controller: ours and brute force give bit-identical trajectories in the bridge scene") {
+  const auto cloud = scene::default_bridge_cloud(30'000, 8);
+  OccupancyMap map(scene_map_config(30'000));
+  REQUIRE(map.load(cloud).status == Status::Ok);
+  ControllerConfig a, b;
+  b.nearest = NearestMethod::BruteForce;
+  Controller ca(a), cb(b);
+  StepInput in;
+  in.targets.point = Vec3(1.05, 0.2, 1.2);  // on the I-beam web
+  in.targets.mode = TargetMode::PositionOrientation;
+  in.targets.direction = Vec3::UnitX();
+  int found = 0;
+  for (int k = 0; k < 600; ++k) {
+    const auto& oa = ca.step(in, &map);
+    const auto& ob = cb.step(in, &map);
+    REQUIRE(std::memcmp(oa.q.data(), ob.q.data(), sizeof(double) * kJoints) == 0);
+    for (int i = 0; i < a.capsules.count; ++i) {
+      REQUIRE(oa.obstacle_found[static_cast<std::size_t>(i)] == ob.obstacle_found[static_cast<std::size_t>(i)]);
+      if (oa.obstacle_found[static_cast<std::size_t>(i)]) ++found;
+    }
+  }
+  CHECK(found > 100);
+}
+
+TEST_CASE("controller: a tick is deterministic (bit-identical over 3000 ticks of two instances)") {
+  const auto cloud = scene::default_bridge_cloud(20'000, 2);
+  OccupancyMap map(scene_map_config(20'000));
+  REQUIRE(map.load(cloud).status == Status::Ok);
+  ControllerConfig cfg;
+  cfg.vf2.er.mode = field::ErMode::JointVelocity;
+  Controller c1(cfg), c2(cfg);
+  StepInput in;
+  in.targets.mode = TargetMode::Stream;
+  in.targets.direction = Vec3(1, 0, 0.2).normalized();
+  for (int k = 0; k < 3000; ++k) {
+    in.targets.point = Vec3(1.0, 0.3 * std::sin(k * 0.002), 1.1 + 0.1 * std::cos(k * 0.003));
+    const auto& o1 = c1.step(in, &map);
+    const auto& o2 = c2.step(in, &map);
+    REQUIRE(std::memcmp(o1.q.data(), o2.q.data(), sizeof(double) * kJoints) == 0);
+    REQUIRE(std::memcmp(o1.qd.data(), o2.qd.data(), sizeof(double) * kJoints) == 0);
+    REQUIRE(std::memcmp(o1.torque.data(), o2.torque.data(), sizeof(double) * kJoints) == 0);
+    REQUIRE(o1.force_count == o2.force_count);
+  }
+}
+
+TEST_CASE("controller: every target mode converges in free space") {
+  const Vec3 dir = Vec3(1, 0.3, 0.5).normalized();
+  SECTION("one point (3.30)") {
+    Controller c(ControllerConfig{});
+    Targets t;
+    t.point = c.output().end_effector.p + Vec3(0.05, 0.1, 0.1);
+    CHECK(run_to(c, t, 6000) < 0.005);
+  }
+  SECTION("point + orientation (3.27)") {
+    Controller c(ControllerConfig{});
+    Targets t;
+    t.mode = TargetMode::PositionOrientation;
+    t.point = c.output().end_effector.p + Vec3(0.05, 0.1, 0.1);
+    t.direction = dir;
+    const double start = std::acos(c.output().end_effector.R.col(2).dot(dir));
+    CHECK(run_to(c, t, 6000) < 0.01);
+    const double end = std::acos(c.output().end_effector.R.col(2).dot(dir));
+    CHECK(end < 0.5 * start);
+  }
+  SECTION("two points set the stream length (3.31)–(3.33)") {
+    Controller c(ControllerConfig{});
+    Targets t;
+    t.mode = TargetMode::Stream;
+    t.point = c.output().end_effector.p + Vec3(0.05, 0.1, 0.1);
+    t.direction = dir;
+    t.stream_length = 0.3;
+    CHECK(run_to(c, t, 6000) < 0.01);
+    CHECK(c.output().q[6] == Approx(0.3).margin(0.015));  // from 0.2 m to the asked 0.3 m
+  }
+  SECTION("three points (3.34) with (3.35)") {
+    Controller c(ControllerConfig{});
+    Targets t;
+    t.mode = TargetMode::Full;
+    t.point = c.output().end_effector.p + Vec3(0.05, 0.1, 0.1);
+    t.direction = dir;
+    t.stream_length = 0.3;
+    const double err = run_to(c, t, 8000);
+    CHECK(err < 0.03);
+    const auto& o = c.output();
+    REQUIRE(o.force_count >= 3);
+    // (3.35): ‖p_t2 − p_t3‖ = ‖p_e2 − p_e3‖ for the targets the controller used.
+    const auto& f2 = o.forces[1];
+    const auto& f3 = o.forces[2];
+    REQUIRE(f2.kind == ForceKind::Attractive);
+    REQUIRE(f3.kind == ForceKind::Attractive);
+    // The records hold the pre-step points; compare with the same tick's geometry.
+    CHECK((f2.source - f3.source).norm() == Approx((f2.point - f3.point).norm()).epsilon(1e-12));
+  }
+}
+
+TEST_CASE("controller: bad input is refused and the state held") {
+  Controller c(ControllerConfig{});
+  const JointVec q0 = c.robot().state().q;
+  StepInput in;
+  in.targets.point = Vec3(std::nan(""), 0, 0);
+  CHECK(c.step(in, nullptr).status == Status::NonFiniteInput);
+  CHECK(c.robot().state().q == q0);
+  in.targets.point = Vec3(1, 0, 1);
+  in.dt = 0.0;
+  CHECK(c.step(in, nullptr).status == Status::InvalidArgument);
+  in.dt = -1.0;
+  CHECK(c.step(in, nullptr).status == Status::InvalidArgument);
+  CHECK(c.robot().state().q == q0);
+  in.dt = 0.001;
+  CHECK(c.step(in, nullptr).status == Status::Ok);
+}
+
+TEST_CASE("controller: invalid configuration is refused at init with the culprit named") {
+  ControllerConfig cfg;
+  cfg.capsules.capsules[2].frame_b = 40;
+  CHECK_THROWS_WITH(Controller(cfg), Catch::Contains("capsule 2 (elbow)"));
+  cfg = ControllerConfig{};
+  cfg.vf2.er.er_min = 0.0;
+  CHECK_THROWS_WITH(Controller(cfg), Catch::Contains("er_min"));
+  cfg = ControllerConfig{};
+  cfg.capsules.pairs[0] = field::SelfPair{3, 3};
+  CHECK_THROWS_WITH(Controller(cfg), Catch::Contains("pair 0"));
+  cfg = ControllerConfig{};
+  cfg.capsules.capsules[1].shape = field::FieldShape::Ellipsoid;
+  cfg.capsules.capsules[1].k_p = 0.9;
+  CHECK_THROWS_WITH(Controller(cfg), Catch::Contains("K_p"));
+}
+
+TEST_CASE("controller: self-collision and platform fields push the links apart") {
+  // Fold the elbow hard toward the upper arm (J3 at its lower limit) and pull the spot down onto the
+  // platform: the fields must keep D_min from being crossed and produce the forces.
+  ControllerConfig cfg;
+  Controller c(cfg);
+  Targets t;
+  t.point = Vec3(0.3, 0.0, -0.3);  // inside the platform
+  StepInput in;
+  in.targets = t;
+  double min_pf = 1e9;
+  int platform_forces = 0;
+  for (int k = 0; k < 6000; ++k) {
+    const auto& o = c.step(in, nullptr);
+    min_pf = std::min(min_pf, o.min_platform_clearance);
+    for (int i = 0; i < o.force_count; ++i)
+      if (o.forces[static_cast<std::size_t>(i)].kind == ForceKind::Platform) ++platform_forces;
+  }
+  CHECK(platform_forces > 0);
+  CHECK(min_pf > 0.0);  // never inside D_min of the platform
+}
+
+TEST_CASE("controller: ellipsoid bounding per link is selectable and repels") {
+  const auto cloud = scene::default_bridge_cloud(20'000, 4);
+  OccupancyMap map(scene_map_config(20'000));
+  REQUIRE(map.load(cloud).status == Status::Ok);
+  ControllerConfig cfg;
+  for (int i = 0; i < cfg.capsules.count; ++i) {
+    cfg.capsules.capsules[static_cast<std::size_t>(i)].shape = field::FieldShape::Ellipsoid;
+    cfg.capsules.capsules[static_cast<std::size_t>(i)].k_p = 1.3;
+  }
+  ControllerConfig ref = cfg;
+  ref.nearest = NearestMethod::BruteForce;
+  Controller c(cfg), r(ref);
+  StepInput in;
+  in.targets.point = Vec3(1.2, 0.0, 1.2);  // behind the web: the field must hold the spot off it
+  int rep = 0;
+  for (int k = 0; k < 800; ++k) {
+    const auto& o = c.step(in, &map);
+    const auto& orf = r.step(in, &map);
+    REQUIRE(std::memcmp(o.q.data(), orf.q.data(), sizeof(double) * kJoints) == 0);
+    for (int i = 0; i < o.force_count; ++i)
+      if (o.forces[static_cast<std::size_t>(i)].kind == ForceKind::Repulsive) ++rep;
+  }
+  CHECK(rep > 0);
+}

@@ -1,0 +1,3 @@
+# Zero allocations after init: counts every operator new across ≥ 10,000 controller ticks. Its own
+# executable because it replaces the global operator new.
+vf2_add_catch_test(NAME vf2_core_field_alloc_tests SOURCES test_field_alloc.cpp LIBS vf2::core)
