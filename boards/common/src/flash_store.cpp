@@ -132,7 +132,11 @@ std::optional<ActiveRecord> FlashStore::read_record(bool& present, std::string& 
     if (!bytes) return std::nullopt;
     present = true;
     return decode_record(*bytes, record_path());
-  } catch (const std::exception& e) {
+  } catch (const BundleError& e) {
+    present = true;
+    error = e.what();
+    return std::nullopt;
+  } catch (const FileSystemError& e) {
     present = true;
     error = e.what();
     return std::nullopt;

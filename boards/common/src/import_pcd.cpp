@@ -182,7 +182,7 @@ class PcdReader {
       ++n;
     }
     if (n != h_.points)
-      line_error(h_.data_line + lines.line(), "the data ends after " + std::to_string(n) + " of " + std::to_string(h_.points) +
+      line_error(h_.data_line + lines.line() + 1, "the data ends after " + std::to_string(n) + " of " + std::to_string(h_.points) +
                                                   " points (truncated?)");
   }
 

@@ -148,7 +148,7 @@ class PlyReader {
         do {
           raw = lines.next();
         } while (raw && detail::trim(*raw).empty());
-        const std::size_t ln = header_end_line_ + lines.line();
+        const std::size_t ln = header_end_line_ + lines.line() + (raw ? 0 : 1);
         if (!raw)
           line_error(ln, "the data ends after " + std::to_string(item) + " of " + std::to_string(el.count) + " " + el.name +
                              " lines (truncated?)");
