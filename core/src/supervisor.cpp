@@ -38,6 +38,7 @@ const char* to_string(SafetyReason r) {
     case SafetyReason::AtRest: return "at rest";
     case SafetyReason::StopTimeout: return "stop timeout";
     case SafetyReason::Reset: return "reset";
+    case SafetyReason::StopRequest: return "stop requested";
   }
   return "?";
 }
@@ -76,6 +77,9 @@ SupervisorOutputs Supervisor::step(const SupervisorInputs& in, double dt) {
     const SafetyReason why = in.estop_ok ? SafetyReason::HeartbeatLost : SafetyReason::EStop;
     stop_target_ = SafetyState::EStopLatched;
     go(moving_or_powered(s) ? SafetyState::Stopping : SafetyState::EStopLatched, why);
+  } else if (s != SafetyState::Boot && !latched && s != SafetyState::Stopping && in.request_stop) {
+    stop_target_ = SafetyState::EStopLatched;
+    go(moving_or_powered(s) ? SafetyState::Stopping : SafetyState::EStopLatched, SafetyReason::StopRequest);
   } else if (s != SafetyState::Boot && !latched && s != SafetyState::Stopping && in.overrun_budget_exceeded) {
     stop_target_ = SafetyState::Fault;
     go(moving_or_powered(s) ? SafetyState::Stopping : SafetyState::Fault, SafetyReason::OverrunBudget);

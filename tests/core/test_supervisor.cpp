@@ -121,6 +121,8 @@ TEST_CASE("Every transition of the supervisor, table-driven", "[supervisor][tabl
       {S::Teleop, "e-stop", [](auto& i) { i.estop_ok = false; }, S::Stopping, R::EStop},
       {S::Teleop, "heartbeat lost", [](auto& i) { i.heartbeat_ok = false; }, S::Stopping, R::HeartbeatLost},
       {S::Teleop, "overrun budget", [](auto& i) { i.overrun_budget_exceeded = true; }, S::Stopping, R::OverrunBudget},
+      {S::Teleop, "stop request → category 1 stop", [](auto& i) { i.request_stop = true; }, S::Stopping, R::StopRequest},
+      {S::Homing, "stop request latches", [](auto& i) { i.request_stop = true; }, S::EStopLatched, R::StopRequest},
       {S::Teleop, "robot error code", [](auto& i) { i.robot_error = 0x84204051u; }, S::Fault, R::RobotError},
       {S::Teleop, "robot link lost", [](auto& i) { i.robot_link_ok = false; }, S::Fault, R::RobotLinkLost},
       {S::Teleop, "config invalid", [](auto& i) { i.config_valid = false; }, S::Fault, R::ConfigInvalid},

@@ -3,7 +3,7 @@
 //
 //   Boot ─config valid→ Configured ─device present→ Homing ─homed→ Ready ─enable+request→ Teleop | PathFollow
 //   Teleop/PathFollow ─dead-man released, pause, stale command, haptic loss→ Hold (category 2: powered, at rest)
-//   any ─e-stop, heartbeat loss, overrun budget→ Stopping (category 1: decelerate to rest, then drop drive
+//   any ─e-stop, heartbeat loss, overrun budget, stop request→ Stopping (category 1: decelerate to rest, then drop drive
 //        enable) → EStopLatched (e-stop / heartbeat) or Fault (overruns)
 //   any ─robot error, robot-link loss, invalid configuration→ Fault (drive enable off at once)
 //   EStopLatched ─e-stop released AND reset→ Configured … ; Fault ─cause cleared AND reset→ Configured …
@@ -47,6 +47,7 @@ enum class SafetyReason : std::uint8_t {
   AtRest,
   StopTimeout,
   Reset,
+  StopRequest,
 };
 [[nodiscard]] const char* to_string(SafetyReason r);
 
@@ -68,6 +69,7 @@ struct SupervisorInputs {
   bool request_pause = false;
   bool request_resume = false;
   bool request_reset = false;
+  bool request_stop = false;   // an orderly category 1 stop (SIGTERM, the operator's stop button)
 };
 
 // What this tick may do. Every field defaults to the safe value.
