@@ -63,14 +63,14 @@ LinkStatus FtdiMemoryLink::usable() {
   return LinkStatus::Ok;
 }
 
-IoResult FtdiMemoryLink::read(std::span<std::uint8_t> out) {
+FtdiIoResult FtdiMemoryLink::read(std::span<std::uint8_t> out) {
   if (const LinkStatus s = usable(); s != LinkStatus::Ok) return {s, 0};
   std::size_t n = 0;
   while (n < out.size() && wire_.to_host_.pop(out[n])) ++n;
   return {LinkStatus::Ok, n};
 }
 
-IoResult FtdiMemoryLink::write(std::span<const std::uint8_t> data) {
+FtdiIoResult FtdiMemoryLink::write(std::span<const std::uint8_t> data) {
   if (const LinkStatus s = usable(); s != LinkStatus::Ok) return {s, 0};
   std::size_t n = 0;
   for (const std::uint8_t b : data) {

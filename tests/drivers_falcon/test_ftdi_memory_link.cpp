@@ -29,7 +29,7 @@ TEST_CASE("FtdiMemoryLink carries bytes both ways, never blocking", "[falcon][li
   REQUIRE_FALSE(wire.device_read(u));
   const std::array<std::uint8_t, 2> back{9, 8};
   REQUIRE(wire.device_write(back) == 2);
-  const IoResult r = link.read(buf);
+  const FtdiIoResult r = link.read(buf);
   REQUIRE(r.bytes == 2);
   REQUIRE(buf[0] == 9);
   REQUIRE(buf[1] == 8);
@@ -75,7 +75,7 @@ TEST_CASE("FtdiMemoryLink: a full wire accepts part of a write", "[falcon][link]
   FtdiMemoryLink link(wire);
   REQUIRE(link.open() == LinkStatus::Ok);
   const std::array<std::uint8_t, 6> data{1, 2, 3, 4, 5, 6};
-  const IoResult r = link.write(data);
+  const FtdiIoResult r = link.write(data);
   REQUIRE(r.status == LinkStatus::Ok);
   REQUIRE(r.bytes == 4);
 }

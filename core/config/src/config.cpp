@@ -13,6 +13,19 @@ void read_sections(const toml::table* root, const std::string& file, Diagnostics
   top.set_value_sink(values);
   Section robot = top.sub({"robot", "", "the extended manipulator model (Table 3.1, (3.1)-(3.10))"});
   out.robot = read_robot(robot);  // calls robot.finish()
+  {
+    Section s = top.sub({"falcon", "", "the Novint Falcon haptic device (drivers/falcon)"});
+    out.falcon = read_falcon(s);  // finishes its section
+  }
+  {
+    Section s = top.sub({"robot_link", "", "the DENSO RS-232 link, vf2 line protocol v1 (drivers/denso)"});
+    out.robot_link = read_robot_link(s);  // finishes its section
+  }
+  {
+    Section s = top.sub({"safety_io", "", "the CANopen safety I/O node: e-stop chain, enable, relays (drivers/estop_can)"});
+    out.safety_io = read_safety_io(s);
+    s.finish();
+  }
   top.finish();
 }
 

@@ -181,7 +181,7 @@ void FalconDevice::on_packet(const fp::DevicePacket& p, Nanoseconds now) {
 HapticResult FalconDevice::drain(Nanoseconds now, bool& fresh) {
   std::array<std::uint8_t, 256> buf{};
   for (int guard = 0; guard < 16; ++guard) {  // at most 4 KiB per tick: bounded
-    const hal::IoResult r = link_.read(buf);
+    const hal::FtdiIoResult r = link_.read(buf);
     if (r.status != LinkStatus::Ok) {
       return enter_fault(r.status == LinkStatus::Disconnected ? HapticResult::DeviceLost : HapticResult::IoError,
                          std::string("Falcon: USB read failed: ") + link_.last_error(), now);
@@ -250,7 +250,7 @@ fp::HostPacket FalconDevice::idle_packet() const {
 
 HapticResult FalconDevice::send(const fp::HostPacket& p) {
   const fp::PacketBytes bytes = fp::encode(p);
-  const hal::IoResult r = link_.write(bytes);
+  const hal::FtdiIoResult r = link_.write(bytes);
   if (r.status != LinkStatus::Ok) {
     state_ = HapticState::Fault;
     error_ = std::string("Falcon: USB write failed: ") + link_.last_error();

@@ -64,7 +64,7 @@ bool FirmwareLoader::set_runtime_mode() {
 bool FirmwareLoader::send_probe_packet(Nanoseconds now) {
   fp::HostPacket zero;  // no force, no homing, LEDs off
   const fp::PacketBytes bytes = fp::encode(zero);
-  const hal::IoResult r = link_.write(bytes);
+  const hal::FtdiIoResult r = link_.write(bytes);
   if (!ok(r.status, "probe write")) return false;
   next_probe_ = now + kProbeResendNs;
   return true;
@@ -87,7 +87,7 @@ LoaderOutcome FirmwareLoader::step(Nanoseconds now) {
 LoaderOutcome FirmwareLoader::step_probe(Nanoseconds now) {
   std::array<std::uint8_t, 64> buf{};
   for (int guard = 0; guard < 64; ++guard) {  // bounded drain
-    const hal::IoResult r = link_.read(buf);
+    const hal::FtdiIoResult r = link_.read(buf);
     if (!ok(r.status, "probe read")) return LoaderOutcome::Failed;
     if (r.bytes == 0) break;
     for (std::size_t i = 0; i < r.bytes; ++i) {
@@ -135,7 +135,7 @@ void FirmwareLoader::send_handshake(Nanoseconds now) {
   ++handshake_try_;
   ++handshake_tries_total_;
   rx_.clear();
-  const hal::IoResult r = link_.write(fp::boot::kHandshakeRequest);
+  const hal::FtdiIoResult r = link_.write(fp::boot::kHandshakeRequest);
   if (!ok(r.status, "handshake write")) return;
   stage_ = Stage::Handshake;
   deadline_ = now + seconds_to_ns(io_.handshake_timeout_s);
@@ -145,7 +145,7 @@ bool FirmwareLoader::read_into(std::vector<std::uint8_t>& rx, std::size_t want) 
   std::array<std::uint8_t, 64> buf{};
   while (rx.size() < want) {
     const std::size_t room = std::min(buf.size(), want - rx.size());
-    const hal::IoResult r = link_.read(std::span<std::uint8_t>(buf.data(), room));
+    const hal::FtdiIoResult r = link_.read(std::span<std::uint8_t>(buf.data(), room));
     if (!ok(r.status, "read")) return false;
     if (r.bytes == 0) break;
     rx.insert(rx.end(), buf.begin(), buf.begin() + static_cast<std::ptrdiff_t>(r.bytes));
@@ -212,7 +212,7 @@ void FirmwareLoader::send_next_chunk(Nanoseconds now) {
 LoaderOutcome FirmwareLoader::step_upload(Nanoseconds now) {
   // Push what the link accepts of the chunk in flight.
   if (chunk_sent_ < chunk_end_) {
-    const hal::IoResult w =
+    const hal::FtdiIoResult w =
         link_.write(std::span<const std::uint8_t>(image_.data() + chunk_sent_, chunk_end_ - chunk_sent_));
     if (!ok(w.status, "firmware write")) return LoaderOutcome::Failed;
     chunk_sent_ += w.bytes;

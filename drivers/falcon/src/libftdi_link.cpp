@@ -8,7 +8,7 @@
 
 namespace vf2::drivers::falcon {
 
-using hal::IoResult;
+using hal::FtdiIoResult;
 using hal::LinkStatus;
 
 namespace {
@@ -66,7 +66,7 @@ LinkStatus LibFtdiLink::check(int rc, const char* what) {
   return LinkStatus::IoError;
 }
 
-IoResult LibFtdiLink::read(std::span<std::uint8_t> out) {
+FtdiIoResult LibFtdiLink::read(std::span<std::uint8_t> out) {
   if (ctx_ == nullptr) return {LinkStatus::NotOpen, 0};
   const auto size = static_cast<int>(std::min<std::size_t>(out.size(), std::numeric_limits<int>::max()));
   const int rc = ftdi_read_data(ctx_, out.data(), size);
@@ -75,7 +75,7 @@ IoResult LibFtdiLink::read(std::span<std::uint8_t> out) {
   return {LinkStatus::Ok, static_cast<std::size_t>(rc)};
 }
 
-IoResult LibFtdiLink::write(std::span<const std::uint8_t> data) {
+FtdiIoResult LibFtdiLink::write(std::span<const std::uint8_t> data) {
   if (ctx_ == nullptr) return {LinkStatus::NotOpen, 0};
   const auto size = static_cast<int>(std::min<std::size_t>(data.size(), std::numeric_limits<int>::max()));
   const int rc = ftdi_write_data(ctx_, data.data(), size);

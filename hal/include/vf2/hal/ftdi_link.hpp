@@ -20,7 +20,7 @@ enum class LinkStatus : std::uint8_t {
 };
 [[nodiscard]] const char* to_string(LinkStatus s);
 
-struct IoResult {
+struct FtdiIoResult {
   LinkStatus status = LinkStatus::Ok;
   std::size_t bytes = 0;  // bytes read or accepted for sending
 };
@@ -40,9 +40,9 @@ class FtdiLink {
   virtual void close() = 0;
   [[nodiscard]] virtual bool is_open() const = 0;
   // Copies at most out.size() received bytes; never waits for more (0 bytes = nothing yet).
-  virtual IoResult read(std::span<std::uint8_t> out) = 0;
+  virtual FtdiIoResult read(std::span<std::uint8_t> out) = 0;
   // Queues bytes for sending; may accept fewer than given (result.bytes) when the buffer is full.
-  virtual IoResult write(std::span<const std::uint8_t> data) = 0;
+  virtual FtdiIoResult write(std::span<const std::uint8_t> data) = 0;
   virtual LinkStatus set_baud_rate(std::uint32_t baud) = 0;
   virtual LinkStatus set_baud_divisor(std::uint16_t divisor) = 0;  // raw FTDI divisor (SIO_SET_BAUDRATE)
   virtual LinkStatus set_line_8n1() = 0;
@@ -137,8 +137,8 @@ class FtdiMemoryLink final : public FtdiLink {
   LinkStatus open() override;
   void close() override { open_ = false; }
   [[nodiscard]] bool is_open() const override { return open_; }
-  IoResult read(std::span<std::uint8_t> out) override;
-  IoResult write(std::span<const std::uint8_t> data) override;
+  FtdiIoResult read(std::span<std::uint8_t> out) override;
+  FtdiIoResult write(std::span<const std::uint8_t> data) override;
   LinkStatus set_baud_rate(std::uint32_t baud) override;
   LinkStatus set_baud_divisor(std::uint16_t divisor) override;
   LinkStatus set_line_8n1() override;

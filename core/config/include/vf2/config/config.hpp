@@ -3,13 +3,19 @@
 #include <string>
 #include <string_view>
 
+#include "vf2/config/falcon_config.hpp"
 #include "vf2/config/reader.hpp"
+#include "vf2/config/robot_link_config.hpp"
+#include "vf2/config/safety_io_config.hpp"
 #include "vf2/core/robot_model.hpp"
 
 namespace vf2::config {
 
 struct Config {
   RobotModel robot;
+  FalconConfig falcon;
+  RobotLinkConfig robot_link;
+  SafetyIoConfig safety_io;
 };
 
 struct LoadResult {

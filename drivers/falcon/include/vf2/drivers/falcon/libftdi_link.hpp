@@ -31,8 +31,8 @@ class LibFtdiLink final : public hal::FtdiLink {
   hal::LinkStatus open() override;
   void close() override;
   [[nodiscard]] bool is_open() const override { return ctx_ != nullptr; }
-  hal::IoResult read(std::span<std::uint8_t> out) override;
-  hal::IoResult write(std::span<const std::uint8_t> data) override;
+  hal::FtdiIoResult read(std::span<std::uint8_t> out) override;
+  hal::FtdiIoResult write(std::span<const std::uint8_t> data) override;
   hal::LinkStatus set_baud_rate(std::uint32_t baud) override;
   hal::LinkStatus set_baud_divisor(std::uint16_t divisor) override;
   hal::LinkStatus set_line_8n1() override;

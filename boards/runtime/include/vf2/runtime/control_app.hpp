@@ -1,0 +1,128 @@
+#pragma once
+// The control task: one tick of the whole controller (DESIGN.md §3), over hal/ interfaces so the same
+// code runs on the bridge PC (real drivers, real-time runner) and on the sim board (mocks, lockstep).
+//
+//   safety poll → haptic read → robot-link poll → supervisor (gates) → haptic loop (mapping, springs,
+//   HFSC, limits) or PathFollow → Controller::step (VF², FC, dynamics) → robot command → haptic write
+//   → safety outputs → telemetry.
+//
+// Every driver call is non-blocking, so one real-time thread polls all three devices; separate device
+// threads would add hand-offs without lowering latency on this 2-core PC (see boards/README.md).
+// Operator requests (reset, teleop, path, pause, resume) arrive from other threads through atomics.
+#include <atomic>
+#include <cstdint>
+
+#include "vf2/core/controller.hpp"
+#include "vf2/core/field/map_exchange.hpp"
+#include "vf2/core/haptic/haptic_loop.hpp"
+#include "vf2/core/path.hpp"
+#include "vf2/core/supervisor.hpp"
+#include "vf2/hal/haptic_device.hpp"
+#include "vf2/hal/robot_link.hpp"
+#include "vf2/hal/safety_io.hpp"
+#include "vf2/rtos/executor.hpp"
+#include "vf2/rtos/telemetry.hpp"
+
+namespace vf2::runtime {
+
+struct AppParams {
+  ControllerConfig controller{};
+  haptic::HapticLoopParams haptic{};
+  SupervisorConfig supervisor{};
+  double dt = 1e-3;                       // s, the control period
+  std::uint32_t enable_buttons = 0x1;     // dead-man: any of these grip buttons held = enable
+  std::uint32_t orientation_button = 0x2; // 3-DOF orientation control (4.8–4.10) while held
+  hal::Nanoseconds haptic_stale_after = 20 * hal::kNsPerMs;  // no fresh sample this long = stale command
+  std::uint32_t overrun_budget = 10;      // overruns within one second that stop the robot
+  bool reseat_on_feedback = true;         // closed loop: re-seat the virtual robot on measured joints (§4.5.3.2)
+  double at_rest_speed = 0.01;            // rad/s (and m/s on J7): below this on every joint = at rest
+  double path_speed = 0.035;              // m/s, PathFollow's constant speed (§3.7.2.2)
+  double path_stream_length = 0.25;       // m
+  TargetMode teleop_mode = TargetMode::Position;
+};
+
+enum class Request : std::uint8_t { Reset, Teleop, Path, Pause, Resume, Stop };
+
+// Figures of a run that the daemon's summary and the safety checks need.
+struct RunStats {
+  std::uint64_t ticks = 0;
+  std::uint64_t intrusion_ticks = 0;   // ticks with an obstacle point inside any D_min
+  double min_clearance = 1e9;          // m, smallest capsule clearance seen (negative = intrusion)
+  double haptic_force_min = 1e9;       // N, range of ‖F_h‖ while the force was enabled
+  double haptic_force_max = 0.0;
+  std::uint64_t estop_events = 0;      // rising edges of the e-stop input
+  std::uint64_t estop_reaction_ticks_max = 0;  // input seen → all outputs gated, worst case
+  std::uint64_t controller_refusals = 0;       // ticks whose Controller::step refused its input
+  std::uint64_t haptic_faults = 0;
+  std::uint64_t reseats = 0;
+  std::uint64_t robot_commands = 0;
+  double ee_speed_sum = 0.0;           // for the mean end-effector speed in Teleop/PathFollow
+  std::uint64_t ee_speed_samples = 0;
+  double blast_seconds = 0.0;
+};
+
+class ControlApp final : public rtos::Task {
+ public:
+  ControlApp(const AppParams& params, hal::HapticDevice& haptic, hal::RobotLink& robot, hal::SafetyIo& safety,
+             field::MapExchange& maps, rtos::TelemetryRecorder* telemetry = nullptr);
+
+  void tick(hal::Nanoseconds now) override;
+
+  // Any thread: queued for the next tick.
+  void request(Request r);
+  // The runner's overrun counter (cumulative); the supervisor enforces the per-second budget.
+  void set_overruns(std::uint64_t cumulative) { overruns_.store(cumulative, std::memory_order_relaxed); }
+  // PathFollow's path (init or while not in PathFollow).
+  [[nodiscard]] Status load_path(const Waypoint* points, std::size_t count);
+
+  [[nodiscard]] SafetyState state() const { return static_cast<SafetyState>(state_.load(std::memory_order_relaxed)); }
+  [[nodiscard]] const SupervisorOutputs& gates() const { return gates_; }
+  [[nodiscard]] const StepOutput& step_output() const { return controller_.output(); }
+  [[nodiscard]] const haptic::HapticLoopOutput& haptic_output() const { return haptic_out_; }
+  [[nodiscard]] const haptic::HapticLoop& haptic_loop() const { return haptic_loop_; }
+  [[nodiscard]] const RunStats& stats() const { return stats_; }
+  [[nodiscard]] const Controller& controller() const { return controller_; }
+  [[nodiscard]] const PathFollower& path() const { return path_; }
+  [[nodiscard]] hal::ArmJoints last_command() const { return last_command_; }
+  [[nodiscard]] const hal::HapticSample& haptic_sample() const { return sample_; }
+
+ private:
+  void service_haptic(hal::Nanoseconds now, bool& ok, bool& fresh);
+  void record(hal::Nanoseconds now, const SupervisorInputs& in);
+  haptic::RobotFeedback robot_feedback() const;
+
+  AppParams p_;
+  hal::HapticDevice& haptic_;
+  hal::RobotLink& robot_;
+  hal::SafetyIo& safety_;
+  field::MapExchange& maps_;
+  rtos::TelemetryRecorder* telemetry_;
+
+  Supervisor supervisor_;
+  Controller controller_;
+  haptic::HapticLoop haptic_loop_;
+  PathFollower path_;
+  SupervisorOutputs gates_{};
+  haptic::HapticLoopOutput haptic_out_{};
+  hal::HapticSample sample_{};
+  hal::ArmJoints last_command_{};
+
+  std::atomic<std::uint32_t> requests_{0};
+  std::atomic<std::uint64_t> overruns_{0};
+  std::atomic<std::uint8_t> state_{0};
+  std::uint64_t overruns_window_start_ = 0;
+  hal::Nanoseconds window_start_ns_ = 0;
+  hal::Nanoseconds last_fresh_ns_ = 0;
+  std::uint64_t tick_index_ = 0;
+  std::uint64_t last_feedback_count_ = 0;
+  bool estop_prev_ = false;
+  std::uint64_t estop_since_tick_ = 0;
+  bool estop_reacting_ = false;
+  bool robot_held_ = false;
+  bool link_activated_ = false;
+  bool safety_activated_ = false;
+  SafetyState prev_state_ = SafetyState::Boot;
+  RunStats stats_{};
+};
+
+}  // namespace vf2::runtime

@@ -1,0 +1,271 @@
+#include "vf2/runtime/control_app.hpp"
+
+#include <cmath>
+
+namespace vf2::runtime {
+
+namespace {
+constexpr std::uint32_t bit(Request r) { return 1u << static_cast<unsigned>(r); }
+}  // namespace
+
+ControlApp::ControlApp(const AppParams& params, hal::HapticDevice& haptic, hal::RobotLink& robot,
+                       hal::SafetyIo& safety, field::MapExchange& maps, rtos::TelemetryRecorder* telemetry)
+    : p_(params),
+      haptic_(haptic),
+      robot_(robot),
+      safety_(safety),
+      maps_(maps),
+      telemetry_(telemetry),
+      supervisor_(params.supervisor),
+      controller_(params.controller),
+      haptic_loop_(params.haptic) {
+  (void)path_.set_speed(params.path_speed);
+  (void)safety_.configure();
+}
+
+void ControlApp::request(Request r) { requests_.fetch_or(bit(r), std::memory_order_relaxed); }
+
+Status ControlApp::load_path(const Waypoint* points, std::size_t count) { return path_.load(points, count); }
+
+void ControlApp::service_haptic(hal::Nanoseconds now, bool& ok, bool& fresh) {
+  ok = false;
+  fresh = false;
+  switch (haptic_.state()) {
+    case hal::HapticState::Unconfigured:
+    case hal::HapticState::Configuring:
+      (void)haptic_.configure(now);  // Pending while the firmware loads; one step per tick
+      return;
+    case hal::HapticState::Inactive:
+      (void)haptic_.activate(now);
+      return;
+    case hal::HapticState::Fault:
+      ++stats_.haptic_faults;
+      (void)haptic_.deactivate(now);  // back to Unconfigured: configure again next tick
+      return;
+    case hal::HapticState::Active: {
+      const hal::HapticResult r = haptic_.read(now, sample_);
+      ok = r == hal::HapticResult::Ok && sample_.health.connected;
+      fresh = ok && sample_.fresh;
+      return;
+    }
+  }
+}
+
+haptic::RobotFeedback ControlApp::robot_feedback() const {
+  const FrameSet& fk = controller_.frames();
+  haptic::RobotFeedback fb;
+  const int ee = p_.controller.model.end_effector_frame;
+  fb.p_e1 = fk[ee].p;
+  fb.p_e2 = fk[ee - 1].p;
+  fb.p_e3 = fk[ee - 2].p;
+  fb.R_e = fk[ee].R;
+  fb.v_e1 = controller_.output().end_effector_velocity;
+  return fb;
+}
+
+void ControlApp::tick(hal::Nanoseconds now) {
+  ++tick_index_;
+  ++stats_.ticks;
+
+  // 1. Devices: lifecycle steps and non-blocking I/O.
+  if (!safety_activated_) safety_activated_ = safety_.activate(now) == hal::SafetyIoStatus::Ok;
+  (void)safety_.poll(now);
+  const hal::SafetyInputs& si = safety_.inputs();
+  bool haptic_ok = false, fresh = false;
+  service_haptic(now, haptic_ok, fresh);
+  if (!link_activated_) link_activated_ = robot_.activate(now) == hal::LinkResult::Ok;
+  robot_.poll(now);
+  const hal::LinkHealth health = robot_.health(now);
+  const hal::RobotFeedback& fb = robot_.feedback();
+
+  // 2. The supervisor's view of the world.
+  const std::uint32_t req = requests_.exchange(0, std::memory_order_relaxed);
+  if (req & bit(Request::Reset)) (void)safety_.reset_latch(now);
+  if (fresh) last_fresh_ns_ = now;
+  if (now - window_start_ns_ >= hal::kNsPerSec) {
+    window_start_ns_ = now;
+    overruns_window_start_ = overruns_.load(std::memory_order_relaxed);
+  }
+  SupervisorInputs in;
+  in.config_valid = true;  // the daemon refuses to construct the app from an invalid configuration
+  in.estop_ok = !si.estop;
+  in.heartbeat_ok = si.node_heartbeat_healthy;
+  in.haptic_ok = haptic_ok;
+  in.haptic_homed = haptic_ok && sample_.homed;
+  in.robot_link_ok = health == hal::LinkHealth::Healthy || health == hal::LinkHealth::RobotError;
+  if (health == hal::LinkHealth::RobotError) in.robot_error = robot_.last_robot_error() != 0 ? robot_.last_robot_error() : 1u;
+  in.overrun_budget_exceeded = overruns_.load(std::memory_order_relaxed) - overruns_window_start_ > p_.overrun_budget;
+  const SafetyState current = supervisor_.state();
+  in.command_stale = current == SafetyState::PathFollow ? path_.size() < 2
+                                                         : now - last_fresh_ns_ > p_.haptic_stale_after;
+  in.enable_held = haptic_ok && (sample_.buttons & p_.enable_buttons) != 0;
+  const JointVec& qd = controller_.robot().state().qd;
+  in.robot_at_rest = qd.cwiseAbs().maxCoeff() < p_.at_rest_speed && !fb.status.moving;
+  in.request_reset = (req & bit(Request::Reset)) != 0;
+  in.request_teleop = (req & bit(Request::Teleop)) != 0;
+  in.request_path = (req & bit(Request::Path)) != 0;
+  in.request_pause = (req & bit(Request::Pause)) != 0;
+  in.request_resume = (req & bit(Request::Resume)) != 0;
+  in.request_stop = (req & bit(Request::Stop)) != 0;
+  gates_ = supervisor_.step(in, p_.dt);
+  const SafetyState state = gates_.state;
+  state_.store(static_cast<std::uint8_t>(state), std::memory_order_relaxed);
+
+  // 3. Closed loop (§4.5.3.2): re-seat the virtual robot on the measured joints while the arm is not
+  // being driven by the operator; in motion the virtual robot leads and the arm follows.
+  if (fb.count != last_feedback_count_) {
+    last_feedback_count_ = fb.count;
+    if (p_.reseat_on_feedback && (state == SafetyState::Ready || state == SafetyState::Hold)) {
+      JointVec q = controller_.robot().state().q;
+      for (std::size_t j = 0; j < hal::kArmJoints; ++j) q[static_cast<int>(j)] = fb.q[j];
+      if (controller_.robot().reseat(q, true) == Status::Ok) ++stats_.reseats;
+    }
+  }
+
+  // 4. Motion: the operator's cursor (Teleop), the planned path (PathFollow) or a controlled stop.
+  const field::OccupancyMap* map = maps_.begin_tick();
+  StepInput step_in;
+  step_in.dt = p_.dt;
+  bool run_controller = false;
+  bool haptic_valid = false;
+  if (state == SafetyState::Teleop) {
+    haptic::DeviceSample ds;
+    ds.position = sample_.position_m;
+    ds.grip_button = (sample_.buttons & p_.orientation_button) != 0;
+    haptic_out_ = haptic_loop_.step(ds, robot_feedback(), p_.dt);
+    if (haptic_out_.status == Status::Ok && haptic_out_.fault == haptic::ForceFault::None) {
+      step_in.targets.mode = p_.teleop_mode;
+      step_in.targets.point = haptic_out_.targets[0];
+      run_controller = true;
+      haptic_valid = true;
+    }
+  } else if (state == SafetyState::PathFollow) {
+    const PathTarget t = path_.advance(p_.dt);
+    step_in.targets.mode = TargetMode::PositionOrientation;
+    step_in.targets.point = t.target.position;
+    step_in.targets.direction = t.target.direction;
+    step_in.targets.stream_length = t.target.stream_length;
+    run_controller = true;
+  } else if (gates_.decelerate) {
+    // Category 1: no attraction (target = where the spot is), damping brings the robot to rest while
+    // the repulsive fields stay active.
+    step_in.targets.mode = TargetMode::Position;
+    step_in.targets.point = controller_.frames()[p_.controller.model.end_effector_frame].p;
+    run_controller = true;
+  }
+  if (!run_controller) {
+    // Keep the cursor seated on the spot so the next Teleop starts with a relaxed spring.
+    haptic_loop_.place_cursor(controller_.frames()[p_.controller.model.end_effector_frame].p);
+  }
+  if (run_controller) {
+    const StepOutput& o = controller_.step(step_in, map);
+    if (o.status != Status::Ok) ++stats_.controller_refusals;
+  }
+  maps_.end_tick();
+
+  // 5. Outputs, each gated by the supervisor.
+  if (gates_.send_robot_command) {
+    if (robot_held_) {
+      robot_.resume(now);
+      robot_held_ = false;
+    }
+    const JointVec& q = controller_.robot().state().q;
+    for (std::size_t j = 0; j < hal::kArmJoints; ++j) last_command_[j] = q[static_cast<int>(j)];
+    if (robot_.set_target(last_command_) == hal::LinkResult::Ok) ++stats_.robot_commands;
+  } else if (!robot_held_ && link_activated_) {
+    robot_.hold(now);
+    robot_held_ = true;
+  }
+  hal::HapticCommand cmd;
+  if (gates_.haptic_force && haptic_valid) cmd.force_n = haptic_out_.wrench.force;
+  if (haptic_.state() == hal::HapticState::Active) (void)haptic_.write(now, cmd);
+  (void)safety_.set_outputs(hal::SafetyOutputRequest{gates_.drive_enable, gates_.blast_valve});
+
+  // 6. Figures and telemetry.
+  const StepOutput& o = controller_.output();
+  bool intrusion = false;
+  for (int c = 0; c < p_.controller.capsules.count; ++c) {
+    const auto i = static_cast<std::size_t>(c);
+    if (!o.obstacle_found[i]) continue;
+    stats_.min_clearance = std::fmin(stats_.min_clearance, o.clearance[i]);
+    if (o.clearance[i] < 0.0) intrusion = true;
+  }
+  if (intrusion) ++stats_.intrusion_ticks;
+  if (gates_.haptic_force && haptic_valid) {
+    const double f = cmd.force_n.norm();
+    stats_.haptic_force_min = std::fmin(stats_.haptic_force_min, f);
+    stats_.haptic_force_max = std::fmax(stats_.haptic_force_max, f);
+  }
+  if (state == SafetyState::Teleop || state == SafetyState::PathFollow) {
+    stats_.ee_speed_sum += o.end_effector_speed;
+    ++stats_.ee_speed_samples;
+  }
+  if (gates_.blast_valve) stats_.blast_seconds += p_.dt;
+  const bool estop = !in.estop_ok;
+  if (estop && !estop_prev_) {
+    ++stats_.estop_events;
+    estop_since_tick_ = tick_index_;
+    estop_reacting_ = true;
+  }
+  estop_prev_ = estop;
+  if (estop_reacting_ && !gates_.blast_valve && !gates_.haptic_force && !gates_.motion_from_operator) {
+    const std::uint64_t reaction = tick_index_ - estop_since_tick_;
+    if (reaction > stats_.estop_reaction_ticks_max) stats_.estop_reaction_ticks_max = reaction;
+    estop_reacting_ = false;
+  }
+  if (telemetry_ != nullptr) record(now, in);
+  prev_state_ = state;
+}
+
+void ControlApp::record(hal::Nanoseconds now, const SupervisorInputs& in) {
+  rtos::TelemetryRecord r;
+  const StepOutput& o = controller_.output();
+  r.time_ns = now;
+  r.tick = tick_index_ - 1;
+  r.supervisor_state = static_cast<std::uint8_t>(gates_.state);
+  r.mode = static_cast<std::uint8_t>(gates_.reason);
+  r.flags = static_cast<std::uint16_t>((gates_.drive_enable ? 1u : 0u) | (gates_.blast_valve ? 2u : 0u) |
+                                       (gates_.haptic_force ? 4u : 0u) | (gates_.send_robot_command ? 8u : 0u) |
+                                       (in.estop_ok ? 0u : 16u) | (in.enable_held ? 32u : 0u));
+  r.overruns = static_cast<std::uint32_t>(overruns_.load(std::memory_order_relaxed));
+  const JointState& js = controller_.robot().state();
+  for (std::size_t j = 0; j < 7; ++j) {
+    r.q[j] = js.q[static_cast<int>(j)];
+    r.qd[j] = js.qd[static_cast<int>(j)];
+    r.joint_force[j] = o.torque[static_cast<int>(j)];
+    r.q_command[j] = j < hal::kArmJoints ? last_command_[j] : js.q[6];
+  }
+  for (std::size_t k = 0; k < r.target.size() && k < haptic_out_.targets.size(); ++k)
+    for (int a = 0; a < 3; ++a) r.target[k][static_cast<std::size_t>(a)] = haptic_out_.targets[k][a];
+  if (gates_.state == SafetyState::PathFollow) {
+    const PathTarget t = path_.current();
+    for (int a = 0; a < 3; ++a) r.target[0][static_cast<std::size_t>(a)] = t.target.position[a];
+    r.target_stream_length = t.target.stream_length;
+  }
+  Vec3 f_att = Vec3::Zero(), f_rep = Vec3::Zero();
+  for (int i = 0; i < o.force_count; ++i) {
+    const ForceRecord& fr = o.forces[static_cast<std::size_t>(i)];
+    if (fr.kind == ForceKind::Attractive) f_att += fr.wrench.tail<3>();
+    else f_rep += fr.wrench.tail<3>();
+  }
+  const Vec3 cursor_world = haptic_loop_.mapper().state().cursor_world;
+  for (std::size_t a = 0; a < 3; ++a) {
+    const int ai = static_cast<int>(a);
+    r.cursor_device[a] = sample_.position_m[ai];
+    r.cursor_world[a] = cursor_world[ai];
+    r.force_attractive[a] = f_att[ai];
+    r.force_repulsive[a] = f_rep[ai];
+    r.force_haptic[a] = gates_.haptic_force ? haptic_out_.wrench.force[ai] : 0.0;
+  }
+  double min_c = 1e9;
+  for (std::size_t c = 0; c < r.clearance_link.size(); ++c) {
+    r.clearance_link[c] = c < static_cast<std::size_t>(p_.controller.capsules.count) && o.obstacle_found[c] ? o.clearance[c] : 1e9;
+    min_c = std::fmin(min_c, r.clearance_link[c]);
+  }
+  r.clearance_self = o.min_self_clearance;
+  r.clearance_platform = o.min_platform_clearance;
+  r.clearance_min = std::fmin(min_c, std::fmin(o.min_self_clearance, o.min_platform_clearance));
+  (void)telemetry_->record(r);
+}
+
+}  // namespace vf2::runtime

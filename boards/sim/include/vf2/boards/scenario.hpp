@@ -1,0 +1,61 @@
+#pragma once
+// Named lockstep scenarios on the sim board. A scenario scripts the simulated operator (grip motion,
+// buttons, requests) and the safety node (e-stop presses), runs the control task in lockstep, and
+// returns the figures a run is judged by.
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace vf2::boards {
+
+struct ScenarioOptions {
+  std::string out_dir = ".";
+  bool quick = false;          // the CI-sized variant
+  std::uint64_t seed = 1;
+  bool live_status = true;     // one status line, refreshed
+  const std::atomic<bool>* stop_requested = nullptr;  // SIGINT/SIGTERM: category 1 stop, then end
+};
+
+struct ScenarioSummary {
+  std::string name;
+  bool passed = false;
+  std::vector<std::string> failures;  // each violated criterion, in words
+  std::uint64_t ticks = 0;
+  double simulated_s = 0.0;
+  double wall_s = 0.0;
+  std::uint64_t overruns = 0;
+  double min_clearance_m = 0.0;
+  std::uint64_t intrusions = 0;             // ticks with an obstacle point inside any D_min
+  double haptic_force_min_n = 0.0, haptic_force_max_n = 0.0;
+  std::uint64_t estop_presses = 0;
+  std::uint64_t estop_reaction_ticks = 0;   // input seen by the controller → outputs gated (worst case)
+  std::uint64_t estop_press_to_gate_ticks = 0;  // the node's button → outputs gated (incl. CAN), worst case
+  double step_p50_us = 0.0, step_p99_us = 0.0, step_max_us = 0.0;
+  double mean_ee_speed_mps = 0.0;
+  double blast_s = 0.0;
+  double path_completed_m = 0.0, path_length_m = 0.0;
+  std::uint64_t telemetry_records = 0, telemetry_dropped = 0;
+  std::uint64_t telemetry_hash = 0;
+  std::string final_state;
+  std::string telemetry_csv, summary_json;
+};
+
+using ScenarioFn = std::function<ScenarioSummary(const ScenarioOptions&)>;
+
+struct ScenarioInfo {
+  std::string name;
+  std::string description;
+  ScenarioFn run;
+};
+
+[[nodiscard]] const std::vector<ScenarioInfo>& scenarios();
+[[nodiscard]] const ScenarioInfo* find_scenario(const std::string& name);
+
+// Writes the summary as JSON (keys as in ScenarioSummary) to `path`; returns false on an I/O error.
+bool write_summary_json(const ScenarioSummary& s, const std::string& path);
+// The human summary printed at the end of a run.
+[[nodiscard]] std::string format_summary(const ScenarioSummary& s);
+
+}  // namespace vf2::boards

@@ -1,0 +1,84 @@
+#include "vf2/boards/scenario.hpp"
+
+#include <cinttypes>
+#include <cstdio>
+
+namespace vf2::boards {
+
+ScenarioSummary run_ibeam_blast(const ScenarioOptions& opt);
+
+const std::vector<ScenarioInfo>& scenarios() {
+  static const std::vector<ScenarioInfo> list = {
+      {"ibeam-blast",
+       "the main job: home, arm, teleop blasting of the I-beam web, e-stop press and reset, PathFollow raster",
+       run_ibeam_blast},
+  };
+  return list;
+}
+
+const ScenarioInfo* find_scenario(const std::string& name) {
+  for (const auto& s : scenarios())
+    if (s.name == name) return &s;
+  return nullptr;
+}
+
+namespace {
+std::string escape(const std::string& in) {
+  std::string out;
+  for (char c : in) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out;
+}
+}  // namespace
+
+bool write_summary_json(const ScenarioSummary& s, const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (f == nullptr) return false;
+  std::fprintf(f, "{\n  \"scenario\": \"%s\",\n  \"passed\": %s,\n  \"failures\": [", escape(s.name).c_str(),
+               s.passed ? "true" : "false");
+  for (std::size_t i = 0; i < s.failures.size(); ++i) std::fprintf(f, "%s\"%s\"", i ? ", " : "", escape(s.failures[i]).c_str());
+  std::fprintf(f,
+               "],\n  \"ticks\": %" PRIu64 ",\n  \"simulated_s\": %.3f,\n  \"wall_s\": %.3f,\n  \"overruns\": %" PRIu64
+               ",\n  \"min_clearance_m\": %.6f,\n  \"intrusions\": %" PRIu64
+               ",\n  \"haptic_force_min_n\": %.4f,\n  \"haptic_force_max_n\": %.4f,\n  \"estop_presses\": %" PRIu64
+               ",\n  \"estop_reaction_ticks\": %" PRIu64 ",\n  \"estop_press_to_gate_ticks\": %" PRIu64
+               ",\n  \"step_p50_us\": %.2f,\n  \"step_p99_us\": %.2f,\n  \"step_max_us\": %.2f,\n  \"mean_ee_speed_mps\": %.4f"
+               ",\n  \"blast_s\": %.3f,\n  \"path_completed_m\": %.4f,\n  \"path_length_m\": %.4f"
+               ",\n  \"telemetry_records\": %" PRIu64 ",\n  \"telemetry_dropped\": %" PRIu64
+               ",\n  \"telemetry_hash\": \"%016" PRIx64 "\",\n  \"final_state\": \"%s\",\n  \"telemetry_csv\": \"%s\"\n}\n",
+               s.ticks, s.simulated_s, s.wall_s, s.overruns, s.min_clearance_m, s.intrusions, s.haptic_force_min_n,
+               s.haptic_force_max_n, s.estop_presses, s.estop_reaction_ticks, s.estop_press_to_gate_ticks, s.step_p50_us,
+               s.step_p99_us, s.step_max_us, s.mean_ee_speed_mps, s.blast_s, s.path_completed_m, s.path_length_m,
+               s.telemetry_records, s.telemetry_dropped, s.telemetry_hash, escape(s.final_state).c_str(),
+               escape(s.telemetry_csv).c_str());
+  return std::fclose(f) == 0;
+}
+
+std::string format_summary(const ScenarioSummary& s) {
+  char buf[2048];
+  std::snprintf(buf, sizeof buf,
+                "%s: %s\n"
+                "  ticks                 %" PRIu64 " (%.1f s simulated in %.1f s)\n"
+                "  overruns              %" PRIu64 "\n"
+                "  minimum clearance     %.1f mm (to D_min)\n"
+                "  intrusions into D_min %" PRIu64 " ticks\n"
+                "  haptic force          %.2f .. %.2f N\n"
+                "  e-stop                %" PRIu64 " press(es), reaction %" PRIu64 " tick(s) after the input, %" PRIu64
+                " ms after the button\n"
+                "  step time             p50 %.1f us, p99 %.1f us, max %.1f us (host CPU)\n"
+                "  mean end-effector speed %.3f m/s; blasting %.1f s; path %.2f of %.2f m\n"
+                "  telemetry             %" PRIu64 " records, %" PRIu64 " lost, hash %016" PRIx64 "\n"
+                "  final state           %s\n",
+                s.name.c_str(), s.passed ? "PASSED" : "FAILED", s.ticks, s.simulated_s, s.wall_s, s.overruns,
+                s.min_clearance_m * 1e3, s.intrusions, s.haptic_force_min_n, s.haptic_force_max_n, s.estop_presses,
+                s.estop_reaction_ticks, s.estop_press_to_gate_ticks, s.step_p50_us, s.step_p99_us, s.step_max_us,
+                s.mean_ee_speed_mps, s.blast_s, s.path_completed_m, s.path_length_m, s.telemetry_records,
+                s.telemetry_dropped, s.telemetry_hash, s.final_state.c_str());
+  std::string out = buf;
+  for (const auto& f : s.failures) out += "  FAILED: " + f + "\n";
+  return out;
+}
+
+}  // namespace vf2::boards

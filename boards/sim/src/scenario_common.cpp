@@ -1,0 +1,109 @@
+#include "scenario_common.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+#include <unistd.h>
+
+#include "vf2/core/supervisor.hpp"
+
+namespace vf2::boards {
+
+runtime::AppParams default_app_params() {
+  runtime::AppParams p;
+  p.controller.q_initial = (JointVec() << 0, 0, 0, 0, 0, 0, 0.25).finished();
+  return p;
+}
+
+SimWorld::SimWorld(const ScenarioOptions& o, std::vector<MapPoint> cloud, const runtime::AppParams& app_params,
+                   const SimBoardParams& board_params)
+    : opt(o), params(app_params) {
+  board = std::make_unique<SimBoard>(board_params);
+  field::MapConfig mc;
+  mc.max_points = cloud.size() + 16;
+  auto map = std::make_unique<field::OccupancyMap>(mc);
+  const field::LoadReport report = map->load(cloud);
+  if (report.status != Status::Ok) throw std::runtime_error("bridge scene refused by the map: " + report.message);
+  map_points = report.accepted;
+  std::unique_ptr<field::OccupancyMap> first = std::move(map);
+  (void)maps.publish(first);
+
+  std::filesystem::create_directories(opt.out_dir);
+  csv_path_ = (std::filesystem::path(opt.out_dir) / "telemetry.csv").string();
+  telemetry = std::make_unique<rtos::TelemetryRecorder>(1 << 14);
+  telemetry->open(csv_path_);
+  app = std::make_unique<runtime::ControlApp>(params, board->haptic(), board->robot(), board->safety(), maps,
+                                              telemetry.get());
+  task_.w = this;
+  rtos::ScheduleConfig sc;
+  sc.period = static_cast<hal::Nanoseconds>(params.dt * 1e9);
+  runner_ = std::make_unique<rtos::LockstepRunner>(task_, clock, sc);
+  board->power_on(clock.now());
+}
+
+void SimWorld::SimTask::tick(hal::Nanoseconds now) {
+  if (w->script) w->script(now);
+  w->board->step_devices(now);
+  w->app->tick(now);
+}
+
+void SimWorld::run(hal::Nanoseconds limit, const std::function<bool(hal::Nanoseconds)>& done) {
+  const bool tty = isatty(STDERR_FILENO) != 0;
+  hal::Nanoseconds next_status = 0;
+  bool stopping = false;
+  while (clock.now() < limit) {
+    if (!stopping && opt.stop_requested != nullptr && opt.stop_requested->load()) {
+      app->request(runtime::Request::Stop);
+      stopping = true;
+    }
+    runner_->step();
+    app->set_overruns(runner_->stats().counters.overruns);
+    const hal::Nanoseconds now = clock.now();
+    if (app->stats().ticks % 1024 == 0) (void)telemetry->drain();  // lockstep: drain in the loop, nothing dropped
+    if (opt.live_status && now >= next_status) {
+      next_status = now + (tty ? 250 : 5000) * hal::kNsPerMs;
+      const auto& st = app->stats();
+      const auto host = runner_->host_compute();
+      std::fprintf(stderr, "%s[%8.3f s] %-12s ticks %8llu  step p99 %6.1f us  min clearance %7.1f mm  |F_h| %5.2f N%s",
+                   tty ? "\r" : "", static_cast<double>(now) * 1e-9, to_string(app->state()),
+                   static_cast<unsigned long long>(st.ticks), static_cast<double>(host.p99) * 1e-3,
+                   st.min_clearance < 1e8 ? st.min_clearance * 1e3 : 0.0, app->haptic_output().wrench.force.norm(),
+                   tty ? "   " : "\n");
+    }
+    if (done && done(now)) break;
+    if (stopping && (app->state() == SafetyState::EStopLatched || app->state() == SafetyState::Fault)) break;
+  }
+  if (opt.live_status && tty) std::fprintf(stderr, "\n");
+}
+
+void SimWorld::finish(ScenarioSummary& s) {
+  const auto& st = app->stats();
+  const rtos::ExecutorStats es = runner_->stats();
+  const auto host = runner_->host_compute();
+  const rtos::TelemetrySummary ts = telemetry->finish();
+  s.ticks = st.ticks;
+  s.simulated_s = static_cast<double>(clock.now()) * 1e-9;
+  s.overruns = es.counters.overruns;
+  s.min_clearance_m = st.min_clearance < 1e8 ? st.min_clearance : 0.0;
+  s.intrusions = st.intrusion_ticks;
+  s.haptic_force_min_n = st.haptic_force_max > 0.0 ? st.haptic_force_min : 0.0;
+  s.haptic_force_max_n = st.haptic_force_max;
+  s.estop_presses = st.estop_events;
+  s.estop_reaction_ticks = st.estop_reaction_ticks_max;
+  s.step_p50_us = static_cast<double>(host.p50) * 1e-3;
+  s.step_p99_us = static_cast<double>(host.p99) * 1e-3;
+  s.step_max_us = static_cast<double>(host.max) * 1e-3;
+  s.mean_ee_speed_mps = st.ee_speed_samples ? st.ee_speed_sum / static_cast<double>(st.ee_speed_samples) : 0.0;
+  s.blast_s = st.blast_seconds;
+  s.telemetry_records = ts.written;
+  s.telemetry_dropped = ts.dropped + ts.write_errors;
+  s.telemetry_hash = ts.produced_hash;
+  s.final_state = to_string(app->state());
+  s.telemetry_csv = ts.path;
+  s.summary_json = (std::filesystem::path(opt.out_dir) / "summary.json").string();
+  if (s.intrusions > 0) s.failures.push_back(std::to_string(s.intrusions) + " tick(s) with an obstacle point inside D_min");
+  if (s.telemetry_dropped > 0) s.failures.push_back(std::to_string(s.telemetry_dropped) + " telemetry record(s) lost");
+  if (st.controller_refusals > 0) s.failures.push_back(std::to_string(st.controller_refusals) + " controller step(s) refused");
+}
+
+}  // namespace vf2::boards

@@ -1,0 +1,51 @@
+#pragma once
+// What every sim scenario is made of: the board, the map, the control task, telemetry, the lockstep
+// runner, and a per-tick script (the simulated operator and the fault schedule).
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "vf2/boards/scenario.hpp"
+#include "vf2/boards/sim_board.hpp"
+#include "vf2/hal/clock.hpp"
+#include "vf2/rtos/executor.hpp"
+#include "vf2/rtos/telemetry.hpp"
+#include "vf2/runtime/control_app.hpp"
+
+namespace vf2::boards {
+
+// The controller parameters the sim scenarios start from (the thesis robot, its capsules and fields).
+[[nodiscard]] runtime::AppParams default_app_params();
+
+class SimWorld {
+ public:
+  SimWorld(const ScenarioOptions& opt, std::vector<MapPoint> cloud, const runtime::AppParams& params = default_app_params(),
+           const SimBoardParams& board = default_sim_params());
+
+  // Runs ticks until `limit` (simulated) or until `done(now)` is true after a tick. Honors
+  // opt.stop_requested with a category 1 stop. Prints the live status line.
+  void run(hal::Nanoseconds limit, const std::function<bool(hal::Nanoseconds)>& done);
+  // Fills the common fields of the summary and closes the telemetry.
+  void finish(ScenarioSummary& s);
+
+  ScenarioOptions opt;
+  runtime::AppParams params;
+  std::unique_ptr<SimBoard> board;
+  field::MapExchange maps;
+  std::unique_ptr<rtos::TelemetryRecorder> telemetry;
+  std::unique_ptr<runtime::ControlApp> app;
+  hal::ManualClock clock;
+  std::function<void(hal::Nanoseconds)> script;
+  std::size_t map_points = 0;
+
+ private:
+  struct SimTask final : rtos::Task {
+    SimWorld* w = nullptr;
+    void tick(hal::Nanoseconds now) override;
+  };
+  SimTask task_;
+  std::unique_ptr<rtos::LockstepRunner> runner_;
+  std::string csv_path_;
+};
+
+}  // namespace vf2::boards

@@ -1,0 +1,143 @@
+// ibeam-blast: the main job. The simulated operator homes the Falcon, arms the controller, blasts the
+// I-beam web of the bridge scene in Teleop, presses the e-stop mid-pass, resets, and the controller
+// then blasts a planned raster in PathFollow. Everything runs through the real drivers and the mocks
+// in lockstep (1 kHz simulated time).
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+#include "scenario_common.hpp"
+#include "vf2/core/haptic/operator_model.hpp"
+#include "vf2/core/path.hpp"
+#include "vf2/core/scene/bridge_scene.hpp"
+
+namespace vf2::boards {
+namespace {
+
+using hal::Nanoseconds;
+constexpr Nanoseconds kMs = hal::kNsPerMs;
+constexpr Nanoseconds kS = hal::kNsPerSec;
+
+struct Timeline {
+  Nanoseconds homing_end = 600 * kMs;      // grip pulled out past the index marks and back
+  Nanoseconds arm = 800 * kMs;             // reset: clears the stop latched at power-up
+  Nanoseconds enable = 1000 * kMs;         // dead-man grip button held from here
+  Nanoseconds teleop = 1200 * kMs;         // request Teleop
+  Nanoseconds estop_press = 0;             // set from the teleop length
+  Nanoseconds estop_hold = 500 * kMs;
+  Nanoseconds rearm = 0;                   // reset after the release
+  Nanoseconds path = 0;                    // request PathFollow
+  Nanoseconds limit = 0;                   // hard end of the run
+};
+
+}  // namespace
+
+ScenarioSummary run_ibeam_blast(const ScenarioOptions& opt) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  ScenarioSummary sum;
+  sum.name = "ibeam-blast";
+
+  // The bridge scene (the thesis's 92,841-point density) and the controller.
+  const scene::BridgeLayout layout{};
+  SimWorld world(opt, scene::default_bridge_cloud(scene::kThesisCloudPoints, opt.seed));
+  runtime::AppParams& params = world.params;
+
+  Timeline tl;
+  const Nanoseconds teleop_len = (opt.quick ? 5 : 20) * kS;
+  tl.estop_press = tl.teleop + teleop_len;
+  tl.rearm = tl.estop_press + tl.estop_hold + 1000 * kMs;
+  tl.path = tl.rearm + 500 * kMs;
+
+  // The operator blasts the web face: an I-beam raster of 600 × 300 mm (Fig. 3.27) on x = web.
+  haptic::OperatorModelParams op;
+  op.seed = opt.seed;
+  op.path.kind = haptic::TaskPathKind::IBeamRaster;
+  op.path.centre_m = Vec3(layout.beam_web_x, layout.raster_center.y() - 0.3, layout.raster_center.z() + 0.15);
+  op.path.axis_u = Vec3::UnitY();
+  op.path.axis_v = -Vec3::UnitZ();
+  op.path.raster_width_m = 0.6;
+  op.path.raster_height_m = 0.3;
+  op.path.raster_pitch_m = 0.05;
+  op.speed_factor = 0.5;
+  haptic::OperatorModel operator_model(op);
+
+  // The PathFollow pass: a planned raster on the same face, nozzle normal to the web.
+  std::array<Waypoint, 64> raster{};
+  const double height = opt.quick ? 0.1 : 0.3;
+  const std::size_t n = make_raster(op.path.centre_m, Vec3::UnitY(), -Vec3::UnitZ(), 0.6, height,
+                                    opt.quick ? 0.1 : 0.05, Vec3::UnitX(), params.path_stream_length, raster.data(),
+                                    raster.size());
+  if (world.app->load_path(raster.data(), n) != Status::Ok) sum.failures.push_back("the planned raster was refused");
+  tl.limit = tl.path + static_cast<Nanoseconds>((world.app->path().length() / params.path_speed + 3.0) * 1e9);
+
+  bool enable = false;
+  bool teleop_done = false;
+  Nanoseconds path_finished_at = 0;
+  Nanoseconds estop_pressed_at = -1;
+  bool measuring_press = false;
+
+  world.script = [&](Nanoseconds now) {
+    mocks::MockFalcon& falcon = world.board->falcon_mock();
+    // Homing: pull the grip out toward the user past the index marks, then back to the centre.
+    if (now < tl.homing_end) {
+      const double f = static_cast<double>(now) / static_cast<double>(tl.homing_end);
+      const double z = 0.04 * std::sin(kPi * f);
+      falcon.set_grip_position(Vec3(0.0, 0.0, z));
+    }
+    if (now == tl.arm) world.app->request(runtime::Request::Reset);
+    if (now == tl.enable) enable = true;
+    if (now == tl.teleop) world.app->request(runtime::Request::Teleop);
+    // Teleop: the operator model follows the raster through the workspace mapping it sees.
+    if (now >= tl.teleop && now < tl.estop_press && world.app->state() == SafetyState::Teleop) {
+      const auto& mapping = world.app->haptic_loop().mapper();
+      haptic::OperatorInput in;
+      in.felt_force_device = falcon.cartesian_force();
+      in.R_world_from_device = mapping.rotation();
+      in.origin_world = mapping.state().origin_world;
+      in.k_sc = mapping.state().k_sc;
+      const haptic::OperatorOutput out = operator_model.step(in, params.dt);
+      falcon.set_grip_position(out.grip_device);
+    }
+    if (now == tl.estop_press) {
+      world.board->safety_node().press_estop();
+      estop_pressed_at = now;
+      measuring_press = true;
+      teleop_done = true;
+    }
+    if (measuring_press && !world.app->gates().blast_valve && !world.app->gates().motion_from_operator &&
+        world.app->state() != SafetyState::Teleop) {
+      sum.estop_press_to_gate_ticks =
+          std::max<std::uint64_t>(sum.estop_press_to_gate_ticks, static_cast<std::uint64_t>((now - estop_pressed_at) / kMs));
+      measuring_press = false;
+    }
+    if (now == tl.estop_press + tl.estop_hold) world.board->safety_node().release_estop();
+    if (now == tl.rearm) world.app->request(runtime::Request::Reset);
+    if (now == tl.path) world.app->request(runtime::Request::Path);
+    if (world.app->state() == SafetyState::PathFollow && world.app->path().current().finished && path_finished_at == 0)
+      path_finished_at = now;
+    if (path_finished_at != 0 && now > path_finished_at + 300 * kMs) enable = false;  // let go: Hold
+    falcon.set_buttons(enable ? 0x1 : 0x0);
+  };
+
+  world.run(tl.limit, [&](Nanoseconds now) {
+    return path_finished_at != 0 && now > path_finished_at + 600 * kMs;
+  });
+
+  world.finish(sum);
+  sum.path_length_m = world.app->path().length();
+  sum.path_completed_m = world.app->path().current().arc_length;
+
+  // Pass criteria of the main job.
+  if (!teleop_done) sum.failures.push_back("teleop phase did not run to the e-stop");
+  if (sum.estop_presses < 1) sum.failures.push_back("the e-stop press was not seen by the controller");
+  if (sum.estop_reaction_ticks > 1) sum.failures.push_back("outputs not gated within one tick of the e-stop input");
+  if (path_finished_at == 0) sum.failures.push_back("the PathFollow pass did not finish");
+  if (sum.final_state != "Hold") sum.failures.push_back("expected to end in Hold, ended in " + sum.final_state);
+  sum.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  sum.passed = sum.failures.empty();
+  return sum;
+}
+
+}  // namespace vf2::boards

@@ -1,0 +1,36 @@
+#include "vf2/boards/sim_board.hpp"
+
+namespace vf2::boards {
+
+SimBoardParams default_sim_params() {
+  SimBoardParams p;
+  p.mock_falcon.firmware = {0x5A};        // never uploaded: the firmware runs already (probe succeeds)
+  p.mock_falcon.firmware_running = true;
+  p.robot_link.baud = 115'200;
+  p.robot_link.mode = config::RobotLinkMode::ClosedLoop;
+  p.mock_denso.baud = 115'200;
+  p.mock_denso.response_time = 2'700'000;  // thesis §4.5.2
+  p.mock_node.node_id = p.safety.node_id;
+  p.mock_node.controller_node_id = p.safety.controller_node_id;
+  return p;
+}
+
+SimBoard::SimBoard(const SimBoardParams& params)
+    : params_(params),
+      falcon_link_(wire_),
+      mock_falcon_(wire_, params.mock_falcon),
+      falcon_(falcon_link_, params.falcon),
+      mock_denso_(pipe_.device(), params.mock_denso),
+      denso_(pipe_.host(), params.robot_link),
+      node_(bus_.endpoint(1), params.mock_node),
+      safety_(bus_.endpoint(0), params.safety) {}
+
+void SimBoard::power_on(hal::Nanoseconds now) { node_.power_on(now); }
+
+void SimBoard::step_devices(hal::Nanoseconds now) {
+  mock_falcon_.step(now);
+  mock_denso_.step(now);
+  node_.step(now);
+}
+
+}  // namespace vf2::boards

@@ -1,0 +1,134 @@
+// vf2d — the vf2 controller daemon.
+//   vf2d --board sim --scenario ibeam-blast [--out DIR] [--quick] [--seed N]   the main job, anywhere
+//   vf2d --board bridge_pc (--config FILE | --store DIR) --map FILE            the bridge site
+// SIGINT/SIGTERM perform a category 1 stop, then the daemon exits. Exit code: 0 ok, 1 a safety
+// violation or failed check, 2 usage.
+#include <CLI/CLI.hpp>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "vf2/board/file_system.hpp"
+#include "vf2/board/flash_store.hpp"
+#include "vf2/boards/bridge_pc.hpp"
+#include "vf2/boards/scenario.hpp"
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int) { g_stop.store(true); }
+
+int run_sim(const std::string& scenario, const std::string& out, bool quick, std::uint64_t seed, bool status) {
+  const vf2::boards::ScenarioInfo* info = vf2::boards::find_scenario(scenario);
+  if (info == nullptr) {
+    std::fprintf(stderr, "vf2d: unknown scenario '%s'; known:", scenario.c_str());
+    for (const auto& s : vf2::boards::scenarios()) std::fprintf(stderr, " %s", s.name.c_str());
+    std::fprintf(stderr, "\n");
+    return 2;
+  }
+  vf2::boards::ScenarioOptions opt;
+  opt.out_dir = out;
+  opt.quick = quick;
+  opt.seed = seed;
+  opt.live_status = status;
+  opt.stop_requested = &g_stop;
+  vf2::boards::ScenarioSummary sum;
+  try {
+    sum = info->run(opt);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "vf2d: scenario %s could not run: %s\n", scenario.c_str(), e.what());
+    return 1;
+  }
+  if (!vf2::boards::write_summary_json(sum, sum.summary_json)) {
+    std::fprintf(stderr, "vf2d: cannot write %s\n", sum.summary_json.c_str());
+    sum.passed = false;
+  }
+  std::printf("%s", vf2::boards::format_summary(sum).c_str());
+  std::printf("  telemetry CSV         %s\n  JSON summary          %s\n", sum.telemetry_csv.c_str(),
+              sum.summary_json.c_str());
+  return sum.passed ? 0 : 1;
+}
+
+bool read_file(const std::string& path, std::string& out) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return false;
+  std::stringstream ss;
+  ss << in.rdbuf();
+  out = ss.str();
+  return true;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"vf2d — the vf2 haptic teleoperation controller"};
+  std::string board = "sim", scenario = "ibeam-blast", out = ".", config, store, map, pubkey;
+  bool quick = false, no_status = false, list = false;
+  std::uint64_t seed = 1;
+  app.add_option("--board", board, "sim (mocks, lockstep) or bridge_pc (the real devices)")
+      ->check(CLI::IsMember({"sim", "bridge_pc"}));
+  app.add_option("--scenario", scenario, "sim: the scenario to run");
+  app.add_option("--out", out, "sim: where telemetry.csv and summary.json go");
+  app.add_flag("--quick", quick, "sim: the short variant (CI)");
+  app.add_option("--seed", seed, "sim: seed of the simulated operator and scene");
+  app.add_flag("--list-scenarios", list, "list the sim scenarios");
+  app.add_option("--config", config, "bridge_pc: configuration file");
+  app.add_option("--store", store, "bridge_pc: flash store directory (takes its active slot)");
+  app.add_option("--map", map, "bridge_pc: vf2 map file of the structure");
+  app.add_option("--pubkey", pubkey, "bridge_pc: the trusted Ed25519 public key (PREFIX.pub) for --store bundles");
+  app.add_flag("--no-status", no_status, "no live status line");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : 2;
+  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  if (list) {
+    for (const auto& s : vf2::boards::scenarios()) std::printf("%-16s %s\n", s.name.c_str(), s.description.c_str());
+    return 0;
+  }
+  if (board == "sim") return run_sim(scenario, out, quick, seed, !no_status);
+
+  vf2::boards::BridgePcOptions opt;
+  opt.map_path = map;
+  opt.stop_requested = &g_stop;
+  opt.status_line = !no_status;
+  if (!config.empty()) {
+    if (!read_file(config, opt.config_text)) {
+      std::fprintf(stderr, "vf2d: cannot read %s\n", config.c_str());
+      return 1;
+    }
+    opt.config_name = config;
+  } else if (!store.empty()) {
+    // The site refuses unsigned or tampered bundles: a signature by the trusted key is required.
+    vf2::board::SignaturePolicy policy;
+    policy.require_signature = true;
+    try {
+      if (pubkey.empty()) throw std::runtime_error("--store needs --pubkey FILE (the trusted key)");
+      policy.trusted_key = vf2::board::read_public_key_file(pubkey);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "vf2d: %s\n", e.what());
+      return 1;
+    }
+    vf2::board::PosixFileSystem files;
+    vf2::board::FlashStore fs(files, store, policy);
+    const vf2::board::LoadReport rep = fs.load_active();
+    if (!rep.bundle) {
+      std::fprintf(stderr, "vf2d: store %s has no valid configuration: refusing to arm\n", store.c_str());
+      return 1;
+    }
+    if (rep.fell_back) std::fprintf(stderr, "vf2d: WARNING: the active slot is invalid; running the LAST-KNOWN-GOOD configuration\n");
+    opt.config_text = rep.bundle->config_toml;
+    opt.config_name = store + " (active slot)";
+  } else {
+    std::fprintf(stderr, "vf2d: --board bridge_pc needs --config FILE or --store DIR\n");
+    return 2;
+  }
+  return vf2::boards::run_bridge_pc(opt);
+}
