@@ -60,7 +60,7 @@ TEST_CASE("Lifecycle: calls out of order are refused", "[falcon][device]") {
   REQUIRE_FALSE(rig.link.is_open());
 }
 
-TEST_CASE("Homing: homing bit and red LED, no force until all three motors are homed; then green",
+TEST_CASE("Homing: homing bit and red LED, no force until all three motors are homed, then green",
           "[falcon][device][homing]") {
   Rig rig(true);
   ready(rig);
@@ -149,7 +149,7 @@ TEST_CASE("Commanded force reaches the grip through τ = Jᵀ F and back through
   }
 }
 
-TEST_CASE("Forces are clamped to the configured capacity per axis; NaN commands give zero force",
+TEST_CASE("Forces are clamped to the configured capacity per axis, NaN commands give zero force",
           "[falcon][device]") {
   Rig rig(true);
   ready(rig);
@@ -180,7 +180,7 @@ TEST_CASE("Buttons and velocity estimate", "[falcon][device]") {
   REQUIRE(std::abs(v.y()) < 0.01);
 }
 
-TEST_CASE("A late packet is tolerated; the value is held and counted", "[falcon][device][lost]") {
+TEST_CASE("A late packet is tolerated, the value is held and counted", "[falcon][device][lost]") {
   Rig rig(true);
   ready(rig);
   rig.tick();

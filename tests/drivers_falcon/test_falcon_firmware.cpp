@@ -67,7 +67,7 @@ TEST_CASE("A handshake that never comes fails with a clear final error", "[falco
   REQUIRE(e.find("1500 bytes") != std::string::npos);
 }
 
-TEST_CASE("An echo mismatch fails the attempt; the retry loads the image", "[falcon][firmware]") {
+TEST_CASE("An echo mismatch fails the attempt and the retry loads the image", "[falcon][firmware]") {
   Rig rig;
   rig.mock.faults().echo_mismatch_at_byte = 700;
   rig.mock.faults().echo_mismatch_loads = 1;

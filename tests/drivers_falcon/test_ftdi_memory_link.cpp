@@ -80,7 +80,7 @@ TEST_CASE("FtdiMemoryLink: a full wire accepts part of a write", "[falcon][link]
   REQUIRE(r.bytes == 4);
 }
 
-TEST_CASE("FtdiMemoryLink: unplug reports Disconnected; a replug needs a new open", "[falcon][link]") {
+TEST_CASE("FtdiMemoryLink: unplug reports Disconnected and a replug needs a new open", "[falcon][link]") {
   FtdiWire wire(64);
   FtdiMemoryLink link(wire);
   REQUIRE(link.open() == LinkStatus::Ok);
