@@ -114,7 +114,7 @@ struct Rig {
     const vf2::Vec3 start = mock.grip_position();
     for (int k = 0; k <= 80; ++k) {
       const double s = k <= 40 ? k / 40.0 : (80 - k) / 40.0;
-      mock.set_grip_position(start + s * vf2::Vec3(0, 0, 0.036 - start.z()));
+      REQUIRE(mock.set_grip_position(start + s * vf2::Vec3(0, 0, 0.036 - start.z())));
       REQUIRE(tick().read == vf2::hal::HapticResult::Ok);
     }
     tick();

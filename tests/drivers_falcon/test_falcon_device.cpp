@@ -80,7 +80,7 @@ TEST_CASE("Homing: homing bit and red LED, no force until all three motors are h
   bool homed_seen = false;
   for (int k = 0; k <= 80; ++k) {
     const double s = k <= 40 ? k / 40.0 : (80 - k) / 40.0;
-    rig.mock.set_grip_position(start + s * Vec3(0, 0, 0.036));
+    REQUIRE(rig.mock.set_grip_position(start + s * Vec3(0, 0, 0.036)));
     const auto t = rig.tick(push);
     REQUIRE(t.read == HapticResult::Ok);
     homed_seen = homed_seen || t.sample.homed;
@@ -117,7 +117,7 @@ TEST_CASE("After homing the driver's position follows the mock's grip within hal
     for (int j = 0; j < 5; ++j)
       for (int k = 0; k < 5; ++k) {
         const Vec3 p(-h + h * i / 2.0, -h + h * j / 2.0, -h + h * k / 2.0);
-        rig.mock.set_grip_position(p);
+        REQUIRE(rig.mock.set_grip_position(p));
         rig.tick();  // still the old position
         rig.tick();  // the jump (up to 80 mm between rows) …
         const auto t = rig.tick();  // … confirmed
@@ -139,7 +139,7 @@ TEST_CASE("Commanded force reaches the grip through τ = Jᵀ F and back through
   rig.home();
   const std::array<Vec3, 5> forces{Vec3(2, 0, 0), Vec3(0, -3, 0), Vec3(0, 0, 8), Vec3(-1.5, 2.5, -4), Vec3(0, 0, 0)};
   for (const Vec3& p : {Vec3(0, 0, 0), Vec3(0.03, -0.02, 0.01), Vec3(-0.035, 0.035, -0.03)}) {
-    rig.mock.set_grip_position(p);
+    REQUIRE(rig.mock.set_grip_position(p));
     for (int k = 0; k < 3; ++k) rig.tick();  // a jump this large is believed once confirmed
     for (const Vec3& f : forces) {
       rig.tick({f, Vec3::Zero()});
@@ -258,7 +258,7 @@ TEST_CASE("Injected faults: dropped, corrupted, truncated and garbage bytes are 
   Rig rig(true);
   ready(rig);
   rig.home();
-  rig.mock.set_grip_position(Vec3(0.01, 0.02, -0.01));
+  REQUIRE(rig.mock.set_grip_position(Vec3(0.01, 0.02, -0.01)));
   rig.tick();
   auto healthy = [&]() {
     rig.tick();
@@ -365,7 +365,7 @@ TEST_CASE("Injected faults: dropped, corrupted, truncated and garbage bytes are 
   }
   SECTION("a genuinely fast move is accepted once the next packet confirms it") {
     const Vec3 far(-0.02, -0.02, 0.03);
-    rig.mock.set_grip_position(far);  // 58 mm in one millisecond
+    REQUIRE(rig.mock.set_grip_position(far));  // 58 mm in one millisecond
     rig.tick();
     const auto first = rig.tick();
     REQUIRE(first.read == HapticResult::Ok);
@@ -374,7 +374,7 @@ TEST_CASE("Injected faults: dropped, corrupted, truncated and garbage bytes are 
     REQUIRE(second.read == HapticResult::Ok);
     REQUIRE(second.sample.fresh);       // … its confirmation is
     REQUIRE((second.sample.position_m - far).norm() < 1e-4);
-    rig.mock.set_grip_position(Vec3(0.01, 0.02, -0.01));
+    REQUIRE(rig.mock.set_grip_position(Vec3(0.01, 0.02, -0.01)));
     rig.tick();
     rig.tick();
   }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <iterator>
@@ -215,13 +216,14 @@ HapticResult FalconDevice::read(Nanoseconds now, hal::HapticSample& out) {
   if (!fresh) {
     ++health_.late_reads;
     if (now - health_.last_valid_ns >= seconds_to_ns(cfg_.io.lost_timeout_s)) {
-      return enter_fault(HapticResult::DeviceLost,
-                         "Falcon: no valid packet for " +
-                             std::to_string(static_cast<double>(now - health_.last_valid_ns) * 1e-6) +
-                             " ms (lost-device timeout " + std::to_string(cfg_.io.lost_timeout_s * 1e3) +
-                             " ms): unplugged, powered off, or sending garbage (" +
-                             std::to_string(health_.bad_packets) + " bad packets)",
-                         now);
+      char msg[200];
+      std::snprintf(msg, sizeof msg,
+                    "Falcon: no valid packet for %.3f ms (lost-device timeout %.3f ms): unplugged, powered off, "
+                    "or sending garbage (%llu bad packets, %llu discarded bytes)",
+                    static_cast<double>(now - health_.last_valid_ns) * 1e-6, cfg_.io.lost_timeout_s * 1e3,
+                    static_cast<unsigned long long>(health_.bad_packets),
+                    static_cast<unsigned long long>(health_.discarded_bytes));
+      return enter_fault(HapticResult::DeviceLost, msg, now);
     }
   }
   out.stamp_ns = health_.last_valid_ns;

@@ -12,18 +12,21 @@ using hal::FtdiWireUnit;
 using hal::Nanoseconds;
 
 namespace {
-std::array<std::int32_t, 3> counts_at(const Vec3& p_device) {
+bool try_counts_at(const Vec3& p_device, std::array<std::int32_t, 3>& out) {
   Vec3 theta;
-  std::array<std::int32_t, 3> out{0, 0, 0};
-  if (fk::inverse_kinematics(fk::device_to_kinematic(p_device), theta) != fk::KinStatus::Ok) {
-    throw std::invalid_argument("MockFalcon: grip position outside the Falcon's reach");
-  }
+  if (fk::inverse_kinematics(fk::device_to_kinematic(p_device), theta) != fk::KinStatus::Ok) return false;
   for (std::size_t i = 0; i < 3; ++i) {
     std::int16_t c = 0;
-    if (fk::angle_to_encoder(theta[static_cast<Eigen::Index>(i)], c) != fk::KinStatus::Ok)
-      throw std::invalid_argument("MockFalcon: grip position beyond the encoder range");
+    if (fk::angle_to_encoder(theta[static_cast<Eigen::Index>(i)], c) != fk::KinStatus::Ok) return false;
     out[i] = c;
   }
+  return true;
+}
+// For positions already known to be reachable (the current grip) and for configuration checks.
+std::array<std::int32_t, 3> counts_at(const Vec3& p_device) {
+  std::array<std::int32_t, 3> out{0, 0, 0};
+  if (!try_counts_at(p_device, out))
+    throw std::invalid_argument("MockFalcon: configured position outside the Falcon's reach");
   return out;
 }
 }  // namespace
@@ -42,10 +45,12 @@ bool MockFalcon::rate_matches(std::uint32_t actual, std::uint32_t expected) cons
   return rel <= cfg_.baud_tolerance;
 }
 
-void MockFalcon::set_grip_position(const Vec3& p_device) {
-  (void)counts_at(p_device);  // throws before changing anything if unreachable
+bool MockFalcon::set_grip_position(const Vec3& p_device) {
+  std::array<std::int32_t, 3> counts{};
+  if (!p_device.allFinite() || !try_counts_at(p_device, counts)) return false;
   grip_ = p_device;
   update_homing();
+  return true;
 }
 
 std::array<std::int32_t, 3> MockFalcon::true_counts() const { return counts_at(grip_); }
@@ -106,7 +111,7 @@ void MockFalcon::reset_to_bootloader() {
 }
 
 void MockFalcon::step(Nanoseconds now) {
-  if (script_ && phase_ != Phase::Unplugged) set_grip_position(script_(now));
+  if (script_ && phase_ != Phase::Unplugged) (void)set_grip_position(script_(now));
   FtdiWireUnit u;
   while (wire_.device_read(u)) on_unit(u, now);
   release(now);

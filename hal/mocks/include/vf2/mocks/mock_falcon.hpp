@@ -65,7 +65,9 @@ class MockFalcon {
   void step(hal::Nanoseconds now);
 
   // --- the grip ---
-  void set_grip_position(const Vec3& p_device);
+  // Moves the grip (device frame). A point the mechanism cannot reach is refused (false) and the
+  // grip stays where it was — as a real grip stops at its end stops.
+  bool set_grip_position(const Vec3& p_device);
   void set_script(std::function<Vec3(hal::Nanoseconds)> script) { script_ = std::move(script); }
   [[nodiscard]] const Vec3& grip_position() const { return grip_; }
   void set_buttons(std::uint8_t bits) { buttons_ = static_cast<std::uint8_t>(bits & hal::falcon::kButtonMask); }
