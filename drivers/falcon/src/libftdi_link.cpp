@@ -94,7 +94,11 @@ LinkStatus LibFtdiLink::set_baud_rate(std::uint32_t baud) {
 LinkStatus LibFtdiLink::set_baud_divisor(std::uint16_t divisor) {
   if (ctx_ == nullptr) return LinkStatus::NotOpen;
   if (divisor == 0) return LinkStatus::InvalidArgument;
-  const int rc = libusb_control_transfer(ctx_->usb_dev, FTDI_DEVICE_OUT_REQTYPE, SIO_SET_BAUDRATE_REQUEST, divisor,
+  // FTDI_DEVICE_OUT_REQTYPE, spelt out: the macro ORs two enum types (deprecated in C++20).
+  constexpr auto kVendorDeviceOut = static_cast<std::uint8_t>(static_cast<int>(LIBUSB_REQUEST_TYPE_VENDOR) |
+                                                              static_cast<int>(LIBUSB_RECIPIENT_DEVICE) |
+                                                              static_cast<int>(LIBUSB_ENDPOINT_OUT));
+  const int rc = libusb_control_transfer(ctx_->usb_dev, kVendorDeviceOut, SIO_SET_BAUDRATE_REQUEST, divisor,
                                          static_cast<std::uint16_t>(ctx_->index), nullptr, 0,
                                          static_cast<unsigned>(ctx_->usb_write_timeout));
   if (rc < 0) {
