@@ -1,0 +1,105 @@
+// FalconDevice as the runtime uses it: only through hal::HapticDevice, deterministic under the
+// lockstep clock, and without heap allocation in read()/write().
+#include "falcon_rig.hpp"
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+using namespace falcon_test;
+using vf2::Vec3;
+using vf2::hal::HapticCommand;
+using vf2::hal::HapticDevice;
+using vf2::hal::HapticResult;
+using vf2::hal::HapticSample;
+
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+// Counting replacements of the global allocation functions (active only inside count_allocs()).
+// GCC inlines them into callers and then mistakes the malloc/free pair for a mismatch.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
+void* operator new(std::size_t n) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace {
+template <typename F>
+long count_allocs(F&& f) {
+  g_allocations = 0;
+  g_counting = true;
+  f();
+  g_counting = false;
+  return g_allocations.load();
+}
+
+// A scripted session: circles in the x–y plane with a spring force toward the origin, with sparse
+// faults; returns every sample the runtime saw.
+std::vector<HapticSample> session(std::uint64_t seed) {
+  Rig rig(true);
+  REQUIRE(rig.configure() == HapticResult::Ok);
+  HapticDevice& dev = *rig.dev;  // the runtime's view
+  REQUIRE(dev.activate(rig.now) == HapticResult::Ok);
+  rig.home();
+  rig.mock.faults().corrupt_probability = 0.0005;
+  rig.mock.faults().drop_probability = 0.0005;
+  (void)seed;
+  std::vector<HapticSample> seen;
+  seen.reserve(1000);
+  HapticSample s;
+  for (int k = 0; k < 1000; ++k) {
+    const double t = k * 1e-3;
+    REQUIRE(rig.mock.set_grip_position(Vec3(0.02 * std::cos(6.0 * t), 0.02 * std::sin(6.0 * t), 0.01)));
+    REQUIRE(dev.read(rig.now, s) == HapticResult::Ok);
+    seen.push_back(s);
+    REQUIRE(dev.write(rig.now, HapticCommand{-100.0 * s.position_m, Vec3::Zero()}) == HapticResult::Ok);
+    rig.mock.step(rig.now);
+    rig.now += kMs;
+  }
+  return seen;
+}
+}  // namespace
+
+TEST_CASE("Same inputs, same lockstep clock: bit-identical samples", "[falcon][runtime]") {
+  const auto a = session(1);
+  const auto b = session(1);
+  REQUIRE(a.size() == b.size());
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    INFO("tick " << k);
+    REQUIRE(a[k].position_m == b[k].position_m);  // exact, not approximate
+    REQUIRE(a[k].velocity_mps == b[k].velocity_mps);
+    REQUIRE(a[k].fresh == b[k].fresh);
+    REQUIRE(a[k].health.bad_packets == b[k].health.bad_packets);
+  }
+}
+
+TEST_CASE("read() and write() do not allocate, also with faults and a loss", "[falcon][runtime]") {
+  Rig rig(true);
+  REQUIRE(rig.configure() == HapticResult::Ok);
+  HapticDevice& dev = *rig.dev;
+  REQUIRE(dev.activate(rig.now) == HapticResult::Ok);
+  rig.home();
+  rig.mock.faults().corrupt_probability = 0.001;
+  HapticSample s;
+  long allocs = 0;
+  for (int k = 0; k < 3000; ++k) {
+    allocs += count_allocs([&] {
+      (void)dev.read(rig.now, s);
+      (void)dev.write(rig.now, HapticCommand{Vec3(0.5, -0.5, 1.0), Vec3::Zero()});
+    });
+    rig.mock.step(rig.now);
+    rig.now += kMs;
+  }
+  REQUIRE(allocs == 0);
+  REQUIRE(s.health.packets_received > 2900);
+  // The counter does count (an explicit call cannot be elided).
+  REQUIRE(count_allocs([] { ::operator delete(::operator new(16)); }) == 1);
+}
