@@ -42,8 +42,8 @@ long count_allocs(F&& f) {
 }
 
 // A scripted session: circles in the x–y plane with a spring force toward the origin, with sparse
-// faults; returns every sample the runtime saw.
-std::vector<HapticSample> session(std::uint64_t seed) {
+// faults (fixed seed); returns every sample the runtime saw.
+std::vector<HapticSample> session() {
   Rig rig(true);
   REQUIRE(rig.configure() == HapticResult::Ok);
   HapticDevice& dev = *rig.dev;  // the runtime's view
@@ -51,7 +51,6 @@ std::vector<HapticSample> session(std::uint64_t seed) {
   rig.home();
   rig.mock.faults().corrupt_probability = 0.0005;
   rig.mock.faults().drop_probability = 0.0005;
-  (void)seed;
   std::vector<HapticSample> seen;
   seen.reserve(1000);
   HapticSample s;
@@ -69,8 +68,8 @@ std::vector<HapticSample> session(std::uint64_t seed) {
 }  // namespace
 
 TEST_CASE("Same inputs, same lockstep clock: bit-identical samples", "[falcon][runtime]") {
-  const auto a = session(1);
-  const auto b = session(1);
+  const auto a = session();  // the mock's fault generator has a fixed default seed
+  const auto b = session();
   REQUIRE(a.size() == b.size());
   for (std::size_t k = 0; k < a.size(); ++k) {
     INFO("tick " << k);
