@@ -47,14 +47,18 @@ void MockDenso::step(Nanoseconds now) {
   ingest(now);
 
   // Handle received bytes and due events in time order, the servo advanced to each one's time.
+  // The watchdog's deadline is an event too, so it trips at its own time whatever the step.
   for (;;) {
     const Nanoseconds t_rx = rx_count_ > 0 ? rx_[rx_head_].done : INT64_MAX;
     const Nanoseconds t_ev = ev_count_ > 0 ? events_[ev_head_].due : INT64_MAX;
-    const Nanoseconds t = std::min(t_rx, t_ev);
+    const bool wd_armed = cfg_.watchdog > 0 && heard_anything_ && !holding_;
+    const Nanoseconds t_wd = wd_armed ? last_valid_rx_ + cfg_.watchdog + 1 : INT64_MAX;
+    const Nanoseconds t = std::min({t_rx, t_ev, t_wd});
     if (t > now) break;
     advance_servo(t);
     check_watchdog(t);
     now_ = t;
+    if (t == t_wd && t < t_rx && t < t_ev) continue;  // only the watchdog was due
     if (t_ev <= t_rx) {
       const Event e = events_[ev_head_];
       ev_head_ = (ev_head_ + 1) % events_.size();
