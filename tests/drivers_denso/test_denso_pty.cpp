@@ -4,6 +4,7 @@
 // 10 % of wire time + response time) is asserted in lockstep (test_denso_lockstep.cpp).
 #include <catch2/catch.hpp>
 
+#include <poll.h>
 #include <pty.h>
 #include <termios.h>
 #include <unistd.h>
@@ -50,8 +51,12 @@ class MockThread {
       : stream_(serial::TermiosStream::adopt(master_fd, "pty master")), mock_(*stream_, cfg) {
     thread_ = std::thread([this] {
       while (!stop_.load(std::memory_order_relaxed)) {
+        // Wait (≤ 100 µs) for input first and read the clock right after, so that bytes are stamped
+        // close to when they arrived; the mock's line model starts from that stamp.
+        pollfd p{stream_->fd(), POLLIN, 0};
+        const timespec wait{0, 100'000};
+        (void)::ppoll(&p, 1, &wait, nullptr);
         mock_.step(steady_now());
-        std::this_thread::sleep_for(std::chrono::microseconds(50));
       }
     });
   }
@@ -131,6 +136,11 @@ TEST_CASE("closed loop over a real pty in real time at 115200 and 38400 (termios
                 "%llu cycles; timeouts %llu\n",
                 baud, expected_ms, s.mean_ms, s.min_ms, s.max_ms, static_cast<unsigned long long>(s.n),
                 static_cast<unsigned long long>(counters.reply_timeouts));
+    INFO("cycles " << s.n << ", mean " << s.mean_ms << " ms, min " << s.min_ms << " ms, max " << s.max_ms
+                   << " ms; timeouts " << counters.reply_timeouts << ", stale " << counters.stale_replies
+                   << ", checksum " << counters.checksum_errors << ", malformed " << counters.malformed_frames
+                   << "; mock parse errors " << robot.mock().stats().parse_errors << ", watchdog holds "
+                   << robot.mock().stats().watchdog_holds);
     REQUIRE(s.n >= cycles);
     // Sanity only. The mock paces the line, but a thread preempted between reading the clock and
     // reading the pty stamps bytes with a stale time, so single cycles can come out shorter, and a
