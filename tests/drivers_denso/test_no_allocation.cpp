@@ -1,6 +1,17 @@
 // The codec and the link's hot path never allocate: counted by replacing the global operator new for
-// this test executable (counting only inside the measured region).
+// this test executable (counting only inside the measured region). Sanitizer builds keep their own
+// allocator (a replaced operator new confuses their bookkeeping), so these cases run in the normal builds.
 #include <catch2/catch.hpp>
+
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define VF2_SANITIZED 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+#define VF2_SANITIZED 1
+#endif
+#endif
+
+#ifndef VF2_SANITIZED
 
 #include <atomic>
 #include <cstdlib>
@@ -61,3 +72,5 @@ TEST_CASE("DensoLink::poll and MockDenso::step allocate nothing after constructi
   CHECK(rig.link.feedback().count > 50);
   CHECK(g_allocations == 0);
 }
+
+#endif  // VF2_SANITIZED
