@@ -7,7 +7,9 @@
 '
 ' The ring has one writer per index: VF2LINK only advances G_TAIL, VF2MOT only advances G_HEAD, so
 ' the two tasks never race on the same variable. Queued = G_TAIL - G_HEAD. A hold is a request
-' (G_HOLD) that VF2MOT carries out by stopping and setting G_HEAD = G_TAIL.
+' (G_HOLD) that VF2MOT carries out by stopping and setting G_HEAD = G_TAIL. G_HOLD has two writers
+' (VF2LINK: $H sets, $J clears; VF2MOT: the watchdog sets); the last write wins, which is the
+' intended order of events in every case (a $J after a watchdog hold resumes).
 
 #define VF2_DEPTH        16      ' command buffer depth; 1 = each new target replaces the last (closed loop)
 #define VF2_WATCHDOG_MS  500     ' hold when no valid frame arrives for this long

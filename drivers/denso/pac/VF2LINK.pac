@@ -68,7 +68,7 @@ PROGRAM VF2LINK
 
     ELSEIF t = "H" AND n = VF2_LEN_H THEN
       GOSUB *Heard
-      G_HOLD = 1                                ' VF2MOT stops and drops the queue
+      G_HOLD = 1 : G_FULL = 0                   ' VF2MOT stops and drops the queue
       reply = "A," + RIGHT$("0000" + STR$(seq), 5)
       GOSUB *SendFrame
 

@@ -150,7 +150,7 @@ void MockDenso::process_event(const Event& e) {
       } else {
         queue_[(queue_head_ + queue_count_) % queue_.size()] = target;
         ++queue_count_;
-        buffer_full_ = queue_count_ == queue_.size();
+        buffer_full_ = false;  // the flag reports the last $J, as the robot program does
       }
       last_command_ = CommandTiming{f.seq, e.first_seen, e.received, e.due};
       return;
@@ -207,7 +207,6 @@ void MockDenso::advance_servo(Nanoseconds until) {
       remaining -= t_needed;
       queue_head_ = (queue_head_ + 1) % queue_.size();
       --queue_count_;
-      buffer_full_ = false;
     } else {
       for (std::size_t j = 0; j < hal::kArmJoints; ++j) {
         const double err = target[j] - q_[j];
