@@ -47,14 +47,18 @@ void MockDenso::step(Nanoseconds now) {
   ingest(now);
 
   // Handle received bytes and due events in time order, the servo advanced to each one's time.
+  // The watchdog's deadline is an event too, so it trips at its own time whatever the step.
   for (;;) {
     const Nanoseconds t_rx = rx_count_ > 0 ? rx_[rx_head_].done : INT64_MAX;
     const Nanoseconds t_ev = ev_count_ > 0 ? events_[ev_head_].due : INT64_MAX;
-    const Nanoseconds t = std::min(t_rx, t_ev);
+    const bool wd_armed = cfg_.watchdog > 0 && heard_anything_ && !holding_;
+    const Nanoseconds t_wd = wd_armed ? last_valid_rx_ + cfg_.watchdog + 1 : INT64_MAX;
+    const Nanoseconds t = std::min({t_rx, t_ev, t_wd});
     if (t > now) break;
     advance_servo(t);
     check_watchdog(t);
     now_ = t;
+    if (t == t_wd && t < t_rx && t < t_ev) continue;  // only the watchdog was due
     if (t_ev <= t_rx) {
       const Event e = events_[ev_head_];
       ev_head_ = (ev_head_ + 1) % events_.size();
@@ -146,7 +150,7 @@ void MockDenso::process_event(const Event& e) {
       } else {
         queue_[(queue_head_ + queue_count_) % queue_.size()] = target;
         ++queue_count_;
-        buffer_full_ = queue_count_ == queue_.size();
+        buffer_full_ = false;  // the flag reports the last $J, as the robot program does
       }
       last_command_ = CommandTiming{f.seq, e.first_seen, e.received, e.due};
       return;
@@ -203,7 +207,6 @@ void MockDenso::advance_servo(Nanoseconds until) {
       remaining -= t_needed;
       queue_head_ = (queue_head_ + 1) % queue_.size();
       --queue_count_;
-      buffer_full_ = false;
     } else {
       for (std::size_t j = 0; j < hal::kArmJoints; ++j) {
         const double err = target[j] - q_[j];
