@@ -31,7 +31,6 @@ Loaded load(const std::string& text, const std::string& file) {
   const toml::table* section = (*table)["safety_io"].as_table();
   Section s(section, "safety_io", file, &l.diag);
   l.config = read_safety_io(s);
-  s.finish();
   return l;
 }
 
@@ -133,4 +132,27 @@ TEST_CASE("[safety_io] a consumer timeout under 1.5 periods is a warning", "[con
   CHECK(l.diag.ok());
   REQUIRE(l.diag.warnings.size() == 1);
   CHECK(l.diag.warnings[0].key == "safety_io.node_heartbeat_timeout_ms");
+}
+
+TEST_CASE("[safety_io] every key is documented with its unit for the reference document", "[config][safety-io]") {
+  Diagnostics diag;
+  SchemaSink schema;
+  Section s(nullptr, "safety_io", "schema", &diag, &schema);
+  (void)read_safety_io(s);
+  CHECK(diag.ok());
+  const char* keys[] = {"interface", "node_id", "controller_node_id", "node_heartbeat_period_ms",
+                        "node_heartbeat_timeout_ms", "controller_heartbeat_period_ms", "tpdo_event_timer_ms",
+                        "tpdo_stale_timeout_ms", "rpdo_period_ms", "nmt_start_retry_ms", "category1_stop_ms"};
+  REQUIRE(schema.keys.size() == std::size(keys));
+  for (const char* k : keys) {
+    const std::string path = std::string("safety_io.") + k;
+    const KeyDoc* found = nullptr;
+    for (const auto& d : schema.keys)
+      if (d.path == path) found = &d;
+    INFO(path);
+    REQUIRE(found);
+    CHECK_FALSE(found->doc.empty());
+    CHECK_FALSE(found->default_value.empty());  // nothing is required: the defaults are the CANopen ones
+    if (path.size() > 3 && path.substr(path.size() - 3) == "_ms") CHECK(found->unit == "ms");
+  }
 }

@@ -76,6 +76,7 @@ SafetyIoConfig read_safety_io(Section& s) {
     s.error("tpdo_stale_timeout_ms",
             "must be longer than tpdo_event_timer_ms (" + std::to_string(c.tpdo_event_timer_ms) + " ms)",
             std::to_string(c.tpdo_stale_timeout_ms));
+  s.finish();  // unknown keys (typos) are errors, never silent defaults
   return c;
 }
 

@@ -28,7 +28,7 @@ struct SafetyIoConfig {
 
 // Reads [safety_io]; every bad value is recorded in the section's diagnostics (file, line, key,
 // value, what is allowed) and the default is kept, so the result is always usable but the caller
-// must refuse to run when diagnostics are not ok().
+// must refuse to run when diagnostics are not ok(). Calls s.finish() (unknown keys are reported).
 [[nodiscard]] SafetyIoConfig read_safety_io(Section& s);
 
 }  // namespace vf2::config
