@@ -6,6 +6,7 @@
 
 #include "vf2/config/safety_io_config.hpp"
 #include "vf2/drivers/estop_can/safety_io_node.hpp"
+#include "vf2/drivers/estop_can/socketpair_can_channel.hpp"
 #include "vf2/mocks/memory_can_bus.hpp"
 #include "vf2/mocks/mock_safety_node.hpp"
 
@@ -23,11 +24,26 @@ inline mocks::MockSafetyNodeConfig mock_config_for(const config::SafetyIoConfig&
   return m;
 }
 
-struct LockstepRig {
-  explicit LockstepRig(config::SafetyIoConfig c = {})
-      : cfg(c), node(bus.endpoint(1), mock_config_for(c)), io(bus.endpoint(0), cfg) {
+// Where the frames travel: the in-memory bus, or a real socketpair stepped on simulated time
+// (the kernel buffers make a sent frame readable at once, so lockstep holds there too).
+struct MemoryTransport {
+  mocks::MemoryCanBus bus;
+  hal::CanChannel& controller_end() { return bus.endpoint(0); }
+  hal::CanChannel& node_end() { return bus.endpoint(1); }
+};
+struct SocketpairTransport {
+  SocketpairTransport() { REQUIRE(drivers::estop_can::SocketpairCanChannel::create_pair(a, b) == hal::CanStatus::Ok); }
+  drivers::estop_can::SocketpairCanChannel a, b;
+  hal::CanChannel& controller_end() { return a; }
+  hal::CanChannel& node_end() { return b; }
+};
+
+template <typename Transport>
+struct BasicRig {
+  explicit BasicRig(config::SafetyIoConfig c = {})
+      : cfg(c), node(transport.node_end(), mock_config_for(c)), io(transport.controller_end(), cfg) {
     REQUIRE(io.configure() == hal::SafetyIoStatus::Ok);
-    REQUIRE(bus.endpoint(1).open() == hal::CanStatus::Ok);
+    REQUIRE(transport.node_end().open() == hal::CanStatus::Ok);
     node.power_on(now);
     REQUIRE(io.activate(now) == hal::SafetyIoStatus::Ok);
   }
@@ -63,12 +79,14 @@ struct LockstepRig {
   [[nodiscard]] bool has(std::uint32_t cause) const { return (io.inputs().causes & cause) != 0; }
 
   config::SafetyIoConfig cfg;
-  mocks::MemoryCanBus bus;
+  Transport transport;
   mocks::MockSafetyNode node;
   drivers::estop_can::SafetyIoNode io;
   Nanoseconds now = 0;
   Nanoseconds tick_length = kMs;
   hal::SafetyIoStatus last_poll = hal::SafetyIoStatus::Ok;
 };
+
+using LockstepRig = BasicRig<MemoryTransport>;
 
 }  // namespace vf2::test
