@@ -302,3 +302,64 @@ TEST_CASE("Error frames are described in words", "[can]") {
   describe_error_frame(make_error_frame(kCanErrNoAck | kCanErrProtocol), tiny, sizeof tiny);
   CHECK(std::strlen(tiny) < sizeof tiny);  // truncated, still terminated
 }
+
+TEST_CASE("Strictness: every frame a decoder accepts re-encodes to exactly the same frame", "[canopen][malformed]") {
+  // 200k pseudo-random frames concentrated on the interesting COB-IDs and lengths. A decoder that
+  // accepted anything non-canonical (extra bytes, reserved bits, flags) would fail the round trip.
+  std::uint32_t state = 0xC0FFEEu;
+  auto next = [&] {
+    state = state * 1664525u + 1013904223u;
+    return state >> 8;
+  };
+  const std::uint32_t bases[] = {0x000, 0x080, 0x180, 0x200, 0x700};
+  int accepted[5] = {0, 0, 0, 0, 0};
+  for (int i = 0; i < 200000; ++i) {
+    CanFrame f;
+    const std::uint32_t kind = next() % 5;
+    f.id = bases[kind] + ((next() % 4 == 0) ? next() % 0x80 : 16u);
+    if (kind == 0 && next() % 2 == 0) f.id = 0;
+    const std::uint32_t fl = next() % 16;
+    f.flags = static_cast<std::uint8_t>(fl < 13 ? 0 : (fl == 13 ? vf2::hal::kCanFlagRemote
+                                                                : (fl == 14 ? vf2::hal::kCanFlagExtended : 0)));
+    f.dlc = static_cast<std::uint8_t>((next() % 3 == 0) ? next() % 9 : (kind == 0 ? 2 : (kind == 1 ? 8 : 1)));
+    for (std::size_t b = 0; b < f.dlc; ++b) {
+      const std::uint32_t r = next();
+      // Mostly small, valid-looking bytes, sometimes anything.
+      f.data[b] = static_cast<std::uint8_t>((r % 4 == 0) ? (r >> 4) & 0xFF : (r >> 4) % 4);
+      if (kind == 4 && b == 0 && r % 3 == 0) f.data[b] = 0x05;
+      if (kind == 0 && b == 0 && r % 3 == 0) f.data[b] = 0x01;
+    }
+    CanFrame again;
+    co::NmtMessage nmt;
+    if (co::decode_nmt(f, nmt) == co::Error::Ok) {
+      ++accepted[0];
+      REQUIRE(co::encode_nmt(nmt.command, nmt.node_id, again) == co::Error::Ok);
+      REQUIRE(again == f);
+    }
+    co::Emergency e;
+    if (co::decode_emcy(f, 16, e) == co::Error::Ok) {
+      ++accepted[1];
+      REQUIRE(co::encode_emcy(16, e, again) == co::Error::Ok);
+      REQUIRE(again == f);
+    }
+    co::DigitalInputs in;
+    if (co::decode_tpdo1(f, 16, in) == co::Error::Ok) {
+      ++accepted[2];
+      REQUIRE(co::encode_tpdo1(16, in, again) == co::Error::Ok);
+      REQUIRE(again == f);
+    }
+    co::DigitalOutputs out;
+    if (co::decode_rpdo1(f, 16, out) == co::Error::Ok) {
+      ++accepted[3];
+      REQUIRE(co::encode_rpdo1(16, out, again) == co::Error::Ok);
+      REQUIRE(again == f);
+    }
+    co::NmtState s;
+    if (co::decode_heartbeat(f, 16, s) == co::Error::Ok) {
+      ++accepted[4];
+      REQUIRE(co::encode_heartbeat(16, s, again) == co::Error::Ok);
+      REQUIRE(again == f);
+    }
+  }
+  for (int a : accepted) CHECK(a > 100);  // each decoder accepted enough frames for the check to bite
+}
