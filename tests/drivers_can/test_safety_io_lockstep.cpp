@@ -659,3 +659,18 @@ TEST_CASE("Deactivate: outputs off at the node, inputs read as e-stop", "[safety
   CHECK(rig.in().stop_latched);
   CHECK(rig.io.reset_latch(rig.now) == SafetyIoStatus::Ok);
 }
+
+TEST_CASE("A flood of node frames in one poll is a fault, not fresh input", "[safety-io][faults]") {
+  LockstepRig rig;
+  rig.bring_up();
+  hal::CanFrame pdo;
+  REQUIRE(co::encode_tpdo1(rig.cfg.node_id, {true, false}, pdo) == co::Error::Ok);
+  for (int i = 0; i < 100; ++i) REQUIRE(rig.transport.node_end().send(pdo) == hal::CanStatus::Ok);
+  CHECK(rig.io.poll(rig.now) == SafetyIoStatus::ChannelError);
+  CHECK((rig.in().causes & hal::kCauseChannelFault) != 0);
+  CHECK(rig.in().estop);
+  CHECK(std::string(rig.io.last_error()).find("more than 64 frames") != std::string::npos);
+  rig.run_for(20 * kMs);  // drained: healthy again, the stop stays latched
+  CHECK(rig.in().causes == 0);
+  CHECK(rig.in().stop_latched);
+}

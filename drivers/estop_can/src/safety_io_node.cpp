@@ -111,7 +111,8 @@ SafetyIoStatus SafetyIoNode::deactivate(Nanoseconds now) {
 SafetyIoStatus SafetyIoNode::poll(Nanoseconds now) {
   if (!active_) return SafetyIoStatus::NotActive;
   channel_fault_ = false;
-  for (std::size_t i = 0; i < kMaxFramesPerPoll; ++i) {
+  std::size_t handled = 0;
+  for (; handled < kMaxFramesPerPoll; ++handled) {
     CanFrame f;
     const hal::CanStatus s = channel_.receive(f, 0);
     if (s == hal::CanStatus::Ok) {
@@ -124,6 +125,14 @@ SafetyIoStatus SafetyIoNode::poll(Nanoseconds now) {
                     channel_.last_error());
     }
     break;
+  }
+  if (handled == kMaxFramesPerPoll) {
+    // More of the node's frames in one tick than a CAN bus can carry: a babbling node or a stalled
+    // thread. A backlog would be read as fresh although it is old, so this is a fault.
+    channel_fault_ = true;
+    std::snprintf(error_.text, sizeof error_.text,
+                  "safety I/O: more than %zu frames from node %u in one poll (babbling node or stalled poll)",
+                  kMaxFramesPerPoll, config_.node_id);
   }
   evaluate(now);
   update_outputs(now);
