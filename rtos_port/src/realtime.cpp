@@ -175,10 +175,32 @@ RtReport apply_realtime(const RtThreadConfig& config, const RtSystem& system) {
 
 // ---------------------------------------------------------------------------------------------------
 namespace {
+// Stack headroom kept beyond the prefaulted part: the body's own frames, libc's and the sanitizers'.
+constexpr std::size_t kStackHeadroom = 64 * 1024;
+
+// Bytes of this thread's stack below the current frame (glibc also carves static TLS out of the
+// requested stack size — large under the sanitizers — so the real figure is measured, not assumed).
+std::size_t stack_available_below_here() {
+  pthread_attr_t attr;
+  if (pthread_getattr_np(pthread_self(), &attr) != 0) return 0;
+  void* low = nullptr;
+  std::size_t size = 0;
+  const int rc = pthread_attr_getstack(&attr, &low, &size);
+  pthread_attr_destroy(&attr);
+  if (rc != 0) return 0;
+  const unsigned char marker = 0;
+  const auto here = reinterpret_cast<std::uintptr_t>(&marker);
+  const auto bottom = reinterpret_cast<std::uintptr_t>(low);
+  return here > bottom ? static_cast<std::size_t>(here - bottom) : 0;
+}
+
 // Touches `bytes` of this thread's stack, page by page, below the caller's frame (alloca: freed on
 // return), so the loop never takes a first-touch page fault on its stack; with mlockall
 // (MCL_FUTURE) the pages then stay resident. noinline: the frame must really be this deep.
-[[gnu::noinline]] std::size_t prefault_stack(std::size_t bytes) {
+[[gnu::noinline]] std::size_t prefault_stack(std::size_t wanted) {
+  const std::size_t available = stack_available_below_here();
+  const std::size_t bytes =
+      std::min(wanted, available > 2 * kStackHeadroom ? available - 2 * kStackHeadroom : std::size_t{0});
   if (bytes == 0) return 0;
   auto* area = static_cast<volatile unsigned char*>(alloca(bytes));
   const auto page = static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
@@ -186,9 +208,6 @@ namespace {
   area[bytes - 1] = 0;
   return bytes;
 }
-// Stack headroom kept beyond the prefaulted part (the body's own frames above the prefault, the
-// sanitizers' and libc's use).
-constexpr std::size_t kStackHeadroom = 64 * 1024;
 }  // namespace
 
 struct RtThread::State {
@@ -227,7 +246,10 @@ RtThread::RtThread(const RtThreadConfig& config, std::function<void()> body, con
   s.body = std::move(body);
   s.system = &system;
   const auto page = static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
-  const std::size_t wanted = std::max<std::size_t>(config.stack_bytes + kStackHeadroom,
+  // Room for the prefaulted part, the headroom on both sides, and glibc's static TLS (about 0.5 MiB
+  // under ThreadSanitizer). Only virtual size until touched, though mlockall(MCL_FUTURE) makes the
+  // whole stack resident — 1.5 MiB per real-time thread is the price of never faulting.
+  const std::size_t wanted = std::max<std::size_t>(config.stack_bytes + 4 * kStackHeadroom + 1024 * 1024,
                                                    static_cast<std::size_t>(PTHREAD_STACK_MIN));
   const std::size_t stack_size = (wanted + page - 1) / page * page;
   pthread_attr_t attr;

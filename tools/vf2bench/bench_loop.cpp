@@ -79,8 +79,11 @@ std::optional<std::string> parse(int argc, char** argv, Options& o, bool& help) 
     auto value = [&](double lo, double hi, double& out) -> std::optional<std::string> {
       if (i + 1 >= argc) return arg + " needs a value";
       const char* text = argv[++i];
-      if (!parse_number(text, out) || out < lo || out > hi)
-        return arg + ": '" + text + "' is not a number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+      if (!parse_number(text, out) || out < lo || out > hi || out != static_cast<double>(static_cast<long>(out))) {
+        char range[64];
+        std::snprintf(range, sizeof range, "%.0f..%.0f", lo, hi);
+        return arg + ": '" + text + "' is not a whole number in " + range;
+      }
       return std::nullopt;
     };
     double v = 0;

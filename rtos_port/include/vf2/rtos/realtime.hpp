@@ -19,7 +19,7 @@ struct RtThreadConfig {
   // 99 for the kernel's own watchdog threads; the control loop uses 80 (cyclictest's usual choice).
   int priority = 80;
   int cpu = -1;                          // pin to this CPU; -1 = no affinity request
-  std::size_t stack_bytes = 512 * 1024;  // touched page by page when the thread starts (+64 KiB headroom)
+  std::size_t stack_bytes = 512 * 1024;  // touched page by page when the thread starts (stack is larger)
   bool lock_memory = true;               // mlockall(MCL_CURRENT | MCL_FUTURE): process-wide
   std::string name = "vf2-rt";           // pthread name (truncated to 15 characters)
 };
