@@ -11,15 +11,15 @@
 namespace vf2::rtos {
 
 void hash_telemetry_record(Fnv1a64& hash, const TelemetryRecord& record) noexcept {
-  for_each_telemetry_field(record, [&hash](std::string_view, const char*, const auto& value) {
-    hash.update(&value, sizeof value);
+  for_each_telemetry_field(record, [&hash](std::string_view, const char*, const auto& value, TelemetryFieldKind kind) {
+    if (kind == TelemetryFieldKind::kDeterministic) hash.update(&value, sizeof value);
   });
 }
 
 std::string telemetry_csv_header() {
   std::string header;
   TelemetryRecord dummy;
-  for_each_telemetry_field(dummy, [&header](std::string_view name, const char* suffix, const auto&) {
+  for_each_telemetry_field(dummy, [&header](std::string_view name, const char* suffix, const auto&, TelemetryFieldKind) {
     if (!header.empty()) header += ',';
     header += name;
     header += suffix;
@@ -46,7 +46,7 @@ std::string telemetry_csv_row(const TelemetryRecord& record) {
   std::string row;
   row.reserve(1024);
   bool first = true;
-  for_each_telemetry_field(record, [&row, &first](std::string_view, const char*, const auto& value) {
+  for_each_telemetry_field(record, [&row, &first](std::string_view, const char*, const auto& value, TelemetryFieldKind) {
     if (!first) row += ',';
     first = false;
     append_value(row, value);

@@ -98,7 +98,8 @@ TEST_CASE("Telemetry CSV header: one column per field, in record order", "[rtos]
   CHECK(columns.back() == "clearance_min");
 }
 
-TEST_CASE("Telemetry hash is FNV-1a over each field's bytes in column order", "[rtos][telemetry][hash]") {
+TEST_CASE("Telemetry hash is FNV-1a over each deterministic field's bytes in column order",
+          "[rtos][telemetry][hash]") {
   const TelemetryRecord r = make_record(3);
   // Independent reference: append the bytes of every field by hand, in the documented order.
   std::vector<unsigned char> bytes;
@@ -106,7 +107,7 @@ TEST_CASE("Telemetry hash is FNV-1a over each field's bytes in column order", "[
     const auto* p = reinterpret_cast<const unsigned char*>(&v);
     bytes.insert(bytes.end(), p, p + sizeof v);
   };
-  put(r.time_ns); put(r.tick); put(r.step_time_ns); put(r.wake_latency_ns);
+  put(r.time_ns); put(r.tick);  // step_time_ns and wake_latency_ns measure the host: not hashed
   put(r.supervisor_state); put(r.mode); put(r.flags); put(r.overruns);
   for (double v : r.q) put(v);
   for (double v : r.qd) put(v);
@@ -121,7 +122,7 @@ TEST_CASE("Telemetry hash is FNV-1a over each field's bytes in column order", "[
   for (double v : r.force_haptic) put(v);
   for (double v : r.clearance_link) put(v);
   put(r.clearance_self); put(r.clearance_platform); put(r.clearance_min);
-  CHECK(bytes.size() == 4 * 8 + 1 + 1 + 2 + 4 + (4 * 7 + 9 + 1 + 15 + 7 + 3) * 8);
+  CHECK(bytes.size() == 2 * 8 + 1 + 1 + 2 + 4 + (4 * 7 + 9 + 1 + 15 + 7 + 3) * 8);
   Fnv1a64 reference;
   reference.update(bytes.data(), bytes.size());
   Fnv1a64 ours;
@@ -200,6 +201,7 @@ TEST_CASE("Telemetry hash: identical runs hash identically; one ulp anywhere cha
     for (std::uint64_t k = 0; k < 1000; ++k) {
       TelemetryRecord r = make_record(k);
       if (perturb && k == 777) r.force_haptic[1] = std::nextafter(r.force_haptic[1], 1.0);
+      r.step_time_ns = perturb ? 1 : static_cast<std::int64_t>(k * 37 % 1000);  // host timing: not hashed
       recorder.record(r);
       recorder.drain();
     }
@@ -211,6 +213,15 @@ TEST_CASE("Telemetry hash: identical runs hash identically; one ulp anywhere cha
   CHECK(a.produced_hash == b.produced_hash);
   CHECK(a.written_hash == b.written_hash);
   CHECK(a.produced_hash != c.produced_hash);
+  // Host timing alone differs between runs and must not change the hash.
+  TelemetryRecorder x(4), y(4);
+  TelemetryRecord rx = make_record(1), ry = make_record(1);
+  rx.step_time_ns = 10;
+  ry.step_time_ns = 99'999;
+  ry.wake_latency_ns = 12'345;
+  x.record(rx);
+  y.record(ry);
+  CHECK(x.produced_hash() == y.produced_hash());
   CHECK(a.write_errors == 1000);  // no file open: every row is reported as not written, never silently
 }
 

@@ -38,7 +38,9 @@ class Task {
   virtual ~Task() = default;
   // One period's work. `now` is the wake-up time on the runner's clock (CLOCK_MONOTONIC in real time;
   // the ManualClock, i.e. exactly the release time unless the previous cycle overran, in lockstep).
-  // Must not block, allocate or lock in a real-time runner.
+  // Must not block, allocate or lock in a real-time runner. Inside tick(), the runner's
+  // accounting().release() is this cycle's release time (wake latency = now − release) and its
+  // counters() are those of the cycles before this one — what the telemetry record wants.
   virtual void tick(Nanoseconds now) = 0;
 };
 

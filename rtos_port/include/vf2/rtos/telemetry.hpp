@@ -4,6 +4,7 @@
 // thread. The CSV ends with a footer giving produced / written / dropped counts and two FNV-1a
 // hashes — over every record produced (computed on the RT side, so drops do not change it) and over
 // every record written — so lockstep runs can be compared bit for bit and a loss is never silent.
+// The hashes leave out the host-timing fields (step_time_ns, wake_latency_ns).
 //
 // Units are SI (m, rad, m/s, rad/s, N, N·m, ns); a NaN means "not computed this tick".
 #include <array>
@@ -53,27 +54,32 @@ struct TelemetryRecord {
   double clearance_min = 0.0;       // minimum of all the above (m)
 };
 
-// Visits every field in CSV column order: f(name, suffix, value) with value an integer or double of
-// the field's own type. The CSV header, the CSV rows and the hash all come from this one list.
+// Whether a field is part of the controller's deterministic output (hashed) or a measurement of the
+// host's timing (written to the CSV, not hashed: it differs between two otherwise identical runs).
+enum class TelemetryFieldKind : std::uint8_t { kDeterministic, kHostTiming };
+
+// Visits every field in CSV column order: f(name, suffix, value, kind) with value an integer or
+// double of the field's own type. The CSV header, the CSV rows and the hash all come from this list.
 template <typename F>
 void for_each_telemetry_field(const TelemetryRecord& r, F&& f) {
   static constexpr const char* kJointSuffix[] = {"_1", "_2", "_3", "_4", "_5", "_6", "_7"};
   static constexpr const char* kAxis[] = {"_x", "_y", "_z"};
   static_assert(std::size(kJointSuffix) == static_cast<std::size_t>(vf2::kJoints));
+  constexpr auto kDet = TelemetryFieldKind::kDeterministic;
   auto joints = [&f](std::string_view name, const JointArray& a) {
-    for (std::size_t i = 0; i < a.size(); ++i) f(name, kJointSuffix[i], a[i]);
+    for (std::size_t i = 0; i < a.size(); ++i) f(name, kJointSuffix[i], a[i], TelemetryFieldKind::kDeterministic);
   };
   auto vec3 = [&f](std::string_view name, const Vec3Array& a) {
-    for (std::size_t i = 0; i < 3; ++i) f(name, kAxis[i], a[i]);
+    for (std::size_t i = 0; i < 3; ++i) f(name, kAxis[i], a[i], TelemetryFieldKind::kDeterministic);
   };
-  f("time_ns", "", r.time_ns);
-  f("tick", "", r.tick);
-  f("step_time_ns", "", r.step_time_ns);
-  f("wake_latency_ns", "", r.wake_latency_ns);
-  f("supervisor_state", "", r.supervisor_state);
-  f("mode", "", r.mode);
-  f("flags", "", r.flags);
-  f("overruns", "", r.overruns);
+  f("time_ns", "", r.time_ns, kDet);
+  f("tick", "", r.tick, kDet);
+  f("step_time_ns", "", r.step_time_ns, TelemetryFieldKind::kHostTiming);
+  f("wake_latency_ns", "", r.wake_latency_ns, TelemetryFieldKind::kHostTiming);
+  f("supervisor_state", "", r.supervisor_state, kDet);
+  f("mode", "", r.mode, kDet);
+  f("flags", "", r.flags, kDet);
+  f("overruns", "", r.overruns, kDet);
   joints("q", r.q);
   joints("qd", r.qd);
   joints("q_command", r.q_command);
@@ -81,19 +87,20 @@ void for_each_telemetry_field(const TelemetryRecord& r, F&& f) {
   static constexpr const char* kTargetName[] = {"target1", "target2", "target3"};
   static_assert(std::size(kTargetName) == kTelemetryTargets);
   for (std::size_t k = 0; k < kTelemetryTargets; ++k) vec3(kTargetName[k], r.target[k]);
-  f("target_stream_length", "", r.target_stream_length);
+  f("target_stream_length", "", r.target_stream_length, kDet);
   vec3("cursor_device", r.cursor_device);
   vec3("cursor_world", r.cursor_world);
   vec3("force_attractive", r.force_attractive);
   vec3("force_repulsive", r.force_repulsive);
   vec3("force_haptic", r.force_haptic);
   joints("clearance_link", r.clearance_link);
-  f("clearance_self", "", r.clearance_self);
-  f("clearance_platform", "", r.clearance_platform);
-  f("clearance_min", "", r.clearance_min);
+  f("clearance_self", "", r.clearance_self, kDet);
+  f("clearance_platform", "", r.clearance_platform, kDet);
+  f("clearance_min", "", r.clearance_min, kDet);
 }
 
-// FNV-1a over the fields' bytes in visiting order (padding is never hashed).
+// FNV-1a over the bytes of the kDeterministic fields in visiting order (padding and host timing are
+// never hashed), so two lockstep runs with the same inputs hash equal.
 void hash_telemetry_record(Fnv1a64& hash, const TelemetryRecord& record) noexcept;
 // "time_ns,tick,…" (no newline).
 [[nodiscard]] std::string telemetry_csv_header();
