@@ -214,3 +214,36 @@ TEST_CASE("RealtimeRunner smoke run of 200 ms at 1 kHz", "[rtos][executor][realt
   CHECK_THROWS_AS([&] { runner.start(); runner.start(); }(), std::logic_error);
   runner.stop();
 }
+
+namespace {
+// Every 25th tick busy-waits 2.5 ms: whatever the machine's load, such a tick ends more than one
+// period after its release, so it must be counted as an overrun that skipped at least one release.
+class SometimesSlowTask final : public Task {
+ public:
+  void tick(Nanoseconds now) override {
+    if (++ticks % 25 == 0) {
+      ++slow_ticks;
+      while (monotonic_now() < now + 2'500'000) {
+      }
+    }
+  }
+  std::uint64_t ticks = 0;
+  std::uint64_t slow_ticks = 0;
+};
+}  // namespace
+
+TEST_CASE("RealtimeRunner counts every injected 2.5 ms tick as an overrun (skip policy)", "[rtos][executor][realtime]") {
+  SometimesSlowTask task;
+  RealtimeRunnerConfig config;
+  config.thread.lock_memory = false;
+  config.warn_if_degraded = false;
+  RealtimeRunner runner(task, config);
+  const auto stats = runner.run_for(150 * kMs);
+  REQUIRE(task.slow_ticks >= 1);
+  CHECK(stats.counters.cycles == task.ticks);
+  CHECK(stats.counters.overruns >= task.slow_ticks);
+  CHECK(stats.counters.skipped_releases >= 2 * task.slow_ticks);  // 2.5 ms from its release: ≥ 2 releases missed
+  CHECK(stats.counters.worst_overrun >= 1'500'000);
+  CHECK(stats.compute.max >= 2'500'000);
+  CHECK(stats.wake_latency.count == stats.counters.cycles);
+}

@@ -167,7 +167,8 @@ void run_cyclictest(const Options& o, const std::string& exe, int seconds, Side&
   const std::string err_path = "/tmp/vf2bench-cyclictest-" + std::to_string(getpid()) + ".err";
   std::string cmd = exe + " -m -i " + std::to_string(kCyclictestIntervalUs) + " -D " + std::to_string(seconds) +
                     " -q -h " + std::to_string(kBuckets);
-  cmd += o.priority > 0 ? " -p " + std::to_string(o.priority) : std::string(" --policy=other -p 0");
+  // No -p for SCHED_OTHER: cyclictest 2.40 turns any -p (even -p 0) into SCHED_FIFO.
+  cmd += o.priority > 0 ? " -p " + std::to_string(o.priority) : std::string(" --policy=other");
   if (o.cpu >= 0) cmd += " -a " + std::to_string(o.cpu);
   cmd += " 2>" + err_path;
   std::FILE* pipe = popen(cmd.c_str(), "r");
@@ -196,6 +197,8 @@ void run_cyclictest(const Options& o, const std::string& exe, int seconds, Side&
     buf << err.rdbuf();
     err_text = buf.str();
     while (!err_text.empty() && (err_text.back() == '\n' || err_text.back() == ' ')) err_text.pop_back();
+    for (char& c : err_text)
+      if (c == '\n') c = ' ';  // one line in the report
     std::remove(err_path.c_str());
   }
   if (status != 0 || slice.count() + static_cast<std::uint64_t>(overflows) == 0) {
