@@ -260,3 +260,58 @@ TEST_CASE("Telemetry recorder refuses an unwritable path with a message naming i
   CHECK_THROWS_WITH(recorder.open("/nonexistent-dir/vf2/telemetry.csv"),
                     Catch::Contains("/nonexistent-dir/vf2/telemetry.csv") && Catch::Contains("No such file"));
 }
+
+#include "vf2/hal/clock.hpp"
+#include "vf2/rtos/executor.hpp"
+
+namespace {
+// A lockstep "controller": telemetry from the tick time only (plus host timing, which differs).
+class RecordingTask final : public Task {
+ public:
+  RecordingTask(TelemetryRecorder& recorder, const LockstepRunner* runner) : recorder_(recorder), runner_(runner) {}
+  void set_runner(const LockstepRunner* runner) { runner_ = runner; }
+  void tick(Nanoseconds now) override {
+    TelemetryRecord r = make_record(tick_);
+    r.time_ns = now;
+    r.tick = tick_++;
+    r.q[2] = std::sin(static_cast<double>(now) * 1e-9);
+    r.overruns = static_cast<std::uint32_t>(runner_->stats().counters.overruns);
+    r.step_time_ns = static_cast<Nanoseconds>(tick_ * 13 % 7);
+    recorder_.record(r);
+    recorder_.drain();  // lockstep: the board drains synchronously, nothing is ever dropped
+  }
+
+ private:
+  TelemetryRecorder& recorder_;
+  const LockstepRunner* runner_;
+  std::uint64_t tick_ = 0;
+};
+
+TelemetrySummary lockstep_run(const std::string& path) {
+  vf2::hal::ManualClock clock(0);
+  TelemetryRecorder recorder(8);
+  recorder.open(path);
+  RecordingTask task(recorder, nullptr);
+  LockstepRunner runner(task, clock);
+  task.set_runner(&runner);
+  runner.run(2000);
+  return recorder.finish();
+}
+}  // namespace
+
+TEST_CASE("Two lockstep runs write the same telemetry, with equal hashes", "[rtos][telemetry][hash]") {
+  const std::string a_path = temp_path("lockstep_a");
+  const std::string b_path = temp_path("lockstep_b");
+  const auto a = lockstep_run(a_path);
+  const auto b = lockstep_run(b_path);
+  CHECK(a.complete());
+  CHECK(a.written == 2000);
+  CHECK(a.produced_hash == b.produced_hash);
+  CHECK(a.written_hash == a.produced_hash);
+  const auto la = read_lines(a_path);
+  const auto lb = read_lines(b_path);
+  REQUIRE(la.size() == lb.size());
+  CHECK(la == lb);
+  std::remove(a_path.c_str());
+  std::remove(b_path.c_str());
+}
