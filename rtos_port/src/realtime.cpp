@@ -103,7 +103,7 @@ std::string RtReport::warning() const {
         ": the CPU does not exist or is outside this process's cpuset)");
   const int prio = priority_requested > 0 ? priority_requested : 80;
   return "vf2: WARNING: running without full real-time guarantees: " + missing + ". Limits now: " +
-         posix_rt_system().describe_limits() +
+         (limits.empty() ? std::string("unknown") : limits) +
          ". To grant: in the systemd unit set LimitRTPRIO=" + std::to_string(prio) +
          " and LimitMEMLOCK=infinity (or AmbientCapabilities=CAP_SYS_NICE CAP_IPC_LOCK); for a login user add "
          "/etc/security/limits.d/90-vf2.conf with '<user> - rtprio " + std::to_string(prio) +
@@ -170,6 +170,7 @@ RtReport apply_realtime(const RtThreadConfig& config, const RtSystem& system) {
     report.fifo_granted = report.fifo_errno == 0;
     report.priority_granted = report.fifo_granted ? config.priority : 0;
   }
+  if (report.degraded() && system.describe_limits) report.limits = system.describe_limits();
   return report;
 }
 

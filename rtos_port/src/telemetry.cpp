@@ -61,12 +61,13 @@ TelemetryRecorder::~TelemetryRecorder() {
 }
 
 void TelemetryRecorder::open(const std::string& path) {
-  if (file_ != nullptr) throw std::logic_error("vf2::rtos::TelemetryRecorder::open: already open (" + path_ + ")");
+  if (file_ != nullptr || finished_ || produced() > 0)
+    throw std::logic_error("vf2::rtos::TelemetryRecorder::open: a recorder writes one file, opened before the first "
+                           "record (already used for '" + path_ + "')");
   file_ = std::fopen(path.c_str(), "w");
   if (file_ == nullptr)
     throw std::runtime_error("telemetry: cannot create CSV file '" + path + "': " + std::strerror(errno));
   path_ = path;
-  finished_ = false;
   const std::string header = telemetry_csv_header() + "\n";
   if (std::fputs(header.c_str(), file_) < 0)
     throw std::runtime_error("telemetry: cannot write the CSV header to '" + path + "': " + std::strerror(errno));

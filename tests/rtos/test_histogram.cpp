@@ -98,3 +98,26 @@ TEST_CASE("Histogram merge adds counts and widens the extremes; shapes must matc
   Histogram other_shape(2000, 100);
   CHECK_THROWS_AS(a.merge(other_shape), std::invalid_argument);
 }
+
+#include <thread>
+
+#include "vf2/rtos/perf_counter.hpp"
+
+TEST_CASE("PerfCounter: PX4-style section statistics and their one-line format", "[rtos][perf]") {
+  vf2::rtos::PerfCounter counter("fc_step");
+  CHECK(counter.format() == "fc_step: 0 events");
+  for (int i = 1; i <= 4; ++i) counter.add(i * 10'000);  // 10, 20, 30, 40 µs
+  const auto s = counter.summary();
+  CHECK(s.count == 4);
+  CHECK(s.mean == Approx(25'000.0));
+  CHECK(s.p50 == 20'000);  // rank 2
+  CHECK(s.p99 == 40'000);  // rank 4
+  CHECK(counter.format() ==
+        "fc_step: 4 events, mean 25.0 us, min 10.0 us, max 40.0 us, p50 20.0 us, p99 40.0 us, p99.9 40.0 us");
+  {
+    const vf2::rtos::ScopedPerf scope(counter);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  CHECK(counter.summary().count == 5);
+  CHECK(counter.summary().max >= 1'000'000);  // slept at least 1 ms
+}

@@ -24,6 +24,7 @@ RtSystem refusing_system() {
   s.set_fifo_priority = [](int) { return EPERM; };
   s.set_affinity = [](int) { return EINVAL; };
   s.lock_all_memory = [] { return ENOMEM; };
+  s.describe_limits = [] { return std::string("RLIMIT_RTPRIO=0, RLIMIT_MEMLOCK=64 KiB, CAP_SYS_NICE=no"); };
   return s;
 }
 RtSystem granting_system(std::vector<std::string>& calls) {
@@ -71,7 +72,7 @@ TEST_CASE("apply_realtime on a refusing system: degraded, with one warning sayin
   CHECK_THAT(w, Catch::Contains("SCHED_FIFO priority 80 refused (EPERM)"));
   CHECK_THAT(w, Catch::Contains("mlockall(MCL_CURRENT|MCL_FUTURE) refused (ENOMEM)"));
   CHECK_THAT(w, Catch::Contains("CPU affinity to cpu 3 refused"));
-  CHECK_THAT(w, Catch::Contains("RLIMIT_RTPRIO="));
+  CHECK_THAT(w, Catch::Contains("Limits now: RLIMIT_RTPRIO=0, RLIMIT_MEMLOCK=64 KiB, CAP_SYS_NICE=no."));
   CHECK_THAT(w, Catch::Contains("LimitRTPRIO=80"));
   CHECK_THAT(w, Catch::Contains("LimitMEMLOCK=infinity"));
   CHECK_THAT(w, Catch::Contains("/etc/security/limits.d/"));
@@ -108,6 +109,10 @@ TEST_CASE("apply_realtime: nothing requested is nothing missing; an out-of-range
   CHECK_FALSE(h.fifo_granted);
   CHECK(h.fifo_errno == EINVAL);
   CHECK(calls.empty());
+  // The real limits text names the rlimits and capabilities.
+  const std::string limits = posix_rt_system().describe_limits();
+  CHECK_THAT(limits, Catch::Contains("RLIMIT_RTPRIO=") && Catch::Contains("RLIMIT_MEMLOCK=") &&
+                         Catch::Contains("CAP_SYS_NICE=") && Catch::Contains("CAP_IPC_LOCK="));
 }
 
 TEST_CASE("RtThread: prefaulted stack, name, and a report that matches the thread's real policy",

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -259,6 +260,16 @@ TEST_CASE("Telemetry recorder refuses an unwritable path with a message naming i
   TelemetryRecorder recorder(4);
   CHECK_THROWS_WITH(recorder.open("/nonexistent-dir/vf2/telemetry.csv"),
                     Catch::Contains("/nonexistent-dir/vf2/telemetry.csv") && Catch::Contains("No such file"));
+  // One file per recorder: a second open, or an open after records were taken, is a programming error.
+  const std::string path = temp_path("reopen");
+  TelemetryRecorder once(4);
+  once.open(path);
+  CHECK_THROWS_AS(once.open(path), std::logic_error);
+  TelemetryRecorder late(4);
+  late.record(make_record(0));
+  CHECK_THROWS_AS(late.open(path), std::logic_error);
+  once.finish();
+  std::remove(path.c_str());
 }
 
 #include "vf2/hal/clock.hpp"

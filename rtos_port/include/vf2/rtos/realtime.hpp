@@ -41,6 +41,9 @@ struct RtReport {
 
   std::size_t stack_prefaulted_bytes = 0;
 
+  // The limits in force when something was refused (RtSystem::describe_limits), for the warning.
+  std::string limits;
+
   // True when anything requested was refused.
   [[nodiscard]] bool degraded() const noexcept;
   // One paragraph: what is missing (with the limits that caused it) and how to grant it; empty when

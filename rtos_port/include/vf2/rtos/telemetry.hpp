@@ -128,7 +128,8 @@ class TelemetryRecorder {
   TelemetryRecorder& operator=(const TelemetryRecorder&) = delete;
 
   // Creates/truncates the CSV and writes the header. Throws std::runtime_error naming the path and
-  // the reason (init time).
+  // the reason (init time). One file per recorder, opened before the first record (else
+  // std::logic_error); without open() the recorder still counts and hashes (rows → write_errors).
   void open(const std::string& path);
 
   // RT side (one producer): never blocks, never allocates. False (counted) when the ring is full.
