@@ -9,6 +9,7 @@
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -98,7 +99,8 @@ TEST_CASE("Telemetry CSV header: one column per field, in record order", "[rtos]
   CHECK(columns.back() == "clearance_min");
 }
 
-TEST_CASE("Telemetry hash is FNV-1a over each field's bytes in column order", "[rtos][telemetry][hash]") {
+TEST_CASE("Telemetry hash is FNV-1a over each deterministic field's bytes in column order",
+          "[rtos][telemetry][hash]") {
   const TelemetryRecord r = make_record(3);
   // Independent reference: append the bytes of every field by hand, in the documented order.
   std::vector<unsigned char> bytes;
@@ -106,7 +108,7 @@ TEST_CASE("Telemetry hash is FNV-1a over each field's bytes in column order", "[
     const auto* p = reinterpret_cast<const unsigned char*>(&v);
     bytes.insert(bytes.end(), p, p + sizeof v);
   };
-  put(r.time_ns); put(r.tick); put(r.step_time_ns); put(r.wake_latency_ns);
+  put(r.time_ns); put(r.tick);  // step_time_ns and wake_latency_ns measure the host: not hashed
   put(r.supervisor_state); put(r.mode); put(r.flags); put(r.overruns);
   for (double v : r.q) put(v);
   for (double v : r.qd) put(v);
@@ -121,7 +123,7 @@ TEST_CASE("Telemetry hash is FNV-1a over each field's bytes in column order", "[
   for (double v : r.force_haptic) put(v);
   for (double v : r.clearance_link) put(v);
   put(r.clearance_self); put(r.clearance_platform); put(r.clearance_min);
-  CHECK(bytes.size() == 4 * 8 + 1 + 1 + 2 + 4 + (4 * 7 + 9 + 1 + 15 + 7 + 3) * 8);
+  CHECK(bytes.size() == 2 * 8 + 1 + 1 + 2 + 4 + (4 * 7 + 9 + 1 + 15 + 7 + 3) * 8);
   Fnv1a64 reference;
   reference.update(bytes.data(), bytes.size());
   Fnv1a64 ours;
@@ -200,6 +202,7 @@ TEST_CASE("Telemetry hash: identical runs hash identically; one ulp anywhere cha
     for (std::uint64_t k = 0; k < 1000; ++k) {
       TelemetryRecord r = make_record(k);
       if (perturb && k == 777) r.force_haptic[1] = std::nextafter(r.force_haptic[1], 1.0);
+      r.step_time_ns = perturb ? 1 : static_cast<std::int64_t>(k * 37 % 1000);  // host timing: not hashed
       recorder.record(r);
       recorder.drain();
     }
@@ -211,6 +214,15 @@ TEST_CASE("Telemetry hash: identical runs hash identically; one ulp anywhere cha
   CHECK(a.produced_hash == b.produced_hash);
   CHECK(a.written_hash == b.written_hash);
   CHECK(a.produced_hash != c.produced_hash);
+  // Host timing alone differs between runs and must not change the hash.
+  TelemetryRecorder x(4), y(4);
+  TelemetryRecord rx = make_record(1), ry = make_record(1);
+  rx.step_time_ns = 10;
+  ry.step_time_ns = 99'999;
+  ry.wake_latency_ns = 12'345;
+  x.record(rx);
+  y.record(ry);
+  CHECK(x.produced_hash() == y.produced_hash());
   CHECK(a.write_errors == 1000);  // no file open: every row is reported as not written, never silently
 }
 
@@ -248,4 +260,69 @@ TEST_CASE("Telemetry recorder refuses an unwritable path with a message naming i
   TelemetryRecorder recorder(4);
   CHECK_THROWS_WITH(recorder.open("/nonexistent-dir/vf2/telemetry.csv"),
                     Catch::Contains("/nonexistent-dir/vf2/telemetry.csv") && Catch::Contains("No such file"));
+  // One file per recorder: a second open, or an open after records were taken, is a programming error.
+  const std::string path = temp_path("reopen");
+  TelemetryRecorder once(4);
+  once.open(path);
+  CHECK_THROWS_AS(once.open(path), std::logic_error);
+  TelemetryRecorder late(4);
+  late.record(make_record(0));
+  CHECK_THROWS_AS(late.open(path), std::logic_error);
+  once.finish();
+  std::remove(path.c_str());
+}
+
+#include "vf2/hal/clock.hpp"
+#include "vf2/rtos/executor.hpp"
+
+namespace {
+// A lockstep "controller": telemetry from the tick time only (plus host timing, which differs).
+class RecordingTask final : public Task {
+ public:
+  RecordingTask(TelemetryRecorder& recorder, const LockstepRunner* runner) : recorder_(recorder), runner_(runner) {}
+  void set_runner(const LockstepRunner* runner) { runner_ = runner; }
+  void tick(Nanoseconds now) override {
+    TelemetryRecord r = make_record(tick_);
+    r.time_ns = now;
+    r.tick = tick_++;
+    r.q[2] = std::sin(static_cast<double>(now) * 1e-9);
+    r.overruns = static_cast<std::uint32_t>(runner_->stats().counters.overruns);
+    r.step_time_ns = static_cast<Nanoseconds>(tick_ * 13 % 7);
+    recorder_.record(r);
+    recorder_.drain();  // lockstep: the board drains synchronously, nothing is ever dropped
+  }
+
+ private:
+  TelemetryRecorder& recorder_;
+  const LockstepRunner* runner_;
+  std::uint64_t tick_ = 0;
+};
+
+TelemetrySummary lockstep_run(const std::string& path) {
+  vf2::hal::ManualClock clock(0);
+  TelemetryRecorder recorder(8);
+  recorder.open(path);
+  RecordingTask task(recorder, nullptr);
+  LockstepRunner runner(task, clock);
+  task.set_runner(&runner);
+  runner.run(2000);
+  return recorder.finish();
+}
+}  // namespace
+
+TEST_CASE("Two lockstep runs write the same telemetry, with equal hashes", "[rtos][telemetry][hash]") {
+  const std::string a_path = temp_path("lockstep_a");
+  const std::string b_path = temp_path("lockstep_b");
+  const auto a = lockstep_run(a_path);
+  const auto b = lockstep_run(b_path);
+  CHECK(a.complete());
+  CHECK(a.written == 2000);
+  CHECK(a.produced_hash == b.produced_hash);
+  CHECK(a.written_hash == a.produced_hash);
+  const auto la = read_lines(a_path);
+  const auto lb = read_lines(b_path);
+  REQUIRE(la.size() == lb.size());
+  CHECK(la == lb);
+  std::remove(a_path.c_str());
+  std::remove(b_path.c_str());
 }
