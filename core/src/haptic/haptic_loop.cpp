@@ -74,7 +74,7 @@ HapticLoopOutput HapticLoop::step(const DeviceSample& sample, const RobotFeedbac
   }
 
   out.spring_force_device = R.transpose() * spring_world;
-  out.hfsc = hfsc_force(p_.hfsc, spring_world.norm(), robot.v_e1, out.mapping.k_sc, out.mapping.hand_velocity, R);
+  out.hfsc = hfsc_force(p_.hfsc, spring_world.norm(), robot.v_e1, out.mapping.k_sc, R);
 
   DeviceWrench w = to_device(spring_world, moment_world, R, p_.device);
   LimitedForce lf;  // zero on the re-seat tick: nothing is rendered until the reference is trusted

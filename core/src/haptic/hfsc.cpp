@@ -6,7 +6,7 @@
 namespace vf2::haptic {
 
 HfscResult hfsc_force(const HfscParams& p, double spring_force_N, const Vec3& ee_velocity_world, double k_sc,
-                      const Vec3& hand_velocity_device, const Mat3& R) {
+                      const Mat3& R) {
   HfscResult r;
   r.speed = ee_velocity_world.norm();
   r.allowed_speed = xhm_speed(p.xhm, p.path_width_m, spring_force_N);  // (5.23)
@@ -14,8 +14,7 @@ HfscResult hfsc_force(const HfscParams& p, double spring_force_N, const Vec3& ee
 
   const double g_h = 1.0 / k_sc;  // (5.10)
   const double magnitude = std::min(p.k_hf_N_per_mps * g_h * (r.speed - r.allowed_speed), p.max_force_N);
-  Vec3 motion = hand_velocity_device;
-  if (!(motion.norm() > 1e-6)) motion = R.transpose() * ee_velocity_world;
+  const Vec3 motion = R.transpose() * ee_velocity_world;
   const double n = motion.norm();
   if (!(n > 0.0)) return r;
   r.active = true;

@@ -11,6 +11,9 @@
 // brought to the hand by G_h = 1/k_sc (5.10), so k_hf is in N per (m/s) of HAND speed. With G_x = G_h = 1
 // (the thesis's 2D test) this is exactly Fig. 5.22b's G_h‖ṗ_e‖ − v_a.
 // F_h in (5.23) is the magnitude of the spring force of this tick (before F_hf is added), in newtons.
+// "Against the cursor's motion": the direction is the end-effector's velocity brought to the device
+// frame (the cursor follows the end-effector through the spring; the grip's own filtered velocity
+// carries the operator's tremor, and opposing it turned F_hf into a disturbance in the lockstep runs).
 #include "vf2/core/haptic/human_factors.hpp"
 #include "vf2/core/types.hpp"
 
@@ -18,7 +21,7 @@ namespace vf2::haptic {
 
 struct HfscParams {
   bool enabled = true;
-  double k_hf_N_per_mps = 60.0;  // gain on the hand-speed excess, N/(m/s)
+  double k_hf_N_per_mps = 1500.0;  // gain on the hand-speed excess, N/(m/s): 60 N per task m/s at k_sc = 25
   double path_width_m = 0.04;    // φ of the task, m (§5.4.2: 20–80 mm)
   XhmParams xhm{};               // k_pw, σ0, b, G_x, Z_ac
   // Largest HFSC force, N, before the device limits (which still apply after it).
@@ -33,9 +36,8 @@ struct HfscResult {
 };
 
 // `spring_force_N`: ‖F_h‖ of this tick; `ee_velocity_world`: 0ṗ_e; `k_sc`: the current workspace scale;
-// `hand_velocity_device`: the filtered grip velocity, whose direction F_hf opposes (if the grip is still,
-// the end-effector's direction brought to the device frame is used); `R_world_from_device`: 0_R_c.
+// `R_world_from_device`: 0_R_c.
 [[nodiscard]] HfscResult hfsc_force(const HfscParams& p, double spring_force_N, const Vec3& ee_velocity_world,
-                                    double k_sc, const Vec3& hand_velocity_device, const Mat3& R_world_from_device);
+                                    double k_sc, const Mat3& R_world_from_device);
 
 }  // namespace vf2::haptic

@@ -1,0 +1,163 @@
+#include "vf2/core/haptic/operator_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace vf2::haptic {
+
+Status OperatorModel::configure(const OperatorModelParams& p) {
+  p_ = p;
+  const TaskPathParams& t = p.path;
+  if (!(t.axis_u.norm() > 0.0) || !(t.axis_v.norm() > 0.0)) return Status::InvalidArgument;
+  u_ = t.axis_u.normalized();
+  v_ = (t.axis_v - u_ * u_.dot(t.axis_v));
+  if (!(v_.norm() > 1e-9)) return Status::InvalidArgument;
+  v_.normalize();
+  normal_ = u_.cross(v_);
+  vertex_count_ = 0;
+  length_ = 0.0;
+  switch (t.kind) {
+    case TaskPathKind::CircularTrack:
+      if (!(t.radius_m > 0.0)) return Status::InvalidArgument;
+      length_ = 2.0 * kPi * t.radius_m;
+      break;
+    case TaskPathKind::IBeamRaster: {
+      if (!(t.raster_width_m > 0.0) || !(t.raster_height_m >= 0.0) || !(t.raster_pitch_m > 0.0))
+        return Status::InvalidArgument;
+      const double passes_d = std::floor(t.raster_height_m / t.raster_pitch_m + 1e-9) + 1.0;
+      if (passes_d * 2.0 > static_cast<double>(kMaxPathVertices)) return Status::InvalidArgument;
+      const auto passes = static_cast<std::size_t>(passes_d);
+      for (std::size_t k = 0; k < passes; ++k) {
+        const double y = static_cast<double>(k) * t.raster_pitch_m;
+        const bool forward = (k % 2) == 0;  // boustrophedon
+        vertices_[vertex_count_++] = t.centre_m + u_ * (forward ? 0.0 : t.raster_width_m) + v_ * y;
+        vertices_[vertex_count_++] = t.centre_m + u_ * (forward ? t.raster_width_m : 0.0) + v_ * y;
+      }
+      break;
+    }
+    case TaskPathKind::PointToPoint:
+      if (t.waypoint_count < 2 || t.waypoint_count > kMaxPathVertices) return Status::InvalidArgument;
+      for (std::size_t k = 0; k < t.waypoint_count; ++k)
+        vertices_[vertex_count_++] = t.centre_m + u_ * t.waypoints_uv[k].x() + v_ * t.waypoints_uv[k].y();
+      break;
+  }
+  if (vertex_count_ > 0) {
+    cumulative_[0] = 0.0;
+    for (std::size_t k = 1; k < vertex_count_; ++k)
+      cumulative_[k] = cumulative_[k - 1] + (vertices_[k] - vertices_[k - 1]).norm();
+    length_ = cumulative_[vertex_count_ - 1];
+    if (!(length_ > 0.0)) return Status::InvalidArgument;
+  }
+  reset();
+  return Status::Ok;
+}
+
+void OperatorModel::reset() {
+  rng_.reseed(p_.seed);
+  time_ = 0.0;
+  s_ = 0.0;
+  dwell_left_ = 0.0;
+  next_vertex_ = 1;
+  scatter_ = rng_.normal();  // start from the stationary distribution
+  scatter_normal_ = rng_.normal();
+  grip_.setZero();
+}
+
+std::size_t OperatorModel::segment_at(double s, double& local) const {
+  std::size_t k = 1;
+  while (k + 1 < vertex_count_ && cumulative_[k] < s) ++k;  // bounded by kMaxPathVertices
+  local = s - cumulative_[k - 1];
+  return k;
+}
+
+Vec3 OperatorModel::path_point(double s) const {
+  const TaskPathParams& t = p_.path;
+  if (t.kind == TaskPathKind::CircularTrack) {
+    const double a = (t.clockwise ? -1.0 : 1.0) * s / t.radius_m;
+    return t.centre_m + t.radius_m * (u_ * std::cos(a) + v_ * std::sin(a));
+  }
+  s = std::clamp(s, 0.0, length_);
+  double local = 0.0;
+  const std::size_t k = segment_at(s, local);
+  const Vec3 d = vertices_[k] - vertices_[k - 1];
+  const double len = d.norm();
+  return len > 0.0 ? Vec3(vertices_[k - 1] + d * (local / len)) : vertices_[k];
+}
+
+Vec3 OperatorModel::path_tangent(double s) const {
+  const TaskPathParams& t = p_.path;
+  if (t.kind == TaskPathKind::CircularTrack) {
+    const double sign = t.clockwise ? -1.0 : 1.0;
+    const double a = sign * s / t.radius_m;
+    return sign * (-u_ * std::sin(a) + v_ * std::cos(a));
+  }
+  double local = 0.0;
+  const std::size_t k = segment_at(std::clamp(s, 0.0, length_), local);
+  return (vertices_[k] - vertices_[k - 1]).normalized();
+}
+
+double OperatorModel::preferred_speed() const {
+  // (5.22) with σ = 0: the steering-law speed for the path width and control scale.
+  const double v = p_.speed_factor * steering_speed(p_.xhm.b_s, p_.xhm.G_x, p_.path.width_m, p_.xhm.Z_ac, 0.0);
+  return std::min(v, p_.max_speed_m_per_s);
+}
+
+double OperatorModel::scatter_sigma(double v, double F) const {
+  const double speed_term = p_.xhm.b_s * v / (p_.xhm.G_x * p_.xhm.Z_ac);  // (5.22) solved for σ
+  return speed_term + xhm_sigma(p_.xhm, F, v);                            // + (5.19)
+}
+
+OperatorOutput OperatorModel::step(const OperatorInput& in, double dt) {
+  OperatorOutput out;
+  const bool ok_input = in.felt_force_device.allFinite() && in.R_world_from_device.allFinite() &&
+                        in.origin_world.allFinite() && std::isfinite(in.k_sc) && in.k_sc > 0.0 &&
+                        std::isfinite(dt) && dt > 0.0;
+  const Vec3 felt = ok_input ? in.felt_force_device : Vec3::Zero();
+  const double k_sc = ok_input ? in.k_sc : 1.0;
+  if (!ok_input) dt = 0.0;  // hold everything, keep the grip where it is
+
+  time_ += dt;
+  const bool polyline = p_.path.kind != TaskPathKind::CircularTrack;
+  const Vec3 tangent_world = path_tangent(s_);
+  const Vec3 tangent_device = in.R_world_from_device.transpose() * tangent_world;
+
+  // Resistance along the motion slows the hand (see the header).
+  out.opposing_force_N = std::max(0.0, -felt.dot(tangent_device));
+  double v = 0.0;
+  if (time_ > p_.start_delay_s && dwell_left_ <= 0.0 && !(polyline && s_ >= length_))
+    v = preferred_speed() * p_.push_force_N / (p_.push_force_N + out.opposing_force_N);
+  if (dwell_left_ > 0.0) dwell_left_ -= dt;
+  s_ += v * dt;
+  if (polyline) {
+    if (p_.path.kind == TaskPathKind::PointToPoint && next_vertex_ < vertex_count_ && s_ >= cumulative_[next_vertex_]) {
+      s_ = cumulative_[next_vertex_];  // stop on the waypoint and dwell
+      dwell_left_ = p_.path.dwell_s;
+      ++next_vertex_;
+    }
+    s_ = std::min(s_, length_);
+    out.finished = s_ >= length_ && dwell_left_ <= 0.0;
+  } else if (s_ >= length_) {
+    s_ -= length_;  // keep going round the track
+  }
+  out.speed = v;
+
+  // Scatter at the speed actually moved (see the header), an OU process of unit variance scaled by σ_op.
+  out.sigma_m = scatter_sigma(v, felt.norm());
+  if (dt > 0.0) {
+    const double a = std::exp(-dt / p_.scatter_correlation_s);
+    const double q = std::sqrt(1.0 - a * a);
+    scatter_ = a * scatter_ + q * rng_.normal();
+    scatter_normal_ = a * scatter_normal_ + q * rng_.normal();
+  }
+  const Vec3 lateral_world = normal_.cross(tangent_world);  // in the wall plane, across the path
+  out.path_point_world = path_point(s_);
+  out.intent_world = out.path_point_world + lateral_world * (out.sigma_m * scatter_) +
+                     normal_ * (out.sigma_m * scatter_normal_);
+
+  // The aim brought to the device by the inverse of (4.25)–(4.26).
+  if (dt > 0.0) grip_ = in.R_world_from_device.transpose() * (out.intent_world - in.origin_world) / k_sc;
+  out.grip_device = grip_;
+  return out;
+}
+
+}  // namespace vf2::haptic
