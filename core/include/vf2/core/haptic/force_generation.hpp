@@ -21,7 +21,7 @@ namespace vf2::haptic {
 
 struct AttractiveParams {
   double k_att_N = 20.0;     // K_att: saturation magnitude of the attractive force, N
-  double k_s_per_m = 100.0;  // K_s: steepness, 1/m
+  double k_s_per_m = 400.0;  // K_s: steepness, 1/m (half force at ln(1/ε0)/K_s = 23 mm)
   double eps0 = 1e-4;        // ε0 (Fig. 3.6, §4.4.1)
 };
 
