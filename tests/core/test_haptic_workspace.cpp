@@ -53,6 +53,17 @@ TEST_CASE("(4.25)/(4.26) cursor = origin + k_sc·R·h_p_a, direction (4.24)", "[
   CHECK(m.state().g_h() == Approx(0.04));  // (5.10)
 }
 
+TEST_CASE("place_cursor before the first sample holds wherever the grip starts", "[haptic][workspace]") {
+  WorkspaceMapper m(plain());
+  m.place_cursor(Vec3{1, 2, 3});
+  REQUIRE(m.update(Vec3{0.02, -0.01, 0.03}, Vec3::Zero(), kDt) == Status::Ok);
+  CHECK(m.state().cursor_world.isApprox(Vec3{1, 2, 3}, 1e-12));
+  m.place_cursor(Vec3{0, 0, 0});  // later placements use the current grip
+  CHECK(m.state().cursor_world.isZero(0.0));
+  REQUIRE(m.update(Vec3{0.02, -0.01, 0.03}, Vec3::Zero(), kDt) == Status::Ok);
+  CHECK(m.state().cursor_world.isZero(1e-12));
+}
+
 TEST_CASE("non-finite grip samples are refused and the state held", "[haptic][workspace]") {
   WorkspaceMapper m(plain());
   REQUIRE(m.update(Vec3{0.01, 0, 0}, Vec3::Zero(), kDt) == Status::Ok);

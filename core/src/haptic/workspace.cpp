@@ -29,11 +29,14 @@ void WorkspaceMapper::reset() {
   s_.cursor_world = s_.origin_world;
   last_h_p_a_.setZero();
   have_sample_ = false;
+  place_pending_ = false;
 }
 
 void WorkspaceMapper::place_cursor(const Vec3& cursor_world) {
   s_.origin_world = cursor_world - s_.k_sc * (R_ * last_h_p_a_);
   s_.cursor_world = cursor_world;
+  place_pending_ = !have_sample_;
+  placed_cursor_ = cursor_world;
 }
 
 Status WorkspaceMapper::update(const Vec3& h_p_a, const Vec3& h_n_a, double dt) {
@@ -48,6 +51,8 @@ Status WorkspaceMapper::update(const Vec3& h_p_a, const Vec3& h_n_a, double dt) 
     last_h_p_a_ = h_p_a;
     have_sample_ = true;
     s_.hand_velocity.setZero();
+    if (place_pending_) s_.origin_world = placed_cursor_ - s_.k_sc * (R_ * h_p_a);
+    place_pending_ = false;
   } else {
     // Difference quotient through a first-order low-pass (see the header for cut-off and delay).
     const Vec3 raw = (h_p_a - last_h_p_a_) / dt;

@@ -94,6 +94,8 @@ class WorkspaceMapper {
   WorkspaceState s_{};
   Vec3 last_h_p_a_ = Vec3::Zero();
   bool have_sample_ = false;
+  bool place_pending_ = false;  // place_cursor() before the first sample: honour it on that sample
+  Vec3 placed_cursor_ = Vec3::Zero();
 };
 
 }  // namespace vf2::haptic

@@ -1,0 +1,143 @@
+// The composed haptic tick (haptic_loop.hpp): frames, faults, recovery, moments of 3-DOF-force devices.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <limits>
+
+#include "vf2/core/haptic/haptic_loop.hpp"
+
+using namespace vf2;
+using namespace vf2::haptic;
+
+namespace {
+constexpr double kDt = 1e-3;
+HapticLoopParams still_mapping(DeviceKind kind) {
+  HapticLoopParams p;
+  p.device = kind;
+  p.workspace.scaling_enabled = p.workspace.drifting_enabled = p.workspace.edge_motion_enabled = false;
+  p.workspace.k_sc_initial = 25.0;
+  p.workspace.yaw_rad = kPi / 2;  // device x = world y
+  p.hfsc.enabled = false;
+  p.limits.max_rate_N_per_s = 1e6;  // no rate limiting unless a test wants it
+  return p;
+}
+}  // namespace
+
+TEST_CASE("loop: spring force of (4.5) reaches the device in its own frame", "[haptic][loop]") {
+  HapticLoop loop(still_mapping(DeviceKind::ThreeDof));
+  loop.place_cursor(Vec3{1.0, 0.0, 0.5});
+  DeviceSample s;  // grip at the centre
+  RobotFeedback r;
+  r.p_e1 = Vec3{1.0, 0.05, 0.5};  // robot 50 mm along world +y from the cursor
+  r.p_e2 = r.p_e1 - Vec3{0.3, 0, 0};
+  HapticLoopOutput o = loop.step(s, r, kDt);
+  CHECK(o.fault == ForceFault::Recovering);  // first sample: nothing rendered
+  CHECK(o.wrench.force.isZero(0.0));
+  o = loop.step(s, r, kDt);
+  REQUIRE(o.fault == ForceFault::None);
+  CHECK(o.mapping.cursor_world.isApprox(Vec3{1.0, 0.0, 0.5}, 1e-12));
+  // F_h = 40·(0, 0.05, 0) = 2 N along world +y = device +x
+  CHECK(o.spring_force_device.isApprox(Vec3{2.0, 0, 0}, 1e-9));
+  CHECK(o.wrench.force.isApprox(Vec3{2.0, 0, 0}, 1e-9));
+  CHECK(o.target_count == 1);
+  CHECK(o.targets[0].isApprox(o.mapping.cursor_world));
+  CHECK(o.f_att[0].normalized().isApprox(-Vec3::UnitY(), 1e-9));  // robot pulled toward the cursor
+}
+
+TEST_CASE("loop: a NaN grip, a NaN robot state or a jump → zero force, fault, targets held", "[haptic][loop]") {
+  HapticLoop loop(still_mapping(DeviceKind::ThreeDof));
+  loop.place_cursor(Vec3{1.0, 0.0, 0.5});
+  DeviceSample s;
+  RobotFeedback r;
+  r.p_e1 = Vec3{1.0, 0.05, 0.5};
+  (void)loop.step(s, r, kDt);
+  const HapticLoopOutput good = loop.step(s, r, kDt);
+  REQUIRE(good.wrench.force.norm() > 1.0);
+
+  DeviceSample bad = s;
+  bad.position.y() = std::nan("");
+  HapticLoopOutput o = loop.step(bad, r, kDt);
+  CHECK(o.fault == ForceFault::NonFiniteInput);
+  CHECK(o.status == Status::NonFiniteInput);
+  CHECK(o.wrench.force.isZero(0.0));
+  CHECK(o.targets[0] == good.targets[0]);
+  CHECK(o.mapping.cursor_world == good.mapping.cursor_world);
+
+  (void)loop.step(s, r, kDt);  // re-seat
+  RobotFeedback bad_robot = r;
+  bad_robot.v_e1.x() = std::numeric_limits<double>::infinity();
+  o = loop.step(s, bad_robot, kDt);
+  CHECK(o.fault == ForceFault::NonFiniteInput);
+  CHECK(o.wrench.force.isZero(0.0));
+
+  (void)loop.step(s, r, kDt);  // re-seat
+  (void)loop.step(s, r, kDt);
+  DeviceSample jump = s;
+  jump.position.x() += 0.02;  // 20 mm in 1 ms
+  o = loop.step(jump, r, kDt);
+  CHECK(o.fault == ForceFault::PositionJump);
+  CHECK(o.wrench.force.isZero(0.0));
+}
+
+TEST_CASE("loop: after a fault the force ramps back at the rate limit", "[haptic][loop]") {
+  HapticLoopParams p = still_mapping(DeviceKind::ThreeDof);
+  p.limits.max_rate_N_per_s = 200.0;
+  HapticLoop loop(p);
+  loop.place_cursor(Vec3::Zero());
+  DeviceSample s;
+  RobotFeedback r;
+  r.p_e1 = Vec3{0.0, 0.1, 0.0};  // 4 N spring
+  for (int i = 0; i < 100; ++i) (void)loop.step(s, r, kDt);
+  DeviceSample bad = s;
+  bad.position.x() = std::nan("");
+  (void)loop.step(bad, r, kDt);
+  CHECK(loop.step(s, r, kDt).fault == ForceFault::Recovering);
+  double last = 0.0;
+  for (int i = 0; i < 30; ++i) {
+    const double f = loop.step(s, r, kDt).wrench.force.norm();
+    CHECK(f - last <= 200.0 * kDt + 1e-12);
+    last = f;
+  }
+  CHECK(last == Approx(4.0));
+}
+
+TEST_CASE("loop: 6-DOF with 3-DOF force reports the moment it cannot render", "[haptic][loop]") {
+  for (DeviceKind kind : {DeviceKind::SixDofForce3, DeviceKind::SixDofForce6}) {
+    HapticLoop loop(still_mapping(kind));
+    loop.place_cursor(Vec3{1.0, 0.0, 0.5});
+    DeviceSample s;
+    s.orientation = Eigen::AngleAxisd(0.3, Vec3::UnitX()).toRotationMatrix();  // stylus tilted
+    RobotFeedback r;
+    r.p_e1 = Vec3{1.0, 0.0, 0.5};
+    r.p_e2 = r.p_e1 - Vec3{0, 0, 0.3};
+    r.p_e3 = r.p_e2 + Vec3{0.1, 0, 0};
+    (void)loop.step(s, r, kDt);
+    const HapticLoopOutput o = loop.step(s, r, kDt);
+    REQUIRE(o.fault == ForceFault::None);
+    CHECK(o.target_count == 3);
+    if (kind == DeviceKind::SixDofForce3) {
+      CHECK(o.wrench.moment_dropped);
+      CHECK(o.wrench.moment.isZero(0.0));
+      CHECK(o.wrench.unrendered_moment.norm() > 0.01);
+    } else {
+      CHECK_FALSE(o.wrench.moment_dropped);
+      CHECK(o.wrench.moment.norm() > 0.01);
+    }
+  }
+}
+
+TEST_CASE("loop: grip button switches the 3-DOF device to orientation control", "[haptic][loop]") {
+  HapticLoop loop(still_mapping(DeviceKind::ThreeDof));
+  loop.place_cursor(Vec3{1.0, 0.0, 0.5});
+  DeviceSample s;
+  RobotFeedback r;
+  r.p_e1 = Vec3{1.0, 0.0, 0.5};
+  r.p_e2 = Vec3{0.7, 0.0, 0.5};
+  (void)loop.step(s, r, kDt);
+  s.grip_button = true;
+  const HapticLoopOutput o = loop.step(s, r, kDt);
+  CHECK(o.orientation_mode);
+  CHECK(o.target_count == 2);
+  CHECK(o.targets[0].isApprox(r.p_e1));  // blast spot locked
+  CHECK(o.targets[1].isApprox(r.p_e2));  // second point taken from where it is
+}
