@@ -86,6 +86,7 @@ Controller::Controller(const ControllerConfig& config) : cfg_(config) {
   }
   out_.q = robot_.state().q;
   out_.end_effector = fk_[ee];
+  hint_.fill(field::kNoHint);
 }
 
 Status Controller::reset(const JointVec& q) {
@@ -93,6 +94,7 @@ Status Controller::reset(const JointVec& q) {
   if (s != Status::Ok) return s;
   (void)forward_kinematics(cfg_.model, robot_.state().q, fk_);
   out_ = StepOutput{};
+  hint_.fill(field::kNoHint);
   out_.q = robot_.state().q;
   out_.end_effector = fk_[cfg_.model.end_effector_frame];
   return Status::Ok;
@@ -190,12 +192,13 @@ const StepOutput& Controller::step(const StepInput& in, const field::OccupancyMa
       const double influence = c.radius + er;  // D_max = r_c + Er
       field::NearestResult nr;
       switch (cfg_.nearest) {
-        case NearestMethod::Ours: nr = map->nearest(a, b, influence); break;
+        case NearestMethod::Ours: nr = map->nearest(a, b, influence, hint_[ii]); break;
         case NearestMethod::Thesis: nr = map->nearest_thesis(a, b, influence); break;
         case NearestMethod::BruteForce: nr = map->nearest_brute_force(a, b, influence); break;
         case NearestMethod::External: nr = cfg_.external(cfg_.external_context, a, b, influence); break;
       }
       out_.points_visited += nr.visited;
+      hint_[ii] = nr.found ? nr.index : field::kNoHint;
       if (!nr.found) continue;
       const field::PointSegment ps = field::closest_point_segment(nr.point, a, b);  // p_cl3 (3.47)–(3.49)
       const double d0 = ps.distance - c.radius;                                     // (3.51)
@@ -218,8 +221,9 @@ const StepOutput& Controller::step(const StepInput& in, const field::OccupancyMa
       const double max_sum = (c.k_p + er) * len;  // d_max (3.40)
       field::NearestResult nr = cfg_.nearest == NearestMethod::BruteForce
                                     ? map->nearest_ellipsoid_brute_force(a, b, max_sum)
-                                    : map->nearest_ellipsoid(a, b, max_sum);  // min Cx (3.42)
+                                    : map->nearest_ellipsoid(a, b, max_sum, hint_[ii]);  // min Cx (3.42)
       out_.points_visited += nr.visited;
+      hint_[ii] = nr.found ? nr.index : field::kNoHint;
       if (!nr.found) continue;
       const field::EllipsoidField ef = field::ellipsoid_field(nr.point, a, b, c.k_p, er, k.k_f);
       const double d0 = 0.5 * (nr.distance - ef.d_min);  // gap to D_min along the major axis
@@ -270,6 +274,16 @@ const StepOutput& Controller::step(const StepInput& in, const field::OccupancyMa
       const auto ii = static_cast<std::size_t>(i);
       const CapsuleSpec& c = cs.capsules[ii];
       if (!c.platform) continue;
+      // Cheap lower bound first (midpoint to box minus half the axis): the exact segment–box distance is
+      // computed only for capsules that may be inside the platform's field. Beyond it the reported
+      // clearance is this lower bound.
+      const Vec3 mid = 0.5 * (axis_a[ii] + axis_b[ii]);
+      const double lb = field::closest_point_box(mid, cfg_.platform.box).distance -
+                        0.5 * (axis_b[ii] - axis_a[ii]).norm() - c.radius - cfg_.platform.radius;
+      if (lb >= k.platform_er) {
+        out_.min_platform_clearance = std::min(out_.min_platform_clearance, lb);
+        continue;
+      }
       const field::SegmentBox sb = field::closest_segment_box(axis_a[ii], axis_b[ii], cfg_.platform.box);
       const double d0 = sb.distance - c.radius - cfg_.platform.radius;  // (3.69)
       out_.min_platform_clearance = std::min(out_.min_platform_clearance, d0);

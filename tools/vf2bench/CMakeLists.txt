@@ -9,4 +9,7 @@ foreach(lib vf2_config vf2_hal vf2_mocks vf2_rtos vf2_boards_sim vf2_maps)
     target_link_libraries(vf2bench PRIVATE ${lib})
   endif()
 endforeach()
+# The kd-tree baseline of `vf2bench step` (nanoflann stays out of core/).
+find_package(nanoflann REQUIRED)
+target_link_libraries(vf2bench PRIVATE nanoflann::nanoflann)
 install(TARGETS vf2bench)

@@ -34,6 +34,28 @@ struct SegmentMetric {
     return lb > 0.0 ? lb * lb : 0.0;
   }
   [[nodiscard]] double distance(double v) const { return std::sqrt(v); }
+  // Can the node hold a point with value ≤ best? The segment must meet the box grown by √best on every
+  // side (a superset of box ⊕ ball(√best)): a slab test, cheap and much tighter than `bound` for
+  // segments running diagonally past large flat boxes.
+  [[nodiscard]] bool may_contain(const OccupancyMap::Node& n, double best) const {
+    const double grow = std::sqrt(best) + kBoundMargin;
+    double t0 = 0.0, t1 = 1.0;
+    for (int k = 0; k < 3; ++k) {
+      const double lo = static_cast<double>(n.lo[k]) - grow;
+      const double hi = static_cast<double>(n.hi[k]) + grow;
+      if (ab[k] == 0.0) {
+        if (a[k] < lo || a[k] > hi) return false;
+        continue;
+      }
+      const double inv = 1.0 / ab[k];
+      double ta = (lo - a[k]) * inv, tb = (hi - a[k]) * inv;
+      if (ta > tb) std::swap(ta, tb);
+      t0 = std::max(t0, ta);
+      t1 = std::min(t1, tb);
+      if (t0 > t1) return false;
+    }
+    return true;
+  }
 };
 
 // ‖p − a‖ + ‖p − b‖, the numerator of Cx (3.41), for EB links.
@@ -46,6 +68,7 @@ struct EllipsoidMetric {
     return point_aabb_distance(a, lo, hi) + point_aabb_distance(b, lo, hi) - kBoundMargin;
   }
   [[nodiscard]] double distance(double v) const { return v; }
+  [[nodiscard]] bool may_contain(const OccupancyMap::Node& n, double best) const { return bound(n) <= best; }
 };
 
 // Brute force with the same value function and the same tie rule (smaller value, then smaller index).
@@ -174,6 +197,7 @@ LoadReport OccupancyMap::load(std::span<const MapPoint> cloud) {
   }
   size_ = running;
   rep.accepted = size_;
+  ++generation_;
 
   if (occupied_ > 0) {
     bool ok = true;
@@ -330,11 +354,23 @@ std::uint32_t OccupancyMap::build_points(std::uint32_t first, std::uint32_t coun
 }
 
 namespace {
+template <typename Metric>
+NearestResult finish(NearestResult r, const MapPoint* pts, const Metric& m, double best, std::uint32_t visited,
+                     std::uint32_t nodes_visited) {
+  r.visited = visited;
+  r.nodes = nodes_visited;
+  if (r.found) {
+    r.point = to_vec(pts[r.index]);
+    r.distance = m.distance(best);
+  }
+  return r;
+}
+
 // Branch and bound, nearer child first; a node is skipped when its lower bound exceeds the best value so
 // far (ties are still explored, so the smallest index among equal values wins as in brute force).
 template <typename Metric>
 NearestResult branch_and_bound(const OccupancyMap::Node* nodes, std::size_t node_count, const MapPoint* pts,
-                               const Metric& m, double limit) {
+                               std::size_t point_count, const Metric& m, double limit, std::uint32_t hint) {
   NearestResult r;
   if (node_count == 0) return r;
   struct Entry {
@@ -344,15 +380,27 @@ NearestResult branch_and_bound(const OccupancyMap::Node* nodes, std::size_t node
   std::array<Entry, OccupancyMap::kMaxDepth + 2> stack{};
   std::size_t top = 0;
   double best = limit;
-  const double root_bound = m.bound(nodes[0]);
-  if (root_bound > best) return r;
-  stack[top++] = Entry{0, root_bound};
+  // Warm start: last tick's nearest point, if still within the limit, is an upper bound that prunes
+  // from the first node on. Ties are still explored below, so the answer is the same as without it.
+  if (hint < point_count) {
+    const double v = m.value(to_vec(pts[hint]));
+    if (v <= best) {
+      best = v;
+      r.found = true;
+      r.index = hint;
+    }
+  }
   std::uint32_t visited = 0;
+  std::uint32_t nodes_visited = 0;
+  if (!m.may_contain(nodes[0], best)) return r.found ? finish(r, pts, m, best, 0, 0) : r;
+  stack[top++] = Entry{0, m.bound(nodes[0])};
   while (top > 0) {
     const Entry e = stack[--top];
     if (e.bound > best) continue;
     const OccupancyMap::Node& n = nodes[e.node];
+    ++nodes_visited;
     if (n.count > 0) {
+      if (!m.may_contain(n, best)) continue;
       for (std::uint32_t i = n.first_or_right; i < n.first_or_right + n.count; ++i) {
         const double v = m.value(to_vec(pts[i]));
         if (v < best || (v == best && (!r.found || i < r.index))) {
@@ -366,34 +414,35 @@ NearestResult branch_and_bound(const OccupancyMap::Node* nodes, std::size_t node
     }
     const std::uint32_t left = e.node + 1;
     const std::uint32_t right = n.first_or_right;
-    const double bl = m.bound(nodes[left]);
-    const double br = m.bound(nodes[right]);
+    const bool ml = m.may_contain(nodes[left], best);
+    const bool mr = m.may_contain(nodes[right], best);
+    const double bl = ml ? m.bound(nodes[left]) : 0.0;
+    const double br = mr ? m.bound(nodes[right]) : 0.0;
     // Push the farther child first so the nearer one is searched first. Depth-first with two pushes per
     // level keeps the stack ≤ depth + 1 ≤ kMaxDepth entries (checked at load).
-    const bool left_first = bl <= br;
-    const Entry near_e = left_first ? Entry{left, bl} : Entry{right, br};
-    const Entry far_e = left_first ? Entry{right, br} : Entry{left, bl};
-    if (far_e.bound <= best) stack[top++] = far_e;
-    if (near_e.bound <= best) stack[top++] = near_e;
+    if (ml && mr) {
+      const bool left_first = bl <= br;
+      stack[top++] = left_first ? Entry{right, br} : Entry{left, bl};
+      stack[top++] = left_first ? Entry{left, bl} : Entry{right, br};
+    } else if (ml) {
+      stack[top++] = Entry{left, bl};
+    } else if (mr) {
+      stack[top++] = Entry{right, br};
+    }
   }
-  r.visited = visited;
-  if (r.found) {
-    r.point = to_vec(pts[r.index]);
-    r.distance = m.distance(best);
-  }
-  return r;
+  return finish(r, pts, m, best, visited, nodes_visited);
 }
 }  // namespace
 
-NearestResult OccupancyMap::nearest(const Vec3& a, const Vec3& b, double radius) const {
+NearestResult OccupancyMap::nearest(const Vec3& a, const Vec3& b, double radius, std::uint32_t hint) const {
   const Vec3 ab = b - a;
   const SegmentMetric m{a, b, ab, ab.squaredNorm()};
-  return branch_and_bound(nodes_.get(), size_ > 0 ? node_count_ : 0, points_.get(), m, radius * radius);
+  return branch_and_bound(nodes_.get(), size_ > 0 ? node_count_ : 0, points_.get(), size_, m, radius * radius, hint);
 }
 
-NearestResult OccupancyMap::nearest_ellipsoid(const Vec3& a, const Vec3& b, double max_sum) const {
+NearestResult OccupancyMap::nearest_ellipsoid(const Vec3& a, const Vec3& b, double max_sum, std::uint32_t hint) const {
   const EllipsoidMetric m{a, b};
-  return branch_and_bound(nodes_.get(), size_ > 0 ? node_count_ : 0, points_.get(), m, max_sum);
+  return branch_and_bound(nodes_.get(), size_ > 0 ? node_count_ : 0, points_.get(), size_, m, max_sum, hint);
 }
 
 NearestResult OccupancyMap::nearest_brute_force(const Vec3& a, const Vec3& b, double radius) const {

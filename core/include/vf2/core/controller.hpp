@@ -93,7 +93,7 @@ struct StepOutput {
   std::array<double, field::kMaxCapsules> er{};
   std::array<bool, field::kMaxCapsules> obstacle_found{};
   double min_self_clearance = 0.0;      // smallest d0 between configured pairs
-  double min_platform_clearance = 0.0;  // smallest d0 to the platform
+  double min_platform_clearance = 0.0;  // smallest d0 to the platform (exact inside its field, a lower bound beyond)
   std::uint32_t points_visited = 0;     // by the nearest-point queries this tick
   bool map_present = false;
 };
@@ -133,6 +133,8 @@ class Controller {
   StepOutput out_{};
   double stream_offset_ = 0.0;  // b offset of the prismatic frame: l_s = offset + stream length
   std::array<double, field::kMaxCapsules> max_length_{};
+  // Last tick's nearest point per capsule: a warm start for the exact search (never changes its answer).
+  std::array<std::uint32_t, field::kMaxCapsules> hint_{};
 };
 
 }  // namespace vf2

@@ -59,7 +59,10 @@ struct NearestResult {
   Vec3 point = Vec3::Zero();     // the obstacle point p_obs
   double distance = 0.0;         // ds of (3.50), or Cx·L for the ellipsoid metric
   std::uint32_t visited = 0;     // points whose distance was evaluated
+  std::uint32_t nodes = 0;       // hierarchy nodes visited (ours)
 };
+
+inline constexpr std::uint32_t kNoHint = ~std::uint32_t{0};
 
 class OccupancyMap {
  public:
@@ -75,10 +78,14 @@ class OccupancyMap {
   // outside the bounds or non-finite are dropped and counted.
   LoadReport load(std::span<const MapPoint> cloud);
 
-  // Ours: exact nearest point to segment [a, b] with distance ≤ radius.
-  [[nodiscard]] NearestResult nearest(const Vec3& a, const Vec3& b, double radius) const;
+  // Ours: exact nearest point to segment [a, b] with distance ≤ radius. `hint` (optional) is the index
+  // of a point likely to be near (last tick's answer): it only speeds the search up, the answer is the
+  // same with any hint.
+  [[nodiscard]] NearestResult nearest(const Vec3& a, const Vec3& b, double radius,
+                                      std::uint32_t hint = kNoHint) const;
   // Ellipsoid metric of (3.41)/(3.42): minimises ‖p − a‖ + ‖p − b‖ over points with sum ≤ max_sum.
-  [[nodiscard]] NearestResult nearest_ellipsoid(const Vec3& a, const Vec3& b, double max_sum) const;
+  [[nodiscard]] NearestResult nearest_ellipsoid(const Vec3& a, const Vec3& b, double max_sum,
+                                                std::uint32_t hint = kNoHint) const;
   // References.
   [[nodiscard]] NearestResult nearest_brute_force(const Vec3& a, const Vec3& b, double radius) const;
   [[nodiscard]] NearestResult nearest_ellipsoid_brute_force(const Vec3& a, const Vec3& b, double max_sum) const;
@@ -87,6 +94,8 @@ class OccupancyMap {
 
   [[nodiscard]] std::span<const MapPoint> points() const { return {points_.get(), size_}; }
   [[nodiscard]] std::size_t size() const { return size_; }
+  // Incremented by every load: lets a user of hints notice that the content changed.
+  [[nodiscard]] std::uint64_t generation() const { return generation_; }
   [[nodiscard]] const MapConfig& config() const { return config_; }
   [[nodiscard]] std::array<std::int64_t, 3> dims() const { return {nx_, ny_, nz_}; }
   [[nodiscard]] std::size_t occupied_voxels() const { return occupied_; }
@@ -122,6 +131,7 @@ class OccupancyMap {
   std::unique_ptr<std::uint32_t[]> scratch_;         // cells_ + 1: cursors, then window sums
   std::unique_ptr<Node[]> nodes_;
   std::size_t size_ = 0;
+  std::uint64_t generation_ = 0;
   std::size_t occupied_ = 0;
   std::size_t node_count_ = 0;
   std::size_t max_points_per_query_ = 0;

@@ -64,14 +64,14 @@ inline constexpr std::size_t kThesisCloudPoints = 92'841;  // §4.4.3
 
 // Where the default scene puts its elements (for scenario tests that aim at them).
 struct BridgeLayout {
-  double ceiling_z = 1.90;           // deck underside
-  double beam_web_x = 1.05;          // I-beam web face toward the robot
-  double beam_bottom_z = 1.15;       // bottom flange
-  Vec3 raster_center = Vec3(1.05, 0.0, 1.50);  // centre of the 600 × 300 mm blasting area on the web
-  double pipe_x = 0.85, pipe_z = 1.25, pipe_radius = 0.05;
-  double wall_y = 1.30;              // wall on the robot's left
-  double channel_y = -1.20;          // channel section on the right
-  Vec3 plate_center = Vec3(-0.90, 0.0, 0.80);  // plate with a hole behind the robot
+  double ceiling_z = 1.60;           // deck underside
+  double beam_web_x = 1.05;          // I-beam web face toward the robot (girder along y)
+  double beam_bottom_z = 0.80;       // bottom flange (web 800 mm high)
+  Vec3 raster_center = Vec3(1.05, 0.0, 1.10);  // centre of the 600 × 300 mm blasting area on the web
+  double pipe_x = 0.80, pipe_z = 0.62, pipe_radius = 0.05;  // a pipe across, below the nozzle's path
+  double wall_y = 1.30;              // wall (pier face) on the robot's left
+  double channel_y = -1.20;          // channel section on the right, under the deck
+  Vec3 plate_center = Vec3(-0.90, 0.0, 0.80);  // plate with a 300 mm hole behind the robot
   double plate_hole_radius = 0.15;
 };
 [[nodiscard]] Scene default_bridge_scene(const BridgeLayout& layout = {});

@@ -1,0 +1,303 @@
+// `vf2bench step [--json] [--quick]`: latency of the full vf2::Controller::step on the default bridge
+// scene at 10,000 / 92,841 / 1,000,000 / 10,000,000 points, for four nearest-point methods in the same
+// run: brute force, the thesis's voxel index, a nanoflann kd-tree baseline (radius search around samples
+// of each capsule axis, then exact distances) and ours (exact branch and bound on the voxel buckets).
+//
+// This file replaces the global operator new/delete of vf2bench with counting versions (one atomic
+// increment each) so that every result can report the allocations made inside the timed ticks.
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+#include <new>
+#include <string>
+#include <time.h>
+#include <vector>
+
+#include <nanoflann.hpp>
+
+#include "bench_registry.hpp"
+#include "vf2/core/controller.hpp"
+#include "vf2/core/field/geometry.hpp"
+#include "vf2/core/scene/bridge_scene.hpp"
+
+namespace {
+std::atomic<long> g_allocs{0};
+}  // namespace
+
+void* operator new(std::size_t n) {
+  g_allocs.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) {
+  g_allocs.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace {
+
+using vf2::Vec3;
+using vf2::field::NearestResult;
+using vf2::field::OccupancyMap;
+
+// ---- nanoflann baseline (kept out of core/) --------------------------------------------------------
+struct CloudAdaptor {
+  const vf2::MapPoint* pts = nullptr;
+  std::size_t n = 0;
+  [[nodiscard]] std::size_t kdtree_get_point_count() const { return n; }
+  [[nodiscard]] float kdtree_get_pt(std::size_t i, std::size_t d) const { return pts[i][static_cast<int>(d)]; }
+  template <class B>
+  bool kdtree_get_bbox(B&) const { return false; }
+};
+using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, CloudAdaptor>, CloudAdaptor, 3,
+                                                   std::uint32_t>;
+
+// A result set that evaluates the exact segment distance of every point the radius search reports and
+// keeps only the best one: no result vector, so no allocation per query.
+struct ExactSegmentResult {
+  const vf2::MapPoint* pts;
+  Vec3 a, ab;
+  double len_sq;
+  float radius_sq;  // of the ball around the sample (float, as nanoflann compares)
+  double best;      // squared segment distance limit / best so far
+  bool found = false;
+  std::uint32_t index = 0;
+  std::uint32_t visited = 0;
+  void init() {}
+  [[nodiscard]] std::size_t size() const { return found ? 1 : 0; }
+  [[nodiscard]] bool full() const { return true; }
+  [[nodiscard]] float worstDist() const { return radius_sq; }
+  bool addPoint(float dist, std::uint32_t i) {
+    if (dist >= radius_sq) return true;
+    ++visited;
+    const double v = vf2::field::point_segment_distance_sq(pts[i].cast<double>(), a, ab, len_sq);
+    if (v < best || (v == best && (!found || i < index))) {
+      best = v;
+      found = true;
+      index = i;
+    }
+    return true;
+  }
+};
+
+struct KdContext {
+  CloudAdaptor cloud;
+  std::unique_ptr<KdTree> tree;
+};
+
+NearestResult kd_nearest(const void* ctx, const Vec3& a, const Vec3& b, double radius) {
+  const auto& k = *static_cast<const KdContext*>(ctx);
+  const Vec3 ab = b - a;
+  const double len = ab.norm();
+  // Samples every `radius` along the axis; a ball of sqrt(r² + (s/2)²) around each covers the capsule.
+  const int n = std::max(1, static_cast<int>(std::ceil(len / radius)));
+  const double s = len / n;
+  const double ball = std::sqrt(radius * radius + 0.25 * s * s) * (1.0 + 1e-6) + 1e-6;
+  ExactSegmentResult res{k.cloud.pts, a, ab, ab.squaredNorm(), static_cast<float>(ball * ball), radius * radius};
+  for (int i = 0; i <= n && i <= 4096; ++i) {
+    const Vec3 c = a + ab * (static_cast<double>(i) / n);
+    const float q[3] = {static_cast<float>(c.x()), static_cast<float>(c.y()), static_cast<float>(c.z())};
+    k.tree->findNeighbors(res, q, nanoflann::SearchParams(32, 0.0f, false));
+  }
+  NearestResult r;
+  r.found = res.found;
+  r.index = res.index;
+  r.visited = res.visited;
+  if (r.found) {
+    r.point = k.cloud.pts[r.index].cast<double>();
+    r.distance = std::sqrt(res.best);
+  }
+  return r;
+}
+
+// ---- the run -----------------------------------------------------------------------------------------
+struct Result {
+  std::string method;
+  std::size_t points = 0;
+  int ticks = 0;
+  double p50 = 0, p99 = 0, p999 = 0, max = 0;
+  long allocs = 0;
+  std::uint32_t max_visited = 0;
+  std::size_t bound = 0;
+};
+
+double percentile(std::vector<double>& v, double p) {
+  if (v.empty()) return 0.0;
+  const auto k = static_cast<std::size_t>(std::min<double>(static_cast<double>(v.size() - 1),
+                                                           std::floor(p * static_cast<double>(v.size() - 1) + 0.5)));
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  return v[k];
+}
+
+// The target sweeps the 600 × 300 mm raster on the I-beam web (Fig. 3.26) with the stream normal to it.
+vf2::StepInput target_at(int tick) {
+  const vf2::scene::BridgeLayout layout;
+  vf2::StepInput in;
+  in.dt = 0.001;
+  in.targets.mode = vf2::TargetMode::PositionOrientation;
+  in.targets.direction = Vec3::UnitX();
+  const double t = tick * 0.001;
+  const double phase = std::fmod(t * 0.05, 1.0);  // a 20 s loop over the raster
+  const double y = 0.3 * std::sin(2.0 * vf2::kPi * phase * 3.0);
+  const double z = 0.15 * std::cos(2.0 * vf2::kPi * phase);
+  in.targets.point = layout.raster_center + Vec3(-0.01, y, z);
+  return in;
+}
+
+bool g_cpu_time = false;  // --cpu-time: per-thread CPU time instead of wall time (excludes preemption)
+
+double now_us() {
+  if (g_cpu_time) {
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) * 1e6 + static_cast<double>(ts.tv_nsec) * 1e-3;
+  }
+  return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+Result run(const std::string& method, const OccupancyMap& map, vf2::ControllerConfig cfg, int ticks) {
+  vf2::Controller c(cfg);
+  for (int k = 0; k < 200; ++k) (void)c.step(target_at(k), &map);  // warm-up: reach the web
+  std::vector<double> us(static_cast<std::size_t>(ticks));
+  Result r;
+  r.method = method;
+  r.points = map.size();
+  r.ticks = ticks;
+  r.bound = c.max_points_per_tick(map);
+  const long a0 = g_allocs.load();
+  for (int k = 0; k < ticks; ++k) {
+    const vf2::StepInput in = target_at(200 + k);
+    const double t0 = now_us();
+    const auto& o = c.step(in, &map);
+    const double t1 = now_us();
+    us[static_cast<std::size_t>(k)] = t1 - t0;
+    r.max_visited = std::max(r.max_visited, o.points_visited);
+  }
+  r.allocs = g_allocs.load() - a0;
+  r.max = *std::max_element(us.begin(), us.end());
+  r.p50 = percentile(us, 0.50);
+  r.p99 = percentile(us, 0.99);
+  r.p999 = percentile(us, 0.999);
+  return r;
+}
+
+std::string json_escape(const std::string& s) {
+  std::string o;
+  for (char ch : s) {
+    if (ch == '"' || ch == '\\') o += '\\';
+    o += ch;
+  }
+  return o;
+}
+
+int bench_step(int argc, char** argv) {
+  bool json = false, quick = false;
+  std::string only;
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--json") == 0) json = true;
+    else if (std::strcmp(argv[i], "--quick") == 0) quick = true;
+    else if (std::strcmp(argv[i], "--cpu-time") == 0) g_cpu_time = true;
+    else if (std::strcmp(argv[i], "--sizes") == 0 && i + 1 < argc) only = argv[++i];
+    else if (std::strcmp(argv[i], "--help") == 0 || std::strcmp(argv[i], "-h") == 0) {
+      std::printf("usage: vf2bench step [--json] [--quick] [--cpu-time] [--sizes N,N,...]\n"
+                  "  full Controller::step latency on the default bridge scene for brute force, the thesis's\n"
+                  "  voxel index, a nanoflann kd-tree baseline and ours, at 10k / 92,841 / 1M / 10M points\n"
+                  "  (--quick: 10k and 92,841 points, fewer ticks, for CI; --cpu-time: time each tick with the\n"
+                  "  thread's CPU clock, which leaves out preemption by other processes; --sizes: only these)\n");
+      return 0;
+    } else {
+      std::fprintf(stderr, "vf2bench step: unknown option '%s' (see --help)\n", argv[i]);
+      return 2;
+    }
+  }
+  std::vector<std::size_t> sizes{10'000, vf2::scene::kThesisCloudPoints, 1'000'000, 10'000'000};
+  if (quick) sizes.resize(2);
+  if (!only.empty()) {
+    sizes.clear();
+    for (std::size_t pos = 0; pos < only.size();) {
+      const std::size_t end = std::min(only.find(',', pos), only.size());
+      const long long v = std::atoll(only.substr(pos, end - pos).c_str());
+      if (v <= 0) {
+        std::fprintf(stderr, "vf2bench step: bad --sizes entry '%s'\n", only.substr(pos, end - pos).c_str());
+        return 2;
+      }
+      sizes.push_back(static_cast<std::size_t>(v));
+      pos = end + 1;
+    }
+  }
+  const int fast_ticks = quick ? 2'000 : 20'000;
+  std::vector<Result> results;
+  for (std::size_t n : sizes) {
+    if (!json) std::fprintf(stderr, "vf2bench step: %zu points: generating and indexing...\n", n);
+    const auto cloud = vf2::scene::default_bridge_cloud(n, 1);
+    vf2::field::MapConfig mc;
+    mc.bounds_min = Vec3(-3.0, -3.0, -1.0);
+    mc.bounds_max = Vec3(3.0, 3.0, 2.5);
+    mc.max_points = n;
+    auto map = std::make_unique<OccupancyMap>(mc);
+    const auto rep = map->load(cloud);
+    if (rep.status != vf2::Status::Ok) {
+      std::fprintf(stderr, "%s\n", rep.message.c_str());
+      return 1;
+    }
+    KdContext kd;
+    kd.cloud = CloudAdaptor{map->points().data(), map->size()};
+    kd.tree = std::make_unique<KdTree>(3, kd.cloud, nanoflann::KDTreeSingleIndexAdaptorParams(10));
+    kd.tree->buildIndex();
+
+    vf2::ControllerConfig base;
+    const int brute_ticks = std::clamp(static_cast<int>(3e8 / static_cast<double>(n)), 20, fast_ticks);
+    {
+      vf2::ControllerConfig c = base;
+      c.nearest = vf2::NearestMethod::BruteForce;
+      results.push_back(run("brute_force", *map, c, quick ? std::min(brute_ticks, 500) : brute_ticks));
+    }
+    {
+      vf2::ControllerConfig c = base;
+      c.nearest = vf2::NearestMethod::Thesis;
+      results.push_back(run("thesis_voxel", *map, c, fast_ticks));
+    }
+    {
+      vf2::ControllerConfig c = base;
+      c.nearest = vf2::NearestMethod::External;
+      c.external = &kd_nearest;
+      c.external_context = &kd;
+      results.push_back(run("nanoflann_kdtree", *map, c, fast_ticks));
+    }
+    results.push_back(run("ours", *map, base, fast_ticks));
+  }
+  if (json) {
+    std::printf("{\"machine\": \"%s\", \"results\": [", json_escape(vf2bench::machine_description()).c_str());
+    for (std::size_t i = 0; i < results.size(); ++i) {
+      const Result& r = results[i];
+      std::printf("%s{\"method\": \"%s\", \"points\": %zu, \"ticks\": %d, \"p50_us\": %.3f, \"p99_us\": %.3f, "
+                  "\"p999_us\": %.3f, \"max_us\": %.3f, \"allocs\": %ld}",
+                  i == 0 ? "" : ", ", r.method.c_str(), r.points, r.ticks, r.p50, r.p99, r.p999, r.max, r.allocs);
+    }
+    std::printf("]}\n");
+  } else {
+    std::printf("machine: %s\n", vf2bench::machine_description().c_str());
+    std::printf("%-17s %10s %7s %10s %10s %10s %10s %7s %12s %12s\n", "method", "points", "ticks", "p50_us", "p99_us",
+                "p99.9_us", "max_us", "allocs", "max_visited", "visit_bound");
+    for (const Result& r : results)
+      std::printf("%-17s %10zu %7d %10.2f %10.2f %10.2f %10.2f %7ld %12u %12zu\n", r.method.c_str(), r.points,
+                  r.ticks, r.p50, r.p99, r.p999, r.max, r.allocs, r.max_visited,
+                  r.method == "ours" ? r.bound : std::size_t{0});
+  }
+  return 0;
+}
+
+const vf2bench::Registrar registrar{"step", "full Controller::step latency: brute force, thesis voxels, kd-tree, ours",
+                                    bench_step};
+
+}  // namespace
