@@ -150,7 +150,7 @@ TEST_CASE("flash writes the inactive slot and keeps the previous one as last-kno
   CHECK(s.slots[0].check.ok());
   CHECK(s.slots[1].check.ok());
   CHECK(s.load.slot == Slot::B);
-  CHECK_THAT(s.load.summary, Catch::StartsWith("slot B active (generation 2, flashed bundle "));
+  CHECK_THAT(s.load.summary, Catch::StartsWith("slot B active (generation 2): flashed bundle "));
   // The note lands in the record's reason, on one line.
   FlashStore store2(disk, kDir, require_policy());
   REQUIRE(store2.flash(signed_bundle(3), "by\nJ. Doe").ok);

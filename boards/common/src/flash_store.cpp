@@ -170,7 +170,7 @@ LoadReport FlashStore::load_active() {
                       ? "ACTIVE SLOT " + std::string(to_string(active)) + " IS INVALID — FALLING BACK TO LAST-KNOWN-GOOD SLOT " +
                             to_string(s) + " (bundle " + r.bundle->content_id().substr(0, 16) + ")"
                       : "slot " + std::string(to_string(s)) + " active (generation " + std::to_string(record->generation) +
-                            ", " + record->reason + ", bundle " + r.bundle->content_id().substr(0, 16) + ")";
+                            "): " + record->reason;
       return r;
     }
     const std::string role = s == active ? "active slot " : "last-known-good slot ";

@@ -1,0 +1,233 @@
+// vf2map: import a scan (PCD, PLY, XYZ/CSV) into the vf2 map file, registered in the robot base frame;
+// inspect a map file. Exit codes: 0 ok, 1 failed (bad input, refused), 2 usage error.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+
+#include "vf2/board/file_system.hpp"
+#include "vf2/board/map_file.hpp"
+#include "vf2/board/point_import.hpp"
+
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitFailed = 1;
+constexpr int kExitUsage = 2;
+
+std::string num(double v) {
+  std::ostringstream s;
+  s.precision(9);
+  s << v;
+  return s.str();
+}
+std::string num(float v) {
+  std::ostringstream s;
+  s.precision(7);
+  s << v;
+  return s.str();
+}
+std::string json_string(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(static_cast<unsigned char>(c)));
+      out += buf;
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+std::string json_vec(const vf2::MapPoint& p) { return "[" + num(p.x()) + ", " + num(p.y()) + ", " + num(p.z()) + "]"; }
+
+struct ImportArgs {
+  std::string input;
+  std::string output;
+  std::string format;  // "" = from the extension
+  double scale = 1.0;
+  std::vector<double> transform;  // tx ty tz [m] roll pitch yaw [deg]
+  std::vector<double> crop;       // xmin ymin zmin xmax ymax zmax [m]
+  double reach_m = 0.0;
+  std::vector<double> reach_centre = {0.0, 0.0, 0.0};
+  double voxel_m = 0.0;
+  double index_voxel_m = vf2::board::kDefaultIndexVoxel_m;
+  bool force = false;
+  bool json = false;
+};
+
+int run_import(const ImportArgs& a) {
+  using namespace vf2::board;
+  std::optional<CloudFormat> fmt;
+  if (a.format.empty()) {
+    fmt = format_from_path(a.input);
+    if (!fmt) {
+      std::cerr << "vf2map import: cannot tell the format of " << a.input
+                << " from its extension (.pcd, .ply, .xyz, .txt, .csv); give --format\n";
+      return kExitUsage;
+    }
+  } else {
+    fmt = a.format == "pcd" ? CloudFormat::Pcd : a.format == "ply" ? CloudFormat::Ply : CloudFormat::Xyz;
+  }
+  PosixFileSystem fs;
+  if (!a.force && fs.read(a.output)) {
+    std::cerr << "vf2map import: " << a.output << " already exists; use --force to replace it\n";
+    return kExitFailed;
+  }
+  const auto bytes = fs.read(a.input);
+  if (!bytes) {
+    std::cerr << "vf2map import: " << a.input << ": no such file\n";
+    return kExitFailed;
+  }
+  ImportedCloud cloud = import_cloud(*bytes, *fmt, a.input, a.scale);
+  const std::size_t read_count = cloud.points.size();
+  std::vector<vf2::MapPoint>& pts = cloud.points;
+  if (!a.transform.empty()) {
+    RigidTransform t;
+    t.translation_m = vf2::Vec3(a.transform[0], a.transform[1], a.transform[2]);
+    t.roll_rad = a.transform[3] * vf2::kDegToRad;
+    t.pitch_rad = a.transform[4] * vf2::kDegToRad;
+    t.yaw_rad = a.transform[5] * vf2::kDegToRad;
+    transform_points(pts, t.pose());
+  }
+  std::size_t cropped = 0;
+  if (!a.crop.empty()) {
+    const CropBox box{vf2::Vec3(a.crop[0], a.crop[1], a.crop[2]), vf2::Vec3(a.crop[3], a.crop[4], a.crop[5])};
+    if ((box.min.array() > box.max.array()).any()) {
+      std::cerr << "vf2map import: --crop: each min must be <= its max\n";
+      return kExitUsage;
+    }
+    cropped += crop_to_box(pts, box);
+  }
+  if (a.reach_m > 0.0)
+    cropped += crop_to_reach(pts, vf2::Vec3(a.reach_centre[0], a.reach_centre[1], a.reach_centre[2]), a.reach_m);
+  const std::size_t before_voxel = pts.size();
+  if (a.voxel_m > 0.0) pts = voxel_downsample(pts, a.voxel_m);
+  if (pts.empty()) {
+    std::cerr << "vf2map import: no points left (" << read_count << " read, " << cropped
+              << " cropped away): check --transform and --crop/--reach\n";
+    return kExitFailed;
+  }
+  const MapParams params{static_cast<float>(a.voxel_m), static_cast<float>(a.index_voxel_m)};
+  write_map_file(a.output, pts, params);
+  const MapFile m = read_map_file(a.output);  // what was written is what the daemon will load
+  if (a.json) {
+    std::cout << "{\"input\": " << json_string(a.input) << ", \"encoding\": " << json_string(cloud.encoding)
+              << ", \"read\": " << read_count << ", \"dropped_non_finite\": " << cloud.dropped_non_finite
+              << ", \"cropped\": " << cropped << ", \"merged_by_voxel\": " << (before_voxel - pts.size())
+              << ", \"points\": " << m.points.size() << ", \"bounds_min\": " << json_vec(m.bounds_min)
+              << ", \"bounds_max\": " << json_vec(m.bounds_max) << ", \"hash\": \"blake2b-256:" << to_hex(m.hash)
+              << "\", \"output\": " << json_string(a.output) << "}\n";
+  } else {
+    std::cout << a.input << " (" << cloud.encoding << "): " << read_count << " points read";
+    if (cloud.dropped_non_finite) std::cout << ", " << cloud.dropped_non_finite << " non-finite dropped";
+    if (cropped) std::cout << ", " << cropped << " cropped";
+    if (a.voxel_m > 0.0) std::cout << ", downsampled at " << num(a.voxel_m) << " m to " << pts.size();
+    std::cout << "\nwrote " << a.output << ": " << m.points.size() << " points, hash blake2b-256:" << to_hex(m.hash) << "\n";
+  }
+  return kExitOk;
+}
+
+int run_info(const std::string& path, double voxel_m, bool json) {
+  using namespace vf2::board;
+  const MapFile m = read_map_file(path);
+  const double edge = voxel_m > 0.0 ? voxel_m : static_cast<double>(m.params.index_voxel_m);
+  const CloudStats s = cloud_stats(m.points, edge);
+  const vf2::MapPoint extent = m.bounds_max - m.bounds_min;
+  if (json) {
+    std::cout << "{\"file\": " << json_string(path) << ", \"version\": " << kMapVersion << ", \"points\": " << s.count
+              << ", \"bounds_min\": " << json_vec(m.bounds_min) << ", \"bounds_max\": " << json_vec(m.bounds_max)
+              << ", \"extent\": " << json_vec(extent) << ", \"box_volume_m3\": " << num(s.box_volume_m3)
+              << ", \"points_per_m3\": " << num(s.points_per_m3) << ", \"downsample_voxel_m\": " << num(m.params.downsample_voxel_m)
+              << ", \"index_voxel_m\": " << num(m.params.index_voxel_m) << ", \"stats_voxel_m\": " << num(edge)
+              << ", \"occupied_voxels\": " << s.occupied_voxels << ", \"mean_points_per_voxel\": " << num(s.mean_points_per_voxel)
+              << ", \"max_points_per_voxel\": " << s.max_points_per_voxel << ", \"hash\": \"blake2b-256:" << to_hex(m.hash)
+              << "\"}\n";
+    return kExitOk;
+  }
+  std::cout << path << ": vf2 map version " << kMapVersion << "\n"
+            << "  points            " << s.count << "\n"
+            << "  bounds [m]        " << json_vec(m.bounds_min) << " … " << json_vec(m.bounds_max) << "\n"
+            << "  extent [m]        " << json_vec(extent) << " (box " << num(s.box_volume_m3) << " m³)\n"
+            << "  density           " << num(s.points_per_m3) << " points/m³ of the bounding box\n"
+            << "  voxels at " << num(edge) << " m  " << s.occupied_voxels << " occupied, " << num(s.mean_points_per_voxel)
+            << " points each on average, at most " << s.max_points_per_voxel << "\n"
+            << "  downsampled at    " << (m.params.downsample_voxel_m > 0.0f ? num(m.params.downsample_voxel_m) + " m" : std::string("(not downsampled)"))
+            << "\n"
+            << "  index voxel       " << num(m.params.index_voxel_m) << " m\n"
+            << "  hash              blake2b-256:" << to_hex(m.hash) << "\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"vf2map — point-cloud import and inspection of vf2 map files"};
+  app.require_subcommand(1);
+  int exit_code = kExitOk;
+
+  ImportArgs ia;
+  auto* imp = app.add_subcommand("import", "Import a PCD / PLY / XYZ / CSV scan into a vf2 map file (robot base frame, metres)");
+  imp->add_option("input", ia.input, "Scan file (.pcd ascii/binary/binary_compressed, .ply ascii/binary_little_endian, .xyz/.txt/.csv)")
+      ->required();
+  imp->add_option("-o,--out", ia.output, "Map file to write (e.g. bridge.vf2map)")->required();
+  imp->add_option("--format", ia.format, "Input format when the extension does not tell")->check(CLI::IsMember({"pcd", "ply", "xyz"}));
+  imp->add_option("--scale", ia.scale, "Factor from file units to metres (0.001 for a millimetre scan)")
+      ->check(CLI::PositiveNumber);
+  imp->add_option("--transform", ia.transform,
+                  "Registration in the robot base frame: TX TY TZ [m] ROLL PITCH YAW [deg]; "
+                  "p_base = Rz(yaw)·Ry(pitch)·Rx(roll)·p_scan + t")
+      ->expected(6);
+  imp->add_option("--crop", ia.crop, "Keep points inside the box XMIN YMIN ZMIN XMAX YMAX ZMAX [m, base frame]")->expected(6);
+  imp->add_option("--reach", ia.reach_m, "Keep points within this distance of the reach centre [m] (the robot's reach)")
+      ->check(CLI::PositiveNumber);
+  imp->add_option("--reach-centre", ia.reach_centre, "Centre of --reach: X Y Z [m, base frame]")->expected(3);
+  imp->add_option("--voxel", ia.voxel_m, "Downsample: one centroid per voxel of this edge [m] (deterministic)")
+      ->check(CLI::PositiveNumber);
+  imp->add_option("--index-voxel", ia.index_voxel_m, "Voxel edge recorded for the runtime index [m] (default 0.1: the thesis's 100 mm)")
+      ->check(CLI::PositiveNumber);
+  imp->add_flag("--force", ia.force, "Replace the output file if it exists");
+  imp->add_flag("--json", ia.json, "Print the import summary as JSON");
+  imp->callback([&] {
+    try {
+      exit_code = run_import(ia);
+    } catch (const std::exception& e) {
+      std::cerr << "vf2map import: " << e.what() << "\n";
+      exit_code = kExitFailed;
+    }
+  });
+
+  std::string info_path;
+  double info_voxel = 0.0;
+  bool info_json = false;
+  auto* info = app.add_subcommand("info", "Show a map file's counts, bounds, density and hash (verifies the whole file)");
+  info->add_option("map", info_path, "vf2 map file")->required();
+  info->add_option("--voxel", info_voxel, "Voxel edge for the density statistics [m] (default: the map's index voxel)")
+      ->check(CLI::PositiveNumber);
+  info->add_flag("--json", info_json, "Print as JSON");
+  info->callback([&] {
+    try {
+      exit_code = run_info(info_path, info_voxel, info_json);
+    } catch (const std::exception& e) {
+      std::cerr << "vf2map info: " << e.what() << "\n";
+      exit_code = kExitFailed;
+    }
+  });
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return kExitUsage;
+  }
+  return exit_code;
+}
