@@ -56,7 +56,7 @@ struct ImportArgs {
   double reach_m = 0.0;
   std::vector<double> reach_centre = {0.0, 0.0, 0.0};
   double voxel_m = 0.0;
-  double index_voxel_m = vf2::board::kDefaultIndexVoxel_m;
+  double index_voxel_m = 0.1;  // the thesis's 100 mm voxels (kDefaultIndexVoxel_m)
   bool force = false;
   bool json = false;
 };
