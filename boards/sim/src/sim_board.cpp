@@ -23,9 +23,15 @@ SimBoard::SimBoard(const SimBoardParams& params)
       mock_denso_(pipe_.device(), params.mock_denso),
       denso_(pipe_.host(), params.robot_link),
       node_(bus_.endpoint(1), params.mock_node),
-      safety_(bus_.endpoint(0), params.safety) {}
+      safety_(bus_.endpoint(0), params.safety) {
+  // The devices' ends of the cables are "plugged in" from the start; the drivers open their own ends.
+  (void)pipe_.device().open();
+}
 
-void SimBoard::power_on(hal::Nanoseconds now) { node_.power_on(now); }
+void SimBoard::power_on(hal::Nanoseconds now) {
+  (void)bus_.endpoint(1).open();
+  node_.power_on(now);
+}
 
 void SimBoard::step_devices(hal::Nanoseconds now) {
   mock_falcon_.step(now);

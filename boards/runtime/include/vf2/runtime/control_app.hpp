@@ -50,7 +50,7 @@ struct RunStats {
   double min_clearance = 1e9;          // m, smallest capsule clearance seen (negative = intrusion)
   double haptic_force_min = 1e9;       // N, range of ‖F_h‖ while the force was enabled
   double haptic_force_max = 0.0;
-  std::uint64_t estop_events = 0;      // rising edges of the e-stop input
+  std::uint64_t estop_events = 0;      // e-stop inputs after the chain had been healthy
   std::uint64_t estop_reaction_ticks_max = 0;  // input seen → all outputs gated, worst case
   std::uint64_t controller_refusals = 0;       // ticks whose Controller::step refused its input
   std::uint64_t haptic_faults = 0;
@@ -115,7 +115,7 @@ class ControlApp final : public rtos::Task {
   hal::Nanoseconds last_fresh_ns_ = 0;
   std::uint64_t tick_index_ = 0;
   std::uint64_t last_feedback_count_ = 0;
-  bool estop_prev_ = false;
+  bool estop_prev_ = true;  // the stop latched at power-up is not an e-stop event
   std::uint64_t estop_since_tick_ = 0;
   bool estop_reacting_ = false;
   bool robot_held_ = false;
