@@ -162,3 +162,17 @@ TEST_CASE("No device on the bus: DeviceNotFound", "[falcon][firmware]") {
   REQUIRE(rig.configure() == HapticResult::DeviceNotFound);
   REQUIRE(std::string(rig.dev->last_error()).find("unplugged") != std::string::npos);
 }
+
+TEST_CASE("An empty or oversized firmware file is refused before anything is sent", "[falcon][firmware]") {
+  Rig rig;
+  const std::vector<std::uint8_t> empty;
+  TempFile empty_file(empty, "empty");
+  rig.reconfigure([&](vf2::config::FalconConfig& c) { c.firmware_path = empty_file.path; });
+  REQUIRE(rig.configure() == HapticResult::FirmwareMissing);
+  REQUIRE(std::string(rig.dev->last_error()).find("is empty") != std::string::npos);
+  TempFile big(std::vector<std::uint8_t>((1U << 20) + 1, 0x55), "big");
+  rig.reconfigure([&](vf2::config::FalconConfig& c) { c.firmware_path = big.path; });
+  REQUIRE(rig.configure() == HapticResult::FirmwareMissing);
+  REQUIRE(std::string(rig.dev->last_error()).find("more than 1 MiB: not a Falcon firmware image") != std::string::npos);
+  REQUIRE(rig.mock.handshakes_answered() == 0);
+}

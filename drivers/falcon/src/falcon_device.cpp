@@ -68,6 +68,17 @@ HapticResult FalconDevice::configure(Nanoseconds now) {
                  "readable by the controller's user, or correct the path";
         return HapticResult::FirmwareMissing;
       }
+      // The Falcon's RAM is far smaller than this: a larger file is not its firmware.
+      constexpr std::streamoff kMaxImageBytes = 1 << 20;
+      in.seekg(0, std::ios::end);
+      const std::streamoff size = in.tellg();
+      in.seekg(0, std::ios::beg);
+      if (size > kMaxImageBytes) {
+        state_ = HapticState::Fault;
+        error_ = "Falcon: firmware image '" + cfg_.firmware_path + "' is " + std::to_string(size) +
+                 " bytes, more than 1 MiB: not a Falcon firmware image (check [falcon] firmware_path)";
+        return HapticResult::FirmwareMissing;
+      }
       firmware_.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
       if (firmware_.empty()) {
         state_ = HapticState::Fault;
