@@ -39,7 +39,7 @@ bool has_error(const Diagnostics& d, const std::string& text) {
 }
 }  // namespace
 
-TEST_CASE("[falcon] absent: the defaults", "[falcon][config]") {
+TEST_CASE("Falcon config: [falcon] absent: the defaults", "[falcon][config]") {
   const Read r = read_text("", "empty.toml");
   REQUIRE(r.diag.ok());
   REQUIRE(r.cfg.serial_number.empty());
@@ -60,7 +60,7 @@ TEST_CASE("[falcon] absent: the defaults", "[falcon][config]") {
   REQUIRE(r.cfg.velocity_cutoff_hz == Approx(d.velocity_cutoff_hz));
 }
 
-TEST_CASE("[falcon] every key is read, units converted at the edge", "[falcon][config]") {
+TEST_CASE("Falcon config: [falcon] every key is read, units converted at the edge", "[falcon][config]") {
   const Read r = read_text(slurp(std::string(VF2_FALCON_FIXTURES) + "/falcon_valid.toml"), "falcon_valid.toml");
   INFO(r.diag.to_string());
   REQUIRE(r.diag.ok());
@@ -81,7 +81,7 @@ TEST_CASE("[falcon] every key is read, units converted at the edge", "[falcon][c
   REQUIRE(r.cfg.velocity_cutoff_hz == Approx(30.0));
 }
 
-TEST_CASE("[falcon] bad values: each reported with line, key, value and what is allowed", "[falcon][config]") {
+TEST_CASE("Falcon config: [falcon] bad values: each reported with line, key, value and what is allowed", "[falcon][config]") {
   const Read r = read_text(slurp(std::string(VF2_FALCON_FIXTURES) + "/falcon_bad_values.toml"),
                            "falcon_bad_values.toml");
   INFO(r.diag.to_string());
@@ -114,7 +114,7 @@ TEST_CASE("[falcon] bad values: each reported with line, key, value and what is 
   REQUIRE(r.cfg.max_force_z_n == Approx(1.8 * 9.80665));
 }
 
-TEST_CASE("[falcon] schema documents every key with its unit", "[falcon][config]") {
+TEST_CASE("Falcon config: [falcon] schema documents every key with its unit", "[falcon][config]") {
   SchemaSink schema;
   Diagnostics scratch;
   Section s(nullptr, "falcon", "<schema>", &scratch, &schema);

@@ -68,7 +68,7 @@ TEST_CASE("MockFalcon bootloader: handshake at 9600, sync and per-byte echo at d
   REQUIRE(mock.uploads_completed() == 1);
 }
 
-TEST_CASE("MockFalcon runtime: one answer per packet at 1.456 Mbaud; a DTR pulse resets to the bootloader",
+TEST_CASE("MockFalcon runtime: one answer per packet at 1.456 Mbaud, a DTR pulse resets to the bootloader",
           "[falcon][mock]") {
   FtdiWire wire;
   FtdiMemoryLink link(wire);
@@ -111,7 +111,7 @@ TEST_CASE("MockFalcon runtime: one answer per packet at 1.456 Mbaud; a DTR pulse
   REQUIRE(mock.cartesian_force() == Vec3::Zero());
 }
 
-TEST_CASE("MockFalcon grip: unreachable positions are refused; encoders follow the IK", "[falcon][mock]") {
+TEST_CASE("MockFalcon grip: unreachable positions are refused, encoders follow the IK", "[falcon][mock]") {
   FtdiWire wire;
   MockFalcon mock(wire, config_with({1}, true));
   REQUIRE_FALSE(mock.set_grip_position(Vec3(0, 0, 0.5)));
