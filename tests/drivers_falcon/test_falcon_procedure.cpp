@@ -19,8 +19,8 @@ class RecordingLink final : public FtdiLink {
   LinkStatus open() override { return inner_.open(); }
   void close() override { inner_.close(); }
   bool is_open() const override { return inner_.is_open(); }
-  IoResult read(std::span<std::uint8_t> out) override { return inner_.read(out); }
-  IoResult write(std::span<const std::uint8_t> data) override {
+  FtdiIoResult read(std::span<std::uint8_t> out) override { return inner_.read(out); }
+  FtdiIoResult write(std::span<const std::uint8_t> data) override {
     if (data.size() <= 4) {  // control-sized writes are logged byte for byte
       std::string s = "write";
       char b[4];

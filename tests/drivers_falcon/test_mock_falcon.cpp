@@ -20,7 +20,7 @@ std::vector<std::uint8_t> drain(FtdiMemoryLink& link) {
   std::vector<std::uint8_t> out;
   std::array<std::uint8_t, 64> buf{};
   for (;;) {
-    const IoResult r = link.read(buf);
+    const FtdiIoResult r = link.read(buf);
     REQUIRE(r.status == LinkStatus::Ok);
     if (r.bytes == 0) return out;
     out.insert(out.end(), buf.begin(), buf.begin() + static_cast<std::ptrdiff_t>(r.bytes));
