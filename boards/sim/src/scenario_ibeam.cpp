@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <memory>
 
-#include "scenario_common.hpp"
+#include "vf2/boards/sim_world.hpp"
 #include "vf2/core/haptic/operator_model.hpp"
 #include "vf2/core/path.hpp"
 #include "vf2/core/scene/bridge_scene.hpp"

@@ -25,6 +25,9 @@ class SimWorld {
   // Runs ticks until `limit` (simulated) or until `done(now)` is true after a tick. Honors
   // opt.stop_requested with a category 1 stop. Prints the live status line.
   void run(hal::Nanoseconds limit, const std::function<bool(hal::Nanoseconds)>& done);
+  // One tick (script, mocks, control task) without the telemetry drain: what the allocation test counts.
+  void step_once();
+  [[nodiscard]] const rtos::LockstepRunner& runner() const { return *runner_; }
   // Fills the common fields of the summary and closes the telemetry.
   void finish(ScenarioSummary& s);
 

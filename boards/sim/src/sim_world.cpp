@@ -1,4 +1,4 @@
-#include "scenario_common.hpp"
+#include "vf2/boards/sim_world.hpp"
 
 #include <cstdio>
 #include <filesystem>
@@ -47,6 +47,11 @@ void SimWorld::SimTask::tick(hal::Nanoseconds now) {
   w->app->tick(now);
 }
 
+void SimWorld::step_once() {
+  runner_->step();
+  app->set_overruns(runner_->stats().counters.overruns);
+}
+
 void SimWorld::run(hal::Nanoseconds limit, const std::function<bool(hal::Nanoseconds)>& done) {
   const bool tty = isatty(STDERR_FILENO) != 0;
   hal::Nanoseconds next_status = 0;
@@ -56,8 +61,7 @@ void SimWorld::run(hal::Nanoseconds limit, const std::function<bool(hal::Nanosec
       app->request(runtime::Request::Stop);
       stopping = true;
     }
-    runner_->step();
-    app->set_overruns(runner_->stats().counters.overruns);
+    step_once();
     const hal::Nanoseconds now = clock.now();
     if (app->stats().ticks % 1024 == 0) (void)telemetry->drain();  // lockstep: drain in the loop, nothing dropped
     if (opt.live_status && now >= next_status) {
