@@ -12,7 +12,9 @@ function(vf2_add_catch_test)
     # Target binaries cannot be listed on the build host: register the whole executable as one test.
     add_test(NAME ${T_NAME} COMMAND ${T_NAME})
   else()
-    catch_discover_tests(${T_NAME} TEST_PREFIX "${T_NAME}: " PROPERTIES TIMEOUT 600
+    # A test that cannot run here (e.g. no kernel CAN) WARNs "SKIPPED: <reason>" and CTest shows it as skipped.
+    catch_discover_tests(${T_NAME} TEST_PREFIX "${T_NAME}: "
+                         PROPERTIES TIMEOUT 600 SKIP_REGULAR_EXPRESSION "SKIPPED:"
                          WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
   endif()
 endfunction()

@@ -74,7 +74,8 @@ SupervisorOutputs Supervisor::step(const SupervisorInputs& in, double dt) {
   } else if (robot_in_use(s) && !in.robot_link_ok) {
     go(SafetyState::Fault, SafetyReason::RobotLinkLost);
   } else if (s != SafetyState::Boot && !latched && s != SafetyState::Stopping && (!in.estop_ok || !in.heartbeat_ok)) {
-    const SafetyReason why = in.estop_ok ? SafetyReason::HeartbeatLost : SafetyReason::EStop;
+    // A lost heartbeat also reads as e-stop on the safety I/O: name the root cause.
+    const SafetyReason why = in.heartbeat_ok ? SafetyReason::EStop : SafetyReason::HeartbeatLost;
     stop_target_ = SafetyState::EStopLatched;
     go(moving_or_powered(s) ? SafetyState::Stopping : SafetyState::EStopLatched, why);
   } else if (s != SafetyState::Boot && !latched && s != SafetyState::Stopping && in.request_stop) {
