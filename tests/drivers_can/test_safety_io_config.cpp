@@ -55,7 +55,7 @@ TEST_CASE("[safety_io] defaults: 10 ms heartbeat, 30 ms consumer timeout, node 1
   CHECK(c.tpdo_stale_timeout_ms == 30);
   CHECK(c.rpdo_period_ms == 10);
   CHECK(c.nmt_start_retry_ms == 100);
-  CHECK(c.category1_stop_ms == 500);
+  CHECK(c.category1_stop_ms == 1200);
 }
 
 TEST_CASE("[safety_io] good fixture is read exactly", "[config][safety-io]") {

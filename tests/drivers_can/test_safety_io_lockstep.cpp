@@ -196,7 +196,7 @@ TEST_CASE("Delayed TPDO1: the gap longer than the stale timeout latches the stop
   CHECK((rig.in().latched_causes & hal::kCauseInputsStale) != 0);
 }
 
-TEST_CASE("E-stop press: category 1 stop — blast valve off at once, drive enable after the stop time",
+TEST_CASE("E-stop press: category 1 stop — blast valve off at once, drive enable off by the stop time",
           "[safety-io][estop][category1]") {
   LockstepRig rig;
   rig.bring_up();
@@ -219,8 +219,9 @@ TEST_CASE("E-stop press: category 1 stop — blast valve off at once, drive enab
   rig.tick();
   CHECK(rig.node.relay_outputs() == co::DigitalOutputs{false, false});
 
-  // Drive enable drops at the latest category1_stop_ms (500) after the latch even if still asked.
-  rig.run_for(pressed_at + 499 * kMs - rig.now);
+  // Drive enable drops at the latest category1_stop_ms (1200) after the latch even if still asked.
+  REQUIRE(rig.cfg.category1_stop_ms == 1200);
+  rig.run_for(pressed_at + 1199 * kMs - rig.now);
   CHECK(rig.io.commanded_outputs().drive_enable);
   rig.run_for(2 * kMs);
   CHECK_FALSE(rig.io.commanded_outputs().drive_enable);

@@ -47,7 +47,7 @@ TEMPLATE_TEST_CASE("Transport: e-stop press latches a category 1 stop", "[safety
   rig.tick();
   CHECK(rig.has(hal::kCauseEstopPressed));
   CHECK(rig.io.commanded_outputs() == co::DigitalOutputs{true, false});
-  rig.run_for(510 * kMs);
+  rig.run_for((rig.cfg.category1_stop_ms + 10) * kMs);
   CHECK(rig.io.commanded_outputs() == co::DigitalOutputs{false, false});
   CHECK(rig.in().stop_latched);
 }

@@ -23,7 +23,10 @@ struct SafetyIoConfig {
   std::int64_t tpdo_stale_timeout_ms = 30;   // TPDO1 older than this reads as e-stop: > event timer
   std::int64_t rpdo_period_ms = 10;          // we resend RPDO1 at least this often (and on change)
   std::int64_t nmt_start_retry_ms = 100;     // resend NMT start while the node is not operational
-  std::int64_t category1_stop_ms = 500;      // drive enable drops at the latest this long after a stop
+  // Drive enable drops at the latest this long after a stop latched. A backstop behind the
+  // supervisor's own Stopping timeout (SupervisorConfig::stop_timeout_s, 1.0 s): longer than it, so
+  // the supervisor ends a normal category 1 stop itself and this only acts if it does not.
+  std::int64_t category1_stop_ms = 1200;
 };
 
 // Reads [safety_io]; every bad value is recorded in the section's diagnostics (file, line, key,
