@@ -1,11 +1,28 @@
 #include "vf2/boards/sim_board.hpp"
 
+#include <filesystem>
+#include <fstream>
+
 namespace vf2::boards {
 
-SimBoardParams default_sim_params() {
+SimBoardParams default_sim_params(const std::string& firmware_dir, std::uint64_t seed) {
   SimBoardParams p;
-  p.mock_falcon.firmware = {0x5A};        // never uploaded: the firmware runs already (probe succeeds)
-  p.mock_falcon.firmware_running = true;
+  // A 1 KiB stand-in image from a seeded xorshift: clearly not Novint's firmware, same bytes every run.
+  std::vector<std::uint8_t> image(1024);
+  std::uint64_t x = seed * 0x9E3779B97F4A7C15ull + 1;
+  for (auto& b : image) {
+    x ^= x << 13;
+    x ^= x >> 7;
+    x ^= x << 17;
+    b = static_cast<std::uint8_t>(x >> 24);
+  }
+  std::filesystem::create_directories(firmware_dir);
+  const std::string path = (std::filesystem::path(firmware_dir) / "falcon_sim_test_image.bin").string();
+  std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(image.data()),
+                                              static_cast<std::streamsize>(image.size()));
+  p.falcon.firmware_path = path;
+  p.mock_falcon.firmware = image;
+  p.mock_falcon.firmware_running = false;
   p.robot_link.baud = 115'200;
   p.robot_link.mode = config::RobotLinkMode::ClosedLoop;
   p.mock_denso.baud = 115'200;

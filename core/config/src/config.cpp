@@ -23,8 +23,7 @@ void read_sections(const toml::table* root, const std::string& file, Diagnostics
   }
   {
     Section s = top.sub({"safety_io", "", "the CANopen safety I/O node: e-stop chain, enable, relays (drivers/estop_can)"});
-    out.safety_io = read_safety_io(s);
-    s.finish();
+    out.safety_io = read_safety_io(s);  // finishes its section
   }
   top.finish();
 }

@@ -4,6 +4,7 @@
 // bytes and frames. Only the last mile differs: the USB chip (FtdiWire), the UART (MemoryBytePipe,
 // whose baud rate the MockDenso models) and the kernel CAN socket (MemoryCanBus).
 #include <memory>
+#include <string>
 
 #include "vf2/config/falcon_config.hpp"
 #include "vf2/config/robot_link_config.hpp"
@@ -29,10 +30,12 @@ struct SimBoardParams {
   mocks::MockSafetyNodeConfig mock_node{};
 };
 
-// Defaults for the simulation: firmware already running in the mock Falcon (the real image is not
-// ours to ship), the DENSO link at 115,200 baud in closed loop with the thesis's 2.7 ms response time,
-// the safety node at the CANopen defaults.
-[[nodiscard]] SimBoardParams default_sim_params();
+// Defaults for the simulation: the mock Falcon powers up in its bootloader and the driver uploads a
+// synthetic test image (the real Novint image is not ours to ship: the sim writes a seeded stand-in to
+// `firmware_dir` and both the driver and the mock use it, so power-up and every replug exercise the real
+// loader); the DENSO link at 115,200 baud in closed loop with the thesis's 2.7 ms response time; the
+// safety node at the CANopen defaults.
+[[nodiscard]] SimBoardParams default_sim_params(const std::string& firmware_dir, std::uint64_t seed = 1);
 
 class SimBoard {
  public:

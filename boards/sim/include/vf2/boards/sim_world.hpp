@@ -19,8 +19,9 @@ namespace vf2::boards {
 
 class SimWorld {
  public:
+  // `board` defaults to default_sim_params(opt.out_dir, opt.seed).
   SimWorld(const ScenarioOptions& opt, std::vector<MapPoint> cloud, const runtime::AppParams& params = default_app_params(),
-           const SimBoardParams& board = default_sim_params());
+           const SimBoardParams* board = nullptr);
 
   // Runs ticks until `limit` (simulated) or until `done(now)` is true after a tick. Honors
   // opt.stop_requested with a category 1 stop. Prints the live status line.
