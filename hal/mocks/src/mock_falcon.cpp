@@ -32,7 +32,7 @@ std::array<std::int32_t, 3> counts_at(const Vec3& p_device) {
 }  // namespace
 
 MockFalcon::MockFalcon(hal::FtdiWire& wire, MockFalconConfig config)
-    : wire_(wire), cfg_(std::move(config)), rng_(cfg_.seed | 1U) {
+    : wire_(wire), cfg_(std::move(config)), outbox_(kOutboxCapacity), rng_(cfg_.seed | 1U) {
   if (cfg_.firmware.empty()) throw std::invalid_argument("MockFalcon: config.firmware must hold the expected image");
   grip_ = cfg_.grip_position_m;
   last_counts_ = counts_at(grip_);
@@ -221,27 +221,37 @@ void MockFalcon::emit(std::span<const std::uint8_t> bytes, Nanoseconds now) {
     } else if (chance(faults_.corrupt_probability)) {
       b = static_cast<std::uint8_t>(b ^ (1U << (rng_ % 8U)));  // any one bit: may still look valid
     }
-    outbox_.emplace_back(now + faults_.reply_delay_ns, b);
+    outbox_push(now + faults_.reply_delay_ns, b);
   }
   release(now);
 }
 
+void MockFalcon::outbox_push(Nanoseconds due, std::uint8_t b) {
+  if (outbox_size_ == outbox_.size()) {
+    ++outbox_overflows_;
+    return;
+  }
+  outbox_[(outbox_head_ + outbox_size_) % outbox_.size()] = OutByte{due, b};
+  ++outbox_size_;
+}
+
 void MockFalcon::release(Nanoseconds now) {
-  while (!outbox_.empty() && outbox_.front().first <= now) {
-    const std::uint8_t b = outbox_.front().second;
+  while (outbox_size_ > 0 && outbox_[outbox_head_].due <= now) {
+    const std::uint8_t b = outbox_[outbox_head_].byte;
     if (wire_.device_write(std::span<const std::uint8_t>(&b, 1)) == 0) break;  // wire full or unplugged
-    outbox_.pop_front();
+    outbox_head_ = (outbox_head_ + 1) % outbox_.size();
+    --outbox_size_;
   }
 }
 
 void MockFalcon::inject_bytes(std::span<const std::uint8_t> raw, Nanoseconds now) {
-  for (const std::uint8_t b : raw) outbox_.emplace_back(now, b);
+  for (const std::uint8_t b : raw) outbox_push(now, b);
   release(now);
 }
 
 void MockFalcon::unplug() {
   wire_.unplug();
-  outbox_.clear();
+  outbox_head_ = outbox_size_ = 0;
   phase_ = Phase::Unplugged;
 }
 

@@ -11,7 +11,6 @@
 // step(now) processes every unit the host has written and releases replies that are due.
 #include <array>
 #include <cstdint>
-#include <deque>
 #include <functional>
 #include <span>
 #include <vector>
@@ -126,7 +125,17 @@ class MockFalcon {
   bool image_matches_ = true;
   bool corrupt_this_upload_ = false;
   hal::falcon::PacketFramer framer_;
-  std::deque<std::pair<hal::Nanoseconds, std::uint8_t>> outbox_;
+  // Bytes on their way to the host (held for reply_delay_ns): a fixed ring allocated at construction,
+  // so stepping the mock never allocates (the sim board's steady-state loop is allocation-free).
+  struct OutByte {
+    hal::Nanoseconds due = 0;
+    std::uint8_t byte = 0;
+  };
+  static constexpr std::size_t kOutboxCapacity = 8192;
+  std::vector<OutByte> outbox_;
+  std::size_t outbox_head_ = 0, outbox_size_ = 0;
+  std::uint64_t outbox_overflows_ = 0;  // bytes lost because the ring was full (counted, like a full FIFO)
+  void outbox_push(hal::Nanoseconds due, std::uint8_t b);
   std::uint64_t rng_;
   std::uint64_t host_packets_ = 0;
   std::uint64_t bad_host_packets_ = 0;
