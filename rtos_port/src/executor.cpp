@@ -113,8 +113,13 @@ RtReport RealtimeRunner::start() {
 
 void RealtimeRunner::loop() {
   const Nanoseconds period = config_.schedule.period;
-  // First release: the next whole period of CLOCK_MONOTONIC, at least one period away.
-  Nanoseconds release = (monotonic_now() / period + 2) * period;
+  const Nanoseconds start = monotonic_now();
+  Nanoseconds release = start + period;
+  if (config_.release_phase >= 0) {
+    // The next grid point (whole periods + phase) at least one period away.
+    const Nanoseconds phase = config_.release_phase % period;
+    release = ((start - phase) / period + 2) * period + phase;
+  }
   accounting_->set_first_release(release);
   while (!stop_requested_.load(std::memory_order_acquire)) {
     sleep_until(release);

@@ -213,6 +213,13 @@ TEST_CASE("RealtimeRunner smoke run of 200 ms at 1 kHz", "[rtos][executor][realt
   CHECK(again.counters.cycles > 0);
   CHECK_THROWS_AS([&] { runner.start(); runner.start(); }(), std::logic_error);
   runner.stop();
+
+  // A phased grid: every release (skipped ones included) sits at whole milliseconds + 250 µs.
+  config.release_phase = 250 * kUs;
+  RealtimeRunner phased(task, config);
+  phased.run_for(20 * kMs);
+  REQUIRE(phased.accounting() != nullptr);
+  CHECK(phased.accounting()->release() % kMs == 250 * kUs);
 }
 
 namespace {

@@ -1,6 +1,6 @@
 // vf2bench loop: the 1 kHz periodic loop of vf2::rtos on this machine against cyclictest's floor.
 //
-//   vf2bench loop [--seconds N] [--json] [--priority P] [--cpu C] [--rounds R] [--no-cyclictest]
+//   vf2bench loop [--seconds N] [--json] [--priority P] [--cpu C] [--rounds R] [--phase US] [--no-cyclictest]
 //
 // Our side: a RealtimeRunner (SCHED_FIFO P, mlockall, prefaulted stack, /dev/cpu_dma_latency held at
 // 0 like cyclictest does) running an empty task at 1 kHz for N seconds; the wake-up latency is
@@ -53,15 +53,17 @@ struct Options {
   int cpu = -1;
   int rounds = 1;
   bool cyclictest = true;
+  long phase_us = -1;  // --phase: align our releases to whole ms + this offset (µs); default unaligned
 };
 
 void usage(std::FILE* out) {
   std::fprintf(out,
-               "usage: vf2bench loop [--seconds N] [--json] [--priority P] [--cpu C] [--rounds R] [--no-cyclictest]\n"
+               "usage: vf2bench loop [--seconds N] [--json] [--priority P] [--cpu C] [--rounds R] [--phase US] [--no-cyclictest]\n"
                "  Runs the vf2 1 kHz periodic loop for N seconds (default 10) at SCHED_FIFO priority P (default 80;\n"
                "  0 = SCHED_OTHER), then cyclictest for N seconds at the same priority (the machine's floor), and\n"
                "  reports wake-up latency p50/p99/p99.9/max, overruns and the ratio of the p99.9s.\n"
-               "  --cpu C pins both to CPU C; --rounds R alternates the two in R slices of N/R s each.\n"
+               "  --cpu C pins both to CPU C; --rounds R alternates the two in R slices of N/R s each;\n"
+               "  --phase US puts our releases on whole milliseconds + US (default: unaligned, like cyclictest).\n"
                "  --json prints {\"ours\": {...}, \"cyclictest\": {...} | null, \"ratio_p999\": x | null}.\n");
 }
 
@@ -102,6 +104,9 @@ std::optional<std::string> parse(int argc, char** argv, Options& o, bool& help) 
     } else if (arg == "--cpu") {
       if (auto e = value(0, 4095, v)) return e;
       o.cpu = static_cast<int>(v);
+    } else if (arg == "--phase") {
+      if (auto e = value(0, 999, v)) return e;
+      o.phase_us = static_cast<long>(v);
     } else if (arg == "--rounds") {
       if (auto e = value(1, 1000, v)) return e;
       o.rounds = static_cast<int>(v);
@@ -137,6 +142,7 @@ void run_ours(const Options& o, Nanoseconds duration, Side& side) {
   config.thread.priority = o.priority;
   config.thread.cpu = o.cpu;
   config.thread.name = "vf2bench-loop";
+  config.release_phase = o.phase_us < 0 ? -1 : o.phase_us * 1000;
   vf2::rtos::RealtimeRunner runner(task, config);
   const vf2::rtos::CpuDmaLatencyGuard dma_latency;
   runner.start();

@@ -128,6 +128,11 @@ class LockstepRunner {
 struct RealtimeRunnerConfig {
   ScheduleConfig schedule;
   RtThreadConfig thread;
+  // Phase of the release grid: < 0 = none (first release one period after the thread starts, like
+  // cyclictest); ≥ 0 = releases at whole multiples of the period of CLOCK_MONOTONIC plus this offset
+  // (puts several loops on one known grid, e.g. to stagger them). On this machine aligned and
+  // unaligned grids measured the same within the noise (vf2bench loop --phase).
+  Nanoseconds release_phase = -1;
   bool warn_if_degraded = true;  // print the single process-wide warning (warn_once_if_degraded)
 };
 
