@@ -5,6 +5,8 @@
 
 namespace vf2::boards {
 
+// The scenarios, one line each. (An explicit list: self-registering objects in a static library are
+// dropped by the linker when nothing else references them.)
 ScenarioSummary run_ibeam_blast(const ScenarioOptions& opt);
 
 const std::vector<ScenarioInfo>& scenarios() {

@@ -1,0 +1,75 @@
+// vf2hil list | run: runs named scenarios, writes per run telemetry.csv, summary.json, report.md and
+// (when python3-matplotlib is there) PNG plots, into DIR/NAME/.
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "hil_commands.hpp"
+#include "vf2/boards/scenario.hpp"
+
+namespace vf2hil {
+namespace {
+
+int run_one(const vf2::boards::ScenarioInfo& info, const std::string& out, std::uint64_t seed, bool quick) {
+  vf2::boards::ScenarioOptions opt;
+  opt.out_dir = (std::filesystem::path(out) / info.name).string();
+  opt.seed = seed;
+  opt.quick = quick;
+  opt.live_status = false;
+  vf2::boards::ScenarioSummary s;
+  try {
+    s = info.run(opt);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "vf2hil: %s could not run: %s\n", info.name.c_str(), e.what());
+    return 1;
+  }
+  (void)vf2::boards::write_summary_json(s, s.summary_json);
+  std::printf("%s", vf2::boards::format_summary(s).c_str());
+  return s.passed ? 0 : 1;
+}
+
+const Registrar run_registrar([](CLI::App& app, int& exit_code) {
+  CLI::App* list = app.add_subcommand("list", "the scenarios and what each reproduces");
+  list->callback([&exit_code] {
+    for (const auto& s : vf2::boards::scenarios()) std::printf("%-22s %s\n", s.name.c_str(), s.description.c_str());
+    exit_code = 0;
+  });
+  CLI::App* run = app.add_subcommand("run", "run one scenario (NAME) or all of them (--all)");
+  auto name = std::make_shared<std::string>();
+  auto out = std::make_shared<std::string>("hil-out");
+  auto seed = std::make_shared<std::uint64_t>(1);
+  auto all = std::make_shared<bool>(false);
+  auto quick = std::make_shared<bool>(false);
+  run->add_option("name", *name, "scenario name (see `vf2hil list`)");
+  run->add_option("--out", *out, "output directory (one sub-folder per scenario)");
+  run->add_option("--seed", *seed, "seed of the simulated operator and scene");
+  run->add_flag("--all", *all, "run every scenario");
+  run->add_flag("--quick", *quick, "the CI-sized variants");
+  run->callback([=, &exit_code] {
+    if (*all == !name->empty()) {
+      std::fprintf(stderr, "vf2hil run: give a scenario NAME or --all\n");
+      exit_code = 2;
+      return;
+    }
+    int failed = 0;
+    for (const auto& s : vf2::boards::scenarios()) {
+      if (!*all && s.name != *name) continue;
+      failed += run_one(s, *out, *seed, *quick) != 0;
+      if (!*all) {
+        exit_code = failed ? 1 : 0;
+        return;
+      }
+    }
+    if (!*all) {
+      std::fprintf(stderr, "vf2hil: unknown scenario '%s' (see vf2hil list)\n", name->c_str());
+      exit_code = 2;
+      return;
+    }
+    std::printf("%d scenario(s) failed\n", failed);
+    exit_code = failed ? 1 : 0;
+  });
+});
+
+}  // namespace
+}  // namespace vf2hil
