@@ -11,7 +11,7 @@
 using namespace vf2;
 using namespace vf2::haptic;
 
-TEST_CASE("fit_line recovers an exact line and refuses degenerate data", "[haptic][calibration]") {
+TEST_CASE("haptic: fit_line recovers an exact line and refuses degenerate data", "[haptic][calibration]") {
   const std::array<double, 4> x{1, 2, 3, 4}, y{3, 5, 7, 9};
   const LineFit f = fit_line(x, y);
   REQUIRE(f.ok);
@@ -26,7 +26,7 @@ TEST_CASE("fit_line recovers an exact line and refuses degenerate data", "[hapti
   CHECK_FALSE(fit_line(bad, x).ok);
 }
 
-TEST_CASE("steering-law fit (B.1) recovers a and b from synthetic sessions", "[haptic][calibration]") {
+TEST_CASE("haptic: steering-law fit (B.1) recovers a and b from synthetic sessions", "[haptic][calibration]") {
   std::vector<SteeringSample> s;
   for (double w : {15.88, 12.7, 9.53, 6.35})
     for (double gx : {1.0, 1.75}) s.push_back({0.4453 + 0.1958 * 159.6 / (gx * w), 159.6, w, gx});
@@ -36,7 +36,7 @@ TEST_CASE("steering-law fit (B.1) recovers a and b from synthetic sessions", "[h
   CHECK(f.b() == Approx(0.1958));
 }
 
-TEST_CASE("steering-law fit of Table B.1 (one participant)", "[haptic][calibration]") {
+TEST_CASE("haptic: steering-law fit of Table B.1 (one participant)", "[haptic][calibration]") {
   // Table B.1, s = 2π·25.4 mm. The thesis's (B.2) a = 0.4453, b = 0.1958 pools four participants
   // (Fig. B.2, not tabulated); this participant alone gives a = 0.6062, b = 0.2548, R² = 0.865
   // (computed independently with the closed-form OLS formulas).
@@ -58,7 +58,7 @@ TEST_CASE("steering-law fit of Table B.1 (one participant)", "[haptic][calibrati
   CHECK(f.line.r_squared == Approx(0.8652).epsilon(1e-3));
 }
 
-TEST_CASE("XHM fit of Table 5.4's nine cells", "[haptic][calibration]") {
+TEST_CASE("haptic: XHM fit of Table 5.4's nine cells", "[haptic][calibration]") {
   // Table 5.4: average σ (mm) for measured forces 0.2015/0.3829/0.5254 kgf and 15.6/51.4/87 RPM.
   const std::array<double, 3> force{0.2015, 0.3829, 0.5254};
   const std::array<double, 3> rpm{15.6, 51.4, 87.0};

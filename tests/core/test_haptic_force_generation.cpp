@@ -8,7 +8,7 @@
 using namespace vf2;
 using namespace vf2::haptic;
 
-TEST_CASE("(4.7) sigmoid magnitude: ≈ K_att·ε0 at 0, K_att/2 at ln(1/ε0)/K_s, 99 % at 13.8/K_s", "[haptic][force]") {
+TEST_CASE("haptic: (4.7) sigmoid magnitude: ≈ K_att·ε0 at 0, K_att/2 at ln(1/ε0)/K_s, 99 % at 13.8/K_s", "[haptic][force]") {
   AttractiveParams p{10.0, 100.0, 1e-4};
   CHECK(attractive_magnitude(0.0, p) == Approx(10.0 / (1.0 + 1e4)));
   CHECK(attractive_magnitude(std::log(1e4) / 100.0, p) == Approx(5.0));
@@ -19,7 +19,7 @@ TEST_CASE("(4.7) sigmoid magnitude: ≈ K_att·ε0 at 0, K_att/2 at ln(1/ε0)/K_
   CHECK(attractive_magnitude(0.05, p) == Approx(0.146243).epsilon(1e-5));
 }
 
-TEST_CASE("(4.6) attractive force points from the robot point to its target", "[haptic][force]") {
+TEST_CASE("haptic: (4.6) attractive force points from the robot point to its target", "[haptic][force]") {
   AttractiveParams p{10.0, 100.0, 1e-4};
   const Vec3 f = attractive_force(Vec3{1, 1, 1}, Vec3{1, 1, 1.2}, p);
   CHECK(f.normalized().isApprox(Vec3::UnitZ(), 1e-12));
@@ -27,7 +27,7 @@ TEST_CASE("(4.6) attractive force points from the robot point to its target", "[
   CHECK(attractive_force(Vec3{1, 1, 1}, Vec3{1, 1, 1}, p).isZero(0.0));
 }
 
-TEST_CASE("(4.5) 3-DOF: F_h = k_vir (p_e − p_a) and F_att toward the cursor", "[haptic][force]") {
+TEST_CASE("haptic: (4.5) 3-DOF: F_h = k_vir (p_e − p_a) and F_att toward the cursor", "[haptic][force]") {
   ThreeDofParams p;
   p.k_vir_N_per_m = 40.0;
   ThreeDofForceGenerator g(p);
@@ -40,7 +40,7 @@ TEST_CASE("(4.5) 3-DOF: F_h = k_vir (p_e − p_a) and F_att toward the cursor", 
   CHECK(r.f_att2.isZero(0.0));
 }
 
-TEST_CASE("(4.8)–(4.10) grip button: orientation control with the blast spot locked", "[haptic][force]") {
+TEST_CASE("haptic: (4.8)–(4.10) grip button: orientation control with the blast spot locked", "[haptic][force]") {
   ThreeDofParams p;
   p.k_vir_N_per_m = 40.0;
   p.offset_decay_s = 0.0;
@@ -68,7 +68,7 @@ TEST_CASE("(4.8)–(4.10) grip button: orientation control with the blast spot l
   CHECK(r.f_h_world.isApprox(40.0 * (robot.p_e1 - Vec3{1.0, 0.1, 0.5}), 1e-12));
 }
 
-TEST_CASE("mode switch offset decays with its time constant", "[haptic][force]") {
+TEST_CASE("haptic: mode switch offset decays with its time constant", "[haptic][force]") {
   ThreeDofParams p;
   p.offset_decay_s = 0.5;
   ThreeDofForceGenerator g(p);
@@ -80,7 +80,7 @@ TEST_CASE("mode switch offset decays with its time constant", "[haptic][force]")
   CHECK(g.offset().x() == Approx(-0.1 * std::exp(-500e-3 / 0.5)).epsilon(1e-9));
 }
 
-TEST_CASE("(4.16) torsion spring: k·angle about n_a × n_e", "[haptic][force]") {
+TEST_CASE("haptic: (4.16) torsion spring: k·angle about n_a × n_e", "[haptic][force]") {
   const Vec3 n_a = Vec3::UnitZ();
   const Vec3 n_e = Vec3{std::sin(0.3), 0, std::cos(0.3)};  // 0.3 rad toward +x
   const Vec3 s = torsion_moment(n_a, n_e, 2.0);
@@ -91,7 +91,7 @@ TEST_CASE("(4.16) torsion spring: k·angle about n_a × n_e", "[haptic][force]")
   CHECK(torsion_moment(n_a, n_far, 1.0).norm() == Approx(2.0));
 }
 
-TEST_CASE("(4.17)–(4.21) 6-DOF three control points, three springs and their moments", "[haptic][force]") {
+TEST_CASE("haptic: (4.17)–(4.21) 6-DOF three control points, three springs and their moments", "[haptic][force]") {
   SixDofParams p;
   p.k_vir_N_per_m = 10.0;
   p.stream_length_m = 0.3;
@@ -128,7 +128,7 @@ TEST_CASE("(4.17)–(4.21) 6-DOF three control points, three springs and their m
   CHECK(r.f_att[2].normalized().isApprox((r.targets[2] - e.p_e3).normalized(), 1e-12));
 }
 
-TEST_CASE("device-frame output: rotated by R_cᵀ, moments of 3-DOF-force devices reported", "[haptic][force]") {
+TEST_CASE("haptic: device-frame output: rotated by R_cᵀ, moments of 3-DOF-force devices reported", "[haptic][force]") {
   const Mat3 R = Eigen::AngleAxisd(kPi / 2, Vec3::UnitZ()).toRotationMatrix();  // device x = world y
   const Vec3 f{0, 2.0, 0};
   const Vec3 m{0, 0, 0.5};

@@ -14,19 +14,19 @@ namespace {
 const Vec3 kCap{0.7 * kKgfToN, 0.7 * kKgfToN, 1.8 * kKgfToN};
 }
 
-TEST_CASE("default capacity is Fig. 5.10: 0.7 kgf on X/Y, 1.8 kgf on Z", "[haptic][limits]") {
+TEST_CASE("haptic: default capacity is Fig. 5.10: 0.7 kgf on X/Y, 1.8 kgf on Z", "[haptic][limits]") {
   ForceLimitParams p;
   CHECK(p.capacity_N.x() == Approx(6.864655));
   CHECK(p.capacity_N.y() == Approx(6.864655));
   CHECK(p.capacity_N.z() == Approx(17.65197));
 }
 
-TEST_CASE("soft limit passes forces below the knee unchanged", "[haptic][limits]") {
+TEST_CASE("haptic: soft limit passes forces below the knee unchanged", "[haptic][limits]") {
   const Vec3 f{3.0, -2.0, 10.0};  // ratios 0.437, 0.291, 0.567 < 0.8
   CHECK(soft_limit(f, kCap, 0.8) == f);
 }
 
-TEST_CASE("soft limit keeps the direction and stays inside every axis", "[haptic][limits]") {
+TEST_CASE("haptic: soft limit keeps the direction and stays inside every axis", "[haptic][limits]") {
   const Vec3 f{50.0, 10.0, -5.0};  // X ratio 7.28: far beyond capacity
   const Vec3 g = soft_limit(f, kCap, 0.8);
   CHECK(g.normalized().isApprox(f.normalized(), 1e-12));
@@ -35,7 +35,7 @@ TEST_CASE("soft limit keeps the direction and stays inside every axis", "[haptic
   CHECK(std::abs(g.x()) == Approx(kCap.x()).epsilon(1e-6));
 }
 
-TEST_CASE("soft limit is continuous with continuous slope at the knee", "[haptic][limits]") {
+TEST_CASE("haptic: soft limit is continuous with continuous slope at the knee", "[haptic][limits]") {
   // Along the X axis: |out| as a function of |in| has slope 1 below the knee and 1 just above.
   const double knee_force = 0.8 * kCap.x();
   const double h = 1e-6;
@@ -47,13 +47,13 @@ TEST_CASE("soft limit is continuous with continuous slope at the knee", "[haptic
   CHECK(out / kCap.x() == Approx(0.8 + 0.2 * std::tanh(0.5)).epsilon(1e-8));
 }
 
-TEST_CASE("the Z axis uses its own, larger capacity", "[haptic][limits]") {
+TEST_CASE("haptic: the Z axis uses its own, larger capacity", "[haptic][limits]") {
   const Vec3 f{0.0, 0.0, 15.0};  // 15 N: above X capacity, ratio 0.85 of Z capacity
   const Vec3 g = soft_limit(f, kCap, 0.8);
   CHECK(g.z() == Approx(kCap.z() * (0.8 + 0.2 * std::tanh((15.0 / kCap.z() - 0.8) / 0.2))));
 }
 
-TEST_CASE("rate limit bounds the change of force per tick", "[haptic][limits]") {
+TEST_CASE("haptic: rate limit bounds the change of force per tick", "[haptic][limits]") {
   ForceLimitParams p;
   p.max_rate_N_per_s = 100.0;
   ForceLimiter lim(p);
@@ -67,7 +67,7 @@ TEST_CASE("rate limit bounds the change of force per tick", "[haptic][limits]") 
   CHECK(b.force.x() == Approx(0.2));
 }
 
-TEST_CASE("non-finite inputs give zero force and a fault, then a ramp without a spike", "[haptic][limits]") {
+TEST_CASE("haptic: non-finite inputs give zero force and a fault, then a ramp without a spike", "[haptic][limits]") {
   ForceLimiter lim{ForceLimitParams{}};
   const double dt = 1e-3;
   (void)lim.apply(Vec3::Zero(), Vec3::Zero(), dt);
@@ -96,7 +96,7 @@ TEST_CASE("non-finite inputs give zero force and a fault, then a ramp without a 
   CHECK(r1.force.norm() <= ForceLimitParams{}.max_rate_N_per_s * dt + 1e-12);
 }
 
-TEST_CASE("a position jump beyond the device's physical speed is a fault with zero force", "[haptic][limits]") {
+TEST_CASE("haptic: a position jump beyond the device's physical speed is a fault with zero force", "[haptic][limits]") {
   ForceLimitParams p;  // 3 m/s + 2 mm per tick allowed
   ForceLimiter lim(p);
   const double dt = 1e-3;
@@ -113,7 +113,7 @@ TEST_CASE("a position jump beyond the device's physical speed is a fault with ze
   CHECK(n.force.norm() <= p.max_rate_N_per_s * dt + 1e-12);
 }
 
-TEST_CASE("one million random requests never exceed capacity on any axis and stay finite", "[haptic][limits]") {
+TEST_CASE("haptic: one million random requests never exceed capacity on any axis and stay finite", "[haptic][limits]") {
   ForceLimitParams p;
   ForceLimiter lim(p);
   Rng rng(20261213);
@@ -148,7 +148,7 @@ TEST_CASE("one million random requests never exceed capacity on any axis and sta
   CHECK(faults > 1000);  // the fault paths were exercised too
 }
 
-TEST_CASE("passivity bound b > K·T/2 (Colgate & Schenkel)", "[haptic][limits]") {
+TEST_CASE("haptic: passivity bound b > K·T/2 (Colgate & Schenkel)", "[haptic][limits]") {
   // k_vir = 40 N/m seen through k_sc = 43.5 → 1740 N/m at the hand; T = 1 ms → needs b > 0.87 N·s/m.
   const PassivityCheck ok = check_passivity(40.0 * 43.5, 1.0, 1e-3);
   CHECK(ok.passive);

@@ -6,7 +6,7 @@
 using namespace vf2;
 using namespace vf2::haptic;
 
-TEST_CASE("HFSC adds nothing while the end-effector is slower than v_a", "[haptic][hfsc]") {
+TEST_CASE("haptic: HFSC adds nothing while the end-effector is slower than v_a", "[haptic][hfsc]") {
   HfscParams p;
   p.path_width_m = 0.04;
   p.xhm.G_x = 1.0;
@@ -19,7 +19,7 @@ TEST_CASE("HFSC adds nothing while the end-effector is slower than v_a", "[hapti
   CHECK(r.allowed_speed == Approx(v_a));
 }
 
-TEST_CASE("F_hf = k_hf (G_h‖ṗ_e‖ − G_h v_a) against the cursor's motion", "[haptic][hfsc]") {
+TEST_CASE("haptic: F_hf = k_hf (G_h‖ṗ_e‖ − G_h v_a) against the cursor's motion", "[haptic][hfsc]") {
   HfscParams p;
   p.k_hf_N_per_mps = 60.0;
   p.path_width_m = 0.04;
@@ -44,7 +44,7 @@ TEST_CASE("F_hf = k_hf (G_h‖ṗ_e‖ − G_h v_a) against the cursor's motion"
   CHECK(hfsc_force(p, F, Vec3{v_a + 0.1, 0, 0}, 1.0, Mat3::Identity()).force_device.isZero(0.0));
 }
 
-TEST_CASE("a larger felt force lowers v_a, so HFSC starts earlier", "[haptic][hfsc]") {
+TEST_CASE("haptic: a larger felt force lowers v_a, so HFSC starts earlier", "[haptic][hfsc]") {
   HfscParams p;
   const Vec3 v{0.178, 0, 0};  // v_a(0.1 kgf) = 0.1897, v_a(0.7 kgf) = 0.1737
   CHECK_FALSE(hfsc_force(p, 0.1 * kKgfToN, v, 1.0, Mat3::Identity()).active);

@@ -8,7 +8,7 @@
 using namespace vf2;
 using namespace vf2::haptic;
 
-TEST_CASE("Appendix C: φ/2σ = 2 gives φ = 0.9544 and IP = 0.9544·speed/σ", "[haptic][hf]") {
+TEST_CASE("haptic: Appendix C: φ/2σ = 2 gives φ = 0.9544 and IP = 0.9544·speed/σ", "[haptic][hf]") {
   // (C.8): 0.9772 − (1 − 0.9772) = 0.9544 from the 4-digit table; exact erf(√2) = 0.954500.
   CHECK(two_sided_probability_z(2.0) == Approx(0.9544).margin(1e-4));
   CHECK(two_sided_probability_z(2.0) == Approx(0.9544997361).epsilon(1e-9));
@@ -19,7 +19,7 @@ TEST_CASE("Appendix C: φ/2σ = 2 gives φ = 0.9544 and IP = 0.9544·speed/σ", 
   CHECK(index_of_performance(speed, width, sigma) == Approx(0.9544997361036416 * speed / sigma).epsilon(1e-12));
 }
 
-TEST_CASE("(5.2) matches Table C.1 cumulative values at several z", "[haptic][hf]") {
+TEST_CASE("haptic: (5.2) matches Table C.1 cumulative values at several z", "[haptic][hf]") {
   // two-sided = 2·Φ(z) − 1 with Φ from Table C.1
   CHECK(two_sided_probability_z(1.0) == Approx(2 * 0.8413 - 1).margin(1e-4));
   CHECK(two_sided_probability_z(1.96) == Approx(2 * 0.9750 - 1).margin(1e-4));
@@ -29,7 +29,7 @@ TEST_CASE("(5.2) matches Table C.1 cumulative values at several z", "[haptic][hf
   CHECK(pointing_accuracy(0.04, 0.01) == Approx(0.9544997361 / 0.01));  // (5.3)
 }
 
-TEST_CASE("(5.12) σ of r_a about r_b on a circular track", "[haptic][hf]") {
+TEST_CASE("haptic: (5.12) σ of r_a about r_b on a circular track", "[haptic][hf]") {
   CircularTrackSigma s(0.375);
   // r_a = r_b ± 0.01 alternately → σ = 0.01; one in four outside a 15 mm track? no: all |e| = 10 mm < 7.5? no
   for (int i = 0; i < 100; ++i) s.add(0.375 + (i % 2 ? 0.01 : -0.01), 0.2, 0.03);
@@ -46,7 +46,7 @@ TEST_CASE("(5.12) σ of r_a about r_b on a circular track", "[haptic][hf]") {
   CHECK(t.sigma() == Approx(0.01));
 }
 
-TEST_CASE("(5.7) G_e reproduces the thesis's 0.185, 0.102, 0.070, 0.054 at 2, 4, 6, 8 m", "[haptic][hf]") {
+TEST_CASE("haptic: (5.7) G_e reproduces the thesis's 0.185, 0.102, 0.070, 0.054 at 2, 4, 6, 8 m", "[haptic][hf]") {
   const double fov = 40 * kDegToRad, scn = 13 * 0.0254;  // 13-inch diagonal = 0.3302 m
   CHECK(scn == Approx(0.3302));
   CHECK(display_scale(2, fov, scn) == Approx(0.185).margin(5e-4));
@@ -57,7 +57,7 @@ TEST_CASE("(5.7) G_e reproduces the thesis's 0.185, 0.102, 0.070, 0.054 at 2, 4,
   CHECK(display_scale(2, fov, scn) < 1.0);  // (5.8)
 }
 
-TEST_CASE("(5.10)/(5.11) G_h and G_x; the thesis's G_x = 1.75", "[haptic][hf]") {
+TEST_CASE("haptic: (5.10)/(5.11) G_h and G_x — the thesis's G_x = 1.75", "[haptic][hf]") {
   const double fov = 40 * kDegToRad, scn = 0.3302;
   CHECK(movement_scale(25) == Approx(0.04));
   CHECK(movement_scale(43.5) == Approx(0.023).margin(5e-4));  // §5.2.2's G_h list
@@ -70,7 +70,7 @@ TEST_CASE("(5.10)/(5.11) G_h and G_x; the thesis's G_x = 1.75", "[haptic][hf]") 
   CHECK(control_scale(3, fov, scn, 25) == Approx(display_scale(3, fov, scn) / movement_scale(25)));
 }
 
-TEST_CASE("(5.13)/(5.21)/(5.22) movement time and speed with the accuracy term", "[haptic][hf]") {
+TEST_CASE("haptic: (5.13)/(5.21)/(5.22) movement time and speed with the accuracy term", "[haptic][hf]") {
   // a = 0.4453, b = 0.1958 (B.2); s = 159.6 mm, φ = 12.7 mm, G_x = 1, σ = 0 → (B.1)
   CHECK(steering_movement_time(0.4453, 0.1958, 159.6, 1, 12.7, 4, 0) == Approx(0.4453 + 0.1958 * 159.6 / 12.7));
   // with σ = 1 mm, Z = 4: effective width 8.7 mm
@@ -81,7 +81,7 @@ TEST_CASE("(5.13)/(5.21)/(5.22) movement time and speed with the accuracy term",
   CHECK(steering_speed(0.1958, 1.75, 0.04, 4, 0.002) == Approx(0.1596 / (mt - 0.4453)));
 }
 
-TEST_CASE("(5.17) → (5.20): r = 0.3 m turns 2.3 mm/(kgf·rad/s) into 0.00767 m/(kgf·m/s)", "[haptic][hf]") {
+TEST_CASE("haptic: (5.17) → (5.20): r = 0.3 m turns 2.3 mm/(kgf·rad/s) into 0.00767 m/(kgf·m/s)", "[haptic][hf]") {
   // σ[mm] = 2.3 F ω + 0.5675 with ω = v/r → σ[m] = (2.3/0.3)·1e-3 F v + 0.0005675
   CHECK(k_pw_from_angular(2.3, 0.3) * 1e-3 == Approx(0.00767).margin(1e-5));
   XhmParams x;
@@ -90,7 +90,7 @@ TEST_CASE("(5.17) → (5.20): r = 0.3 m turns 2.3 mm/(kgf·rad/s) into 0.00767 m
   CHECK(xhm_sigma(x, 0.5 * kKgfToN, 0.1) == Approx(0.000951).epsilon(1e-4));
 }
 
-TEST_CASE("(5.24) reproduced from (5.23) with the thesis's numbers", "[haptic][hf]") {
+TEST_CASE("haptic: (5.24) reproduced from (5.23) with the thesis's numbers", "[haptic][hf]") {
   XhmParams x;  // Z_ac = 4, σ0 = 0.5675 mm, k_pw = 0.00767, b = 0.1958, G_x = 1
   // Z σ0 = 0.00227 ≈ 0.0023, Z k_pw = 0.03068 ≈ 0.0306 (per kgf)
   CHECK(x.Z_ac * x.sigma0_m == Approx(0.0023).margin(5e-5));

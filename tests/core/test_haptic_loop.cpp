@@ -23,7 +23,7 @@ HapticLoopParams still_mapping(DeviceKind kind) {
 }
 }  // namespace
 
-TEST_CASE("loop: spring force of (4.5) reaches the device in its own frame", "[haptic][loop]") {
+TEST_CASE("haptic: loop: spring force of (4.5) reaches the device in its own frame", "[haptic][loop]") {
   HapticLoop loop(still_mapping(DeviceKind::ThreeDof));
   loop.place_cursor(Vec3{1.0, 0.0, 0.5});
   DeviceSample s;  // grip at the centre
@@ -44,7 +44,7 @@ TEST_CASE("loop: spring force of (4.5) reaches the device in its own frame", "[h
   CHECK(o.f_att[0].normalized().isApprox(-Vec3::UnitY(), 1e-9));  // robot pulled toward the cursor
 }
 
-TEST_CASE("loop: a NaN grip, a NaN robot state or a jump → zero force, fault, targets held", "[haptic][loop]") {
+TEST_CASE("haptic: loop: a NaN grip, a NaN robot state or a jump → zero force, fault, targets held", "[haptic][loop]") {
   HapticLoop loop(still_mapping(DeviceKind::ThreeDof));
   loop.place_cursor(Vec3{1.0, 0.0, 0.5});
   DeviceSample s;
@@ -79,7 +79,7 @@ TEST_CASE("loop: a NaN grip, a NaN robot state or a jump → zero force, fault, 
   CHECK(o.wrench.force.isZero(0.0));
 }
 
-TEST_CASE("loop: after a fault the force ramps back at the rate limit", "[haptic][loop]") {
+TEST_CASE("haptic: loop: after a fault the force ramps back at the rate limit", "[haptic][loop]") {
   HapticLoopParams p = still_mapping(DeviceKind::ThreeDof);
   p.limits.max_rate_N_per_s = 200.0;
   HapticLoop loop(p);
@@ -101,7 +101,7 @@ TEST_CASE("loop: after a fault the force ramps back at the rate limit", "[haptic
   CHECK(last == Approx(4.0));
 }
 
-TEST_CASE("loop: 6-DOF with 3-DOF force reports the moment it cannot render", "[haptic][loop]") {
+TEST_CASE("haptic: loop: 6-DOF with 3-DOF force reports the moment it cannot render", "[haptic][loop]") {
   for (DeviceKind kind : {DeviceKind::SixDofForce3, DeviceKind::SixDofForce6}) {
     HapticLoop loop(still_mapping(kind));
     loop.place_cursor(Vec3{1.0, 0.0, 0.5});
@@ -126,7 +126,7 @@ TEST_CASE("loop: 6-DOF with 3-DOF force reports the moment it cannot render", "[
   }
 }
 
-TEST_CASE("loop: grip button switches the 3-DOF device to orientation control", "[haptic][loop]") {
+TEST_CASE("haptic: loop: grip button switches the 3-DOF device to orientation control", "[haptic][loop]") {
   HapticLoop loop(still_mapping(DeviceKind::ThreeDof));
   loop.place_cursor(Vec3{1.0, 0.0, 0.5});
   DeviceSample s;

@@ -99,7 +99,7 @@ Run run_track(double beta_joint, bool hfsc, double width, std::uint64_t seed, do
 }
 }  // namespace
 
-TEST_CASE("operator model: circular track geometry r = 375 mm, clockwise", "[haptic][operator]") {
+TEST_CASE("haptic: operator model: circular track geometry r = 375 mm, clockwise", "[haptic][operator]") {
   OperatorModel op(circle_operator(0.04, 1));
   CHECK(op.path_length() == Approx(2 * kPi * 0.375));
   const Vec3 c = op.params().path.centre_m;
@@ -116,7 +116,7 @@ TEST_CASE("operator model: circular track geometry r = 375 mm, clockwise", "[hap
   CHECK(op.preferred_speed() == Approx(2 * 1.75 * 0.04 / 0.1958));
 }
 
-TEST_CASE("operator model: I-beam raster 600 × 300 mm and point-to-point with dwell", "[haptic][operator]") {
+TEST_CASE("haptic: operator model: I-beam raster 600 × 300 mm and point-to-point with dwell", "[haptic][operator]") {
   OperatorModelParams p;
   p.path.kind = TaskPathKind::IBeamRaster;
   p.path.raster_pitch_m = 0.1;  // 4 passes of 0.6 m + 3 steps of 0.1 m
@@ -159,7 +159,7 @@ TEST_CASE("operator model: I-beam raster 600 × 300 mm and point-to-point with d
   CHECK(OperatorModel{}.configure(bad) == Status::InvalidArgument);
 }
 
-TEST_CASE("operator model: speed falls with opposing force, scatter follows (5.19)", "[haptic][operator]") {
+TEST_CASE("haptic: operator model: speed falls with opposing force, scatter follows (5.19)", "[haptic][operator]") {
   OperatorModelParams p = circle_operator(0.04, 7);
   p.start_delay_s = 0.0;
   OperatorModel op(p);
@@ -183,7 +183,7 @@ TEST_CASE("operator model: speed falls with opposing force, scatter follows (5.1
                                    p.xhm.sigma0_m));
 }
 
-TEST_CASE("operator model: same seed → bit-identical grip path; other seed differs", "[haptic][operator]") {
+TEST_CASE("haptic: operator model: same seed → bit-identical grip path — other seed differs", "[haptic][operator]") {
   auto trace = [](std::uint64_t seed) {
     OperatorModel op(circle_operator(0.04, seed));
     OperatorInput in;
@@ -202,7 +202,7 @@ TEST_CASE("operator model: same seed → bit-identical grip path; other seed dif
   CHECK(a.first != c.first);
 }
 
-TEST_CASE("lockstep HFSC: σ with HFSC below σ without at low and medium damping (Table 5.8)", "[haptic][operator][hil]") {
+TEST_CASE("haptic: lockstep HFSC: σ with HFSC below σ without at low and medium damping (Table 5.8)", "[haptic][operator][hil]") {
   // β1 / β2 joint damping of joints 2–3 (0.35, 0.7 N·m·s/rad), φ = 20 and 40 mm, 30 s each.
   for (double width : {0.02, 0.04}) {
     for (double beta : {0.35, 0.7}) {

@@ -24,7 +24,7 @@ double allowed_step(const WorkspaceParams& p, double hand_step, double hand_spee
 }
 }  // namespace
 
-TEST_CASE("(4.22) camera rotation Rz(yaw)·Rx(pitch)·Ry(roll)", "[haptic][workspace]") {
+TEST_CASE("haptic: (4.22) camera rotation Rz(yaw)·Rx(pitch)·Ry(roll)", "[haptic][workspace]") {
   CHECK(camera_rotation(0, 0, 0).isApprox(Mat3::Identity()));
   // yaw 90°: x → y
   CHECK((camera_rotation(kPi / 2, 0, 0) * Vec3::UnitX()).isApprox(Vec3::UnitY(), 1e-12));
@@ -38,7 +38,7 @@ TEST_CASE("(4.22) camera rotation Rz(yaw)·Rx(pitch)·Ry(roll)", "[haptic][works
   CHECK((camera_rotation(kPi / 2, kPi / 2, 0) * Vec3::UnitX()).isApprox(Vec3::UnitY(), 1e-12));
 }
 
-TEST_CASE("(4.25)/(4.26) cursor = origin + k_sc·R·h_p_a, direction (4.24)", "[haptic][workspace]") {
+TEST_CASE("haptic: (4.25)/(4.26) cursor = origin + k_sc·R·h_p_a, direction (4.24)", "[haptic][workspace]") {
   WorkspaceParams p = plain();
   p.yaw_rad = kPi / 2;
   p.initial_origin_m = Vec3{1, 2, 3};
@@ -53,7 +53,7 @@ TEST_CASE("(4.25)/(4.26) cursor = origin + k_sc·R·h_p_a, direction (4.24)", "[
   CHECK(m.state().g_h() == Approx(0.04));  // (5.10)
 }
 
-TEST_CASE("place_cursor before the first sample holds wherever the grip starts", "[haptic][workspace]") {
+TEST_CASE("haptic: place_cursor before the first sample holds wherever the grip starts", "[haptic][workspace]") {
   WorkspaceMapper m(plain());
   m.place_cursor(Vec3{1, 2, 3});
   REQUIRE(m.update(Vec3{0.02, -0.01, 0.03}, Vec3::Zero(), kDt) == Status::Ok);
@@ -64,7 +64,7 @@ TEST_CASE("place_cursor before the first sample holds wherever the grip starts",
   CHECK(m.state().cursor_world.isZero(1e-12));
 }
 
-TEST_CASE("non-finite grip samples are refused and the state held", "[haptic][workspace]") {
+TEST_CASE("haptic: non-finite grip samples are refused and the state held", "[haptic][workspace]") {
   WorkspaceMapper m(plain());
   REQUIRE(m.update(Vec3{0.01, 0, 0}, Vec3::Zero(), kDt) == Status::Ok);
   const Vec3 before = m.state().cursor_world;
@@ -73,7 +73,7 @@ TEST_CASE("non-finite grip samples are refused and the state held", "[haptic][wo
   CHECK(m.state().cursor_world == before);
 }
 
-TEST_CASE("velocity filter: first-order, cut-off f_c, time constant 1/(2π f_c)", "[haptic][workspace]") {
+TEST_CASE("haptic: velocity filter: first-order, cut-off f_c, time constant 1/(2π f_c)", "[haptic][workspace]") {
   WorkspaceParams p = plain();
   p.filter_cutoff_hz = 15.0;
   WorkspaceMapper m(p);
@@ -92,7 +92,7 @@ TEST_CASE("velocity filter: first-order, cut-off f_c, time constant 1/(2π f_c)"
   CHECK(m.state().hand_velocity.x() / v == Approx(0.645).margin(0.01));
 }
 
-TEST_CASE("encoder-quantised cursor at v_ht does not make scaling chatter", "[haptic][workspace]") {
+TEST_CASE("haptic: encoder-quantised cursor at v_ht does not make scaling chatter", "[haptic][workspace]") {
   // Falcon ≥ 400 dpi: one count = 25.4 mm/400 = 63.5 µm. Hand at exactly v_ht for 5 s.
   const double count = 0.0254 / 400.0;
   auto switches = [&](double cutoff_hz, double hysteresis) {
@@ -118,7 +118,7 @@ TEST_CASE("encoder-quantised cursor at v_ht does not make scaling chatter", "[ha
   CHECK(filtered == 0);
 }
 
-TEST_CASE("Fig. 4.11 a: fast hand → workspace scales up and drifts, cursor continuous", "[haptic][workspace]") {
+TEST_CASE("haptic: Fig. 4.11 a: fast hand → workspace scales up and drifts, cursor continuous", "[haptic][workspace]") {
   WorkspaceParams p;  // defaults: k_sc 25 ∈ [11.1, 43.5]
   p.edge_motion_enabled = false;
   WorkspaceMapper m(p);
@@ -143,7 +143,7 @@ TEST_CASE("Fig. 4.11 a: fast hand → workspace scales up and drifts, cursor con
   CHECK(m.state().k_sc_rate == Approx(40.0).epsilon(0.02));
 }
 
-TEST_CASE("Fig. 4.11 b: at k_sc_max the workspace only drifts", "[haptic][workspace]") {
+TEST_CASE("haptic: Fig. 4.11 b: at k_sc_max the workspace only drifts", "[haptic][workspace]") {
   WorkspaceParams p;
   p.edge_motion_enabled = false;
   p.k_sc_initial = p.k_sc_max;
@@ -162,7 +162,7 @@ TEST_CASE("Fig. 4.11 b: at k_sc_max the workspace only drifts", "[haptic][worksp
   CHECK((m.state().cursor_world - c1).x() == Approx(0.435 + 0.87).epsilon(0.01));
 }
 
-TEST_CASE("Fig. 4.11 c: grip held at the edge → the cursor keeps moving at k_em", "[haptic][workspace]") {
+TEST_CASE("haptic: Fig. 4.11 c: grip held at the edge → the cursor keeps moving at k_em", "[haptic][workspace]") {
   WorkspaceParams p;
   p.scaling_enabled = p.drifting_enabled = false;
   p.yaw_rad = kPi / 2;  // device x = world y
@@ -189,7 +189,7 @@ TEST_CASE("Fig. 4.11 c: grip held at the edge → the cursor keeps moving at k_e
   CHECK(m2.state().edge_active);
 }
 
-TEST_CASE("Fig. 4.11 d: hand stops → workspace scales down about the cursor, no jump", "[haptic][workspace]") {
+TEST_CASE("haptic: Fig. 4.11 d: hand stops → workspace scales down about the cursor, no jump", "[haptic][workspace]") {
   WorkspaceParams p;
   p.edge_motion_enabled = false;
   p.k_sc_initial = 40.0;
@@ -206,7 +206,7 @@ TEST_CASE("Fig. 4.11 d: hand stops → workspace scales down about the cursor, n
   CHECK_FALSE(m.state().fast);
 }
 
-TEST_CASE("changing 0_p_h or k_sc never makes the cursor jump (random scenario)", "[haptic][workspace]") {
+TEST_CASE("haptic: changing 0_p_h or k_sc never makes the cursor jump (random scenario)", "[haptic][workspace]") {
   WorkspaceParams p;
   p.yaw_rad = 0.3;
   p.pitch_rad = -0.4;
@@ -234,7 +234,7 @@ TEST_CASE("changing 0_p_h or k_sc never makes the cursor jump (random scenario)"
   }
 }
 
-TEST_CASE("Fig. 4.12/4.13: fast phase enlarges, slow phase shrinks and stays small", "[haptic][workspace]") {
+TEST_CASE("haptic: Fig. 4.12/4.13: fast phase enlarges, slow phase shrinks and stays small", "[haptic][workspace]") {
   WorkspaceParams p;
   p.edge_motion_enabled = false;
   WorkspaceMapper m(p);

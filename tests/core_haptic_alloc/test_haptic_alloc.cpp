@@ -126,7 +126,7 @@ TEST_CASE("20,000 haptic ticks with the operator in the loop allocate nothing", 
   }
 }
 
-TEST_CASE("same seed and inputs → bit-identical outputs; another seed differs", "[haptic][determinism]") {
+TEST_CASE("same seed and inputs → bit-identical outputs — another seed differs", "[haptic][determinism]") {
   const Trace a = run(DeviceKind::ThreeDof, 9, 15000);
   const Trace b = run(DeviceKind::ThreeDof, 9, 15000);
   const Trace c = run(DeviceKind::ThreeDof, 10, 15000);
