@@ -161,3 +161,40 @@ TEST_CASE("a stiffness beyond the passivity bound gives a warning naming the num
   CHECK(msg.find("4350") != std::string::npos);  // 100 · 43.5
   CHECK(msg.find("2000") != std::string::npos);  // 2·1/0.001
 }
+
+TEST_CASE("every key is documented with its unit and default for the reference document", "[config][haptic]") {
+  Diagnostics diag;
+  SchemaSink schema;
+  for (const char* name : {"haptic", "workspace", "hfsc", "operator_model"}) {
+    Section s(nullptr, name, "schema", &diag, &schema);
+    const std::string n = name;
+    if (n == "haptic") (void)read_haptic(s);
+    else if (n == "workspace") (void)read_workspace(s);
+    else if (n == "hfsc") (void)read_hfsc(s);
+    else (void)read_operator_model(s);
+  }
+  REQUIRE(schema.keys.size() > 60);
+  for (const KeyDoc& k : schema.keys) {
+    INFO(k.path);
+    CHECK_FALSE(k.doc.empty());
+    CHECK_FALSE(k.allowed.empty());
+  }
+  auto find = [&](const std::string& path) -> const KeyDoc* {
+    for (const KeyDoc& k : schema.keys)
+      if (k.path == path) return &k;
+    return nullptr;
+  };
+  const KeyDoc* cap = find("haptic.capacity_kgf");
+  REQUIRE(cap != nullptr);
+  CHECK(cap->unit == "kgf");
+  CHECK(cap->default_value.find("0.7") != std::string::npos);
+  CHECK(cap->default_value.find("1.8") != std::string::npos);
+  const KeyDoc* ksn = find("workspace.k_sn_per_s");
+  REQUIRE(ksn != nullptr);
+  CHECK(ksn->unit == "1/s");
+  CHECK(ksn->default_value == "-20");
+  REQUIRE(find("hfsc.sigma0_mm") != nullptr);
+  CHECK(find("hfsc.sigma0_mm")->unit == "mm");
+  REQUIRE(find("operator_model.waypoints[].u_mm") != nullptr);
+  CHECK(find("workspace.edge_fraction")->default_value == "0.9");
+}
