@@ -421,3 +421,23 @@ TEST_CASE("the real file system: flash, status, rollback in a temporary director
   ::rmdir(dir.c_str());
   ::rmdir(tmpl);
 }
+
+TEST_CASE("the daemon refuses a map whose hash differs from the configuration's") {
+  char tmpl[] = "/tmp/vf2_mapcheck_test_XXXXXX";
+  REQUIRE(mkdtemp(tmpl) != nullptr);
+  const std::string path = std::string(tmpl) + "/scene.vf2map";
+  const std::vector<vf2::MapPoint> points = {{0, 0, 0}, {1, 2, 3}};
+  write_map_file(path, points, MapParams{});
+  const ContentHash h = read_map_file(path).hash;
+  const Bundle right = make_bundle("a = 1\n", h, nullptr);
+  CHECK(load_map_for(right, path).points == points);
+  const Bundle wrong = make_bundle("a = 1\n", blake2b_256("other"), nullptr);
+  CHECK_THROWS_WITH(load_map_for(wrong, path), path + ": content hash " + to_hex(h) +
+                                                   " differs from the configuration's map hash " +
+                                                   to_hex(blake2b_256("other")) + "; refusing the map");
+  const Bundle none = make_bundle("a = 1\n", std::nullopt, nullptr);
+  CHECK_THROWS_WITH(load_map_for(none, path),
+                    "the configuration bundle names no map (map-hash: none); refusing " + path);
+  std::remove(path.c_str());
+  ::rmdir(tmpl);
+}

@@ -50,6 +50,15 @@ BundleCheck check_bundle(std::string_view bytes, const std::string& source, cons
   return c;
 }
 
+MapFile load_map_for(const Bundle& bundle, const std::string& map_path) {
+  if (!bundle.map_hash) throw std::runtime_error("the configuration bundle names no map (map-hash: none); refusing " + map_path);
+  MapFile m = read_map_file(map_path);
+  if (m.hash != *bundle.map_hash)
+    throw std::runtime_error(map_path + ": content hash " + to_hex(m.hash) + " differs from the configuration's map hash " +
+                             to_hex(*bundle.map_hash) + "; refusing the map");
+  return m;
+}
+
 std::string encode_record(const ActiveRecord& r) {
   std::string out(kRecordMagic);
   out += "active: " + std::string(to_string(r.active)) + "\n";

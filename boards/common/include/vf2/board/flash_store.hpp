@@ -24,6 +24,7 @@
 
 #include "vf2/board/bundle.hpp"
 #include "vf2/board/file_system.hpp"
+#include "vf2/board/map_file.hpp"
 #include "vf2/config/reader.hpp"
 
 namespace vf2::board {
@@ -52,6 +53,11 @@ struct BundleCheck {
 // Every check flash/load applies to a bundle's bytes, without touching any store.
 [[nodiscard]] BundleCheck check_bundle(std::string_view bytes, const std::string& source, const SignaturePolicy& policy,
                                        const BundleValidator& validator);
+
+// What the daemon does after load_active(): load the map the configuration names and refuse it unless its
+// content hash is the one in the (signed) bundle. Throws MapFormatError for a malformed map and
+// std::runtime_error when the bundle names no map or another one.
+[[nodiscard]] MapFile load_map_for(const Bundle& bundle, const std::string& map_path);
 
 struct ActiveRecord {
   Slot active = Slot::A;
