@@ -5,6 +5,8 @@
 #include <unistd.h>
 
 #include <cstdlib>
+#include <functional>
+#include <set>
 
 #include "simulated_disk.hpp"
 #include "vf2/board/flash_store.hpp"
@@ -440,4 +442,63 @@ TEST_CASE("the daemon refuses a map whose hash differs from the configuration's"
                     "the configuration bundle names no map (map-hash: none); refusing " + path);
   std::remove(path.c_str());
   ::rmdir(tmpl);
+}
+
+namespace {
+
+// Cuts the power before every step of `op` on a copy of `prepared`, reboots into the four survivor states
+// and collects what the store yields. Returns the set of yielded revisions.
+std::set<int> yields_after_cuts(const SimulatedDisk& prepared, const std::function<void(FlashStore&)>& op, int expected_steps) {
+  SimulatedDisk dry = prepared;
+  {
+    FlashStore store(dry, kDir, require_policy());
+    op(store);
+  }
+  REQUIRE(dry.steps() - prepared.steps() == expected_steps);
+  std::set<int> seen;
+  for (int cut = 0; cut < expected_steps; ++cut) {
+    SimulatedDisk disk = prepared;
+    disk.cut_before(prepared.steps() + cut);
+    {
+      FlashStore store(disk, kDir, require_policy());
+      try {
+        op(store);
+      } catch (const PowerCut&) {
+      }
+    }
+    for (auto e : kEntries)
+      for (auto c : kContents) {
+        SimulatedDisk rebooted = disk.reboot(e, c);
+        FlashStore store(rebooted, kDir, require_policy());
+        seen.insert(yielded(store));
+      }
+  }
+  return seen;
+}
+
+}  // namespace
+
+TEST_CASE("power cut at every step of a rollback yields the rolled-from or the rolled-to configuration") {
+  SimulatedDisk disk;
+  {
+    FlashStore store(disk, kDir, require_policy());
+    REQUIRE(store.flash(signed_bundle(1)).ok);
+    REQUIRE(store.flash(signed_bundle(2)).ok);
+  }
+  disk.sync_all();
+  const auto seen = yields_after_cuts(disk, [](FlashStore& s) { (void)s.rollback(); }, 4);
+  CHECK(seen == std::set<int>{1, 2});
+}
+
+TEST_CASE("power cut at every step of a flash that replaces an invalid active slot yields the last-known-good or the new") {
+  SimulatedDisk disk;
+  {
+    FlashStore store(disk, kDir, require_policy());
+    REQUIRE(store.flash(signed_bundle(1)).ok);  // A
+    REQUIRE(store.flash(signed_bundle(2)).ok);  // B, active
+  }
+  disk.file(kDir + "/slot-B.bundle")[30] ^= 1;  // B rots: the daemon runs on A
+  disk.sync_all();
+  const auto seen = yields_after_cuts(disk, [](FlashStore& s) { (void)s.flash(signed_bundle(3)); }, 8);
+  CHECK(seen == std::set<int>{1, 3});
 }
