@@ -134,6 +134,20 @@ void Controller::apply(int link, const Vec3& point, const Vec6& wrench, JointVec
   torque += joint_torque(cfg_.model, fk_, link, point, wrench);  // Γ += H_i(q, p_f) F, (3.14)
 }
 
+void Controller::apply_field(ForceRecord& r, double k_max, const JointVec& qd, JointVec& torque) const {
+  // Field damping (ours, not in the thesis): inside a field, the approach speed of the point along the
+  // force direction is damped with b · |f|/K_f, which fades with the sigmoid to 0 at D_max. Without it the
+  // stiff explicit fields chatter at the joint speed limits in narrow passages (scenario 5).
+  const Jacobian j = point_jacobian(cfg_.model, fk_, r.link, r.point);
+  const double mag = r.wrench.tail<3>().norm();
+  if (cfg_.vf2.field_damping > 0.0 && mag > 0.0 && k_max > 0.0) {
+    const Vec3 dir = r.wrench.tail<3>() / mag;
+    const double approach = (j.bottomRows<3>() * qd).dot(dir);  // < 0 when moving into the obstacle
+    if (approach < 0.0) r.wrench.tail<3>() -= cfg_.vf2.field_damping * (mag / k_max) * approach * dir;
+  }
+  torque += j.transpose() * r.wrench;  // Γ += H_i(q, p_f) F, (3.14)
+}
+
 const StepOutput& Controller::step(const StepInput& in, const field::OccupancyMap* map) {
   const Targets& t = in.targets;
   if (!t.point.allFinite() || !t.direction.allFinite() || !std::isfinite(t.stream_length) ||
@@ -214,7 +228,7 @@ const StepOutput& Controller::step(const StepInput& in, const field::OccupancyMa
       r.wrench.tail<3>() = f;  // (3.52): no moment
       r.source = nr.point;
       r.clearance = d0;
-      apply(c.link, r.point, r.wrench, torque);
+      apply_field(r, k.k_f, s0.qd, torque);
       add_record(r);
     } else {
       const double len = (b - a).norm();
@@ -238,7 +252,7 @@ const StepOutput& Controller::step(const StepInput& in, const field::OccupancyMa
       r.wrench.tail<3>() = ef.magnitude * unit_or(ef.p_cl3 - nr.point, Vec3::UnitZ());  // (3.46)
       r.source = nr.point;
       r.clearance = d0;
-      apply(c.link, r.point, r.wrench, torque);
+      apply_field(r, k.k_f, s0.qd, torque);
       add_record(r);
     }
   }
@@ -263,7 +277,7 @@ const StepOutput& Controller::step(const StepInput& in, const field::OccupancyMa
     r.wrench.tail<3>() = field::repulsive_magnitude(d0, k.self_er, k.k_f_self) * dir;  // (3.66)
     r.source = ss.point2;
     r.clearance = d0;
-    apply(r.link, r.point, r.wrench, torque);
+    apply_field(r, k.k_f_self, s0.qd, torque);
     add_record(r);
   }
 
@@ -297,7 +311,7 @@ const StepOutput& Controller::step(const StepInput& in, const field::OccupancyMa
                            unit_or(sb.segment_point - sb.box_point, cfg_.platform.box.axes.col(2));  // (3.71)
       r.source = sb.box_point;
       r.clearance = d0;
-      apply(r.link, r.point, r.wrench, torque);
+      apply_field(r, k.k_f_platform, s0.qd, torque);
       add_record(r);
     }
   }

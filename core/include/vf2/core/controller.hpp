@@ -126,6 +126,7 @@ class Controller {
  private:
   void add_record(const ForceRecord& r);
   void apply(int link, const Vec3& point, const Vec6& wrench, JointVec& torque) const;
+  void apply_field(ForceRecord& r, double k_max, const JointVec& qd, JointVec& torque) const;
 
   ControllerConfig cfg_;
   VirtualRobot robot_;

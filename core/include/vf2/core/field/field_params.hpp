@@ -70,6 +70,9 @@ struct Vf2Params {
   ErParams er{};
   double self_er = 0.04;       // m, fixed field depth between links (3.66)
   double platform_er = 0.06;   // m, fixed field depth toward the platform (3.71)
+  // N·s/m: damping of the approach speed inside a field, scaled by |f|/K_f (ours; 0 = the thesis's
+  // undamped fields). See README-field.md "Field damping".
+  double field_damping = 20.0;
 };
 
 }  // namespace vf2::field
