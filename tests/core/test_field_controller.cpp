@@ -46,6 +46,7 @@ TEST_CASE("controller: Γ equals the sum of H_i F over every recorded force (3.1
   ControllerConfig cfg;
   cfg.vf2.er.mode = field::ErMode::Fixed;
   cfg.vf2.er.er_fixed = 0.25;
+  cfg.vf2.field_damping = 0.0;  // the pure thesis law (3.53); damping is checked below
   Controller c(cfg);
   StepInput in;
   in.targets.point = Vec3(1.0, 0.0, 1.1);
@@ -77,6 +78,32 @@ TEST_CASE("controller: Γ equals the sum of H_i F over every recorded force (3.1
     REQUIRE((sum - o.torque).norm() <= 1e-9 * (1.0 + o.torque.norm()));
   }
   CHECK(with_repulsion > 0);  // the scene is close enough to produce repulsion: not vacuous
+}
+
+TEST_CASE("controller: field damping only adds along the repulsion, only while approaching") {
+  const auto cloud = scene::default_bridge_cloud(20'000, 4);
+  OccupancyMap map(scene_map_config(20'000));
+  REQUIRE(map.load(cloud).status == Status::Ok);
+  ControllerConfig cfg;
+  cfg.vf2.er.mode = field::ErMode::Fixed;
+  cfg.vf2.er.er_fixed = 0.25;
+  Controller c(cfg);
+  StepInput in;
+  in.targets.point = Vec3(1.3, 0.0, 1.1);  // pulled into the web
+  int damped = 0;
+  for (int k = 0; k < 600; ++k) {
+    const auto& o = c.step(in, &map);
+    for (int i = 0; i < o.force_count; ++i) {
+      const ForceRecord& r = o.forces[static_cast<std::size_t>(i)];
+      if (r.kind != ForceKind::Repulsive) continue;
+      const double law = field::repulsive_magnitude(r.clearance, 0.25, cfg.vf2.k_f);
+      const double got = r.wrench.tail<3>().norm();
+      CHECK(got >= law - 1e-12);                                                     // never weaker
+      CHECK(r.wrench.tail<3>().normalized().dot((r.point - r.source).normalized()) == Approx(1.0));  // same line
+      if (got > law * (1 + 1e-9)) ++damped;
+    }
+  }
+  CHECK(damped > 0);
 }
 
 TEST_CASE("controller: ours and brute force give bit-identical trajectories in the bridge scene") {
