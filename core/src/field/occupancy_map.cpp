@@ -37,8 +37,14 @@ struct SegmentMetric {
   // Can the node hold a point with value ≤ best? The segment must meet the box grown by √best on every
   // side (a superset of box ⊕ ball(√best)): a slab test, cheap and much tighter than `bound` for
   // segments running diagonally past large flat boxes.
+  mutable double cached_best = -1.0;  // √best is needed per node; recomputed only when best changes
+  mutable double cached_grow = 0.0;
   [[nodiscard]] bool may_contain(const OccupancyMap::Node& n, double best) const {
-    const double grow = std::sqrt(best) + kBoundMargin;
+    if (best != cached_best) {
+      cached_best = best;
+      cached_grow = std::sqrt(best) + kBoundMargin;
+    }
+    const double grow = cached_grow;
     double t0 = 0.0, t1 = 1.0;
     for (int k = 0; k < 3; ++k) {
       const double lo = static_cast<double>(n.lo[k]) - grow;
