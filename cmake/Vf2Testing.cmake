@@ -13,7 +13,8 @@ function(vf2_add_catch_test)
     add_test(NAME ${T_NAME} COMMAND ${T_NAME})
   else()
     # A test that cannot run here (e.g. no kernel CAN) WARNs "SKIPPED: <reason>" and CTest shows it as skipped.
-    catch_discover_tests(${T_NAME} TEST_PREFIX "${T_NAME}: "
+    # -w NoTests: a CTest entry whose name matches no Catch2 test fails instead of passing silently.
+    catch_discover_tests(${T_NAME} TEST_PREFIX "${T_NAME}: " EXTRA_ARGS -w NoTests
                          PROPERTIES TIMEOUT 600 SKIP_REGULAR_EXPRESSION "SKIPPED:"
                          WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
   endif()
