@@ -36,7 +36,7 @@ TEST_CASE("Sim: safety-node heartbeat loss stops (category 1) and latches", "[si
   REQUIRE(r.run_until(SafetyState::Ready, 200));
 }
 
-TEST_CASE("Sim: Falcon unplugged in Teleop → Hold, no force; replugged → re-homed and Ready on reset", "[sim][fault]") {
+TEST_CASE("Sim: Falcon unplugged in Teleop → Hold, no force, replugged → re-homed and Ready on reset", "[sim][fault]") {
   Rig r("falcon_loss");
   r.to_teleop();
   r.w->board->falcon_mock().unplug();
@@ -82,7 +82,7 @@ TEST_CASE("Sim: DENSO garbage is counted and does not stop a healthy link", "[si
   REQUIRE(r.w->app->state() == SafetyState::Teleop);
 }
 
-TEST_CASE("Sim: a robot controller error code → Fault; reset only once it is cleared", "[sim][fault]") {
+TEST_CASE("Sim: a robot controller error code → Fault, reset only once it is cleared", "[sim][fault]") {
   Rig r("robot_error");
   r.to_teleop();
   r.w->board->denso_mock().inject_controller_error(0x84204051u);  // J1 command speed limit over

@@ -63,7 +63,7 @@ TEST_CASE("field map: voxel index of (4.39) and bucketing") {
   CHECK(map.max_points_per_voxel() == 2);
 }
 
-TEST_CASE("field map: a cloud over capacity is refused with the numbers; outside points are counted") {
+TEST_CASE("field map: a cloud over capacity is refused with the numbers, outside points are counted") {
   OccupancyMap map(small_config(10));
   std::vector<MapPoint> big(11, MapPoint(0, 0, 0));
   auto rep = map.load(big);
@@ -171,7 +171,7 @@ TEST_CASE("field map: load is deterministic (same cloud → same storage order a
   CHECK(r1.index == r2.index);
 }
 
-TEST_CASE("field map: swapping maps while a control thread ticks; the old map is freed off that thread") {
+TEST_CASE("field map: swapping maps while a control thread ticks, the old map is freed off that thread") {
   auto make = [](float z) {
     auto m = std::make_unique<OccupancyMap>(small_config(1000));
     std::vector<MapPoint> pts(500, MapPoint(0.0f, 0.0f, z));

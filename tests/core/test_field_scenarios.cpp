@@ -41,7 +41,7 @@ double min_clearance(const Controller& c, const OccupancyMap& map) {
 double angle(const Vec3& a, const Vec3& b) { return std::atan2(a.cross(b).norm(), a.dot(b)); }
 }  // namespace
 
-TEST_CASE("scenario 1 (Fig. 3.24): through the hole of a plate to targets 2, 3, 4; never inside D_min") {
+TEST_CASE("scenario 1 (Fig. 3.24): through the hole of a plate to targets 2, 3, 4, never inside D_min") {
   scene::Scene s;
   // A 1.2 × 1.0 m plate across the workspace at x = 0.95 m with a 220 mm hole centred on (0.95, 0, 1.0).
   s.plate_with_hole("plate", Vec3(0.95, -0.6, 0.5), Vec3(0, 1.2, 0), Vec3(0, 0, 1.0), Vec3(0.95, 0, 1.0), 0.22);
@@ -130,7 +130,7 @@ Tracking raster(double speed, const OccupancyMap* map, bool raster_path) {
 }
 }  // namespace
 
-TEST_CASE("scenario 2 (Fig. 3.26–3.27): constant-speed raster on the I-beam; speed error grows with speed") {
+TEST_CASE("scenario 2 (Fig. 3.26–3.27): constant-speed raster on the I-beam, speed error grows with speed") {
   auto map = make_map(scene::default_bridge_scene(), scene::kThesisCloudPoints);
   const Tracking v15 = raster(0.015, map.get(), true);
   const Tracking v35 = raster(0.035, map.get(), true);
@@ -143,7 +143,7 @@ TEST_CASE("scenario 2 (Fig. 3.26–3.27): constant-speed raster on the I-beam; s
   CHECK(v15.speed_error < 0.5 * 0.015);  // the slow pass is tracked (error under half the speed)
 }
 
-TEST_CASE("scenario 3 (Fig. 3.28): orientation along a 500 mm line; the error grows with speed") {
+TEST_CASE("scenario 3 (Fig. 3.28): orientation along a 500 mm line, the error grows with speed") {
   auto map = make_map(scene::default_bridge_scene(), 50'000);
   std::vector<double> err;
   for (double v : {0.015, 0.035, 0.075, 0.115}) err.push_back(raster(v, map.get(), false).angle_error);
@@ -189,7 +189,7 @@ TEST_CASE("scenario 4 (Fig. 4.15): wall and (4.36): K_f satisfying it holds, vio
   CHECK(broke < 0.0);
 }
 
-TEST_CASE("scenario 5 (Fig. 3.19–3.20): narrow passage between two surfaces; oscillation stays bounded") {
+TEST_CASE("scenario 5 (Fig. 3.19–3.20): narrow passage between two surfaces, oscillation stays bounded") {
   scene::Scene s;
   // Two parallel plates 360 mm apart on either side of the nozzle's path.
   s.rectangle("left", Vec3(0.45, 0.18, 0.6), Vec3(0.9, 0, 0), Vec3(0, 0, 0.8));

@@ -53,7 +53,7 @@ TEST_CASE("A configuration the driver cannot run is refused with the reason", "[
   CHECK(std::string(bad_timeout.last_error()).find("node_heartbeat_timeout_ms") != std::string::npos);
 }
 
-TEST_CASE("Start-up: NMT start puts the node in operational; power-up stays latched until reset",
+TEST_CASE("Start-up: NMT start puts the node in operational, power-up stays latched until reset",
           "[safety-io][nmt]") {
   LockstepRig rig;
   CHECK(rig.node.counters().boot_ups_sent == 1);

@@ -75,7 +75,7 @@ TEMPLATE_TEST_CASE("Transport: error frame and bus-off read as e-stop", "[safety
   CHECK(rig.io.reset_latch(rig.now) == SafetyIoStatus::Ok);
 }
 
-TEMPLATE_TEST_CASE("Transport: EMCY reported; malformed TPDO latches", "[safety-io][transport][emcy]",
+TEMPLATE_TEST_CASE("Transport: EMCY reported, malformed TPDO latches", "[safety-io][transport][emcy]",
                    vf2::test::MemoryTransport, vf2::test::SocketpairTransport) {
   vf2::test::BasicRig<TestType> rig;
   rig.bring_up();

@@ -113,7 +113,7 @@ TEST_CASE("open loop faster than the line: overruns are counted, nothing piles u
   CHECK(rig.mock.stats().parse_errors == 0);
 }
 
-TEST_CASE("open loop reproduces the buffering delay of thesis 4.5.3.1; closed loop keeps it constant") {
+TEST_CASE("open loop reproduces the buffering delay of thesis 4.5.3.1, closed loop keeps it constant") {
   // Virtual robot: J1 ramps at 20 deg/s for 2 s. Real robot: 20 deg/s max × 25 % override = 5 deg/s.
   auto mc = mock_config(115'200);
   mc.max_speed = {20 * kDeg, 20 * kDeg, 20 * kDeg, 20 * kDeg, 20 * kDeg, 20 * kDeg};
@@ -275,7 +275,7 @@ TEST_CASE("a target outside the robot's joint range is refused by the robot with
   CHECK(rig.link.set_speed_override(1.5) == LinkResult::InvalidArgument);
 }
 
-TEST_CASE("a silent robot makes the link unhealthy and holds; the hold stays latched until resume") {
+TEST_CASE("a silent robot makes the link unhealthy and holds, the hold stays latched until resume") {
   Rig rig(link_config(115'200, RobotLinkMode::ClosedLoop, 0.001), mock_config(115'200));
   REQUIRE(rig.link.activate(0) == LinkResult::Ok);
   REQUIRE(rig.link.set_target(joints_deg(5)) == LinkResult::Ok);
@@ -306,7 +306,7 @@ TEST_CASE("a silent robot makes the link unhealthy and holds; the hold stays lat
   CHECK_FALSE(rig.mock.holding());
 }
 
-TEST_CASE("open loop with heartbeat detects silence; the robot program's watchdog holds an unplugged robot") {
+TEST_CASE("open loop with heartbeat detects silence, the robot program's watchdog holds an unplugged robot") {
   auto lc = link_config(38'400, RobotLinkMode::OpenLoop, 0.025);
   lc.heartbeat_period_s = 0.1;
   auto mc = mock_config(38'400);
@@ -346,7 +346,7 @@ TEST_CASE("a pulled cable (stream disconnect) is reported, retried, and recovere
   CHECK(rig.link.holding());  // latched until the runtime re-seats and resumes
 }
 
-TEST_CASE("speed override and hold reach the robot; deactivate sends a hold") {
+TEST_CASE("speed override and hold reach the robot, deactivate sends a hold") {
   Rig rig(link_config(115'200, RobotLinkMode::ClosedLoop, 0.001), mock_config(115'200));
   REQUIRE(rig.link.set_speed_override(0.5) == LinkResult::Ok);
   REQUIRE(rig.link.activate(0) == LinkResult::Ok);

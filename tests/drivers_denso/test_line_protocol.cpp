@@ -187,7 +187,7 @@ TEST_CASE("sequence numbers wrap at 99999 and order across the wrap") {
   CHECK_FALSE(seq_older(2, 99'998));
 }
 
-TEST_CASE("wire time is 10 bit times per byte; thesis Table 4.1 figures follow") {
+TEST_CASE("wire time is 10 bit times per byte, thesis Table 4.1 figures follow") {
   // $J at 115,200 baud: 66 × 10 / 115200 = 5.7292 ms (ceil to ns).
   CHECK(wire_time(66, 115'200) == 5'729'167);
   CHECK(wire_time(12, 38'400) == 3'125'000);

@@ -8,7 +8,7 @@
 using vf2::hal::MemoryBytePipe;
 using vf2::hal::StreamError;
 
-TEST_CASE("memory pipe: bytes cross in order each way; closed ends refuse") {
+TEST_CASE("memory pipe: bytes cross in order each way, closed ends refuse") {
   MemoryBytePipe p;
   std::array<std::uint8_t, 8> buf{};
   CHECK(p.host().read(buf, 0).error == StreamError::NotOpen);

@@ -90,7 +90,7 @@ TEST_CASE("mock servo: max speed × override per joint, events at their own time
   for (std::size_t j = 0; j < 6; ++j) CHECK(coarse.second[j] == Approx(fine.second[j]).margin(1e-9));
 }
 
-TEST_CASE("mock command buffer: executed in order; when full the newest replaces the newest queued") {
+TEST_CASE("mock command buffer: executed in order, when full the newest replaces the newest queued") {
   auto c = mock_config(115'200);
   c.max_speed = {1.0, 1.0, 1.0, 1.0, 1.0, 1.0};
   c.buffer_depth = 2;
@@ -140,7 +140,7 @@ TEST_CASE("mock watchdog trips at its own time whatever the step, and holds") {
   CHECK(coarse == Approx(fine).margin(1e-12));
 }
 
-TEST_CASE("mock drops malformed frames silently and counts them; deaf fault ignores valid ones") {
+TEST_CASE("mock drops malformed frames silently and counts them, deaf fault ignores valid ones") {
   Bench b(mock_config(115'200));
   b.mock.step(0);
   b.send("$Q,00001*4D\r");  // bad checksum

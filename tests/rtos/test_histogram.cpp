@@ -66,7 +66,7 @@ TEST_CASE("Histogram imported bucket by bucket (cyclictest's format) gives the s
   CHECK(s.min == 5000);
 }
 
-TEST_CASE("Histogram: empty summary is zero; invalid shapes are refused", "[rtos][histogram]") {
+TEST_CASE("Histogram: empty summary is zero, invalid shapes are refused", "[rtos][histogram]") {
   Histogram h;
   const auto s = h.summary();
   CHECK(s.count == 0);
@@ -81,7 +81,7 @@ TEST_CASE("Histogram: empty summary is zero; invalid shapes are refused", "[rtos
   CHECK(h.count() == 0);
 }
 
-TEST_CASE("Histogram merge adds counts and widens the extremes; shapes must match", "[rtos][histogram]") {
+TEST_CASE("Histogram merge adds counts and widens the extremes, shapes must match", "[rtos][histogram]") {
   Histogram a(1000, 100);
   Histogram b(1000, 100);
   for (int i = 1; i <= 10; ++i) a.record(i * 1000);         // 1..10 µs

@@ -33,7 +33,7 @@ TEST_CASE("Log messages are formatted on the drain side from the static format a
   CHECK(format_log_message(r) == "-9000000000000000000 18000000000000000000");
 }
 
-TEST_CASE("A full log ring drops and counts; the drainer reports the loss after the kept lines",
+TEST_CASE("A full log ring drops and counts, the drainer reports the loss after the kept lines",
           "[rtos][log]") {
   LogRing ring(8, "control");
   int accepted = 0;

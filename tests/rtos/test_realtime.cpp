@@ -91,7 +91,7 @@ TEST_CASE("apply_realtime on a refusing system: degraded, with one warning sayin
   set_rt_warning_sink({});
 }
 
-TEST_CASE("apply_realtime: nothing requested is nothing missing; an out-of-range priority is EINVAL",
+TEST_CASE("apply_realtime: nothing requested is nothing missing, an out-of-range priority is EINVAL",
           "[rtos][realtime]") {
   const RtSystem system = refusing_system();
   RtThreadConfig none;

@@ -196,7 +196,7 @@ TEST_CASE("Telemetry recorder: records a full ring cannot keep are counted, repo
   std::remove(path.c_str());
 }
 
-TEST_CASE("Telemetry hash: identical runs hash identically; one ulp anywhere changes it", "[rtos][telemetry][hash]") {
+TEST_CASE("Telemetry hash: identical runs hash identically, one ulp anywhere changes it", "[rtos][telemetry][hash]") {
   auto run = [](bool perturb) {
     TelemetryRecorder recorder(1024);  // no file: the produced hash alone
     for (std::uint64_t k = 0; k < 1000; ++k) {
