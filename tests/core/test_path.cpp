@@ -50,7 +50,7 @@ TEST_CASE("The target moves at exactly the configured speed along the path", "[p
   }
 }
 
-TEST_CASE("Pausing (dt = 0) holds the target; direction and stream are interpolated", "[path]") {
+TEST_CASE("Pausing (dt = 0) holds the target, direction and stream are interpolated", "[path]") {
   std::vector<Waypoint> pts = {{Vec3(0, 0, 0), Vec3(1, 0, 0), 0.2}, {Vec3(0, 1, 0), Vec3(0, 0, 2), 0.4}};
   PathFollower f;
   REQUIRE(f.load(pts.data(), pts.size()) == Status::Ok);
