@@ -1,0 +1,10 @@
+// libFuzzer target: see include/vf2/fuzz/canopen.hpp for what is fuzzed and which invariants are checked.
+#include <cstddef>
+#include <cstdint>
+
+#include "vf2/fuzz/canopen.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  vf2::fuzz::fuzz_canopen(data, size);
+  return 0;
+}
