@@ -17,10 +17,11 @@ endif()
 set(VF2_FUZZ_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
 set(R "${CMAKE_SOURCE_DIR}")
 
-# vf2_fuzz_objects(NAME n SOURCES ... LIBS ...): the instrumented objects of part of the tree.
+# vf2_fuzz_objects(NAME n SOURCES ... LIBS ...): the instrumented objects of part of the tree, as a static
+# library so that a target links only the objects it uses.
 function(vf2_fuzz_objects)
   cmake_parse_arguments(O "" "NAME" "SOURCES;LIBS" ${ARGN})
-  add_library(${O_NAME} OBJECT ${O_SOURCES})
+  add_library(${O_NAME} STATIC ${O_SOURCES})
   target_compile_options(${O_NAME} PRIVATE ${VF2_FUZZ_FLAGS} -fsanitize=fuzzer-no-link)
   target_include_directories(${O_NAME} PUBLIC
     "${R}/core/include" "${R}/core/config/include" "${R}/hal/include" "${R}/hal/mocks/include"
@@ -31,18 +32,21 @@ endfunction()
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(VF2_FUZZ_SODIUM REQUIRED IMPORTED_TARGET libsodium)
 
-vf2_fuzz_objects(NAME vf2_fuzz_core SOURCES "${R}/core/src/robot_model.cpp")
+vf2_fuzz_objects(NAME vf2_fuzz_core SOURCES "${R}/core/src/robot_model.cpp" "${R}/core/src/field/field_params.cpp"
+  "${R}/core/src/haptic/force_limits.cpp" "${R}/core/src/haptic/operator_model.cpp"
+  "${R}/core/src/haptic/human_factors.cpp")
 vf2_fuzz_objects(NAME vf2_fuzz_hal SOURCES
   "${R}/hal/src/line_protocol.cpp" "${R}/hal/src/falcon_protocol.cpp" "${R}/hal/src/canopen.cpp"
-  "${R}/hal/src/can_frame.cpp" "${R}/hal/src/safety_io.cpp")
+  "${R}/hal/src/can_frame.cpp" "${R}/hal/src/safety_io.cpp" LIBS vf2_fuzz_core)
 vf2_fuzz_objects(NAME vf2_fuzz_can SOURCES
   "${R}/hal/mocks/src/memory_can_bus.cpp" "${R}/drivers/estop_can/src/safety_io_node.cpp"
-  "${R}/drivers/estop_can/src/fd_can_io.cpp" "${R}/drivers/estop_can/src/linux_can_frame.cpp")
+  "${R}/drivers/estop_can/src/fd_can_io.cpp" "${R}/drivers/estop_can/src/linux_can_frame.cpp"
+  LIBS vf2_fuzz_hal vf2_fuzz_config)
 file(GLOB vf2_fuzz_config_sources "${R}/core/config/src/*.cpp")
-vf2_fuzz_objects(NAME vf2_fuzz_config SOURCES ${vf2_fuzz_config_sources} LIBS tomlplusplus::tomlplusplus)
+vf2_fuzz_objects(NAME vf2_fuzz_config SOURCES ${vf2_fuzz_config_sources} LIBS vf2_fuzz_core tomlplusplus::tomlplusplus)
 file(GLOB vf2_fuzz_board_sources "${R}/boards/common/src/*.cpp")
 vf2_fuzz_objects(NAME vf2_fuzz_board SOURCES ${vf2_fuzz_board_sources}
-                 LIBS tomlplusplus::tomlplusplus PkgConfig::VF2_FUZZ_SODIUM)
+                 LIBS vf2_fuzz_config tomlplusplus::tomlplusplus PkgConfig::VF2_FUZZ_SODIUM)
 
 # vf2_add_fuzzer(NAME target OBJECTS ...): executable fuzz_<target> from fuzz_<target>.cpp.
 function(vf2_add_fuzzer)
@@ -66,3 +70,15 @@ vf2_add_fuzzer(NAME flash_store OBJECTS vf2_fuzz_board vf2_fuzz_config vf2_fuzz_
 # `cmake --build <dir> --target vf2_fuzzers` builds all of them (and nothing else of the tree).
 get_property(vf2_fuzz_targets GLOBAL PROPERTY VF2_FUZZ_TARGETS)
 add_custom_target(vf2_fuzzers DEPENDS ${vf2_fuzz_targets})
+
+# The regression replay (tests/fuzz_regressions) built a second time here, against the same instrumented
+# objects and under ASan+UBSan, so that a replay also catches what only a sanitizer sees.
+if(VF2_BUILD_TESTS)
+  vf2_add_catch_test(NAME vf2_fuzz_regressions_asan_tests
+                     SOURCES "${CMAKE_SOURCE_DIR}/tests/fuzz_regressions/test_fuzz_regressions.cpp"
+                     LIBS vf2_fuzz_can vf2_fuzz_board vf2_fuzz_hal vf2_fuzz_config vf2_fuzz_core)
+  target_include_directories(vf2_fuzz_regressions_asan_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/include")
+  target_compile_definitions(vf2_fuzz_regressions_asan_tests PRIVATE VF2_FUZZ_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  target_compile_options(vf2_fuzz_regressions_asan_tests PRIVATE ${VF2_FUZZ_FLAGS})
+  target_link_options(vf2_fuzz_regressions_asan_tests PRIVATE ${VF2_FUZZ_FLAGS})
+endif()

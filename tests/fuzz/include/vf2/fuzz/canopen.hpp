@@ -8,8 +8,8 @@
 //    same id/flags/dlc/payload (decode → encode is exact).
 //  * action & 3: 0 = the frame is sent on the bus to the node, 1 = set_outputs(bits 2,3), 2 = reset_latch,
 //    3 = nothing; then the clock advances (action >> 4) ms and the node polls.
-//  * After every poll: estop == (live causes != 0); live causes ⊆ latched causes; the blast valve is never
-//    commanded while a stop is latched; a malformed frame on the node's COB-IDs latches a stop; every frame
+//  * After every poll: estop == (live causes != 0 || stop latched); a live cause implies a latched stop;
+//    live causes ⊆ latched causes; the blast valve is never commanded while a stop is latched; a malformed frame on the node's COB-IDs latches a stop; every frame
 //    the node sends decodes as one of our own frame kinds.
 #include <cstddef>
 #include <cstdint>
@@ -114,7 +114,8 @@ inline void fuzz_canopen(const std::uint8_t* data, std::size_t size) {
     (void)node.poll(now);
 
     const hal::SafetyInputs& s = node.inputs();
-    VF2_FUZZ_CHECK(s.estop == (s.causes != 0));
+    VF2_FUZZ_CHECK(s.estop == (s.causes != 0 || s.stop_latched));  // a latched stop reads as e-stop
+    VF2_FUZZ_CHECK(s.causes == 0 || s.stop_latched);               // any live cause latches a stop
     VF2_FUZZ_CHECK((s.causes & ~s.latched_causes) == 0);
     VF2_FUZZ_CHECK(!(s.stop_latched && node.commanded_outputs().blast_valve_enable));
     if (sent_malformed_to_node) VF2_FUZZ_CHECK(s.stop_latched);
