@@ -42,9 +42,9 @@ vf2_fuzz_objects(NAME vf2_fuzz_can SOURCES
   "${R}/hal/mocks/src/memory_can_bus.cpp" "${R}/drivers/estop_can/src/safety_io_node.cpp"
   "${R}/drivers/estop_can/src/fd_can_io.cpp" "${R}/drivers/estop_can/src/linux_can_frame.cpp"
   LIBS vf2_fuzz_hal vf2_fuzz_config)
-file(GLOB vf2_fuzz_config_sources "${R}/core/config/src/*.cpp")
+file(GLOB vf2_fuzz_config_sources CONFIGURE_DEPENDS "${R}/core/config/src/*.cpp")
 vf2_fuzz_objects(NAME vf2_fuzz_config SOURCES ${vf2_fuzz_config_sources} LIBS vf2_fuzz_core tomlplusplus::tomlplusplus)
-file(GLOB vf2_fuzz_board_sources "${R}/boards/common/src/*.cpp")
+file(GLOB vf2_fuzz_board_sources CONFIGURE_DEPENDS "${R}/boards/common/src/*.cpp")
 vf2_fuzz_objects(NAME vf2_fuzz_board SOURCES ${vf2_fuzz_board_sources}
                  LIBS vf2_fuzz_config tomlplusplus::tomlplusplus PkgConfig::VF2_FUZZ_SODIUM)
 

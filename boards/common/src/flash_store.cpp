@@ -1,5 +1,7 @@
 #include "vf2/board/flash_store.hpp"
 
+#include "vf2/config/toml_depth.hpp"
+
 namespace vf2::board {
 
 namespace {
@@ -43,7 +45,10 @@ BundleCheck check_bundle(std::string_view bytes, const std::string& source, cons
                            policy_note);
   }
   config::Diagnostics diag;
-  const auto table = config::parse_toml(b.config_toml, source, diag);
+  // Deep dotted keys overflow toml++'s stack (found by tests/fuzz, target flash_store): refuse them first.
+  const auto table = config::check_key_depth(b.config_toml, source, diag)
+                         ? config::parse_toml(b.config_toml, source, diag)
+                         : std::nullopt;
   if (table && validator) validator(*table, b, diag);
   for (const auto& d : diag.errors) c.errors.push_back(config::format(d));
   for (const auto& d : diag.warnings) c.warnings.push_back(config::format(d));

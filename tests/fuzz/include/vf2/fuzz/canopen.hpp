@@ -9,8 +9,8 @@
 //  * action & 3: 0 = the frame is sent on the bus to the node, 1 = set_outputs(bits 2,3), 2 = reset_latch,
 //    3 = nothing; then the clock advances (action >> 4) ms and the node polls.
 //  * After every poll: estop == (live causes != 0 || stop latched); a live cause implies a latched stop;
-//    live causes ⊆ latched causes; the blast valve is never commanded while a stop is latched; a malformed frame on the node's COB-IDs latches a stop; every frame
-//    the node sends decodes as one of our own frame kinds.
+//    live causes ⊆ latched causes; the blast valve is never commanded while a stop is latched; a malformed
+//    frame on the node's COB-IDs latches a stop; every frame the node sends decodes as one of our kinds.
 #include <cstddef>
 #include <cstdint>
 
