@@ -76,6 +76,7 @@ add_custom_target(vf2_fuzzers DEPENDS ${vf2_fuzz_targets})
 if(VF2_BUILD_TESTS)
   vf2_add_catch_test(NAME vf2_fuzz_regressions_asan_tests
                      SOURCES "${CMAKE_SOURCE_DIR}/tests/fuzz_regressions/test_fuzz_regressions.cpp"
+                             "${CMAKE_SOURCE_DIR}/tests/fuzz_regressions/test_toml_depth.cpp"
                      LIBS vf2_fuzz_can vf2_fuzz_board vf2_fuzz_hal vf2_fuzz_config vf2_fuzz_core)
   target_include_directories(vf2_fuzz_regressions_asan_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/include")
   target_compile_definitions(vf2_fuzz_regressions_asan_tests PRIVATE VF2_FUZZ_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
