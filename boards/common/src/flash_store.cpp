@@ -45,7 +45,7 @@ BundleCheck check_bundle(std::string_view bytes, const std::string& source, cons
                            policy_note);
   }
   config::Diagnostics diag;
-  // Deep dotted keys overflow toml++'s stack (found by tests/fuzz, target flash_store): refuse them first.
+  // Deep dotted keys overflow toml++'s stack (found fuzzing, tests/fuzz target flash_store): refuse them first.
   const auto table = config::check_key_depth(b.config_toml, source, diag)
                          ? config::parse_toml(b.config_toml, source, diag)
                          : std::nullopt;

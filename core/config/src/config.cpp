@@ -34,7 +34,7 @@ void read_sections(const toml::table* root, const std::string& file, Diagnostics
 
 LoadResult load_config(std::string_view text, const std::string& file, ValueSink* values) {
   LoadResult r;
-  // Deep dotted keys overflow toml++'s stack (found by tests/fuzz, target config): refuse them first.
+  // Deep dotted keys overflow toml++'s stack (found fuzzing, tests/fuzz target config): refuse them first.
   if (!check_key_depth(text, file, r.diagnostics)) return r;
   auto table = parse_toml(text, file, r.diagnostics);
   if (!table) return r;

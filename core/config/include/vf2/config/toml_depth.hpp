@@ -4,7 +4,8 @@
 //
 // Why: toml++ (3.x, the Debian package) limits the nesting of arrays and inline tables, but not the
 // depth of the tables a dotted key creates — `a.a.a.…a = 1` with ~30,000 parts (or `[a.a.…a]`, or
-// `"a"."a".…`) recurses once per part and overflows the stack: found by tests/fuzz (target `config`),
+// `"a"."a".…`) recurses once per part and overflows the stack: found while fuzzing the loader (a deep-nesting
+// input run through the tests/fuzz target `config`),
 // reproducers in tests/fuzz/regressions/config/. No vf2 configuration key has more than a handful of parts.
 #include <cstddef>
 #include <string>
