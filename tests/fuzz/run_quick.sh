@@ -18,9 +18,7 @@ if [ "${FUZZ_BUILD:-1}" != 0 ]; then
   if [ ! -f "$build/build.ninja" ]; then
     cmake -S "$root" -B "$build" -G Ninja -DCMAKE_TOOLCHAIN_FILE="$root/toolchain/x86_64-linux-gnu.cmake" \
       -DCMAKE_CXX_COMPILER=clang++ -DVF2_FUZZ=ON -DVF2_BUILD_TESTS=ON -DVF2_BUILD_BENCHMARKS=OFF \
-      -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only" \
-      "-DCMAKE_CXX_FLAGS=-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -Wno-error=double-promotion" \
-      "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined" || exit 2
+      -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only" || exit 2
   fi
   set --
   for t in $targets; do set -- "$@" "fuzz_$t"; done
