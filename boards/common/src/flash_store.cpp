@@ -1,6 +1,5 @@
 #include "vf2/board/flash_store.hpp"
 
-#include "vf2/config/toml_depth.hpp"
 
 namespace vf2::board {
 
@@ -45,10 +44,7 @@ BundleCheck check_bundle(std::string_view bytes, const std::string& source, cons
                            policy_note);
   }
   config::Diagnostics diag;
-  // Deep dotted keys overflow toml++'s stack (found fuzzing, tests/fuzz target flash_store): refuse them first.
-  const auto table = config::check_key_depth(b.config_toml, source, diag)
-                         ? config::parse_toml(b.config_toml, source, diag)
-                         : std::nullopt;
+  const auto table = config::parse_toml(b.config_toml, source, diag);  // refuses over-deep keys first
   if (table && validator) validator(*table, b, diag);
   for (const auto& d : diag.errors) c.errors.push_back(config::format(d));
   for (const auto& d : diag.warnings) c.warnings.push_back(config::format(d));

@@ -1,7 +1,6 @@
 #include "vf2/config/config.hpp"
 
 #include "vf2/config/robot_config.hpp"
-#include "vf2/config/toml_depth.hpp"
 
 namespace vf2::config {
 
@@ -33,8 +32,6 @@ void read_sections(const toml::table* root, const std::string& file, Diagnostics
 
 LoadResult load_config(std::string_view text, const std::string& file, ValueSink* values) {
   LoadResult r;
-  // Deep dotted keys overflow toml++'s stack (found fuzzing, tests/fuzz target config): refuse them first.
-  if (!check_key_depth(text, file, r.diagnostics)) return r;
   auto table = parse_toml(text, file, r.diagnostics);
   if (!table) return r;
   read_sections(&*table, file, r.diagnostics, nullptr, values, r.config);

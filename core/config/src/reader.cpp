@@ -1,5 +1,7 @@
 #include "vf2/config/reader.hpp"
 
+#include "vf2/config/toml_depth.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -355,6 +357,9 @@ void Section::finish() {
 }
 
 std::optional<toml::table> parse_toml(std::string_view text, const std::string& file, Diagnostics& diag) {
+  // Deep dotted keys overflow toml++'s stack (found fuzzing, tests/fuzz targets config and flash_store):
+  // every caller gets them refused here, before toml++ sees the text.
+  if (!check_key_depth(text, file, diag)) return std::nullopt;
   try {
     return toml::parse(text, file);
   } catch (const toml::parse_error& e) {
