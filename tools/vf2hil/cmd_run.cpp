@@ -1,6 +1,7 @@
 // vf2hil list | run: runs named scenarios, writes per run telemetry.csv, summary.json, report.md and
 // (when python3-matplotlib is there) PNG plots, into DIR/NAME/.
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -10,6 +11,41 @@
 
 namespace vf2hil {
 namespace {
+
+// The plot script: the source tree's when it is there (a build), else the installed copy.
+std::string plot_script() {
+  for (const char* dir : {VF2HIL_PLOT_DIR, VF2HIL_INSTALLED_PLOT_DIR}) {
+    const auto p = std::filesystem::path(dir) / "plot_run.py";
+    if (std::filesystem::exists(p)) return p.string();
+  }
+  return {};
+}
+
+// python3-matplotlib (Debian) under /usr/bin/python3: checked once per process.
+bool can_plot() {
+  static const int ok = std::system("/usr/bin/python3 -c 'import matplotlib' >/dev/null 2>&1") == 0 ? 1 : 0;
+  return ok == 1 && !plot_script().empty();
+}
+
+// Arguments go through the shell: quote them for it.
+std::string shell_quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) {
+    if (c == '\'') out += "'\\''";
+    else out += c;
+  }
+  return out + "'";
+}
+
+void make_plots(const std::string& dir) {
+  if (!can_plot()) {
+    std::printf("  plots: skipped (/usr/bin/python3 cannot import matplotlib: install python3-matplotlib)\n");
+    return;
+  }
+  std::fflush(stdout);
+  const std::string cmd = "/usr/bin/python3 " + shell_quote(plot_script()) + " " + shell_quote(dir);
+  if (std::system(cmd.c_str()) != 0) std::printf("  plots: plot_run.py failed for %s\n", dir.c_str());
+}
 
 int run_one(const vf2::boards::ScenarioInfo& info, const std::string& out, std::uint64_t seed, bool quick) {
   vf2::boards::ScenarioOptions opt;
@@ -24,8 +60,12 @@ int run_one(const vf2::boards::ScenarioInfo& info, const std::string& out, std::
     std::fprintf(stderr, "vf2hil: %s could not run: %s\n", info.name.c_str(), e.what());
     return 1;
   }
-  (void)vf2::boards::write_summary_json(s, s.summary_json);
+  if (!vf2::boards::write_summary_json(s, s.summary_json)) {
+    s.failures.push_back("summary.json could not be written to " + s.summary_json);
+    s.passed = false;
+  }
   std::printf("%s", vf2::boards::format_summary(s).c_str());
+  if (!s.telemetry_csv.empty()) make_plots(opt.out_dir);
   return s.passed ? 0 : 1;
 }
 

@@ -8,12 +8,16 @@ namespace vf2::boards {
 // The scenarios, one line each. (An explicit list: self-registering objects in a static library are
 // dropped by the linker when nothing else references them.)
 ScenarioSummary run_ibeam_blast(const ScenarioOptions& opt);
+ScenarioSummary run_table_4_1(const ScenarioOptions& opt);
 
 const std::vector<ScenarioInfo>& scenarios() {
   static const std::vector<ScenarioInfo> list = {
       {"ibeam-blast",
        "the main job: home, arm, teleop blasting of the I-beam web, e-stop press and reset, PathFollow raster",
        run_ibeam_blast},
+      {"table-4-1",
+       "thesis Table 4.1 / 4.5.3: link cycle and time delay, open and closed loop, 25 and 50 %, 115200 and 38400 baud",
+       run_table_4_1},
   };
   return list;
 }
