@@ -9,6 +9,7 @@ namespace vf2::boards {
 // dropped by the linker when nothing else references them.)
 ScenarioSummary run_ibeam_blast(const ScenarioOptions& opt);
 ScenarioSummary run_table_4_1(const ScenarioOptions& opt);
+ScenarioSummary run_table_5_8_hfsc(const ScenarioOptions& opt);
 
 const std::vector<ScenarioInfo>& scenarios() {
   static const std::vector<ScenarioInfo> list = {
@@ -18,6 +19,9 @@ const std::vector<ScenarioInfo>& scenarios() {
       {"table-4-1",
        "thesis Table 4.1 / 4.5.3: link cycle and time delay, open and closed loop, 25 and 50 %, 115200 and 38400 baud",
        run_table_4_1},
+      {"table-5-8-hfsc",
+       "thesis Tables 5.7/5.8: circular track r 375 mm, widths 20-80 mm, damping b1-b3, with and without HFSC",
+       run_table_5_8_hfsc},
   };
   return list;
 }
