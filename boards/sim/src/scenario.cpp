@@ -10,6 +10,7 @@ namespace vf2::boards {
 ScenarioSummary run_ibeam_blast(const ScenarioOptions& opt);
 ScenarioSummary run_table_4_1(const ScenarioOptions& opt);
 ScenarioSummary run_table_5_8_hfsc(const ScenarioOptions& opt);
+ScenarioSummary run_field_channel(const ScenarioOptions& opt);
 
 const std::vector<ScenarioInfo>& scenarios() {
   static const std::vector<ScenarioInfo> list = {
@@ -22,6 +23,9 @@ const std::vector<ScenarioInfo>& scenarios() {
       {"table-5-8-hfsc",
        "thesis Tables 5.7/5.8: circular track r 375 mm, widths 20-80 mm, damping b1-b3, with and without HFSC",
        run_table_5_8_hfsc},
+      {"field-channel",
+       "thesis 4.5.4: teleop raster in the channel section; haptic force range, mean EE speed; no intrusion/overrun",
+       run_field_channel},
   };
   return list;
 }
