@@ -11,6 +11,7 @@ ScenarioSummary run_ibeam_blast(const ScenarioOptions& opt);
 ScenarioSummary run_table_4_1(const ScenarioOptions& opt);
 ScenarioSummary run_table_5_8_hfsc(const ScenarioOptions& opt);
 ScenarioSummary run_field_channel(const ScenarioOptions& opt);
+ScenarioSummary run_fig_4_12_mapping(const ScenarioOptions& opt);
 
 const std::vector<ScenarioInfo>& scenarios() {
   static const std::vector<ScenarioInfo> list = {
@@ -20,6 +21,9 @@ const std::vector<ScenarioInfo>& scenarios() {
       {"table-4-1",
        "thesis Table 4.1 / 4.5.3: link cycle and time delay, open and closed loop, 25 and 50 %, 115200 and 38400 baud",
        run_table_4_1},
+      {"fig-4-12-mapping",
+       "thesis Fig. 4.12: rectangle on the I-beam web, workspace enlarging and drifting; continuous cursor, k_sc back when slow",
+       run_fig_4_12_mapping},
       {"table-5-8-hfsc",
        "thesis Tables 5.7/5.8: circular track r 375 mm, widths 20-80 mm, damping b1-b3, with and without HFSC",
        run_table_5_8_hfsc},
