@@ -36,7 +36,12 @@ constexpr double kDegRad = 3.14159265358979323846 / 180.0;
 constexpr Nanoseconds kStep = 20'000;              // 20 µs lockstep: far finer than the 10 % criterion
 constexpr Nanoseconds kCsvEvery = 10'000'000;      // one telemetry row per 10 ms
 constexpr double kVirtualSpeedFraction = 0.35;     // the operator's pace, of the robot's max joint speed
-constexpr double kReachTolDeg = 0.05;              // "reached a point": every joint within this
+// "Reached a point": the time of closest approach (largest joint distance to the point), taken once the
+// robot came within kPassNearDeg and then moved kPassAwayDeg further away again — streamed samples and
+// the re-seated virtual robot cut the corners slightly, so "exactly at the point" is not a usable test.
+constexpr double kPassNearDeg = 2.0;
+constexpr double kPassAwayDeg = 0.5;
+constexpr double kFinalTolDeg = 0.05;              // the last point: where both come to rest
 
 // Fig. 4.21's points 1–6 (the thesis gives them as marks on the mock-up, not as numbers): a path
 // around the lower flange and web of the I-beam, in joint space (deg), J1 sweeping ±30°.
@@ -82,11 +87,39 @@ struct CursorPlan {
   }
 };
 
-bool near(const ArmJoints& a, const ArmJoints& b) {
-  for (std::size_t j = 0; j < 6; ++j)
-    if (std::abs(a[j] - b[j]) > kReachTolDeg * kDegRad) return false;
-  return true;
+double distance_deg(const ArmJoints& a, const ArmJoints& b) {
+  double d = 0;
+  for (std::size_t j = 0; j < 6; ++j) d = std::max(d, std::abs(a[j] - b[j]));
+  return d / kDegRad;
 }
+
+// Follows one robot through the plan's points in order, recording when it passed each.
+struct PassageTracker {
+  std::size_t next = 1;  // point 1 is where both robots start
+  double best_deg = 1e9, best_t = -1;
+  std::size_t best_queued = 0;
+  std::array<double, 6> reach_s{0, -1, -1, -1, -1, -1};
+  std::array<std::size_t, 6> queued{};
+  void update(const ArmJoints& q, double t, std::size_t queued_now) {
+    if (next >= 6) return;
+    const double d = distance_deg(q, plan_point(next));
+    if (d < best_deg) {
+      best_deg = d;
+      best_t = t;
+      best_queued = queued_now;
+    } else if (best_deg < kPassNearDeg && d > best_deg + kPassAwayDeg && next < 5) {
+      lock();
+    }
+    if (next == 5 && best_deg < kFinalTolDeg) lock();
+  }
+  void lock() {
+    reach_s[next] = best_t;
+    queued[next] = best_queued;
+    ++next;
+    best_deg = 1e9;
+    best_t = -1;
+  }
+};
 
 struct RunSpec {
   config::RobotLinkMode mode;
@@ -150,8 +183,7 @@ RunResult run_one(const RunSpec& spec, std::FILE* csv) {
   std::uint32_t seen_cmd = 0;
   bool first_cmd = true;
   double sum_ms = 0;
-  std::size_t next_virt = 1, next_real = 1;  // point 1 is where both start
-  r.virt_reach_s[0] = r.real_reach_s[0] = 0;
+  PassageTracker virt_pass, real_pass;
   while (now < limit) {
     now += kStep;
     const double t = static_cast<double>(now) * 1e-9;
@@ -191,15 +223,8 @@ RunResult run_one(const RunSpec& spec, std::FILE* csv) {
       first_cmd = false;
     }
     r.max_queued = std::max(r.max_queued, robot.queued_targets());
-    if (next_virt < 6 && near(virt, plan_point(next_virt)) && t >= plan.start_s[next_virt] - 1e-9) {
-      r.virt_reach_s[next_virt] = t;
-      r.queued_at_point[next_virt] = robot.queued_targets();
-      ++next_virt;
-    }
-    if (next_real < 6 && next_real < next_virt && near(robot.q(), plan_point(next_real))) {
-      r.real_reach_s[next_real] = t;
-      ++next_real;
-    }
+    virt_pass.update(virt, t, robot.queued_targets());
+    if (real_pass.next < virt_pass.next) real_pass.update(robot.q(), t, robot.queued_targets());
     if (now >= next_csv) {
       next_csv += kCsvEvery;
       std::fprintf(csv, "%s,%lld", label.c_str(), static_cast<long long>(now));
@@ -207,8 +232,11 @@ RunResult run_one(const RunSpec& spec, std::FILE* csv) {
       for (double v : robot.q()) std::fprintf(csv, ",%.6f", v / kDegRad);
       std::fprintf(csv, ",%zu\n", robot.queued_targets());
     }
-    if (next_real == 6 && t > r.real_reach_s[5] + 0.3) break;
+    if (real_pass.next == 6 && t > real_pass.reach_s[5] + 0.3) break;
   }
+  r.virt_reach_s = virt_pass.reach_s;
+  r.real_reach_s = real_pass.reach_s;
+  r.queued_at_point = virt_pass.queued;
   r.simulated_s = static_cast<double>(now) * 1e-9;
   r.steps = static_cast<std::uint64_t>(now / kStep);
   r.mean_ms = r.cycles ? sum_ms / static_cast<double>(r.cycles) : 0.0;
