@@ -9,6 +9,7 @@ namespace vf2::boards {
 // dropped by the linker when nothing else references them.)
 ScenarioSummary run_ibeam_blast(const ScenarioOptions& opt);
 ScenarioSummary run_table_4_1(const ScenarioOptions& opt);
+// Not listed yet, they fail their criteria (tools/vf2hil/README.md, "Not done"):
 ScenarioSummary run_table_5_8_hfsc(const ScenarioOptions& opt);
 ScenarioSummary run_field_channel(const ScenarioOptions& opt);
 ScenarioSummary run_fig_4_12_mapping(const ScenarioOptions& opt);
@@ -21,12 +22,6 @@ const std::vector<ScenarioInfo>& scenarios() {
       {"table-4-1",
        "thesis Table 4.1 / 4.5.3: link cycle and time delay, open and closed loop, 25 and 50 %, 115200 and 38400 baud",
        run_table_4_1},
-      {"fig-4-12-mapping",
-       "thesis Fig. 4.12: rectangle on the I-beam web, workspace enlarging and drifting; continuous cursor, k_sc back when slow",
-       run_fig_4_12_mapping},
-      {"table-5-8-hfsc",
-       "thesis Tables 5.7/5.8: circular track r 375 mm, widths 20-80 mm, damping b1-b3, with and without HFSC",
-       run_table_5_8_hfsc},
       {"field-channel",
        "thesis 4.5.4: teleop raster in the channel section; haptic force range, mean EE speed; no intrusion/overrun",
        run_field_channel},

@@ -41,7 +41,8 @@ constexpr double kVirtualSpeedFraction = 0.35;     // the operator's pace, of th
 // the re-seated virtual robot cut the corners slightly, so "exactly at the point" is not a usable test.
 constexpr double kPassNearDeg = 2.0;
 constexpr double kPassAwayDeg = 0.5;
-constexpr double kFinalTolDeg = 0.05;              // the last point: where both come to rest
+constexpr double kFinalTolDeg = 0.05;
+constexpr double kOperatorLeadDeg = 1.0;              // the last point: where both come to rest
 
 // Fig. 4.21's points 1–6 (the thesis gives them as marks on the mock-up, not as numbers): a path
 // around the lower flange and web of the I-beam, in joint space (deg), J1 sweeping ±30°.
@@ -154,7 +155,9 @@ RunResult run_one(const RunSpec& spec, std::FILE* csv) {
   r.real_reach_s.fill(-1);
   mocks::MockDensoConfig mc;
   mc.baud = spec.baud;
-  mc.buffer_depth = 8192;  // "large enough to store the joint angle commands for a 1 minute period"
+  // Open loop: "large enough to store the joint angle commands for a 1 minute period" (§4.5.3.1);
+  // closed loop: each $J replaces the one being executed (the robot program moves to the newest target).
+  mc.buffer_depth = spec.mode == config::RobotLinkMode::OpenLoop ? 8192 : 1;
   mc.initial_q = plan_point(0);
   config::RobotLinkConfig lc;
   lc.port = "memory";
@@ -184,10 +187,14 @@ RunResult run_one(const RunSpec& spec, std::FILE* csv) {
   bool first_cmd = true;
   double sum_ms = 0;
   PassageTracker virt_pass, real_pass;
+  double tau = 0;  // the operator's progress along the plan, s
   while (now < limit) {
     now += kStep;
     const double t = static_cast<double>(now) * 1e-9;
-    const ArmJoints cursor = plan.at(t);
+    // The operator watches the robot: the cursor runs ahead along the plan only while the virtual
+    // robot is within kOperatorLeadDeg of it (in open loop the virtual robot IS the cursor).
+    if (distance_deg(virt, plan.at(tau)) < kOperatorLeadDeg) tau += static_cast<double>(kStep) * 1e-9;
+    const ArmJoints cursor = plan.at(tau);
     if (spec.mode == config::RobotLinkMode::OpenLoop) {
       virt = cursor;
       (void)link.set_target(virt);
@@ -297,7 +304,9 @@ ScenarioSummary run_table_4_1(const ScenarioOptions& opt) {
                              std::to_string(r.expected_ms) + " ms");
     for (std::size_t k = 1; k < 6; ++k)
       if (r.delay_s[k] < 0) sum.failures.push_back(label + ": point " + std::to_string(k + 1) + " not reached");
-    if (r.parse_errors || r.reply_timeouts || r.send_overruns || r.overwrites)
+    // (closed loop: a $J replacing the one in progress is how the depth-1 buffer works, not an error)
+    const bool lost_commands = r.spec.mode == config::RobotLinkMode::OpenLoop && r.overwrites > 0;
+    if (r.parse_errors || r.reply_timeouts || r.send_overruns || lost_commands)
       sum.failures.push_back(label + ": link errors (parse/timeouts/overruns/overwrites)");
     // The thesis's open-loop observation at 25 %: the delay grows as the buffer fills.
     if (r.spec.mode == config::RobotLinkMode::OpenLoop && r.spec.override_fraction < 0.3) {
