@@ -84,6 +84,9 @@ CaseResult run_case(const std::array<double, 3>& beta, bool hfsc, double width, 
   Nanoseconds active_since = -1;
   while (now < bringup_limit) {
     now += kTick;
+    // Homing as in ibeam-blast: the grip out past the index marks and back over the first 600 ms.
+    const double f = static_cast<double>(now) / 6e8;
+    (void)falcon.set_grip_position(Vec3(0.0, 0.0, f < 1.0 ? 0.04 * std::sin(kPi * f) : 0.0));
     board.step_devices(now);
     switch (dev.state()) {
       case hal::HapticState::Unconfigured:
@@ -92,8 +95,6 @@ CaseResult run_case(const std::array<double, 3>& beta, bool hfsc, double width, 
       case hal::HapticState::Fault: (void)dev.deactivate(now); break;
       case hal::HapticState::Active: {
         if (active_since < 0) active_since = now;
-        const double f = static_cast<double>(now - active_since) / 6e8;
-        (void)falcon.set_grip_position(Vec3(0.0, 0.0, f < 1.0 ? 0.04 * std::sin(kPi * f) : 0.0));
         (void)dev.read(now, sample);
         (void)dev.write(now, hal::HapticCommand{});
         break;
@@ -101,7 +102,11 @@ CaseResult run_case(const std::array<double, 3>& beta, bool hfsc, double width, 
     }
     if (active_since >= 0 && now - active_since > 700 * hal::kNsPerMs && sample.homed) break;
   }
-  if (!sample.homed) return r;
+  if (!sample.homed) {
+    std::fprintf(stderr, "hfsc bring-up: state %s, homed mask %u, active_since %lld, now %lld\n", hal::to_string(dev.state()),
+                 static_cast<unsigned>(falcon.homed_mask()), static_cast<long long>(active_since), static_cast<long long>(now));
+    return r;
+  }
   r.device_ok = true;
 
   haptic::HapticLoop loop(loop_params(hfsc, width));
