@@ -14,7 +14,7 @@ std::string format(const Diagnostic& d) {
   if (d.line > 0) out += ":" + std::to_string(d.line);
   out += ": ";
   if (!d.key.empty()) out += "key '" + d.key + "'";
-  if (!d.value.empty()) out += " = " + d.value;
+  if (!d.value.empty()) out += d.key.empty() ? "'" + d.value + "'" : " = " + d.value;  // a line, for line formats
   if (!d.key.empty() || !d.value.empty()) out += ": ";
   out += d.message;
   return out;
