@@ -79,6 +79,8 @@ int main(int argc, char** argv) {
   app.add_option("--config", config, "bridge_pc: configuration file");
   app.add_option("--store", store, "bridge_pc: flash store directory (takes its active slot)");
   app.add_option("--map", map, "bridge_pc: vf2 map file of the structure");
+  std::string path;
+  app.add_option("--path", path, "bridge_pc: PathFollow path file (vf2-path 1, see config/paths/)");
   app.add_option("--pubkey", pubkey, "bridge_pc: the trusted Ed25519 public key (PREFIX.pub) for --store bundles");
   app.add_flag("--no-status", no_status, "no live status line");
   try {
@@ -97,6 +99,7 @@ int main(int argc, char** argv) {
 
   vf2::boards::BridgePcOptions opt;
   opt.map_path = map;
+  opt.path_file = path;
   opt.stop_requested = &g_stop;
   opt.status_line = !no_status;
   if (!config.empty()) {

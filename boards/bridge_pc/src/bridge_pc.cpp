@@ -2,11 +2,14 @@
 
 #include <chrono>
 #include <cstdio>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <thread>
 #include <unistd.h>
 
 #include "vf2/board/map_file.hpp"
+#include "vf2/config/path_file.hpp"
 #include "vf2/drivers/denso/denso_link.hpp"
 #include "vf2/drivers/estop_can/safety_io_node.hpp"
 #include "vf2/drivers/estop_can/socketcan_channel.hpp"
@@ -68,6 +71,19 @@ int run_bridge_pc(const BridgePcOptions& opt) {
   runtime::AppParams params;
   params.controller.model = loaded.config.robot;
   runtime::ControlApp app(params, board->haptic(), board->robot(), board->safety(), maps, nullptr);
+  if (!opt.path_file.empty()) {
+    std::ifstream in(opt.path_file, std::ios::binary);
+    std::stringstream text;
+    text << in.rdbuf();
+    config::Diagnostics diag;
+    const auto path = in ? config::parse_path_file(text.str(), opt.path_file, diag) : std::nullopt;
+    if (!in) std::fprintf(stderr, "vf2d: cannot read the path file %s\n", opt.path_file.c_str());
+    std::fputs(diag.to_string().c_str(), stderr);
+    if (!path || app.load_path(path->waypoints.data(), path->waypoints.size()) != Status::Ok) {
+      std::fprintf(stderr, "vf2d: path %s refused: PathFollow is not available\n", opt.path_file.c_str());
+      return 1;
+    }
+  }
   rtos::RealtimeRunnerConfig rc;
   rc.schedule.period = static_cast<hal::Nanoseconds>(params.dt * 1e9);
   rtos::RealtimeRunner runner(app, rc);

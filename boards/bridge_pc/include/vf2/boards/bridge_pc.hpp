@@ -36,6 +36,7 @@ struct BridgePcOptions {
   std::string config_text;   // the configuration to run (from --config or the flash store)
   std::string config_name;   // for messages
   std::string map_path;      // vf2 map file ("" = no map: the controller refuses to arm)
+  std::string path_file;     // PathFollow path (vf2-path 1, config/paths/); "" = Teleop only
   const std::atomic<bool>* stop_requested = nullptr;
   bool status_line = true;
 };
