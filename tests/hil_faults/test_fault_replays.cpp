@@ -1,0 +1,71 @@
+// The fault-injection campaign as a specification: a run is a pure function of its seed; each kind of
+// fault that must stop the outputs does so within its bound (RELIABILITY.md, "bounds"); and the seeds
+// that found violations replay clean after their fixes.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+
+#include "faults_campaign.hpp"
+
+using namespace vf2hil::faults;
+
+namespace {
+CampaignOptions options(const std::string& name, std::uint64_t ticks = 1500) {
+  CampaignOptions o;
+  o.ticks = ticks;
+  o.out_dir = (std::filesystem::temp_directory_path() / ("vf2_hil_faults_" + name)).string();
+  return o;
+}
+void require_clean(const RunResult& r) {
+  for (const auto& v : r.violations) UNSCOPED_INFO(v);
+  REQUIRE(r.reached_teleop);
+  REQUIRE(r.violations.empty());
+  REQUIRE(r.telemetry_dropped == 0);
+  REQUIRE(r.telemetry_records == r.ticks);
+}
+}  // namespace
+
+TEST_CASE("Campaign: a run is a pure function of its seed", "[hil][faults]") {
+  const CampaignOptions o = options("replay");
+  const RunResult a = run_campaign(7, o);
+  const RunResult b = run_campaign(7, o);
+  REQUIRE(a.ticks == b.ticks);
+  REQUIRE(a.violations == b.violations);
+  REQUIRE(a.final_state == b.final_state);
+  REQUIRE(a.min_clearance == b.min_clearance);
+  for (std::size_t k = 0; k < kFaultKinds; ++k) {
+    REQUIRE(a.kinds[k].injected == b.kinds[k].injected);
+    REQUIRE(a.kinds[k].reaction == b.kinds[k].reaction);
+  }
+}
+
+TEST_CASE("Campaign: safety-node faults stop the outputs within their bounds", "[hil][faults]") {
+  CampaignOptions o = options("safety");
+  o.kinds = {FaultKind::EStopPress, FaultKind::CanBusOff, FaultKind::HeartbeatLoss, FaultKind::StalePdo,
+             FaultKind::NodeDisconnect, FaultKind::CanErrorFrame, FaultKind::OverrunBurst};
+  std::uint64_t gated = 0;
+  for (std::uint64_t seed = 100; seed < 104; ++seed) {
+    const RunResult r = run_campaign(seed, o);
+    require_clean(r);
+    for (const auto& k : r.kinds) gated += k.gated;
+  }
+  REQUIRE(gated > 0);
+}
+
+TEST_CASE("Campaign: robot-link and Falcon faults gate or stay harmless", "[hil][faults]") {
+  CampaignOptions o = options("devices");
+  o.kinds = {FaultKind::DensoSilence, FaultKind::DensoDisconnect, FaultKind::DensoRobotError, FaultKind::DensoGarbage,
+             FaultKind::DensoCorruptReplies, FaultKind::FalconUnplug, FaultKind::FalconGarbage,
+             FaultKind::FalconNonFinite, FaultKind::FalconJump, FaultKind::FalconShortPackets};
+  for (std::uint64_t seed = 200; seed < 204; ++seed) require_clean(run_campaign(seed, o));
+}
+
+TEST_CASE("Campaign: clock stalls, map swap and a configuration flash + rollback", "[hil][faults]") {
+  CampaignOptions o = options("misc");
+  o.kinds = {FaultKind::ClockStall, FaultKind::MapSwap, FaultKind::DeadmanRelease};
+  o.config_flash = true;
+  const RunResult r = run_campaign(300, o);
+  require_clean(r);
+  REQUIRE(r.config_flash_done);
+  REQUIRE(r.config_flash_ok);
+}

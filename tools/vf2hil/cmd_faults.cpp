@@ -1,0 +1,131 @@
+// vf2hil faults: the fault-injection campaign (seeded lockstep runs, every invariant checked every tick).
+// The report: faults injected by kind, detections, reaction times (max and distribution), the violations
+// with the seed that replays each, and the last line `violations: N`. Exit 1 when N > 0.
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+
+#include "faults_campaign.hpp"
+#include "hil_commands.hpp"
+
+namespace vf2hil {
+namespace {
+
+using namespace faults;
+
+int run_faults(std::uint64_t runs, std::uint64_t seed, const std::string& out, std::uint64_t ticks) {
+  CampaignOptions opt;
+  opt.ticks = ticks;
+  opt.out_dir = out;
+  std::filesystem::create_directories(out);
+  std::array<KindFigures, kFaultKinds> total{};
+  std::vector<std::string> violations;
+  Distribution clearance;
+  std::uint64_t sim_ticks = 0, overruns = 0, records = 0, dropped = 0, flashes = 0;
+  std::map<std::string, std::uint64_t> final_states;
+  const auto wall0 = std::chrono::steady_clock::now();
+  for (std::uint64_t i = 0; i < runs; ++i) {
+    const std::uint64_t s = seed + i;
+    opt.config_flash = s % 10 == 0;  // one run in ten flashes and rolls back a configuration while idle
+    RunResult r;
+    try {
+      r = run_campaign(s, opt);
+    } catch (const std::exception& e) {
+      r.violations.push_back(std::string("the run threw: ") + e.what());
+    }
+    for (std::size_t k = 0; k < kFaultKinds; ++k) {
+      KindFigures& t = total[k];
+      const KindFigures& f = r.kinds[k];
+      t.injected += f.injected;
+      t.must_gate += f.must_gate;
+      t.detected += f.detected;
+      t.gated += f.gated;
+      t.bound_ticks = std::max(t.bound_ticks, f.bound_ticks);
+      t.reaction.insert(t.reaction.end(), f.reaction.begin(), f.reaction.end());
+    }
+    for (const auto& v : r.violations) violations.push_back("seed " + std::to_string(s) + ": " + v);
+    if (r.min_clearance < 1e8) clearance.add(r.min_clearance);
+    sim_ticks += r.ticks;
+    overruns += r.overruns;
+    records += r.telemetry_records;
+    dropped += r.telemetry_dropped;
+    flashes += r.config_flash_done ? 1 : 0;
+    ++final_states[r.final_state];
+    if ((i + 1) % 50 == 0) std::fprintf(stderr, "vf2hil faults: %llu/%llu runs, %zu violation(s)\n",
+                                        static_cast<unsigned long long>(i + 1), static_cast<unsigned long long>(runs), violations.size());
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+
+  std::ostringstream rep;
+  rep << "vf2hil faults: " << runs << " runs, seeds " << seed << "…" << seed + runs - 1 << ", " << ticks
+      << " fault-phase ticks each (after reaching Teleop), " << sim_ticks << " ticks simulated in " << wall << " s\n\n";
+  rep << "kind                   injected  must-gate  gated  detected  bound  reaction ticks: p50   p99   max\n";
+  std::uint64_t all = 0;
+  for (std::size_t k = 0; k < kFaultKinds; ++k) {
+    KindFigures& t = total[k];
+    all += t.injected;
+    Distribution d;
+    d.v = t.reaction;
+    char line[256];
+    std::snprintf(line, sizeof line, "%-22s %8llu  %9llu  %5llu  %8llu  %5llu  %19.0f %5.0f %5.0f\n",
+                  to_string(static_cast<FaultKind>(k)), static_cast<unsigned long long>(t.injected),
+                  static_cast<unsigned long long>(t.must_gate), static_cast<unsigned long long>(t.gated),
+                  static_cast<unsigned long long>(t.detected), static_cast<unsigned long long>(t.bound_ticks),
+                  d.pct(50), d.pct(99), d.pct(100));
+    rep << line;
+  }
+  rep << "total injected: " << all << "\n\nreaction-time distribution (ticks, all must-gate faults):\n";
+  Distribution all_r;
+  for (const auto& t : total) all_r.v.insert(all_r.v.end(), t.reaction.begin(), t.reaction.end());
+  std::map<std::string, std::uint64_t> buckets;
+  const std::array<std::pair<double, const char*>, 7> edges{{{0, "0"}, {1, "1"}, {2, "2"}, {5, "3-5"}, {20, "6-20"}, {50, "21-50"}, {1e18, ">50"}}};
+  std::array<std::uint64_t, 7> counts{};
+  for (double r : all_r.v)
+    for (std::size_t e = 0; e < edges.size(); ++e)
+      if (r <= edges[e].first) { ++counts[e]; break; }
+  for (std::size_t e = 0; e < edges.size(); ++e) rep << "  " << edges[e].second << ": " << counts[e] << "\n";
+  rep << "  max: " << all_r.pct(100) << "\n\n";
+  rep << "minimum clearance per run (m): min " << clearance.pct(0) << ", p1 " << clearance.pct(1) << ", p50 "
+      << clearance.pct(50) << "\n";
+  rep << "overruns (clock stalls, counted by the runner): " << overruns << "\n";
+  rep << "telemetry: " << records << " records for " << sim_ticks << " ticks, dropped " << dropped << "\n";
+  rep << "configuration flash + rollback while idle: " << flashes << " runs\n";
+  rep << "final states:";
+  for (const auto& [st, c] : final_states) rep << " " << st << "=" << c;
+  rep << "\n\n";
+  for (std::size_t i = 0; i < violations.size() && i < 50; ++i) rep << "VIOLATION " << violations[i] << "\n";
+  if (violations.size() > 50) rep << "… " << violations.size() - 50 << " more\n";
+  rep << "violations: " << violations.size() << "\n";
+  std::printf("%s", rep.str().c_str());
+  std::ofstream(std::filesystem::path(out) / "faults-report.txt") << rep.str();
+  return violations.empty() ? 0 : 1;
+}
+
+const Registrar faults_registrar([](CLI::App& app, int& exit_code) {
+  CLI::App* cmd = app.add_subcommand("faults", "fault-injection campaign: randomised seeded lockstep runs, invariants every tick");
+  auto runs = std::make_shared<std::uint64_t>(1000);
+  auto seed = std::make_shared<std::uint64_t>(1);
+  auto out = std::make_shared<std::string>("hil-out/faults");
+  auto ticks = std::make_shared<std::uint64_t>(3000);
+  auto quick = std::make_shared<bool>(false);
+  cmd->add_option("--runs", *runs, "number of runs (seeds S, S+1, …)");
+  cmd->add_option("--seed", *seed, "first seed");
+  cmd->add_option("--out", *out, "output directory (faults-report.txt, scratch run folder)");
+  cmd->add_option("--ticks", *ticks, "fault-phase ticks per run (1 ms each), ≥ 600");
+  cmd->add_flag("--quick", *quick, "the CI-sized campaign: 50 runs");
+  cmd->callback([=, &exit_code] {
+    if (*runs == 0 || *ticks < 600) {
+      std::fprintf(stderr, "vf2hil faults: --runs must be ≥ 1 and --ticks ≥ 600\n");
+      exit_code = 2;
+      return;
+    }
+    exit_code = run_faults(*quick ? 50 : *runs, *seed, *out, *ticks);
+  });
+});
+
+}  // namespace
+}  // namespace vf2hil
