@@ -120,7 +120,7 @@ RunResult run_campaign(std::uint64_t seed, const CampaignOptions& opt) {
   }
   std::sort(plan.begin(), plan.end(), [](const Planned& a, const Planned& b) { return a.tick < b.tick; });
 
-  const SimBoardParams& bp = sim.w->board->params();
+  const boards::SimBoardParams& bp = sim.w->board->params();
   const auto ms_ticks = [](double s) { return static_cast<std::uint64_t>(std::ceil(s * 1e3)); };
   const std::uint64_t hb_bound = static_cast<std::uint64_t>(bp.safety.node_heartbeat_timeout_ms + bp.safety.node_heartbeat_period_ms) + 2;
   const std::uint64_t pdo_bound = static_cast<std::uint64_t>(bp.safety.tpdo_stale_timeout_ms + bp.safety.tpdo_event_timer_ms) + 2;
@@ -128,7 +128,7 @@ RunResult run_campaign(std::uint64_t seed, const CampaignOptions& opt) {
                                                bp.robot_link.period_s) + 2;
   // A $E waits at most for one $S in flight, then crosses the wire itself (≤ 71 bytes each way).
   const std::uint64_t robot_error_bound = ms_ticks(2 * config::wire_time_s(71, bp.robot_link.baud)) + 2;
-  const std::uint64_t falcon_bound = ms_ticks(bp.falcon.lost_timeout_s) + 2;
+  const std::uint64_t falcon_bound = ms_ticks(bp.falcon.io.lost_timeout_s) + 2;
 
   std::vector<Active> active;
   std::size_t next = 0;

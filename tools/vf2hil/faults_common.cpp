@@ -127,7 +127,7 @@ void InvariantChecker::check(bool reset_requested, bool resume_requested) {
   prev_sent_ = g.send_robot_command;
 
   // 3. No obstacle point inside any D_min (the controller's capsule clearances; negative = intrusion).
-  const RunStats& st = app.stats();
+  const runtime::RunStats& st = app.stats();
   if (st.intrusion_ticks != prev_intrusions_) fail("an obstacle point inside D_min");
   prev_intrusions_ = st.intrusion_ticks;
   const StepOutput& o = app.step_output();
