@@ -33,8 +33,10 @@ struct Active {
   std::uint64_t at = 0;          // tick of the injection
   Gate gate = Gate::None;        // required gating (None: allowed to pass unnoticed, must stay safe)
   std::uint64_t bound = 0;       // ticks
+  std::uint64_t deadline = 0;    // the last tick by which the gate must hold (at + bound, pushed by lost replies)
   std::uint64_t end_at = 0;      // tick of the end action (0 = none)
   bool gated = false, detected = false, ended = false, late = false;
+  std::uint64_t disturbed = 0;   // disturbed_replies() when last looked at
   std::uint64_t anomalies_at_start = 0;
 };
 
@@ -47,6 +49,13 @@ std::uint64_t anomaly_count(Sim& s) {
          r.unexpected_frames + r.robot_errors + r.disconnects + h.bad_packets + h.discarded_bytes +
          h.kinematics_failures + d.error_frames + d.malformed_frames + d.stops_latched +
          s.w->app->stats().haptic_faults + s.w->runner().stats().counters.overruns;
+}
+
+// Replies of the robot link that were lost, corrupted, late or answered a stale request: each one hides
+// whatever it carried (e.g. the error flag of a $S) for one more exchange.
+std::uint64_t disturbed_replies(Sim& s) {
+  const hal::RobotLinkCounters& r = s.w->board->robot().counters();
+  return r.checksum_errors + r.malformed_frames + r.reply_timeouts + r.stale_replies;
 }
 
 // The operator's grip: a smooth Lissajous over the Falcon's workspace that passes the homing index
@@ -128,6 +137,10 @@ RunResult run_campaign(std::uint64_t seed, const CampaignOptions& opt) {
                                                bp.robot_link.period_s) + 2;
   // A $E waits at most for one $S in flight, then crosses the wire itself (≤ 71 bytes each way).
   const std::uint64_t robot_error_bound = ms_ticks(2 * config::wire_time_s(71, bp.robot_link.baud)) + 2;
+  // After a disturbed reply the error flag comes with the next intact exchange: at most one minimum cycle
+  // later the next $J + $Q go out, and the $S comes back after the wire time of the exchange + response time.
+  const std::uint64_t resync_bound = ms_ticks(bp.robot_link.period_s + config::wire_time_s(config::kClosedLoopExchangeBytes, bp.robot_link.baud) +
+                                              bp.robot_link.response_time_s) + 2;
   const std::uint64_t falcon_bound = ms_ticks(bp.falcon.io.lost_timeout_s) + 2;
 
   std::vector<Active> active;
@@ -305,6 +318,8 @@ RunResult run_campaign(std::uint64_t seed, const CampaignOptions& opt) {
         }
         case FaultKind::kCount: break;
       }
+      a.deadline = a.at + a.bound;
+      a.disturbed = disturbed_replies(sim);
       active.push_back(a);
     }
 
@@ -332,7 +347,14 @@ RunResult run_campaign(std::uint64_t seed, const CampaignOptions& opt) {
           default: break;
         }
       }
-      if (a.gate != Gate::None && !a.gated && !a.late && after - a.at - 1 >= a.bound) {
+      // A robot error is only observable in an intact frame: every reply disturbed meanwhile (by a fault
+      // injected alongside) restarts its bound (seed 35: five corrupted $S after the $E took 124 ticks).
+      if (a.kind == FaultKind::DensoRobotError && !a.gated) {
+        const std::uint64_t dr = disturbed_replies(sim);
+        if (dr != a.disturbed) a.deadline = std::max(a.deadline, after - 1 + resync_bound);
+        a.disturbed = dr;
+      }
+      if (a.gate != Gate::None && !a.gated && !a.late && after - 1 >= a.deadline) {
         std::ostringstream m;
         m << "tick " << after << ": " << to_string(a.kind) << " injected at tick " << a.at << " not gated (" << to_string(a.gate)
           << ") within " << a.bound << " ticks (state " << vf2::to_string(sim.state()) << ")";
