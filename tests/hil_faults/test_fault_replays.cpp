@@ -69,3 +69,19 @@ TEST_CASE("Campaign: clock stalls, map swap and a configuration flash + rollback
   REQUIRE(r.config_flash_done);
   REQUIRE(r.config_flash_ok);
 }
+
+// Regression replay. Seed 35 of the quick campaign: a node disconnect, then five corrupted DENSO replies
+// around a robot error — the error flag rides on the corrupted $S frames, so it cannot be seen until the
+// first intact exchange (124 ticks after the injection). The campaign's fixed 15-tick bound reported a
+// violation; the bound now restarts with every disturbed reply (one minimum cycle + one exchange). The
+// replay must be clean and the robot error must still end in Fault (gated) — not pass unnoticed.
+TEST_CASE("Regression seed 35: robot error hidden by corrupted replies is gated on the first intact $S", "[hil][faults][regression]") {
+  const RunResult r = run_campaign(35, options("seed35", 3000));
+  require_clean(r);
+  const KindFigures& e = r.kinds[static_cast<std::size_t>(FaultKind::DensoRobotError)];
+  REQUIRE(e.injected == 1);
+  REQUIRE(e.gated == 1);
+  REQUIRE(e.reaction.size() == 1);
+  REQUIRE(e.reaction[0] > 15.0);  // longer than the undisturbed bound: the corrupted replies delayed it
+  REQUIRE(r.kinds[static_cast<std::size_t>(FaultKind::DensoCorruptReplies)].injected == 1);
+}
