@@ -85,3 +85,19 @@ TEST_CASE("Regression seed 35: robot error hidden by corrupted replies is gated 
   REQUIRE(e.reaction[0] > 15.0);  // longer than the undisturbed bound: the corrupted replies delayed it
   REQUIRE(r.kinds[static_cast<std::size_t>(FaultKind::DensoCorruptReplies)].injected == 1);
 }
+
+// Regression replays. Seeds 265 and 560 of the 1,000-run campaign: a robot error raised while the line
+// held the $E back — replies delayed by the robot controller (265), the controller silent (560). Like
+// seed 35 these were the campaign's bound, not the controller: the error cannot be seen before it crosses
+// the wire. The bound now starts when the line is free again; both must replay clean, the error gated.
+TEST_CASE("Regression seeds 265, 560: robot error behind delayed replies / silence is gated once the line is free",
+          "[hil][faults][regression]") {
+  for (std::uint64_t seed : {265u, 560u}) {
+    INFO("seed " << seed);
+    const RunResult r = run_campaign(seed, options("seed" + std::to_string(seed), 3000));
+    require_clean(r);
+    const KindFigures& e = r.kinds[static_cast<std::size_t>(FaultKind::DensoRobotError)];
+    REQUIRE(e.injected >= 1);
+    REQUIRE(e.gated == e.must_gate);
+  }
+}

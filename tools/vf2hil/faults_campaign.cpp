@@ -144,6 +144,9 @@ RunResult run_campaign(std::uint64_t seed, const CampaignOptions& opt) {
   const std::uint64_t falcon_bound = ms_ticks(bp.falcon.io.lost_timeout_s) + 2;
 
   std::vector<Active> active;
+  // The last tick until which the robot link cannot carry a new frame from the robot in time (silence,
+  // unplug, delayed replies): a robot error raised meanwhile becomes observable only after it.
+  std::uint64_t link_obstructed_until = 0;
   std::size_t next = 0;
   const double phase = std::uniform_real_distribution<double>(0, 2 * kPi)(rng);
   std::uint64_t jump_back_at = 0;
@@ -243,9 +246,12 @@ RunResult run_campaign(std::uint64_t seed, const CampaignOptions& opt) {
           break;
         }
         case FaultKind::DensoDropReplies: denso.drop_next_replies(static_cast<int>(1 + d % 5)); break;
-        case FaultKind::DensoDelayReplies:
-          denso.delay_next_replies(static_cast<int>(1 + d % 5), static_cast<Nanoseconds>(1 + d % 40) * kMs);
+        case FaultKind::DensoDelayReplies: {
+          const std::uint64_t replies = 1 + d % 5, delay_ms = 1 + d % 40;
+          denso.delay_next_replies(static_cast<int>(replies), static_cast<Nanoseconds>(delay_ms) * kMs);
+          link_obstructed_until = std::max(link_obstructed_until, now_tick + replies * (delay_ms + resync_bound));
           break;
+        }
         case FaultKind::DensoCorruptReplies: denso.corrupt_next_replies(static_cast<int>(1 + d % 5)); break;
         case FaultKind::DensoTruncateReplies: denso.truncate_next_replies(static_cast<int>(1 + d % 5), 1 + d % 40); break;
         case FaultKind::DensoSilence:
@@ -254,6 +260,7 @@ RunResult run_campaign(std::uint64_t seed, const CampaignOptions& opt) {
           const Nanoseconds until = now + static_cast<Nanoseconds>(dur) * kMs;
           if (a.kind == FaultKind::DensoSilence) denso.silence_until(until);
           else denso.unplug_until(until);
+          link_obstructed_until = std::max(link_obstructed_until, now_tick + dur);
           if (dur >= silence_bound) { a.gate = Gate::Fault; a.bound = silence_bound; }
           break;
         }
@@ -352,6 +359,8 @@ RunResult run_campaign(std::uint64_t seed, const CampaignOptions& opt) {
       if (a.kind == FaultKind::DensoRobotError && !a.gated) {
         const std::uint64_t dr = disturbed_replies(sim);
         if (dr != a.disturbed) a.deadline = std::max(a.deadline, after - 1 + resync_bound);
+        // Seeds 265 (delayed replies) and 560 (silence): the $E itself was held back by the line.
+        if (link_obstructed_until + 1 >= after) a.deadline = std::max(a.deadline, link_obstructed_until + resync_bound);
         a.disturbed = dr;
       }
       if (a.gate != Gate::None && !a.gated && !a.late && after - 1 >= a.deadline) {
