@@ -12,4 +12,4 @@ set_tests_properties(vf2hil_faults_quick PROPERTIES TIMEOUT 900)
 add_test(NAME vf2hil_adversarial_20 COMMAND vf2hil adversarial --runs 20 --out ${CMAKE_CURRENT_BINARY_DIR}/adversarial-20)
 set_tests_properties(vf2hil_adversarial_20 PROPERTIES TIMEOUT 900)
 add_test(NAME vf2hil_soak_60s COMMAND vf2hil soak --seconds 60 --out ${CMAKE_CURRENT_BINARY_DIR}/soak-60)
-set_tests_properties(vf2hil_soak_60s PROPERTIES TIMEOUT 300)
+set_tests_properties(vf2hil_soak_60s PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)  # real time: alone on the machine
