@@ -13,8 +13,8 @@ namespace vf2::field {
 namespace {
 
 Vec3 to_vec(const MapPoint& p) { return p.cast<double>(); }
-Vec3 node_lo(const OccupancyMap::Node& n) { return Vec3(n.lo[0], n.lo[1], n.lo[2]); }
-Vec3 node_hi(const OccupancyMap::Node& n) { return Vec3(n.hi[0], n.hi[1], n.hi[2]); }
+Vec3 node_lo(const OccupancyMap::Node& n) { return Vec3(static_cast<double>(n.lo[0]), static_cast<double>(n.lo[1]), static_cast<double>(n.lo[2])); }
+Vec3 node_hi(const OccupancyMap::Node& n) { return Vec3(static_cast<double>(n.hi[0]), static_cast<double>(n.hi[1]), static_cast<double>(n.hi[2])); }
 
 // Rounding in the bound computations is far below this; subtracting it keeps every bound conservative.
 constexpr double kBoundMargin = 1e-9;
