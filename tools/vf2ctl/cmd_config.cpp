@@ -4,11 +4,32 @@
 #include <memory>
 #include <string>
 
+#include "cmd_common_map.hpp"
 #include "command_registry.hpp"
 #include "config_file.hpp"
+#include "vf2/board/flash_store.hpp"
 
 namespace vf2ctl {
+
+vf2::board::BundleValidator& bundle_validator();  // cmd_store.cpp
+
 namespace {
+
+// The full validation for the flash store (sign / verify / flash / status / rollback): every reader,
+// every cross-section rule, and the bundle's map hash against the configuration's map.hash. The map
+// file itself is checked against the bundle's hash by the store commands' --map.
+void validate_bundle(const toml::table& table, const vf2::board::Bundle& bundle, vf2::config::Diagnostics& diag) {
+  const std::string source = "bundle configuration";
+  vf2::config::LoadResult r;
+  vf2::config::load_config_table(table, source, r);
+  for (auto& e : r.diagnostics.errors) diag.errors.push_back(std::move(e));
+  for (auto& w : r.diagnostics.warnings) diag.warnings.push_back(std::move(w));
+  const std::string& named = r.config.map_file.hash;
+  if (!named.empty() && bundle.map_hash && named != "blake2b-256:" + vf2::board::to_hex(*bundle.map_hash))
+    diag.errors.push_back({source, vf2::config::line_of_key(&table, "map.hash"), "map.hash", "\"" + named + "\"",
+                           "differs from the bundle's map-hash blake2b-256:" + vf2::board::to_hex(*bundle.map_hash) +
+                               "; the configuration was validated against another map"});
+}
 
 std::string json_escape(const std::string& s) {
   std::string out;
@@ -45,33 +66,19 @@ void print_diagnostics_json(const vf2::config::Diagnostics& d) {
   std::printf("}\n");
 }
 
-struct Loaded {
-  vf2::config::LoadResult result;
-  vf2::config::ValueSink values;
-  bool readable = false;
-};
+using Loaded = Validated;
+// show / diff judge the configuration alone; validate also checks it against its map.
+Loaded load(const std::string& path) { return load_and_validate(path, "", false); }
 
-Loaded load(const std::string& path) {
-  Loaded l;
-  std::string error;
-  const auto text = read_text_file(path, error);
-  if (!text) {
-    l.result.diagnostics.errors.push_back({path, 0, "", "", error});
-    return l;
-  }
-  l.readable = true;
-  l.result = vf2::config::load_config(*text, path, &l.values);
-  return l;
-}
-
-int run_validate(const std::string& path, bool json) {
-  const Loaded l = load(path);
+int run_validate(const std::string& path, const std::string& map, bool json) {
+  const Loaded l = load_and_validate(path, map);
   if (json) {
     print_diagnostics_json(l.result.diagnostics);
   } else {
     std::fputs(l.result.diagnostics.to_string().c_str(), stdout);
-    std::printf("%s: %s (%zu error(s), %zu warning(s))\n", path.c_str(), l.result.ok() ? "valid" : "INVALID",
-                l.result.diagnostics.errors.size(), l.result.diagnostics.warnings.size());
+    std::printf("%s: %s (%zu error(s), %zu warning(s))%s\n", path.c_str(), l.result.ok() ? "valid" : "INVALID",
+                l.result.diagnostics.errors.size(), l.result.diagnostics.warnings.size(),
+                l.map ? (", checked against map " + l.map_path).c_str() : "");
   }
   return l.result.ok() ? kExitOk : kExitFailed;
 }
@@ -136,11 +143,14 @@ const Registrar config_registrar([](CLI::App& app, int& exit_code) {
   auto json = std::make_shared<bool>(false);
   auto file = std::make_shared<std::string>();
   auto other = std::make_shared<std::string>();
+  auto map = std::make_shared<std::string>();
+  bundle_validator() = validate_bundle;  // the store commands run the full validation
 
   CLI::App* validate = app.add_subcommand("validate", "check a configuration: types, ranges and the cross-section rules");
   validate->add_option("config", *file, "configuration file")->required();
+  validate->add_option("--map", *map, "check against this map file (default: the configuration's map.file, if any)");
   validate->add_flag("--json", *json, "machine-readable diagnostics");
-  validate->callback([=, &exit_code] { exit_code = run_validate(*file, *json); });
+  validate->callback([=, &exit_code] { exit_code = run_validate(*file, *map, *json); });
 
   CLI::App* show = app.add_subcommand("show", "the effective configuration, defaults included");
   show->add_option("config", *file, "configuration file")->required();

@@ -3,12 +3,14 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <sstream>
 
 #include "vf2/board/file_system.hpp"
 #include "vf2/board/map_file.hpp"
 #include "vf2/board/point_import.hpp"
+#include "vf2/core/scene/bridge_scene.hpp"
 
 namespace {
 
@@ -215,6 +217,48 @@ int main(int argc, char** argv) {
       exit_code = run_info(info_path, info_voxel, info_json);
     } catch (const std::exception& e) {
       std::cerr << "vf2map info: " << e.what() << "\n";
+      exit_code = kExitFailed;
+    }
+  });
+
+  // gen: the procedural bridge scene (core/include/vf2/core/scene/bridge_scene.hpp) as a map file, for
+  // the sim board, commissioning rehearsals and tests. Same (points, seed) -> the same bytes.
+  std::size_t gen_points = vf2::scene::kThesisCloudPoints;
+  std::uint64_t gen_seed = 1;
+  std::string gen_out;
+  float gen_index_voxel = vf2::board::kDefaultIndexVoxel_m;
+  bool gen_force = false;
+  bool gen_json = false;
+  auto* gen = app.add_subcommand("gen", "Write the procedural bridge scene (I-beam, deck, channel, pipe, wall, plate) as a vf2 map file");
+  gen->add_option("--points", gen_points, "Number of points (default 92841: the thesis's cloud, section 4.4.3)")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{50'000'000}));
+  gen->add_option("--seed", gen_seed, "Sampling seed (deterministic)");
+  gen->add_option("-o,--out", gen_out, "Map file to write")->required();
+  gen->add_option("--index-voxel", gen_index_voxel, "Voxel edge recorded for the runtime index [m]")->check(CLI::PositiveNumber);
+  gen->add_flag("--force", gen_force, "Replace the output file if it exists");
+  gen->add_flag("--json", gen_json, "Print the summary as JSON");
+  gen->callback([&] {
+    try {
+      if (!gen_force && std::ifstream(gen_out).good()) {
+        std::cerr << "vf2map gen: " << gen_out << " exists (use --force to replace it)\n";
+        exit_code = kExitFailed;
+        return;
+      }
+      const std::vector<vf2::MapPoint> pts = vf2::scene::default_bridge_cloud(gen_points, gen_seed);
+      vf2::board::MapParams params;
+      params.index_voxel_m = gen_index_voxel;
+      vf2::board::write_map_file(gen_out, pts, params);
+      const vf2::board::MapFile m = vf2::board::read_map_file(gen_out);  // read back: what was written loads
+      const std::string hash = "blake2b-256:" + vf2::board::to_hex(m.hash);
+      if (gen_json)
+        std::cout << "{\"out\": \"" << gen_out << "\", \"points\": " << m.points.size() << ", \"seed\": " << gen_seed
+                  << ", \"hash\": \"" << hash << "\"}\n";
+      else
+        std::cout << gen_out << ": " << m.points.size() << " points (bridge scene, seed " << gen_seed << "), hash " << hash
+                  << "\n";
+      exit_code = kExitOk;
+    } catch (const std::exception& e) {
+      std::cerr << "vf2map gen: " << e.what() << "\n";
       exit_code = kExitFailed;
     }
   });

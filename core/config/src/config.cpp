@@ -1,18 +1,53 @@
 #include "vf2/config/config.hpp"
 
 #include "vf2/config/robot_config.hpp"
+#include "vf2/config/validate.hpp"
 
 namespace vf2::config {
 
 namespace {
 
-// The known top-level sections; each reader consumes its own.
+// The known top-level sections; each reader consumes (and finishes) its own. Order matters only where
+// a reader needs another's result: [capsules] needs the robot model.
 void read_sections(const toml::table* root, const std::string& file, Diagnostics& diag, SchemaSink* schema,
                    ValueSink* values, Config& out) {
   Section top(root, "", file, &diag, schema);
   top.set_value_sink(values);
   Section robot = top.sub({"robot", "", "the extended manipulator model (Table 3.1, (3.1)-(3.10))"});
   out.robot = read_robot(robot);  // calls robot.finish()
+  {
+    Section s = top.sub({"capsules", "", "bounding volumes of the links, self-collision pairs (3.37)-(3.66)"});
+    out.capsules = read_capsules(s, out.robot);
+  }
+  {
+    Section s = top.sub({"platform", "", "the mobile platform's repulsive field (3.67)-(3.71)"});
+    out.platform = read_platform(s);
+  }
+  {
+    Section s = top.sub({"vf2", "", "VF² gains, field depth Er and nearest-point method (3.28)-(3.59)"});
+    out.vf2 = read_vf2(s);
+  }
+  {
+    Section s = top.sub({"map", "", "the obstacle map: its file and hash, the point/voxel capacities (§4.4.3)"});
+    out.map_file = read_map_file_keys(s);  // file, hash (does not finish)
+    out.map = read_map(s);                 // capacities; finishes the table
+  }
+  {
+    Section s = top.sub({"haptic", "", "haptic force generation and limits (chapter 4, (4.1)-(4.15))"});
+    out.haptic = read_haptic(s);
+  }
+  {
+    Section s = top.sub({"workspace", "", "haptic workspace scaling and drift (§4.3)"});
+    out.workspace = read_workspace(s);
+  }
+  {
+    Section s = top.sub({"hfsc", "", "haptic force speed control (§4.2)"});
+    out.hfsc = read_hfsc(s);
+  }
+  {
+    Section s = top.sub({"operator_model", "", "the simulated operator of the sim board and the HIL scenarios"});
+    out.operator_model = read_operator_model(s);
+  }
   {
     Section s = top.sub({"falcon", "", "the Novint Falcon haptic device (drivers/falcon)"});
     out.falcon = read_falcon(s);  // finishes its section
@@ -25,16 +60,35 @@ void read_sections(const toml::table* root, const std::string& file, Diagnostics
     Section s = top.sub({"safety_io", "", "the CANopen safety I/O node: e-stop chain, enable, relays (drivers/estop_can)"});
     out.safety_io = read_safety_io(s);  // finishes its section
   }
+  {
+    Section s = top.sub({"safety", "", "the safety supervisor: category-1 stop timeout, overrun budget"});
+    out.safety = read_safety(s);
+  }
+  {
+    Section s = top.sub({"board", "", "which board runs this configuration"});
+    out.board = read_board(s);
+  }
+  {
+    Section s = top.sub({"telemetry", "", "the runtime's telemetry ring and CSV log"});
+    out.telemetry = read_telemetry(s);
+  }
   top.finish();
 }
 
 }  // namespace
 
+void load_config_table(const toml::table& root, const std::string& file, LoadResult& r, ValueSink* values) {
+  read_sections(&root, file, r.diagnostics, nullptr, values, r.config);
+  // The cross-section rules judge values the readers accepted; on reader errors they would judge
+  // defaults that stand in for the bad values, so they run only on a clean read.
+  if (r.diagnostics.ok()) validate_config(r.config, &root, file, r.diagnostics);
+}
+
 LoadResult load_config(std::string_view text, const std::string& file, ValueSink* values) {
   LoadResult r;
   auto table = parse_toml(text, file, r.diagnostics);
   if (!table) return r;
-  read_sections(&*table, file, r.diagnostics, nullptr, values, r.config);
+  load_config_table(*table, file, r, values);
   return r;
 }
 

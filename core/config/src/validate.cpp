@@ -1,0 +1,258 @@
+#include "vf2/config/validate.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "vf2/config/config.hpp"
+
+namespace vf2::config {
+
+namespace {
+
+constexpr double kMm = kMmToM;
+constexpr double kDeg = kDegToRad;
+
+// The standard rates the reader accepts (robot_link_config.cpp).
+constexpr std::uint32_t kBauds[] = {9600, 19200, 38400, 57600, 115200};
+
+const toml::node* node_at(const toml::table* root, const std::string& dotted) {
+  const toml::node* n = root;
+  std::size_t i = 0;
+  while (n != nullptr && i < dotted.size()) {
+    if (dotted[i] == '.') {
+      ++i;
+      continue;
+    }
+    if (dotted[i] == '[') {
+      const std::size_t close = dotted.find(']', i);
+      if (close == std::string::npos) return nullptr;
+      const std::size_t index = std::stoul(dotted.substr(i + 1, close - i - 1));
+      const auto* arr = n->as_array();
+      n = arr != nullptr ? arr->get(index) : nullptr;
+      i = close + 1;
+      continue;
+    }
+    std::size_t end = dotted.find_first_of(".[", i);
+    if (end == std::string::npos) end = dotted.size();
+    const auto* t = n->as_table();
+    n = t != nullptr ? t->get(dotted.substr(i, end - i)) : nullptr;
+    i = end;
+  }
+  return n;
+}
+
+class Rules {
+ public:
+  Rules(const toml::table* root, std::string file, Diagnostics& d) : root_(root), file_(std::move(file)), d_(d) {}
+  void error(const std::string& key, std::string value, std::string message) {
+    d_.errors.push_back(make(key, std::move(value), std::move(message)));
+  }
+  // When `key` is absent (defaulted), the line of `other`, the key that made it wrong.
+  void error_at(const std::string& key, const std::string& other, std::string value, std::string message) {
+    Diagnostic d = make(key, std::move(value), std::move(message));
+    if (d.line == 0) d.line = line_of_key(root_, other);
+    d_.errors.push_back(std::move(d));
+  }
+  void warning(const std::string& key, std::string value, std::string message) {
+    d_.warnings.push_back(make(key, std::move(value), std::move(message)));
+  }
+  // The value as written when the key is present, else the effective (default) value.
+  std::string value_of(const std::string& key, const std::string& effective) const {
+    const toml::node* n = root_ != nullptr ? node_at(root_, key) : nullptr;
+    return n != nullptr ? render(*n) : effective + " (default)";
+  }
+  bool given(const std::string& key) const { return root_ != nullptr && node_at(root_, key) != nullptr; }
+
+ private:
+  Diagnostic make(const std::string& key, std::string value, std::string message) const {
+    return Diagnostic{file_, line_of_key(root_, key), key, std::move(value), std::move(message)};
+  }
+  const toml::table* root_;
+  std::string file_;
+  Diagnostics& d_;
+};
+
+std::string ms(double s) { return format_number(std::round(s * 1e4) / 10.0); }     // 0.1 ms resolution
+std::string ms_up(double s) { return format_number(std::ceil(s * 1e4 - 1e-9) / 10.0); }  // a bound: never below
+
+// (4.36), evaluated where it is tightest: the smallest field depth Er_min and the largest distance over
+// which the attractive force still grows (beyond 13.8/K_s the sigmoid (3.28) is saturated at K_att).
+void no_penetration(const Config& c, Rules& r) {
+  const auto& p = c.vf2.params;
+  const double need = no_penetration_min_k_f(p.attractive.k_att1, p.attractive.k_s, p.er.er_min);
+  if (p.k_f >= need) return;
+  const double d_sat = 13.8 / p.attractive.k_s;
+  r.error("vf2.k_f_n", r.value_of("vf2.k_f_n", format_number(p.k_f)),
+          "violates the no-penetration constraint (4.36) K_f ≥ K_s·K_att·‖p_e − p_t‖²/(13.8·Er) = " +
+              format_number(std::round(need * 1e3) / 1e3) + " N, evaluated at Er = er_min_mm = " +
+              format_number(p.er.er_min / kMm) + " mm and ‖p_e − p_t‖ = 13.8/K_s = " +
+              format_number(std::round(d_sat / kMm * 10.0) / 10.0) +
+              " mm (where the linear estimate E_af·d of (4.30) reaches K_att; beyond it the sigmoid (3.28) is saturated) with K_att = k_att1_n = " +
+              format_number(p.attractive.k_att1) + " N, K_s = k_s_per_m = " + format_number(p.attractive.k_s) +
+              " 1/m; allowed: k_f_n ≥ " + format_number(std::round(need * 1e3) / 1e3) +
+              " (or lower k_att1_n, raise k_s_per_m or er_min_mm). Why: the field's potential energy must exceed "
+              "the attractive spring's, else the attractive force pushes a link through an obstacle (thesis "
+              "§4.4.1, Fig. 4.15 (b))");
+}
+
+void link_timing(const Config& c, Rules& r) {
+  const auto& l = c.robot_link;
+  if (l.mode != RobotLinkMode::ClosedLoop) return;  // open loop: the reader checks T($J) ≤ period
+  const double cycle = closed_loop_cycle_s(l.baud, l.response_time_s);
+  if (cycle <= l.period_s + 1e-12) return;
+  std::string would;
+  for (std::uint32_t b : kBauds)
+    if (closed_loop_cycle_s(b, l.response_time_s) <= l.period_s) {
+      would = "closed_loop at " + std::to_string(b) + " baud (" + ms(closed_loop_cycle_s(b, l.response_time_s)) +
+              " ms)";
+      break;
+    }
+  if (would.empty()) {
+    would = "no standard baud makes a " + ms(l.period_s) + " ms closed loop (115200 baud needs " +
+            ms(closed_loop_cycle_s(115200, l.response_time_s)) + " ms)";
+    for (std::uint32_t b : kBauds)
+      if (wire_time_s(kJointCommandBytes, b) <= l.period_s) {
+        would += "; mode = \"open_loop\" at " + std::to_string(b) + " baud would (one $J takes " +
+                 ms(wire_time_s(kJointCommandBytes, b)) + " ms)";
+        break;
+      }
+  }
+  const std::string msg = "closed loop at " + std::to_string(l.baud) + " baud cannot make a " + ms(l.period_s) +
+                          " ms period: one exchange ($J + $Q out, $S back = 149 bytes) takes " + ms(cycle - l.response_time_s) +
+                          " ms on the wire + " + ms(l.response_time_s) + " ms controller response = " + ms(cycle) +
+                          " ms (thesis §4.5.2, §4.5.3.2); allowed: period_ms ≥ " + ms_up(cycle) + " at this baud. What would: period_ms = " +
+                          ms_up(cycle) + ", or " + would;
+  // A period the technician wrote is a promise the link cannot keep: an error. The built-in default
+  // (20 ms at 38,400 baud) only stretches to the exchange time: a warning, so an empty document stays valid.
+  if (r.given("robot_link.period_ms"))
+    r.error("robot_link.period_ms", r.value_of("robot_link.period_ms", ms(l.period_s)), msg);
+  else
+    r.warning("robot_link.period_ms", ms(l.period_s) + " (default)", msg + "; the cycle will run at " + ms(cycle) + " ms");
+}
+
+void map_rules(const Config& c, const MapSummary& m, Rules& r) {
+  if (m.point_count > c.map.max_points)
+    r.error("map.max_points", r.value_of("map.max_points", std::to_string(c.map.max_points)),
+            "the map " + m.source + " has " + std::to_string(m.point_count) + " points; allowed: max_points ≥ " +
+                std::to_string(m.point_count) + ". Why: the point cloud P_ob is allocated once at init (§4.4.3) and a "
+                "map that does not fit is refused at start");
+  if (m.point_count > 0)
+    for (int k = 0; k < 3; ++k) {
+      const char axis = "xyz"[k];
+      if (m.bounds_min[k] < c.map.bounds_min[k] || m.bounds_max[k] > c.map.bounds_max[k]) {
+        const bool low = m.bounds_min[k] < c.map.bounds_min[k];
+        const std::string key = low ? "map.bounds_min_mm" : "map.bounds_max_mm";
+        r.error(key, r.value_of(key, ""),
+                std::string("the map ") + m.source + " extends to " + axis + " = " +
+                    format_number(std::round((low ? m.bounds_min[k] : m.bounds_max[k]) / kMm)) + " mm, outside the voxel grid [" +
+                    format_number(c.map.bounds_min[k] / kMm) + ", " + format_number(c.map.bounds_max[k] / kMm) +
+                    "] mm; allowed: the grid must contain the map's bounds. Why: points outside the voxel index "
+                    "(4.37)-(4.39) are not found by the nearest-point query, so the robot would not be repelled by them");
+        break;
+      }
+    }
+  if (!c.map_file.hash.empty() && !m.hash.empty() && c.map_file.hash != m.hash)
+    r.error("map.hash", "\"" + c.map_file.hash + "\"",
+            "is not the hash of " + m.source + " (" + m.hash + "); allowed: the hash `vf2map info` prints for the map "
+            "used. Why: the configuration was validated against that map, and the daemon refuses any other");
+}
+
+void joint_limits(const Config& c, Rules& r) {
+  const RobotModel hw = thesis_vm6083_model();
+  for (std::size_t j = 0; j < kJoints; ++j) {
+    const JointSpec& a = c.robot.joints[j];
+    const JointSpec& h = hw.joints[j];
+    if (a.type != h.type) continue;  // a different chain: the reader's own checks apply
+    const bool rev = a.type == JointType::Revolute;
+    const double unit = rev ? kDeg : kMm;
+    const std::string u = rev ? "deg" : "mm";
+    const std::string base = "robot.joints[" + std::to_string(j) + "].";
+    const std::string range = "[" + format_number(std::round(h.min / unit * 1e6) / 1e6) + ", " +
+                              format_number(std::round(h.max / unit * 1e6) / 1e6) + "] " + u;
+    const std::string why = " of the VM-6083 model (Table 3.1, J" + std::to_string(j + 1) +
+                            "); allowed: inside " + range +
+                            ". Why: the controller plans within these limits; beyond the mechanical range the arm "
+                            "faults or hits its stops";
+    if (a.min < h.min - 1e-12)
+      r.error(base + (rev ? "min_deg" : "min_mm"), r.value_of(base + (rev ? "min_deg" : "min_mm"), format_number(a.min / unit)),
+              "lower limit is outside the mechanical range" + why);
+    if (a.max > h.max + 1e-12)
+      r.error(base + (rev ? "max_deg" : "max_mm"), r.value_of(base + (rev ? "max_deg" : "max_mm"), format_number(a.max / unit)),
+              "upper limit is outside the mechanical range" + why);
+  }
+}
+
+// Link j (the body moved by joint j) spans the frames from (its joint's frame − 1) to (the next joint's
+// frame − 1): the bone into frame f moves with the joint at f. A capsule [frame_a, frame_b] covers it
+// when the spans overlap over a length, or a single-frame capsule (with offsets) sits at its start.
+void capsule_coverage(const Config& c, Rules& r) {
+  const RobotModel& m = c.robot;
+  for (std::size_t j = 0; j < kJoints; ++j) {
+    const int lo = m.joint_frame[j] - 1;
+    const int hi = j + 1 < kJoints ? m.joint_frame[j + 1] - 1 : m.frame_count;
+    bool covered = false;
+    for (int k = 0; k < c.capsules.count && !covered; ++k) {
+      const auto& cap = c.capsules.capsules[static_cast<std::size_t>(k)];
+      if (!cap.environment) continue;
+      const int a = std::min(cap.frame_a, cap.frame_b), b = std::max(cap.frame_a, cap.frame_b);
+      covered = (std::max(a, lo) < std::min(b, hi)) || (a == b && a >= lo && a < std::max(hi, lo + 1));
+    }
+    if (!covered)
+      r.error("capsules.link", "", "no environment capsule covers link " + std::to_string(j + 1) + " (moved by J" +
+                                       std::to_string(j + 1) + ", frames " + std::to_string(lo) + " to " +
+                                       std::to_string(hi) + "); allowed: every link inside at least one [[capsules.link]] "
+                                       "with environment = true spanning those frames. Why: the repulsive field acts "
+                                       "only on bounding volumes (D_min, §3.5.2); an uncovered link can hit the structure");
+  }
+}
+
+void stop_times(const Config& c, Rules& r) {
+  const double io_s = static_cast<double>(c.safety_io.category1_stop_ms) * 1e-3;
+  const double sup_s = c.safety.supervisor.stop_timeout_s;
+  if (io_s >= sup_s) return;
+  r.error_at("safety_io.category1_stop_ms", "safety.stop_timeout_s",
+          r.value_of("safety_io.category1_stop_ms", std::to_string(c.safety_io.category1_stop_ms)),
+          "is shorter than the supervisor's stop timeout safety.stop_timeout_s = " + format_number(sup_s) +
+              " s; allowed: ≥ " + format_number(sup_s * 1e3) +
+              " ms. Why: the I/O node's drive-enable drop is the backstop behind a category-1 stop (decelerate, then "
+              "cut power); shorter, it cuts the drives while the arm is still braking under control");
+}
+
+}  // namespace
+
+double no_penetration_min_k_f(double k_att, double k_s, double er_min) {
+  const double d_sat = 13.8 / k_s;                       // E_af·d_sat = K_att, (4.30)
+  return k_s * k_att * d_sat * d_sat / (13.8 * er_min);  // (4.36) = 13.8·K_att/(K_s·Er_min)
+}
+
+double closed_loop_cycle_s(std::uint32_t baud, double response_time_s) {
+  return wire_time_s(kClosedLoopExchangeBytes, baud) + response_time_s;
+}
+
+void validate_against_map(const Config& c, const toml::table* root, const std::string& file, Diagnostics& diag,
+                          const MapSummary& map) {
+  Rules r(root, file, diag);
+  map_rules(c, map, r);
+}
+
+std::int64_t line_of_key(const toml::table* root, const std::string& dotted) {
+  if (root == nullptr) return 0;
+  const toml::node* n = node_at(root, dotted);
+  return n != nullptr ? static_cast<std::int64_t>(n->source().begin.line) : 0;
+}
+
+void validate_config(const Config& c, const toml::table* root, const std::string& file, Diagnostics& diag,
+                     const std::optional<MapSummary>& map) {
+  Rules r(root, file, diag);
+  no_penetration(c, r);
+  (void)check_haptic_passivity(c.haptic, c.workspace, diag, file);  // a warning, never blocking
+  if (!diag.warnings.empty() && diag.warnings.back().key == "haptic.k_vir_N_per_m")
+    diag.warnings.back().line = line_of_key(root, "haptic.k_vir_N_per_m");
+  link_timing(c, r);
+  if (map) map_rules(c, *map, r);
+  joint_limits(c, r);
+  capsule_coverage(c, r);
+  stop_times(c, r);
+}
+
+}  // namespace vf2::config

@@ -1,0 +1,229 @@
+// The cross-section validation rules: one failing fixture per rule, asserting the exact message
+// (file, line, key, value, the allowed range and the thesis's reason). Expected numbers are worked by
+// hand in the comments.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <fstream>
+#include <sstream>
+
+#include "vf2/config/config.hpp"
+#include "vf2/config/validate.hpp"
+
+using namespace vf2;
+using namespace vf2::config;
+
+namespace {
+std::string slurp(const std::string& path) {
+  std::ifstream f(path);
+  REQUIRE(f.good());
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+LoadResult fixture(const std::string& name) {
+  return load_config(slurp(std::string(VF2_FIXTURE_DIR) + "/" + name), name);
+}
+std::string only_error(const LoadResult& r) {
+  INFO(r.diagnostics.to_string());
+  REQUIRE(r.diagnostics.errors.size() == 1);
+  return format(r.diagnostics.errors.front());
+}
+bool has_warning_key(const Diagnostics& d, const std::string& key) {
+  for (const auto& w : d.warnings)
+    if (w.key == key) return true;
+  return false;
+}
+}  // namespace
+
+TEST_CASE("(4.36) bound: 13.8·K_att/(K_s·Er_min), hand-worked", "[validate][4.36]") {
+  // K_att = 5 N, K_s = 200 1/m, Er_min = 0.05 m: d_sat = 13.8/200 = 0.069 m;
+  // K_s·K_att·d_sat²/(13.8·Er) = 200·5·0.004761/(0.69) = 6.9 N.
+  CHECK(no_penetration_min_k_f(5.0, 200.0, 0.05) == Approx(6.9).epsilon(1e-12));
+  // Thesis Fig. 4.15-like gains: K_att = 20, K_s = 100, Er = 0.1 → 13.8·20/(100·0.1) = 27.6 N.
+  CHECK(no_penetration_min_k_f(20.0, 100.0, 0.1) == Approx(27.6).epsilon(1e-12));
+}
+
+TEST_CASE("An empty document is valid (defaults satisfy every blocking rule)", "[validate]") {
+  const LoadResult r = load_config("", "empty.toml");
+  INFO(r.diagnostics.to_string());
+  REQUIRE(r.ok());
+  // The default link (closed loop, 38,400 baud, 20 ms) only stretches to 41.5 ms: a warning.
+  CHECK(has_warning_key(r.diagnostics, "robot_link.period_ms"));
+}
+
+TEST_CASE("Rule: no-penetration constraint (4.36) refuses a weak K_f", "[validate][4.36]") {
+  const LoadResult r = fixture("violates_4_36.toml");
+  CHECK(only_error(r) ==
+        "violates_4_36.toml:3: key 'vf2.k_f_n' = 5.0: violates the no-penetration constraint (4.36) "
+        "K_f ≥ K_s·K_att·‖p_e − p_t‖²/(13.8·Er) = 6.9 N, evaluated at Er = er_min_mm = 50 mm and "
+        "‖p_e − p_t‖ = 13.8/K_s = 69 mm (where the linear estimate E_af·d of (4.30) reaches K_att; beyond it the "
+        "sigmoid (3.28) is saturated) with K_att = k_att1_n = 5 N, K_s = k_s_per_m = 200 1/m; allowed: "
+        "k_f_n ≥ 6.9 (or lower k_att1_n, raise k_s_per_m or er_min_mm). Why: the field's potential energy must "
+        "exceed the attractive spring's, else the attractive force pushes a link through an obstacle (thesis "
+        "§4.4.1, Fig. 4.15 (b))");
+}
+
+TEST_CASE("Rule (4.36): K_f exactly at the bound passes", "[validate][4.36]") {
+  const LoadResult r = load_config("[vf2]\nk_f_n = 6.9\n", "at_bound.toml");
+  INFO(r.diagnostics.to_string());
+  CHECK(r.ok());
+}
+
+TEST_CASE("Rule: haptic passivity at the loop rate is a warning, not an error", "[validate][passivity]") {
+  const LoadResult r = fixture("passivity.toml");
+  INFO(r.diagnostics.to_string());
+  REQUIRE(r.ok());  // non-blocking
+  REQUIRE(has_warning_key(r.diagnostics, "haptic.k_vir_N_per_m"));
+  for (const auto& w : r.diagnostics.warnings)
+    if (w.key == "haptic.k_vir_N_per_m") {
+      CHECK(w.line == 3);
+      CHECK(format(w).rfind("passivity.toml:3: key 'haptic.k_vir_N_per_m' = 5000: stiffness at the hand", 0) == 0);
+      CHECK(format(w).find("exceeds the passivity bound 2b/T = 2000 N/m") != std::string::npos);  // 2·1/0.001
+    }
+}
+
+TEST_CASE("Rule: closed loop at 38,400 baud cannot make 10 ms — says so and says what would", "[validate][link]") {
+  // T(149) = 149·10/38400 = 38.80 ms, + 2.7 ms = 41.50 ms → at least 41.6 ms (rounded up to 0.1 ms).
+  // 115200 baud: 12.93 + 2.7 = 15.6 ms > 10 ms, so no baud fits closed loop; open loop at 115200:
+  // T(66) = 5.73 ms ≤ 10 ms.
+  const LoadResult r = fixture("closed_loop_10ms.toml");
+  CHECK(only_error(r) ==
+        "closed_loop_10ms.toml:5: key 'robot_link.period_ms' = 10.0: closed loop at 38400 baud cannot make a 10 ms "
+        "period: one exchange ($J + $Q out, $S back = 149 bytes) takes 38.8 ms on the wire + 2.7 ms controller "
+        "response = 41.5 ms (thesis §4.5.2, §4.5.3.2); allowed: period_ms ≥ 41.6 at this baud. What would: "
+        "period_ms = 41.6, or no standard baud makes a 10 ms closed loop (115200 baud needs 15.6 ms); mode = "
+        "\"open_loop\" at 115200 baud would (one $J takes 5.7 ms)");
+}
+
+TEST_CASE("Rule: closed loop names the baud that would fit a longer period", "[validate][link]") {
+  // 20 ms: 57600 → 25.87 + 2.7 = 28.6 ms no; 115200 → 15.6 ms yes.
+  const LoadResult r = load_config("[robot_link]\nmode = \"closed_loop\"\nbaud = 38400\nperiod_ms = 20.0\n", "l.toml");
+  const std::string e = only_error(r);
+  CHECK(e.find("What would: period_ms = 41.6, or closed_loop at 115200 baud (15.6 ms)") != std::string::npos);
+  CHECK(load_config("[robot_link]\nmode = \"closed_loop\"\nbaud = 115200\nperiod_ms = 16.0\n", "ok.toml").ok());
+}
+
+TEST_CASE("Rule: safety_io category-1 stop ≥ the supervisor's stop timeout", "[validate][stop]") {
+  const LoadResult r = fixture("stop_times.toml");
+  CHECK(only_error(r) ==
+        "stop_times.toml:3: key 'safety_io.category1_stop_ms' = 1200 (default): is shorter than the supervisor's "
+        "stop timeout safety.stop_timeout_s = 1.5 s; allowed: ≥ 1500 ms. Why: the I/O node's drive-enable drop is "
+        "the backstop behind a category-1 stop (decelerate, then cut power); shorter, it cuts the drives while the "
+        "arm is still braking under control");
+  CHECK(load_config("[safety]\nstop_timeout_s = 1.5\n[safety_io]\ncategory1_stop_ms = 1500\n", "ok.toml").ok());
+}
+
+TEST_CASE("Rule: capsules must cover every link", "[validate][capsules]") {
+  // Link 1 (J1 at frame 1, J2 at frame 4) spans frames 0 to 3; the first capsule left starts at 4.
+  const LoadResult r = fixture("uncovered_link.toml");
+  CHECK(only_error(r) ==
+        "uncovered_link.toml:2: key 'capsules.link': no environment capsule covers link 1 (moved by J1, frames 0 to "
+        "3); allowed: every link inside at least one [[capsules.link]] with environment = true spanning those "
+        "frames. Why: the repulsive field acts only on bounding volumes (D_min, §3.5.2); an uncovered link can hit "
+        "the structure");
+}
+
+TEST_CASE("Rule: joint limits inside the VM-6083 model's (Table 3.1)", "[validate][limits]") {
+  std::string text = slurp(std::string(VF2_CONFIG_DIR) + "/vm6083.toml");
+  const auto pos = text.find("min_deg = -170.0\nmax_deg = 170.0");
+  REQUIRE(pos != std::string::npos);
+  text.replace(pos, 16, "min_deg = -180.0");
+  const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(pos), '\n');
+  const LoadResult r = load_config(text, "limits.toml");
+  CHECK(only_error(r) == "limits.toml:" + std::to_string(line) +
+                             ": key 'robot.joints[0].min_deg' = -180.0: lower limit is outside the mechanical range of "
+                             "the VM-6083 model (Table 3.1, J1); allowed: inside [-170, 170] deg. Why: the controller "
+                             "plans within these limits; beyond the mechanical range the arm faults or hits its stops");
+  // A narrower range (a site restriction) is fine.
+  std::string narrow = slurp(std::string(VF2_CONFIG_DIR) + "/vm6083.toml");
+  narrow.replace(narrow.find("min_deg = -170.0\nmax_deg = 170.0"), 32, "min_deg = -120.0\nmax_deg = 120.0");
+  CHECK(load_config(narrow, "narrow.toml").ok());
+}
+
+TEST_CASE("Rules against the map: capacity, grid bounds, hash", "[validate][map]") {
+  const LoadResult r = fixture("small_map.toml");
+  REQUIRE(r.ok());
+  MapSummary m;
+  m.source = "scan.vf2map";
+  m.point_count = 150;
+  m.bounds_min = Vec3(-0.5, -0.5, 0.0);
+  m.bounds_max = Vec3(1.2, 0.5, 0.9);
+  m.hash = "blake2b-256:1111111111111111111111111111111111111111111111111111111111111111";
+  Diagnostics parse_diag;
+  const auto parsed = parse_toml(slurp(std::string(VF2_FIXTURE_DIR) + "/small_map.toml"), "small_map.toml", parse_diag);
+  REQUIRE(parsed);
+  const toml::table& t = *parsed;
+  Diagnostics d;
+  validate_against_map(r.config, &t, "small_map.toml", d, m);
+  REQUIRE(d.errors.size() == 3);
+  CHECK(format(d.errors[0]) ==
+        "small_map.toml:5: key 'map.max_points' = 100: the map scan.vf2map has 150 points; allowed: max_points ≥ "
+        "150. Why: the point cloud P_ob is allocated once at init (§4.4.3) and a map that does not fit is refused "
+        "at start");
+  CHECK(format(d.errors[1]) ==
+        "small_map.toml:4: key 'map.bounds_max_mm' = [1000.0, 1000.0, 1000.0]: the map scan.vf2map extends to x = "
+        "1200 mm, outside the voxel grid [-1000, 1000] mm; allowed: the grid must contain the map's bounds. Why: "
+        "points outside the voxel index (4.37)-(4.39) are not found by the nearest-point query, so the robot would "
+        "not be repelled by them");
+  CHECK(format(d.errors[2]) ==
+        "small_map.toml:6: key 'map.hash' = \"blake2b-256:0000000000000000000000000000000000000000000000000000000000000000\": "
+        "is not the hash of scan.vf2map (blake2b-256:1111111111111111111111111111111111111111111111111111111111111111); "
+        "allowed: the hash `vf2map info` prints for the map used. Why: the configuration was validated against that "
+        "map, and the daemon refuses any other");
+  // A map that fits: no finding.
+  m.point_count = 100;
+  m.bounds_max = Vec3(1.0, 0.5, 0.9);
+  m.hash = r.config.map_file.hash;
+  Diagnostics ok;
+  validate_against_map(r.config, &t, "small_map.toml", ok, m);
+  CHECK(ok.errors.empty());
+}
+
+TEST_CASE("[map] hash must be blake2b-256:<64 lower-case hex>", "[validate][map]") {
+  const LoadResult r = load_config("[map]\nhash = \"md5:abc\"\n", "h.toml");
+  CHECK(only_error(r) == "h.toml:2: key 'map.hash' = \"md5:abc\": must be \"blake2b-256:<64 lower-case hex digits>\" "
+                         "(vf2map info prints it)");
+}
+
+TEST_CASE("[board], [telemetry], [safety] read and range-check", "[validate][sections]") {
+  const LoadResult r = load_config(
+      "[board]\nname = \"bridge_pc\"\n[telemetry]\ncsv = \"/var/log/vf2/t.csv\"\nring_capacity = 8192\n"
+      "[safety]\noverrun_budget_per_s = 3\n",
+      "s.toml");
+  INFO(r.diagnostics.to_string());
+  REQUIRE(r.ok());
+  CHECK(r.config.board.kind == BoardKind::BridgePc);
+  CHECK(r.config.telemetry.csv_path == "/var/log/vf2/t.csv");
+  CHECK(r.config.telemetry.ring_capacity == 8192);
+  CHECK(r.config.safety.overrun_budget_per_s == 3);
+  CHECK(only_error(load_config("[telemetry]\nring_capacity = 1000\n", "t.toml")) ==
+        "t.toml:2: key 'telemetry.ring_capacity' = 1000: must be a power of two (16 .. 16777216)");
+  CHECK_FALSE(load_config("[board]\nname = \"laptop\"\n", "b.toml").ok());
+}
+
+TEST_CASE("The shipped site and sim configurations are valid; the example violation is not", "[validate][shipped]") {
+  for (const char* name : {"sim.toml", "bridge_pc.toml"}) {
+    const LoadResult r = load_config(slurp(std::string(VF2_CONFIG_DIR) + "/" + name), name);
+    INFO(name << "\n" << r.diagnostics.to_string());
+    CHECK(r.ok());
+    CHECK(r.diagnostics.warnings.empty());  // shipped examples are clean
+  }
+  const LoadResult bad =
+      load_config(slurp(std::string(VF2_CONFIG_DIR) + "/examples/violates_4_36.toml"), "violates_4_36.toml");
+  REQUIRE_FALSE(bad.ok());
+  CHECK(format(bad.diagnostics.errors.front()).find("violates the no-penetration constraint (4.36)") != std::string::npos);
+}
+
+TEST_CASE("Every section is in the schema", "[validate][schema]") {
+  const SchemaSink s = config_schema();
+  for (const char* key : {"vf2.k_f_n", "capsules.link[].radius_mm", "platform.enabled", "map.file", "map.hash",
+                          "map.max_points", "haptic.k_vir_N_per_m", "safety.stop_timeout_s",
+                          "safety.overrun_budget_per_s", "board.name", "telemetry.csv", "telemetry.ring_capacity",
+                          "robot_link.period_ms", "safety_io.category1_stop_ms"}) {
+    bool found = false;
+    for (const auto& k : s.keys) found = found || k.path == key;
+    INFO(key);
+    CHECK(found);
+  }
+}
