@@ -123,7 +123,11 @@ std::size_t Controller::max_points_per_tick(const field::OccupancyMap& map) cons
   std::size_t n = 0;
   for (int i = 0; i < cfg_.capsules.count; ++i)
     if (cfg_.capsules.capsules[static_cast<std::size_t>(i)].environment) ++n;
-  return n * map.max_points_per_query();
+  // The window bound only covers queries up to the map's configured extent; beyond it the honest bound
+  // is the whole cloud per query. +1 per query: the warm-start hint.
+  const std::size_t per_query =
+      map.config().max_query_extent >= max_query_extent() ? map.max_points_per_query() : map.size();
+  return n * (per_query + 1);
 }
 
 void Controller::add_record(const ForceRecord& r) {

@@ -202,3 +202,36 @@ TEST_CASE("field map: swapping maps while a control thread ticks; the old map is
   CHECK(ticks.load() > 0);
   CHECK_FALSE(ex.reclaim_pending());
 }
+
+TEST_CASE("field map: exchange protocol, step by step (a tick in progress keeps the old map alive)") {
+  auto make = [] {
+    auto m = std::make_unique<OccupancyMap>(small_config(10));
+    std::vector<MapPoint> pts(3, MapPoint(0.0f, 0.0f, 0.0f));
+    (void)m->load(pts);
+    return m;
+  };
+  auto first = make();
+  const OccupancyMap* first_ptr = first.get();
+  MapExchange ex(std::move(first));
+  // A tick starts and takes the first map.
+  const OccupancyMap* held = ex.begin_tick();
+  CHECK(held == first_ptr);
+  auto second = make();
+  const OccupancyMap* second_ptr = second.get();
+  REQUIRE(ex.publish(second));
+  CHECK(second == nullptr);            // ownership moved into the exchange
+  CHECK(ex.reclaim_pending());         // the tick in progress may still use the first map
+  CHECK_FALSE(ex.try_reclaim());
+  CHECK(held->size() == 3);            // still valid
+  auto third = make();
+  CHECK_FALSE(ex.publish(third));      // one retirement at a time: refused, `third` kept
+  CHECK(third != nullptr);
+  ex.end_tick();
+  CHECK(ex.try_reclaim());             // the tick ended: the first map is freed here, off the tick
+  CHECK_FALSE(ex.reclaim_pending());
+  // The next tick sees the second map; with no tick running a publish frees the old map at once.
+  CHECK(ex.begin_tick() == second_ptr);
+  ex.end_tick();
+  REQUIRE(ex.publish(third));
+  CHECK_FALSE(ex.reclaim_pending());
+}

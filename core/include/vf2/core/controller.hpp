@@ -117,7 +117,8 @@ class Controller {
   // The capsule axis endpoints at the current q (world).
   void capsule_axis(int capsule, Vec3& a, Vec3& b) const;
   // Points the nearest-point queries of one tick can visit at most with `map` (Ours): the map's
-  // per-query window bound times the environment capsules (README-field.md).
+  // per-query window bound (+1 for the warm start) times the environment capsules (README-field.md);
+  // the whole cloud per query if the map's max_query_extent is smaller than max_query_extent().
   [[nodiscard]] std::size_t max_points_per_tick(const field::OccupancyMap& map) const;
   // Largest extent (axis length + 2 × influence radius) of any capsule query: the map's
   // max_query_extent must be at least this for the bound to hold.
