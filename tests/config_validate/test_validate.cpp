@@ -162,7 +162,7 @@ TEST_CASE("Rules against the map: capacity, grid bounds, hash", "[validate][map]
         "150. Why: the point cloud P_ob is allocated once at init (§4.4.3) and a map that does not fit is refused "
         "at start");
   CHECK(format(d.errors[1]) ==
-        "small_map.toml:4: key 'map.bounds_max_mm' = [1000.0, 1000.0, 1000.0]: the map scan.vf2map extends to x = "
+        "small_map.toml:4: key 'map.bounds_max_mm' = [ 1000.0, 1000.0, 1000.0 ]: the map scan.vf2map extends to x = "
         "1200 mm, outside the voxel grid [-1000, 1000] mm; allowed: the grid must contain the map's bounds. Why: "
         "points outside the voxel index (4.37)-(4.39) are not found by the nearest-point query, so the robot would "
         "not be repelled by them");
@@ -202,7 +202,7 @@ TEST_CASE("[board], [telemetry], [safety] read and range-check", "[validate][sec
   CHECK_FALSE(load_config("[board]\nname = \"laptop\"\n", "b.toml").ok());
 }
 
-TEST_CASE("The shipped site and sim configurations are valid; the example violation is not", "[validate][shipped]") {
+TEST_CASE("The shipped site and sim configurations are valid, the example violation is not", "[validate][shipped]") {
   for (const char* name : {"sim.toml", "bridge_pc.toml"}) {
     const LoadResult r = load_config(slurp(std::string(VF2_CONFIG_DIR) + "/" + name), name);
     INFO(name << "\n" << r.diagnostics.to_string());

@@ -46,7 +46,7 @@ expect 0 "$VF2CTL" flash site/site.bundle --store "$STORE" --pub keys/site.pub -
 expect 0 "$VF2CTL" status --store "$STORE" --pub keys/site.pub
 grep -qi "slot A" "$W/last.out" || fail "slot A not active after the first flash"
 
-echo "== 7. a configuration that breaks (4.36) is refused by sign and by flash; nothing changes"
+echo "== 7. a configuration that breaks (4.36) is refused by validate and by sign (the full validation); the store is unchanged"
 sed -e "s|^k_f_n = .*|k_f_n = 4.0|" site/site.toml >site/weak.toml
 expect 1 "$VF2CTL" validate site/weak.toml
 grep -q "violates the no-penetration constraint (4.36)" "$W/last.out" || fail "4.36 message missing"
@@ -63,7 +63,7 @@ expect 0 "$VF2CTL" status --store "$STORE" --pub keys/site.pub
 grep -qi "slot B" "$W/last.out" || fail "slot B not active after the second flash"
 expect 0 "$VF2CTL" rollback --store "$STORE" --pub keys/site.pub
 expect 0 "$VF2CTL" status --store "$STORE" --pub keys/site.pub --json
-python3 -c "import json,sys; d=json.load(open(sys.argv[1])); assert d['active']=='A', d" "$W/last.out" || fail "slot A not active after rollback"
+python3 -c "import json,sys; d=json.load(open(sys.argv[1])); assert d['record']['active']=='A' and d['load']['armable'], d" "$W/last.out" || fail "slot A not active after rollback"
 
 echo "== 9. commissioning: per-link clearance at the park pose"
 expect 0 "$VF2CTL" clearance --config site/site.toml 0 0 0 0 0 0 200
