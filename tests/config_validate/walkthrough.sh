@@ -51,7 +51,22 @@ sed -e "s|^k_f_n = .*|k_f_n = 4.0|" site/site.toml >site/weak.toml
 expect 1 "$VF2CTL" validate site/weak.toml
 grep -q "violates the no-penetration constraint (4.36)" "$W/last.out" || fail "4.36 message missing"
 expect 1 "$VF2CTL" sign site/weak.toml --key keys/site.key --map site/bridge.vf2map -o site/weak.bundle
+# The store itself runs the full validation (vf2ctl installs it as the flash store's validator): a
+# well-formed, checksummed bundle around the weak configuration, made without vf2ctl, is refused by
+# verify and flash even under the sim board's policy; the active slot stays.
+python3 - site/weak.toml site/weak.bundle "$HASH" <<'PY'
+import hashlib, sys
+config = open(sys.argv[1], 'rb').read()
+canonical = b"vf2-bundle 1\nmap-hash: " + sys.argv[3].encode() + b"\nconfig-bytes: %d\n" % len(config) + config + b"\n"
+body = canonical + b"signature: none\n"
+open(sys.argv[2], 'wb').write(body + b"checksum: blake2b-256:" + hashlib.blake2b(body, digest_size=32).hexdigest().encode() + b"\n")
+PY
+expect 1 "$VF2CTL" verify site/weak.bundle --policy warn
+grep -q "violates the no-penetration constraint (4.36)" "$W/last.out" || fail "verify does not run the validation"
+expect 1 "$VF2CTL" flash site/weak.bundle --store "$STORE" --policy warn --map site/bridge.vf2map
+grep -q "violates the no-penetration constraint (4.36)" "$W/last.out" || fail "flash does not run the validation"
 expect 0 "$VF2CTL" status --store "$STORE" --pub keys/site.pub
+grep -q "active slot A, generation 1" "$W/last.out" || fail "a refused flash changed the store"
 
 echo "== 8. a second configuration goes into slot B; rollback returns to slot A"
 sed -e "s|^speed_override_percent = .*|speed_override_percent = 20.0|" site/site.toml >site/site-v2.toml
