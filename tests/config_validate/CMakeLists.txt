@@ -28,7 +28,7 @@ add_test(NAME "vf2map: gen refuses to overwrite without --force (exit 1)"
          COMMAND sh -c "\"$2\" gen --points 10 --out \"$1\" --force >/dev/null; \"$2\" gen --points 10 --out \"$1\"; test $? -eq 1"
                  sh ${CMAKE_CURRENT_BINARY_DIR}/gen_force.vf2map ${VF2MAP})
 
-add_test(NAME "vf2ctl: clearance at the thesis pose against the bridge scene"
+add_test(NAME "vf2ctl: clearance at the thesis pose against the bridge scene, validate against a map"
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/clearance.sh ${VF2CTL} ${VF2MAP} ${CMAKE_CURRENT_BINARY_DIR}/clearance)
 add_test(NAME "walkthrough: core/config/README.md from a fresh PC to an active signed configuration"
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/walkthrough.sh ${VF2CTL} ${VF2MAP} ${VF2_SOURCE_CONFIG_DIR}

@@ -45,4 +45,15 @@ grep -q "q1 = 200 deg is outside the joint limits \[-170, 170\] deg" "$W/err.txt
 head -c 100 "$W/scene.vf2map" >"$W/cut.vf2map"
 "$VF2CTL" clearance --map "$W/cut.vf2map" 0 0 0 0 0 0 200 2>/dev/null; rc=$?
 [ $rc -eq 1 ] || fail "truncated map exited $rc, expected 1"
+# vf2ctl validate against a map: the capacity rule through the CLI, with its line and reason.
+printf '[map]\nmax_points = 1000\n' >"$W/small.toml"
+"$VF2CTL" validate "$W/small.toml" --map "$W/scene.vf2map" >"$W/val.txt"; rc=$?
+[ $rc -eq 1 ] || fail "validate of a too-small capacity exited $rc, expected 1"
+grep -q "small.toml:2: key 'map.max_points' = 1000: the map $W/scene.vf2map has 20000 points; allowed: max_points ≥ 20000" "$W/val.txt" \
+  || { cat "$W/val.txt"; fail "no capacity message"; }
+# map.file named but missing: refused, naming the key.
+printf '[map]\nfile = "absent.vf2map"\n' >"$W/absent.toml"
+"$VF2CTL" validate "$W/absent.toml" >"$W/val.txt"; rc=$?
+[ $rc -eq 1 ] || fail "validate with a missing map exited $rc, expected 1"
+grep -q "absent.toml:2: key 'map.file' = \"absent.vf2map\": the map cannot be used" "$W/val.txt" || { cat "$W/val.txt"; fail "no missing-map message"; }
 echo "clearance: all checks passed"
