@@ -68,8 +68,7 @@ int run_bridge_pc(const BridgePcOptions& opt) {
     std::fprintf(stderr, "vf2d: %s\n", e.what());
     return 1;
   }
-  runtime::AppParams params;
-  params.controller.model = loaded.config.robot;
+  const runtime::AppParams params = runtime::app_params_from(loaded.config);
   runtime::ControlApp app(params, board->haptic(), board->robot(), board->safety(), maps, nullptr);
   if (!opt.path_file.empty()) {
     std::ifstream in(opt.path_file, std::ios::binary);

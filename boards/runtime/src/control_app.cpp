@@ -269,3 +269,26 @@ void ControlApp::record(hal::Nanoseconds now, const SupervisorInputs& in) {
 }
 
 }  // namespace vf2::runtime
+
+namespace vf2::runtime {
+
+AppParams app_params_from(const config::Config& c) {
+  AppParams p;
+  p.controller.model = c.robot;
+  p.controller.capsules = c.capsules;
+  p.controller.platform = c.platform;
+  p.controller.vf2 = c.vf2.params;
+  p.controller.nearest = c.vf2.nearest;
+  p.haptic.device = c.haptic.device;
+  p.haptic.three_dof = c.haptic.three_dof;
+  p.haptic.six_dof = c.haptic.six_dof;
+  p.haptic.limits = c.haptic.limits;
+  p.haptic.workspace = c.workspace.params;
+  p.haptic.hfsc = c.hfsc.params;
+  p.dt = c.haptic.period_s;
+  p.supervisor = c.safety.supervisor;
+  p.overrun_budget = static_cast<std::uint32_t>(c.safety.overrun_budget_per_s);
+  return p;
+}
+
+}  // namespace vf2::runtime

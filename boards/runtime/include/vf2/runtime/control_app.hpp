@@ -126,3 +126,11 @@ class ControlApp final : public rtos::Task {
 };
 
 }  // namespace vf2::runtime
+
+#include "vf2/config/config.hpp"
+
+namespace vf2::runtime {
+// The application parameters a configuration gives (robot, capsules, platform, VF², haptic, workspace,
+// HFSC, safety): what the bridge_pc board runs, and what the sim can run from a file.
+[[nodiscard]] AppParams app_params_from(const config::Config& c);
+}  // namespace vf2::runtime
