@@ -8,6 +8,7 @@
 #include <thread>
 #include <unistd.h>
 
+#include "vf2/board/content_hash.hpp"
 #include "vf2/board/map_file.hpp"
 #include "vf2/config/path_file.hpp"
 #include "vf2/drivers/denso/denso_link.hpp"
@@ -43,13 +44,19 @@ int run_bridge_pc(const BridgePcOptions& opt) {
     std::fprintf(stderr, "vf2d: %s is invalid: refusing to arm\n", opt.config_name.c_str());
     return 1;
   }
-  if (opt.map_path.empty()) {
-    std::fprintf(stderr, "vf2d: no map given (--map FILE): without the structure's point cloud the robot must not move\n");
+  const std::string map_path = !opt.map_path.empty() ? opt.map_path : loaded.config.map_file.file;
+  if (map_path.empty()) {
+    std::fprintf(stderr, "vf2d: no map ([map] file or --map FILE): without the structure's point cloud the robot must not move\n");
     return 1;
   }
   field::MapExchange maps;
   try {
-    const board::MapFile mf = board::read_map_file(opt.map_path);
+    const board::MapFile mf = board::read_map_file(map_path);
+    // The configuration pins its map: a different map (another scan, a corrupted copy) is refused.
+    const std::string pinned = loaded.config.map_file.hash;
+    const std::string actual = "blake2b-256:" + board::to_hex(mf.hash);
+    if (!pinned.empty() && pinned != actual)
+      throw std::runtime_error("hash " + actual + " differs from the configuration's [map] hash " + pinned);
     field::MapConfig mc;
     mc.max_points = mf.points.size() + 16;
     auto map = std::make_unique<field::OccupancyMap>(mc);
@@ -58,7 +65,7 @@ int run_bridge_pc(const BridgePcOptions& opt) {
     std::unique_ptr<field::OccupancyMap> first = std::move(map);
     (void)maps.publish(first);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "vf2d: map %s: %s\n", opt.map_path.c_str(), e.what());
+    std::fprintf(stderr, "vf2d: map %s: %s: refusing to arm\n", map_path.c_str(), e.what());
     return 1;
   }
   std::unique_ptr<BridgePcBoard> board;
