@@ -66,7 +66,8 @@ bool read_file(const std::string& path, std::string& out) {
 
 int main(int argc, char** argv) {
   CLI::App app{"vf2d — the vf2 haptic teleoperation controller"};
-  std::string board = "sim", scenario = "ibeam-blast", out = ".", config, store, map, pubkey;
+  std::string board = "sim", scenario = "ibeam-blast", out = ".", config, store, map,
+              pubkey = "/etc/vf2/trusted.pub";  // the same default as vf2ctl
   bool quick = false, no_status = false, list = false;
   std::uint64_t seed = 1;
   app.add_option("--board", board, "sim (mocks, lockstep) or bridge_pc (the real devices)")
@@ -113,7 +114,6 @@ int main(int argc, char** argv) {
     vf2::board::SignaturePolicy policy;
     policy.require_signature = true;
     try {
-      if (pubkey.empty()) throw std::runtime_error("--store needs --pubkey FILE (the trusted key)");
       policy.trusted_key = vf2::board::read_public_key_file(pubkey);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "vf2d: %s\n", e.what());
