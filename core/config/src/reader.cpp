@@ -4,7 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
+#include <charconv>
 #include <sstream>
 
 namespace vf2::config {
@@ -33,7 +33,9 @@ ConfigError::ConfigError(Diagnostics d)
 
 std::string format_number(double v) {
   char buf[64];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
+  // As printf's %.10g (the standard specifies to_chars with a precision that way), without <cstdio>.
+  const auto r = std::to_chars(buf, buf + sizeof buf - 1, v, std::chars_format::general, 10);
+  *r.ptr = '\0';
   return buf;
 }
 
