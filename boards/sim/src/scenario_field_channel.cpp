@@ -59,14 +59,7 @@ ScenarioSummary run_field_channel(const ScenarioOptions& opt) {
     if (now == teleop) world.app->request(runtime::Request::Teleop);
     if (now >= teleop && now < teleop_end && world.app->state() == SafetyState::Teleop) {
       teleop_ran = true;
-      const auto& mapping = world.app->haptic_loop().mapper();
-      haptic::OperatorInput in;
-      in.felt_force_device = falcon.cartesian_force();
-      in.R_world_from_device = mapping.rotation();
-      in.origin_world = mapping.state().origin_world;
-      in.k_sc = mapping.state().k_sc;
-      const haptic::OperatorOutput out = operator_model.step(in, params.dt);
-      falcon.set_grip_position(out.grip_device);
+      (void)world.operator_step(operator_model);
     }
     if (now >= teleop_end) enable = false;  // let go: Hold
     falcon.set_buttons(enable ? 0x1 : 0x0);

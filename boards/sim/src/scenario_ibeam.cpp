@@ -91,14 +91,7 @@ ScenarioSummary run_ibeam_blast(const ScenarioOptions& opt) {
     if (now == tl.teleop) world.app->request(runtime::Request::Teleop);
     // Teleop: the operator model follows the raster through the workspace mapping it sees.
     if (now >= tl.teleop && now < tl.estop_press && world.app->state() == SafetyState::Teleop) {
-      const auto& mapping = world.app->haptic_loop().mapper();
-      haptic::OperatorInput in;
-      in.felt_force_device = falcon.cartesian_force();
-      in.R_world_from_device = mapping.rotation();
-      in.origin_world = mapping.state().origin_world;
-      in.k_sc = mapping.state().k_sc;
-      const haptic::OperatorOutput out = operator_model.step(in, params.dt);
-      falcon.set_grip_position(out.grip_device);
+      (void)world.operator_step(operator_model);
     }
     if (now == tl.estop_press) {
       world.board->safety_node().press_estop();

@@ -71,14 +71,7 @@ ScenarioSummary run_fig_4_12_mapping(const ScenarioOptions& opt) {
     if (now == teleop) world.app->request(runtime::Request::Teleop);
     if (now >= teleop && finished_at == 0 && world.app->state() == SafetyState::Teleop) {
       teleop_ran = true;
-      const auto& mapping = world.app->haptic_loop().mapper();
-      haptic::OperatorInput in;
-      in.felt_force_device = falcon.cartesian_force();
-      in.R_world_from_device = mapping.rotation();
-      in.origin_world = mapping.state().origin_world;
-      in.k_sc = mapping.state().k_sc;
-      const haptic::OperatorOutput out = operator_model.step(in, params.dt);
-      falcon.set_grip_position(out.grip_device);
+      const haptic::OperatorOutput out = world.operator_step(operator_model);
       if (out.finished) finished_at = now;
     }
     if (teleop_ran && world.app->state() == SafetyState::Teleop) {

@@ -47,6 +47,19 @@ void SimWorld::SimTask::tick(hal::Nanoseconds now) {
   w->app->tick(now);
 }
 
+haptic::OperatorOutput SimWorld::operator_step(haptic::OperatorModel& op) {
+  mocks::MockFalcon& falcon = board->falcon_mock();
+  const auto& mapping = app->haptic_loop().mapper();
+  haptic::OperatorInput in;
+  in.felt_force_device = falcon.cartesian_force();
+  in.R_world_from_device = mapping.rotation();
+  in.origin_world = mapping.state().origin_world;
+  in.k_sc = mapping.state().k_sc;
+  const haptic::OperatorOutput out = op.step(in, params.dt);
+  falcon.set_grip_position(out.grip_device);
+  return out;
+}
+
 void SimWorld::step_once() {
   runner_->step();
   app->set_overruns(runner_->stats().counters.overruns);

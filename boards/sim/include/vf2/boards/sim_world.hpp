@@ -7,6 +7,7 @@
 
 #include "vf2/boards/scenario.hpp"
 #include "vf2/boards/sim_board.hpp"
+#include "vf2/core/haptic/operator_model.hpp"
 #include "vf2/hal/clock.hpp"
 #include "vf2/rtos/executor.hpp"
 #include "vf2/rtos/telemetry.hpp"
@@ -26,6 +27,9 @@ class SimWorld {
   // Runs ticks until `limit` (simulated) or until `done(now)` is true after a tick. Honors
   // opt.stop_requested with a category 1 stop. Prints the live status line.
   void run(hal::Nanoseconds limit, const std::function<bool(hal::Nanoseconds)>& done);
+  // The simulated operator's tick: it sees the workspace mapping and feels the mock Falcon's force,
+  // and its hand moves the grip. Returns what the operator model did.
+  haptic::OperatorOutput operator_step(haptic::OperatorModel& op);
   // One tick (script, mocks, control task) without the telemetry drain: what the allocation test counts.
   void step_once();
   [[nodiscard]] const rtos::LockstepRunner& runner() const { return *runner_; }
