@@ -25,7 +25,6 @@ ScenarioSummary run_field_channel(const ScenarioOptions& opt) {
 
   const scene::BridgeLayout layout{};
   SimWorld world(opt, scene::default_bridge_cloud(scene::kThesisCloudPoints, opt.seed));
-  runtime::AppParams& params = world.params;
 
   const Nanoseconds homing_end = 600 * kMs, arm = 800 * kMs, enable_at = 1000 * kMs, teleop = 1200 * kMs;
   const Nanoseconds teleop_end = teleop + (opt.quick ? 6 : 30) * kS;
