@@ -51,11 +51,9 @@ class PcdReader {
 
  private:
   [[noreturn]] void line_error(std::size_t line, const std::string& what) const {
-    throw ImportError(source_ + ": line " + std::to_string(line) + ": " + what);
+    detail::throw_at_line(source_, line, what);
   }
-  [[noreturn]] void byte_error(std::size_t at, const std::string& what) const {
-    throw ImportError(source_ + ": byte " + std::to_string(at) + ": " + what);
-  }
+  [[noreturn]] void byte_error(std::size_t at, const std::string& what) const { detail::throw_at_byte(source_, at, what); }
 
   void parse_header() {
     detail::LineReader lines(bytes_);

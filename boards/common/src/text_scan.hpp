@@ -8,7 +8,17 @@
 #include <string_view>
 #include <vector>
 
+#include "vf2/board/point_import.hpp"
+
 namespace vf2::board::detail {
+
+// The importers' two kinds of error: where in a text header (line) or a binary body (byte offset).
+[[noreturn]] inline void throw_at_line(const std::string& source, std::size_t line, const std::string& what) {
+  throw ImportError(source + ": line " + std::to_string(line) + ": " + what);
+}
+[[noreturn]] inline void throw_at_byte(const std::string& source, std::size_t at, const std::string& what) {
+  throw ImportError(source + ": byte " + std::to_string(at) + ": " + what);
+}
 
 // Walks text line by line; remembers the 1-based line number and the byte offset after the line.
 class LineReader {
