@@ -12,6 +12,7 @@ list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(GNUInstallDirs)
 include(Vf2Warnings)
 include(Vf2Helpers)
+include(Vf2Pch)
 
 # VF2_CORE_ONLY: build only core/ and its tests (used by the aarch64 cross build, where the
 # device libraries are not installed for the target architecture).
@@ -48,4 +49,5 @@ if(VF2_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
+vf2_apply_precompiled_headers()
 include(Vf2Install)

@@ -4,10 +4,23 @@ add_library(vf2_catch_main STATIC "${CMAKE_CURRENT_LIST_DIR}/catch_main.cpp")
 target_link_libraries(vf2_catch_main PUBLIC Catch2::Catch2)
 target_compile_definitions(vf2_catch_main PUBLIC VF2_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
+# One precompiled header (Catch2 + Eigen, ~3.3 s of parsing per TU otherwise) shared by every test executable
+# (REUSE_FROM: the donor is compiled with the same flags as the tests; cmake/Vf2Pch.cmake says why).
+if(VF2_PCH)
+  add_library(vf2_test_pch STATIC "${CMAKE_CURRENT_LIST_DIR}/test_pch.cpp")
+  target_link_libraries(vf2_test_pch PRIVATE vf2_catch_main vf2::warnings Eigen3::Eigen)
+  target_precompile_headers(vf2_test_pch PRIVATE <catch2/catch.hpp> <Eigen/Dense> <Eigen/Geometry>
+                            <array> <cmath> <string> <vector>)
+endif()
+
 function(vf2_add_catch_test)
   cmake_parse_arguments(T "" "NAME" "SOURCES;LIBS" ${ARGN})
   add_executable(${T_NAME} ${T_SOURCES})
   target_link_libraries(${T_NAME} PRIVATE vf2_catch_main vf2::warnings ${T_LIBS})
+  if(VF2_PCH)
+    target_link_libraries(${T_NAME} PRIVATE Eigen3::Eigen)
+    target_precompile_headers(${T_NAME} REUSE_FROM vf2_test_pch)
+  endif()
   if(CMAKE_CROSSCOMPILING)
     # Target binaries cannot be listed on the build host: register the whole executable as one test.
     add_test(NAME ${T_NAME} COMMAND ${T_NAME})

@@ -1,6 +1,45 @@
 #!/usr/bin/env bash
-# The one command: install dependencies, configure, build and run the whole test suite.
+# The one command: install dependencies, then four stages, each timed:
+#   1. default  — RelWithDebInfo g++ build, the whole test suite (incl. the quick HIL subset, the 60 s soak and
+#                 the quick benchmark collection);
+#   2. asan     — the whole suite again under AddressSanitizer + UndefinedBehaviorSanitizer (-O1; the real-time
+#                 soak is left out: its pass criterion is timing, which the sanitizers distort);
+#   3. tsan     — the lock-free structures (vf2_rtos_tests) and the real-time soak's threads under
+#                 ThreadSanitizer;
+#   4. fuzz     — every libFuzzer target for VF2_CI_FUZZ_SECONDS (default 10) seconds (tests/fuzz/run_quick.sh).
+# VF2_CI_STAGES picks stages (default "default asan tsan fuzz"), e.g. VF2_CI_STAGES=default for a quick check.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 bash tools/scripts/install-deps.sh
-cmake --workflow --preset default
+
+stages=${VF2_CI_STAGES:-"default asan tsan fuzz"}
+timings=()
+run_stage() {
+  local name=$1; shift
+  local start=$SECONDS
+  echo "=== ci: stage ${name} ==="
+  "$@"
+  timings+=("${name} $((SECONDS - start)) s")
+  echo "=== ci: stage ${name} passed in $((SECONDS - start)) s ==="
+}
+
+tsan_stage() {
+  cmake --workflow --preset tsan-ci
+  # The soak runs the sim world on a real-time thread beside the monitoring thread.
+  TSAN_OPTIONS="halt_on_error=1" build/tsan/tools/vf2hil/vf2hil soak --seconds 10 --out build/tsan/soak-10
+}
+
+fuzz_stage() {
+  FUZZ_SECONDS=${VF2_CI_FUZZ_SECONDS:-10} BUILD_DIR="$PWD/build/fuzz" bash tests/fuzz/run_quick.sh
+}
+
+for stage in $stages; do
+  case $stage in
+    default) run_stage default cmake --workflow --preset default ;;
+    asan) run_stage asan cmake --workflow --preset asan ;;
+    tsan) run_stage tsan tsan_stage ;;
+    fuzz) run_stage fuzz fuzz_stage ;;
+    *) echo "ci: unknown stage '$stage' (default, asan, tsan, fuzz)" >&2; exit 2 ;;
+  esac
+done
+echo "=== ci: all stages passed: ${timings[*]} ==="
