@@ -2,8 +2,11 @@
 // the controller step. Google Benchmark; extra arguments are passed to it (e.g. --benchmark_format=json).
 #include <benchmark/benchmark.h>
 
+#include <cstring>
+#include <string>
 #include <vector>
 
+#include "bench_gbench.hpp"
 #include "bench_registry.hpp"
 #include "vf2/core/kinematics.hpp"
 
@@ -15,7 +18,7 @@ vf2::JointVec pose() {
   return q;
 }
 
-void BM_ForwardKinematics13(benchmark::State& st) {
+void BM_Kin_ForwardKinematics13(benchmark::State& st) {
   const vf2::RobotModel m = vf2::thesis_vm6083_model();
   vf2::FrameSet fk;
   vf2::JointVec q = pose();
@@ -25,10 +28,10 @@ void BM_ForwardKinematics13(benchmark::State& st) {
     benchmark::ClobberMemory();
   }
 }
-BENCHMARK(BM_ForwardKinematics13);
+BENCHMARK(BM_Kin_ForwardKinematics13);
 
 // FK + one Jacobian per frame (13): what the force mapping of a full tick costs at most.
-void BM_FkPlus13Jacobians(benchmark::State& st) {
+void BM_Kin_FkPlus13Jacobians(benchmark::State& st) {
   const vf2::RobotModel m = vf2::thesis_vm6083_model();
   vf2::FrameSet fk;
   vf2::JointVec q = pose();
@@ -42,18 +45,39 @@ void BM_FkPlus13Jacobians(benchmark::State& st) {
     benchmark::ClobberMemory();
   }
 }
-BENCHMARK(BM_FkPlus13Jacobians);
+BENCHMARK(BM_Kin_FkPlus13Jacobians);
+
+constexpr const char* kKinFilter = "^BM_Kin_";
 
 int run(int argc, char** argv) {
   std::vector<char*> args(argv, argv + argc);
+  bool filtered = false;
+  for (char* a : args) filtered = filtered || std::strncmp(a, "--benchmark_filter", 18) == 0;
   int n = static_cast<int>(args.size());
   benchmark::Initialize(&n, args.data());
   if (benchmark::ReportUnrecognizedArguments(n, args.data())) return 2;
-  benchmark::RunSpecifiedBenchmarks();
+  // Only this family unless asked otherwise (every vf2bench family lives in the one registry).
+  if (filtered) benchmark::RunSpecifiedBenchmarks();
+  else benchmark::RunSpecifiedBenchmarks(kKinFilter);
   benchmark::Shutdown();
   return 0;
 }
 
-const vf2bench::Registrar kin_registrar{"kin", "FK of 13 frames and 13 Jacobians (Google Benchmark options accepted)", run};
+vf2bench::Section collect(const vf2bench::SuiteOptions& suite) {
+  vf2bench::GbenchOptions g;
+  g.min_time_s = suite.quick ? 0.02 : 0.2;
+  g.repetitions = suite.quick ? 3 : 5;
+  const auto runs = vf2bench::run_gbench(kKinFilter, g);
+  vf2bench::Section s;
+  s.results.set("google_benchmark", vf2bench::to_json(runs));
+  if (suite.quick) s.quick_reduces = "min time 0.02 s instead of 0.2 s per repetition, 3 repetitions instead of 5";
+  for (const auto& r : runs)
+    s.summary.push_back(vf2bench::format("%-28s %9.1f ns CPU (median of %zu)%s", r.name.c_str(), r.cpu_ns_median,
+                                         r.cpu_ns.size(), r.error.empty() ? "" : (" ERROR " + r.error).c_str()));
+  return s;
+}
+
+const vf2bench::Registrar kin_registrar{"kin", "FK of 13 frames and 13 Jacobians (Google Benchmark options accepted)",
+                                        run, collect, 10};
 
 }  // namespace

@@ -31,6 +31,7 @@
 #include <string>
 
 #include "bench_registry.hpp"
+#include "bench_stats.hpp"
 #include "vf2/rtos/executor.hpp"
 #include "vf2/rtos/histogram.hpp"
 #include "vf2/rtos/monotonic_clock.hpp"
@@ -248,23 +249,19 @@ void print_side(const char* name, const Side& s) {
               static_cast<std::size_t>(kBuckets), s.sched.c_str());
 }
 
-int run_loop_bench(int argc, char** argv) {
-  Options o;
-  bool help = false;
-  if (auto error = parse(argc, argv, o, help)) {
-    std::fprintf(stderr, "vf2bench loop: %s\n", error->c_str());
-    usage(stderr);
-    return 2;
-  }
-  if (help) {
-    usage(stdout);
-    return 0;
-  }
-  const int slice_s = static_cast<int>(o.seconds / o.rounds);
-  const Nanoseconds slice_ns = static_cast<Nanoseconds>(slice_s) * vf2::hal::kNsPerSec;
-
+struct LoopMeasurement {
+  int slice_s = 0;
   Side ours;
   Side ct;
+  std::optional<double> ratio;  // p99.9 ours / cyclictest
+};
+
+// Fills `m` (Histogram is neither copyable nor movable: allocated once, at construction).
+void measure(const Options& o, LoopMeasurement& m) {
+  m.slice_s = static_cast<int>(o.seconds / o.rounds);
+  const Nanoseconds slice_ns = static_cast<Nanoseconds>(m.slice_s) * vf2::hal::kNsPerSec;
+  Side& ours = m.ours;
+  Side& ct = m.ct;
   std::string ct_exe;
   if (o.cyclictest) {
     ct_exe = find_cyclictest();
@@ -272,14 +269,11 @@ int run_loop_bench(int argc, char** argv) {
   } else {
     ct.error = "skipped (--no-cyclictest)";
   }
-  if (!o.json)
-    std::printf("vf2bench loop: 1 kHz for %d x %d s each, priority %d%s — %s\n", o.rounds, slice_s, o.priority,
-                o.cpu >= 0 ? (", cpu " + std::to_string(o.cpu)).c_str() : "", vf2bench::machine_description().c_str());
   for (int round = 0; round < o.rounds; ++round) {
     run_ours(o, slice_ns, ours);
     if (!ct_exe.empty() && ct.error.empty()) {
       Side attempt;
-      run_cyclictest(o, ct_exe, slice_s, attempt);
+      run_cyclictest(o, ct_exe, m.slice_s, attempt);
       if (!attempt.ok) {
         ct.ok = false;
         ct.error = attempt.error;
@@ -293,34 +287,108 @@ int run_loop_bench(int argc, char** argv) {
     }
   }
   if (!ct.error.empty()) ct.ok = false;
-
   const auto ours_h = ours.latency.summary();
   const auto ct_h = ct.latency.summary();
-  std::optional<double> ratio;
-  if (ct.ok && ct_h.p999 > 0) ratio = static_cast<double>(ours_h.p999) / static_cast<double>(ct_h.p999);
+  if (ct.ok && ct_h.p999 > 0) m.ratio = static_cast<double>(ours_h.p999) / static_cast<double>(ct_h.p999);
+}
 
+std::string ratio_line(const LoopMeasurement& m) {
+  if (m.ratio)
+    return vf2bench::format("ratio p99.9 ours/cyclictest: %.2f  (target <= 1.5: %s)", *m.ratio,
+                            *m.ratio <= 1.5 ? "met" : "NOT met");
+  return std::string("ratio p99.9: not available (") + (m.ct.ok ? "cyclictest p99.9 is 0" : "no cyclictest floor") +
+         ")";
+}
+
+int run_loop_bench(int argc, char** argv) {
+  Options o;
+  bool help = false;
+  if (auto error = parse(argc, argv, o, help)) {
+    std::fprintf(stderr, "vf2bench loop: %s\n", error->c_str());
+    usage(stderr);
+    return 2;
+  }
+  if (help) {
+    usage(stdout);
+    return 0;
+  }
+  if (!o.json)
+    std::printf("vf2bench loop: 1 kHz for %d x %d s each, priority %d%s — %s\n", o.rounds,
+                static_cast<int>(o.seconds / o.rounds), o.priority,
+                o.cpu >= 0 ? (", cpu " + std::to_string(o.cpu)).c_str() : "", vf2bench::machine_description().c_str());
+  LoopMeasurement m;
+  measure(o, m);
   if (o.json) {
     char ratio_text[32] = "null";
-    if (ratio) std::snprintf(ratio_text, sizeof ratio_text, "%.3f", *ratio);
-    std::printf("{\"ours\": %s, \"cyclictest\": %s, \"ratio_p999\": %s}\n", json_side(ours).c_str(),
-                json_side(ct).c_str(), ratio_text);
-    if (!ct.ok) std::fprintf(stderr, "vf2bench loop: cyclictest not measured: %s\n", ct.error.c_str());
+    if (m.ratio) std::snprintf(ratio_text, sizeof ratio_text, "%.3f", *m.ratio);
+    std::printf("{\"ours\": %s, \"cyclictest\": %s, \"ratio_p999\": %s}\n", json_side(m.ours).c_str(),
+                json_side(m.ct).c_str(), ratio_text);
+    if (!m.ct.ok) std::fprintf(stderr, "vf2bench loop: cyclictest not measured: %s\n", m.ct.error.c_str());
     return 0;
   }
   std::printf("wake-up latency (wake - release, CLOCK_MONOTONIC, 1 us buckets):\n");
-  print_side("ours", ours);
-  print_side("cyclictest", ct);
-  if (ratio) {
-    std::printf("ratio p99.9 ours/cyclictest: %.2f  (target <= 1.5: %s)\n", *ratio, *ratio <= 1.5 ? "met" : "NOT met");
-  } else {
-    std::printf("ratio p99.9: not available (%s)\n", ct.ok ? "cyclictest p99.9 is 0" : "no cyclictest floor");
-  }
-  if (ours.sched.rfind("SCHED_FIFO", 0) != 0)
+  print_side("ours", m.ours);
+  print_side("cyclictest", m.ct);
+  std::printf("%s\n", ratio_line(m).c_str());
+  if (m.ours.sched.rfind("SCHED_FIFO", 0) != 0)
     std::printf("note: our loop did not get SCHED_FIFO; the numbers above are not real-time numbers.\n");
   return 0;
 }
 
+vf2bench::Json side_json(const Side& s) {
+  vf2bench::Json j = vf2bench::Json::object();
+  j.set("measured", s.ok);
+  if (!s.ok) {
+    j.set("error", s.error);
+    return j;
+  }
+  const auto h = s.latency.summary();
+  j.set("sched", s.sched);
+  j.set("samples", h.count);
+  j.set("p50_us", us(h.p50));
+  j.set("p99_us", us(h.p99));
+  j.set("p999_us", us(h.p999));
+  j.set("max_us", us(h.max));
+  j.set("overruns", s.overruns);
+  j.set("beyond_histogram", h.overflow);
+  return j;
+}
+
+std::string side_line(const char* name, const Side& s) {
+  if (!s.ok) return vf2bench::format("%-11s not measured: %s", name, s.error.c_str());
+  const auto h = s.latency.summary();
+  return vf2bench::format("%-11s p50 %7.1f us  p99 %7.1f us  p99.9 %7.1f us  max %8.1f us  overruns %" PRIu64
+                          " of %" PRIu64 "  (%s)",
+                          name, us(h.p50), us(h.p99), us(h.p999), us(h.max), s.overruns, h.count, s.sched.c_str());
+}
+
+// `vf2bench all`: the default priority (SCHED_FIFO 80), two alternating rounds.
+vf2bench::Section collect(const vf2bench::SuiteOptions& suite) {
+  Options o;
+  o.seconds = suite.quick ? 2.0 : 10.0;
+  o.rounds = 2;
+  LoopMeasurement m;
+  measure(o, m);
+  vf2bench::Section s;
+  s.results.set("period_us", static_cast<double>(kPeriod) / 1000.0);
+  s.results.set("seconds_each", o.seconds);
+  s.results.set("rounds", o.rounds);
+  s.results.set("priority", o.priority);
+  s.results.set("ours", side_json(m.ours));
+  s.results.set("cyclictest", side_json(m.ct));
+  s.results.set("ratio_p999", m.ratio ? vf2bench::Json(*m.ratio) : vf2bench::Json());
+  if (m.ratio) s.targets.push_back({"loop p99.9 ours / cyclictest", *m.ratio, 1.5, "x", true});
+  if (suite.quick) s.quick_reduces = "2 s for each side (2 rounds of 1 s) instead of 10 s (2 rounds of 5 s)";
+  s.summary.push_back(side_line("ours", m.ours));
+  s.summary.push_back(side_line("cyclictest", m.ct));
+  s.summary.push_back(ratio_line(m));
+  if (m.ours.sched.rfind("SCHED_FIFO", 0) != 0)
+    s.summary.push_back("note: our loop did not get SCHED_FIFO; these are not real-time numbers");
+  return s;
+}
+
 const vf2bench::Registrar kLoopRegistrar{
-    "loop", "1 kHz periodic loop wake-up latency vs cyclictest (--seconds N --json --priority P)", run_loop_bench};
+    "loop", "1 kHz periodic loop wake-up latency vs cyclictest (--seconds N --json --priority P)", run_loop_bench,
+    collect, 30};
 
 }  // namespace

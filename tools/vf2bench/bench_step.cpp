@@ -14,6 +14,7 @@
 #include <cstring>
 #include <memory>
 #include <new>
+#include <stdexcept>
 #include <string>
 #include <time.h>
 #include <vector>
@@ -21,6 +22,7 @@
 #include <nanoflann.hpp>
 
 #include "bench_registry.hpp"
+#include "bench_stats.hpp"
 #include "vf2/core/controller.hpp"
 #include "vf2/core/field/geometry.hpp"
 #include "vf2/core/scene/bridge_scene.hpp"
@@ -131,14 +133,6 @@ struct Result {
   std::size_t bound = 0;
 };
 
-double percentile(std::vector<double>& v, double p) {
-  if (v.empty()) return 0.0;
-  const auto k = static_cast<std::size_t>(std::min<double>(static_cast<double>(v.size() - 1),
-                                                           std::floor(p * static_cast<double>(v.size() - 1) + 0.5)));
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
-  return v[k];
-}
-
 // The target sweeps the 600 × 300 mm raster on the I-beam web (Fig. 3.26) with the stream normal to it.
 vf2::StepInput target_at(int tick) {
   const vf2::scene::BridgeLayout layout;
@@ -184,61 +178,31 @@ Result run(const std::string& method, const OccupancyMap& map, vf2::ControllerCo
     r.max_visited = std::max(r.max_visited, o.points_visited);
   }
   r.allocs = g_allocs.load() - a0;
-  r.max = *std::max_element(us.begin(), us.end());
-  r.p50 = percentile(us, 0.50);
-  r.p99 = percentile(us, 0.99);
-  r.p999 = percentile(us, 0.999);
+  const vf2bench::Distribution d = vf2bench::distribution(std::move(us));
+  r.max = d.max;
+  r.p50 = d.p50;
+  r.p99 = d.p99;
+  r.p999 = d.p999;
   return r;
 }
 
-std::string json_escape(const std::string& s) {
-  std::string o;
-  for (char ch : s) {
-    if (ch == '"' || ch == '\\') o += '\\';
-    o += ch;
-  }
-  return o;
-}
+struct StepOptions {
+  bool quick = false;
+  std::vector<std::size_t> sizes;  // empty: the default sizes (quick: the first two)
+  bool progress = true;            // "generating and indexing..." on stderr
+};
 
-int bench_step(int argc, char** argv) {
-  bool json = false, quick = false;
-  std::string only;
-  for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--json") == 0) json = true;
-    else if (std::strcmp(argv[i], "--quick") == 0) quick = true;
-    else if (std::strcmp(argv[i], "--cpu-time") == 0) g_cpu_time = true;
-    else if (std::strcmp(argv[i], "--sizes") == 0 && i + 1 < argc) only = argv[++i];
-    else if (std::strcmp(argv[i], "--help") == 0 || std::strcmp(argv[i], "-h") == 0) {
-      std::printf("usage: vf2bench step [--json] [--quick] [--cpu-time] [--sizes N,N,...]\n"
-                  "  full Controller::step latency on the default bridge scene for brute force, the thesis's\n"
-                  "  voxel index, a nanoflann kd-tree baseline and ours, at 10k / 92,841 / 1M / 10M points\n"
-                  "  (--quick: 10k and 92,841 points, fewer ticks, for CI; --cpu-time: time each tick with the\n"
-                  "  thread's CPU clock, which leaves out preemption by other processes; --sizes: only these)\n");
-      return 0;
-    } else {
-      std::fprintf(stderr, "vf2bench step: unknown option '%s' (see --help)\n", argv[i]);
-      return 2;
-    }
+// The whole measurement: every size, every method. Returns an error message instead when a map
+// cannot be loaded.
+std::string measure(const StepOptions& o, std::vector<Result>& results) {
+  std::vector<std::size_t> sizes = o.sizes;
+  if (sizes.empty()) {
+    sizes = {10'000, vf2::scene::kThesisCloudPoints, 1'000'000, 10'000'000};
+    if (o.quick) sizes.resize(2);
   }
-  std::vector<std::size_t> sizes{10'000, vf2::scene::kThesisCloudPoints, 1'000'000, 10'000'000};
-  if (quick) sizes.resize(2);
-  if (!only.empty()) {
-    sizes.clear();
-    for (std::size_t pos = 0; pos < only.size();) {
-      const std::size_t end = std::min(only.find(',', pos), only.size());
-      const long long v = std::atoll(only.substr(pos, end - pos).c_str());
-      if (v <= 0) {
-        std::fprintf(stderr, "vf2bench step: bad --sizes entry '%s'\n", only.substr(pos, end - pos).c_str());
-        return 2;
-      }
-      sizes.push_back(static_cast<std::size_t>(v));
-      pos = end + 1;
-    }
-  }
-  const int fast_ticks = quick ? 2'000 : 20'000;
-  std::vector<Result> results;
+  const int fast_ticks = o.quick ? 2'000 : 20'000;
   for (std::size_t n : sizes) {
-    if (!json) std::fprintf(stderr, "vf2bench step: %zu points: generating and indexing...\n", n);
+    if (o.progress) std::fprintf(stderr, "vf2bench step: %zu points: generating and indexing...\n", n);
     const auto cloud = vf2::scene::default_bridge_cloud(n, 1);
     vf2::field::MapConfig mc;
     mc.bounds_min = Vec3(-3.0, -3.0, -1.0);
@@ -246,10 +210,7 @@ int bench_step(int argc, char** argv) {
     mc.max_points = n;
     auto map = std::make_unique<OccupancyMap>(mc);
     const auto rep = map->load(cloud);
-    if (rep.status != vf2::Status::Ok) {
-      std::fprintf(stderr, "%s\n", rep.message.c_str());
-      return 1;
-    }
+    if (rep.status != vf2::Status::Ok) return rep.message;
     KdContext kd;
     kd.cloud = CloudAdaptor{map->points().data(), map->size()};
     kd.tree = std::make_unique<KdTree>(3, kd.cloud, nanoflann::KDTreeSingleIndexAdaptorParams(10));
@@ -260,7 +221,7 @@ int bench_step(int argc, char** argv) {
     {
       vf2::ControllerConfig c = base;
       c.nearest = vf2::NearestMethod::BruteForce;
-      results.push_back(run("brute_force", *map, c, quick ? std::min(brute_ticks, 500) : brute_ticks));
+      results.push_back(run("brute_force", *map, c, o.quick ? std::min(brute_ticks, 500) : brute_ticks));
     }
     {
       vf2::ControllerConfig c = base;
@@ -276,28 +237,139 @@ int bench_step(int argc, char** argv) {
     }
     results.push_back(run("ours", *map, base, fast_ticks));
   }
-  if (json) {
-    std::printf("{\"machine\": \"%s\", \"results\": [", json_escape(vf2bench::machine_description()).c_str());
-    for (std::size_t i = 0; i < results.size(); ++i) {
-      const Result& r = results[i];
-      std::printf("%s{\"method\": \"%s\", \"points\": %zu, \"ticks\": %d, \"p50_us\": %.3f, \"p99_us\": %.3f, "
-                  "\"p999_us\": %.3f, \"max_us\": %.3f, \"allocs\": %ld}",
-                  i == 0 ? "" : ", ", r.method.c_str(), r.points, r.ticks, r.p50, r.p99, r.p999, r.max, r.allocs);
+  return {};
+}
+
+vf2bench::Json results_json(const std::vector<Result>& results) {
+  vf2bench::Json rows = vf2bench::Json::array();
+  for (const Result& r : results) {
+    vf2bench::Json j = vf2bench::Json::object();
+    j.set("method", r.method);
+    j.set("points", r.points);
+    j.set("ticks", r.ticks);
+    j.set("p50_us", r.p50);
+    j.set("p99_us", r.p99);
+    j.set("p999_us", r.p999);
+    j.set("max_us", r.max);
+    j.set("allocs", r.allocs);
+    j.set("max_visited", r.max_visited);
+    if (r.method == "ours") j.set("visit_bound", r.bound);
+    rows.push(std::move(j));
+  }
+  return rows;
+}
+
+const Result* find(const std::vector<Result>& results, const std::string& method, std::size_t points) {
+  for (const Result& r : results)
+    if (r.method == method && r.points == points) return &r;
+  return nullptr;
+}
+
+// The targets of the step issue (core/README-field.md), for the sizes that were measured.
+std::vector<vf2bench::Target> targets(const std::vector<Result>& results) {
+  std::vector<vf2bench::Target> t;
+  const std::size_t thesis = vf2::scene::kThesisCloudPoints;
+  const Result* ours = find(results, "ours", thesis);
+  if (ours == nullptr) return t;
+  t.push_back({"ours p99.9 at 92,841 points", ours->p999, 20.0, "us", true});
+  if (const Result* big = find(results, "ours", 10'000'000)) {
+    t.push_back({"ours p50 at 10 M / ours p50 at 92,841", big->p50 / ours->p50, 1.5, "x", true});
+    t.push_back({"ours p99 at 10 M / ours p99 at 92,841", big->p99 / ours->p99, 1.5, "x", true});
+  }
+  if (const Result* brute = find(results, "brute_force", thesis))
+    t.push_back({"brute force p50 / ours p50 at 92,841", brute->p50 / ours->p50, 300.0, "x", false});
+  if (const Result* kd = find(results, "nanoflann_kdtree", thesis))
+    t.push_back({"nanoflann p50 / ours p50 at 92,841", kd->p50 / ours->p50, 3.0, "x", false});
+  return t;
+}
+
+std::string table_header() {
+  return vf2bench::format("%-17s %10s %7s %10s %10s %10s %10s %7s %12s %12s", "method", "points", "ticks", "p50_us",
+                          "p99_us", "p99.9_us", "max_us", "allocs", "max_visited", "visit_bound");
+}
+std::string table_row(const Result& r) {
+  return vf2bench::format("%-17s %10zu %7d %10.2f %10.2f %10.2f %10.2f %7ld %12u %12zu", r.method.c_str(), r.points,
+                          r.ticks, r.p50, r.p99, r.p999, r.max, r.allocs, r.max_visited,
+                          r.method == "ours" ? r.bound : std::size_t{0});
+}
+
+int bench_step(int argc, char** argv) {
+  bool json = false;
+  StepOptions o;
+  std::string only;
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--json") == 0) json = true;
+    else if (std::strcmp(argv[i], "--quick") == 0) o.quick = true;
+    else if (std::strcmp(argv[i], "--cpu-time") == 0) g_cpu_time = true;
+    else if (std::strcmp(argv[i], "--sizes") == 0 && i + 1 < argc) only = argv[++i];
+    else if (std::strcmp(argv[i], "--help") == 0 || std::strcmp(argv[i], "-h") == 0) {
+      std::printf("usage: vf2bench step [--json] [--quick] [--cpu-time] [--sizes N,N,...]\n"
+                  "  full Controller::step latency on the default bridge scene for brute force, the thesis's\n"
+                  "  voxel index, a nanoflann kd-tree baseline and ours, at 10k / 92,841 / 1M / 10M points\n"
+                  "  (--quick: 10k and 92,841 points, fewer ticks, for CI; --cpu-time: time each tick with the\n"
+                  "  thread's CPU clock, which leaves out preemption by other processes; --sizes: only these)\n");
+      return 0;
+    } else {
+      std::fprintf(stderr, "vf2bench step: unknown option '%s' (see --help)\n", argv[i]);
+      return 2;
     }
-    std::printf("]}\n");
+  }
+  for (std::size_t pos = 0; pos < only.size();) {
+    const std::size_t end = std::min(only.find(',', pos), only.size());
+    const long long v = std::atoll(only.substr(pos, end - pos).c_str());
+    if (v <= 0) {
+      std::fprintf(stderr, "vf2bench step: bad --sizes entry '%s'\n", only.substr(pos, end - pos).c_str());
+      return 2;
+    }
+    o.sizes.push_back(static_cast<std::size_t>(v));
+    pos = end + 1;
+  }
+  o.progress = !json;
+  std::vector<Result> results;
+  if (const std::string error = measure(o, results); !error.empty()) {
+    std::fprintf(stderr, "vf2bench step: %s\n", error.c_str());
+    return 1;
+  }
+  if (json) {
+    vf2bench::Json doc = vf2bench::Json::object();
+    doc.set("machine", vf2bench::machine_description());
+    doc.set("clock", g_cpu_time ? "thread_cpu" : "wall");
+    doc.set("results", results_json(results));
+    vf2bench::Json t = vf2bench::Json::array();
+    for (const auto& target : targets(results)) t.push(target.to_json());
+    doc.set("targets", std::move(t));
+    std::printf("%s\n", doc.dump(0).c_str());
   } else {
     std::printf("machine: %s\n", vf2bench::machine_description().c_str());
-    std::printf("%-17s %10s %7s %10s %10s %10s %10s %7s %12s %12s\n", "method", "points", "ticks", "p50_us", "p99_us",
-                "p99.9_us", "max_us", "allocs", "max_visited", "visit_bound");
-    for (const Result& r : results)
-      std::printf("%-17s %10zu %7d %10.2f %10.2f %10.2f %10.2f %7ld %12u %12zu\n", r.method.c_str(), r.points,
-                  r.ticks, r.p50, r.p99, r.p999, r.max, r.allocs, r.max_visited,
-                  r.method == "ours" ? r.bound : std::size_t{0});
+    std::printf("%s\n", table_header().c_str());
+    for (const Result& r : results) std::printf("%s\n", table_row(r).c_str());
+    for (const auto& target : targets(results)) std::printf("%s\n", target.describe().c_str());
   }
   return 0;
 }
 
+// `vf2bench all`: CPU time per tick (the numbers the READMEs quote: preemption by the other processes
+// of a shared machine left out), the default sizes or the quick ones.
+vf2bench::Section collect(const vf2bench::SuiteOptions& suite) {
+  g_cpu_time = true;
+  StepOptions o;
+  o.quick = suite.quick;
+  o.progress = false;
+  std::vector<Result> results;
+  if (const std::string error = measure(o, results); !error.empty()) throw std::runtime_error("step: " + error);
+  vf2bench::Section s;
+  s.results.set("clock", "thread_cpu");
+  s.results.set("rows", results_json(results));
+  s.targets = targets(results);
+  if (suite.quick)
+    s.quick_reduces = "10,000 and 92,841 points only (not 1 M, 10 M), 2,000 ticks per method instead of 20,000, "
+                      "brute force at most 500 ticks";
+  s.summary.push_back(table_header());
+  for (const Result& r : results) s.summary.push_back(table_row(r));
+  return s;
+}
+
 const vf2bench::Registrar registrar{"step", "full Controller::step latency: brute force, thesis voxels, kd-tree, ours",
-                                    bench_step};
+                                    bench_step, collect, 20};
 
 }  // namespace

@@ -1,0 +1,575 @@
+// vf2bench link: the robot-link cycle (thesis §4.5.2, Table 4.1) of the real DensoLink driver against
+// MockDenso (2.7 ms response time), in open loop and closed loop at 115,200 and 38,400 baud, measured
+// against its wire time + response time limit, three ways:
+//
+//  * lockstep — DensoLink ↔ MockDenso over a MemoryBytePipe on a simulated clock in 20 µs steps (as
+//    the table-4-1 HIL scenario): deterministic, what the protocol and the driver's scheduling give
+//    with an ideal host;
+//  * realtime — DensoLink on the slave of a real pseudo-terminal (termios backend) polled at 1 kHz
+//    from its own thread (the control task's rate), MockDenso on the master in another thread,
+//    CLOCK_MONOTONIC: what this machine's scheduling and the 1 ms poll add;
+//  * cpu — Google Benchmark of the host's work per cycle: encoding $J (+ $Q), decoding the $S, and a
+//    whole DensoLink closed-loop cycle against a scripted robot (no line model, no waiting).
+//
+// Cycle definitions (the same as the table-4-1 scenario): closed loop, the link's own request → reply
+// time (the $J+$Q written → the $S that answers the $Q parsed); open loop, the robot's: the $J's first
+// byte read → the $J taken into the command buffer (wire + response time). Limits:
+// hal::line::closed_loop_exchange_time / open_loop_command_time (what DensoLink::expected_cycle says).
+#include <benchmark/benchmark.h>
+#include <pthread.h>
+#include <pty.h>
+#include <sched.h>
+#include <sys/poll.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "bench_gbench.hpp"
+#include "bench_registry.hpp"
+#include "bench_stats.hpp"
+#include "vf2/drivers/denso/denso_link.hpp"
+#include "vf2/drivers/serial/termios_stream.hpp"
+#include "vf2/hal/byte_stream.hpp"
+#include "vf2/hal/line_protocol.hpp"
+#include "vf2/mocks/mock_denso.hpp"
+#include "vf2/rtos/monotonic_clock.hpp"
+
+namespace {
+
+using vf2::config::RobotLinkMode;
+using vf2::hal::ArmJoints;
+using vf2::hal::Nanoseconds;
+namespace line = vf2::hal::line;
+
+constexpr Nanoseconds kResponseTime = 2'700'000;  // thesis §4.5.2
+constexpr Nanoseconds kLockstepStep = 20'000;     // as the table-4-1 scenario
+constexpr double kWithin = 1.10;                  // table-4-1's criterion: mean within 10 % of the limit
+
+struct LinkCase {
+  RobotLinkMode mode;
+  std::uint32_t baud;
+};
+constexpr LinkCase kCases[] = {{RobotLinkMode::OpenLoop, 115'200},
+                               {RobotLinkMode::ClosedLoop, 115'200},
+                               {RobotLinkMode::OpenLoop, 38'400},
+                               {RobotLinkMode::ClosedLoop, 38'400}};
+
+const char* mode_name(RobotLinkMode m) { return m == RobotLinkMode::OpenLoop ? "open_loop" : "closed_loop"; }
+std::string case_label(const LinkCase& c) { return std::string(mode_name(c.mode)) + "_" + std::to_string(c.baud); }
+
+// Open loop streams one $J a period a little above its wire + response time (as table-4-1: 20 ms at
+// 115,200 baud, 25 ms at 38,400, where a $J alone needs 17.2 ms + 2.7 ms); closed loop back to back.
+vf2::config::RobotLinkConfig link_config(const LinkCase& c, const std::string& port) {
+  vf2::config::RobotLinkConfig lc;
+  lc.port = port;
+  lc.baud = c.baud;
+  lc.mode = c.mode;
+  lc.period_s = c.mode == RobotLinkMode::OpenLoop ? (c.baud >= 115'200 ? 0.020 : 0.025) : 0.001;
+  lc.response_time_s = static_cast<double>(kResponseTime) * 1e-9;
+  lc.heartbeat_period_s = 0.0;  // pure streaming in open loop, as the thesis
+  lc.speed_override = 0.5;
+  return lc;
+}
+
+vf2::mocks::MockDensoConfig mock_config(const LinkCase& c) {
+  vf2::mocks::MockDensoConfig mc;
+  mc.baud = c.baud;
+  mc.response_time = kResponseTime;
+  // Open loop: a deep buffer (the thesis's "1 minute"); closed loop: the newest $J replaces the last.
+  mc.buffer_depth = c.mode == RobotLinkMode::OpenLoop ? 8192 : 1;
+  return mc;
+}
+
+// A slow sweep of J1/J2 so every $J carries new numbers (±10°, one period per 4 s).
+ArmJoints target_at(Nanoseconds t) {
+  const double s = static_cast<double>(t) * 1e-9;
+  const double a = 10.0 * 3.14159265358979323846 / 180.0;
+  return {a * std::sin(1.5707963267948966 * s), 0.5 * a * std::cos(1.5707963267948966 * s), 0.3, 0.0, 0.2, 0.0};
+}
+
+double ms(Nanoseconds ns) { return static_cast<double>(ns) * 1e-6; }
+
+struct CycleRun {
+  LinkCase link_case{};
+  double limit_ms = 0;
+  std::vector<double> cycles_ms;   // one per measured cycle
+  std::vector<double> interval_ms;  // open loop: between successive $J first bytes at the robot
+  double wall_s = 0;               // the run's wall time
+  double simulated_s = 0;          // lockstep only
+  std::uint64_t reply_timeouts = 0, send_overruns = 0, parse_errors = 0, checksum_errors = 0;
+  std::string sched;               // realtime: what the threads ran with
+  std::string error;               // when the run could not be made
+};
+
+// ---- lockstep ---------------------------------------------------------------------------------------
+CycleRun run_lockstep(const LinkCase& c, std::size_t cycles) {
+  CycleRun r;
+  r.link_case = c;
+  const auto wall0 = std::chrono::steady_clock::now();
+  vf2::hal::MemoryBytePipe pipe;
+  vf2::mocks::MockDenso robot(pipe.device(), mock_config(c));
+  vf2::drivers::denso::DensoLink link(pipe.host(), link_config(c, "memory"));
+  (void)pipe.device().open();
+  r.limit_ms = ms(link.expected_cycle());
+  if (link.activate(0) != vf2::hal::LinkResult::Ok) {
+    r.error = "the memory pipe did not open";
+    return r;
+  }
+  r.cycles_ms.reserve(cycles);
+  Nanoseconds now = 0;
+  std::uint64_t seen_fb = 0;
+  std::uint32_t seen_cmd = 0;
+  Nanoseconds last_first_byte = -1;
+  // Generous: every cycle of this run fits 3× over (a broken link ends the run, never hangs it).
+  const Nanoseconds give_up = static_cast<Nanoseconds>(cycles + 4) * 3 * (link.expected_cycle() + 25'000'000);
+  while (r.cycles_ms.size() < cycles && now < give_up) {
+    now += kLockstepStep;
+    (void)link.set_target(target_at(now));
+    link.poll(now);
+    robot.step(now);
+    const auto& fb = link.feedback();
+    if (c.mode == RobotLinkMode::ClosedLoop && fb.count != seen_fb) {
+      seen_fb = fb.count;
+      if (seen_fb > 1) r.cycles_ms.push_back(ms(fb.cycle_time));  // the first exchange also carried the $V
+    }
+    const auto& cmd = robot.last_command();
+    if (c.mode == RobotLinkMode::OpenLoop && cmd.seq != seen_cmd) {
+      if (seen_cmd != 0) {  // the first $J queued behind the $V on the line
+        r.cycles_ms.push_back(ms(cmd.accepted - cmd.first_byte_seen));
+        r.interval_ms.push_back(ms(cmd.first_byte_seen - last_first_byte));
+      }
+      seen_cmd = cmd.seq;
+      last_first_byte = cmd.first_byte_seen;
+    }
+  }
+  r.simulated_s = static_cast<double>(now) * 1e-9;
+  r.reply_timeouts = link.counters().reply_timeouts;
+  r.send_overruns = link.counters().send_overruns;
+  r.checksum_errors = link.counters().checksum_errors;
+  r.parse_errors = robot.stats().parse_errors;
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  if (r.cycles_ms.size() < cycles) r.error = "only " + std::to_string(r.cycles_ms.size()) + " cycles completed";
+  return r;
+}
+
+// ---- realtime over a pty ----------------------------------------------------------------------------
+// SCHED_FIFO for the calling thread when permitted; returns what it runs with.
+std::string try_fifo(int priority) {
+  sched_param sp{};
+  sp.sched_priority = priority;
+  if (priority > 0 && pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) == 0)
+    return "SCHED_FIFO " + std::to_string(priority);
+  return "SCHED_OTHER";
+}
+
+struct RealtimeOptions {
+  Nanoseconds poll_period = 1'000'000;  // the control task's 1 kHz
+  int host_priority = 80;               // the control task's priority (rtos_port); 0 = SCHED_OTHER
+  int mock_priority = 70;               // the simulated controller, below the host
+};
+
+CycleRun run_realtime(const LinkCase& c, std::size_t cycles, const RealtimeOptions& opt) {
+  CycleRun r;
+  r.link_case = c;
+  int master = -1, slave = -1;
+  termios raw{};
+  ::cfmakeraw(&raw);  // raw from the start: no echo, no CR→NL translation on either side
+  char name[128] = {};
+  if (::openpty(&master, &slave, name, &raw, nullptr) != 0) {
+    r.error = std::string("openpty failed: ") + std::strerror(errno);
+    return r;
+  }
+  const auto lc = link_config(c, name);
+  auto mock_stream = vf2::drivers::serial::TermiosStream::adopt(master, "pty master");
+  vf2::drivers::serial::TermiosStream host_stream(lc.port, lc.baud);
+  vf2::mocks::MockDenso robot(*mock_stream, mock_config(c));
+  vf2::drivers::denso::DensoLink link(host_stream, lc);
+  r.limit_ms = ms(link.expected_cycle());
+  r.cycles_ms.reserve(cycles);
+  r.interval_ms.reserve(cycles);
+
+  std::atomic<bool> stop{false};
+  std::string mock_sched;
+  // The mock's thread: waits ≤ 100 µs for input, reads the clock right after (bytes are stamped close
+  // to their arrival; the line model starts from the stamp), records each $J's timing itself (the
+  // MockDenso is touched only by this thread until it is joined).
+  std::thread mock_thread([&] {
+    mock_sched = try_fifo(opt.mock_priority);
+    std::uint32_t seen_cmd = 0;
+    Nanoseconds last_first_byte = -1;
+    while (!stop.load(std::memory_order_relaxed)) {
+      pollfd p{mock_stream->fd(), POLLIN, 0};
+      const timespec wait{0, 100'000};
+      (void)::ppoll(&p, 1, &wait, nullptr);
+      robot.step(vf2::rtos::monotonic_now());
+      const auto& cmd = robot.last_command();
+      if (c.mode == RobotLinkMode::OpenLoop && cmd.seq != seen_cmd) {
+        if (seen_cmd != 0 && r.cycles_ms.size() < cycles) {
+          r.cycles_ms.push_back(ms(cmd.accepted - cmd.first_byte_seen));
+          r.interval_ms.push_back(ms(cmd.first_byte_seen - last_first_byte));
+        }
+        seen_cmd = cmd.seq;
+        last_first_byte = cmd.first_byte_seen;
+      }
+    }
+  });
+
+  std::string host_sched;
+  const auto wall0 = std::chrono::steady_clock::now();
+  std::thread host_thread([&] {
+    host_sched = try_fifo(opt.host_priority);
+    Nanoseconds now = vf2::rtos::monotonic_now();
+    if (link.activate(now) != vf2::hal::LinkResult::Ok) {
+      r.error = "cannot open " + lc.port;
+      return;
+    }
+    const Nanoseconds give_up =
+        now + static_cast<Nanoseconds>(cycles + 4) * 3 * (link.expected_cycle() + 25'000'000);
+    std::vector<double> closed;  // host side: only this thread writes it
+    closed.reserve(cycles);
+    std::uint64_t seen_fb = 0;
+    Nanoseconds next = now;
+    for (;;) {
+      now = vf2::rtos::monotonic_now();
+      (void)link.set_target(target_at(now));
+      link.poll(now);
+      const auto& fb = link.feedback();
+      if (c.mode == RobotLinkMode::ClosedLoop && fb.count != seen_fb) {
+        seen_fb = fb.count;
+        if (seen_fb > 2) closed.push_back(ms(fb.cycle_time));  // the first exchanges also carry the $V
+      }
+      const std::size_t done = c.mode == RobotLinkMode::ClosedLoop ? closed.size() : link.counters().frames_sent;
+      if (done >= cycles + (c.mode == RobotLinkMode::OpenLoop ? 3 : 0) || now > give_up) break;
+      next += opt.poll_period;
+      if (next < now) next = now;  // late: no burst of catch-up polls
+      vf2::rtos::sleep_until(next);
+    }
+    // Let the last $J reach the robot before the line is closed.
+    vf2::rtos::sleep_until(vf2::rtos::monotonic_now() + link.expected_cycle() + 5'000'000);
+    r.reply_timeouts = link.counters().reply_timeouts;
+    r.send_overruns = link.counters().send_overruns;
+    r.checksum_errors = link.counters().checksum_errors;
+    link.deactivate(vf2::rtos::monotonic_now());
+    if (c.mode == RobotLinkMode::ClosedLoop) r.cycles_ms = std::move(closed);
+  });
+  host_thread.join();
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  stop = true;
+  mock_thread.join();
+  r.parse_errors = robot.stats().parse_errors;
+  ::close(slave);
+  r.sched = "host " + host_sched + ", poll " + std::to_string(opt.poll_period / 1000) + " us; mock " + mock_sched;
+  if (r.error.empty() && r.cycles_ms.size() < cycles / 2)
+    r.error = "only " + std::to_string(r.cycles_ms.size()) + " cycles completed";
+  return r;
+}
+
+vf2bench::Json run_json(const CycleRun& r) {
+  vf2bench::Json j = vf2bench::Json::object();
+  j.set("mode", mode_name(r.link_case.mode));
+  j.set("baud", r.link_case.baud);
+  j.set("limit_ms", r.limit_ms);
+  if (!r.error.empty()) j.set("error", r.error);
+  const vf2bench::Distribution d = vf2bench::distribution(r.cycles_ms);
+  j.set("cycle", vf2bench::to_json(d, "ms"));
+  j.set("ratio_mean_to_limit", r.limit_ms > 0 ? d.mean / r.limit_ms : 0.0);
+  j.set("ratio_p50_to_limit", r.limit_ms > 0 ? d.p50 / r.limit_ms : 0.0);
+  j.set("ratio_p99_to_limit", r.limit_ms > 0 ? d.p99 / r.limit_ms : 0.0);
+  if (!r.interval_ms.empty()) j.set("command_interval", vf2bench::to_json(vf2bench::distribution(r.interval_ms), "ms"));
+  j.set("reply_timeouts", r.reply_timeouts);
+  j.set("send_overruns", r.send_overruns);
+  j.set("checksum_errors", r.checksum_errors);
+  j.set("robot_parse_errors", r.parse_errors);
+  j.set("wall_s", r.wall_s);
+  if (r.simulated_s > 0) j.set("simulated_s", r.simulated_s);
+  if (!r.sched.empty()) j.set("sched", r.sched);
+  return j;
+}
+
+std::string run_line(const char* kind, const CycleRun& r) {
+  const vf2bench::Distribution d = vf2bench::distribution(r.cycles_ms);
+  std::string line = vf2bench::format(
+      "%-8s %-11s %6u baud: cycle mean %7.3f  p50 %7.3f  p99 %7.3f  max %7.3f ms  limit %7.3f ms  mean/limit %.4f  "
+      "(%zu cycles)",
+      kind, mode_name(r.link_case.mode), r.link_case.baud, d.mean, d.p50, d.p99, d.max, r.limit_ms,
+      r.limit_ms > 0 ? d.mean / r.limit_ms : 0.0, d.n);
+  if (r.reply_timeouts || r.send_overruns || r.parse_errors || r.checksum_errors)
+    line += vf2bench::format("  [timeouts %llu, overruns %llu, parse errors %llu, checksum %llu]",
+                             static_cast<unsigned long long>(r.reply_timeouts),
+                             static_cast<unsigned long long>(r.send_overruns),
+                             static_cast<unsigned long long>(r.parse_errors),
+                             static_cast<unsigned long long>(r.checksum_errors));
+  if (!r.error.empty()) line += "  ERROR: " + r.error;
+  return line;
+}
+
+// ---- CPU cost per cycle (Google Benchmark) -----------------------------------------------------------
+line::JointsMilliDeg sample_mdeg(std::uint32_t k) {
+  line::JointsMilliDeg q{};
+  for (std::size_t j = 0; j < q.size(); ++j)
+    q[j] = static_cast<std::int32_t>((k * 7919u + static_cast<std::uint32_t>(j) * 104'729u) % 340'000u) - 170'000;
+  return q;
+}
+
+// Host side of one open-loop cycle: format the $J.
+void BM_Link_EncodeJoint(benchmark::State& st) {
+  line::FrameBuffer buf{};
+  std::uint32_t seq = 0;
+  for (auto _ : st) {
+    seq = line::next_seq(seq);
+    const std::size_t n = line::format_joint(buf, seq, sample_mdeg(seq));
+    benchmark::DoNotOptimize(n);
+    benchmark::DoNotOptimize(buf.data());
+  }
+}
+BENCHMARK(BM_Link_EncodeJoint);
+
+// Host side of one closed-loop request: $J then $Q.
+void BM_Link_EncodeJointQuery(benchmark::State& st) {
+  std::array<std::uint8_t, 2 * line::kMaxFrameBytes> buf{};
+  std::uint32_t seq = 0;
+  for (auto _ : st) {
+    seq = line::next_seq(seq);
+    const std::size_t n = line::format_joint(buf, seq, sample_mdeg(seq));
+    seq = line::next_seq(seq);
+    const std::size_t m = line::format_query(std::span<std::uint8_t>(buf.data() + n, buf.size() - n), seq);
+    benchmark::DoNotOptimize(m);
+    benchmark::DoNotOptimize(buf.data());
+  }
+}
+BENCHMARK(BM_Link_EncodeJointQuery);
+
+// Host side of one closed-loop reply: the 71 bytes of a $S through the line assembler and the parser.
+void BM_Link_DecodeState(benchmark::State& st) {
+  constexpr std::size_t kVariants = 64;
+  std::vector<line::FrameBuffer> frames(kVariants);
+  for (std::size_t k = 0; k < kVariants; ++k)
+    if (line::format_state(frames[k], static_cast<std::uint32_t>(k), sample_mdeg(static_cast<std::uint32_t>(k)),
+                           line::flag::kServoOn | line::flag::kMoving) != line::kStateFrameBytes)
+      st.SkipWithError("format_state failed");
+  line::LineAssembler assembler;
+  std::size_t k = 0;
+  std::int64_t checksum = 0;
+  for (auto _ : st) {
+    const line::FrameBuffer& f = frames[k++ % kVariants];
+    for (std::size_t i = 0; i < line::kStateFrameBytes; ++i) {
+      if (assembler.push(f[i])) {
+        const line::ParseResult p = line::parse_frame(assembler.line());
+        checksum += p.frame.joints_mdeg[0];
+      }
+    }
+    benchmark::DoNotOptimize(checksum);
+  }
+  if (checksum == 0) st.SkipWithError("no frame decoded");
+}
+BENCHMARK(BM_Link_DecodeState);
+
+// A whole closed-loop cycle of DensoLink (set_target, poll → $J+$Q written; poll → $S read, parsed,
+// feedback updated) against a scripted robot on a MemoryBytePipe that answers each $Q at once. The
+// robot's share (reading the request, parsing the $Q, formatting the $S) is inside the time; it is
+// about one DecodeState + one format_state.
+void BM_Link_HostClosedLoopCycle(benchmark::State& st) {
+  vf2::hal::MemoryBytePipe pipe;
+  (void)pipe.device().open();
+  const LinkCase c{RobotLinkMode::ClosedLoop, 115'200};
+  vf2::drivers::denso::DensoLink link(pipe.host(), link_config(c, "memory"));
+  if (link.activate(0) != vf2::hal::LinkResult::Ok) {
+    st.SkipWithError("activate failed");
+    return;
+  }
+  std::array<std::uint8_t, 512> in{};
+  line::FrameBuffer reply{};
+  Nanoseconds now = 0;
+  std::uint64_t expected = 0;
+  for (auto _ : st) {
+    now += 16'000'000;
+    (void)link.set_target(target_at(now));
+    link.poll(now);  // writes $J + $Q (the first cycle also $V)
+    const auto got = pipe.device().read(in, 0);
+    if (got.bytes < line::kQueryFrameBytes) {
+      st.SkipWithError("the link sent no request");
+      break;
+    }
+    const auto q = line::parse_frame(std::span<const std::uint8_t>(in.data() + got.bytes - line::kQueryFrameBytes,
+                                                                   line::kQueryFrameBytes));
+    const std::size_t n = line::format_state(reply, q.frame.seq, sample_mdeg(q.frame.seq), line::flag::kServoOn);
+    (void)pipe.device().write(std::span<const std::uint8_t>(reply.data(), n), 0);
+    link.poll(now + 1'000'000);  // reads and parses the $S
+    if (link.feedback().count != ++expected) {
+      st.SkipWithError("the scripted reply was not accepted");
+      break;
+    }
+  }
+}
+BENCHMARK(BM_Link_HostClosedLoopCycle);
+
+constexpr const char* kLinkFilter = "^BM_Link_";
+
+// ---- the benchmark ------------------------------------------------------------------------------------
+struct LinkOptions {
+  bool quick = false;
+  bool realtime = true;
+  bool cpu = true;
+  bool console = false;  // Google Benchmark's own table on stdout
+  RealtimeOptions rt;
+};
+
+struct LinkMeasurement {
+  std::vector<CycleRun> lockstep, realtime;
+  std::vector<vf2bench::GbenchResult> cpu;
+};
+
+std::size_t lockstep_cycles(const LinkOptions& o) { return o.quick ? 100 : 1000; }
+std::size_t realtime_cycles(const LinkCase& c, const LinkOptions& o) {
+  // About 0.5 s (quick) / 5 s per case.
+  const double cycle_s = c.mode == RobotLinkMode::OpenLoop ? (c.baud >= 115'200 ? 0.020 : 0.025)
+                                                           : static_cast<double>(line::closed_loop_exchange_time(
+                                                                 c.baud, kResponseTime)) * 1e-9;
+  return static_cast<std::size_t>(std::max(10.0, (o.quick ? 0.5 : 5.0) / cycle_s));
+}
+
+LinkMeasurement measure(const LinkOptions& o) {
+  LinkMeasurement m;
+  for (const LinkCase& c : kCases) m.lockstep.push_back(run_lockstep(c, lockstep_cycles(o)));
+  if (o.realtime)
+    for (const LinkCase& c : kCases) m.realtime.push_back(run_realtime(c, realtime_cycles(c, o), o.rt));
+  if (o.cpu) {
+    vf2bench::GbenchOptions g;
+    g.min_time_s = o.quick ? 0.02 : 0.2;
+    g.repetitions = o.quick ? 3 : 5;
+    g.console = o.console;
+    m.cpu = vf2bench::run_gbench(kLinkFilter, g);
+  }
+  return m;
+}
+
+vf2bench::Section section(const LinkMeasurement& m, const LinkOptions& o) {
+  vf2bench::Section s;
+  s.results.set("response_time_ms", ms(kResponseTime));
+  s.results.set("lockstep_step_us", static_cast<double>(kLockstepStep) / 1000.0);
+  vf2bench::Json lock = vf2bench::Json::array();
+  for (const CycleRun& r : m.lockstep) lock.push(run_json(r));
+  s.results.set("lockstep", std::move(lock));
+  vf2bench::Json rt = vf2bench::Json::array();
+  for (const CycleRun& r : m.realtime) rt.push(run_json(r));
+  s.results.set("realtime", std::move(rt));
+  s.results.set("cpu", vf2bench::to_json(m.cpu));
+  for (const CycleRun& r : m.lockstep) s.summary.push_back(run_line("lockstep", r));
+  for (const CycleRun& r : m.realtime) s.summary.push_back(run_line("realtime", r));
+  for (const auto& g : m.cpu)
+    s.summary.push_back(vf2bench::format("cpu      %-28s %8.1f ns per cycle (median of %zu)%s", g.name.c_str(),
+                                         g.cpu_ns_median, g.cpu_ns.size(),
+                                         g.error.empty() ? "" : (" ERROR " + g.error).c_str()));
+  auto add_targets = [&](const char* kind, const std::vector<CycleRun>& runs) {
+    for (const CycleRun& r : runs) {
+      if (r.cycles_ms.empty() || r.limit_ms <= 0) continue;
+      s.targets.push_back({std::string(kind) + " " + case_label(r.link_case) + " mean cycle / (wire + response)",
+                           vf2bench::distribution(r.cycles_ms).mean / r.limit_ms, kWithin, "x", true});
+    }
+  };
+  add_targets("lockstep", m.lockstep);
+  add_targets("realtime", m.realtime);
+  if (o.quick)
+    s.quick_reduces = "100 lockstep cycles per case instead of 1,000; about 0.5 s of real-time cycles per case "
+                      "instead of 5 s; Google Benchmark 3 repetitions of 0.02 s instead of 5 of 0.2 s";
+  return s;
+}
+
+void usage(std::FILE* out) {
+  std::fprintf(out,
+               "usage: vf2bench link [--quick] [--json] [--no-realtime] [--no-cpu] [--poll-us N] [--priority P]\n"
+               "  DensoLink <-> MockDenso (2.7 ms response) in open and closed loop at 115,200 and 38,400 baud:\n"
+               "  cycle mean/p50/p99 against wire time + response time, in lockstep (simulated clock, 20 us\n"
+               "  steps) and in real time over a pty (link polled every N us, default 1000, host thread\n"
+               "  SCHED_FIFO P, default 80, 0 = SCHED_OTHER), and the host's CPU cost per cycle (Google Benchmark).\n"
+               "  --quick: 100 lockstep cycles, ~0.5 s real time per case, short Google Benchmark runs.\n");
+}
+
+int run_link(int argc, char** argv) {
+  LinkOptions o;
+  bool json = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto number = [&](long lo, long hi, long& out) {
+      if (i + 1 >= argc) return false;
+      char* end = nullptr;
+      out = std::strtol(argv[++i], &end, 10);
+      return end != nullptr && *end == '\0' && out >= lo && out <= hi;
+    };
+    long v = 0;
+    if (a == "--help" || a == "-h") {
+      usage(stdout);
+      return 0;
+    } else if (a == "--quick") {
+      o.quick = true;
+    } else if (a == "--json") {
+      json = true;
+    } else if (a == "--no-realtime") {
+      o.realtime = false;
+    } else if (a == "--no-cpu") {
+      o.cpu = false;
+    } else if (a == "--poll-us") {
+      if (!number(20, 100'000, v)) {
+        std::fprintf(stderr, "vf2bench link: --poll-us needs a whole number of microseconds in 20..100000\n");
+        return 2;
+      }
+      o.rt.poll_period = v * 1000;
+    } else if (a == "--priority") {
+      if (!number(0, 99, v)) {
+        std::fprintf(stderr, "vf2bench link: --priority needs a whole number in 0..99\n");
+        return 2;
+      }
+      o.rt.host_priority = static_cast<int>(v);
+      o.rt.mock_priority = v > 10 ? static_cast<int>(v) - 10 : 0;
+    } else {
+      std::fprintf(stderr, "vf2bench link: unknown option '%s'\n", a.c_str());
+      usage(stderr);
+      return 2;
+    }
+  }
+  o.console = false;
+  const LinkMeasurement m = measure(o);
+  const vf2bench::Section s = section(m, o);
+  if (json) {
+    vf2bench::Json doc = vf2bench::Json::object();
+    doc.set("machine", vf2bench::machine_description());
+    doc.set("results", s.results);
+    vf2bench::Json t = vf2bench::Json::array();
+    for (const auto& target : s.targets) t.push(target.to_json());
+    doc.set("targets", std::move(t));
+    std::printf("%s\n", doc.dump(2).c_str());
+  } else {
+    std::printf("machine: %s\n", vf2bench::machine_description().c_str());
+    for (const auto& l : s.summary) std::printf("%s\n", l.c_str());
+    for (const auto& target : s.targets) std::printf("%s\n", target.describe().c_str());
+  }
+  bool failed = false;
+  for (const auto& r : m.lockstep) failed = failed || !r.error.empty();
+  for (const auto& r : m.realtime) failed = failed || !r.error.empty();
+  return failed ? 1 : 0;
+}
+
+vf2bench::Section collect(const vf2bench::SuiteOptions& suite) {
+  LinkOptions o;
+  o.quick = suite.quick;
+  const LinkMeasurement m = measure(o);
+  for (const auto& r : m.lockstep)
+    if (!r.error.empty()) throw std::runtime_error("link lockstep " + case_label(r.link_case) + ": " + r.error);
+  return section(m, o);
+}
+
+const vf2bench::Registrar kLinkRegistrar{
+    "link", "robot-link cycle vs wire + response time (open/closed loop, 115,200/38,400 baud) and its CPU cost",
+    run_link, collect, 40};
+
+}  // namespace
