@@ -11,9 +11,11 @@
 //  * cpu — Google Benchmark of the host's work per cycle: encoding $J (+ $Q), decoding the $S, and a
 //    whole DensoLink closed-loop cycle against a scripted robot (no line model, no waiting).
 //
-// Cycle definitions (the same as the table-4-1 scenario): closed loop, the link's own request → reply
-// time (the $J+$Q written → the $S that answers the $Q parsed); open loop, the robot's: the $J's first
-// byte read → the $J taken into the command buffer (wire + response time). Limits:
+// Cycle definitions: closed loop, the link's own request → reply time (the $J+$Q written → the $S that
+// answers the $Q parsed), as table-4-1. Open loop in lockstep, the robot's (as table-4-1): the $J's
+// first byte read → the $J taken into the command buffer; in real time, end to end: the host's poll
+// that wrote the $J → the robot taking it into its buffer (pty transfer and the mock's wake-up
+// included; the robot-side figure is reported beside it, it is the mock's line model). Limits:
 // hal::line::closed_loop_exchange_time / open_loop_command_time (what DensoLink::expected_cycle says).
 #include <benchmark/benchmark.h>
 #include <pthread.h>
@@ -104,6 +106,7 @@ struct CycleRun {
   double limit_ms = 0;
   std::vector<double> cycles_ms;   // one per measured cycle
   std::vector<double> interval_ms;  // open loop: between successive $J first bytes at the robot
+  std::vector<double> robot_side_ms;  // realtime open loop: the robot's first byte → accepted
   double wall_s = 0;               // the run's wall time
   double simulated_s = 0;          // lockstep only
   std::uint64_t reply_timeouts = 0, send_overruns = 0, parse_errors = 0, checksum_errors = 0;
@@ -200,6 +203,13 @@ CycleRun run_realtime(const LinkCase& c, std::size_t cycles, const RealtimeOptio
 
   std::atomic<bool> stop{false};
   std::string mock_sched;
+  // Open loop, end to end: frame k of the link carries sequence number k (the $V is 1, then one $J per
+  // period, no $Q with the heartbeat off), so the host's write time of seq s and the robot's
+  // acceptance of seq s pair up. Each thread writes only its own array; they are read after join.
+  const std::size_t slots = cycles + 16;
+  std::vector<Nanoseconds> sent_at(slots, -1), accepted_at(slots, -1);
+  std::vector<double> robot_side_ms;  // the mock's own first byte → accepted (the line model)
+  robot_side_ms.reserve(slots);
   // The mock's thread: waits ≤ 100 µs for input, reads the clock right after (bytes are stamped close
   // to their arrival; the line model starts from the stamp), records each $J's timing itself (the
   // MockDenso is touched only by this thread until it is joined).
@@ -214,8 +224,9 @@ CycleRun run_realtime(const LinkCase& c, std::size_t cycles, const RealtimeOptio
       robot.step(vf2::rtos::monotonic_now());
       const auto& cmd = robot.last_command();
       if (c.mode == RobotLinkMode::OpenLoop && cmd.seq != seen_cmd) {
-        if (seen_cmd != 0 && r.cycles_ms.size() < cycles) {
-          r.cycles_ms.push_back(ms(cmd.accepted - cmd.first_byte_seen));
+        if (cmd.seq < slots) accepted_at[cmd.seq] = cmd.accepted;
+        if (seen_cmd != 0 && robot_side_ms.size() < slots) {
+          robot_side_ms.push_back(ms(cmd.accepted - cmd.first_byte_seen));
           r.interval_ms.push_back(ms(cmd.first_byte_seen - last_first_byte));
         }
         seen_cmd = cmd.seq;
@@ -238,11 +249,14 @@ CycleRun run_realtime(const LinkCase& c, std::size_t cycles, const RealtimeOptio
     std::vector<double> closed;  // host side: only this thread writes it
     closed.reserve(cycles);
     std::uint64_t seen_fb = 0;
+    std::uint64_t frames_seen = 0;
     Nanoseconds next = now;
     for (;;) {
       now = vf2::rtos::monotonic_now();
       (void)link.set_target(target_at(now));
       link.poll(now);
+      for (; frames_seen < link.counters().frames_sent; ++frames_seen)
+        if (frames_seen + 1 < slots) sent_at[frames_seen + 1] = now;  // frame k = seq k, written in this poll
       const auto& fb = link.feedback();
       if (c.mode == RobotLinkMode::ClosedLoop && fb.count != seen_fb) {
         seen_fb = fb.count;
@@ -268,6 +282,12 @@ CycleRun run_realtime(const LinkCase& c, std::size_t cycles, const RealtimeOptio
   mock_thread.join();
   r.parse_errors = robot.stats().parse_errors;
   ::close(slave);
+  if (c.mode == RobotLinkMode::OpenLoop) {
+    // From seq 3: the first $J (seq 2) queued behind the $V on the line.
+    for (std::size_t seq = 3; seq < slots && r.cycles_ms.size() < cycles; ++seq)
+      if (sent_at[seq] >= 0 && accepted_at[seq] >= 0) r.cycles_ms.push_back(ms(accepted_at[seq] - sent_at[seq]));
+    r.robot_side_ms = std::move(robot_side_ms);
+  }
   r.sched = "host " + host_sched + ", poll " + std::to_string(opt.poll_period / 1000) + " us; mock " + mock_sched;
   if (r.error.empty() && r.cycles_ms.size() < cycles / 2)
     r.error = "only " + std::to_string(r.cycles_ms.size()) + " cycles completed";
@@ -286,6 +306,8 @@ vf2bench::Json run_json(const CycleRun& r) {
   j.set("ratio_p50_to_limit", r.limit_ms > 0 ? d.p50 / r.limit_ms : 0.0);
   j.set("ratio_p99_to_limit", r.limit_ms > 0 ? d.p99 / r.limit_ms : 0.0);
   if (!r.interval_ms.empty()) j.set("command_interval", vf2bench::to_json(vf2bench::distribution(r.interval_ms), "ms"));
+  if (!r.robot_side_ms.empty())
+    j.set("robot_side_cycle", vf2bench::to_json(vf2bench::distribution(r.robot_side_ms), "ms"));
   j.set("reply_timeouts", r.reply_timeouts);
   j.set("send_overruns", r.send_overruns);
   j.set("checksum_errors", r.checksum_errors);

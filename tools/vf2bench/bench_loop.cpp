@@ -17,6 +17,7 @@
 // latency — the point is to compare our loop with the machine's floor, not with a loaded machine. To
 // spread slow drifts of the background load evenly over both, --rounds R alternates them in R slices
 // (ours, cyclictest, ours, …) of N/R seconds each and merges the histograms.
+#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -369,6 +370,9 @@ vf2bench::Section collect(const vf2bench::SuiteOptions& suite) {
   o.rounds = 2;
   LoopMeasurement m;
   measure(o, m);
+  // The runner locked all memory, present and future (mlockall MCL_FUTURE), as a real-time process
+  // must; the benchmarks after this one in the same process measure ordinary memory again.
+  (void)munlockall();
   vf2bench::Section s;
   s.results.set("period_us", static_cast<double>(kPeriod) / 1000.0);
   s.results.set("seconds_each", o.seconds);

@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include <charconv>
+#include <ctime>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -42,6 +43,12 @@ constexpr std::size_t kTargetPoints = 10'000'000;
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+// This thread's CPU time (s): on a shared machine the wall time also counts the other processes.
+double thread_cpu_s() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
 }
 
 // ---- memory ---------------------------------------------------------------------------------------
@@ -154,7 +161,8 @@ struct FormatRun {
   Format format = Format::PcdBinary;
   std::size_t points = 0;
   std::uint64_t file_bytes = 0;
-  std::vector<double> read_s, import_s, build_s, total_s;  // one per repeat
+  std::vector<double> read_s, import_s, build_s, total_s;  // wall, one per repeat
+  std::vector<double> import_cpu_s, build_cpu_s, total_cpu_s;  // this thread's CPU time
   std::size_t accepted = 0, occupied_voxels = 0, max_points_per_query = 0;
   std::size_t grid_reserved_bytes = 0;
   long rss_before_kib = -1, peak_rss_kib = -1;  // of the last repeat
@@ -184,6 +192,7 @@ FormatRun measure_format(Format f, const std::filesystem::path& file, std::size_
   for (int k = 0; k < repeats; ++k) {
     r.rss_before_kib = status_kib("VmRSS:");
     r.peak_reset = reset_peak_rss();
+    const double c0 = thread_cpu_s();
     const auto t0 = std::chrono::steady_clock::now();
     std::vector<vf2::MapPoint> pts;
     double read_s = 0;
@@ -193,6 +202,7 @@ FormatRun measure_format(Format f, const std::filesystem::path& file, std::size_
       pts = import_points(f, bytes, file.filename().string());
     }  // the file bytes are released before the grid is built, as vf2map/vf2d do
     const double import_s = seconds_since(t0);
+    const double c1 = thread_cpu_s();
     const auto t1 = std::chrono::steady_clock::now();
     // As the board (boards/bridge_pc): the default grid bounds, capacity for the points.
     vf2::field::MapConfig mc;
@@ -200,12 +210,16 @@ FormatRun measure_format(Format f, const std::filesystem::path& file, std::size_
     auto map = std::make_unique<vf2::field::OccupancyMap>(mc);
     const vf2::field::LoadReport rep = map->load(pts);
     const double build_s = seconds_since(t1);
+    const double c2 = thread_cpu_s();
     if (rep.status != vf2::Status::Ok) throw std::runtime_error("mapload: " + rep.message);
     r.peak_rss_kib = status_kib("VmHWM:");
     r.read_s.push_back(read_s);
     r.import_s.push_back(import_s);
     r.build_s.push_back(build_s);
     r.total_s.push_back(import_s + build_s);
+    r.import_cpu_s.push_back(c1 - c0);
+    r.build_cpu_s.push_back(c2 - c1);
+    r.total_cpu_s.push_back(c2 - c0);
     r.accepted = rep.accepted;
     r.occupied_voxels = map->occupied_voxels();
     r.max_points_per_query = map->max_points_per_query();
@@ -265,9 +279,10 @@ vf2bench::Section section(const std::vector<SizeRun>& runs, const MaploadOptions
   s.results.set("target_s", kTargetSeconds);
   s.results.set("target_points", kTargetPoints);
   vf2bench::Json rows = vf2bench::Json::array();
-  s.summary.push_back(vf2bench::format("%-11s %10s %9s %10s %10s %10s %10s %10s %10s %10s", "format", "points",
-                                       "file_MiB", "read_s", "import_s", "build_s", "total_s", "rss0_MiB",
-                                       "peak_MiB", "grid_MiB"));
+  s.summary.push_back("wall s (median), CPU s of this thread (median), memory of the last repeat:");
+  s.summary.push_back(vf2bench::format("%-11s %10s %8s %8s %8s %8s %8s %8s %8s %8s %8s %8s", "format", "points",
+                                       "file_MiB", "read", "import", "build", "total", "cpu_imp", "cpu_bld",
+                                       "cpu_tot", "peak_MiB", "grid_MiB"));
   for (const SizeRun& sr : runs) {
     for (const FormatRun& f : sr.formats) {
       vf2bench::Json j = vf2bench::Json::object();
@@ -279,6 +294,9 @@ vf2bench::Section section(const std::vector<SizeRun>& runs, const MaploadOptions
       j.set("import_s_median", vf2bench::median(f.import_s));
       j.set("build_s_median", vf2bench::median(f.build_s));
       j.set("total_s_median", vf2bench::median(f.total_s));
+      j.set("import_cpu_s_median", vf2bench::median(f.import_cpu_s));
+      j.set("build_cpu_s_median", vf2bench::median(f.build_cpu_s));
+      j.set("total_cpu_s_median", vf2bench::median(f.total_cpu_s));
       vf2bench::Json reps = vf2bench::Json::array();
       for (double v : f.total_s) reps.push(v);
       j.set("total_s_per_repeat", std::move(reps));
@@ -291,13 +309,17 @@ vf2bench::Section section(const std::vector<SizeRun>& runs, const MaploadOptions
       j.set("peak_rss_was_reset", f.peak_reset);
       rows.push(std::move(j));
       s.summary.push_back(vf2bench::format(
-          "%-11s %10zu %9.1f %10.3f %10.3f %10.3f %10.3f %10.1f %10.1f %10.1f", format_name(f.format), f.points,
+          "%-11s %10zu %8.1f %8.3f %8.3f %8.3f %8.3f %8.3f %8.3f %8.3f %8.1f %8.1f", format_name(f.format), f.points,
           mib(static_cast<double>(f.file_bytes)), vf2bench::median(f.read_s), vf2bench::median(f.import_s),
-          vf2bench::median(f.build_s), vf2bench::median(f.total_s), static_cast<double>(f.rss_before_kib) / 1024.0,
+          vf2bench::median(f.build_s), vf2bench::median(f.total_s), vf2bench::median(f.import_cpu_s),
+          vf2bench::median(f.build_cpu_s), vf2bench::median(f.total_cpu_s),
           static_cast<double>(f.peak_rss_kib) / 1024.0, mib(static_cast<double>(f.grid_reserved_bytes))));
-      if (f.points == kTargetPoints)
-        s.targets.push_back({std::string("import + grid build of 10 M points, ") + format_name(f.format),
+      if (f.points == kTargetPoints) {
+        s.targets.push_back({std::string("10 M points file -> grid, wall, ") + format_name(f.format),
                              vf2bench::median(f.total_s), kTargetSeconds, "s", true});
+        s.targets.push_back({std::string("10 M points file -> grid, CPU, ") + format_name(f.format),
+                             vf2bench::median(f.total_cpu_s), kTargetSeconds, "s", true});
+      }
     }
   }
   s.results.set("rows", std::move(rows));

@@ -63,14 +63,13 @@ Json Target::to_json() const {
 
 std::string Target::describe() const {
   std::string how;
-  if (limit == 0) {
-    how = "";
-  } else if (met()) {
-    how = format(", %.3gx the limit", ratio());
-  } else {
-    // Missed by how much: the factor in the direction that matters.
-    how = at_most ? format(", %.3gx the limit (%.3g %s over)", ratio(), value - limit, unit.c_str())
-                  : format(", %.3gx the limit (%.3g %s short)", ratio(), limit - value, unit.c_str());
+  if (limit != 0) {
+    if (at_most)
+      how = met() ? format(" (%.1f %% below the limit)", (1.0 - ratio()) * 100.0)
+                  : format(" by %.3gx (%.4g %s over)", ratio(), value - limit, unit.c_str());
+    else
+      how = met() ? format(" (%.3gx the minimum)", ratio())
+                  : format(": %.3gx of the minimum (%.4g %s short)", ratio(), limit - value, unit.c_str());
   }
   return format("%s: %.4g %s (target %s %.4g %s): %s%s", name.c_str(), value, unit.c_str(), at_most ? "<=" : ">=",
                 limit, unit.c_str(), met() ? "met" : "MISSED", how.c_str());

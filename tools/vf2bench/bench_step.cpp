@@ -31,6 +31,12 @@ namespace {
 std::atomic<long> g_allocs{0};
 }  // namespace
 
+// GCC 12 inlines these replacements into callers and then reports free() of a pointer that "came from
+// operator new" (-Wmismatched-new-delete): a false positive, since this operator new is malloc.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
+
 void* operator new(std::size_t n) {
   g_allocs.fetch_add(1, std::memory_order_relaxed);
   if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
