@@ -163,6 +163,7 @@ struct FormatRun {
   std::uint64_t file_bytes = 0;
   std::vector<double> read_s, import_s, build_s, total_s;  // wall, one per repeat
   std::vector<double> import_cpu_s, build_cpu_s, total_cpu_s;  // this thread's CPU time
+  std::vector<double> construct_s, construct_cpu_s;  // of build: allocating the grid's storage (the rest is load)
   std::size_t accepted = 0, occupied_voxels = 0, max_points_per_query = 0;
   std::size_t grid_reserved_bytes = 0;
   long rss_before_kib = -1, peak_rss_kib = -1;  // of the last repeat
@@ -208,6 +209,8 @@ FormatRun measure_format(Format f, const std::filesystem::path& file, std::size_
     vf2::field::MapConfig mc;
     mc.max_points = pts.size() + 16;
     auto map = std::make_unique<vf2::field::OccupancyMap>(mc);
+    r.construct_s.push_back(seconds_since(t1));
+    r.construct_cpu_s.push_back(thread_cpu_s() - c1);
     const vf2::field::LoadReport rep = map->load(pts);
     const double build_s = seconds_since(t1);
     const double c2 = thread_cpu_s();
@@ -279,10 +282,11 @@ vf2bench::Section section(const std::vector<SizeRun>& runs, const MaploadOptions
   s.results.set("target_s", kTargetSeconds);
   s.results.set("target_points", kTargetPoints);
   vf2bench::Json rows = vf2bench::Json::array();
-  s.summary.push_back("wall s (median), CPU s of this thread (median), memory of the last repeat:");
-  s.summary.push_back(vf2bench::format("%-11s %10s %8s %8s %8s %8s %8s %8s %8s %8s %8s %8s", "format", "points",
-                                       "file_MiB", "read", "import", "build", "total", "cpu_imp", "cpu_bld",
-                                       "cpu_tot", "peak_MiB", "grid_MiB"));
+  s.summary.push_back("wall s (median; read is part of import, alloc part of build), CPU s of this thread "
+                      "(median), memory of the last repeat:");
+  s.summary.push_back(vf2bench::format("%-11s %9s %8s %7s %7s %7s %7s %7s %7s %7s %7s %7s %8s %8s", "format",
+                                       "points", "file_MiB", "read", "import", "alloc", "build", "total", "cpu_imp",
+                                       "cpu_alc", "cpu_bld", "cpu_tot", "peak_MiB", "grid_MiB"));
   for (const SizeRun& sr : runs) {
     for (const FormatRun& f : sr.formats) {
       vf2bench::Json j = vf2bench::Json::object();
@@ -293,9 +297,11 @@ vf2bench::Section section(const std::vector<SizeRun>& runs, const MaploadOptions
       j.set("read_s_median", vf2bench::median(f.read_s));
       j.set("import_s_median", vf2bench::median(f.import_s));
       j.set("build_s_median", vf2bench::median(f.build_s));
+      j.set("construct_s_median", vf2bench::median(f.construct_s));
       j.set("total_s_median", vf2bench::median(f.total_s));
       j.set("import_cpu_s_median", vf2bench::median(f.import_cpu_s));
       j.set("build_cpu_s_median", vf2bench::median(f.build_cpu_s));
+      j.set("construct_cpu_s_median", vf2bench::median(f.construct_cpu_s));
       j.set("total_cpu_s_median", vf2bench::median(f.total_cpu_s));
       vf2bench::Json reps = vf2bench::Json::array();
       for (double v : f.total_s) reps.push(v);
@@ -309,10 +315,11 @@ vf2bench::Section section(const std::vector<SizeRun>& runs, const MaploadOptions
       j.set("peak_rss_was_reset", f.peak_reset);
       rows.push(std::move(j));
       s.summary.push_back(vf2bench::format(
-          "%-11s %10zu %8.1f %8.3f %8.3f %8.3f %8.3f %8.3f %8.3f %8.3f %8.1f %8.1f", format_name(f.format), f.points,
-          mib(static_cast<double>(f.file_bytes)), vf2bench::median(f.read_s), vf2bench::median(f.import_s),
-          vf2bench::median(f.build_s), vf2bench::median(f.total_s), vf2bench::median(f.import_cpu_s),
-          vf2bench::median(f.build_cpu_s), vf2bench::median(f.total_cpu_s),
+          "%-11s %9zu %8.1f %7.3f %7.3f %7.3f %7.3f %7.3f %7.3f %7.3f %7.3f %7.3f %8.1f %8.1f", format_name(f.format),
+          f.points, mib(static_cast<double>(f.file_bytes)), vf2bench::median(f.read_s), vf2bench::median(f.import_s),
+          vf2bench::median(f.construct_s), vf2bench::median(f.build_s), vf2bench::median(f.total_s),
+          vf2bench::median(f.import_cpu_s), vf2bench::median(f.construct_cpu_s), vf2bench::median(f.build_cpu_s),
+          vf2bench::median(f.total_cpu_s),
           static_cast<double>(f.peak_rss_kib) / 1024.0, mib(static_cast<double>(f.grid_reserved_bytes))));
       if (f.points == kTargetPoints) {
         s.targets.push_back({std::string("10 M points file -> grid, wall, ") + format_name(f.format),
