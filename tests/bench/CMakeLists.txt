@@ -30,3 +30,9 @@ foreach(case
 endforeach()
 add_test(NAME "vf2bench: all --help exits 0" COMMAND vf2bench all --help)
 set_tests_properties("vf2bench: all --help exits 0" PROPERTIES PASS_REGULAR_EXPRESSION "--quick")
+
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME "vf2bench: link lockstep cycles equal wire + response time (hand-worked limits)"
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_link_lockstep.py ${VF2BENCH})
+add_test(NAME "vf2bench: mapload bookkeeping on 2,000 points (formats, file sizes, every point in the grid)"
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_mapload_small.py ${VF2BENCH})
