@@ -4,11 +4,22 @@
 # VF2_PCH=OFF builds without them (e.g. to check that every file includes what it uses; clang-tidy).
 option(VF2_PCH "Use precompiled headers for the heavy header-only libraries" ON)
 
+# g++ 12 loses the "in a system header" mark of code that comes from a precompiled header, so its known
+# -Warray-bounds false positives inside libstdc++'s std::string (GCC PR 105651 and relatives: memcpy in
+# char_traits.h "out of the bounds [0, 32]") reach -Werror in ordinary string concatenation. Targets with
+# a PCH drop that one warning on g++ < 13; the clang build, VF2_PCH=OFF builds and the ASan stage of CI
+# (real bounds checks at run time) still cover it.
+set(VF2_PCH_WARNING_OPTIONS "")
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  set(VF2_PCH_WARNING_OPTIONS -Wno-array-bounds)
+endif()
+
 # vf2_precompile(TARGET t HEADERS <h>...): t's own precompiled header.
 function(vf2_precompile)
   cmake_parse_arguments(P "" "TARGET" "HEADERS" ${ARGN})
   if(VF2_PCH AND TARGET ${P_TARGET})
     target_precompile_headers(${P_TARGET} PRIVATE ${P_HEADERS})
+    target_compile_options(${P_TARGET} PRIVATE ${VF2_PCH_WARNING_OPTIONS})
   endif()
 endfunction()
 

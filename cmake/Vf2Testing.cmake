@@ -5,10 +5,13 @@ target_link_libraries(vf2_catch_main PUBLIC Catch2::Catch2)
 target_compile_definitions(vf2_catch_main PUBLIC VF2_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # One precompiled header (Catch2 + Eigen, ~3.3 s of parsing per TU otherwise) shared by every test executable
-# (REUSE_FROM: the donor is compiled with the same flags as the tests; cmake/Vf2Pch.cmake says why).
+# (REUSE_FROM: the donor is compiled with the same flags as the tests; cmake/Vf2Pch.cmake says why;
+# -Winvalid-pch, which CMake adds, turns any mismatch into a build error instead of a silent slow build).
 if(VF2_PCH)
-  add_library(vf2_test_pch STATIC "${CMAKE_CURRENT_LIST_DIR}/test_pch.cpp")
+  # An executable, so that it is compiled -fPIE like the tests (a library's -fPIC makes the PCH unusable).
+  add_executable(vf2_test_pch "${CMAKE_CURRENT_LIST_DIR}/test_pch.cpp")
   target_link_libraries(vf2_test_pch PRIVATE vf2_catch_main vf2::warnings Eigen3::Eigen)
+  target_compile_options(vf2_test_pch PRIVATE ${VF2_PCH_WARNING_OPTIONS})
   target_precompile_headers(vf2_test_pch PRIVATE <catch2/catch.hpp> <Eigen/Dense> <Eigen/Geometry>
                             <array> <cmath> <string> <vector>)
 endif()
@@ -20,6 +23,7 @@ function(vf2_add_catch_test)
   if(VF2_PCH)
     target_link_libraries(${T_NAME} PRIVATE Eigen3::Eigen)
     target_precompile_headers(${T_NAME} REUSE_FROM vf2_test_pch)
+    target_compile_options(${T_NAME} PRIVATE ${VF2_PCH_WARNING_OPTIONS})
   endif()
   if(CMAKE_CROSSCOMPILING)
     # Target binaries cannot be listed on the build host: register the whole executable as one test.
