@@ -64,6 +64,10 @@ TelemetryRecord make_record(std::uint64_t k) {
   r.force_attractive = {1.0, 0.0, -1.0};
   r.force_repulsive = {0.0, 2.0, 0.0};
   r.force_haptic = {0.5, 0.25, 0.125};
+  r.ee_position = {1.05, -0.25, 1.1};
+  r.ee_direction = {1.0, 0.0, 0.0};
+  r.ee_speed = 0.035;
+  r.target_direction = {std::nan(""), std::nan(""), std::nan("")};
   r.clearance_self = 0.4;
   r.clearance_platform = std::nan("");
   r.clearance_min = 0.25;
@@ -85,8 +89,9 @@ TEST_CASE("FNV-1a 64 matches the published test vectors", "[rtos][telemetry][has
 
 TEST_CASE("Telemetry CSV header: one column per field, in record order", "[rtos][telemetry]") {
   const auto columns = split(telemetry_csv_header());
-  // 8 scalars, 4 joint arrays of 7, 3 targets of 3, stream length, 5 vectors of 3, 7 link clearances, 3.
-  CHECK(columns.size() == 8 + 4 * 7 + 3 * 3 + 1 + 5 * 3 + 7 + 3);
+  // 8 scalars, 4 joint arrays of 7, 3 targets of 3, stream length, 5 vectors of 3, end effector (position,
+  // direction, speed) and the target direction, 7 link clearances, 3.
+  CHECK(columns.size() == 8 + 4 * 7 + 3 * 3 + 1 + 5 * 3 + (3 + 3 + 1 + 3) + 7 + 3);
   CHECK(columns[0] == "time_ns");
   CHECK(columns[1] == "tick");
   CHECK(columns[8] == "q_1");
@@ -96,6 +101,11 @@ TEST_CASE("Telemetry CSV header: one column per field, in record order", "[rtos]
   CHECK(columns[44] == "target3_z");
   CHECK(columns[45] == "target_stream_length");
   CHECK(columns[46] == "cursor_device_x");
+  CHECK(columns[61] == "ee_position_x");
+  CHECK(columns[66] == "ee_direction_z");
+  CHECK(columns[67] == "ee_speed");
+  CHECK(columns[68] == "target_direction_x");
+  CHECK(columns[71] == "clearance_link_1");
   CHECK(columns.back() == "clearance_min");
 }
 
@@ -121,9 +131,13 @@ TEST_CASE("Telemetry hash is FNV-1a over each deterministic field's bytes in col
   for (double v : r.force_attractive) put(v);
   for (double v : r.force_repulsive) put(v);
   for (double v : r.force_haptic) put(v);
+  for (double v : r.ee_position) put(v);
+  for (double v : r.ee_direction) put(v);
+  put(r.ee_speed);
+  for (double v : r.target_direction) put(v);
   for (double v : r.clearance_link) put(v);
   put(r.clearance_self); put(r.clearance_platform); put(r.clearance_min);
-  CHECK(bytes.size() == 2 * 8 + 1 + 1 + 2 + 4 + (4 * 7 + 9 + 1 + 15 + 7 + 3) * 8);
+  CHECK(bytes.size() == 2 * 8 + 1 + 1 + 2 + 4 + (4 * 7 + 9 + 1 + 15 + 10 + 7 + 3) * 8);
   Fnv1a64 reference;
   reference.update(bytes.data(), bytes.size());
   Fnv1a64 ours;
@@ -164,6 +178,10 @@ TEST_CASE("Telemetry recorder writes header, one exact row per tick and a comple
   CHECK(cell("target3_y") == "-2");
   CHECK(cell("force_haptic_z") == "0.125");
   CHECK(cell("clearance_platform") == "nan");
+  CHECK(cell("ee_position_y") == "-0.25");
+  CHECK(cell("ee_speed") == "0.035000000000000003");  // %.17g of the double nearest 0.035
+  CHECK(std::stod(cell("ee_speed")) == 0.035);
+  CHECK(cell("target_direction_y") == "nan");
   CHECK(lines[6] == "# telemetry summary: produced=5 written=5 dropped=0 write_errors=0 (complete)");
   char hash_line[96];
   std::snprintf(hash_line, sizeof hash_line, "# fnv1a64: produced=0x%016llx written=0x%016llx",

@@ -1,6 +1,7 @@
 #include "vf2/runtime/control_app.hpp"
 
 #include <cmath>
+#include <limits>
 
 namespace vf2::runtime {
 
@@ -213,11 +214,11 @@ void ControlApp::tick(hal::Nanoseconds now) {
     if (reaction > stats_.estop_reaction_ticks_max) stats_.estop_reaction_ticks_max = reaction;
     estop_reacting_ = false;
   }
-  if (telemetry_ != nullptr) record(now, in);
+  if (telemetry_ != nullptr) record(now, in, run_controller ? &step_in.targets : nullptr);
   prev_state_ = state;
 }
 
-void ControlApp::record(hal::Nanoseconds now, const SupervisorInputs& in) {
+void ControlApp::record(hal::Nanoseconds now, const SupervisorInputs& in, const Targets* stepped) {
   rtos::TelemetryRecord r;
   const StepOutput& o = controller_.output();
   r.time_ns = now;
@@ -257,6 +258,17 @@ void ControlApp::record(hal::Nanoseconds now, const SupervisorInputs& in) {
     r.force_repulsive[a] = f_rep[ai];
     r.force_haptic[a] = gates_.haptic_force ? haptic_out_.wrench.force[ai] : 0.0;
   }
+  // The blasting spot as of the controller's last step (its pose holds while the controller does not
+  // step); its speed and the desired stream direction only for a tick that stepped (NaN otherwise).
+  constexpr double kNotComputed = std::numeric_limits<double>::quiet_NaN();
+  const bool has_direction = stepped != nullptr && stepped->mode != TargetMode::Position;
+  for (std::size_t a = 0; a < 3; ++a) {
+    const int ai = static_cast<int>(a);
+    r.ee_position[a] = o.end_effector.p[ai];
+    r.ee_direction[a] = o.end_effector.R(ai, 2);
+    r.target_direction[a] = has_direction ? stepped->direction[ai] : kNotComputed;
+  }
+  r.ee_speed = stepped != nullptr ? o.end_effector_speed : kNotComputed;
   double min_c = 1e9;
   for (std::size_t c = 0; c < r.clearance_link.size(); ++c) {
     r.clearance_link[c] = c < static_cast<std::size_t>(p_.controller.capsules.count) && o.obstacle_found[c] ? o.clearance[c] : 1e9;

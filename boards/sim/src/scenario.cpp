@@ -9,6 +9,10 @@ namespace vf2::boards {
 // dropped by the linker when nothing else references them.)
 ScenarioSummary run_ibeam_blast(const ScenarioOptions& opt);
 ScenarioSummary run_table_4_1(const ScenarioOptions& opt);
+ScenarioSummary run_fig_3_24_hole(const ScenarioOptions& opt);
+ScenarioSummary run_fig_3_27_speed(const ScenarioOptions& opt);
+ScenarioSummary run_fig_3_28_orientation(const ScenarioOptions& opt);
+ScenarioSummary run_fig_4_15_kf(const ScenarioOptions& opt);
 // Not listed yet, they fail their criteria (tools/vf2hil/README.md, "Not done"):
 ScenarioSummary run_table_5_8_hfsc(const ScenarioOptions& opt);
 ScenarioSummary run_field_channel(const ScenarioOptions& opt);
@@ -25,6 +29,18 @@ const std::vector<ScenarioInfo>& scenarios() {
       {"field-channel",
        "thesis 4.5.4: teleop raster in the channel section; haptic force range, mean EE speed; no intrusion/overrun",
        run_field_channel},
+      {"fig-3-24-hole",
+       "thesis 3.7.2.1 / Fig. 3.24: through the hole of a plate to targets 2-4; within 30 mm, beyond the plate, no intrusion",
+       run_fig_3_24_hole},
+      {"fig-3-27-speed",
+       "thesis 3.7.2.2 / Fig. 3.27: PathFollow raster on the I-beam at 15/35/75 mm/s; speed error grows with speed",
+       run_fig_3_27_speed},
+      {"fig-3-28-orientation",
+       "thesis 3.7.2.3 / Fig. 3.28: 500 mm line at 15/35/75/115 mm/s; orientation error grows with speed",
+       run_fig_3_28_orientation},
+      {"fig-4-15-kf",
+       "thesis 4.3 / Fig. 4.15: cursor pulled behind a wall; K_f of (4.36) holds, a violating K_f breaks through",
+       run_fig_4_15_kf},
   };
   return list;
 }

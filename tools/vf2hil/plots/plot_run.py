@@ -8,6 +8,13 @@ Which plots a run gets depends on the columns its CSV has:
   * the same, with a `run` column        -> also delay_<run>.png: time delay of J1, Fig. 4.23/4.26
   * force_haptic_x/y/z                   -> haptic_force.png: |F_h| over time in kgf, Fig. 4.24/4.34
   * ee_speed_mps                         -> ee_speed.png, Fig. 3.27/4.35
+  * ee_speed (SimWorld telemetry)        -> ee_speed.png, one panel per run (desired speed dashed when the
+                                            run is named vNNmm_s), Fig. 3.27/4.35
+  * ee_position_x/y/z                    -> ee_trajectory.png: the blasting spot (and the cursor / path
+                                            target) in three views, Fig. 3.24/3.26/4.15
+  * ee_direction_* and target_direction_* -> ee_orientation.png: angle between the stream and the desired
+                                            direction over time, per run, Fig. 3.28 (d)
+  * clearance_min with a `run` column    -> clearance.png: smallest distance to D_min per run, Fig. 4.15
   * cursor_u_mm / cursor_v_mm (+ track)  -> cursor_scatter.png around the track, Fig. 5.34
 Headless (Agg). Needs only python3 + matplotlib (Debian: python3-matplotlib). Exit 0 when every plot
 that the columns allow was written; 1 on an unreadable CSV.
@@ -109,6 +116,142 @@ def plot_delay(out_dir, tag, t, cols, jc):
     return name
 
 
+def split_runs(cols, n):
+    """[(run name, row indices)] in order of appearance; one run "run" without a `run` column."""
+    if "run" not in cols:
+        return [("run", list(range(n)))]
+    order, idx = [], {}
+    for i, r in enumerate(cols["run"]):
+        if r not in idx:
+            idx[r] = []
+            order.append(r)
+        idx[r].append(i)
+    return [(r, idx[r]) for r in order]
+
+
+def desired_speed(run):
+    """The desired speed (m/s) of a run named like v35mm_s, else None."""
+    if run.startswith("v") and run.endswith("mm_s"):
+        try:
+            return float(run[1:-4]) * 1e-3
+        except ValueError:
+            return None
+    return None
+
+
+def plot_sim_ee_speed(out_dir, t_all, cols):
+    """SimWorld's ee_speed (NaN while the controller does not step), one panel per run."""
+    speed = floats(cols["ee_speed"])
+    runs = split_runs(cols, len(speed))
+    fig, axes = plt.subplots(len(runs), 1, figsize=(8, 2.6 * len(runs) + 0.6), squeeze=False)
+    for ax, (run, idx) in zip(axes[:, 0], runs):
+        ax.plot([t_all[i] for i in idx], [speed[i] * 1e3 for i in idx], lw=0.8, label="spot speed")
+        v = desired_speed(run)
+        if v is not None:
+            ax.axhline(v * 1e3, color="k", ls="--", lw=0.8, label=f"desired {v * 1e3:.0f} mm/s")
+            ax.set_ylim(0, 2.5 * v * 1e3)
+        ax.set_ylabel("speed (mm/s)")
+        ax.set_title(f"End-effector speed — {run}", fontsize=9)
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=7, loc="upper right")
+    axes[-1, 0].set_xlabel("time (s)")
+    name = os.path.join(out_dir, "ee_speed.png")
+    fig.tight_layout()
+    fig.savefig(name, dpi=110)
+    plt.close(fig)
+    return name
+
+
+def plot_ee_trajectory(out_dir, cols):
+    """The blasting spot in top (x-y), side (x-z) and front (y-z) views; the motion target (cursor or path
+    target, target1_*) thin and dashed where the CSV has it."""
+    p = [floats(cols[f"ee_position_{a}"]) for a in "xyz"]
+    tgt = [floats(cols[f"target1_{a}"]) for a in "xyz"] if all(f"target1_{a}" in cols for a in "xyz") else None
+    moving = None
+    if "supervisor_state" in cols:  # Teleop (4) / PathFollow (5): where a target drives the spot
+        moving = [s in ("4", "5") for s in cols["supervisor_state"]]
+    runs = split_runs(cols, len(p[0]))
+    views = (("x", "y", 0, 1, "top"), ("x", "z", 0, 2, "side"), ("y", "z", 1, 2, "front"))
+    fig, axes = plt.subplots(1, 3, figsize=(14, 4.8))
+    for ax, (lx, ly, i, j, title) in zip(axes, views):
+        for run, idx in runs:
+            line, = ax.plot([p[i][k] for k in idx], [p[j][k] for k in idx], lw=1.0, label=f"spot {run}")
+            if tgt is not None and moving is not None:
+                mi = [k for k in idx if moving[k]]
+                ax.plot([tgt[i][k] for k in mi], [tgt[j][k] for k in mi], "--", lw=0.6, color=line.get_color(),
+                        alpha=0.6, label=f"target {run}")
+            if idx:
+                ax.plot(p[i][idx[0]], p[j][idx[0]], "o", ms=4, color=line.get_color())
+        ax.set_xlabel(f"{lx} (m)")
+        ax.set_ylabel(f"{ly} (m)")
+        ax.set_title(f"Blasting spot, {title} view", fontsize=9)
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.grid(True, alpha=0.3)
+    axes[0].legend(fontsize=6)
+    name = os.path.join(out_dir, "ee_trajectory.png")
+    fig.tight_layout()
+    fig.savefig(name, dpi=110)
+    plt.close(fig)
+    return name
+
+
+def plot_ee_orientation(out_dir, t_all, cols):
+    """Angle (deg) between the stream direction and the desired one, per run, from the run's first tick
+    with a desired direction (Fig. 3.28 d)."""
+    e = [floats(cols[f"ee_direction_{a}"]) for a in "xyz"]
+    d = [floats(cols[f"target_direction_{a}"]) for a in "xyz"]
+    runs = split_runs(cols, len(e[0]))
+    fig, ax = plt.subplots(figsize=(8, 4))
+    plotted = False
+    for run, idx in runs:
+        ts, ang = [], []
+        for k in idx:
+            n = math.sqrt(d[0][k] ** 2 + d[1][k] ** 2 + d[2][k] ** 2)
+            if not n > 0:  # NaN: the target had no direction this tick
+                continue
+            dot = (e[0][k] * d[0][k] + e[1][k] * d[1][k] + e[2][k] * d[2][k]) / n
+            ts.append(t_all[k])
+            ang.append(math.degrees(math.acos(max(-1.0, min(1.0, dot)))))
+        if ts:
+            t0 = ts[0]
+            ax.plot([x - t0 for x in ts], ang, lw=0.8, label=run)
+            plotted = True
+    if not plotted:
+        plt.close(fig)
+        return None
+    ax.set_xlabel("time since the first directed target (s)")
+    ax.set_ylabel("orientation error (deg)")
+    ax.set_title("Stream direction vs desired direction")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=7)
+    name = os.path.join(out_dir, "ee_orientation.png")
+    fig.tight_layout()
+    fig.savefig(name, dpi=110)
+    plt.close(fig)
+    return name
+
+
+def plot_clearance(out_dir, t_all, cols):
+    """Smallest distance to D_min over time per run (negative = inside D_min), Fig. 4.15."""
+    c = floats(cols["clearance_min"])
+    runs = split_runs(cols, len(c))
+    fig, ax = plt.subplots(figsize=(8, 4))
+    for run, idx in runs:
+        ax.plot([t_all[k] for k in idx], [c[k] * 1e3 if abs(c[k]) < 10 else float("nan") for k in idx], lw=0.8,
+                label=run)
+    ax.axhline(0.0, color="r", lw=0.8, ls="--", label="D_min")
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("clearance to D_min (mm)")
+    ax.set_title("Smallest clearance of any link")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=7)
+    name = os.path.join(out_dir, "clearance.png")
+    fig.tight_layout()
+    fig.savefig(name, dpi=110)
+    plt.close(fig)
+    return name
+
+
 def time_axis(cols):
     if "time_ns" in cols:
         return [v * 1e-9 for v in floats(cols["time_ns"])]
@@ -141,7 +284,8 @@ def main(argv):
             sub = {k: [v[i] for i in idx] for k, v in cols.items()}
             t = [t_all[i] for i in idx]
             written.append(plot_joints(out_dir, run, t, sub, jc))
-            written.append(plot_delay(out_dir, run, t, sub, jc))
+            if "ee_position_x" not in cols:  # the link tests' delay; SimWorld runs have no link-only runs
+                written.append(plot_delay(out_dir, run, t, sub, jc))
     elif jc:
         written.append(plot_joints(out_dir, "run", t_all, cols, jc))
     if all(f"force_haptic_{a}" in cols for a in "xyz"):
@@ -170,6 +314,16 @@ def main(argv):
         fig.savefig(name, dpi=110)
         plt.close(fig)
         written.append(name)
+    if "ee_speed" in cols:
+        written.append(plot_sim_ee_speed(out_dir, t_all, cols))
+    if all(f"ee_position_{a}" in cols for a in "xyz"):
+        written.append(plot_ee_trajectory(out_dir, cols))
+    if all(f"ee_direction_{a}" in cols and f"target_direction_{a}" in cols for a in "xyz"):
+        name = plot_ee_orientation(out_dir, t_all, cols)
+        if name:
+            written.append(name)
+    if "clearance_min" in cols and "run" in cols:
+        written.append(plot_clearance(out_dir, t_all, cols))
     if "cursor_u_mm" in cols and "cursor_v_mm" in cols:
         fig, ax = plt.subplots(figsize=(6, 6))
         groups = cols.get("case", ["all"] * len(cols["cursor_u_mm"]))

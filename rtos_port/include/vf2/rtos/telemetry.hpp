@@ -48,6 +48,10 @@ struct TelemetryRecord {
   Vec3Array force_attractive{};  // F_att (N)
   Vec3Array force_repulsive{};   // Σ F_rep over links (N)
   Vec3Array force_haptic{};      // F_h sent to the device, device frame (N)
+  Vec3Array ee_position{};       // blasting spot ⁰p_e (frame 13, end of the stream), base frame (m)
+  Vec3Array ee_direction{};      // stream direction ⁰n_e (z of frame 13, unit), base frame
+  double ee_speed = 0.0;         // ‖ṗ_e‖ of the blasting spot (m/s)
+  Vec3Array target_direction{};  // desired stream direction ⁰n_t (unit); NaN when the target has none
   JointArray clearance_link{};   // minimum distance link i ↔ obstacle map (m)
   double clearance_self = 0.0;      // minimum link ↔ link distance (m)
   double clearance_platform = 0.0;  // minimum link ↔ mobile platform distance (m)
@@ -93,6 +97,10 @@ void for_each_telemetry_field(const TelemetryRecord& r, F&& f) {
   vec3("force_attractive", r.force_attractive);
   vec3("force_repulsive", r.force_repulsive);
   vec3("force_haptic", r.force_haptic);
+  vec3("ee_position", r.ee_position);
+  vec3("ee_direction", r.ee_direction);
+  f("ee_speed", "", r.ee_speed, kDet);
+  vec3("target_direction", r.target_direction);
   joints("clearance_link", r.clearance_link);
   f("clearance_self", "", r.clearance_self, kDet);
   f("clearance_platform", "", r.clearance_platform, kDet);

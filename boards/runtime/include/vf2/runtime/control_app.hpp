@@ -88,7 +88,8 @@ class ControlApp final : public rtos::Task {
 
  private:
   void service_haptic(hal::Nanoseconds now, bool& ok, bool& fresh);
-  void record(hal::Nanoseconds now, const SupervisorInputs& in);
+  // `stepped`: the targets of this tick's controller step, null when the controller did not step.
+  void record(hal::Nanoseconds now, const SupervisorInputs& in, const Targets* stepped);
   haptic::RobotFeedback robot_feedback() const;
 
   AppParams p_;

@@ -1,0 +1,165 @@
+// fig-4-15-kf: the haptic cursor pulled behind a wall, with K_f from (4.36) and with a K_f that violates
+// it (thesis §4.3, Eqs. (4.31)–(4.36), Fig. 4.15), through the real drivers and the mocks in lockstep.
+// A wall (the plane x = 0.80 m, 2.0 × 1.5 m, 20,000 points) stands in front of the arm. In Teleop the
+// simulated operator pulls the cursor in 1 s to (1.30, 0, 0.95) m — 0.5 m behind the wall — and holds
+// it there; the operator sees the cursor, so its hand goes where the inverse of the workspace mapping
+// (4.25)–(4.26) puts that aim (as the operator model does), whatever force it feels (a stiff hand).
+// Two runs, one SimWorld each:
+//   kf_4_36 — K_f = K_s·K_att·d²/(13.8·Er) of (4.36) with d = 0.5 m and Er = Er_min (the smallest field
+//             depth, the strictest bound): the field's energy (4.35) exceeds the attraction's (4.32);
+//   kf_low  — K_f = 0.2·K_att1, far below (4.36) and below the attraction's own limit.
+// Pass (as the core test "scenario 4"): with (4.36) no link enters its D_min (minimum clearance > 0);
+// with the violating K_f a link breaks through (minimum clearance < 0); no overrun in either.
+// Full: 4 s holding the cursor behind the wall; quick (CI): 1.5 s.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "scenario_figs_support.hpp"
+#include "vf2/core/field/forces.hpp"
+#include "vf2/core/scene/bridge_scene.hpp"
+
+namespace vf2::boards {
+namespace {
+
+using figs::kMs;
+using figs::kS;
+using figs::Nanoseconds;
+
+struct WallRun {
+  figs::RunResult run;
+  double k_f = 0.0;
+  double min_clearance_m = 1e9;      // smallest capsule clearance (negative: inside D_min)
+  double max_spot_x = -1e9;          // how far the blasting spot got toward / past the wall
+  double max_cursor_x = -1e9;
+  double cursor_spot_distance = 0.0;  // at the end
+  bool teleop = false;
+};
+
+WallRun wall_run(const ScenarioOptions& opt, const std::string& name, const std::vector<MapPoint>& cloud, double k_f,
+                 const Vec3& goal) {
+  WallRun wr;
+  wr.run.name = name;
+  wr.k_f = k_f;
+  runtime::AppParams params = boards::default_app_params();
+  params.controller.vf2.k_f = k_f;
+  SimWorld world(figs::run_options(opt, name), cloud, params);
+
+  const figs::BringUp bring_up{};
+  const Nanoseconds pull = 1000 * kMs;
+  const Nanoseconds hold = opt.quick ? 1500 * kMs : 4000 * kMs;
+  Nanoseconds teleop_at = -1;
+  Vec3 aim_from = Vec3::Zero();
+  bool enable = false;
+  world.script = [&](Nanoseconds now) {
+    mocks::MockFalcon& falcon = world.board->falcon_mock();
+    bring_up.tick(world, now);
+    if (now >= bring_up.enable) enable = true;
+    if (now == bring_up.first_request) world.app->request(runtime::Request::Teleop);
+    if (world.app->state() == SafetyState::Teleop) {
+      const auto& mapping = world.app->haptic_loop().mapper();
+      if (teleop_at < 0) {
+        teleop_at = now;
+        aim_from = mapping.state().cursor_world;  // the cursor starts on the spot
+      }
+      const double f = std::min(1.0, static_cast<double>(now - teleop_at) / static_cast<double>(pull));
+      const Vec3 aim = aim_from + f * (goal - aim_from);
+      // The inverse of (4.25)–(4.26) with the mapping the operator sees this tick, kept inside the
+      // device's workspace (the edge motion (4.29) then carries the origin along).
+      Vec3 grip = mapping.to_device(aim - mapping.state().origin_world) / mapping.state().k_sc;
+      const double reach = 0.95 * mapping.params().workspace_radius_m;
+      if (grip.norm() > reach) grip *= reach / grip.norm();
+      falcon.set_grip_position(grip);
+    }
+    falcon.set_buttons(enable ? 0x1 : 0x0);
+  };
+  const Nanoseconds limit = bring_up.first_request + 200 * kMs + pull + hold;
+  world.run(limit, [&](Nanoseconds) {
+    if (world.app->state() != SafetyState::Teleop) return false;
+    wr.teleop = true;
+    const StepOutput& o = world.app->step_output();
+    for (int c = 0; c < params.controller.capsules.count; ++c) {
+      const auto i = static_cast<std::size_t>(c);
+      if (o.obstacle_found[i]) wr.min_clearance_m = std::min(wr.min_clearance_m, o.clearance[i]);
+    }
+    wr.max_spot_x = std::max(wr.max_spot_x, o.end_effector.p.x());
+    const Vec3 cursor = world.app->haptic_loop().mapper().state().cursor_world;
+    wr.max_cursor_x = std::max(wr.max_cursor_x, cursor.x());
+    wr.cursor_spot_distance = (cursor - o.end_effector.p).norm();
+    return false;
+  });
+  world.finish(wr.run.summary);
+  return wr;
+}
+
+}  // namespace
+
+ScenarioSummary run_fig_4_15_kf(const ScenarioOptions& opt) {
+  using namespace figs;
+  const auto wall_start = std::chrono::steady_clock::now();
+  ScenarioSummary sum;
+  sum.name = "fig-4-15-kf";
+
+  constexpr double kWallX = 0.80;
+  scene::Scene s;
+  s.rectangle("wall", Vec3(kWallX, -1.0, 0.3), Vec3(0, 2.0, 0), Vec3(0, 0, 1.5));
+  constexpr std::size_t kPoints = 20'000;
+  const std::vector<MapPoint> cloud = s.sample(kPoints, opt.seed);
+  const Vec3 goal(1.30, 0.0, 0.95);  // the cursor's goal, 0.5 m behind the wall
+
+  const field::Vf2Params p = default_app_params().controller.vf2;
+  constexpr double kSeparation = 0.5;  // ‖p_e − p_t‖ of (4.36): how far behind the wall the cursor is pulled
+  const double kf_436 = field::min_repulsive_gain(p.attractive.k_att1, p.attractive.k_s, kSeparation, p.er.er_min);
+  const double kf_low = 0.2 * p.attractive.k_att1;
+
+  WallRun held = wall_run(opt, "kf_4_36", cloud, kf_436, goal);
+  WallRun broke = wall_run(opt, "kf_low", cloud, kf_low, goal);
+  broke.run.intrusion_expected = true;
+  combine_runs(opt, {held.run, broke.run}, sum);
+
+  for (const WallRun* r : {&held, &broke})
+    if (!r->teleop) sum.failures.push_back(r->run.name + ": the controller never reached Teleop");
+  if (!(held.min_clearance_m > 0.0))
+    sum.failures.push_back("with K_f of (4.36) a link entered its D_min (minimum clearance " +
+                           std::to_string(held.min_clearance_m * 1e3) + " mm)");
+  if (!(broke.min_clearance_m < 0.0))
+    sum.failures.push_back("with K_f violating (4.36) no link broke through (minimum clearance " +
+                           std::to_string(broke.min_clearance_m * 1e3) + " mm)");
+  if (!(held.max_cursor_x > kWallX + 0.4))
+    sum.failures.push_back("the cursor was not pulled behind the wall (max x " + std::to_string(held.max_cursor_x) + " m)");
+  if (sum.overruns > 0) sum.failures.push_back(std::to_string(sum.overruns) + " overrun(s)");
+
+  constexpr double kKgf = 9.80665;
+  if (std::FILE* md = open_report(opt, sum)) {
+    std::fprintf(md,
+                 "# fig-4-15-kf — the cursor pulled behind a wall, K_f from (4.36) and below it (thesis §4.3, Fig. 4.15)\n\n"
+                 "Wall x = %.2f m (2.0 × 1.5 m, %zu points). Teleop: the simulated operator pulls the cursor in 1 s to "
+                 "(%.2f, %.2f, %.2f) m, %.1f m behind the wall, and holds it %.1f s; lockstep 1 kHz through the real "
+                 "drivers and the mocks. (4.36): K_f ≥ K_s·K_att·d²/(13.8·Er) with K_s = %.0f 1/m, K_att = %.1f N, "
+                 "d = %.1f m, Er = Er_min = %.0f mm.\n\n"
+                 "| run | K_f | minimum clearance to D_min | spot's largest x | cursor–spot distance at the end "
+                 "| haptic force | thesis (Fig. 4.15) |\n|---|---|---|---|---|---|---|\n",
+                 kWallX, kPoints, goal.x(), goal.y(), goal.z(), kSeparation,
+                 static_cast<double>(opt.quick ? 1500 : 4000) * 1e-3, p.attractive.k_s, p.attractive.k_att1, kSeparation,
+                 p.er.er_min * 1e3);
+    for (const WallRun* r : {&held, &broke})
+      std::fprintf(md, "| %s | %.1f N | %.1f mm | %.3f m | %.3f m | %.2f – %.2f kgf | %s |\n", r->run.name.c_str(),
+                   r->k_f, r->min_clearance_m * 1e3, r->max_spot_x, r->cursor_spot_distance,
+                   r->run.summary.haptic_force_min_n / kKgf, r->run.summary.haptic_force_max_n / kKgf,
+                   r == &held ? "(a) the manipulator cannot penetrate the wall" : "(b) the manipulator breaks through");
+    std::fprintf(md,
+                 "\nThesis: the haptic forces of (a) and (b) are about the same amplitude (the attraction is limited by "
+                 "K_att through δ_a in both).\n\nOverruns %llu.\n\n"
+                 "Pass: minimum clearance > 0 with (4.36), < 0 with the violating K_f, the cursor pulled behind the "
+                 "wall, no overrun. Result: **%s**.\n\n"
+                 "Plots: ee_trajectory.png (spot and cursor against the wall), clearance.png, haptic_force.png, "
+                 "joints_<run>.png.\n",
+                 static_cast<unsigned long long>(sum.overruns), sum.failures.empty() ? "PASSED" : "FAILED");
+    std::fclose(md);
+  }
+  sum.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  sum.passed = sum.failures.empty();
+  return sum;
+}
+
+}  // namespace vf2::boards
