@@ -1,6 +1,6 @@
 // fig-3-24-hole: through the hole of a plate to targets 2, 3 and 4 (thesis §3.7.2.1, Figs. 3.24–3.25),
 // through the real drivers and the mocks in lockstep. A 1.2 × 1.0 m plate stands across the workspace at
-// x = 0.95 m with a 220 mm hole centred on (0.95, 0, 1.0) (the core test's scene). Only the four targets
+// x = 0.95 m with a hole of radius 220 mm centred on (0.95, 0, 1.0) (the core test's scene). Only the four targets
 // are given; PathFollow glides the target from one to the next along a straight line and rests it there
 // (the core test glides each in 2 s and holds it 3 s); the path the arm takes is its own — attraction,
 // the 3D-VF² fields and force control. Desired stream direction (1, 0, 0.15) with a free stream length:
@@ -8,7 +8,7 @@
 //
 // Pass (as the core test "scenario 1"): at the end of each rest the spot is within 30 mm of its target;
 // for targets 2–4 the spot is beyond the plate (x > 0.95 m); no intrusion into any D_min; no overrun.
-// Full: glides at 0.1 m/s, 3 s rests. Quick (CI): glides at 0.25 m/s, 1.5 s rests.
+// Full: glides at 0.1 m/s, 3 s rests. Quick (CI): glides at 0.4 m/s, 1 s rests.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -32,8 +32,8 @@ ScenarioSummary run_fig_3_24_hole(const ScenarioOptions& opt) {
   const std::vector<MapPoint> cloud = s.sample(kPoints, opt.seed);
 
   runtime::AppParams params = default_app_params();
-  params.path_speed = opt.quick ? 0.25 : 0.1;
-  const Nanoseconds rest = opt.quick ? 1500 * kMs : 3000 * kMs;
+  params.path_speed = opt.quick ? 0.4 : 0.1;
+  const Nanoseconds rest = opt.quick ? 1000 * kMs : 3000 * kMs;
   SimWorld world(opt, cloud, params);
 
   const std::vector<Vec3> targets{Vec3(0.80, 0.0, 0.98), Vec3(1.15, 0.0, 1.02), Vec3(1.15, 0.08, 1.08),
@@ -66,7 +66,7 @@ ScenarioSummary run_fig_3_24_hole(const ScenarioOptions& opt) {
   double glide = 0.0;
   for (const PathLeg& l : legs) glide += (l.points[1].position - l.points[0].position).norm();
   const Nanoseconds limit = BringUp{}.first_request +
-                            static_cast<Nanoseconds>((glide / params.path_speed + 0.5 * targets.size()) * 1e9) +
+                            static_cast<Nanoseconds>((glide / params.path_speed + 0.5 * static_cast<double>(targets.size())) * 1e9) +
                             static_cast<Nanoseconds>(targets.size()) * rest;
   world.run(limit, [&seq](Nanoseconds) { return seq.done(); });
   world.finish(sum);
@@ -90,17 +90,21 @@ ScenarioSummary run_fig_3_24_hole(const ScenarioOptions& opt) {
   if (std::FILE* md = open_report(opt, sum)) {
     std::fprintf(md,
                  "# fig-3-24-hole — through the hole of a plate to targets 2, 3, 4 (thesis §3.7.2.1, Figs. 3.24–3.25)\n\n"
-                 "Plate 1.2 × 1.0 m at x = %.2f m with a %.0f mm hole centred on (%.2f, %.2f, %.2f) m (%zu points). "
+                 "Plate 1.2 × 1.0 m at x = %.2f m with a hole of radius %.0f mm centred on (%.2f, %.2f, %.2f) m (%zu points). "
                  "PathFollow glides the target between the four points at %.0f mm/s and rests it %.1f s on each; "
                  "stream direction (1, 0, 0.15), free stream length; lockstep 1 kHz through the real drivers and "
                  "the mocks.\n\n| target | position (m) | spot error after the rest | spot x | nozzle tip x |\n"
                  "|---|---|---|---|---|\n",
-                 kPlateX, 2e3 * kHoleRadius, hole_centre.x(), hole_centre.y(), hole_centre.z(), kPoints,
+                 kPlateX, 1e3 * kHoleRadius, hole_centre.x(), hole_centre.y(), hole_centre.z(), kPoints,
                  params.path_speed * 1e3, static_cast<double>(rest) * 1e-9);
     for (std::size_t k = 0; k < targets.size(); ++k)
       std::fprintf(md, "| %zu | (%.2f, %.2f, %.2f) | %.1f mm | %.3f m | %.3f m |\n", k + 1, targets[k].x(),
                    targets[k].y(), targets[k].z(), reached[k].error_m * 1e3, reached[k].spot_x, reached[k].tip_x);
     std::fprintf(md,
+                 "\nThe spot is the end of the blast stream, whose length (J7) is free here: the stream reaches "
+                 "through the hole while the nozzle and the wrist stay in front of the plate, clear of its rim "
+                 "(with the stream held short the nozzle does not fit through inside its fields; core test "
+                 "\"scenario 1\", README-field.md).\n"
                  "\n| figure | ours | thesis |\n|---|---|---|\n"
                  "| targets reached beyond the plate | %d of 3 | 3 of 3 (Fig. 3.24) |\n"
                  "| minimum clearance to D_min | %.1f mm | no collision (Fig. 3.24) |\n"

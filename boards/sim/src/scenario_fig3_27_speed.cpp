@@ -9,8 +9,8 @@
 // followed to its end; no intrusion into any D_min, no overrun.
 //
 // Full: the thesis's 600 × 300 mm area, 4 rows 100 mm apart (the core test's raster, 2.7 m: 180 s at
-// 15 mm/s). Quick (CI): the same raster scaled in time, two rows of 1.2 s with a 0.4 s step between them
-// at every speed, so each run has the same two corners in its measured window.
+// 15 mm/s). Quick (CI): the raster scaled in time, 1.2 s along the first row, 0.4 s down, 0.6 s back
+// along the second, at every speed, so each run has the same two corners in its measured window.
 #include <chrono>
 #include <cmath>
 
@@ -48,7 +48,11 @@ ScenarioSummary run_fig_3_27_speed(const ScenarioOptions& opt) {
   JointVec parked = JointVec::Zero();
   for (std::size_t k = 0; k < speeds.size(); ++k) {
     const double v = speeds[k];
-    const std::vector<Waypoint> path = opt.quick ? raster(1.2 * v, 0.4 * v, 2) : raster(0.6, 0.1, 4);
+    std::vector<Waypoint> path = raster(0.6, 0.1, 4);
+    if (opt.quick) {  // 1.2 s along the first row, 0.4 s down, 0.6 s back along the second row
+      path = raster(1.2 * v, 0.4 * v, 2);
+      path.back().position = path[2].position + (path.back().position - path[2].position) * 0.5;
+    }
     if (k == 0 || opt.quick) {  // quick: each speed's raster has its own first corner
       Targets start;
       start.mode = TargetMode::PositionOrientation;
@@ -81,24 +85,23 @@ ScenarioSummary run_fig_3_27_speed(const ScenarioOptions& opt) {
                  "the arm parked on the raster's first corner; lockstep 1 kHz through the real drivers and the mocks. "
                  "Measured after the first second of motion while the target moves.\n\n"
                  "| speed | mean ‖ṗ_e‖ | mean speed error | mean / max orientation error | max spot–target distance "
-                 "| thesis (Fig. 3.27) |\n|---|---|---|---|---|---|\n",
+                 "|\n|---|---|---|---|---|\n",
                  static_cast<std::size_t>(scene::kThesisCloudPoints),
-                 opt.quick ? "quick: 2 rows of 1.2 s with a 0.4 s step (the raster scaled in time)"
+                 opt.quick ? "quick: the raster scaled in time, 1.2 s along a row, 0.4 s down, 0.6 s back"
                            : "600 × 300 mm, 4 rows 100 mm apart (2.7 m)");
     for (const TrackingRun& r : runs)
-      std::fprintf(md, "| %.0f mm/s | %.1f mm/s | %.2f mm/s (%.1f %%) | %.2f° / %.2f° | %.1f mm | %s |\n",
-                   r.speed * 1e3, r.mean_speed * 1e3, r.mean_speed_error * 1e3,
-                   100.0 * r.mean_speed_error / r.speed, r.mean_angle_error / kDegToRad,
-                   r.max_angle_error / kDegToRad, r.max_position_error * 1e3,
-                   r.speed < 0.02 ? "tracked closely" : r.speed < 0.05 ? "small error" : "largest error");
+      std::fprintf(md, "| %.0f mm/s | %.1f mm/s | %.2f mm/s (%.1f %%) | %.2f° / %.2f° | %.1f mm |\n", r.speed * 1e3,
+                   r.mean_speed * 1e3, r.mean_speed_error * 1e3, 100.0 * r.mean_speed_error / r.speed,
+                   r.mean_angle_error / kDegToRad, r.max_angle_error / kDegToRad, r.max_position_error * 1e3);
     std::fprintf(md,
-                 "\nThesis: the speed is controlled; the error between the expected and the actual speed is less "
-                 "when the speed is low, and the orientation is not always kept at high speed.\n\n"
-                 "Minimum clearance to D_min %.1f mm, intrusions %llu ticks, overruns %llu.\n\n"
+                 "\nThesis (Fig. 3.27, speed traces, no tabulated values): the speed is controlled; the error between "
+                 "the expected and the actual speed is less when the speed is low; the orientation is not always "
+                 "kept at high speed.\n\n"
+                 "Minimum clearance to D_min %s, intrusions %llu ticks, overruns %llu.\n\n"
                  "Pass: speed error 15 < 35 < 75 mm/s, under half the speed at 15 mm/s, every path to its end, "
                  "no intrusion, no overrun. Result: **%s**.\n\n"
-                 "Plots: ee_speed.png (Fig. 3.27 style, one panel per speed), ee_trajectory.png, joints_<run>.png.\n",
-                 sum.min_clearance_m * 1e3, static_cast<unsigned long long>(sum.intrusions),
+                 "Plots: ee_speed.png (Fig. 3.27 style), ee_trajectory.png (Fig. 3.26 style), ee_orientation.png.\n",
+                 clearance_text(runs).c_str(), static_cast<unsigned long long>(sum.intrusions),
                  static_cast<unsigned long long>(sum.overruns), sum.failures.empty() ? "PASSED" : "FAILED");
     std::fclose(md);
   }

@@ -7,7 +7,7 @@
 // second of motion) grows with the speed, 15 < 35 < 75 < 115 mm/s; every line is followed to its end;
 // no intrusion into any D_min, no overrun.
 //
-// Full: the whole 500 mm line at every speed. Quick (CI): the first 2.5 s of it at every speed.
+// Full: the whole 500 mm line at every speed. Quick (CI): the first 2 s of it at every speed.
 #include <chrono>
 #include <cmath>
 
@@ -39,7 +39,7 @@ ScenarioSummary run_fig_3_28_orientation(const ScenarioOptions& opt) {
   const std::vector<double> speeds = {0.015, 0.035, 0.075, 0.115};
   std::vector<TrackingRun> runs;
   for (const double v : speeds) {
-    const double length = opt.quick ? std::min(0.5, 2.5 * v) : 0.5;
+    const double length = opt.quick ? std::min(0.5, 2.0 * v) : 0.5;
     const Vec3 end = point1 + (point2 - point1).normalized() * length;
     const std::vector<Waypoint> line = {Waypoint{point1, normal, stream}, Waypoint{end, normal, stream}};
     const std::string name = "v" + std::to_string(static_cast<int>(std::lround(v * 1000))) + "mm_s";
@@ -68,7 +68,7 @@ ScenarioSummary run_fig_3_28_orientation(const ScenarioOptions& opt) {
                  "motion while the target moves.\n\n"
                  "| speed | mean orientation error | max orientation error | mean speed error | max spot–target "
                  "distance |\n|---|---|---|---|---|\n",
-                 kPoints, opt.quick ? "quick: the first 2.5 s of the line at each speed" : "the whole line");
+                 kPoints, opt.quick ? "quick: the first 2 s of the line at each speed" : "the whole line");
     for (const TrackingRun& r : runs)
       std::fprintf(md, "| %.0f mm/s | %.3f° | %.3f° | %.2f mm/s | %.1f mm |\n", r.speed * 1e3,
                    r.mean_angle_error / kDegToRad, r.max_angle_error / kDegToRad, r.mean_speed_error * 1e3,
@@ -76,11 +76,11 @@ ScenarioSummary run_fig_3_28_orientation(const ScenarioOptions& opt) {
     std::fprintf(md,
                  "\nThesis (Fig. 3.28 d): a higher speed results in a greater orientation change; the VF² approach "
                  "does not control the orientation precisely (the figure's values are traces, not tabulated).\n\n"
-                 "Minimum clearance to D_min %.1f mm, intrusions %llu ticks, overruns %llu.\n\n"
+                 "Minimum clearance to D_min %s, intrusions %llu ticks, overruns %llu.\n\n"
                  "Pass: orientation error 15 < 35 < 75 < 115 mm/s, every line to its end, no intrusion, no overrun. "
                  "Result: **%s**.\n\n"
-                 "Plots: ee_orientation.png (Fig. 3.28 d style), ee_speed.png, ee_trajectory.png, joints_<run>.png.\n",
-                 sum.min_clearance_m * 1e3, static_cast<unsigned long long>(sum.intrusions),
+                 "Plots: ee_orientation.png (Fig. 3.28 d style), ee_speed.png, ee_trajectory.png.\n",
+                 clearance_text(runs).c_str(), static_cast<unsigned long long>(sum.intrusions),
                  static_cast<unsigned long long>(sum.overruns), sum.failures.empty() ? "PASSED" : "FAILED");
     std::fclose(md);
   }

@@ -10,7 +10,7 @@
 //   kf_low  — K_f = 0.2·K_att1, far below (4.36) and below the attraction's own limit.
 // Pass (as the core test "scenario 4"): with (4.36) no link enters its D_min (minimum clearance > 0);
 // with the violating K_f a link breaks through (minimum clearance < 0); no overrun in either.
-// Full: 4 s holding the cursor behind the wall; quick (CI): 1.5 s.
+// Full: 4 s holding the cursor behind the wall; quick (CI): 1 s.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -30,7 +30,8 @@ struct WallRun {
   figs::RunResult run;
   double k_f = 0.0;
   double min_clearance_m = 1e9;      // smallest capsule clearance (negative: inside D_min)
-  double max_spot_x = -1e9;          // how far the blasting spot got toward / past the wall
+  double max_spot_x = -1e9;          // how far the blasting spot (the stream's end) got
+  double max_tip_x = -1e9;           // how far the nozzle tip got toward / past the wall
   double max_cursor_x = -1e9;
   double cursor_spot_distance = 0.0;  // at the end
   bool teleop = false;
@@ -47,7 +48,7 @@ WallRun wall_run(const ScenarioOptions& opt, const std::string& name, const std:
 
   const figs::BringUp bring_up{};
   const Nanoseconds pull = 1000 * kMs;
-  const Nanoseconds hold = opt.quick ? 1500 * kMs : 4000 * kMs;
+  const Nanoseconds hold = opt.quick ? 1000 * kMs : 4000 * kMs;
   Nanoseconds teleop_at = -1;
   Vec3 aim_from = Vec3::Zero();
   bool enable = false;
@@ -83,11 +84,15 @@ WallRun wall_run(const ScenarioOptions& opt, const std::string& name, const std:
       if (o.obstacle_found[i]) wr.min_clearance_m = std::min(wr.min_clearance_m, o.clearance[i]);
     }
     wr.max_spot_x = std::max(wr.max_spot_x, o.end_effector.p.x());
+    Vec3 tip_a, tip_b;
+    world.app->controller().capsule_axis(params.controller.capsules.count - 1, tip_a, tip_b);  // the nozzle tip
+    wr.max_tip_x = std::max(wr.max_tip_x, std::max(tip_a.x(), tip_b.x()));
     const Vec3 cursor = world.app->haptic_loop().mapper().state().cursor_world;
     wr.max_cursor_x = std::max(wr.max_cursor_x, cursor.x());
     wr.cursor_spot_distance = (cursor - o.end_effector.p).norm();
     return false;
   });
+  wr.run.obstacle_seen = world.app->stats().min_clearance < 1e8;
   world.finish(wr.run.summary);
   return wr;
 }
@@ -137,23 +142,25 @@ ScenarioSummary run_fig_4_15_kf(const ScenarioOptions& opt) {
                  "(%.2f, %.2f, %.2f) m, %.1f m behind the wall, and holds it %.1f s; lockstep 1 kHz through the real "
                  "drivers and the mocks. (4.36): K_f ≥ K_s·K_att·d²/(13.8·Er) with K_s = %.0f 1/m, K_att = %.1f N, "
                  "d = %.1f m, Er = Er_min = %.0f mm.\n\n"
-                 "| run | K_f | minimum clearance to D_min | spot's largest x | cursor–spot distance at the end "
-                 "| haptic force | thesis (Fig. 4.15) |\n|---|---|---|---|---|---|---|\n",
+                 "| run | K_f | minimum clearance to D_min | nozzle tip's largest x | spot's largest x | cursor–spot "
+                 "distance at the end | haptic force | thesis (Fig. 4.15) |\n|---|---|---|---|---|---|---|---|\n",
                  kWallX, kPoints, goal.x(), goal.y(), goal.z(), kSeparation,
-                 static_cast<double>(opt.quick ? 1500 : 4000) * 1e-3, p.attractive.k_s, p.attractive.k_att1, kSeparation,
+                 static_cast<double>(opt.quick ? 1000 : 4000) * 1e-3, p.attractive.k_s, p.attractive.k_att1, kSeparation,
                  p.er.er_min * 1e3);
     for (const WallRun* r : {&held, &broke})
-      std::fprintf(md, "| %s | %.1f N | %.1f mm | %.3f m | %.3f m | %.2f – %.2f kgf | %s |\n", r->run.name.c_str(),
-                   r->k_f, r->min_clearance_m * 1e3, r->max_spot_x, r->cursor_spot_distance,
+      std::fprintf(md, "| %s | %.1f N | %.1f mm | %.3f m | %.3f m | %.3f m | %.2f – %.2f kgf | %s |\n",
+                   r->run.name.c_str(), r->k_f, r->min_clearance_m * 1e3, r->max_tip_x, r->max_spot_x,
+                   r->cursor_spot_distance,
                    r->run.summary.haptic_force_min_n / kKgf, r->run.summary.haptic_force_max_n / kKgf,
                    r == &held ? "(a) the manipulator cannot penetrate the wall" : "(b) the manipulator breaks through");
     std::fprintf(md,
-                 "\nThesis: the haptic forces of (a) and (b) are about the same amplitude (the attraction is limited by "
+                 "\nThe spot is the end of the blast stream, whose length (J7) is free in Teleop: it can reach past the "
+                 "wall while the nozzle stays in front of it; the clearance is the links' (nozzle included).\n\n"
+                 "Thesis: the haptic forces of (a) and (b) are about the same amplitude (the attraction is limited by "
                  "K_att through δ_a in both).\n\nOverruns %llu.\n\n"
                  "Pass: minimum clearance > 0 with (4.36), < 0 with the violating K_f, the cursor pulled behind the "
                  "wall, no overrun. Result: **%s**.\n\n"
-                 "Plots: ee_trajectory.png (spot and cursor against the wall), clearance.png, haptic_force.png, "
-                 "joints_<run>.png.\n",
+                 "Plots: ee_trajectory.png (spot and cursor against the wall), clearance.png, haptic_force.png.\n",
                  static_cast<unsigned long long>(sum.overruns), sum.failures.empty() ? "PASSED" : "FAILED");
     std::fclose(md);
   }

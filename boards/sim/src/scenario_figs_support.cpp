@@ -172,7 +172,7 @@ void combine_runs(const ScenarioOptions& opt, const std::vector<RunResult>& runs
     sum.overruns += s.overruns;
     if (!r.intrusion_expected) {
       sum.intrusions += s.intrusions;
-      sum.min_clearance_m = std::min(sum.min_clearance_m, s.min_clearance_m);
+      if (r.obstacle_seen) sum.min_clearance_m = std::min(sum.min_clearance_m, s.min_clearance_m);
     }
     if (s.haptic_force_max_n > 0.0) force_min = std::min(force_min, s.haptic_force_min_n);
     sum.haptic_force_max_n = std::max(sum.haptic_force_max_n, s.haptic_force_max_n);
@@ -237,6 +237,16 @@ double angle_between(const Vec3& a, const Vec3& b) { return std::atan2(a.cross(b
 
 namespace vf2::boards::figs {
 
+std::string clearance_text(const std::vector<TrackingRun>& runs) {
+  double m = 1e9;
+  for (const TrackingRun& r : runs)
+    if (r.run.obstacle_seen) m = std::min(m, r.run.summary.min_clearance_m);
+  if (m > 1e8) return "— (no obstacle came within any link's field)";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f mm", m * 1e3);
+  return buf;
+}
+
 TrackingRun run_tracking(const ScenarioOptions& opt, const std::string& name, const std::vector<MapPoint>& cloud,
                          const std::vector<Waypoint>& path, double speed, const JointVec& parked) {
   TrackingRun tr;
@@ -269,6 +279,7 @@ TrackingRun run_tracking(const ScenarioOptions& opt, const std::string& name, co
     ++tr.samples;
     return false;
   });
+  tr.run.obstacle_seen = world.app->stats().min_clearance < 1e8;
   world.finish(tr.run.summary);
   tr.run.summary.path_length_m = world.app->path().length();
   tr.run.summary.path_completed_m = world.app->path().current().arc_length;

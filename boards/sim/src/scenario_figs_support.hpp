@@ -21,10 +21,12 @@ inline constexpr Nanoseconds kS = hal::kNsPerSec;
 // marks and back (homing), a reset that clears the stop latched at power-up, the dead-man held from
 // `enable`, the first motion request at `first_request`.
 struct BringUp {
-  Nanoseconds homing_end = 600 * kMs;
-  Nanoseconds arm = 800 * kMs;
-  Nanoseconds enable = 1000 * kMs;
-  Nanoseconds first_request = 1200 * kMs;
+  // (ibeam-blast's 0.6 / 0.8 / 1.0 / 1.2 s, compressed: the Falcon is Active after ≈ 90 ms and the grip
+  // passes the index marks (30 mm out) at ≈ 110 ms; the quick runs are mostly bring-up otherwise.)
+  Nanoseconds homing_end = 400 * kMs;
+  Nanoseconds arm = 450 * kMs;
+  Nanoseconds enable = 500 * kMs;
+  Nanoseconds first_request = 550 * kMs;
   // The homing grip motion and the reset, for the tick at `now`.
   void tick(SimWorld& w, Nanoseconds now) const;
 };
@@ -84,10 +86,11 @@ struct RunResult {
   std::string name;
   ScenarioSummary summary;          // SimWorld::finish of the run
   bool intrusion_expected = false;  // the run is meant to break through (fig-4-15-kf's violating K_f)
+  bool obstacle_seen = false;       // some obstacle came within a field (else the clearance is unknown)
 };
 
 // Folds the runs into the scenario summary (ticks, simulated time, overruns, telemetry counts summed;
-// clearance, force range and step times over all runs; the failures each run's SimWorld::finish found,
+// clearance (over the runs that saw an obstacle), force range and step times over all runs; the failures each run's SimWorld::finish found,
 // named by run) and merges their CSVs into OUT/telemetry.csv with a `run` column first (each part's
 // footer kept as a `# run NAME:` comment line), deleting OUT/runs/. The scenario's telemetry hash is
 // FNV-1a over the runs' produced hashes in run order.
@@ -118,6 +121,8 @@ struct TrackingRun {
   std::uint64_t samples = 0;
   bool finished = false;              // the path was followed to its end
 };
+// "12.3 mm" (the smallest over the runs), or "— (no obstacle came within any field)".
+[[nodiscard]] std::string clearance_text(const std::vector<TrackingRun>& runs);
 [[nodiscard]] TrackingRun run_tracking(const ScenarioOptions& opt, const std::string& name,
                                        const std::vector<MapPoint>& cloud, const std::vector<Waypoint>& path,
                                        double speed, const JointVec& parked);

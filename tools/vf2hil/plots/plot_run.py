@@ -6,10 +6,11 @@
 Which plots a run gets depends on the columns its CSV has:
   * q_command_<j>[_deg] and q_<j>[_deg]  -> joints_<run>.png: virtual (dashed) vs actual (solid), Fig. 4.22/4.25/4.28
   * the same, with a `run` column        -> also delay_<run>.png: time delay of J1, Fig. 4.23/4.26
+                                            (not for SimWorld CSVs with a `run` column: runs folded into one)
   * force_haptic_x/y/z                   -> haptic_force.png: |F_h| over time in kgf, Fig. 4.24/4.34
   * ee_speed_mps                         -> ee_speed.png, Fig. 3.27/4.35
-  * ee_speed (SimWorld telemetry)        -> ee_speed.png, one panel per run (desired speed dashed when the
-                                            run is named vNNmm_s), Fig. 3.27/4.35
+  * ee_speed (SimWorld telemetry)        -> ee_speed.png, every run on one axis (desired speed dashed when
+                                            the run is named vNNmm_s), Fig. 3.27/4.35
   * ee_position_x/y/z                    -> ee_trajectory.png: the blasting spot (and the cursor / path
                                             target) in three views, Fig. 3.24/3.26/4.15
   * ee_direction_* and target_direction_* -> ee_orientation.png: angle between the stream and the desired
@@ -129,6 +130,12 @@ def split_runs(cols, n):
     return [(r, idx[r]) for r in order]
 
 
+def thin(idx, max_points=1500):
+    """Every k-th of the row indices so a line has at most about max_points points (drawing time)."""
+    step = max(1, len(idx) // max_points)
+    return idx[::step]
+
+
 def desired_speed(run):
     """The desired speed (m/s) of a run named like v35mm_s, else None."""
     if run.startswith("v") and run.endswith("mm_s"):
@@ -140,23 +147,27 @@ def desired_speed(run):
 
 
 def plot_sim_ee_speed(out_dir, t_all, cols):
-    """SimWorld's ee_speed (NaN while the controller does not step), one panel per run."""
+    """SimWorld's ee_speed (NaN while the controller does not step), every run on one axis, each run's
+    desired speed dashed in its colour when the run is named like v35mm_s."""
     speed = floats(cols["ee_speed"])
-    runs = split_runs(cols, len(speed))
-    fig, axes = plt.subplots(len(runs), 1, figsize=(8, 2.6 * len(runs) + 0.6), squeeze=False)
-    for ax, (run, idx) in zip(axes[:, 0], runs):
-        ax.plot([t_all[i] for i in idx], [speed[i] * 1e3 for i in idx], lw=0.8, label="spot speed")
+    fig, ax = plt.subplots(figsize=(8, 4))
+    top = 0.0
+    for run, idx in split_runs(cols, len(speed)):
+        idx = thin(idx)
+        line, = ax.plot([t_all[i] for i in idx], [speed[i] * 1e3 for i in idx], lw=0.8, label=run)
         v = desired_speed(run)
         if v is not None:
-            ax.axhline(v * 1e3, color="k", ls="--", lw=0.8, label=f"desired {v * 1e3:.0f} mm/s")
-            ax.set_ylim(0, 2.5 * v * 1e3)
-        ax.set_ylabel("speed (mm/s)")
-        ax.set_title(f"End-effector speed — {run}", fontsize=9)
-        ax.grid(True, alpha=0.3)
-        ax.legend(fontsize=7, loc="upper right")
-    axes[-1, 0].set_xlabel("time (s)")
+            ax.axhline(v * 1e3, color=line.get_color(), ls="--", lw=0.8)
+            top = max(top, 2.0 * v * 1e3)
+    if top > 0:
+        ax.set_ylim(0, top)
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("end-effector speed (mm/s)")
+    ax.set_title("End-effector (blasting spot) speed; desired dashed")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=7, loc="upper left")
+    fig.subplots_adjust(left=0.1, right=0.97, bottom=0.13, top=0.9)
     name = os.path.join(out_dir, "ee_speed.png")
-    fig.tight_layout()
     fig.savefig(name, dpi=110)
     plt.close(fig)
     return name
@@ -175,6 +186,7 @@ def plot_ee_trajectory(out_dir, cols):
     fig, axes = plt.subplots(1, 3, figsize=(14, 4.8))
     for ax, (lx, ly, i, j, title) in zip(axes, views):
         for run, idx in runs:
+            idx = thin(idx)
             line, = ax.plot([p[i][k] for k in idx], [p[j][k] for k in idx], lw=1.0, label=f"spot {run}")
             if tgt is not None and moving is not None:
                 mi = [k for k in idx if moving[k]]
@@ -189,7 +201,7 @@ def plot_ee_trajectory(out_dir, cols):
         ax.grid(True, alpha=0.3)
     axes[0].legend(fontsize=6)
     name = os.path.join(out_dir, "ee_trajectory.png")
-    fig.tight_layout()
+    fig.subplots_adjust(left=0.06, right=0.98, bottom=0.12, top=0.92, wspace=0.3)
     fig.savefig(name, dpi=110)
     plt.close(fig)
     return name
@@ -205,7 +217,7 @@ def plot_ee_orientation(out_dir, t_all, cols):
     plotted = False
     for run, idx in runs:
         ts, ang = [], []
-        for k in idx:
+        for k in thin(idx, 3000):
             n = math.sqrt(d[0][k] ** 2 + d[1][k] ** 2 + d[2][k] ** 2)
             if not n > 0:  # NaN: the target had no direction this tick
                 continue
@@ -225,7 +237,7 @@ def plot_ee_orientation(out_dir, t_all, cols):
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=7)
     name = os.path.join(out_dir, "ee_orientation.png")
-    fig.tight_layout()
+    fig.subplots_adjust(left=0.1, right=0.97, bottom=0.13, top=0.9)
     fig.savefig(name, dpi=110)
     plt.close(fig)
     return name
@@ -237,6 +249,7 @@ def plot_clearance(out_dir, t_all, cols):
     runs = split_runs(cols, len(c))
     fig, ax = plt.subplots(figsize=(8, 4))
     for run, idx in runs:
+        idx = thin(idx, 3000)
         ax.plot([t_all[k] for k in idx], [c[k] * 1e3 if abs(c[k]) < 10 else float("nan") for k in idx], lw=0.8,
                 label=run)
     ax.axhline(0.0, color="r", lw=0.8, ls="--", label="D_min")
@@ -246,7 +259,7 @@ def plot_clearance(out_dir, t_all, cols):
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=7)
     name = os.path.join(out_dir, "clearance.png")
-    fig.tight_layout()
+    fig.subplots_adjust(left=0.1, right=0.97, bottom=0.13, top=0.9)
     fig.savefig(name, dpi=110)
     plt.close(fig)
     return name
@@ -274,7 +287,9 @@ def main(argv):
         return 1
     written = []
     jc = joint_columns(header)
-    if jc and "run" in cols:
+    if jc and "run" in cols and "ee_position_x" in cols:
+        pass  # SimWorld runs folded into one CSV (fig-3-27/3-28/4-15): the ee_* plots below tell them apart
+    elif jc and "run" in cols:
         runs = []
         for r in cols["run"]:
             if r not in runs:
@@ -284,8 +299,7 @@ def main(argv):
             sub = {k: [v[i] for i in idx] for k, v in cols.items()}
             t = [t_all[i] for i in idx]
             written.append(plot_joints(out_dir, run, t, sub, jc))
-            if "ee_position_x" not in cols:  # the link tests' delay; SimWorld runs have no link-only runs
-                written.append(plot_delay(out_dir, run, t, sub, jc))
+            written.append(plot_delay(out_dir, run, t, sub, jc))
     elif jc:
         written.append(plot_joints(out_dir, "run", t_all, cols, jc))
     if all(f"force_haptic_{a}" in cols for a in "xyz"):
