@@ -70,7 +70,7 @@ TEST_CASE("Sim telemetry: the end effector's position, direction and speed as th
   CHECK(csv.num(last, "ee_direction_z") == last_n.z());
   CHECK(csv.num(last, "ee_speed") == last_speed);
 
-  std::size_t ready = 0, teleop = 0;
+  std::size_t ready = 0, teleop = 0, teleop_not_stepped = 0;
   double max_teleop_speed = 0.0;
   for (std::size_t r = 0; r < csv.rows.size(); ++r) {
     const int state = std::stoi(csv.rows[r][csv.col("supervisor_state")]);
@@ -83,13 +83,18 @@ TEST_CASE("Sim telemetry: the end effector's position, direction and speed as th
     } else if (state == static_cast<int>(SafetyState::Teleop)) {
       ++teleop;
       const double v = csv.num(r, "ee_speed");
-      CHECK(v >= 0.0);
-      max_teleop_speed = std::max(max_teleop_speed, v);
+      if (std::isnan(v)) {
+        ++teleop_not_stepped;  // the haptic loop refused this tick's sample: the controller did not step
+      } else {
+        CHECK(v >= 0.0);
+        max_teleop_speed = std::max(max_teleop_speed, v);
+      }
       CHECK(std::isnan(csv.num(r, "target_direction_x")));  // Teleop drives a point only (TargetMode::Position)
     }
   }
   CHECK(ready > 0);
   CHECK(teleop > 250);
+  CHECK(teleop_not_stepped * 100 < teleop);  // the exception, not the rule
   CHECK(max_teleop_speed > 0.0);
 }
 

@@ -22,6 +22,12 @@ ControlApp::ControlApp(const AppParams& params, hal::HapticDevice& haptic, hal::
       haptic_loop_(params.haptic) {
   (void)path_.set_speed(params.path_speed);
   (void)safety_.configure();
+  // HapticLoopOutput's `std::array<Vec3, 3> targets{}` / `f_att{}` leave their Eigen vectors
+  // uninitialised (Eigen's default constructor does not zero): telemetry records the targets from the
+  // first tick, so without this the ticks before the first Teleop carried heap garbage and two runs in
+  // one process hashed differently.
+  haptic_out_.targets.fill(Vec3::Zero());
+  haptic_out_.f_att.fill(Vec3::Zero());
 }
 
 void ControlApp::request(Request r) { requests_.fetch_or(bit(r), std::memory_order_relaxed); }

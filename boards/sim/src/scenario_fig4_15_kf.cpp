@@ -34,6 +34,10 @@ struct WallRun {
   double max_tip_x = -1e9;           // how far the nozzle tip got toward / past the wall
   double max_cursor_x = -1e9;
   double cursor_spot_distance = 0.0;  // at the end
+  double hold_clearance_min = 1e9, hold_clearance_max = -1e9;  // link clearance while held (m)
+  double hold_speed_sum = 0.0;        // the spot's speed while the cursor is held behind the wall
+  std::uint64_t hold_samples = 0;
+  [[nodiscard]] double hold_speed() const { return hold_samples ? hold_speed_sum / static_cast<double>(hold_samples) : 0.0; }
   bool teleop = false;
 };
 
@@ -75,7 +79,7 @@ WallRun wall_run(const ScenarioOptions& opt, const std::string& name, const std:
     falcon.set_buttons(enable ? 0x1 : 0x0);
   };
   const Nanoseconds limit = bring_up.first_request + 200 * kMs + pull + hold;
-  world.run(limit, [&](Nanoseconds) {
+  world.run(limit, [&](Nanoseconds now) {
     if (world.app->state() != SafetyState::Teleop) return false;
     wr.teleop = true;
     const StepOutput& o = world.app->step_output();
@@ -90,6 +94,17 @@ WallRun wall_run(const ScenarioOptions& opt, const std::string& name, const std:
     const Vec3 cursor = world.app->haptic_loop().mapper().state().cursor_world;
     wr.max_cursor_x = std::max(wr.max_cursor_x, cursor.x());
     wr.cursor_spot_distance = (cursor - o.end_effector.p).norm();
+    if (teleop_at >= 0 && now > teleop_at + pull) {
+      double c_min = 1e9;
+      for (int c = 0; c < params.controller.capsules.count; ++c)
+        if (o.obstacle_found[static_cast<std::size_t>(c)]) c_min = std::min(c_min, o.clearance[static_cast<std::size_t>(c)]);
+      if (c_min < 1e8) {
+        wr.hold_clearance_min = std::min(wr.hold_clearance_min, c_min);
+        wr.hold_clearance_max = std::max(wr.hold_clearance_max, c_min);
+      }
+      wr.hold_speed_sum += o.end_effector_speed;
+      ++wr.hold_samples;
+    }
     return false;
   });
   wr.run.obstacle_seen = world.app->stats().min_clearance < 1e8;
@@ -142,18 +157,24 @@ ScenarioSummary run_fig_4_15_kf(const ScenarioOptions& opt) {
                  "(%.2f, %.2f, %.2f) m, %.1f m behind the wall, and holds it %.1f s; lockstep 1 kHz through the real "
                  "drivers and the mocks. (4.36): K_f ≥ K_s·K_att·d²/(13.8·Er) with K_s = %.0f 1/m, K_att = %.1f N, "
                  "d = %.1f m, Er = Er_min = %.0f mm.\n\n"
-                 "| run | K_f | minimum clearance to D_min | nozzle tip's largest x | spot's largest x | cursor–spot "
-                 "distance at the end | haptic force | thesis (Fig. 4.15) |\n|---|---|---|---|---|---|---|---|\n",
+                 "| run | K_f | minimum clearance to D_min | clearance while held | nozzle tip's largest x | spot's largest x | cursor–spot "
+                 "distance at the end | spot's mean speed while held | haptic force | thesis (Fig. 4.15) |\n"
+                 "|---|---|---|---|---|---|---|---|---|---|\n",
                  kWallX, kPoints, goal.x(), goal.y(), goal.z(), kSeparation,
                  static_cast<double>(opt.quick ? 1000 : 4000) * 1e-3, p.attractive.k_s, p.attractive.k_att1, kSeparation,
                  p.er.er_min * 1e3);
     for (const WallRun* r : {&held, &broke})
-      std::fprintf(md, "| %s | %.1f N | %.1f mm | %.3f m | %.3f m | %.3f m | %.2f – %.2f kgf | %s |\n",
-                   r->run.name.c_str(), r->k_f, r->min_clearance_m * 1e3, r->max_tip_x, r->max_spot_x,
-                   r->cursor_spot_distance,
+      std::fprintf(md, "| %s | %.1f N | %.1f mm | %.0f – %.0f mm | %.3f m | %.3f m | %.3f m | %.0f mm/s | %.2f – %.2f kgf | %s |\n",
+                   r->run.name.c_str(), r->k_f, r->min_clearance_m * 1e3, r->hold_clearance_min * 1e3,
+                   r->hold_clearance_max * 1e3, r->max_tip_x, r->max_spot_x,
+                   r->cursor_spot_distance, r->hold_speed() * 1e3,
                    r->run.summary.haptic_force_min_n / kKgf, r->run.summary.haptic_force_max_n / kKgf,
                    r == &held ? "(a) the manipulator cannot penetrate the wall" : "(b) the manipulator breaks through");
     std::fprintf(md,
+                 "\nWith K_f of (4.36) (≈ 70 × K_att1) the smallest clearance is the parked pose's at the start of Teleop; "
+                 "once the cursor is behind the wall the field throws the arm back and holds it well off the wall, "
+                 "oscillating (clearance while held, spot speed): (4.36) with Er = Er_min is a very conservative "
+                 "bound. With the violating K_f the nozzle settles a few mm inside D_min.\n"
                  "\nThe spot is the end of the blast stream, whose length (J7) is free in Teleop: it can reach past the "
                  "wall while the nozzle stays in front of it; the clearance is the links' (nozzle included).\n\n"
                  "Thesis: the haptic forces of (a) and (b) are about the same amplitude (the attraction is limited by "

@@ -15,7 +15,8 @@ Which plots a run gets depends on the columns its CSV has:
                                             target) in three views, Fig. 3.24/3.26/4.15
   * ee_direction_* and target_direction_* -> ee_orientation.png: angle between the stream and the desired
                                             direction over time, per run, Fig. 3.28 (d)
-  * clearance_min with a `run` column    -> clearance.png: smallest distance to D_min per run, Fig. 4.15
+  * clearance_link_* with a `run` column -> clearance.png: smallest link-to-obstacle distance to D_min per
+                                            run, Fig. 4.15
   * cursor_u_mm / cursor_v_mm (+ track)  -> cursor_scatter.png around the track, Fig. 5.34
 Headless (Agg). Needs only python3 + matplotlib (Debian: python3-matplotlib). Exit 0 when every plot
 that the columns allow was written; 1 on an unreadable CSV.
@@ -244,18 +245,20 @@ def plot_ee_orientation(out_dir, t_all, cols):
 
 
 def plot_clearance(out_dir, t_all, cols):
-    """Smallest distance to D_min over time per run (negative = inside D_min), Fig. 4.15."""
-    c = floats(cols["clearance_min"])
-    runs = split_runs(cols, len(c))
+    """Smallest link-to-obstacle clearance (clearance_link_*: to D_min, negative = inside it) over time per
+    run; ticks with no obstacle within any field are left out (Fig. 4.15)."""
+    links = [floats(cols[c]) for c in cols if c.startswith("clearance_link_")]
+    n = len(links[0])
+    c = [min(l[k] for l in links) for k in range(n)]
     fig, ax = plt.subplots(figsize=(8, 4))
-    for run, idx in runs:
+    for run, idx in split_runs(cols, n):
         idx = thin(idx, 3000)
         ax.plot([t_all[k] for k in idx], [c[k] * 1e3 if abs(c[k]) < 10 else float("nan") for k in idx], lw=0.8,
                 label=run)
     ax.axhline(0.0, color="r", lw=0.8, ls="--", label="D_min")
     ax.set_xlabel("time (s)")
     ax.set_ylabel("clearance to D_min (mm)")
-    ax.set_title("Smallest clearance of any link")
+    ax.set_title("Smallest link-to-obstacle clearance")
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=7)
     name = os.path.join(out_dir, "clearance.png")
@@ -336,7 +339,7 @@ def main(argv):
         name = plot_ee_orientation(out_dir, t_all, cols)
         if name:
             written.append(name)
-    if "clearance_min" in cols and "run" in cols:
+    if "clearance_link_1" in cols and "run" in cols:
         written.append(plot_clearance(out_dir, t_all, cols))
     if "cursor_u_mm" in cols and "cursor_v_mm" in cols:
         fig, ax = plt.subplots(figsize=(6, 6))
