@@ -35,6 +35,7 @@ struct WallRun {
   double max_cursor_x = -1e9;
   double cursor_spot_distance = 0.0;  // at the end
   double hold_clearance_min = 1e9, hold_clearance_max = -1e9;  // link clearance while held (m)
+  double hold_max_joint_speed = 0.0;  // rad/s, joints 1–6, while held
   double hold_speed_sum = 0.0;        // the spot's speed while the cursor is held behind the wall
   std::uint64_t hold_samples = 0;
   [[nodiscard]] double hold_speed() const { return hold_samples ? hold_speed_sum / static_cast<double>(hold_samples) : 0.0; }
@@ -103,6 +104,7 @@ WallRun wall_run(const ScenarioOptions& opt, const std::string& name, const std:
         wr.hold_clearance_max = std::max(wr.hold_clearance_max, c_min);
       }
       wr.hold_speed_sum += o.end_effector_speed;
+      wr.hold_max_joint_speed = std::max(wr.hold_max_joint_speed, o.qd.head<6>().cwiseAbs().maxCoeff());
       ++wr.hold_samples;
     }
     return false;
@@ -158,23 +160,27 @@ ScenarioSummary run_fig_4_15_kf(const ScenarioOptions& opt) {
                  "drivers and the mocks. (4.36): K_f ≥ K_s·K_att·d²/(13.8·Er) with K_s = %.0f 1/m, K_att = %.1f N, "
                  "d = %.1f m, Er = Er_min = %.0f mm.\n\n"
                  "| run | K_f | minimum clearance to D_min | clearance while held | nozzle tip's largest x | spot's largest x | cursor–spot "
-                 "distance at the end | spot's mean speed while held | haptic force | thesis (Fig. 4.15) |\n"
-                 "|---|---|---|---|---|---|---|---|---|---|\n",
+                 "distance at the end | spot's mean speed while held | largest joint speed while held | haptic force "
+                 "| thesis (Fig. 4.15) |\n|---|---|---|---|---|---|---|---|---|---|---|\n",
                  kWallX, kPoints, goal.x(), goal.y(), goal.z(), kSeparation,
                  static_cast<double>(opt.quick ? 1000 : 4000) * 1e-3, p.attractive.k_s, p.attractive.k_att1, kSeparation,
                  p.er.er_min * 1e3);
     for (const WallRun* r : {&held, &broke})
-      std::fprintf(md, "| %s | %.1f N | %.1f mm | %.0f – %.0f mm | %.3f m | %.3f m | %.3f m | %.0f mm/s | %.2f – %.2f kgf | %s |\n",
+      std::fprintf(md,
+                   "| %s | %.1f N | %.1f mm | %.0f – %.0f mm | %.3f m | %.3f m | %.3f m | %.0f mm/s | %.0f °/s | %.2f – %.2f "
+                   "kgf | %s |\n",
                    r->run.name.c_str(), r->k_f, r->min_clearance_m * 1e3, r->hold_clearance_min * 1e3,
                    r->hold_clearance_max * 1e3, r->max_tip_x, r->max_spot_x,
-                   r->cursor_spot_distance, r->hold_speed() * 1e3,
+                   r->cursor_spot_distance, r->hold_speed() * 1e3, r->hold_max_joint_speed / kDegToRad,
                    r->run.summary.haptic_force_min_n / kKgf, r->run.summary.haptic_force_max_n / kKgf,
                    r == &held ? "(a) the manipulator cannot penetrate the wall" : "(b) the manipulator breaks through");
     std::fprintf(md,
                  "\nWith K_f of (4.36) (≈ 70 × K_att1) the smallest clearance is the parked pose's at the start of Teleop; "
                  "once the cursor is behind the wall the field throws the arm back and holds it well off the wall, "
-                 "oscillating (clearance while held, spot speed): (4.36) with Er = Er_min is a very conservative "
-                 "bound. With the violating K_f the nozzle settles a few mm inside D_min.\n"
+                 "but NOT at rest: the arm oscillates in the field (clearance while held, spot and joint speeds; "
+                 "mostly J2 and J5). (4.36) with Er = Er_min gives a K_f ≈ 70 × K_att1, far above what holds the "
+                 "arm; the core test checks the clearance only. With the violating K_f the nozzle settles a few "
+                 "mm inside D_min, at rest.\n"
                  "\nThe spot is the end of the blast stream, whose length (J7) is free in Teleop: it can reach past the "
                  "wall while the nozzle stays in front of it; the clearance is the links' (nozzle included).\n\n"
                  "Thesis: the haptic forces of (a) and (b) are about the same amplitude (the attraction is limited by "
