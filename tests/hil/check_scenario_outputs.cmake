@@ -1,0 +1,21 @@
+# cmake -DVF2HIL=prog -DNAME=scenario -DOUT=dir -DFILES="a;b" -DPLOTS="x.png;y.png" -P check_scenario_outputs.cmake
+# Runs `vf2hil run NAME --quick --out OUT`, requires exit 0 and OUT/NAME/<each of FILES>; the PLOTS too
+# when /usr/bin/python3 can import matplotlib (else vf2hil skips the plots, by design).
+file(REMOVE_RECURSE "${OUT}/${NAME}")
+execute_process(COMMAND ${VF2HIL} run ${NAME} --quick --out ${OUT} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "vf2hil run ${NAME} --quick exited ${rc}\nstdout: ${out}\nstderr: ${err}")
+endif()
+set(required ${FILES})
+execute_process(COMMAND /usr/bin/python3 -c "import matplotlib" RESULT_VARIABLE no_matplotlib OUTPUT_QUIET ERROR_QUIET)
+if(no_matplotlib EQUAL 0)
+  list(APPEND required ${PLOTS})
+else()
+  message(STATUS "python3-matplotlib missing: plots not checked")
+endif()
+foreach(f IN LISTS required)
+  if(NOT EXISTS "${OUT}/${NAME}/${f}")
+    message(FATAL_ERROR "${NAME}: ${f} was not written to ${OUT}/${NAME}\nstdout: ${out}\nstderr: ${err}")
+  endif()
+endforeach()
+message(STATUS "${NAME}: ${required} written")
