@@ -51,3 +51,25 @@ TEST_CASE("fig-4-15-kf (quick): passes, merges both runs into one CSV and is bit
   CHECK(footers >= 4);  // each run's summary and hash lines
   CHECK(std::filesystem::exists(std::filesystem::path(a.summary_json).parent_path() / "report.md"));
 }
+
+TEST_CASE("fig-3-24-hole (quick): PathFollow in legs reaches every target and is bit-reproducible", "[sim][figs]") {
+  const vf2::boards::ScenarioInfo* info = vf2::boards::find_scenario("fig-3-24-hole");
+  REQUIRE(info != nullptr);
+  vf2::boards::ScenarioOptions opt;
+  opt.quick = true;
+  opt.live_status = false;
+  opt.out_dir = (std::filesystem::temp_directory_path() / "vf2_fig_3_24_a").string();
+  const auto a = info->run(opt);
+  opt.out_dir = (std::filesystem::temp_directory_path() / "vf2_fig_3_24_b").string();
+  const auto b = info->run(opt);
+  for (const auto& f : a.failures) UNSCOPED_INFO(f);
+  REQUIRE(a.passed);
+  CHECK(a.intrusions == 0);
+  CHECK(a.min_clearance_m > 0.0);
+  CHECK(a.final_state == "Ready");  // the last leg let go and reset: every leg ran
+  CHECK(a.telemetry_records == a.ticks);
+  CHECK(a.telemetry_hash == b.telemetry_hash);
+  // Four legs at 0.4 m/s with 1 s rests after a 0.55 s bring-up: well under 10 s simulated.
+  CHECK(a.simulated_s > 4.5);
+  CHECK(a.simulated_s < 10.0);
+}
