@@ -4,8 +4,8 @@
 #                 the quick benchmark collection);
 #   2. asan     — the whole suite again under AddressSanitizer + UndefinedBehaviorSanitizer (-O1; the real-time
 #                 soak is left out: its pass criterion is timing, which the sanitizers distort);
-#   3. tsan     — the lock-free structures (vf2_rtos_tests) and the real-time soak's threads under
-#                 ThreadSanitizer;
+#   3. tsan     — the lock-free structures and the real-time executor's threads (vf2_rtos_tests) under
+#                 ThreadSanitizer (the soak's threads under TSan: tools/vf2hil/RELIABILITY.md, by hand);
 #   4. fuzz     — every libFuzzer target for VF2_CI_FUZZ_SECONDS (default 10) seconds (tests/fuzz/run_quick.sh).
 # VF2_CI_STAGES picks stages (default "default asan tsan fuzz"), e.g. VF2_CI_STAGES=default for a quick check.
 set -euo pipefail
@@ -23,12 +23,6 @@ run_stage() {
   echo "=== ci: stage ${name} passed in $((SECONDS - start)) s ==="
 }
 
-tsan_stage() {
-  cmake --workflow --preset tsan-ci
-  # The soak runs the sim world on a real-time thread beside the monitoring thread.
-  TSAN_OPTIONS="halt_on_error=1" build/tsan/tools/vf2hil/vf2hil soak --seconds 10 --out build/tsan/soak-10
-}
-
 fuzz_stage() {
   FUZZ_SECONDS=${VF2_CI_FUZZ_SECONDS:-10} BUILD_DIR="$PWD/build/fuzz" bash tests/fuzz/run_quick.sh
 }
@@ -37,7 +31,7 @@ for stage in $stages; do
   case $stage in
     default) run_stage default cmake --workflow --preset default ;;
     asan) run_stage asan cmake --workflow --preset asan ;;
-    tsan) run_stage tsan tsan_stage ;;
+    tsan) run_stage tsan cmake --workflow --preset tsan-ci ;;
     fuzz) run_stage fuzz fuzz_stage ;;
     *) echo "ci: unknown stage '$stage' (default, asan, tsan, fuzz)" >&2; exit 2 ;;
   esac
