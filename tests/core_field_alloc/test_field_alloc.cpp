@@ -1,49 +1,24 @@
-// Replaces the global allocation functions with counting ones, then runs the controller.
+// Counts every allocation (the executable's replaced global operator new, vf2/testing/
+// allocation_counter.hpp), then runs the controller.
 #include <catch2/catch.hpp>
-
-#include <atomic>
-#include <cstdlib>
-#include <new>
 
 #include "vf2/core/controller.hpp"
 #include "vf2/core/field/map_exchange.hpp"
 #include "vf2/core/scene/bridge_scene.hpp"
+#include "vf2/testing/allocation_counter.hpp"
 
 namespace {
-std::atomic<long> g_allocations{0};
 int* volatile g_escape = nullptr;
 }
 
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
-  ++g_allocations;
-  return std::malloc(n == 0 ? 1 : n);
-}
-void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
-  ++g_allocations;
-  return std::malloc(n == 0 ? 1 : n);
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-
 using namespace vf2;
+using vf2::testing::allocations_total;
 
 TEST_CASE("field alloc: the counter counts (self-check)") {
-  const long before = g_allocations.load();
+  const std::uint64_t before = allocations_total();
   g_escape = new int(3);  // stored in a volatile global: the compiler may not elide it
   delete g_escape;
-  CHECK(g_allocations.load() == before + 1);
+  CHECK(allocations_total() == before + 1);
 }
 
 TEST_CASE("field alloc: no allocation in 12,000 controller ticks, every method and target mode") {
@@ -70,7 +45,7 @@ TEST_CASE("field alloc: no allocation in 12,000 controller ticks, every method a
   Controller c1(ours), c2(thesis), c3(ellipsoid);
   StepInput in;
   in.targets.direction = Vec3::UnitX();
-  const long before = g_allocations.load();
+  const std::uint64_t before = allocations_total();
   for (int k = 0; k < 12'000; ++k) {
     in.targets.mode = static_cast<TargetMode>(k / 3000);
     in.targets.point = Vec3(1.0, 0.3 * std::sin(k * 0.001), 1.1);
@@ -80,7 +55,7 @@ TEST_CASE("field alloc: no allocation in 12,000 controller ticks, every method a
     (void)c3.step(in, map);
     exchange.end_tick();
   }
-  const long after = g_allocations.load();
+  const std::uint64_t after = allocations_total();
   CHECK(after - before == 0);
   CHECK(c1.output().status == Status::Ok);
 }

@@ -1,44 +1,16 @@
 // The haptic tick allocates nothing after init, and the same inputs give bit-identical outputs.
 #include <catch2/catch.hpp>
 
-#include <atomic>
-#include <cstdlib>
 #include <cstring>
-#include <new>
 
 #include "vf2/core/haptic/haptic_loop.hpp"
 #include "vf2/core/haptic/human_factors.hpp"
 #include "vf2/core/haptic/operator_model.hpp"
-
-// ---- counting global allocator (this executable only)
-namespace {
-std::atomic<std::size_t> g_allocations{0};
-}
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return std::malloc(n ? n : 1);
-}
-void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return std::malloc(n ? n : 1);
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#include "vf2/testing/allocation_counter.hpp"  // this executable's replaced global operator new counts
 
 using namespace vf2;
 using namespace vf2::haptic;
+using vf2::testing::allocations_total;
 
 namespace {
 constexpr double kDt = 1e-3;
@@ -56,7 +28,7 @@ HapticLoopParams loop_params(DeviceKind kind) {
 // bit so two runs can be compared exactly; counts allocations inside the tick loop.
 struct Trace {
   std::uint64_t checksum = 0;
-  std::size_t allocations = 0;
+  std::uint64_t allocations = 0;
   double sigma = 0.0;
 };
 
@@ -76,7 +48,7 @@ Trace run(DeviceKind kind, std::uint64_t seed, int ticks) {
   Vec3 felt = Vec3::Zero();
   CircularTrackSigma sig(op_p.path.radius_m);
   Trace t;
-  const std::size_t before = g_allocations.load();
+  const std::uint64_t before = allocations_total();
   for (int i = 0; i < ticks; ++i) {
     OperatorInput oi{felt, loop.mapper().rotation(), loop.mapper().state().origin_world, loop.mapper().state().k_sc};
     const OperatorOutput oo = op.step(oi, kDt);
@@ -104,18 +76,18 @@ Trace run(DeviceKind kind, std::uint64_t seed, int ticks) {
     mix(t.checksum, ho.mapping.k_sc);
     mix(t.checksum, static_cast<double>(ho.fault));
   }
-  t.allocations = g_allocations.load() - before;
+  t.allocations = allocations_total() - before;
   t.sigma = sig.sigma();
   return t;
 }
 }  // namespace
 
 TEST_CASE("the counting allocator sees allocations (self-test)", "[haptic][alloc]") {
-  const std::size_t before = g_allocations.load();
+  const std::uint64_t before = allocations_total();
   // volatile: the compiler may otherwise elide a new/delete pair (allowed since C++14)
   int* volatile p = new int(3);
   delete p;
-  CHECK(g_allocations.load() == before + 1);
+  CHECK(allocations_total() == before + 1);
 }
 
 TEST_CASE("20,000 haptic ticks with the operator in the loop allocate nothing", "[haptic][alloc]") {

@@ -1,42 +1,10 @@
 // The safety-I/O thread must not allocate after configure(): counts every operator new across
 // thousands of lockstep ticks full of events (e-stop, faults, error frames, EMCY, refused resets).
-// The counting operator new replaces the global one for this test executable only.
+// Counted by this executable's replaced global operator new (vf2/testing/allocation_counter.hpp).
 #include <catch2/catch.hpp>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
 #include "lockstep_rig.hpp"
-
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-
-void* counted_alloc(std::size_t n) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-
-void* counted_alloc_nothrow(std::size_t n) noexcept {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return std::malloc(n == 0 ? 1 : n);
-}
-}  // namespace
-
-// Every non-aligned form, so that no allocation escapes the count and every delete matches its new
-// (the sanitizers check the pairing).
-void* operator new(std::size_t n) { return counted_alloc(n); }
-void* operator new[](std::size_t n) { return counted_alloc(n); }
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept { return counted_alloc_nothrow(n); }
-void* operator new[](std::size_t n, const std::nothrow_t&) noexcept { return counted_alloc_nothrow(n); }
-void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#include "vf2/testing/allocation_counter.hpp"
 
 using vf2::test::kMs;
 
@@ -45,8 +13,7 @@ TEST_CASE("SafetyIoNode and MockSafetyNode do not allocate while running", "[saf
   rig.bring_up();
   rig.io.set_outputs({true, true});
   long reset_ok = 0;
-  g_allocations = 0;
-  g_counting = true;
+  vf2::testing::ProcessAllocationWindow window;
   for (int i = 0; i < 5000; ++i) {
     switch (i % 500) {
       case 10: rig.node.press_estop(); break;
@@ -74,8 +41,8 @@ TEST_CASE("SafetyIoNode and MockSafetyNode do not allocate while running", "[saf
     if (i % 7 == 0) (void)rig.io.reset_latch(rig.now);  // mostly refused: formats its reason
     rig.tick();
   }
-  g_counting = false;
-  CHECK(g_allocations.load() == 0);
+  const std::uint64_t allocations = window.close();
+  CHECK(allocations == 0);
   CHECK(reset_ok == 10);  // every cycle ended healthy and could be reset: the events really happened
   CHECK(rig.io.counters().stops_latched >= 10);
 }

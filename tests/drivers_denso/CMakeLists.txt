@@ -3,7 +3,8 @@
 file(GLOB VF2_DENSO_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp")
 find_package(Threads REQUIRED)
 vf2_add_catch_test(NAME vf2_drivers_denso_tests SOURCES ${VF2_DENSO_TEST_SOURCES}
-                   LIBS vf2::drivers_denso vf2::drivers_serial vf2::mocks vf2::config Threads::Threads util)
+                   LIBS vf2::drivers_denso vf2::drivers_serial vf2::mocks vf2::config Threads::Threads util
+                        vf2_test_allocation_counter)
 target_compile_definitions(vf2_drivers_denso_tests PRIVATE
                            VF2_DENSO_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/fixtures")
 

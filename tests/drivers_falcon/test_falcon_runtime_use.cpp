@@ -1,10 +1,7 @@
 // FalconDevice as the runtime uses it: only through hal::HapticDevice, deterministic under the
 // lockstep clock, and without heap allocation in read()/write().
 #include "falcon_rig.hpp"
-
-#include <atomic>
-#include <cstdlib>
-#include <new>
+#include "vf2/testing/allocation_counter.hpp"
 
 using namespace falcon_test;
 using vf2::Vec3;
@@ -12,51 +9,9 @@ using vf2::hal::HapticCommand;
 using vf2::hal::HapticDevice;
 using vf2::hal::HapticResult;
 using vf2::hal::HapticSample;
+using vf2::testing::count_allocations;  // the executable's replaced global operator new counts
 
 namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-// Counting replacements of the global allocation functions (active only inside count_allocs()).
-// GCC inlines them into callers and then mistakes the malloc/free pair for a mismatch.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#endif
-namespace {
-void* counted_malloc(std::size_t n) noexcept {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return std::malloc(n == 0 ? 1 : n);
-}
-}  // namespace
-// Every plain and nothrow form is replaced, so each new pairs with its delete (ASan checks that).
-void* operator new(std::size_t n) {
-  if (void* p = counted_malloc(n)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) {
-  if (void* p = counted_malloc(n)) return p;
-  throw std::bad_alloc();
-}
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept { return counted_malloc(n); }
-void* operator new[](std::size_t n, const std::nothrow_t&) noexcept { return counted_malloc(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
-
-namespace {
-template <typename F>
-long count_allocs(F&& f) {
-  g_allocations = 0;
-  g_counting = true;
-  f();
-  g_counting = false;
-  return g_allocations.load();
-}
-
 // A scripted session: circles in the x–y plane with a spring force toward the origin, with sparse
 // faults (fixed seed); returns every sample the runtime saw.
 std::vector<HapticSample> session() {
@@ -104,9 +59,9 @@ TEST_CASE("read() and write() do not allocate, also with faults and a loss", "[f
   rig.home();
   rig.mock.faults().corrupt_probability = 0.001;
   HapticSample s;
-  long allocs = 0;
+  std::uint64_t allocs = 0;
   for (int k = 0; k < 3000; ++k) {
-    allocs += count_allocs([&] {
+    allocs += count_allocations([&] {
       (void)dev.read(rig.now, s);
       (void)dev.write(rig.now, HapticCommand{Vec3(0.5, -0.5, 1.0), Vec3::Zero()});
     });
@@ -116,5 +71,5 @@ TEST_CASE("read() and write() do not allocate, also with faults and a loss", "[f
   REQUIRE(allocs == 0);
   REQUIRE(s.health.packets_received > 2900);
   // The counter does count (an explicit call cannot be elided).
-  REQUIRE(count_allocs([] { ::operator delete(::operator new(16)); }) == 1);
+  REQUIRE(count_allocations([] { ::operator delete(::operator new(16)); }) == 1);
 }

@@ -1,11 +1,10 @@
 // The RT-side paths allocate nothing after construction: a lockstep executor driving a task that
 // logs to a LogRing, publishes through a TripleBuffer/Seqlock/SpscRing and records telemetry, for
-// 20,000 ticks including overruns and full rings. Counted by replacing the global operator new.
+// 20,000 ticks including overruns and full rings. Counted by the executable's replaced global
+// operator new, on this thread only (vf2/testing/allocation_counter.hpp).
 #include <catch2/catch.hpp>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
+#include <string>
 
 #include "vf2/hal/clock.hpp"
 #include "vf2/rtos/executor.hpp"
@@ -14,33 +13,10 @@
 #include "vf2/rtos/spsc_ring.hpp"
 #include "vf2/rtos/telemetry.hpp"
 #include "vf2/rtos/triple_buffer.hpp"
-
-namespace {
-thread_local bool t_counting = false;
-std::atomic<std::uint64_t> g_allocations{0};
-void* counted_malloc(std::size_t size) {
-  if (t_counting) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-}  // namespace
-
-void* operator new(std::size_t size) { return counted_malloc(size); }
-void* operator new[](std::size_t size) { return counted_malloc(size); }
-void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
-  if (t_counting) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return std::malloc(size == 0 ? 1 : size);
-}
-void* operator new[](std::size_t size, const std::nothrow_t&) noexcept {
-  if (t_counting) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return std::malloc(size == 0 ? 1 : size);
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#include "vf2/testing/allocation_counter.hpp"
 
 using namespace vf2::rtos;
+using vf2::testing::ThreadAllocationWindow;
 using vf2::hal::Nanoseconds;
 
 namespace {
@@ -88,21 +64,19 @@ TEST_CASE("No allocation on the RT side across 20,000 lockstep ticks", "[rtos][a
   BusyTask task(clock, log, telemetry);
   LockstepRunner runner(task, clock);
   runner.run(100);  // warm-up (nothing should allocate here either, but construction is over now)
-  g_allocations.store(0);
-  t_counting = true;
+  ThreadAllocationWindow window;
   runner.run(20'000);
-  t_counting = false;
-  CHECK(g_allocations.load() == 0);
+  const std::uint64_t allocations = window.close();
+  CHECK(allocations == 0);
   CHECK(task.ticks_ == 20'100);
   CHECK(runner.stats().counters.overruns == 20);
   CHECK(log.dropped() > 0);
   CHECK(telemetry.dropped() > 0);
   // The counter does work: one std::string allocation is seen.
-  t_counting = true;
+  ThreadAllocationWindow self_check;
   {
     std::string s(100, 'x');
     (void)s;
   }
-  t_counting = false;
-  CHECK(g_allocations.load() == 1);
+  CHECK(self_check.close() == 1);
 }
