@@ -48,12 +48,18 @@ FdRead read_can_frame(int fd, hal::Nanoseconds timeout, hal::CanFrame& out, int&
   return from_linux(raw, out) ? FdRead::Frame : FdRead::Malformed;
 }
 
-bool write_can_frame(int fd, const hal::CanFrame& f, int& err) {
+bool write_can_frame(int fd, const hal::CanFrame& f, hal::CanChannelStats& stats, int& err) {
   const struct can_frame raw = to_linux(f);
   const ssize_t n = send(fd, &raw, sizeof raw, MSG_DONTWAIT | MSG_NOSIGNAL);
-  if (n == static_cast<ssize_t>(sizeof raw)) return true;
+  if (n == static_cast<ssize_t>(sizeof raw)) {
+    ++stats.tx_frames;
+    return true;
+  }
+  ++stats.tx_failed;
   err = n < 0 ? errno : EMSGSIZE;
   return false;
 }
+
+bool tx_queue_full(int err) { return err == EAGAIN || err == EWOULDBLOCK || err == ENOBUFS; }
 
 }  // namespace vf2::drivers::estop_can

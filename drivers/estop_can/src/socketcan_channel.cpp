@@ -156,15 +156,10 @@ CanStatus SocketCanChannel::send(const hal::CanFrame& frame) {
     return CanStatus::InvalidArgument;
   }
   int err = 0;
-  if (write_can_frame(fd_, frame, err)) {
-    ++stats_.tx_frames;
-    return CanStatus::Ok;
-  }
-  ++stats_.tx_failed;
+  if (write_can_frame(fd_, frame, stats_, err)) return CanStatus::Ok;
   error_.set_errno("send(CAN_RAW)", err);
-  // ENOBUFS is what a full CAN transmit queue reports; ENETDOWN is an interface set down (or a
-  // controller stopped in bus-off without automatic restart).
-  if (err == EAGAIN || err == EWOULDBLOCK || err == ENOBUFS) return CanStatus::TxBufferFull;
+  // ENETDOWN is an interface set down (or a controller stopped in bus-off without automatic restart).
+  if (tx_queue_full(err)) return CanStatus::TxBufferFull;
   if (err == ENETDOWN) return bus_state_ == hal::CanBusState::BusOff ? CanStatus::BusOff : CanStatus::Disconnected;
   if (err == ENODEV || err == ENXIO) return CanStatus::Disconnected;
   return CanStatus::SystemError;
@@ -175,36 +170,26 @@ CanStatus SocketCanChannel::receive(hal::CanFrame& out, hal::Nanoseconds timeout
     error_.set("receive on a closed SocketCAN channel");
     return CanStatus::NotOpen;
   }
-  const hal::Nanoseconds deadline = timeout > 0 ? monotonic_now() + timeout : 0;
-  hal::Nanoseconds remaining = timeout;
-  for (int budget = 0; budget < 1024; ++budget) {
-    hal::CanFrame f;
-    int err = 0;
-    switch (read_can_frame(fd_, remaining, f, err)) {
-      case FdRead::Frame:
-        if (f.error()) {
-          bus_state_ = hal::next_bus_state(bus_state_, f);
-          ++stats_.rx_error_frames;
-        } else {
-          ++stats_.rx_frames;
-        }
-        out = f;
-        return CanStatus::Ok;
-      case FdRead::Malformed: ++stats_.rx_malformed; break;
-      case FdRead::Nothing: return CanStatus::Timeout;
-      case FdRead::Closed:
-        error_.set_errno("recv(CAN_RAW)", err, ": the CAN interface went down or away");
-        return CanStatus::Disconnected;
-      case FdRead::Failed:
-        error_.set_errno("recv(CAN_RAW)", err);
-        return CanStatus::SystemError;
+  int err = 0;
+  // The kernel has filtered already: every frame is delivered; error frames move the bus state.
+  switch (receive_can_frame(fd_, timeout, stats_, out, err, [this](const hal::CanFrame& f) {
+    if (f.error()) {
+      bus_state_ = hal::next_bus_state(bus_state_, f);
+      ++stats_.rx_error_frames;
+    } else {
+      ++stats_.rx_frames;
     }
-    if (timeout > 0) {
-      remaining = deadline - monotonic_now();
-      if (remaining <= 0) remaining = 0;
-    }
+    return true;
+  })) {
+    case FdReceive::Delivered: return CanStatus::Ok;
+    case FdReceive::Timeout: return CanStatus::Timeout;
+    case FdReceive::Closed:
+      error_.set_errno("recv(CAN_RAW)", err, ": the CAN interface went down or away");
+      return CanStatus::Disconnected;
+    case FdReceive::Failed: break;
   }
-  return CanStatus::Timeout;
+  error_.set_errno("recv(CAN_RAW)", err);
+  return CanStatus::SystemError;
 }
 
 }  // namespace vf2::drivers::estop_can

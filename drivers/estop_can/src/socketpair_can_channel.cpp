@@ -57,13 +57,9 @@ CanStatus SocketpairCanChannel::send(const hal::CanFrame& frame) {
     return CanStatus::BusOff;
   }
   int err = 0;
-  if (write_can_frame(fd_, frame, err)) {
-    ++stats_.tx_frames;
-    return CanStatus::Ok;
-  }
-  ++stats_.tx_failed;
+  if (write_can_frame(fd_, frame, stats_, err)) return CanStatus::Ok;
   error_.set_errno("send(socketpair CAN frame)", err);
-  if (err == EAGAIN || err == EWOULDBLOCK || err == ENOBUFS) return CanStatus::TxBufferFull;
+  if (tx_queue_full(err)) return CanStatus::TxBufferFull;
   if (err == EPIPE || err == ECONNRESET || err == ENOTCONN) return CanStatus::Disconnected;
   return CanStatus::SystemError;
 }
@@ -73,34 +69,20 @@ CanStatus SocketpairCanChannel::receive(hal::CanFrame& out, hal::Nanoseconds tim
     error_.set("receive on a closed socketpair CAN channel");
     return CanStatus::NotOpen;
   }
-  const hal::Nanoseconds deadline = timeout > 0 ? monotonic_now() + timeout : 0;
-  hal::Nanoseconds remaining = timeout;
-  // Bounded: a frame the filter drops costs one loop; the deadline ends the wait either way.
-  for (int budget = 0; budget < 1024; ++budget) {
-    hal::CanFrame f;
-    int err = 0;
-    switch (read_can_frame(fd_, remaining, f, err)) {
-      case FdRead::Frame:
-        if (filter_.admit(f, stats_) == hal::CanSoftwareFilter::Verdict::Deliver) {
-          out = f;
-          return CanStatus::Ok;
-        }
-        break;
-      case FdRead::Malformed: ++stats_.rx_malformed; break;
-      case FdRead::Nothing: return CanStatus::Timeout;
-      case FdRead::Closed:
-        error_.set("socketpair CAN peer closed its end");
-        return CanStatus::Disconnected;
-      case FdRead::Failed:
-        error_.set_errno("recv(socketpair CAN frame)", err);
-        return CanStatus::SystemError;
-    }
-    if (timeout > 0) {
-      remaining = deadline - monotonic_now();
-      if (remaining <= 0) remaining = 0;
-    }
+  int err = 0;
+  // The kernel's filters, error mask and bus-off are emulated here (a frame dropped costs one loop).
+  switch (receive_can_frame(fd_, timeout, stats_, out, err, [this](const hal::CanFrame& f) {
+    return filter_.admit(f, stats_) == hal::CanSoftwareFilter::Verdict::Deliver;
+  })) {
+    case FdReceive::Delivered: return CanStatus::Ok;
+    case FdReceive::Timeout: return CanStatus::Timeout;
+    case FdReceive::Closed:
+      error_.set("socketpair CAN peer closed its end");
+      return CanStatus::Disconnected;
+    case FdReceive::Failed: break;
   }
-  return CanStatus::Timeout;
+  error_.set_errno("recv(socketpair CAN frame)", err);
+  return CanStatus::SystemError;
 }
 
 CanStatus SocketpairCanChannel::set_filters(std::span<const hal::CanFilter> filters) {
