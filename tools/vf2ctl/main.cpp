@@ -2,6 +2,7 @@
 #include <cstdio>
 
 #include "command_registry.hpp"
+#include "vf2/tools/cli_main.hpp"
 
 namespace vf2ctl {
 std::vector<CommandInstaller>& installers() {
@@ -15,15 +16,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   int exit_code = vf2ctl::kExitOk;
   for (auto& install : vf2ctl::installers()) install(app, exit_code);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);  // prints help, returns 0
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return vf2ctl::kExitUsage;
-  }
+  static_assert(vf2ctl::kExitUsage == vf2::tools::kExitUsage);
+  if (const auto code = vf2::tools::parse_command_line(app, argc, argv)) return *code;  // --help, usage error
   return exit_code;
 }

@@ -16,6 +16,7 @@
 #include "vf2/board/flash_store.hpp"
 #include "vf2/boards/bridge_pc.hpp"
 #include "vf2/boards/scenario.hpp"
+#include "vf2/tools/cli_main.hpp"
 
 namespace {
 
@@ -84,12 +85,7 @@ int main(int argc, char** argv) {
   app.add_option("--path", path, "bridge_pc: PathFollow path file (vf2-path 1, see config/paths/)");
   app.add_option("--pubkey", pubkey, "bridge_pc: the trusted Ed25519 public key (PREFIX.pub) for --store bundles");
   app.add_flag("--no-status", no_status, "no live status line");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
-    return rc == 0 ? 0 : 2;
-  }
+  if (const auto code = vf2::tools::parse_command_line(app, argc, argv)) return *code;  // --help, usage error
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   if (list) {

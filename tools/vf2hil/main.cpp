@@ -2,6 +2,7 @@
 #include <csignal>
 
 #include "hil_commands.hpp"
+#include "vf2/tools/cli_main.hpp"
 
 namespace vf2hil {
 std::vector<Installer>& installers() {
@@ -15,15 +16,6 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   int exit_code = 0;
   for (auto& install : vf2hil::installers()) install(app, exit_code);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return 2;
-  }
+  if (const auto code = vf2::tools::parse_command_line(app, argc, argv)) return *code;  // --help, usage error
   return exit_code;
 }

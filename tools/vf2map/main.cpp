@@ -11,12 +11,13 @@
 #include "vf2/board/map_file.hpp"
 #include "vf2/board/point_import.hpp"
 #include "vf2/core/scene/bridge_scene.hpp"
+#include "vf2/tools/cli_main.hpp"
 
 namespace {
 
 constexpr int kExitOk = 0;
 constexpr int kExitFailed = 1;
-constexpr int kExitUsage = 2;
+constexpr int kExitUsage = vf2::tools::kExitUsage;
 
 std::string num(double v) {
   std::ostringstream s;
@@ -263,15 +264,6 @@ int main(int argc, char** argv) {
     }
   });
 
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return kExitUsage;
-  }
+  if (const auto code = vf2::tools::parse_command_line(app, argc, argv)) return *code;  // --help, usage error
   return exit_code;
 }
