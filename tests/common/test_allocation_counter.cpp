@@ -20,8 +20,13 @@ void allocate_once_in_every_form() {
   ::operator delete[](::operator new[](16));
   ::operator delete(::operator new(16, std::nothrow), std::nothrow);
   ::operator delete[](::operator new[](16, std::nothrow), std::nothrow);
+#if defined(__cpp_sized_deallocation)  // clang declares the sized forms only with -fsized-deallocation
   ::operator delete(::operator new(16), std::size_t{16});
   ::operator delete[](::operator new[](16), std::size_t{16});
+#else
+  ::operator delete(::operator new(16));
+  ::operator delete[](::operator new[](16));
+#endif
 }
 }  // namespace
 
