@@ -26,17 +26,18 @@ bool tx_queue_full(int err);
 hal::Nanoseconds monotonic_now();
 
 enum class FdReceive : unsigned char { Delivered, Timeout, Closed, Failed };
+inline constexpr int kMaxDatagramsPerReceive = 1024;
 // The receive loop of both fd backends: reads datagrams until `deliver(frame)` returns true for one
-// (then copied to `out`), `timeout` (ns, <= 0: only what is already queued) has passed, or 1024
-// datagrams were read (bounded: a flood of dropped frames ends as Timeout, never a stuck loop).
-// Malformed datagrams are counted in stats.rx_malformed and skipped; `deliver` counts what it takes
-// or drops. Closed / Failed leave the errno (0 when there was none) in `err`.
+// (then copied to `out`), `timeout` (ns, <= 0: only what is already queued) has passed, or
+// kMaxDatagramsPerReceive datagrams were read (bounded: a flood of dropped frames ends as Timeout,
+// never a stuck loop). Malformed datagrams are counted in stats.rx_malformed and skipped; `deliver`
+// counts what it takes or drops. Closed / Failed leave the errno (0 when there was none) in `err`.
 template <typename Deliver>
 FdReceive receive_can_frame(int fd, hal::Nanoseconds timeout, hal::CanChannelStats& stats, hal::CanFrame& out,
                             int& err, Deliver&& deliver) {
   const hal::Nanoseconds deadline = timeout > 0 ? monotonic_now() + timeout : 0;
   hal::Nanoseconds remaining = timeout;
-  for (int budget = 0; budget < 1024; ++budget) {
+  for (int budget = 0; budget < kMaxDatagramsPerReceive; ++budget) {
     hal::CanFrame f;
     err = 0;
     switch (read_can_frame(fd, remaining, f, err)) {
