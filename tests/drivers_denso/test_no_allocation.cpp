@@ -1,7 +1,8 @@
 // The codec and the link's hot path never allocate: counted by the executable's replaced global
 // operator new (vf2/testing/allocation_counter.hpp, counting only inside the measured window). These
-// cases stay out of the sanitizer builds as they were before the counter was shared (that was decided
-// for this file's own replacement, which lacked the nothrow and array forms).
+// cases stay out of the sanitizer builds as they were before the counter was shared: that was decided
+// for this file's own replacement, which lacked the nothrow and array forms. With the shared one they
+// pass under the asan preset too (tried with this guard off), so the guard may go.
 #include <catch2/catch.hpp>
 
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
