@@ -1,19 +1,7 @@
 // The codec and the link's hot path never allocate: counted by the executable's replaced global
-// operator new (vf2/testing/allocation_counter.hpp, counting only inside the measured window). These
-// cases stay out of the sanitizer builds as they were before the counter was shared: that was decided
-// for this file's own replacement, which lacked the nothrow and array forms. With the shared one they
-// pass under the asan preset too (tried with this guard off), so the guard may go.
+// operator new (vf2/testing/allocation_counter.hpp, counting only inside the measured window). Runs in
+// every build, the sanitizer ones included (the shared counter replaces every form of new and delete).
 #include <catch2/catch.hpp>
-
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-#define VF2_SANITIZED 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
-#define VF2_SANITIZED 1
-#endif
-#endif
-
-#ifndef VF2_SANITIZED
 
 #include "rig.hpp"
 #include "vf2/testing/allocation_counter.hpp"
@@ -58,4 +46,3 @@ TEST_CASE("DensoLink::poll and MockDenso::step allocate nothing after constructi
   CHECK(allocations == 0);
 }
 
-#endif  // VF2_SANITIZED
