@@ -140,6 +140,7 @@ TEST_CASE("haptic: operator model: I-beam raster 600 × 300 mm and point-to-poin
   REQUIRE(pp.configure(q) == Status::Ok);
   OperatorInput in;
   in.k_sc = 1.0;
+  in.origin_world = pp.path_point(0.0);  // the cursor (grip at the centre) starts on the path: no approach
   int dwell_ticks = 0;
   bool finished = false;
   for (int i = 0; i < 10000 && !finished; ++i) {
@@ -165,7 +166,9 @@ TEST_CASE("haptic: operator model: speed falls with opposing force, scatter foll
   OperatorModel op(p);
   OperatorInput in;
   in.k_sc = 25.0;
+  in.origin_world = op.path_point(0.0);  // cursor on the start of the track: no approach
   const OperatorOutput free_run = op.step(in, kDt);
+  REQUIRE_FALSE(free_run.approaching);
   CHECK(free_run.speed == Approx(op.preferred_speed()));
   // σ_op = b v/(G_x Z) + σ0 at zero force: 0.1958·0.7150/(1.75·4) + 0.0005675 = 0.020568 m
   CHECK(free_run.sigma_m == Approx(0.1958 * free_run.speed / (1.75 * 4) + 0.0005675));
@@ -181,6 +184,91 @@ TEST_CASE("haptic: operator model: speed falls with opposing force, scatter foll
   CHECK(resisted.speed == Approx(op.preferred_speed() / 2.0));
   CHECK(resisted.sigma_m == Approx(0.1958 * resisted.speed / (1.75 * 4) + p.xhm.k_pw_s_per_N * 3.0 * resisted.speed +
                                    p.xhm.sigma0_m));
+}
+
+TEST_CASE("haptic: operator model: no teleporting hand — approach from the cursor, then the path", "[haptic][operator]") {
+  // Regression (fig-4-12-mapping, ibeam-blast): the first step used to aim at the start of the path
+  // wherever the cursor was, so the grip jumped there in one tick (12 mm = 0.3 m of cursor at k_sc 25),
+  // the controller's device guard saw a position jump and re-seated the cursor, the operator aimed
+  // again from the new origin, and the grip ran away to the end of its reach.
+  OperatorModelParams p;
+  p.path.kind = TaskPathKind::PointToPoint;
+  p.path.centre_m = Vec3{1.05, -0.2, 1.2};
+  p.path.axis_u = Vec3::UnitY();
+  p.path.axis_v = -Vec3::UnitZ();
+  p.path.waypoint_count = 2;
+  p.path.waypoints_uv[0] = Vec3{0, 0, 0};
+  p.path.waypoints_uv[1] = Vec3{0.4, 0, 0};
+  p.path.width_m = 0.1;
+  p.start_delay_s = 0.0;
+  p.xhm.sigma0_m = 0.0;
+  p.xhm.Z_ac = 1e12;  // no scatter (the speed term b·v/(G_x Z_ac) vanishes): check the motion itself
+  OperatorModel op(p);
+  const Mat3 R = Eigen::AngleAxisd(kPi / 2, Vec3::UnitZ()).toRotationMatrix();
+  const double k = 25.0;
+  const Vec3 grip0{0.002, -0.001, 0.0005};
+  const Vec3 origin{0.95, 0.0, 1.0};
+  op.hold_grip(grip0);
+  const Vec3 cursor0 = origin + k * R * grip0;
+  OperatorInput in;
+  in.R_world_from_device = R;
+  in.origin_world = origin;
+  in.k_sc = k;
+  const double v = op.preferred_speed();  // 2·1·0.1/0.1958 = 1.02 m/s (speed factor 2)
+  const double approach = (op.path_point(0.0) - cursor0).norm();
+  Vec3 last_grip = grip0;
+  double max_grip_step = 0.0;
+  int approach_ticks = 0;
+  OperatorOutput o;
+  for (int i = 0; i < 3000; ++i) {
+    o = op.step(in, kDt);
+    max_grip_step = std::max(max_grip_step, (o.grip_device - last_grip).norm());
+    last_grip = o.grip_device;
+    if (o.approaching) ++approach_ticks;
+    if (i == 0) {
+      // the first aim is one speed step from the cursor, not at the path
+      CHECK((o.intent_world - cursor0).norm() == Approx(v * kDt).epsilon(1e-6));
+    }
+  }
+  // The approach takes length / speed, every grip step is one speed step of the cursor / k_sc.
+  CHECK(approach_ticks == Approx(approach / (v * kDt)).margin(1.0));
+  CHECK(max_grip_step <= v * kDt / k * (1 + 1e-9));
+  CHECK(o.finished);  // 0.4 m of path after the approach, well inside 3 s
+}
+
+TEST_CASE("haptic: operator model: the scatter offset is continuous when the hand stops and turns", "[haptic][operator]") {
+  // Regression: the offset was σ_op(v)·(unit OU state), so it jumped when v dropped to 0 at a waypoint
+  // (σ_op from ≈ 50 mm to σ0) and turned with the path at a corner — a 100 mm hand jump in one tick.
+  OperatorModelParams p;
+  p.seed = 3;
+  p.path.kind = TaskPathKind::PointToPoint;
+  p.path.waypoint_count = 3;
+  p.path.waypoints_uv[0] = Vec3{0, 0, 0};
+  p.path.waypoints_uv[1] = Vec3{0.6, 0, 0};
+  p.path.waypoints_uv[2] = Vec3{0.6, 0.4, 0};
+  p.path.width_m = 0.3;  // fast (capped at 1 m/s): σ_op = b·v/(G_x Z_ac) + σ0 = 0.1958·1/4 + 0.00057 = 49.5 mm
+  p.path.dwell_s = 0.5;
+  p.start_delay_s = 0.0;
+  OperatorModel op(p);
+  OperatorInput in;
+  in.k_sc = 1.0;
+  in.origin_world = op.path_point(0.0);
+  const double a = std::exp(-kDt / p.scatter_correlation_s);
+  const double q = std::sqrt(1.0 - a * a);
+  Vec3 last = op.step(in, kDt).intent_world;
+  double worst = 0.0;
+  double sigma_max = 0.0;
+  for (int i = 0; i < 4000; ++i) {
+    const OperatorOutput o = op.step(in, kDt);
+    // One tick moves the aim by the path step, the decay of the offset and one noise increment:
+    // |Δ| ≤ v·dt + (1 − a)·|offset| + q·σ_op·|N|; bounded here by v·dt + 6·q·σ_op + (1 − a)·6·σ_max.
+    sigma_max = std::max(sigma_max, o.sigma_m);
+    const double bound = o.speed * kDt + 6.0 * q * o.sigma_m + (1.0 - a) * 6.0 * sigma_max + 1e-12;
+    worst = std::max(worst, (o.intent_world - last).norm() / bound);
+    last = o.intent_world;
+  }
+  CHECK(sigma_max == Approx(0.1958 / 4 + 0.0005675));
+  CHECK(worst <= 1.0);
 }
 
 TEST_CASE("haptic: operator model: same seed → bit-identical grip path — other seed differs", "[haptic][operator]") {

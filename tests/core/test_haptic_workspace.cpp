@@ -190,20 +190,100 @@ TEST_CASE("haptic: Fig. 4.11 c: grip held at the edge → the cursor keeps movin
 }
 
 TEST_CASE("haptic: Fig. 4.11 d: hand stops → workspace scales down about the cursor, no jump", "[haptic][workspace]") {
-  WorkspaceParams p;
+  WorkspaceParams p;  // k_sc_initial 25, k_sn = −20/s
   p.edge_motion_enabled = false;
-  p.k_sc_initial = 40.0;
   WorkspaceMapper m(p);
-  const Vec3 h{0.03, -0.02, 0.01};  // off-centre: a scale change would move an uncompensated cursor
+  Vec3 h{-0.04, 0, 0};
   REQUIRE(m.update(h, Vec3::Zero(), kDt) == Status::Ok);
+  for (int i = 0; i < 300; ++i) {  // 0.2 m/s for 0.3 s: the workspace enlarges
+    h.x() += 0.2 * kDt;
+    REQUIRE(m.update(h, Vec3::Zero(), kDt) == Status::Ok);
+  }
+  const double k_peak = m.state().k_sc;
+  REQUIRE(k_peak > 30.0);
+  // The hand stops off-centre: an uncompensated scale change would move the cursor. The filter needs
+  // a few ticks to see the stop; from then on the cursor must not move at all.
+  for (int i = 0; i < 100; ++i) REQUIRE(m.update(h, Vec3::Zero(), kDt) == Status::Ok);
+  REQUIRE_FALSE(m.state().fast);
+  const double k_stopped = m.state().k_sc;
   const Vec3 c0 = m.state().cursor_world;
-  for (int i = 0; i < 2000; ++i) {
+  // Contraction at k_sn = −20/s from k_stopped to the original 25 takes (k_stopped − 25)/20 s.
+  const int ticks_to_original = static_cast<int>(std::ceil((k_stopped - 25.0) / 20.0 / kDt));
+  for (int i = 0; i < ticks_to_original - 1; ++i) {
+    REQUIRE(m.update(h, Vec3::Zero(), kDt) == Status::Ok);
+    REQUIRE((m.state().cursor_world - c0).norm() < 1e-12);
+    REQUIRE(m.state().k_sc > 25.0);
+  }
+  for (int i = 0; i < 2000; ++i) {  // and then it stays at the original size, not k_sc_min
     REQUIRE(m.update(h, Vec3::Zero(), kDt) == Status::Ok);
     REQUIRE((m.state().cursor_world - c0).norm() < 1e-12);
   }
-  // k_sn = −20/s: 40 → 11.1 (bounded) after 1.445 s
-  CHECK(m.state().k_sc == p.k_sc_min);
+  CHECK(m.state().k_sc == 25.0);
+  CHECK(m.state().k_sc_rate == 0.0);
+}
+
+TEST_CASE("haptic: (4.27) contraction stops at the original size k_sc_initial, never at k_sc_min", "[haptic][workspace]") {
+  // Regression: the k_sn branch used to run on down to k_sc_min (11.1), shrinking the workspace to
+  // less than half of the size the operator started with.
+  for (const double k0 : {11.1, 18.0, 25.0, 43.5}) {
+    WorkspaceParams p;
+    p.k_sc_initial = k0;
+    p.edge_motion_enabled = false;
+    WorkspaceMapper m(p);
+    const Vec3 h{0.01, 0.02, -0.01};
+    for (int i = 0; i < 3000; ++i) REQUIRE(m.update(h, Vec3::Zero(), kDt) == Status::Ok);  // grip at rest, 3 s
+    INFO("k_sc_initial " << k0);
+    CHECK(m.state().k_sc == k0);
+    CHECK(m.state().k_sc_rate == 0.0);
+  }
+  // Expansion still stops at k_sc_max, and the way back ends at k_sc_initial exactly.
+  WorkspaceParams p;
+  p.edge_motion_enabled = false;
+  p.drifting_enabled = false;
+  WorkspaceMapper m(p);
+  double x = -0.045;
+  REQUIRE(m.update(Vec3{x, 0, 0}, Vec3::Zero(), kDt) == Status::Ok);
+  double k_peak = 0.0;
+  for (int i = 0; i < 450; ++i) {  // 0.2 m/s: +40/s once filtered, 25 → 43.5 in ≈ 0.47 s
+    x += 0.2 * kDt;
+    REQUIRE(m.update(Vec3{x, 0, 0}, Vec3::Zero(), kDt) == Status::Ok);
+    k_peak = std::max(k_peak, m.state().k_sc);
+  }
+  CHECK(k_peak > 40.0);
+  CHECK(k_peak <= p.k_sc_max);
+  for (int i = 0; i < 2000; ++i) REQUIRE(m.update(Vec3{x, 0, 0}, Vec3::Zero(), kDt) == Status::Ok);
+  CHECK(m.state().k_sc == p.k_sc_initial);
+}
+
+TEST_CASE("haptic: re-seat after the grip moved unobserved: no cursor jump, no speed spike", "[haptic][workspace]") {
+  // Outside Teleop the controller re-seats the cursor on the end-effector every tick and does not
+  // update the mapping; the operator may move the grip meanwhile. Entering Teleop again must start
+  // with the cursor on the placed point and the hand at rest — the grip's unobserved travel is no
+  // motion of the cursor and no hand speed.
+  WorkspaceParams p;
+  p.yaw_rad = 0.4;
+  p.edge_motion_enabled = false;
+  WorkspaceMapper m(p);
+  Vec3 h{0.0, 0.0, 0.0};
+  REQUIRE(m.update(h, Vec3::Zero(), kDt) == Status::Ok);
+  for (int i = 0; i < 200; ++i) REQUIRE(m.update(h, Vec3::Zero(), kDt) == Status::Ok);
+  const double k_before = m.state().k_sc;
+  // Teleop ends; the grip travels 30 mm while the mapper is not updated; re-seat on a new point.
+  const Vec3 spot{1.1, -0.3, 0.7};
+  for (int i = 0; i < 50; ++i) m.place_cursor(spot);
+  CHECK(m.state().cursor_world.isApprox(spot, 1e-12));
+  h = Vec3{0.03, -0.01, 0.005};
+  REQUIRE(m.update(h, Vec3::Zero(), kDt) == Status::Ok);
+  CHECK((m.state().cursor_world - spot).norm() < 1e-12);  // was k_sc·R·(30 mm) = 0.8 m away
+  CHECK(m.state().hand_velocity.isZero(0.0));
   CHECK_FALSE(m.state().fast);
+  CHECK(m.state().k_sc == k_before);
+  // From here the cursor follows the hand continuously: 10 µm of hand (slow) → k_sc·10 µm of cursor.
+  const Vec3 c1 = m.state().cursor_world;
+  h.x() += 1e-5;
+  REQUIRE(m.update(h, Vec3::Zero(), kDt) == Status::Ok);
+  REQUIRE_FALSE(m.state().fast);
+  CHECK((m.state().cursor_world - c1).norm() == Approx(m.state().k_sc * 1e-5).epsilon(1e-6));
 }
 
 TEST_CASE("haptic: changing 0_p_h or k_sc never makes the cursor jump (random scenario)", "[haptic][workspace]") {
@@ -229,7 +309,7 @@ TEST_CASE("haptic: changing 0_p_h or k_sc never makes the cursor jump (random sc
     const double hand_speed = m.state().hand_velocity.norm();
     REQUIRE(step <= p.k_sc_max * 0.005 + (p.k_dp * p.k_sc_max * hand_speed + p.k_em_m_per_s) * kDt);
     last = m.state().cursor_world;
-    REQUIRE(m.state().k_sc >= p.k_sc_min);
+    REQUIRE(m.state().k_sc >= p.k_sc_initial);  // never smaller than the original workspace
     REQUIRE(m.state().k_sc <= p.k_sc_max);
   }
 }
@@ -251,6 +331,7 @@ TEST_CASE("haptic: Fig. 4.12/4.13: fast phase enlarges, slow phase shrinks and s
     h.x() -= 0.02 * kDt;
     REQUIRE(m.update(h, Vec3::Zero(), kDt) == Status::Ok);
   }
-  CHECK(m.state().k_sc == p.k_sc_min);
+  // "returns to the original size" (Fig. 4.12 b), "remains small" (Fig. 4.13): k_sc_initial.
+  CHECK(m.state().k_sc == p.k_sc_initial);
   CHECK_FALSE(m.state().fast);
 }

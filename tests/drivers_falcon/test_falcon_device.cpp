@@ -230,6 +230,48 @@ TEST_CASE("A device gone silent is reported 2 ms after its last valid packet", "
   REQUIRE(rig.dev->lost_at() - last_valid == 2 * kMs);
 }
 
+TEST_CASE("A host that sends nothing loses the device after 2 ms, and the error says the host was silent",
+          "[falcon][device][lost]") {
+  // Regression (table-5-8-hfsc bring-up): configure → Inactive, activate() on the next tick, the first
+  // write() only one tick later. The Falcon answers only what it receives, so the read 2 ms after the
+  // probe reply found nothing and reported "unplugged, powered off, or sending garbage", which sent the
+  // diagnosis the wrong way. Same DeviceLost (no fresh position is no fresh position), true message.
+  Rig rig(true);
+  REQUIRE(rig.configure() == HapticResult::Ok);
+  REQUIRE(rig.dev->state() == HapticState::Inactive);
+  const Nanoseconds configured_at = rig.now;
+  rig.mock.step(rig.now);
+  rig.now += kMs;
+  REQUIRE(rig.dev->activate(rig.now) == HapticResult::Ok);  // no write() on this tick
+  rig.mock.step(rig.now);
+  rig.now += kMs;
+  vf2::hal::HapticSample s;
+  HapticResult r = rig.dev->read(rig.now, s);
+  if (r == HapticResult::Ok) {  // the probe's reply may be stamped a little later than configure()
+    rig.mock.step(rig.now);
+    rig.now += kMs;
+    r = rig.dev->read(rig.now, s);
+  }
+  REQUIRE(r == HapticResult::DeviceLost);
+  REQUIRE(rig.now - configured_at <= 4 * kMs);
+  const std::string msg = rig.dev->last_error();
+  INFO(msg);
+  REQUIRE(msg.find("the host sent it no packet") != std::string::npos);
+  REQUIRE(msg.find("unplugged") == std::string::npos);
+
+  // The same bring-up with the write on the activation tick (as ControlApp does) keeps the device.
+  Rig ok(true);
+  REQUIRE(ok.configure() == HapticResult::Ok);
+  ok.mock.step(ok.now);
+  ok.now += kMs;
+  REQUIRE(ok.dev->activate(ok.now) == HapticResult::Ok);
+  REQUIRE(ok.dev->write(ok.now, HapticCommand{}) == HapticResult::Ok);
+  ok.mock.step(ok.now);
+  ok.now += kMs;
+  for (int k = 0; k < 20; ++k) REQUIRE(ok.tick().read == HapticResult::Ok);
+  REQUIRE(ok.dev->state() == HapticState::Active);
+}
+
 TEST_CASE("A device sending garbage is reported lost within 2 ms and the bad packets are counted",
           "[falcon][device][lost]") {
   Rig rig(true);

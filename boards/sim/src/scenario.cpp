@@ -9,7 +9,6 @@ namespace vf2::boards {
 // dropped by the linker when nothing else references them.)
 ScenarioSummary run_ibeam_blast(const ScenarioOptions& opt);
 ScenarioSummary run_table_4_1(const ScenarioOptions& opt);
-// Not listed yet, they fail their criteria (tools/vf2hil/README.md, "Not done"):
 ScenarioSummary run_table_5_8_hfsc(const ScenarioOptions& opt);
 ScenarioSummary run_field_channel(const ScenarioOptions& opt);
 ScenarioSummary run_fig_4_12_mapping(const ScenarioOptions& opt);
@@ -25,6 +24,12 @@ const std::vector<ScenarioInfo>& scenarios() {
       {"field-channel",
        "thesis 4.5.4: teleop raster in the channel section; haptic force range, mean EE speed; no intrusion/overrun",
        run_field_channel},
+      {"table-5-8-hfsc",
+       "thesis Tables 5.7/5.8 (5.4.2): circular track, 4 widths x 3 damping levels, with/without HFSC; sigma and IP",
+       run_table_5_8_hfsc},
+      {"fig-4-12-mapping",
+       "thesis Fig. 4.12/4.13 (4.3): rectangle on the I-beam web, workspace enlarging, drifting, back to its size",
+       run_fig_4_12_mapping},
   };
   return list;
 }

@@ -76,35 +76,42 @@ CaseResult run_case(const std::array<double, 3>& beta, bool hfsc, double width, 
   hal::HapticDevice& dev = board.haptic();
   mocks::MockFalcon& falcon = board.falcon_mock();
 
-  // Bring-up as the control task does it: configure (firmware upload) → activate → homed by pulling
-  // the grip out past the index marks and back.
+  // Bring-up as the control task does it (ControlApp::service_haptic, then its output step): one
+  // lifecycle step per tick, and a packet to the Falcon on EVERY tick the driver is Active — including
+  // the tick activate() was called on. The Falcon is host-driven: it answers only the packets it
+  // receives, and the driver reports silence for io.lost_timeout_s (2 ms) as a lost device. (The first
+  // version of this loop wrote only from the tick after activation: the Falcon then heard nothing for
+  // the 2 ms between the probe packet and the first read, was "lost", re-probed, and so on forever —
+  // and, never sent a packet with the homing bit, never homed.)
   Nanoseconds now = 0;
   hal::HapticSample sample;
   const Nanoseconds bringup_limit = 10 * hal::kNsPerSec;
+  const Nanoseconds homing_motion = 600 * hal::kNsPerMs;
   Nanoseconds active_since = -1;
   while (now < bringup_limit) {
     now += kTick;
     // Homing as in ibeam-blast: the grip out past the index marks and back over the first 600 ms.
-    const double f = static_cast<double>(now) / 6e8;
+    const double f = static_cast<double>(now) / static_cast<double>(homing_motion);
     (void)falcon.set_grip_position(Vec3(0.0, 0.0, f < 1.0 ? 0.04 * std::sin(kPi * f) : 0.0));
     board.step_devices(now);
+    bool read_ok = false;
     switch (dev.state()) {
       case hal::HapticState::Unconfigured:
       case hal::HapticState::Configuring: (void)dev.configure(now); break;
       case hal::HapticState::Inactive: (void)dev.activate(now); break;
       case hal::HapticState::Fault: (void)dev.deactivate(now); break;
-      case hal::HapticState::Active: {
+      case hal::HapticState::Active:
         if (active_since < 0) active_since = now;
-        (void)dev.read(now, sample);
-        (void)dev.write(now, hal::HapticCommand{});
+        read_ok = dev.read(now, sample) == hal::HapticResult::Ok;
         break;
-      }
     }
-    if (active_since >= 0 && now - active_since > 700 * hal::kNsPerMs && sample.homed) break;
+    if (dev.state() == hal::HapticState::Active) (void)dev.write(now, hal::HapticCommand{});
+    if (read_ok && sample.homed && now >= homing_motion) break;
   }
-  if (!sample.homed) {
-    std::fprintf(stderr, "hfsc bring-up: state %s, homed mask %u, active_since %lld, now %lld\n", hal::to_string(dev.state()),
-                 static_cast<unsigned>(falcon.homed_mask()), static_cast<long long>(active_since), static_cast<long long>(now));
+  if (!sample.homed || dev.state() != hal::HapticState::Active) {
+    std::fprintf(stderr, "hfsc bring-up: state %s, homed mask %u, active since %lld ns, now %lld ns: %s\n",
+                 hal::to_string(dev.state()), static_cast<unsigned>(falcon.homed_mask()),
+                 static_cast<long long>(active_since), static_cast<long long>(now), dev.last_error());
     return r;
   }
   r.device_ok = true;

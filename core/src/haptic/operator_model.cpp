@@ -58,9 +58,19 @@ void OperatorModel::reset() {
   s_ = 0.0;
   dwell_left_ = 0.0;
   next_vertex_ = 1;
-  scatter_ = rng_.normal();  // start from the stationary distribution
+  scatter_ = rng_.normal();  // start from the stationary distribution (scaled by σ_op on the first step)
   scatter_normal_ = rng_.normal();
+  scatter_offset_.setZero();
+  scatter_drive_.setZero();
+  scatter_seeded_ = false;
   grip_.setZero();
+  started_ = false;
+  approach_length_ = 0.0;
+  approach_s_ = 0.0;
+}
+
+void OperatorModel::hold_grip(const Vec3& grip_device) {
+  if (grip_device.allFinite()) grip_ = grip_device;
 }
 
 std::size_t OperatorModel::segment_at(double s, double& local) const {
@@ -116,9 +126,22 @@ OperatorOutput OperatorModel::step(const OperatorInput& in, double dt) {
   const double k_sc = ok_input ? in.k_sc : 1.0;
   if (!ok_input) dt = 0.0;  // hold everything, keep the grip where it is
 
+  if (ok_input && !started_) {
+    // The hand starts where it holds the grip: the cursor it sees is origin + k_sc·R·grip (4.25). If
+    // the path starts elsewhere the operator first moves the cursor there (a hand cannot teleport).
+    started_ = true;
+    approach_from_ = in.origin_world + k_sc * (in.R_world_from_device * grip_);
+    const Vec3 to = path_point(0.0);
+    approach_length_ = (to - approach_from_).norm();
+    approach_s_ = 0.0;
+    if (approach_length_ > 1e-6) approach_dir_ = (to - approach_from_) / approach_length_;
+    else approach_length_ = 0.0;
+  }
+  const bool approaching = approach_s_ < approach_length_;
+
   time_ += dt;
   const bool polyline = p_.path.kind != TaskPathKind::CircularTrack;
-  const Vec3 tangent_world = path_tangent(s_);
+  const Vec3 tangent_world = approaching ? approach_dir_ : path_tangent(s_);
   const Vec3 tangent_device = in.R_world_from_device.transpose() * tangent_world;
 
   // Resistance along the motion slows the hand (see the header).
@@ -126,33 +149,53 @@ OperatorOutput OperatorModel::step(const OperatorInput& in, double dt) {
   double v = 0.0;
   if (time_ > p_.start_delay_s && dwell_left_ <= 0.0 && !(polyline && s_ >= length_))
     v = preferred_speed() * p_.push_force_N / (p_.push_force_N + out.opposing_force_N);
-  if (dwell_left_ > 0.0) dwell_left_ -= dt;
-  s_ += v * dt;
-  if (polyline) {
-    if (p_.path.kind == TaskPathKind::PointToPoint && next_vertex_ < vertex_count_ && s_ >= cumulative_[next_vertex_]) {
-      s_ = cumulative_[next_vertex_];  // stop on the waypoint and dwell
-      dwell_left_ = p_.path.dwell_s;
-      ++next_vertex_;
+  if (approaching) {
+    approach_s_ = std::min(approach_s_ + v * dt, approach_length_);  // the path starts on the next tick
+  } else {
+    if (dwell_left_ > 0.0) dwell_left_ -= dt;
+    s_ += v * dt;
+    if (polyline) {
+      if (p_.path.kind == TaskPathKind::PointToPoint && next_vertex_ < vertex_count_ && s_ >= cumulative_[next_vertex_]) {
+        s_ = cumulative_[next_vertex_];  // stop on the waypoint and dwell
+        dwell_left_ = p_.path.dwell_s;
+        ++next_vertex_;
+      }
+      s_ = std::min(s_, length_);
+      out.finished = s_ >= length_ && dwell_left_ <= 0.0;
+    } else if (s_ >= length_) {
+      s_ -= length_;  // keep going round the track
     }
-    s_ = std::min(s_, length_);
-    out.finished = s_ >= length_ && dwell_left_ <= 0.0;
-  } else if (s_ >= length_) {
-    s_ -= length_;  // keep going round the track
   }
   out.speed = v;
+  out.approaching = approaching;
 
-  // Scatter at the speed actually moved (see the header), an OU process of unit variance scaled by σ_op.
+  // Scatter at the speed actually moved (see the header): the hand's offset, in metres, a smoothed
+  // OU process driven across the motion (in the wall plane) and along the wall normal with the
+  // intensity of σ_op. Stationary at a constant speed its deviation is σ_op; when σ_op changes (the hand
+  // stops at a corner, starts again) or the direction turns, the offset follows continuously and at a
+  // hand's pace (no white-noise velocity) — the hand does not jump.
   out.sigma_m = scatter_sigma(v, felt.norm());
-  if (dt > 0.0) {
-    const double a = std::exp(-dt / p_.scatter_correlation_s);
-    const double q = std::sqrt(1.0 - a * a);
-    scatter_ = a * scatter_ + q * rng_.normal();
-    scatter_normal_ = a * scatter_normal_ + q * rng_.normal();
-  }
   const Vec3 lateral_world = normal_.cross(tangent_world);  // in the wall plane, across the path
-  out.path_point_world = path_point(s_);
-  out.intent_world = out.path_point_world + lateral_world * (out.sigma_m * scatter_) +
-                     normal_ * (out.sigma_m * scatter_normal_);
+  if (dt > 0.0) {
+    const double tau_c = p_.scatter_correlation_s, tau_s = std::max(0.0, p_.scatter_smoothing_s);
+    if (!scatter_seeded_) {
+      scatter_drive_ = out.sigma_m * (lateral_world * scatter_ + normal_ * scatter_normal_);
+      scatter_offset_ = scatter_drive_;
+      scatter_seeded_ = true;
+    } else {
+      // OU drive w (τ_c) through a first-order lag (τ_s): var(offset) = var(w)·τ_c/(τ_c + τ_s), so w is
+      // driven √((τ_c + τ_s)/τ_c) stronger to keep the offset's deviation at σ_op.
+      const double a = std::exp(-dt / tau_c);
+      const double q = std::sqrt(1.0 - a * a) * std::sqrt((tau_c + tau_s) / tau_c);
+      const double n_lateral = rng_.normal();
+      const double n_normal = rng_.normal();
+      scatter_drive_ = a * scatter_drive_ + q * out.sigma_m * (lateral_world * n_lateral + normal_ * n_normal);
+      const double lag = tau_s > 0.0 ? 1.0 - std::exp(-dt / tau_s) : 1.0;
+      scatter_offset_ += lag * (scatter_drive_ - scatter_offset_);
+    }
+  }
+  out.path_point_world = approaching ? Vec3(approach_from_ + approach_dir_ * approach_s_) : path_point(s_);
+  out.intent_world = out.path_point_world + scatter_offset_;
 
   // The aim brought to the device by the inverse of (4.25)–(4.26).
   if (dt > 0.0) grip_ = in.R_world_from_device.transpose() * (out.intent_world - in.origin_world) / k_sc;

@@ -24,7 +24,8 @@ void WorkspaceMapper::configure(const WorkspaceParams& p) {
 
 void WorkspaceMapper::reset() {
   s_ = WorkspaceState{};
-  s_.k_sc = std::clamp(p_.k_sc_initial, p_.k_sc_min, p_.k_sc_max);
+  k_original_ = std::clamp(p_.k_sc_initial, p_.k_sc_min, p_.k_sc_max);
+  s_.k_sc = k_original_;
   s_.origin_world = p_.initial_origin_m;
   s_.cursor_world = s_.origin_world;
   last_h_p_a_.setZero();
@@ -33,9 +34,12 @@ void WorkspaceMapper::reset() {
 }
 
 void WorkspaceMapper::place_cursor(const Vec3& cursor_world) {
+  // The state shows the placement at once (with the last grip known); the next update() seats the
+  // origin on THAT tick's grip, so a grip that moved while the mapper was not updated (outside Teleop)
+  // cannot make the cursor jump, and the speed filter restarts there (no difference-quotient spike).
   s_.origin_world = cursor_world - s_.k_sc * (R_ * last_h_p_a_);
   s_.cursor_world = cursor_world;
-  place_pending_ = !have_sample_;
+  place_pending_ = true;
   placed_cursor_ = cursor_world;
 }
 
@@ -46,8 +50,9 @@ Status WorkspaceMapper::update(const Vec3& h_p_a, const Vec3& h_n_a, double dt) 
   const Vec3 before_sample = last_h_p_a_;
   const bool before_have = have_sample_;
 
-  if (!have_sample_) {
-    // First sample: no speed yet; the cursor is placed by (4.25) with the current origin.
+  if (!have_sample_ || place_pending_) {
+    // First sample, or the first after a re-seat: no speed yet (the filter restarts at rest); the
+    // cursor is placed by (4.25) with the current origin, or on the placed point for this grip.
     last_h_p_a_ = h_p_a;
     have_sample_ = true;
     s_.hand_velocity.setZero();
@@ -71,11 +76,16 @@ Status WorkspaceMapper::update(const Vec3& h_p_a, const Vec3& h_n_a, double dt) 
 
   const Vec3 hand_rotated = R_ * h_p_a;  // h_p'_a (4.26)
 
-  // Scaling control (4.27), bounded; the origin compensates the change about the cursor.
-  double k_rate = 0.0;
-  if (p_.scaling_enabled) k_rate = s_.fast ? p_.k_sp_per_m * speed : p_.k_sn_per_s;
+  // Scaling control (4.27), bounded; the origin compensates the change about the cursor. The
+  // contraction (k_sn branch) runs only down to the ORIGINAL size k_sc_initial — "scaled down to the
+  // original size" (§4.3.2), "returns to the original size" (Fig. 4.12 b) — never past it.
   const double k_old = s_.k_sc;
-  const double k_new = std::clamp(k_old + k_rate * dt, p_.k_sc_min, p_.k_sc_max);
+  double k_new = k_old;
+  if (p_.scaling_enabled) {
+    if (s_.fast) k_new = std::min(k_old + p_.k_sp_per_m * speed * dt, p_.k_sc_max);
+    else if (k_old > k_original_) k_new = std::max(k_old + p_.k_sn_per_s * dt, k_original_);
+  }
+  k_new = std::clamp(k_new, p_.k_sc_min, p_.k_sc_max);
   s_.k_sc_rate = (k_new - k_old) / dt;
   s_.k_sc = k_new;
   s_.origin_world -= (k_new - k_old) * hand_rotated;

@@ -165,6 +165,7 @@ bool FalconDevice::plausible(const fp::DevicePacket& p, Nanoseconds now) {
 
 void FalconDevice::on_packet(const fp::DevicePacket& p, Nanoseconds now) {
   ++health_.packets_received;
+  packets_sent_since_valid_ = 0;
   encoders_ = p.encoder;
   buttons_ = p.buttons;
   homed_ = p.homed;
@@ -227,7 +228,17 @@ HapticResult FalconDevice::read(Nanoseconds now, hal::HapticSample& out) {
   if (!fresh) {
     ++health_.late_reads;
     if (now - health_.last_valid_ns >= seconds_to_ns(cfg_.io.lost_timeout_s)) {
-      char msg[200];
+      char msg[512];
+      if (packets_sent_since_valid_ == 0) {
+        // Not the device's fault: it answers only the packets it receives, and none was sent. Still a
+        // lost device for the runtime (no fresh position), but the message names the real cause.
+        std::snprintf(msg, sizeof msg,
+                      "Falcon: no valid packet for %.3f ms (lost-device timeout %.3f ms) and the host sent it no "
+                      "packet since the last one: the Falcon only answers what it receives — write() every tick "
+                      "while Inactive or Active, including the tick of activate()",
+                      static_cast<double>(now - health_.last_valid_ns) * 1e-6, cfg_.io.lost_timeout_s * 1e3);
+        return enter_fault(HapticResult::DeviceLost, msg, now);
+      }
       std::snprintf(msg, sizeof msg,
                     "Falcon: no valid packet for %.3f ms (lost-device timeout %.3f ms): unplugged, powered off, "
                     "or sending garbage (%llu bad packets, %llu discarded bytes)",
@@ -270,6 +281,7 @@ HapticResult FalconDevice::send(const fp::HostPacket& p) {
     return r.status == LinkStatus::Disconnected ? HapticResult::DeviceLost : HapticResult::IoError;
   }
   last_sent_ = p;
+  ++packets_sent_since_valid_;
   if (r.bytes != bytes.size()) return HapticResult::IoError;  // a torn packet; the framer on the far side resyncs
   return HapticResult::Ok;
 }

@@ -10,13 +10,20 @@
 //  * scatter: the accuracy the operator actually achieves at the speed it moves. Solving the
 //    steering law with its accuracy term (5.22) for the scatter at speed v, with σ of (5.19):
 //        Z_ac·σ_op = b·v/G_x + Z_ac·(k_pw·F_h·v + σ0)   →   σ_op = b·v/(G_x·Z_ac) + k_pw·F_h·v + σ0.
-//    At v = v_a of (5.23) this is exactly φ/Z_ac (the wanted accuracy); faster is worse. It is applied
-//    across the path (and along the wall normal) as an Ornstein–Uhlenbeck process of correlation time
-//    τ_c, so it has the right variance at every tick and the slow wander of a corrective hand. All in
-//    task units, as (5.23) is.
+//    At v = v_a of (5.23) this is exactly φ/Z_ac (the wanted accuracy); faster is worse. It is the
+//    hand's offset from the path: an Ornstein–Uhlenbeck process (correlation time τ_c) in metres driven
+//    across the path (and along the wall normal) with intensity σ_op, through a first-order lag τ_s
+//    (a hand's bandwidth: the bare OU has white-noise velocity, i.e. metres per second of jitter at
+//    1 kHz). At a steady speed its deviation is σ_op, with the slow wander of a corrective hand; when
+//    σ_op changes (stop at a corner, start again) or the path turns, the offset follows continuously.
+//    All in task units, as (5.23) is.
 //  * the grip goes where the operator aims: the operator knows the workspace mapping (it sees the
 //    cursor), so the aim on the wall is brought to the device by the inverse of (4.25)–(4.26). Hand
 //    compliance to the spring force is not modelled (the force acts through the speed law above).
+//  * no teleporting hand: on its first step the operator sees the cursor where it holds the grip
+//    (origin + k_sc·R·grip, the grip from hold_grip(), the device centre by default) and, if the path
+//    starts elsewhere, first moves the cursor there in a straight line at the same speed law
+//    (`approaching`), then follows the path.
 // Seeded (own splitmix64/xoshiro256** PRNG, Box–Muller normal): same seed + same inputs → same grip path.
 // Fixed size, no allocation after configure().
 #include <array>
@@ -60,6 +67,7 @@ struct OperatorModelParams {
   double push_force_N = 3.0;            // F_push: resistance that halves the speed
   double max_speed_m_per_s = 1.0;       // task-space cap
   double scatter_correlation_s = 0.4;     // τ_c
+  double scatter_smoothing_s = 0.05;      // τ_s: lag of the offset (≈ 3 Hz hand bandwidth); 0 = bare OU
   double start_delay_s = 0.5;             // hold still first (the robot settles, filters fill)
 };
 
@@ -77,6 +85,7 @@ struct OperatorOutput {
   double speed = 0.0;                // task-space speed along the path, m/s
   double sigma_m = 0.0;              // σ_op of this tick (task, m)
   double opposing_force_N = 0.0;
+  bool approaching = false;          // moving the cursor from where it was to the start of the path
   bool finished = false;             // raster / point-to-point: the path is done
 };
 
@@ -90,6 +99,9 @@ class OperatorModel {
   void reset();
 
   [[nodiscard]] OperatorOutput step(const OperatorInput& in, double dt);
+  // Where the hand holds the grip now (device frame, m), before the first step(): the start of the
+  // approach to the path. Default: the device centre (where homing leaves the grip).
+  void hold_grip(const Vec3& grip_device);
 
   // Path geometry in the task (world) frame.
   [[nodiscard]] Vec3 path_point(double arc_length) const;
@@ -114,9 +126,15 @@ class OperatorModel {
   double s_ = 0.0;            // arc length travelled
   double dwell_left_ = 0.0;
   std::size_t next_vertex_ = 1;
-  double scatter_ = 0.0;      // OU state: lateral offset in units of its σ (unit-variance process)
+  double scatter_ = 0.0;      // initial offset across the path, in units of the first σ_op
   double scatter_normal_ = 0.0;
+  Vec3 scatter_drive_ = Vec3::Zero();   // OU state w, world m
+  Vec3 scatter_offset_ = Vec3::Zero();  // the hand's offset from the path (w through the lag), world m
+  bool scatter_seeded_ = false;
   Vec3 grip_ = Vec3::Zero();
+  bool started_ = false;
+  Vec3 approach_from_ = Vec3::Zero(), approach_dir_ = Vec3::UnitX();
+  double approach_length_ = 0.0, approach_s_ = 0.0;
 };
 
 }  // namespace vf2::haptic

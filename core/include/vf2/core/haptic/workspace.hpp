@@ -4,7 +4,8 @@
 //   0_p_a = 0_p_h + k_sc · 0_R_c · h_p_a                                  (4.25, 4.26)
 //   0_R_h = 0_R_c = Rz(yaw) · Rx(pitch) · Ry(roll)                        (4.22)
 //   0_n_a = 0_R_c · h_n_a (6-DOF), 0 (3-DOF)                              (4.24)
-//   scaling  dk_sc/dt = k_sp·‖h_v_a‖ if ‖h_v_a‖ > v_ht, k_sn (< 0) otherwise, k_sc ∈ [k_sc_min, k_sc_max]  (4.27)
+//   scaling  dk_sc/dt = k_sp·‖h_v_a‖ if ‖h_v_a‖ > v_ht (up to k_sc_max),
+//            k_sn (< 0) otherwise, down to the ORIGINAL size k_sc_initial and no further             (4.27)
 //   drifting d0_p_h/dt = k_dp·0_v_a when fast                                                          (4.28)
 //   edge     d0_p_h/dt = k_em·(direction of the grip from the workspace centre) when
 //            ‖h_p_a‖ > edge_fraction·‖h_p_a,max‖                                                      (4.29)
@@ -33,9 +34,10 @@ struct WorkspaceParams {
   double pitch_rad = 0.0;
   double roll_rad = 0.0;
   Vec3 initial_origin_m = Vec3::Zero();  // 0_p_h at start, world frame
-  double k_sc_initial = 25.0;            // recommended k_sc (§5.2.4, §5.4.2)
-  double k_sc_min = 11.1;                // smallest scale tested in §5.2
-  double k_sc_max = 43.5;                // largest scale tested in §5.2
+  double k_sc_initial = 25.0;            // recommended k_sc (§5.2.4, §5.4.2): the original size, where
+                                         // the contraction of (4.27) stops
+  double k_sc_min = 11.1;                // smallest scale tested in §5.2 (bound of k_sc_initial)
+  double k_sc_max = 43.5;                // largest scale tested in §5.2 (bound of the expansion)
   double k_sp_per_m = 200.0;             // expansion coefficient: dk_sc/dt = k_sp·‖h_v_a‖, 1/m
   double k_sn_per_s = -20.0;             // contraction rate, 1/s, < 0
   double v_ht_m_per_s = 0.05;            // hand-speed threshold
@@ -77,8 +79,10 @@ class WorkspaceMapper {
   // device), tick length dt (s). Returns Status::NonFiniteInput (state held) on a NaN/Inf or dt ≤ 0.
   [[nodiscard]] Status update(const Vec3& h_p_a, const Vec3& h_n_a, double dt);
 
-  // Re-targets the origin so the cursor sits at `cursor_world` for the current grip position
-  // (used when the controller re-seats the cursor, e.g. at start-up on the end-effector).
+  // Re-targets the origin so the cursor sits at `cursor_world` (used when the controller re-seats the
+  // cursor, e.g. on the end-effector whenever Teleop is not running). The next update() seats it on
+  // that tick's grip position and restarts the speed filter at rest, so the re-seat never makes the
+  // cursor jump however far the grip moved meanwhile; k_sc is kept.
   void place_cursor(const Vec3& cursor_world);
 
   [[nodiscard]] const WorkspaceState& state() const { return s_; }
@@ -94,7 +98,8 @@ class WorkspaceMapper {
   WorkspaceState s_{};
   Vec3 last_h_p_a_ = Vec3::Zero();
   bool have_sample_ = false;
-  bool place_pending_ = false;  // place_cursor() before the first sample: honour it on that sample
+  bool place_pending_ = false;  // place_cursor() since the last update: seat it on the next sample
+  double k_original_ = 25.0;    // k_sc_initial clamped into [k_sc_min, k_sc_max]
   Vec3 placed_cursor_ = Vec3::Zero();
 };
 

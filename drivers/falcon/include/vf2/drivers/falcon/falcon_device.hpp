@@ -6,7 +6,9 @@
 // read()/write() once per tick (host-driven: the firmware answers every packet we send);
 // deactivate() sends zero force (Active → Inactive; Inactive/Fault → Unconfigured, link closed).
 // The runtime must keep ticking read()/write() while Inactive too: a Falcon that hears nothing
-// sends nothing, and silence for io.lost_timeout_s is reported as DeviceLost.
+// sends nothing, and silence for io.lost_timeout_s is reported as DeviceLost (with a message that
+// says so when the host itself sent nothing: a runtime that skips write() on the activation tick
+// loses the device 2 ms later).
 //
 // Homing: until all three homed flags are set the homing bit is sent and the red LED is lit,
 // and no force is commanded (the position is relative until then); afterwards green LED.
@@ -74,6 +76,7 @@ class FalconDevice final : public hal::HapticDevice {
   Vec3 position_kin_;            // last FK solution (also the next FK seed)
   Vec3 velocity_ = Vec3::Zero();
   hal::Nanoseconds last_packet_ns_ = 0;
+  std::uint64_t packets_sent_since_valid_ = 0;  // host packets since the last valid reply (0: we were silent)
   bool have_position_ = false;
   hal::HapticHealth health_;
   hal::Nanoseconds lost_at_ = -1;
