@@ -69,7 +69,7 @@ haptic::HapticLoopParams loop_params(bool hfsc, double width) {
 // One 3-minute-or-less experiment: bring the Falcon up (firmware, homing), then the operator drives
 // the end-effector round the track for `seconds`. Rows of the cursor scatter go to `csv` (every 20 ms).
 CaseResult run_case(const std::array<double, 3>& beta, bool hfsc, double width, std::uint64_t seed, double seconds,
-                    const std::string& fw_dir, std::FILE* csv, const std::string& tag) {
+                    double settle, const std::string& fw_dir, std::FILE* csv, const std::string& tag) {
   CaseResult r;
   SimBoard board(default_sim_params(fw_dir, seed));
   board.power_on(0);
@@ -161,7 +161,7 @@ CaseResult run_case(const std::array<double, 3>& beta, bool hfsc, double width, 
     // The damped joints 1–3 (see the file comment).
     v_e = ho.f_att[0].cwiseQuotient(beta_c);
     p_e += v_e * kDt;
-    if (static_cast<double>(i) * kDt > 5.0) {  // after the start-up transient
+    if (static_cast<double>(i) * kDt > settle) {  // after the start-up transient
       sig.add_point(p_e, centre, normal, v_e.norm(), width);
       ++counted;
       hfsc_ticks += ho.hfsc.active ? 1u : 0u;
@@ -196,7 +196,9 @@ ScenarioSummary run_table_5_8_hfsc(const ScenarioOptions& opt) {
   std::fprintf(csv, "case,time_ns,cursor_u_mm,cursor_v_mm,ee_speed_mps,haptic_force_n,track_radius_mm\n");
 
   const int seeds = opt.quick ? 1 : 5;
-  const double seconds = opt.quick ? 20.0 : 60.0;  // the thesis's test period is one minute
+  // The thesis's test period is one minute; quick: 12 s (10 s measured) to keep the CI subset short.
+  const double seconds = opt.quick ? 12.0 : 60.0;
+  const double settle = opt.quick ? 2.0 : 5.0;
   // mean over seeds: [level][width][hfsc]
   double sigma[3][4][2] = {}, ip[3][4][2] = {}, speed[3][4][2] = {}, active[3][4][2] = {}, force[3][4][2] = {};
   for (std::size_t b = 0; b < 3; ++b)
@@ -210,7 +212,7 @@ ScenarioSummary run_table_5_8_hfsc(const ScenarioOptions& opt) {
           // Only the β2, φ = 40 mm cases go to the scatter CSV in full (Fig. 5.34 style); the rest are
           // summarised, to keep the file small.
           std::FILE* rows = (b == 1 && w == 1 && s == 0) ? csv : nullptr;
-          const CaseResult r = run_case(kBeta[b], h == 1, kWidths[w], seed, seconds, opt.out_dir, rows, tag);
+          const CaseResult r = run_case(kBeta[b], h == 1, kWidths[w], seed, seconds, settle, opt.out_dir, rows, tag);
           if (!r.device_ok) sum.failures.push_back(std::string(tag) + ": the mock Falcon did not come up / was lost");
           sum.ticks += static_cast<std::uint64_t>(seconds * 1000);
           sum.simulated_s += seconds;

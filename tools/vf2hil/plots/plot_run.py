@@ -9,6 +9,9 @@ Which plots a run gets depends on the columns its CSV has:
   * force_haptic_x/y/z                   -> haptic_force.png: |F_h| over time in kgf, Fig. 4.24/4.34
   * ee_speed_mps                         -> ee_speed.png, Fig. 3.27/4.35
   * cursor_u_mm / cursor_v_mm (+ track)  -> cursor_scatter.png around the track, Fig. 5.34
+  * haptic_force_n + ee_speed_mps (+ case) -> force_speed.png: haptic force vs end-effector speed, Fig. 5.34 left
+  * RUN_DIR/workspace.csv (fig-4-12-mapping: cursor/origin/ee, k_sc, cursor_speed_mps, fast)
+                                         -> workspace_path.png (Fig. 4.12 style) and workspace_k_sc.png (Fig. 4.13)
 Headless (Agg). Needs only python3 + matplotlib (Debian: python3-matplotlib). Exit 0 when every plot
 that the columns allow was written; 1 on an unreadable CSV.
 """
@@ -117,6 +120,92 @@ def time_axis(cols):
     raise ValueError("no time_ns or t_s column")
 
 
+def plot_force_speed(out_dir, cols):
+    """Fig. 5.34 left: the haptic force against the end-effector speed, one colour per case."""
+    groups = cols.get("case", ["all"] * len(cols["ee_speed_mps"]))
+    names = []
+    for g in groups:
+        if g not in names:
+            names.append(g)
+    fig, ax = plt.subplots(figsize=(6, 5))
+    for g in names[:8]:
+        idx = [i for i, x in enumerate(groups) if x == g]
+        ax.plot([float(cols["ee_speed_mps"][i]) for i in idx], [float(cols["haptic_force_n"][i]) / KGF for i in idx],
+                ".", ms=1.5, label=g)
+    ax.set_xlabel("end-effector speed (m/s)")
+    ax.set_ylabel("haptic force (kgf)")
+    ax.set_title("Haptic force vs end-effector speed")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=6, markerscale=6)
+    name = os.path.join(out_dir, "force_speed.png")
+    fig.tight_layout()
+    fig.savefig(name, dpi=110)
+    plt.close(fig)
+    return name
+
+
+def plot_workspace(out_dir):
+    """fig-4-12-mapping's workspace.csv: the path on the web (Fig. 4.12) and k_sc / cursor speed (Fig. 4.13)."""
+    path = os.path.join(out_dir, "workspace.csv")
+    if not os.path.exists(path):
+        return []
+    header, cols = read_csv(path)
+    need = ["time_ns", "state", "k_sc", "cursor_speed_mps", "fast"] + [f"{p}_{a}_m" for p in ("cursor", "origin", "ee")
+                                                                       for a in "xyz"]
+    if any(c not in cols for c in need):
+        return []
+    idx = [i for i, st in enumerate(cols["state"]) if st == "Teleop"]
+    if not idx:
+        return []
+    t = [float(cols["time_ns"][i]) * 1e-9 for i in idx]
+
+    def series(name):
+        return [float(cols[name][i]) for i in idx]
+
+    written = []
+    # The web is the plane x = const: horizontal y, vertical z (as the camera sees it).
+    fig, ax = plt.subplots(figsize=(7, 5))
+    ax.plot(series("cursor_y_m"), series("cursor_z_m"), "-", lw=0.6, color="tab:green", label="haptic cursor")
+    ax.plot(series("ee_y_m"), series("ee_z_m"), "-", lw=1.2, color="k", label="end-effector")
+    ax.plot(series("origin_y_m"), series("origin_z_m"), "--", lw=0.8, color="tab:blue", label="workspace origin 0_p_h")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("y (m)")
+    ax.set_ylabel("z (m)")
+    ax.set_title("Workspace mapping: paths on the I-beam web")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=7)
+    name = os.path.join(out_dir, "workspace_path.png")
+    fig.tight_layout()
+    fig.savefig(name, dpi=110)
+    plt.close(fig)
+    written.append(name)
+
+    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    ax1.plot(t, series("k_sc"), lw=1.0)
+    ax1.set_ylabel("k_sc")
+    ax1.set_title("Workspace scale and cursor speed (fast branch shaded)")
+    ax1.grid(True, alpha=0.3)
+    ax2.plot(t, series("cursor_speed_mps"), lw=0.8)
+    ax2.set_ylabel("cursor speed (m/s)")
+    ax2.set_xlabel("time (s)")
+    ax2.grid(True, alpha=0.3)
+    fast = series("fast")
+    for ax in (ax1, ax2):
+        start = None
+        for k, f in enumerate(fast + [0.0]):
+            if f > 0.5 and start is None:
+                start = k
+            elif f <= 0.5 and start is not None:
+                ax.axvspan(t[start], t[min(k, len(t) - 1)], color="tab:orange", alpha=0.2, lw=0)
+                start = None
+    name = os.path.join(out_dir, "workspace_k_sc.png")
+    fig.tight_layout()
+    fig.savefig(name, dpi=110)
+    plt.close(fig)
+    written.append(name)
+    return written
+
+
 def main(argv):
     if len(argv) != 2:
         print(__doc__.strip().splitlines()[2], file=sys.stderr)
@@ -195,6 +284,12 @@ def main(argv):
         fig.savefig(name, dpi=110)
         plt.close(fig)
         written.append(name)
+    if "haptic_force_n" in cols and "ee_speed_mps" in cols:
+        written.append(plot_force_speed(out_dir, cols))
+    try:
+        written.extend(plot_workspace(out_dir))
+    except (OSError, ValueError) as e:
+        print(f"plot_run.py: workspace.csv: {e}", file=sys.stderr)
     for w in written:
         print(f"  plot {w}")
     if not written:
