@@ -214,7 +214,7 @@ TEST_CASE("haptic: operator model: no teleporting hand — approach from the cur
   in.R_world_from_device = R;
   in.origin_world = origin;
   in.k_sc = k;
-  const double v = op.preferred_speed();  // 2·1·0.1/0.1958 = 1.02 m/s (speed factor 2)
+  const double v = p.max_speed_m_per_s;  // the approach is a transit at the operator's top speed (1 m/s)
   const double approach = (op.path_point(0.0) - cursor0).norm();
   Vec3 last_grip = grip0;
   double max_grip_step = 0.0;
@@ -231,6 +231,7 @@ TEST_CASE("haptic: operator model: no teleporting hand — approach from the cur
     }
   }
   // The approach takes length / speed, every grip step is one speed step of the cursor / k_sc.
+  CHECK(approach > 0.3);
   CHECK(approach_ticks == Approx(approach / (v * kDt)).margin(1.0));
   CHECK(max_grip_step <= v * kDt / k * (1 + 1e-9));
   CHECK(o.finished);  // 0.4 m of path after the approach, well inside 3 s

@@ -147,8 +147,10 @@ OperatorOutput OperatorModel::step(const OperatorInput& in, double dt) {
   // Resistance along the motion slows the hand (see the header).
   out.opposing_force_N = std::max(0.0, -felt.dot(tangent_device));
   double v = 0.0;
-  if (time_ > p_.start_delay_s && dwell_left_ <= 0.0 && !(polyline && s_ >= length_))
-    v = preferred_speed() * p_.push_force_N / (p_.push_force_N + out.opposing_force_N);
+  // The approach is a transit, not a steering task: the operator's top speed, not the steering law's.
+  const double v_free = approaching ? p_.max_speed_m_per_s : preferred_speed();
+  if (time_ > p_.start_delay_s && (approaching || (dwell_left_ <= 0.0 && !(polyline && s_ >= length_))))
+    v = v_free * p_.push_force_N / (p_.push_force_N + out.opposing_force_N);
   if (approaching) {
     approach_s_ = std::min(approach_s_ + v * dt, approach_length_);  // the path starts on the next tick
   } else {

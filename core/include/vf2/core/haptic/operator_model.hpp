@@ -22,8 +22,9 @@
 //    compliance to the spring force is not modelled (the force acts through the speed law above).
 //  * no teleporting hand: on its first step the operator sees the cursor where it holds the grip
 //    (origin + k_sc·R·grip, the grip from hold_grip(), the device centre by default) and, if the path
-//    starts elsewhere, first moves the cursor there in a straight line at the same speed law
-//    (`approaching`), then follows the path.
+//    starts elsewhere, first moves the cursor there in a straight line (`approaching`) — a transit,
+//    not a steering task: at max_speed_m_per_s, slowed by the felt force as above — then follows the
+//    path.
 // Seeded (own splitmix64/xoshiro256** PRNG, Box–Muller normal): same seed + same inputs → same grip path.
 // Fixed size, no allocation after configure().
 #include <array>
