@@ -238,12 +238,12 @@ ScenarioSummary run_table_5_8_hfsc(const ScenarioOptions& opt) {
     std::fprintf(md,
                  "# table-5-8-hfsc — HFSC on the circular track (thesis §5.4.2, Tables 5.7 and 5.8)\n\n"
                  "r_b = 375 mm, k_sc = 25, G_x = 1.75; simulated operator on the mock Falcon through the real driver; "
-                 "virtual robot = damped joints 1–3 (β1/β2/β3). %d seed(s) × %.0f s per case; means over the seeds. "
-                 "Thesis: one participant, 5 repeats × 1 min.\n\n"
+                 "virtual robot = damped joints 1–3 (β1/β2/β3). %d seed(s) × %.0f s per case, σ and IP from %.0f s on; "
+                 "means over the seeds. Thesis: one participant, 5 repeats × 1 min.\n\n"
                  "## σ of r_a (mm) — ours vs Table 5.8\n\n"
                  "| level | φ (mm) | ours without | ours with | thesis without | thesis with | HFSC active |\n"
                  "|---|---|---|---|---|---|---|\n",
-                 seeds, seconds);
+                 seeds, seconds, settle);
     for (std::size_t b = 0; b < 3; ++b)
       for (std::size_t w = 0; w < 4; ++w)
         std::fprintf(md, "| β%zu | %.0f | %.2f | %.2f | %.1f | %.1f | %.0f %% |\n", b + 1, kWidths[w] * 1e3,
@@ -260,7 +260,8 @@ ScenarioSummary run_table_5_8_hfsc(const ScenarioOptions& opt) {
                      speed[b][w][0], speed[b][w][1], force[b][w][0], force[b][w][1]);
     std::fprintf(md,
                  "\nPass: σ with HFSC < σ without at β1 and β2 for every width. Result: **%s**.\n\n"
-                 "Plot: cursor_scatter.png (Fig. 5.34 style) of the β2, φ = 40 mm cases, first seed.\n",
+                 "Plots (β2, φ = 40 mm, first seed): cursor_scatter.png (Fig. 5.34 right: r_a round the track), "
+                 "force_speed.png (Fig. 5.34 left: haptic force vs end-effector speed), ee_speed.png.\n",
                  sum.failures.empty() ? "PASSED" : "FAILED");
     std::fclose(md);
   } else {
