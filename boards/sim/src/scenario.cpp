@@ -13,7 +13,6 @@ ScenarioSummary run_fig_3_24_hole(const ScenarioOptions& opt);
 ScenarioSummary run_fig_3_27_speed(const ScenarioOptions& opt);
 ScenarioSummary run_fig_3_28_orientation(const ScenarioOptions& opt);
 ScenarioSummary run_fig_4_15_kf(const ScenarioOptions& opt);
-// Not listed yet, they fail their criteria (tools/vf2hil/README.md, "Not done"):
 ScenarioSummary run_table_5_8_hfsc(const ScenarioOptions& opt);
 ScenarioSummary run_field_channel(const ScenarioOptions& opt);
 ScenarioSummary run_fig_4_12_mapping(const ScenarioOptions& opt);
@@ -41,6 +40,12 @@ const std::vector<ScenarioInfo>& scenarios() {
       {"fig-4-15-kf",
        "thesis 4.3 / Fig. 4.15: cursor pulled behind a wall; K_f of (4.36) holds, a violating K_f breaks through",
        run_fig_4_15_kf},
+      {"table-5-8-hfsc",
+       "thesis Tables 5.7/5.8 (5.4.2): circular track, 4 widths x 3 damping levels, with/without HFSC; sigma and IP",
+       run_table_5_8_hfsc},
+      {"fig-4-12-mapping",
+       "thesis Fig. 4.12/4.13 (4.3): rectangle on the I-beam web, workspace enlarging, drifting, back to its size",
+       run_fig_4_12_mapping},
   };
   return list;
 }

@@ -69,42 +69,49 @@ haptic::HapticLoopParams loop_params(bool hfsc, double width) {
 // One 3-minute-or-less experiment: bring the Falcon up (firmware, homing), then the operator drives
 // the end-effector round the track for `seconds`. Rows of the cursor scatter go to `csv` (every 20 ms).
 CaseResult run_case(const std::array<double, 3>& beta, bool hfsc, double width, std::uint64_t seed, double seconds,
-                    const std::string& fw_dir, std::FILE* csv, const std::string& tag) {
+                    double settle, const std::string& fw_dir, std::FILE* csv, const std::string& tag) {
   CaseResult r;
   SimBoard board(default_sim_params(fw_dir, seed));
   board.power_on(0);
   hal::HapticDevice& dev = board.haptic();
   mocks::MockFalcon& falcon = board.falcon_mock();
 
-  // Bring-up as the control task does it: configure (firmware upload) → activate → homed by pulling
-  // the grip out past the index marks and back.
+  // Bring-up as the control task does it (ControlApp::service_haptic, then its output step): one
+  // lifecycle step per tick, and a packet to the Falcon on EVERY tick the driver is Active — including
+  // the tick activate() was called on. The Falcon is host-driven: it answers only the packets it
+  // receives, and the driver reports silence for io.lost_timeout_s (2 ms) as a lost device. (The first
+  // version of this loop wrote only from the tick after activation: the Falcon then heard nothing for
+  // the 2 ms between the probe packet and the first read, was "lost", re-probed, and so on forever —
+  // and, never sent a packet with the homing bit, never homed.)
   Nanoseconds now = 0;
   hal::HapticSample sample;
   const Nanoseconds bringup_limit = 10 * hal::kNsPerSec;
+  const Nanoseconds homing_motion = 600 * hal::kNsPerMs;
   Nanoseconds active_since = -1;
   while (now < bringup_limit) {
     now += kTick;
     // Homing as in ibeam-blast: the grip out past the index marks and back over the first 600 ms.
-    const double f = static_cast<double>(now) / 6e8;
+    const double f = static_cast<double>(now) / static_cast<double>(homing_motion);
     (void)falcon.set_grip_position(Vec3(0.0, 0.0, f < 1.0 ? 0.04 * std::sin(kPi * f) : 0.0));
     board.step_devices(now);
+    bool read_ok = false;
     switch (dev.state()) {
       case hal::HapticState::Unconfigured:
       case hal::HapticState::Configuring: (void)dev.configure(now); break;
       case hal::HapticState::Inactive: (void)dev.activate(now); break;
       case hal::HapticState::Fault: (void)dev.deactivate(now); break;
-      case hal::HapticState::Active: {
+      case hal::HapticState::Active:
         if (active_since < 0) active_since = now;
-        (void)dev.read(now, sample);
-        (void)dev.write(now, hal::HapticCommand{});
+        read_ok = dev.read(now, sample) == hal::HapticResult::Ok;
         break;
-      }
     }
-    if (active_since >= 0 && now - active_since > 700 * hal::kNsPerMs && sample.homed) break;
+    if (dev.state() == hal::HapticState::Active) (void)dev.write(now, hal::HapticCommand{});
+    if (read_ok && sample.homed && now >= homing_motion) break;
   }
-  if (!sample.homed) {
-    std::fprintf(stderr, "hfsc bring-up: state %s, homed mask %u, active_since %lld, now %lld\n", hal::to_string(dev.state()),
-                 static_cast<unsigned>(falcon.homed_mask()), static_cast<long long>(active_since), static_cast<long long>(now));
+  if (!sample.homed || dev.state() != hal::HapticState::Active) {
+    std::fprintf(stderr, "hfsc bring-up: state %s, homed mask %u, active since %lld ns, now %lld ns: %s\n",
+                 hal::to_string(dev.state()), static_cast<unsigned>(falcon.homed_mask()),
+                 static_cast<long long>(active_since), static_cast<long long>(now), dev.last_error());
     return r;
   }
   r.device_ok = true;
@@ -154,7 +161,7 @@ CaseResult run_case(const std::array<double, 3>& beta, bool hfsc, double width, 
     // The damped joints 1–3 (see the file comment).
     v_e = ho.f_att[0].cwiseQuotient(beta_c);
     p_e += v_e * kDt;
-    if (static_cast<double>(i) * kDt > 5.0) {  // after the start-up transient
+    if (static_cast<double>(i) * kDt > settle) {  // after the start-up transient
       sig.add_point(p_e, centre, normal, v_e.norm(), width);
       ++counted;
       hfsc_ticks += ho.hfsc.active ? 1u : 0u;
@@ -189,7 +196,9 @@ ScenarioSummary run_table_5_8_hfsc(const ScenarioOptions& opt) {
   std::fprintf(csv, "case,time_ns,cursor_u_mm,cursor_v_mm,ee_speed_mps,haptic_force_n,track_radius_mm\n");
 
   const int seeds = opt.quick ? 1 : 5;
-  const double seconds = opt.quick ? 20.0 : 60.0;  // the thesis's test period is one minute
+  // The thesis's test period is one minute; quick: 12 s (10 s measured) to keep the CI subset short.
+  const double seconds = opt.quick ? 12.0 : 60.0;
+  const double settle = opt.quick ? 2.0 : 5.0;
   // mean over seeds: [level][width][hfsc]
   double sigma[3][4][2] = {}, ip[3][4][2] = {}, speed[3][4][2] = {}, active[3][4][2] = {}, force[3][4][2] = {};
   for (std::size_t b = 0; b < 3; ++b)
@@ -203,7 +212,7 @@ ScenarioSummary run_table_5_8_hfsc(const ScenarioOptions& opt) {
           // Only the β2, φ = 40 mm cases go to the scatter CSV in full (Fig. 5.34 style); the rest are
           // summarised, to keep the file small.
           std::FILE* rows = (b == 1 && w == 1 && s == 0) ? csv : nullptr;
-          const CaseResult r = run_case(kBeta[b], h == 1, kWidths[w], seed, seconds, opt.out_dir, rows, tag);
+          const CaseResult r = run_case(kBeta[b], h == 1, kWidths[w], seed, seconds, settle, opt.out_dir, rows, tag);
           if (!r.device_ok) sum.failures.push_back(std::string(tag) + ": the mock Falcon did not come up / was lost");
           sum.ticks += static_cast<std::uint64_t>(seconds * 1000);
           sum.simulated_s += seconds;
@@ -229,12 +238,12 @@ ScenarioSummary run_table_5_8_hfsc(const ScenarioOptions& opt) {
     std::fprintf(md,
                  "# table-5-8-hfsc — HFSC on the circular track (thesis §5.4.2, Tables 5.7 and 5.8)\n\n"
                  "r_b = 375 mm, k_sc = 25, G_x = 1.75; simulated operator on the mock Falcon through the real driver; "
-                 "virtual robot = damped joints 1–3 (β1/β2/β3). %d seed(s) × %.0f s per case; means over the seeds. "
-                 "Thesis: one participant, 5 repeats × 1 min.\n\n"
+                 "virtual robot = damped joints 1–3 (β1/β2/β3). %d seed(s) × %.0f s per case, σ and IP from %.0f s on; "
+                 "means over the seeds. Thesis: one participant, 5 repeats × 1 min.\n\n"
                  "## σ of r_a (mm) — ours vs Table 5.8\n\n"
                  "| level | φ (mm) | ours without | ours with | thesis without | thesis with | HFSC active |\n"
                  "|---|---|---|---|---|---|---|\n",
-                 seeds, seconds);
+                 seeds, seconds, settle);
     for (std::size_t b = 0; b < 3; ++b)
       for (std::size_t w = 0; w < 4; ++w)
         std::fprintf(md, "| β%zu | %.0f | %.2f | %.2f | %.1f | %.1f | %.0f %% |\n", b + 1, kWidths[w] * 1e3,
@@ -251,7 +260,8 @@ ScenarioSummary run_table_5_8_hfsc(const ScenarioOptions& opt) {
                      speed[b][w][0], speed[b][w][1], force[b][w][0], force[b][w][1]);
     std::fprintf(md,
                  "\nPass: σ with HFSC < σ without at β1 and β2 for every width. Result: **%s**.\n\n"
-                 "Plot: cursor_scatter.png (Fig. 5.34 style) of the β2, φ = 40 mm cases, first seed.\n",
+                 "Plots (β2, φ = 40 mm, first seed): cursor_scatter.png (Fig. 5.34 right: r_a round the track), "
+                 "force_speed.png (Fig. 5.34 left: haptic force vs end-effector speed), ee_speed.png.\n",
                  sum.failures.empty() ? "PASSED" : "FAILED");
     std::fclose(md);
   } else {

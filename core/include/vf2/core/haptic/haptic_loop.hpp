@@ -43,8 +43,10 @@ struct HapticLoopOutput {
   ForceFault fault = ForceFault::None;   // for the supervisor
   WorkspaceState mapping{};
   std::uint8_t target_count = 1;         // 1 (position), 2 (3-DOF orientation) or 3 (6-DOF)
-  std::array<Vec3, 3> targets{};         // targets of p_e1..3 for the AF method, world
-  std::array<Vec3, 3> f_att{};           // attractive forces on p_e1..3, world N
+  // Spelled out: `{}` would leave Eigen's vectors uninitialised (found as a telemetry hash that differed
+  // between two runs in one process).
+  std::array<Vec3, 3> targets{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};  // targets of p_e1..3, world
+  std::array<Vec3, 3> f_att{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};    // attractive forces on p_e1..3, world N
   bool orientation_mode = false;
   Vec3 spring_force_device = Vec3::Zero();  // F_h before HFSC and limits, device frame
   HfscResult hfsc{};
