@@ -189,6 +189,9 @@ OperatorModelConfig read_operator_model(Section& s) {
   p.max_speed_m_per_s = s.number({"max_speed_m_s", "m/s", "task-space speed cap"}, 1.0, positive(10.0));
   p.scatter_correlation_s = s.number({"scatter_correlation_s", "s", "correlation time of the positional scatter"},
                                      0.4, positive(10.0));
+  p.scatter_smoothing_s = s.number(
+      {"scatter_smoothing_s", "s", "lag of the positional scatter (hand bandwidth); 0 = bare Ornstein-Uhlenbeck"},
+      0.05, non_negative(10.0));
   p.start_delay_s = s.number({"start_delay_s", "s", "hold still this long at the start"}, 0.5, non_negative(60.0));
   // The path itself must be usable (axes, radius, waypoints, raster size).
   if (s.diagnostics().errors.size() == errors_before) {

@@ -95,9 +95,9 @@ struct SixDofCursor {
 };
 
 struct SixDofResult {
-  std::array<Vec3, 3> targets{};     // 0_p_a1..3 (4.17, 4.18)
-  std::array<Vec3, 3> f_att{};       // (4.19), on p_e1..3, world
-  std::array<Vec3, 3> f_h{};         // (4.20), on the stylus at p_a1..3, world
+  std::array<Vec3, 3> targets{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};     // 0_p_a1..3 (4.17, 4.18)
+  std::array<Vec3, 3> f_att{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};       // (4.19), on p_e1..3, world
+  std::array<Vec3, 3> f_h{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};         // (4.20), on the stylus at p_a1..3, world
   Vec3 force_world = Vec3::Zero();   // f_h1 + f_h2 + f_h3 (4.21)
   Vec3 moment_world = Vec3::Zero();  // σ_h2 + σ_h3 about the stylus tip (4.21)
   Vec3 torsion_world = Vec3::Zero(); // σ_h of the torsion spring (4.16)
