@@ -3,7 +3,9 @@
 //   binary: POINTS records of Σ SIZE·COUNT bytes each (point-major), right after the DATA line;
 //   binary_compressed: u32 compressed size, u32 uncompressed size, then LZF data that expands to the
 //   fields one after the other (field-major: all x, then all y, ...).
+#include <bit>
 #include <cmath>
+#include <cstring>
 
 #include "text_scan.hpp"
 #include "vf2/board/lzf.hpp"
@@ -153,6 +155,33 @@ class PcdReader {
     else ++cloud.dropped_non_finite;
   }
 
+  const PcdField& field(std::size_t axis) const { return h_.fields[h_.xyz[axis]]; }
+
+  // x, y, z are float32 and the scale is 1: `add`'s float → double → × 1 → float is then the identity for
+  // every finite value, so the values can be stored as read, without the per-value conversions and
+  // push_back (the fast path of binary PCD; the result is the same bit for bit).
+  bool float32_as_read() const { return scale_ == 1.0 && field(0).size == 4 && field(1).size == 4 && field(2).size == 4; }
+
+  // Stores point i = (x[i·stride], y[i·stride], z[i·stride]) (little-endian float32, as PCD) for every
+  // point that is finite, in file order, and counts the others — what `add` does.
+  void take_float32(ImportedCloud& cloud, const char* x, const char* y, const char* z, std::size_t stride) const {
+    static_assert(std::endian::native == std::endian::little, "the float32 fast path reads little-endian bytes");
+    const auto n = static_cast<std::size_t>(h_.points);
+    cloud.points.resize(n);  // MapPoint's default constructor leaves it uninitialised: no zero-fill
+    MapPoint* out = cloud.points.data();
+    std::size_t kept = 0;
+    for (std::size_t i = 0, at = 0; i < n; ++i, at += stride) {
+      float v[3];
+      std::memcpy(&v[0], x + at, 4);
+      std::memcpy(&v[1], y + at, 4);
+      std::memcpy(&v[2], z + at, 4);
+      const MapPoint p(v[0], v[1], v[2]);
+      if (p.allFinite()) out[kept++] = p;
+      else ++cloud.dropped_non_finite;
+    }
+    cloud.points.resize(kept);
+  }
+
   void read_ascii(ImportedCloud& cloud) {
     detail::LineReader lines(bytes_.substr(h_.data_offset));
     std::uint64_t n = 0;
@@ -204,8 +233,13 @@ class PcdReader {
     const std::uint64_t need = data_bytes();
     expect_exact(h_.data_offset, need, "point data (" + std::to_string(h_.points) + " points × " +
                                            std::to_string(h_.record_bytes) + " bytes)");
-    cloud.points.reserve(static_cast<std::size_t>(h_.points));  // safe: the bytes exist
     const char* base = bytes_.data() + h_.data_offset;
+    if (float32_as_read()) {
+      const std::size_t stride = h_.record_bytes;
+      take_float32(cloud, base + field(0).offset, base + field(1).offset, base + field(2).offset, stride);
+      return;
+    }
+    cloud.points.reserve(static_cast<std::size_t>(h_.points));  // safe: the bytes exist
     for (std::uint64_t i = 0; i < h_.points; ++i) {
       const char* rec = base + i * h_.record_bytes;
       double v[3];
@@ -234,8 +268,13 @@ class PcdReader {
     } catch (const LzfError& e) {
       byte_error(at + 8 + e.offset(), std::string("corrupt compressed data: ") + e.what());
     }
-    cloud.points.reserve(static_cast<std::size_t>(h_.points));
     // Field-major layout: field f occupies POINTS · SIZE · COUNT bytes starting at POINTS · offset.
+    if (float32_as_read()) {
+      take_float32(cloud, raw.data() + h_.points * field(0).offset, raw.data() + h_.points * field(1).offset,
+                   raw.data() + h_.points * field(2).offset, 4);
+      return;
+    }
+    cloud.points.reserve(static_cast<std::size_t>(h_.points));
     for (std::uint64_t i = 0; i < h_.points; ++i) {
       double v[3];
       for (std::size_t a = 0; a < 3; ++a) {

@@ -1,5 +1,6 @@
 #include "vf2/board/map_file.hpp"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstring>
@@ -165,25 +166,52 @@ MapFile decode_map(std::string_view b, const std::string& source) {
   if (actual != m.hash)
     throw fail(64, "content hash mismatch: the header says " + to_hex(m.hash) + ", the content hashes to " +
                        to_hex(actual) + " — the file is corrupt or was modified");
-  // Points: finite, inside the stated bounds, and the stated bounds are tight.
-  std::vector<MapPoint> points(static_cast<std::size_t>(count));
+  // Points: finite, inside the stated bounds, and the stated bounds are tight. One bulk copy (the file is
+  // little-endian float32 x y z, as this host: the vector then holds exactly the decoded values), then one
+  // branch-free pass: every value within [min, max] (with finite bounds that also rules out NaN and ±inf)
+  // and the points' own box. Only when a value fails is the file walked again in order, to name the first
+  // bad value exactly as a per-value check would. (Per-value decoding with a check each took ≈ 0.3 s of the
+  // ≈ 0.6 s decode at 10 M points; the BLAKE2b hash above is most of the rest.)
+  static_assert(std::endian::native == std::endian::little, "decode_map copies little-endian floats as they are");
+  static_assert(sizeof(MapPoint) == kMapPointBytes, "MapPoint must be three packed floats");
+  std::vector<MapPoint> points(static_cast<std::size_t>(count));  // MapPoint's constructor does not zero-fill
+  if (count > 0) std::memcpy(static_cast<void*>(points.data()), b.data() + kMapHeaderBytes, kMapPointBytes * points.size());
+  const float min_x = m.bounds_min.x(), min_y = m.bounds_min.y(), min_z = m.bounds_min.z();
+  const float max_x = m.bounds_max.x(), max_y = m.bounds_max.y(), max_z = m.bounds_max.z();
+  bool all_inside = true;
   MapPoint lo = MapPoint::Zero();
   MapPoint hi = MapPoint::Zero();
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    const std::size_t at = kMapHeaderBytes + kMapPointBytes * i;
-    for (std::size_t a = 0; a < 3; ++a) {
-      const float v = get_f32(b, at + 4 * a);
-      if (!std::isfinite(v))
-        throw fail(at + 4 * a, "point " + std::to_string(i) + " " + kAxis[a] + " is " + show_float(v) +
-                                   ", expected a finite number");
-      if (v < m.bounds_min[static_cast<int>(a)] || v > m.bounds_max[static_cast<int>(a)])
-        throw fail(at + 4 * a, "point " + std::to_string(i) + " " + kAxis[a] + " = " + show_float(v) +
-                                   " lies outside the header bounds [" + show_float(m.bounds_min[static_cast<int>(a)]) +
-                                   ", " + show_float(m.bounds_max[static_cast<int>(a)]) + "]");
-      points[i][static_cast<int>(a)] = v;
+  if (!points.empty()) {
+    float lx = points[0].x(), ly = points[0].y(), lz = points[0].z();
+    float hx = lx, hy = ly, hz = lz;
+    for (const MapPoint& p : points) {
+      const float x = p.x(), y = p.y(), z = p.z();
+      all_inside &= (x >= min_x) & (x <= max_x) & (y >= min_y) & (y <= max_y) & (z >= min_z) & (z <= max_z);
+      // std::min/max with the running value first, as cwiseMin/cwiseMax (the same result for ±0 too).
+      lx = std::min(lx, x);
+      ly = std::min(ly, y);
+      lz = std::min(lz, z);
+      hx = std::max(hx, x);
+      hy = std::max(hy, y);
+      hz = std::max(hz, z);
     }
-    lo = i == 0 ? points[i] : MapPoint(lo.cwiseMin(points[i]));
-    hi = i == 0 ? points[i] : MapPoint(hi.cwiseMax(points[i]));
+    lo = MapPoint(lx, ly, lz);
+    hi = MapPoint(hx, hy, hz);
+  }
+  if (!all_inside) {
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const std::size_t at = kMapHeaderBytes + kMapPointBytes * i;
+      for (std::size_t a = 0; a < 3; ++a) {
+        const float v = points[i][static_cast<int>(a)];
+        if (!std::isfinite(v))
+          throw fail(at + 4 * a, "point " + std::to_string(i) + " " + kAxis[a] + " is " + show_float(v) +
+                                     ", expected a finite number");
+        if (v < m.bounds_min[static_cast<int>(a)] || v > m.bounds_max[static_cast<int>(a)])
+          throw fail(at + 4 * a, "point " + std::to_string(i) + " " + kAxis[a] + " = " + show_float(v) +
+                                     " lies outside the header bounds [" + show_float(m.bounds_min[static_cast<int>(a)]) +
+                                     ", " + show_float(m.bounds_max[static_cast<int>(a)]) + "]");
+      }
+    }
   }
   if (lo != m.bounds_min || hi != m.bounds_max)
     throw fail(32, "header bounds are not the points' bounds: points span [" + show_float(lo.x()) + ", " +

@@ -131,11 +131,15 @@ OccupancyMap::OccupancyMap(const MapConfig& config) : config_(config) {
   const std::size_t half_leaf = std::max<std::size_t>(1, config.leaf_size / 2);
   const std::size_t leaves = std::min(config.max_points, cells_) + config.max_points / half_leaf + 1;
   node_capacity_ = 2 * leaves;
-  points_ = std::make_unique<MapPoint[]>(config.max_points);
-  voxel_begin_ = std::make_unique<std::uint32_t[]>(cells_ + 1);
-  occupied_list_ = std::make_unique<std::uint32_t[]>(std::min(cells_, config.max_points));
-  scratch_ = std::make_unique<std::uint32_t[]>(std::max(cells_ + 1, prefix_cells));
-  nodes_ = std::make_unique<Node[]>(node_capacity_);
+  // "for_overwrite": no zero-fill. Every element is written by `load` before it is read (points below
+  // size_, nodes below node_count_, the occupied list below occupied_, the scratch is cleared per use), so
+  // zeroing here only cost time and faulted in pages that a load may never touch (≈ 0.5 s and ~50 MiB of
+  // unused node capacity at 10 M points). voxel_begin_ is read by queries on an empty map: it is cleared.
+  points_ = std::make_unique_for_overwrite<MapPoint[]>(config.max_points);
+  voxel_begin_ = std::make_unique_for_overwrite<std::uint32_t[]>(cells_ + 1);
+  occupied_list_ = std::make_unique_for_overwrite<std::uint32_t[]>(std::min(cells_, config.max_points));
+  scratch_ = std::make_unique_for_overwrite<std::uint32_t[]>(std::max(cells_ + 1, prefix_cells));
+  nodes_ = std::make_unique_for_overwrite<Node[]>(node_capacity_);
   std::fill_n(voxel_begin_.get(), cells_ + 1, 0u);
 }
 
@@ -152,6 +156,20 @@ bool OccupancyMap::voxel_of(const Vec3& p, std::array<std::int64_t, 3>& g) const
   if (!r.allFinite()) return false;
   for (int k = 0; k < 3; ++k) g[static_cast<std::size_t>(k)] = static_cast<std::int64_t>(std::floor(r[k]));
   return g[0] >= 0 && g[1] >= 0 && g[2] >= 0 && g[0] < nx_ && g[1] < ny_ && g[2] < nz_;
+}
+
+std::int64_t OccupancyMap::cell_of(const MapPoint& p) const {
+  // The same double arithmetic as voxel_of ((4.39): floor((p − bounds_min)/d_vx), a true division), so
+  // both always agree. The range test is made on r before the integer conversion: floor(r) ≥ 0 ⟺ r ≥ 0
+  // and floor(r) < n ⟺ r < n for an integer n, and a huge r is then never converted.
+  const double h = config_.voxel_size;
+  const double rx = (static_cast<double>(p.x()) - config_.bounds_min.x()) / h;
+  const double ry = (static_cast<double>(p.y()) - config_.bounds_min.y()) / h;
+  const double rz = (static_cast<double>(p.z()) - config_.bounds_min.z()) / h;
+  if (!(rx >= 0.0 && ry >= 0.0 && rz >= 0.0 && rx < static_cast<double>(nx_) && ry < static_cast<double>(ny_) &&
+        rz < static_cast<double>(nz_)))
+    return -1;  // also every NaN (comparisons with NaN are false); an infinite r fails r < n
+  return linear(static_cast<std::int64_t>(rx), static_cast<std::int64_t>(ry), static_cast<std::int64_t>(rz));
 }
 
 std::span<const MapPoint> OccupancyMap::voxel_points(const std::array<std::int64_t, 3>& g) const {
@@ -176,20 +194,22 @@ LoadReport OccupancyMap::load(std::span<const MapPoint> cloud) {
                   std::to_string(config_.max_points) + " points ([map] max_points); refused, map left empty";
     return rep;
   }
-  // Counting sort by voxel: count, prefix, scatter.
+  // Counting sort by voxel: count, prefix, scatter (stable: a voxel's points keep the cloud's order,
+  // which the median splits below start from). The voxel is computed twice (count, scatter) rather than
+  // stored: storing it would cost 4 B per point of capacity, recomputing it is a few flops.
   std::uint32_t* count = scratch_.get();
   std::fill_n(count, cells_ + 1, 0u);
-  std::array<std::int64_t, 3> g{};
   for (const MapPoint& p : cloud) {
     if (!p.allFinite()) {
       ++rep.non_finite;
       continue;
     }
-    if (!voxel_of(to_vec(p), g)) {
+    const std::int64_t c = cell_of(p);
+    if (c < 0) {
       ++rep.outside;
       continue;
     }
-    ++count[linear(g[0], g[1], g[2])];
+    ++count[c];
   }
   std::uint32_t running = 0;
   for (std::size_t c = 0; c < cells_; ++c) {
@@ -202,9 +222,11 @@ LoadReport OccupancyMap::load(std::span<const MapPoint> cloud) {
     count[c] = voxel_begin_[c];  // becomes the scatter cursor
   }
   voxel_begin_[cells_] = running;
+  MapPoint* const out = points_.get();
   for (const MapPoint& p : cloud) {
-    if (!p.allFinite() || !voxel_of(to_vec(p), g)) continue;
-    points_[count[linear(g[0], g[1], g[2])]++] = p;
+    if (!p.allFinite()) continue;
+    const std::int64_t c = cell_of(p);
+    if (c >= 0) out[count[c]++] = p;
   }
   size_ = running;
   rep.accepted = size_;
@@ -314,6 +336,44 @@ std::uint32_t OccupancyMap::build_voxels(std::uint32_t first, std::uint32_t coun
   return idx;
 }
 
+namespace {
+// The median split's order: along the split axis, ties broken by x, y, z so the order is a pure function
+// of the point set. One type per axis (the axis is a compile-time constant, not an index per comparison);
+// the comparisons give the same answers as a single comparator with a run-time axis, so std::nth_element
+// makes the same moves and the resulting order is the same.
+template <int Axis>
+struct SplitLess {
+  bool operator()(const MapPoint& x, const MapPoint& y) const {
+    if (x[Axis] != y[Axis]) return x[Axis] < y[Axis];
+    if (x[0] != y[0]) return x[0] < y[0];
+    if (x[1] != y[1]) return x[1] < y[1];
+    return x[2] < y[2];
+  }
+};
+
+// Bounding box of pts[0, count), count ≥ 1. std::min/max with the running value first, as Eigen's
+// cwiseMin/cwiseMax (the same result also for ±0).
+void bounding_box(const MapPoint* pts, std::uint32_t count, float lo[3], float hi[3]) {
+  float lx = pts[0].x(), ly = pts[0].y(), lz = pts[0].z();
+  float hx = lx, hy = ly, hz = lz;
+  for (std::uint32_t i = 1; i < count; ++i) {
+    const float x = pts[i].x(), y = pts[i].y(), z = pts[i].z();
+    lx = std::min(lx, x);
+    ly = std::min(ly, y);
+    lz = std::min(lz, z);
+    hx = std::max(hx, x);
+    hy = std::max(hy, y);
+    hz = std::max(hz, z);
+  }
+  lo[0] = lx;
+  lo[1] = ly;
+  lo[2] = lz;
+  hi[0] = hx;
+  hi[1] = hy;
+  hi[2] = hz;
+}
+}  // namespace
+
 std::uint32_t OccupancyMap::build_points(std::uint32_t first, std::uint32_t count, int depth, bool& ok) {
   if (!ok) return 0;
   if (node_count_ >= node_capacity_ || depth >= kMaxDepth - 2) {
@@ -321,45 +381,27 @@ std::uint32_t OccupancyMap::build_points(std::uint32_t first, std::uint32_t coun
     return 0;
   }
   const auto idx = static_cast<std::uint32_t>(node_count_++);
-  MapPoint lo = points_[first];
-  MapPoint hi = points_[first];
-  for (std::uint32_t i = first + 1; i < first + count; ++i) {
-    lo = lo.cwiseMin(points_[i]);
-    hi = hi.cwiseMax(points_[i]);
-  }
+  MapPoint* base = points_.get() + first;
+  Node& n = nodes_[idx];
+  bounding_box(base, count, n.lo, n.hi);
   if (count <= config_.leaf_size) {
-    Node& n = nodes_[idx];
-    for (int k = 0; k < 3; ++k) {
-      n.lo[k] = lo[k];
-      n.hi[k] = hi[k];
-    }
     n.first_or_right = first;
     n.count = count;
     return idx;
   }
+  // Split the longest side (the first of equal ones) at the median.
+  const float ex = n.hi[0] - n.lo[0], ey = n.hi[1] - n.lo[1], ez = n.hi[2] - n.lo[2];
   int axis = 0;
-  const MapPoint ext = hi - lo;
-  if (ext[1] > ext[axis]) axis = 1;
-  if (ext[2] > ext[axis]) axis = 2;
+  if (ey > ex) axis = 1;
+  if (ez > (axis == 1 ? ey : ex)) axis = 2;
   const std::uint32_t half = count / 2;
-  MapPoint* base = points_.get() + first;
-  // Ties broken by the other coordinates so the order is a pure function of the point set.
-  std::nth_element(base, base + half, base + count, [axis](const MapPoint& x, const MapPoint& y) {
-    if (x[axis] != y[axis]) return x[axis] < y[axis];
-    if (x[0] != y[0]) return x[0] < y[0];
-    if (x[1] != y[1]) return x[1] < y[1];
-    return x[2] < y[2];
-  });
-  const std::uint32_t left = build_points(first, half, depth + 1, ok);
+  if (axis == 0) std::nth_element(base, base + half, base + count, SplitLess<0>{});
+  else if (axis == 1) std::nth_element(base, base + half, base + count, SplitLess<1>{});
+  else std::nth_element(base, base + half, base + count, SplitLess<2>{});
+  build_points(first, half, depth + 1, ok);
   const std::uint32_t right = build_points(first + half, count - half, depth + 1, ok);
   if (!ok) return 0;
-  Node& n = nodes_[idx];
-  for (int k = 0; k < 3; ++k) {
-    n.lo[k] = lo[k];
-    n.hi[k] = hi[k];
-  }
-  (void)left;
-  n.first_or_right = right;
+  n.first_or_right = right;  // the left child is idx + 1
   n.count = 0;
   return idx;
 }

@@ -120,6 +120,9 @@ class OccupancyMap {
   std::uint32_t build_voxels(std::uint32_t first, std::uint32_t count, int depth, bool& ok);
   std::uint32_t build_points(std::uint32_t first, std::uint32_t count, int depth, bool& ok);
   std::int64_t linear(std::int64_t x, std::int64_t y, std::int64_t z) const { return x + nx_ * (y + ny_ * z); }
+  // Linear voxel index of a finite point, or -1 outside the grid: voxel_of's arithmetic, without the
+  // std::array round trip (load calls it twice per point).
+  std::int64_t cell_of(const MapPoint& p) const;
 
   MapConfig config_;
   std::int64_t nx_ = 0, ny_ = 0, nz_ = 0;
