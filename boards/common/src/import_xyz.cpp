@@ -12,11 +12,12 @@ namespace {
 
 using detail::quote;
 
-std::vector<std::string_view> fields_of(std::string_view line, char& sep) {
+void fields_of(std::string_view line, char& sep, std::vector<std::string_view>& fields) {
   if (line.find(',') != std::string_view::npos) sep = ',';
   else if (line.find(';') != std::string_view::npos) sep = ';';
   else sep = ' ';
-  return sep == ' ' ? detail::split_ws(line) : detail::split_on(line, sep);
+  if (sep == ' ') detail::split_ws(line, fields);
+  else detail::split_on(line, sep, fields);
 }
 
 const char* separator_name(char sep) {
@@ -35,12 +36,24 @@ ImportedCloud import_xyz(std::string_view bytes, const std::string& source, doub
   static const char* kAxes[3] = {"x", "y", "z"};
   bool first = true;
   char file_sep = 0;
+  // At most one point per line, and a point line has ≥ 6 bytes ("0 0 0\n"): reserving for that (one
+  // memchr pass) spares the vector's regrowth copies, and is never more than 2 B per file byte; the
+  // reservation is address space only until points are written.
+  std::size_t line_count = 1;
+  for (const char *at = bytes.data(), *const end = at + bytes.size(); at != end;) {
+    const void* newline = std::memchr(at, '\n', static_cast<std::size_t>(end - at));
+    if (newline == nullptr) break;
+    ++line_count;
+    at = static_cast<const char*>(newline) + 1;
+  }
+  cloud.points.reserve(std::min(line_count, bytes.size() / 6 + 1));
+  std::vector<std::string_view> fields;  // reused for every line
   while (auto raw = lines.next()) {
     const std::size_t ln = lines.line();
     const std::string_view line = detail::trim(*raw);
     if (line.empty() || line.front() == '#') continue;
     char sep = ' ';
-    const auto fields = fields_of(line, sep);
+    fields_of(line, sep, fields);
     if (first) {
       first = false;
       file_sep = sep;

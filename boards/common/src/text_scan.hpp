@@ -53,8 +53,10 @@ inline std::string_view trim(std::string_view s) {
   return s;
 }
 
-inline std::vector<std::string_view> split_ws(std::string_view s) {
-  std::vector<std::string_view> out;
+// The splitters fill `out` (cleared first) so that a caller splitting millions of lines reuses one
+// vector instead of allocating one per line; the returning forms are for one-off use.
+inline void split_ws(std::string_view s, std::vector<std::string_view>& out) {
+  out.clear();
   std::size_t i = 0;
   while (i < s.size()) {
     while (i < s.size() && is_space(s[i])) ++i;
@@ -62,11 +64,15 @@ inline std::vector<std::string_view> split_ws(std::string_view s) {
     while (i < s.size() && !is_space(s[i])) ++i;
     if (i > start) out.push_back(s.substr(start, i - start));
   }
+}
+inline std::vector<std::string_view> split_ws(std::string_view s) {
+  std::vector<std::string_view> out;
+  split_ws(s, out);
   return out;
 }
 
-inline std::vector<std::string_view> split_on(std::string_view s, char sep) {
-  std::vector<std::string_view> out;
+inline void split_on(std::string_view s, char sep, std::vector<std::string_view>& out) {
+  out.clear();
   std::size_t start = 0;
   for (;;) {
     const std::size_t at = s.find(sep, start);
@@ -74,6 +80,10 @@ inline std::vector<std::string_view> split_on(std::string_view s, char sep) {
     if (at == std::string_view::npos) break;
     start = at + 1;
   }
+}
+inline std::vector<std::string_view> split_on(std::string_view s, char sep) {
+  std::vector<std::string_view> out;
+  split_on(s, sep, out);
   return out;
 }
 
