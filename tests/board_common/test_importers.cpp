@@ -2,7 +2,13 @@
 // six reference points, every malformed one the exact message.
 #include <catch2/catch.hpp>
 
+#include <bit>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <fstream>
+#include <limits>
+#include <random>
 #include <sstream>
 
 #include "vf2/board/lzf.hpp"
@@ -205,4 +211,72 @@ TEST_CASE("LZF: compressor output round-trips") {
     CHECK(lzf_decompress(z, in.size()) == in);
   }
   CHECK(lzf_compress(data).size() < data.size());
+}
+
+namespace {
+// A PCD of `pts` with fields x y z intensity (16-byte records), as ascii ("%.9g" round-trips a float) or binary.
+std::string pcd_xyzi(const std::vector<MapPoint>& pts, bool binary) {
+  std::string out = "VERSION 0.7\nFIELDS x y z intensity\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1\nWIDTH " +
+                    std::to_string(pts.size()) + "\nHEIGHT 1\nPOINTS " + std::to_string(pts.size()) + "\nDATA " +
+                    (binary ? "binary\n" : "ascii\n");
+  char buf[128];
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const float rec[4] = {pts[i].x(), pts[i].y(), pts[i].z(), static_cast<float>(i)};
+    if (binary) {
+      out.append(reinterpret_cast<const char*>(rec), sizeof rec);  // little-endian host, as PCD
+    } else {
+      std::snprintf(buf, sizeof buf, "%.9g %.9g %.9g %.9g\n", static_cast<double>(rec[0]), static_cast<double>(rec[1]),
+                    static_cast<double>(rec[2]), static_cast<double>(rec[3]));
+      out += buf;
+    }
+  }
+  return out;
+}
+}  // namespace
+
+TEST_CASE("binary PCD float32 fast path: same points, order and drops as the value-by-value paths") {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(-50.0f, 50.0f);
+  std::vector<MapPoint> pts;
+  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  for (int i = 0; i < 5000; ++i) {
+    MapPoint p(u(rng), u(rng), u(rng));
+    if (i % 97 == 0) p.y() = nan;
+    if (i % 131 == 0) p.z() = -inf;
+    if (i % 11 == 0) p.x() = -0.0f;
+    if (i % 13 == 0) p.z() = std::numeric_limits<float>::denorm_min();
+    pts.push_back(p);
+  }
+  std::vector<MapPoint> expected;
+  for (const MapPoint& p : pts)
+    if (p.allFinite()) expected.push_back(p);
+  const std::size_t dropped = pts.size() - expected.size();
+  auto same_bits = [](const std::vector<MapPoint>& a, const std::vector<MapPoint>& b) {
+    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(MapPoint)) == 0;
+  };
+  // Fast path (float32, scale 1) against the ascii reader of the same values.
+  const ImportedCloud bin = import_pcd(pcd_xyzi(pts, true), "b.pcd");
+  const ImportedCloud asc = import_pcd(pcd_xyzi(pts, false), "a.pcd");
+  CHECK(bin.dropped_non_finite == dropped);
+  CHECK(asc.dropped_non_finite == dropped);
+  CHECK(same_bits(bin.points, expected));
+  CHECK(same_bits(asc.points, expected));
+  // With a scale the value-by-value path runs: float(double(v) × scale) for each value.
+  const ImportedCloud mm = import_pcd(pcd_xyzi(pts, true), "b.pcd", 0.001);
+  REQUIRE(mm.points.size() == expected.size());
+  bool all_scaled = true;
+  for (std::size_t i = 0; i < expected.size(); ++i)
+    for (int a = 0; a < 3; ++a)
+      all_scaled &= std::bit_cast<std::uint32_t>(mm.points[i][a]) ==
+                    std::bit_cast<std::uint32_t>(static_cast<float>(static_cast<double>(expected[i][a]) * 0.001));
+  CHECK(all_scaled);
+}
+
+TEST_CASE("XYZ import with the reused field vector: every line's own columns") {
+  // Lines of different widths one after the other: a stale field of a longer earlier line must not leak.
+  const ImportedCloud c = import_xyz("1 2 3 4 5\n6 7 8\n9 10 11 12\n", "w.xyz");
+  CHECK(c.points == std::vector<MapPoint>{{1, 2, 3}, {6, 7, 8}, {9, 10, 11}});
+  CHECK_THROWS_WITH(import_xyz("1 2 3 4 5\n6 7\n", "w.xyz"), "w.xyz: line 2: expected at least 3 columns (x y z), found 2");
+  CHECK(import_xyz("", "e.xyz").points.empty());
+  CHECK(import_xyz("1 2 3", "n.xyz").points == std::vector<MapPoint>{{1, 2, 3}});  // no final newline
 }

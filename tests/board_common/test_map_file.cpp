@@ -194,3 +194,33 @@ TEST_CASE("map file on disk: atomic write and read back") {
   std::remove(path.c_str());
   std::remove(tmpl);
 }
+
+TEST_CASE("map file decode: the bulk copy names the first bad value in file order, and keeps every bit") {
+  // Points with ±0 and values on the bounds themselves; decode must give back exactly the encoded bits.
+  std::vector<MapPoint> pts;
+  for (int i = 0; i < 1000; ++i) {
+    const float t = static_cast<float>(i) / 999.0f;
+    pts.emplace_back(i % 7 == 0 ? -0.0f : t * 3.0f - 1.0f, -t, i % 5 == 0 ? 0.0f : 2.0f * t);
+  }
+  const std::string good = encode_map(pts, MapParams{});
+  const MapFile m = decode_map(good, "m.vf2map");
+  REQUIRE(m.points.size() == pts.size());
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    for (int a = 0; a < 3; ++a) CHECK(std::bit_cast<std::uint32_t>(m.points[i][a]) == std::bit_cast<std::uint32_t>(pts[i][a]));
+  // Two bad values: an out-of-bounds z of point 700 and a NaN x of point 300: point 300 is named.
+  std::string b = good;
+  set_f32(b, 96 + 12 * 700 + 8, 1e6f);
+  set_f32(b, 96 + 12 * 300 + 0, std::numeric_limits<float>::quiet_NaN());
+  rehash(b);
+  CHECK(error_of(b) == "m.vf2map: byte 3696: point 300 x is nan, expected a finite number");
+  // Within one point, x before z: point 300 z out of bounds and point 300 x −inf → x is named.
+  b = good;
+  set_f32(b, 96 + 12 * 300 + 8, -5.0f);
+  set_f32(b, 96 + 12 * 300 + 0, -std::numeric_limits<float>::infinity());
+  rehash(b);
+  CHECK(error_of(b) == "m.vf2map: byte 3696: point 300 x is -inf, expected a finite number");
+  b = good;
+  set_f32(b, 96 + 12 * 300 + 8, -5.0f);
+  rehash(b);
+  CHECK_THAT(error_of(b), Catch::StartsWith("m.vf2map: byte 3704: point 300 z = -5 lies outside the header bounds [0, "));
+}
