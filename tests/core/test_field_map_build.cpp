@@ -6,7 +6,7 @@
 // written the plain way (std::array voxel, one comparator with a run-time axis, Eigen boxes), as the
 // build was before it was made fast; the fast build must store the points in exactly the same order
 // (bit for bit) and make exactly as many hierarchy nodes, on seeded clouds with the awkward cases:
-// duplicates, ±0, points on voxel faces, outside points, NaN/Inf.
+// duplicates, ties on one axis between different points, ±0, points on voxel faces, outside points, NaN/Inf.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -111,7 +111,7 @@ std::vector<MapPoint> awkward_cloud(std::mt19937_64& rng, std::size_t n) {
   std::vector<MapPoint> pts;
   pts.reserve(n + n / 8);
   for (std::size_t i = 0; i < n; ++i) {
-    switch (i % 8) {
+    switch (i % 9) {
       case 0: pts.emplace_back(u(rng) * 1.9f, u(rng) * 1.9f, u(rng) * 1.7f + 0.7f); break;     // spread
       case 1: pts.emplace_back(0.31f + 0.02f * u(rng), -0.52f + 0.02f * u(rng), 0.8f); break;  // dense, flat
       case 2: pts.push_back(pts.empty() ? MapPoint(0, 0, 0) : pts[i / 2]); break;               // duplicates
@@ -123,6 +123,12 @@ std::vector<MapPoint> awkward_cloud(std::mt19937_64& rng, std::size_t n) {
       }
       case 5: pts.emplace_back(2.0f + 1e-6f * (1.0f + u(rng)), 0.0f, 0.0f); break;  // just outside in x
       case 6: pts.emplace_back(3e38f * u(rng), 0.5f, 0.5f); break;                   // far outside or inside
+      case 7: {  // a lattice inside one voxel: ties on every axis between points that differ elsewhere
+        std::uniform_int_distribution<int> q(0, 4);
+        pts.emplace_back(0.51f + 0.02f * static_cast<float>(q(rng)), 0.61f + 0.02f * static_cast<float>(q(rng)),
+                         1.01f + 0.02f * static_cast<float>(q(rng)));
+        break;
+      }
       default: {
         const float bad[3] = {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
                               -std::numeric_limits<float>::infinity()};
