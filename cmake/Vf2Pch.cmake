@@ -5,13 +5,13 @@
 option(VF2_PCH "Use precompiled headers for the heavy header-only libraries" ON)
 
 # g++ 12 loses the "in a system header" mark of code that comes from a precompiled header, so its known
-# -Warray-bounds false positives inside libstdc++'s std::string (GCC PR 105651 and relatives: memcpy in
-# char_traits.h "out of the bounds [0, 32]") reach -Werror in ordinary string concatenation. Targets with
-# a PCH drop that one warning on g++ < 13; the clang build, VF2_PCH=OFF builds and the ASan stage of CI
-# (real bounds checks at run time) still cover it.
+# middle-end false positives inside libstdc++ reach -Werror: -Warray-bounds in std::string (GCC PR 105651
+# and relatives: memcpy in char_traits.h "out of the bounds [0, 32]") and -Wmaybe-uninitialized in
+# std::function inside std::regex (-O1, the asan preset). Targets with a PCH drop those two on g++ < 13;
+# the clang build, VF2_PCH=OFF builds and the sanitizer stages of CI (real checks at run time) cover them.
 set(VF2_PCH_WARNING_OPTIONS "")
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
-  set(VF2_PCH_WARNING_OPTIONS -Wno-array-bounds)
+  set(VF2_PCH_WARNING_OPTIONS -Wno-array-bounds -Wno-maybe-uninitialized)
 endif()
 
 # vf2_precompile(TARGET t HEADERS <h>...): t's own precompiled header.
