@@ -3,7 +3,7 @@
 #   1. default  — RelWithDebInfo g++ build, the whole test suite (incl. the quick HIL subset, the 60 s soak and
 #                 the quick benchmark collection);
 #   2. asan     — the whole suite again under AddressSanitizer + UndefinedBehaviorSanitizer (-O1; the real-time
-#                 soak is left out: its pass criterion is timing, which the sanitizers distort);
+#                 soak and the benchmark checks are left out: they measure time, which the sanitizers distort);
 #   3. tsan     — the lock-free structures and the real-time executor's threads (vf2_rtos_tests) under
 #                 ThreadSanitizer (the soak's threads under TSan: tools/vf2hil/RELIABILITY.md, by hand);
 #   4. fuzz     — every libFuzzer target for VF2_CI_FUZZ_SECONDS (default 10) seconds (tests/fuzz/run_quick.sh).
