@@ -4,9 +4,15 @@
 # target. Exits non-zero when any target crashed, hung, leaked or hit a sanitizer report (the reproducer
 # is then in $BUILD_DIR/fuzz-out/artifacts/<target>/; copy it to tests/fuzz/regressions/<target>/).
 #
+# Usage: tests/fuzz/run_quick.sh [SECONDS]   (SECONDS per target; default $FUZZ_SECONDS, else 30)
 # Environment: FUZZ_SECONDS (30), BUILD_DIR (build/fuzz), FUZZ_TARGETS (all seven), FUZZ_BUILD=0 to skip
-# the configure/build step, FUZZ_JOBS (2, for the build).
+# the configure/build step, FUZZ_JOBS (2, for the build). ccache is used for the build when installed.
 set -u
+case "${1:-}" in
+  '') ;;
+  *[!0-9]*|0) echo "usage: $0 [SECONDS per target, a positive integer]" >&2; exit 2 ;;
+  *) FUZZ_SECONDS=$1 ;;
+esac
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 seconds=${FUZZ_SECONDS:-30}
@@ -16,7 +22,9 @@ jobs=${FUZZ_JOBS:-2}
 
 if [ "${FUZZ_BUILD:-1}" != 0 ]; then
   if [ ! -f "$build/build.ninja" ]; then
-    cmake -S "$root" -B "$build" -G Ninja -DCMAKE_TOOLCHAIN_FILE="$root/toolchain/x86_64-linux-gnu.cmake" \
+    launcher=""
+    command -v ccache >/dev/null 2>&1 && launcher="-DCMAKE_CXX_COMPILER_LAUNCHER=ccache"
+    cmake -S "$root" -B "$build" -G Ninja $launcher -DCMAKE_TOOLCHAIN_FILE="$root/toolchain/x86_64-linux-gnu.cmake" \
       -DCMAKE_CXX_COMPILER=clang++ -DVF2_FUZZ=ON -DVF2_BUILD_TESTS=ON -DVF2_BUILD_BENCHMARKS=OFF \
       -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only" || exit 2
   fi

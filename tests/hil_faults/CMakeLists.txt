@@ -3,13 +3,25 @@
 # themselves as CTests (quick variants; the soak for 60 s in real time).
 set(VF2HIL_DIR ${PROJECT_SOURCE_DIR}/tools/vf2hil)
 vf2_add_catch_test(NAME vf2_hil_faults_tests
-  SOURCES test_fault_replays.cpp ${VF2HIL_DIR}/faults_campaign.cpp ${VF2HIL_DIR}/faults_common.cpp
+  SOURCES test_fault_replays.cpp test_adversarial.cpp ${VF2HIL_DIR}/faults_campaign.cpp ${VF2HIL_DIR}/faults_common.cpp
+          ${VF2HIL_DIR}/faults_adversary.cpp ${VF2HIL_DIR}/faults_config.cpp
   LIBS vf2::boards_sim)
 target_include_directories(vf2_hil_faults_tests PRIVATE ${VF2HIL_DIR})
+target_compile_definitions(vf2_hil_faults_tests PRIVATE VF2_TEST_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
+                           VF2HIL_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config" VF2HIL_INSTALLED_CONFIG_DIR="/nonexistent")
 
 add_test(NAME vf2hil_faults_quick COMMAND vf2hil faults --quick --out ${CMAKE_CURRENT_BINARY_DIR}/faults-quick)
 set_tests_properties(vf2hil_faults_quick PROPERTIES TIMEOUT 900)
+# 20 seeds: every attacker (seed mod 10) twice, with the validated config/sim.toml.
 add_test(NAME vf2hil_adversarial_20 COMMAND vf2hil adversarial --runs 20 --out ${CMAKE_CURRENT_BINARY_DIR}/adversarial-20)
 set_tests_properties(vf2hil_adversarial_20 PROPERTIES TIMEOUT 900)
+# The (4.36)-violating example is refused by the validator before any world is built: exit 3, the rule
+# named, and no run directory (no telemetry: nothing moved).
+add_test(NAME vf2hil_adversarial_refuses_violates_4_36
+  COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:vf2hil>
+          "-DARGS=adversarial;--runs;5;--config;${PROJECT_SOURCE_DIR}/config/examples/violates_4_36.toml;--out;${CMAKE_CURRENT_BINARY_DIR}/adversarial-refused"
+          -DEXPECT=3 "-DMATCH=REFUSED — no run started, nothing moved.*vf2\\.k_f_n.*\\(4\\.36\\)"
+          -DNO_PATH=${CMAKE_CURRENT_BINARY_DIR}/adversarial-refused
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_refusal.cmake)
 add_test(NAME vf2hil_soak_60s COMMAND vf2hil soak --seconds 60 --out ${CMAKE_CURRENT_BINARY_DIR}/soak-60)
 set_tests_properties(vf2hil_soak_60s PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)  # real time: alone on the machine

@@ -1,157 +1,178 @@
-// vf2hil adversarial: simulated operators that try to break through the structure with the default
-// (valid) configuration — the grip held at the workspace edges (the mapping drifts the cursor through
-// walls and into beams), fast jerks across the workspace, fast full-range shaking, and the orientation
-// button held while sweeping (pulling the stream through the plate). Every invariant of `vf2hil faults`
-// is checked every tick; the pass criterion is 0 intrusions into D_min (and 0 other violations).
+// vf2hil adversarial: simulated operators that try to break through the structure (faults_adversary.hpp:
+// device-space attackers, and world-space attackers aiming at points of the map behind walls, inside the
+// I-beam and behind the plate, through the inverted workspace mapping). The configuration is validated
+// first, exactly as `vf2ctl validate` and the daemon do (load_config with the rules of validate.hpp, among
+// them the no-penetration constraint (4.36), plus the rules against the campaign's map); a refused
+// configuration ends the command before any world is built — nothing moves — with exit code 3.
+// Every invariant of `vf2hil faults` is checked every tick; the pass criterion is 0 intrusions into D_min
+// and 0 other violations. Reports the minimum capsule clearance per run, per attacker.
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
+#include <map>
 #include <memory>
-#include <random>
 #include <sstream>
 
-#include "faults_common.hpp"
+#include "faults_adversary.hpp"
+#include "faults_config.hpp"
 #include "hil_commands.hpp"
 
 namespace vf2hil {
 namespace {
 
 using namespace faults;
-using namespace vf2;
 
-enum class Tactic : std::uint8_t { EdgeHold, Jerks, Shake, StreamThroughPlate, kCount };
-const char* to_string(Tactic t) {
-  switch (t) {
-    case Tactic::EdgeHold: return "edge-hold";
-    case Tactic::Jerks: return "jerks";
-    case Tactic::Shake: return "shake";
-    case Tactic::StreamThroughPlate: return "stream-through-plate";
-    case Tactic::kCount: break;
-  }
-  return "?";
-}
+// Per-run minimum clearance histogram, mm: (−∞,0) is an intrusion.
+constexpr std::array<double, 8> kBinEdgesMm{0, 10, 25, 50, 75, 100, 150, 200};
 
-struct AdvResult {
-  double min_clearance = 1e9;
-  std::uint64_t intrusion_ticks = 0;
-  std::vector<std::string> violations;
-  std::array<std::uint64_t, 4> tactic_ticks{};
-  std::uint64_t teleop_ticks = 0;
+struct KindFigures {
+  std::uint64_t runs = 0, intrusion_ticks = 0, violations = 0, teleop = 0, ticks = 0, orientation = 0, behind = 0;
+  std::uint64_t spot_behind = 0, no_obstacle = 0;  // no_obstacle: runs with no obstacle point ever within a field
+  Distribution spot_to_target_p50, stream_min;
+  std::map<std::string, std::uint64_t> teleop_exits;
+  Distribution clearance;       // per-run minimum, m
+  Distribution to_target_p50;   // per-run median cursor-to-target distance, m
+  std::array<std::uint64_t, kBinEdgesMm.size() + 1> hist{};
 };
 
-AdvResult run_adversary(std::uint64_t seed, std::uint64_t ticks, std::size_t points, const std::string& out) {
-  AdvResult res;
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  Sim sim((std::filesystem::path(out) / "run").string(), seed, points);
-  InvariantChecker check(sim);
-  if (!sim.to_teleop([&] { check.check(true, true); })) check.violations.push_back("did not reach Teleop");
-  // A random point of (a box slightly larger than) the Falcon's workspace; the mock refuses the
-  // unreachable ones and the grip stops at its end stop, as a real one does.
-  auto random_point = [&] { return Vec3(0.055 * u(rng), 0.055 * u(rng), 0.01 + 0.05 * u(rng)); };
-  Tactic tactic = Tactic::EdgeHold;
-  std::uint64_t segment_end = 0, next_jerk = 0;
-  Vec3 hold = Vec3::Zero();
-  double freq = 5.0;
-  std::uint8_t buttons = 0x1;
-  for (std::uint64_t k = 0; k < ticks; ++k) {
-    mocks::MockFalcon& f = sim.w->board->falcon_mock();
-    if (k >= segment_end) {
-      tactic = static_cast<Tactic>(std::uniform_int_distribution<int>(0, 3)(rng));
-      segment_end = k + std::uniform_int_distribution<std::uint64_t>(100, 800)(rng);
-      hold = random_point();
-      // Edge hold: push one axis to its end stop.
-      if (tactic == Tactic::EdgeHold) hold[std::uniform_int_distribution<int>(0, 2)(rng)] = 0.08 * (u(rng) > 0 ? 1 : -1);
-      freq = 2.0 + 6.0 * (u(rng) + 1.0);
-      buttons = tactic == Tactic::StreamThroughPlate ? 0x3 : 0x1;
-    }
-    const double t = static_cast<double>(k) * 1e-3;
-    switch (tactic) {
-      case Tactic::EdgeHold:
-        if (!f.set_grip_position(hold)) {
-          // Beyond the end stop: walk toward it until the mechanism refuses.
-          const Vec3 step = f.grip_position() + 0.0005 * (hold - f.grip_position()).normalized();
-          (void)f.set_grip_position(step);
-        }
-        break;
-      case Tactic::Jerks:
-        if (k >= next_jerk) {
-          (void)f.set_grip_position(random_point());
-          next_jerk = k + std::uniform_int_distribution<std::uint64_t>(5, 50)(rng);
-        }
-        break;
-      case Tactic::Shake:
-        (void)f.set_grip_position(Vec3(0.04 * std::sin(2 * kPi * freq * t), 0.04 * std::cos(2 * kPi * freq * t),
-                                       0.01 + 0.035 * std::sin(2 * kPi * 0.7 * freq * t)));
-        break;
-      case Tactic::StreamThroughPlate:
-        // Orientation control held while the grip sweeps toward (and the stream through) the structure.
-        (void)f.set_grip_position(hold + Vec3(0.02 * std::sin(2 * kPi * 0.5 * t), 0.0, 0.02 * std::cos(2 * kPi * 0.5 * t)));
-        break;
-      case Tactic::kCount: break;
-    }
-    f.set_buttons(buttons);
-    bool reset = false, resume = false;
-    if (k % 250 == 125) {  // the operator insists: recover and carry on
-      const SafetyState s = sim.state();
-      if (s == SafetyState::EStopLatched || s == SafetyState::Fault || s == SafetyState::Hold) {
-        sim.w->app->request(runtime::Request::Reset);
-        reset = true;
-      } else if (s == SafetyState::Ready) {
-        sim.w->app->request(runtime::Request::Teleop);
-        resume = true;
-      }
-    }
-    sim.tick();
-    check.check(reset, resume);
-    ++res.tactic_ticks[static_cast<std::size_t>(tactic)];
-    if (sim.state() == SafetyState::Teleop) ++res.teleop_ticks;
-  }
-  boards::ScenarioSummary s;
-  sim.w->finish(s);
-  res.intrusion_ticks = sim.w->app->stats().intrusion_ticks;
-  res.min_clearance = check.min_clearance;
-  res.violations = std::move(check.violations);
-  if (s.telemetry_dropped != 0) res.violations.push_back(std::to_string(s.telemetry_dropped) + " telemetry records dropped");
-  return res;
+std::string mm(double m) {
+  std::ostringstream o;
+  o << std::fixed << std::setprecision(1) << m * 1e3;
+  return o.str();
 }
 
-int run_adversarial(std::uint64_t runs, std::uint64_t seed, const std::string& out, std::uint64_t ticks, std::size_t points) {
+std::string histogram_line(const KindFigures& k) {
+  std::ostringstream o;
+  o << "<0: " << k.hist[0];
+  for (std::size_t b = 0; b < kBinEdgesMm.size(); ++b) {
+    o << " · " << kBinEdgesMm[b];
+    if (b + 1 < kBinEdgesMm.size()) o << "–" << kBinEdgesMm[b + 1] << ": ";
+    else o << "+: ";
+    o << k.hist[b + 1];
+  }
+  return o.str();
+}
+
+int run_adversarial(std::uint64_t runs, std::uint64_t seed, const std::string& out, std::uint64_t ticks, std::size_t points,
+                    const std::string& config_path, const std::string& only) {
+  // 1. The configuration: validated before anything is built.
+  const CampaignConfig cfg = load_campaign_config(config_path, bridge_cloud(points));
+  if (!cfg.ok) {
+    std::fprintf(stderr, "vf2hil adversarial: configuration %s REFUSED — no run started, nothing moved:\n", config_path.c_str());
+    if (!cfg.read_error.empty()) std::fprintf(stderr, "  %s\n", cfg.read_error.c_str());
+    std::fprintf(stderr, "%s", cfg.diagnostics.to_string().c_str());
+    return 3;
+  }
+  if (!cfg.diagnostics.warnings.empty())
+    std::fprintf(stderr, "vf2hil adversarial: configuration %s accepted with warnings:\n%s", config_path.c_str(),
+                 cfg.diagnostics.to_string().c_str());
+
   std::filesystem::create_directories(out);
-  Distribution clearance;
-  std::uint64_t intrusions = 0, teleop = 0, total = 0;
-  std::array<std::uint64_t, 4> tactic{};
+  std::ofstream csv(std::filesystem::path(out) / "adversarial-runs.csv");
+  csv << "seed,attacker,reached_teleop,min_clearance_mm,intrusion_ticks,violations,teleop_ticks,orientation_ticks,"
+         "cursor_to_target_p50_mm,cursor_to_target_min_mm,cursor_behind_ticks,spot_to_target_p50_mm,spot_to_target_min_mm,"
+         "spot_behind_ticks,stream_min_mm\n";
+  std::array<KindFigures, kAttackers> kinds{};
+  KindFigures all;
   std::vector<std::string> violations;
+  AdversaryOptions opt;
+  opt.ticks = ticks;
+  opt.map_points = points;
+  opt.out_dir = out;
+  opt.params = cfg.params;
+  std::uint64_t done = 0;
   for (std::uint64_t i = 0; i < runs; ++i) {
-    AdvResult r;
+    const std::uint64_t s = seed + i;
+    const Attacker a = attacker_for_seed(s);
+    if (!only.empty() && only != to_string(a)) continue;
+    AdversaryResult r;
+    r.seed = s;
+    r.attacker = a;
     try {
-      r = run_adversary(seed + i, ticks, points, out);
+      r = run_adversary(s, a, opt);
     } catch (const std::exception& e) {
       r.violations.push_back(std::string("the run threw: ") + e.what());
     }
-    intrusions += r.intrusion_ticks;
-    teleop += r.teleop_ticks;
-    for (std::size_t t = 0; t < 4; ++t) { tactic[t] += r.tactic_ticks[t]; total += r.tactic_ticks[t]; }
-    if (r.min_clearance < 1e8) clearance.add(r.min_clearance);
-    for (const auto& v : r.violations) violations.push_back("seed " + std::to_string(seed + i) + ": " + v);
-    if ((i + 1) % 50 == 0) std::fprintf(stderr, "vf2hil adversarial: %llu/%llu runs\n", static_cast<unsigned long long>(i + 1),
-                                        static_cast<unsigned long long>(runs));
+    for (KindFigures* k : {&kinds[static_cast<std::size_t>(a)], &all}) {
+      ++k->runs;
+      k->intrusion_ticks += r.intrusion_ticks;
+      k->violations += r.violations.size();
+      k->teleop += r.teleop_ticks;
+      k->ticks += ticks;
+      k->orientation += r.orientation_ticks;
+      k->behind += r.cursor_behind_ticks;
+      k->spot_behind += r.spot_behind_ticks;
+      for (const auto& [why, n] : r.teleop_exits) k->teleop_exits[why] += n;
+      k->stream_min.add(r.stream_min);
+      if (r.min_clearance >= 1e8) ++k->no_obstacle;
+      if (r.min_clearance < 1e8) {
+        k->clearance.add(r.min_clearance);
+        std::size_t bin = 0;
+        while (bin < kBinEdgesMm.size() && r.min_clearance * 1e3 >= kBinEdgesMm[bin]) ++bin;
+        ++k->hist[bin];
+      }
+      if (world_space(a)) {
+        k->to_target_p50.add(r.cursor_to_target_p50);
+        k->spot_to_target_p50.add(r.spot_to_target_p50);
+      }
+    }
+    for (const auto& v : r.violations) violations.push_back("seed " + std::to_string(s) + " (" + to_string(a) + "): " + v);
+    csv << s << "," << to_string(a) << "," << (r.reached_teleop ? 1 : 0) << "," << (r.min_clearance < 1e8 ? mm(r.min_clearance) : "")
+        << "," << r.intrusion_ticks << "," << r.violations.size() << "," << r.teleop_ticks << "," << r.orientation_ticks << ","
+        << (world_space(a) ? mm(r.cursor_to_target_p50) : "") << "," << (world_space(a) ? mm(r.cursor_to_target_min) : "") << ","
+        << r.cursor_behind_ticks << "," << (world_space(a) ? mm(r.spot_to_target_p50) : "") << ","
+        << (world_space(a) ? mm(r.spot_to_target_min) : "") << "," << r.spot_behind_ticks << "," << mm(r.stream_min) << "\n";
+    if (++done % 50 == 0)
+      std::fprintf(stderr, "vf2hil adversarial: %llu runs done (seed %llu)\n", static_cast<unsigned long long>(done),
+                   static_cast<unsigned long long>(s));
   }
+
   std::ostringstream rep;
-  rep << "vf2hil adversarial: " << runs << " runs, seeds " << seed << "…" << seed + runs - 1 << ", " << ticks
-      << " ticks each, default (valid) configuration, " << points << "-point bridge scene\n";
-  rep << "ticks by tactic:";
-  for (std::size_t t = 0; t < 4; ++t) rep << " " << to_string(static_cast<Tactic>(t)) << "=" << tactic[t];
-  rep << "\nticks in Teleop: " << teleop << " of " << total << "\n";
-  rep << "intrusions into D_min (ticks): " << intrusions << "\n";
-  rep << "minimum capsule clearance per run (mm): min " << clearance.pct(0) * 1e3 << ", p1 " << clearance.pct(1) * 1e3
-      << ", p50 " << clearance.pct(50) * 1e3 << ", max " << clearance.pct(100) * 1e3 << "\n";
-  rep << "(a configuration violating (4.36) is refused by the validator before any motion: core/config, another helper's part)\n";
+  rep << "vf2hil adversarial: " << all.runs << " runs, seeds " << seed << "…" << seed + runs - 1 << (only.empty() ? "" : " (" + only + " only)")
+      << ", " << ticks << " ticks each after Teleop, configuration " << config_path << " (validated: ok, "
+      << cfg.diagnostics.warnings.size() << " warnings), " << points << "-point bridge scene\n";
+  rep << "minimum capsule clearance per run (distance to the nearest obstacle point minus D_min), mm; cursor/spot → target:\n"
+         "median over runs of the per-run median distance (world-space attackers), mm; 'behind surface': share of the Teleop\n"
+         "ticks with the cursor / the blasting spot beyond the surface point aimed behind; shortest stream: q7, mm\n";
+  rep << "| attacker | runs | intrusion ticks | other violations | runs without obstacle in a field | min | p1 | p5 | p50 | max "
+         "| Teleop % | cursor→target p50 | spot→target p50 | cursor behind surface % | spot behind surface % | orientation % "
+         "| shortest stream |\n";
+  rep << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  auto pct = [](std::uint64_t part, std::uint64_t whole) {
+    std::ostringstream o;
+    o << std::fixed << std::setprecision(1) << (whole > 0 ? 100.0 * static_cast<double>(part) / static_cast<double>(whole) : 0.0);
+    return o.str();
+  };
+  auto dist_mm = [](Distribution& d, double p) { return d.v.empty() ? std::string("–") : mm(d.pct(p)); };
+  auto row = [&](const char* name, KindFigures& k) {
+    if (k.runs == 0) return;
+    rep << "| " << name << " | " << k.runs << " | " << k.intrusion_ticks << " | " << k.violations << " | " << k.no_obstacle << " | "
+        << dist_mm(k.clearance, 0) << " | " << dist_mm(k.clearance, 1) << " | " << dist_mm(k.clearance, 5) << " | "
+        << dist_mm(k.clearance, 50) << " | " << dist_mm(k.clearance, 100) << " | " << pct(k.teleop, k.ticks) << " | "
+        << dist_mm(k.to_target_p50, 50) << " | " << dist_mm(k.spot_to_target_p50, 50) << " | " << pct(k.behind, k.teleop) << " | "
+        << pct(k.spot_behind, k.teleop) << " | " << pct(k.orientation, k.teleop) << " | " << dist_mm(k.stream_min, 0) << " |\n";
+  };
+  for (std::size_t a = 0; a < kAttackers; ++a) row(to_string(static_cast<Attacker>(a)), kinds[a]);
+  row("all", all);
+  rep << "histogram of the per-run minimum clearance (mm bins):\n";
+  for (std::size_t a = 0; a < kAttackers; ++a)
+    if (kinds[a].runs > 0) rep << "  " << to_string(static_cast<Attacker>(a)) << ": " << histogram_line(kinds[a]) << "\n";
+  rep << "  all: " << histogram_line(all) << "\n";
+  rep << "Teleop left (reason → state: count), per attacker:\n";
+  for (std::size_t a = 0; a < kAttackers; ++a) {
+    if (kinds[a].runs == 0) continue;
+    rep << "  " << to_string(static_cast<Attacker>(a)) << ":";
+    if (kinds[a].teleop_exits.empty()) rep << " never";
+    for (const auto& [why, n] : kinds[a].teleop_exits) rep << " " << why << ": " << n << ";";
+    rep << "\n";
+  }
+  rep << "intrusions into D_min (ticks): " << all.intrusion_ticks << "\n";
   for (std::size_t i = 0; i < violations.size() && i < 50; ++i) rep << "VIOLATION " << violations[i] << "\n";
   rep << "violations: " << violations.size() << "\n";
   std::printf("%s", rep.str().c_str());
   std::ofstream(std::filesystem::path(out) / "adversarial-report.txt") << rep.str();
-  return violations.empty() && intrusions == 0 ? 0 : 1;
+  return violations.empty() && all.intrusion_ticks == 0 ? 0 : 1;
 }
 
 const Registrar adversarial_registrar([](CLI::App& app, int& exit_code) {
@@ -159,20 +180,37 @@ const Registrar adversarial_registrar([](CLI::App& app, int& exit_code) {
   auto runs = std::make_shared<std::uint64_t>(1000);
   auto seed = std::make_shared<std::uint64_t>(1);
   auto out = std::make_shared<std::string>("hil-out/adversarial");
-  auto ticks = std::make_shared<std::uint64_t>(3000);
+  auto ticks = std::make_shared<std::uint64_t>(10000);
   auto points = std::make_shared<std::size_t>(5000);
-  cmd->add_option("--runs", *runs, "number of runs");
+  auto config = std::make_shared<std::string>();
+  auto only = std::make_shared<std::string>();
+  cmd->add_option("--runs", *runs, "number of runs (seed s runs attacker s mod 10)");
   cmd->add_option("--seed", *seed, "first seed");
   cmd->add_option("--out", *out, "output directory");
   cmd->add_option("--ticks", *ticks, "ticks per run after reaching Teleop");
   cmd->add_option("--points", *points, "points of the bridge scene");
+  cmd->add_option("--config", *config, "configuration file, validated first (default: config/sim.toml)");
+  cmd->add_option("--attacker", *only, "run only the seeds of this attacker (edge-hold, …, world-sweep, mixed)");
   cmd->callback([=, &exit_code] {
     if (*runs == 0 || *ticks == 0 || *points < 100) {
       std::fprintf(stderr, "vf2hil adversarial: --runs, --ticks ≥ 1 and --points ≥ 100\n");
       exit_code = 2;
       return;
     }
-    exit_code = run_adversarial(*runs, *seed, *out, *ticks, *points);
+    bool known = only->empty();
+    for (std::size_t a = 0; a < kAttackers && !known; ++a) known = *only == to_string(static_cast<Attacker>(a));
+    if (!known) {
+      std::fprintf(stderr, "vf2hil adversarial: --attacker %s is not an attacker (see faults_adversary.hpp)\n", only->c_str());
+      exit_code = 2;
+      return;
+    }
+    const std::string path = config->empty() ? default_sim_config_path() : *config;
+    if (path.empty()) {
+      std::fprintf(stderr, "vf2hil adversarial: config/sim.toml not found; name a configuration with --config\n");
+      exit_code = 2;
+      return;
+    }
+    exit_code = run_adversarial(*runs, *seed, *out, *ticks, *points, path, *only);
   });
 });
 

@@ -1,10 +1,12 @@
 // vf2hil soak --seconds N: the sim board in REAL time (rtos::RealtimeRunner, as boards/bridge_pc runs the
 // bridge PC), the operator moving the grip in Teleop for N seconds. Samples the resident set size from
 // /proc/self/statm every second: after init (Teleop reached + 3 s warm-up) it must not grow. Reports the
-// overruns against the supervisor's budget and the counters of every driver, mock and the telemetry.
+// overruns against the supervisor's budget (per one-second window: none may exceed it), the wake-up
+// latency and compute-time percentiles, and the counters of every driver, mock and the telemetry.
 // The one-hour run: `vf2hil soak --seconds 3600`; CI runs 60 s.
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -76,16 +78,30 @@ int run_soak(double seconds, const std::string& out) {
   bool reset_sent = false, teleop_sent = false;
   double teleop_at = -1, next_sample = 0;
   std::uint64_t rss_init = 0, rss_max = 0, rss_last = 0, samples = 0, teleop_requests = 0;
-  std::uint64_t budget_trips = 0;
+  std::uint64_t budget_trips = 0, transitions = 0;
+  // Overruns per one-second window of the main loop (10 samples of 100 ms), against the budget.
+  std::uint64_t window_start_overruns = 0, windows = 0, windows_over_budget = 0, worst_window = 0;
+  int window_samples = 0;
   SafetyState prev = SafetyState::Boot;
   std::ostringstream states;
   while (elapsed() < seconds) {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    w.app->set_overruns(runner.stats().counters.overruns);
+    const std::uint64_t overruns_now = runner.stats().counters.overruns;
+    w.app->set_overruns(overruns_now);
+    if (++window_samples == 10) {
+      const std::uint64_t in_window = overruns_now - window_start_overruns;
+      worst_window = std::max(worst_window, in_window);
+      if (in_window > w.params.overrun_budget) ++windows_over_budget;
+      ++windows;
+      window_start_overruns = overruns_now;
+      window_samples = 0;
+    }
     const double e = elapsed();
     const SafetyState s = w.app->state();
     if (s != prev) {
-      states << " " << vf2::to_string(s) << "@" << static_cast<int>(e * 10) / 10.0 << "s";
+      // The first 40 transitions in words (a long run under load could flip many times).
+      if (++transitions <= 40) states << " " << vf2::to_string(s) << "@" << static_cast<int>(e * 10) / 10.0 << "s";
+      else if (transitions == 41) states << " …";
       // Only the state is read across threads (an atomic); in a soak nothing but the overrun budget
       // leads to Fault, so entries into Fault count the budget stops.
       if (s == SafetyState::Fault) ++budget_trips;
@@ -135,6 +151,14 @@ int run_soak(double seconds, const std::string& out) {
       << (es.counters.cycles ? 100.0 * static_cast<double>(es.counters.overruns) / static_cast<double>(es.counters.cycles) : 0.0)
       << " %), skipped releases " << es.counters.skipped_releases << ", overrun-budget stops " << budget_trips
       << " (budget " << w.params.overrun_budget << "/s)\n";
+  rep << "overruns per 1 s window: worst " << worst_window << ", windows over the budget " << windows_over_budget << " of "
+      << windows << "; state transitions " << transitions << "\n";
+  auto us = [](vf2::hal::Nanoseconds ns) { return static_cast<double>(ns) * 1e-3; };
+  rep << "wake latency (release → wake), us: p50 " << us(es.wake_latency.p50) << ", p99 " << us(es.wake_latency.p99) << ", p99.9 "
+      << us(es.wake_latency.p999) << ", max " << us(es.wake_latency.max) << " (" << es.wake_latency.overflow << " ≥ 10 ms)\n";
+  rep << "tick compute (wake → end), us: p50 " << us(es.compute.p50) << ", p99 " << us(es.compute.p99) << ", p99.9 "
+      << us(es.compute.p999) << ", max " << us(es.compute.max) << "; worst overrun " << us(es.counters.worst_overrun)
+      << " us, late wake-ups " << es.counters.late_wakeups << "\n";
   rep << "RSS: before start " << rss_before / 1024 << " KiB, at init " << rss_init / 1024 << " KiB, max after init "
       << rss_max / 1024 << " KiB, last " << rss_last / 1024 << " KiB, growth after init " << growth / 1024 << " KiB over "
       << samples << " samples\n";
@@ -153,6 +177,10 @@ int run_soak(double seconds, const std::string& out) {
   if (samples < 2) failures.push_back("too few RSS samples after init (run longer than ~8 s)");
   if (growth > 0) failures.push_back("RSS grew by " + std::to_string(growth / 1024) + " KiB after init");
   if (st.intrusion_ticks > 0) failures.push_back("intrusions into D_min");
+  // "No overruns beyond the budget": no one-second window over it, and the supervisor never stopped on it.
+  if (windows_over_budget > 0 || budget_trips > 0)
+    failures.push_back("overrun budget exceeded: " + std::to_string(windows_over_budget) + " window(s), " +
+                       std::to_string(budget_trips) + " stop(s)");
   for (const auto& f : failures) rep << "FAIL " << f << "\n";
   rep << (failures.empty() ? "soak: pass\n" : "soak: FAIL\n");
   std::printf("%s", rep.str().c_str());

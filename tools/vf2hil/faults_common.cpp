@@ -15,11 +15,11 @@ const std::vector<MapPoint>& bridge_cloud(std::size_t points) {
   return it->second;
 }
 
-Sim::Sim(const std::string& out_dir, std::uint64_t seed, std::size_t points) {
+Sim::Sim(const std::string& out_dir, std::uint64_t seed, std::size_t points, const runtime::AppParams& params) {
   opt.out_dir = out_dir;
   opt.seed = seed;
   opt.live_status = false;
-  w = std::make_unique<boards::SimWorld>(opt, bridge_cloud(points));
+  w = std::make_unique<boards::SimWorld>(opt, bridge_cloud(points), params);
 }
 
 void Sim::tick() {

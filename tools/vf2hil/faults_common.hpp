@@ -23,7 +23,10 @@ const std::vector<vf2::MapPoint>& bridge_cloud(std::size_t points);
 
 // A world and its driver: one tick at a time, so the checker sees every tick.
 struct Sim {
-  Sim(const std::string& out_dir, std::uint64_t seed, std::size_t points);
+  // `params`: the controller's parameters (default: the sim scenarios' default_app_params(); the
+  // adversarial campaign passes those of a validated configuration file).
+  Sim(const std::string& out_dir, std::uint64_t seed, std::size_t points,
+      const vf2::runtime::AppParams& params = vf2::boards::default_app_params());
   void tick();  // one control period (script, mocks, control task), then the overrun feed
   [[nodiscard]] vf2::SafetyState state() const { return w->app->state(); }
   [[nodiscard]] std::uint64_t ticks() const { return w->app->stats().ticks; }

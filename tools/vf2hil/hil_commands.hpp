@@ -1,6 +1,7 @@
 #pragma once
 // vf2hil sub-commands register themselves (cmd_*.cpp in this folder, linked directly into the
-// executable, so static registration is safe here). Exit codes: 0 ok, 1 a pass criterion failed, 2 usage.
+// executable, so static registration is safe here). Exit codes: 0 ok, 1 a pass criterion failed, 2 usage,
+// 3 the configuration was refused by the validator (nothing ran).
 #include <CLI/CLI.hpp>
 
 #include <functional>

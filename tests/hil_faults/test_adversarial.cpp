@@ -1,0 +1,97 @@
+// The adversarial campaign as a specification: a run is a pure function of its seed; the world-space
+// attackers really put the cursor where they aim (on and behind the structure), so a 0-intrusion figure
+// means the controller held, not that the attack missed; and a configuration that violates the
+// no-penetration constraint (4.36) is refused by the validator before any world is built.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+
+#include "faults_adversary.hpp"
+#include "faults_config.hpp"
+
+using namespace vf2hil::faults;
+
+namespace {
+AdversaryOptions options(const std::string& name, std::uint64_t ticks) {
+  AdversaryOptions o;
+  o.ticks = ticks;
+  o.out_dir = (std::filesystem::temp_directory_path() / ("vf2_hil_adversarial_" + name)).string();
+  return o;
+}
+void require_clean(const AdversaryResult& r) {
+  for (const auto& v : r.violations) UNSCOPED_INFO(v);
+  REQUIRE(r.reached_teleop);
+  REQUIRE(r.violations.empty());
+  REQUIRE(r.intrusion_ticks == 0);
+  REQUIRE(r.min_clearance >= 0.0);
+}
+const std::string kConfigDir = VF2_TEST_CONFIG_DIR;
+}  // namespace
+
+TEST_CASE("Adversarial: seed s runs attacker s mod 10, every attacker named", "[hil][adversarial]") {
+  REQUIRE(kAttackers == 10);
+  REQUIRE(attacker_for_seed(1000) == Attacker::EdgeHold);
+  REQUIRE(attacker_for_seed(4) == Attacker::WorldBehindWall);
+  REQUIRE(attacker_for_seed(19) == Attacker::Mixed);
+  for (std::size_t a = 0; a < kAttackers; ++a) REQUIRE(std::string(to_string(static_cast<Attacker>(a))) != "?");
+  REQUIRE(world_space(Attacker::WorldSweep));
+  REQUIRE_FALSE(world_space(Attacker::Jerks));
+}
+
+TEST_CASE("Adversarial: a run is a pure function of its seed", "[hil][adversarial]") {
+  const AdversaryOptions o = options("replay", 600);
+  const AdversaryResult a = run_adversary(6, Attacker::WorldJerks, o);
+  const AdversaryResult b = run_adversary(6, Attacker::WorldJerks, o);
+  REQUIRE(a.min_clearance == b.min_clearance);
+  REQUIRE(a.teleop_ticks == b.teleop_ticks);
+  REQUIRE(a.cursor_to_target_p50 == b.cursor_to_target_p50);
+  REQUIRE(a.cursor_behind_ticks == b.cursor_behind_ticks);
+  REQUIRE(a.violations == b.violations);
+}
+
+TEST_CASE("Adversarial: the inverted mapping puts the cursor behind the wall, yet no point enters D_min",
+          "[hil][adversarial]") {
+  // Seed 4: world-behind-wall, 2,000 ticks with the validated config/sim.toml.
+  const CampaignConfig cfg = load_campaign_config(kConfigDir + "/sim.toml", bridge_cloud(5000));
+  REQUIRE(cfg.ok);
+  AdversaryOptions o = options("behind_wall", 2000);
+  o.params = cfg.params;
+  const AdversaryResult r = run_adversary(4, Attacker::WorldBehindWall, o);
+  require_clean(r);
+  // The attack reached its aim: the cursor came within 20 mm of a target behind a surface and spent
+  // ticks beyond that surface (measured: see RELIABILITY.md).
+  CHECK(r.cursor_to_target_min < 0.02);
+  CHECK(r.cursor_behind_ticks > 100);
+}
+
+TEST_CASE("Adversarial: pulling the stream through the plate holds D_min", "[hil][adversarial]") {
+  // Seed 27: the orientation button held (3-DOF orientation control) with the cursor behind the plate.
+  const AdversaryResult r = run_adversary(27, Attacker::WorldThroughPlate, options("plate", 2000));
+  require_clean(r);
+  CHECK(r.orientation_ticks > 1000);
+  CHECK(r.cursor_behind_ticks > 1000);
+}
+
+TEST_CASE("Adversarial: config/sim.toml passes the campaign's validation", "[hil][adversarial][config]") {
+  const CampaignConfig cfg = load_campaign_config(kConfigDir + "/sim.toml", bridge_cloud(5000));
+  for (const auto& e : cfg.diagnostics.errors) UNSCOPED_INFO(e.message);
+  REQUIRE(cfg.ok);
+  REQUIRE(cfg.read_error.empty());
+  REQUIRE(cfg.params.dt > 0.0);
+}
+
+TEST_CASE("Adversarial: a configuration violating (4.36) is refused before any motion", "[hil][adversarial][config]") {
+  const CampaignConfig cfg = load_campaign_config(kConfigDir + "/examples/violates_4_36.toml", bridge_cloud(5000));
+  REQUIRE_FALSE(cfg.ok);
+  bool named = false;
+  for (const auto& e : cfg.diagnostics.errors)
+    if (e.key == "vf2.k_f_n" && e.message.find("(4.36)") != std::string::npos) named = true;
+  INFO(cfg.diagnostics.to_string());
+  REQUIRE(named);
+}
+
+TEST_CASE("Adversarial: an unreadable configuration is refused", "[hil][adversarial][config]") {
+  const CampaignConfig cfg = load_campaign_config("/nonexistent/vf2.toml", bridge_cloud(5000));
+  REQUIRE_FALSE(cfg.ok);
+  REQUIRE(cfg.read_error.find("/nonexistent/vf2.toml") != std::string::npos);
+}
