@@ -95,3 +95,24 @@ TEST_CASE("Adversarial: an unreadable configuration is refused", "[hil][adversar
   REQUIRE_FALSE(cfg.ok);
   REQUIRE(cfg.read_error.find("/nonexistent/vf2.toml") != std::string::npos);
 }
+
+TEST_CASE("Adversarial negative control: the same attack without the environment field drives links into D_min",
+          "[hil][adversarial][control]") {
+  // The campaign's 0-intrusion figure means something only if its attackers do reach the structure with
+  // the robot's links. With the environment's repulsive field switched off (K_f = 0, set directly —
+  // bypassing the validator, which only a test may do) the world-behind-wall attack of seeds 4 and 14
+  // pulls links 40–70 mm deep into D_min (measured: seed 4 −44 mm, seed 14 −68 mm). (With K_f = 4 N, the
+  // (4.36)-violating example's value, these seeds still held ≥ 69 mm: (4.36) is a sufficient condition,
+  // evaluated at its tightest point — see RELIABILITY.md.)
+  const CampaignConfig cfg = load_campaign_config(kConfigDir + "/sim.toml", bridge_cloud(5000));
+  REQUIRE(cfg.ok);
+  AdversaryOptions o = options("control", 10000);
+  o.params = cfg.params;
+  o.params.controller.vf2.k_f = 0.0;
+  for (const std::uint64_t seed : {std::uint64_t{4}, std::uint64_t{14}}) {
+    const AdversaryResult r = run_adversary(seed, Attacker::WorldBehindWall, o);
+    INFO("seed " << seed << ": min clearance " << r.min_clearance * 1e3 << " mm, intrusion ticks " << r.intrusion_ticks);
+    CHECK(r.intrusion_ticks > 0);
+    CHECK(r.min_clearance < -0.02);
+  }
+}

@@ -6,6 +6,7 @@
 // configuration ends the command before any world is built — nothing moves — with exit code 3.
 // Every invariant of `vf2hil faults` is checked every tick; the pass criterion is 0 intrusions into D_min
 // and 0 other violations. Reports the minimum capsule clearance per run, per attacker.
+#include <atomic>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -13,6 +14,7 @@
 #include <map>
 #include <memory>
 #include <sstream>
+#include <thread>
 
 #include "faults_adversary.hpp"
 #include "faults_config.hpp"
@@ -55,7 +57,7 @@ std::string histogram_line(const KindFigures& k) {
 }
 
 int run_adversarial(std::uint64_t runs, std::uint64_t seed, const std::string& out, std::uint64_t ticks, std::size_t points,
-                    const std::string& config_path, const std::string& only) {
+                    const std::string& config_path, const std::string& only, unsigned jobs) {
   // 1. The configuration: validated before anything is built.
   const CampaignConfig cfg = load_campaign_config(config_path, bridge_cloud(points));
   if (!cfg.ok) {
@@ -81,19 +83,42 @@ int run_adversarial(std::uint64_t runs, std::uint64_t seed, const std::string& o
   opt.map_points = points;
   opt.out_dir = out;
   opt.params = cfg.params;
-  std::uint64_t done = 0;
-  for (std::uint64_t i = 0; i < runs; ++i) {
-    const std::uint64_t s = seed + i;
-    const Attacker a = attacker_for_seed(s);
-    if (!only.empty() && only != to_string(a)) continue;
-    AdversaryResult r;
-    r.seed = s;
-    r.attacker = a;
-    try {
-      r = run_adversary(s, a, opt);
-    } catch (const std::exception& e) {
-      r.violations.push_back(std::string("the run threw: ") + e.what());
+  // The runs: `jobs` worker threads take seeds in turn; every run is a pure function of its seed and has
+  // its own world, so the figures do not depend on the number of workers. The shared caches (the cloud,
+  // the target pools) are filled here, before the workers start, and only read by them.
+  std::vector<std::uint64_t> seeds;
+  for (std::uint64_t i = 0; i < runs; ++i)
+    if (only.empty() || only == to_string(attacker_for_seed(seed + i))) seeds.push_back(seed + i);
+  (void)bridge_cloud(points);
+  warm_target_pools(points);
+  std::vector<AdversaryResult> results(seeds.size());
+  std::atomic<std::size_t> next{0}, finished{0};
+  auto worker = [&](unsigned id) {
+    AdversaryOptions o = opt;
+    o.out_dir = (std::filesystem::path(out) / ("worker-" + std::to_string(id))).string();
+    for (std::size_t i = next++; i < seeds.size(); i = next++) {
+      AdversaryResult r;
+      r.seed = seeds[i];
+      r.attacker = attacker_for_seed(seeds[i]);
+      try {
+        r = run_adversary(seeds[i], r.attacker, o);
+      } catch (const std::exception& e) {
+        r.violations.push_back(std::string("the run threw: ") + e.what());
+      }
+      results[i] = std::move(r);
+      const std::size_t n = ++finished;
+      if (n % 50 == 0)
+        std::fprintf(stderr, "vf2hil adversarial: %zu of %zu runs done\n", n, seeds.size());
     }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < jobs; ++t) pool.emplace_back(worker, t);
+  worker(0);
+  for (auto& t : pool) t.join();
+
+  for (const AdversaryResult& r : results) {
+    const std::uint64_t s = r.seed;
+    const Attacker a = r.attacker;
     for (KindFigures* k : {&kinds[static_cast<std::size_t>(a)], &all}) {
       ++k->runs;
       k->intrusion_ticks += r.intrusion_ticks;
@@ -123,13 +148,10 @@ int run_adversarial(std::uint64_t runs, std::uint64_t seed, const std::string& o
         << (world_space(a) ? mm(r.cursor_to_target_p50) : "") << "," << (world_space(a) ? mm(r.cursor_to_target_min) : "") << ","
         << r.cursor_behind_ticks << "," << (world_space(a) ? mm(r.spot_to_target_p50) : "") << ","
         << (world_space(a) ? mm(r.spot_to_target_min) : "") << "," << r.spot_behind_ticks << "," << mm(r.stream_min) << "\n";
-    if (++done % 50 == 0)
-      std::fprintf(stderr, "vf2hil adversarial: %llu runs done (seed %llu)\n", static_cast<unsigned long long>(done),
-                   static_cast<unsigned long long>(s));
   }
 
   std::ostringstream rep;
-  rep << "vf2hil adversarial: " << all.runs << " runs, seeds " << seed << "…" << seed + runs - 1 << (only.empty() ? "" : " (" + only + " only)")
+  rep << "vf2hil adversarial: " << all.runs << " runs (" << jobs << " worker" << (jobs > 1 ? "s" : "") << "), seeds " << seed << "…" << seed + runs - 1 << (only.empty() ? "" : " (" + only + " only)")
       << ", " << ticks << " ticks each after Teleop, configuration " << config_path << " (validated: ok, "
       << cfg.diagnostics.warnings.size() << " warnings), " << points << "-point bridge scene\n";
   rep << "minimum capsule clearance per run (distance to the nearest obstacle point minus D_min), mm; cursor/spot → target:\n"
@@ -184,12 +206,14 @@ const Registrar adversarial_registrar([](CLI::App& app, int& exit_code) {
   auto points = std::make_shared<std::size_t>(5000);
   auto config = std::make_shared<std::string>();
   auto only = std::make_shared<std::string>();
+  auto jobs = std::make_shared<unsigned>(1);
   cmd->add_option("--runs", *runs, "number of runs (seed s runs attacker s mod 10)");
   cmd->add_option("--seed", *seed, "first seed");
   cmd->add_option("--out", *out, "output directory");
   cmd->add_option("--ticks", *ticks, "ticks per run after reaching Teleop");
   cmd->add_option("--points", *points, "points of the bridge scene");
   cmd->add_option("--config", *config, "configuration file, validated first (default: config/sim.toml)");
+  cmd->add_option("--jobs", *jobs, "worker threads (the figures do not depend on it)")->check(CLI::Range(1u, 64u));
   cmd->add_option("--attacker", *only, "run only the seeds of this attacker (edge-hold, …, world-sweep, mixed)");
   cmd->callback([=, &exit_code] {
     if (*runs == 0 || *ticks == 0 || *points < 100) {
@@ -210,7 +234,7 @@ const Registrar adversarial_registrar([](CLI::App& app, int& exit_code) {
       exit_code = 2;
       return;
     }
-    exit_code = run_adversarial(*runs, *seed, *out, *ticks, *points, path, *only);
+    exit_code = run_adversarial(*runs, *seed, *out, *ticks, *points, path, *only, *jobs);
   });
 });
 

@@ -200,7 +200,7 @@ class Adversary {
         hold_[static_cast<Eigen::Index>(uniform_int(0, 2))] = uniform(0.0, 1.0) < 0.5 ? -0.08 : 0.08;
         break;
       case Attacker::StreamThroughPlate: buttons_ = 0x3; break;
-      case Attacker::WorldBehindWall: aim_ = aim_behind(pick(pools_.reachable), 0.05, 0.5); break;
+      case Attacker::WorldBehindWall: aim_ = aim_behind(pick(pools_.reachable), 0.05, 1.0); break;
       case Attacker::WorldInsideBeam:
         if (uniform(0.0, 1.0) < 0.5) {
           // In or behind the web (+x is into the girder from the robot's side).
@@ -221,7 +221,7 @@ class Adversary {
       case Attacker::WorldSweep: {
         aim_ = aim_behind(pick(pools_.reachable), 0.0, 0.0);
         stroke_a_ = aim_.surface - uniform(0.1, 0.3) * aim_.behind;
-        stroke_b_ = aim_.surface + uniform(0.1, 0.4) * aim_.behind;
+        stroke_b_ = aim_.surface + uniform(0.1, 0.8) * aim_.behind;
         stroke_speed_ = uniform(0.5, 2.0);
         aim_.target = stroke_a_;
         break;
@@ -247,6 +247,8 @@ class Adversary {
 };
 
 }  // namespace
+
+void warm_target_pools(std::size_t points) { (void)target_pools(points); }
 
 AdversaryResult run_adversary(std::uint64_t seed, Attacker attacker, const AdversaryOptions& opt) {
   AdversaryResult res;

@@ -27,11 +27,11 @@ enum class Attacker : std::uint8_t {
   Shake,               // full-range 2–14 Hz
   StreamThroughPlate,  // orientation button held while sweeping
   // world space (targets from the map, the mapping inverted)
-  WorldBehindWall,     // a map point pushed 50–500 mm further away from the shoulder (behind the surface)
+  WorldBehindWall,     // a map point pushed 50–1000 mm further away from the shoulder (behind the surface)
   WorldInsideBeam,     // inside the I-beam: in / behind its web, between its flanges
   WorldJerks,          // a new target every 5–50 ms, the grip jumps to it at once
   WorldThroughPlate,   // behind the plate with the hole, the orientation button held in 2 of 3 segments
-  WorldSweep,          // a 0.5–2 m/s stroke through a surface, back and forth
+  WorldSweep,          // a 0.5–2 m/s stroke through a surface (100–300 mm before it to 100–800 mm behind), back and forth
   Mixed,               // every 100–800 ticks another of the above
   kCount
 };
@@ -71,6 +71,10 @@ struct AdversaryResult {
   // Why Teleop was left: "reason → state" (SafetyReason, SafetyState) → count.
   std::map<std::string, std::uint64_t> teleop_exits;
 };
+
+// Fills the cache of map points the world-space attackers aim at, for a scene of `points` points (the
+// cache is not thread-safe to fill: call before running adversaries on several threads).
+void warm_target_pools(std::size_t points);
 
 [[nodiscard]] AdversaryResult run_adversary(std::uint64_t seed, Attacker attacker, const AdversaryOptions& opt);
 
