@@ -75,7 +75,8 @@ int run_soak(double seconds, const std::string& out) {
   const rtos::RtReport rt = runner.start();
   const auto t0 = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
-  bool reset_sent = false, teleop_sent = false;
+  double last_reset = -1e9, last_teleop = -1e9;
+  std::uint64_t reset_requests = 0, teleop_samples = 0, state_samples = 0;
   double teleop_at = -1, next_sample = 0;
   std::uint64_t rss_init = 0, rss_max = 0, rss_last = 0, samples = 0, teleop_requests = 0;
   std::uint64_t budget_trips = 0, transitions = 0;
@@ -107,22 +108,25 @@ int run_soak(double seconds, const std::string& out) {
       if (s == SafetyState::Fault) ++budget_trips;
       prev = s;
     }
-    if (!reset_sent && e > 0.8) {
+    // The operator, like a person: resets whatever stopped the run (the power-up latch, an overrun-budget
+    // Fault under load, a heartbeat stop after a stall) and asks for Teleop again — once a second for as
+    // long as it takes. (Fixed after the first one-hour run: a single reset refused while the cause was
+    // still present left that run in Fault for 58 of its 60 minutes; see RELIABILITY.md.)
+    if (e > 0.8 && (s == SafetyState::Fault || s == SafetyState::EStopLatched || s == SafetyState::Hold) &&
+        e - last_reset >= 1.0) {
       w.app->request(runtime::Request::Reset);
-      reset_sent = true;
+      last_reset = e;
+      ++reset_requests;
     }
-    if (s == SafetyState::Ready && !teleop_sent) {
+    if (s == SafetyState::Ready && e - last_teleop >= 1.0) {
       task.homing = false;
       w.app->request(runtime::Request::Teleop);
-      teleop_sent = true;
+      last_teleop = e;
       ++teleop_requests;
     }
     if (s == SafetyState::Teleop && teleop_at < 0) teleop_at = e;
-    // The operator recovers from whatever stopped the run (overrun budget under load, …), like a person would.
-    if (teleop_sent && (s == SafetyState::Fault || s == SafetyState::EStopLatched || s == SafetyState::Hold)) {
-      w.app->request(runtime::Request::Reset);
-      teleop_sent = false;
-    }
+    if (s == SafetyState::Teleop) ++teleop_samples;
+    ++state_samples;
     if (e >= next_sample) {
       next_sample = e + 1.0;
       rss_last = rss_bytes();
@@ -151,6 +155,9 @@ int run_soak(double seconds, const std::string& out) {
       << (es.counters.cycles ? 100.0 * static_cast<double>(es.counters.overruns) / static_cast<double>(es.counters.cycles) : 0.0)
       << " %), skipped releases " << es.counters.skipped_releases << ", overrun-budget stops " << budget_trips
       << " (budget " << w.params.overrun_budget << "/s)\n";
+  rep << "operator: " << reset_requests << " resets, " << teleop_requests << " teleop requests; in Teleop "
+      << (state_samples ? 100.0 * static_cast<double>(teleop_samples) / static_cast<double>(state_samples) : 0.0)
+      << " % of the 100 ms samples\n";
   rep << "overruns per 1 s window: worst " << worst_window << ", windows over the budget " << windows_over_budget << " of "
       << windows << "; state transitions " << transitions << "\n";
   auto us = [](vf2::hal::Nanoseconds ns) { return static_cast<double>(ns) * 1e-3; };
