@@ -2,8 +2,10 @@
 # The one command: install dependencies, then four stages, each timed:
 #   1. default  — RelWithDebInfo g++ build, the whole test suite (incl. the quick HIL subset, the 60 s soak and
 #                 the quick benchmark collection);
-#   2. asan     — the whole suite again under AddressSanitizer + UndefinedBehaviorSanitizer (-O1; the real-time
-#                 soak and the benchmark checks are left out: they measure time, which the sanitizers distort);
+#   2. asan     — every Catch2 test executable (vf2_*_tests: units, drivers against the mocks, sim board, fault
+#                 campaign cases, fuzz regressions) again under AddressSanitizer + UndefinedBehaviorSanitizer
+#                 (-O1; `asan-ci` presets). Left out to keep CI inside its time: the command-line tools' CTests
+#                 (`cmake --workflow --preset asan` runs those too), and what measures time (soak, benchmarks);
 #   3. tsan     — the lock-free structures and the real-time executor's threads (vf2_rtos_tests) under
 #                 ThreadSanitizer (the soak's threads under TSan: tools/vf2hil/RELIABILITY.md, by hand);
 #   4. fuzz     — every libFuzzer target for VF2_CI_FUZZ_SECONDS (default 10) seconds (tests/fuzz/run_quick.sh).
@@ -30,7 +32,7 @@ fuzz_stage() {
 for stage in $stages; do
   case $stage in
     default) run_stage default cmake --workflow --preset default ;;
-    asan) run_stage asan cmake --workflow --preset asan ;;
+    asan) run_stage asan cmake --workflow --preset asan-ci ;;
     tsan) run_stage tsan cmake --workflow --preset tsan-ci ;;
     fuzz) run_stage fuzz fuzz_stage ;;
     *) echo "ci: unknown stage '$stage' (default, asan, tsan, fuzz)" >&2; exit 2 ;;
