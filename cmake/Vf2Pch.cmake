@@ -1,17 +1,20 @@
-# Precompiled headers: the build's cost is mostly parsing four big header libraries again in every
-# translation unit (measured with g++ 12 -O2 -g, one TU including only the header: CLI11 9.7 s, toml++ 3.4 s,
-# Eigen/Dense 2.0 s, Catch2 1.3 s; ~200 TUs). One precompiled header per target pays that once.
-# VF2_PCH=OFF builds without them (e.g. to check that every file includes what it uses; clang-tidy).
-option(VF2_PCH "Use precompiled headers for the heavy header-only libraries" ON)
+# Precompiled headers for the big header libraries (g++ 12 -O2 -g, a TU including only the header: CLI11
+# 9.7 s, toml++ 3.4 s, Eigen/Dense 2.0 s, Catch2 1.3 s). One precompiled header per target parses them once.
+# OFF by default: with g++ 12 a precompiled header makes libstdc++'s code lose its "system header" mark, so
+# g++ 12's middle-end false positives inside std::string / std::function (-Warray-bounds,
+# -Wstringop-overflow, -Wmaybe-uninitialized, found one after another) reach -Werror in ordinary code, and
+# the gain measured here was small (one vf2ctl TU 15.9 → 11.1 s CPU, another 17.9 → 16.8 s: code
+# generation at -O2 -g dominates, not parsing). With clang, or g++ ≥ 13, -DVF2_PCH=ON is worth a try.
+option(VF2_PCH "Use precompiled headers for the heavy header-only libraries" OFF)
 
 # g++ 12 loses the "in a system header" mark of code that comes from a precompiled header, so its known
 # middle-end false positives inside libstdc++ reach -Werror: -Warray-bounds in std::string (GCC PR 105651
-# and relatives: memcpy in char_traits.h "out of the bounds [0, 32]") and -Wmaybe-uninitialized in
-# std::function inside std::regex (-O1, the asan preset). Targets with a PCH drop those two on g++ < 13;
+# and relatives: memcpy in char_traits.h "out of the bounds [0, 32]") -Wstringop-overflow likewise, and
+# -Wmaybe-uninitialized in std::function inside std::regex (-O1). Targets with a PCH drop those on g++ < 13;
 # the clang build, VF2_PCH=OFF builds and the sanitizer stages of CI (real checks at run time) cover them.
 set(VF2_PCH_WARNING_OPTIONS "")
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
-  set(VF2_PCH_WARNING_OPTIONS -Wno-array-bounds -Wno-maybe-uninitialized)
+  set(VF2_PCH_WARNING_OPTIONS -Wno-array-bounds -Wno-stringop-overflow -Wno-maybe-uninitialized)
 endif()
 
 # vf2_precompile(TARGET t HEADERS <h>...): t's own precompiled header.

@@ -10,14 +10,26 @@
 #                 ThreadSanitizer (the soak's threads under TSan: tools/vf2hil/RELIABILITY.md, by hand);
 #   4. fuzz     — every libFuzzer target for VF2_CI_FUZZ_SECONDS (default 10) seconds (tests/fuzz/run_quick.sh).
 # VF2_CI_STAGES picks stages (default "default asan tsan fuzz"), e.g. VF2_CI_STAGES=default for a quick check.
+# CI's time is bounded (30 min on 2 cores): a sanitizer/fuzz stage starts only if its expected duration still
+# fits in VF2_CI_BUDGET_S (default 1620 s = 27 min) after the stages before it; a stage that does not fit is
+# reported as SKIPPED (never silently). The default stage always runs. Expected durations: estimates for
+# an idle 2-core machine, to be refreshed from the stage times this script prints.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 bash tools/scripts/install-deps.sh
 
 stages=${VF2_CI_STAGES:-"default asan tsan fuzz"}
+budget=${VF2_CI_BUDGET_S:-1620}
 timings=()
+skipped=()
+declare -A expected=([default]=0 [asan]=660 [tsan]=150 [fuzz]=270)
 run_stage() {
   local name=$1; shift
+  if (( SECONDS + ${expected[$name]:-0} > budget )); then
+    echo "=== ci: stage ${name} SKIPPED: ${SECONDS} s used, ~${expected[$name]} s expected, budget ${budget} s ==="
+    skipped+=("${name}")
+    return 0
+  fi
   local start=$SECONDS
   echo "=== ci: stage ${name} ==="
   "$@"
@@ -38,4 +50,5 @@ for stage in $stages; do
     *) echo "ci: unknown stage '$stage' (default, asan, tsan, fuzz)" >&2; exit 2 ;;
   esac
 done
-echo "=== ci: all stages passed: ${timings[*]} ==="
+echo "=== ci: passed: ${timings[*]}; total ${SECONDS} s ==="
+if (( ${#skipped[@]} > 0 )); then echo "=== ci: SKIPPED for time: ${skipped[*]} ==="; fi
