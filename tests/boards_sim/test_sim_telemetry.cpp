@@ -52,8 +52,12 @@ TEST_CASE("Sim telemetry: the end effector's position, direction and speed as th
   using namespace sim_test;
   Rig rig("ee_telemetry");
   rig.to_teleop();
-  rig.w->board->falcon_mock().set_grip_position(Vec3(0.0, 0.01, 0.0));  // the hand moves: the spot follows
-  rig.run_ms(300);
+  // The hand moves 10 mm in 300 ms (a step would be refused by the device's jump guard and the cursor
+  // held): the spot follows.
+  for (int ms = 1; ms <= 300; ++ms) {
+    rig.w->board->falcon_mock().set_grip_position(Vec3(0.0, 0.01 * ms / 300.0, 0.0));
+    rig.run_ms(1);
+  }
   const Vec3 last_p = rig.w->app->step_output().end_effector.p;
   const Vec3 last_n = rig.w->app->step_output().end_effector.R.col(2);
   const double last_speed = rig.w->app->step_output().end_effector_speed;

@@ -23,5 +23,7 @@ add_test(NAME vf2hil_adversarial_refuses_violates_4_36
           -DEXPECT=3 "-DMATCH=REFUSED — no run started, nothing moved.*vf2\\.k_f_n.*\\(4\\.36\\)"
           -DNO_PATH=${CMAKE_CURRENT_BINARY_DIR}/adversarial-refused
           -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_refusal.cmake)
-add_test(NAME vf2hil_soak_60s COMMAND vf2hil soak --seconds 60 --out ${CMAKE_CURRENT_BINARY_DIR}/soak-60)
+# --budget-advisory: this project's VMs stall a SCHED_FIFO thread for up to tens of ms even when idle (4 of 59
+# windows over the budget in an idle CI run); memory growth, intrusions and lost telemetry still fail it here.
+add_test(NAME vf2hil_soak_60s COMMAND vf2hil soak --seconds 60 --budget-advisory --out ${CMAKE_CURRENT_BINARY_DIR}/soak-60)
 set_tests_properties(vf2hil_soak_60s PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)  # real time: alone on the machine

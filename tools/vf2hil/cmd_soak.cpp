@@ -59,7 +59,7 @@ struct SoakTask final : rtos::Task {
   }
 };
 
-int run_soak(double seconds, const std::string& out) {
+int run_soak(double seconds, const std::string& out, bool budget_advisory) {
   std::filesystem::create_directories(out);
   boards::ScenarioOptions opt;
   opt.out_dir = (std::filesystem::path(out) / "run").string();
@@ -185,9 +185,16 @@ int run_soak(double seconds, const std::string& out) {
   if (growth > 0) failures.push_back("RSS grew by " + std::to_string(growth / 1024) + " KiB after init");
   if (st.intrusion_ticks > 0) failures.push_back("intrusions into D_min");
   // "No overruns beyond the budget": no one-second window over it, and the supervisor never stopped on it.
-  if (windows_over_budget > 0 || budget_trips > 0)
-    failures.push_back("overrun budget exceeded: " + std::to_string(windows_over_budget) + " window(s), " +
-                       std::to_string(budget_trips) + " stop(s)");
+  if (windows_over_budget > 0 || budget_trips > 0) {
+    const std::string what = "overrun budget exceeded: " + std::to_string(windows_over_budget) + " window(s), " +
+                             std::to_string(budget_trips) + " stop(s)";
+    // --budget-advisory (the CI run on a shared VM, whose scheduler stalls the thread for tens of ms even
+    // when idle): reported, not a failure. The documented long run on the target machine is strict.
+    if (budget_advisory)
+      rep << "NOTE " << what << " (advisory: --budget-advisory)\n";
+    else
+      failures.push_back(what);
+  }
   for (const auto& f : failures) rep << "FAIL " << f << "\n";
   rep << (failures.empty() ? "soak: pass\n" : "soak: FAIL\n");
   std::printf("%s", rep.str().c_str());
@@ -201,13 +208,16 @@ const Registrar soak_registrar([](CLI::App& app, int& exit_code) {
   auto out = std::make_shared<std::string>("hil-out/soak");
   cmd->add_option("--seconds", *seconds, "duration (the documented long run: 3600)");
   cmd->add_option("--out", *out, "output directory");
+  auto budget_advisory = std::make_shared<bool>(false);
+  cmd->add_flag("--budget-advisory", *budget_advisory,
+                "report overrun-budget windows without failing (a machine that cannot keep real time, e.g. CI's VM)");
   cmd->callback([=, &exit_code] {
     if (!(*seconds >= 10.0)) {
       std::fprintf(stderr, "vf2hil soak: --seconds must be ≥ 10\n");
       exit_code = 2;
       return;
     }
-    exit_code = run_soak(*seconds, *out);
+    exit_code = run_soak(*seconds, *out, *budget_advisory);
   });
 });
 
