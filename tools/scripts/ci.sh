@@ -4,7 +4,8 @@
 #                 the quick benchmark collection);
 #   2. asan     — every Catch2 test executable (vf2_*_tests: units, drivers against the mocks, sim board, fault
 #                 campaign cases, fuzz regressions) again under AddressSanitizer + UndefinedBehaviorSanitizer
-#                 (-O0: g++ 12 at -O1 with the sanitizers gives -Wmaybe-uninitialized false positives in std::regex; `asan-ci` presets). Left out to keep CI inside its time: the command-line tools' CTests
+#                 (`asan-ci` presets; -O0: at -O1 g++ 12 with the sanitizers gives -Wmaybe-uninitialized false
+#                 positives in std::regex). Left out to keep CI inside its time: the command-line tools' CTests
 #                 (`cmake --workflow --preset asan` runs those too), and what measures time (soak, benchmarks);
 #   3. tsan     — the lock-free structures and the real-time executor's threads (vf2_rtos_tests) under
 #                 ThreadSanitizer (the soak's threads under TSan: tools/vf2hil/RELIABILITY.md, by hand);
