@@ -10,7 +10,10 @@
 #   3. tsan     — the lock-free structures and the real-time executor's threads (vf2_rtos_tests) under
 #                 ThreadSanitizer (the soak's threads under TSan: tools/vf2hil/RELIABILITY.md, by hand);
 #   4. fuzz     — every libFuzzer target for VF2_CI_FUZZ_SECONDS (default 10) seconds (tests/fuzz/run_quick.sh).
-# VF2_CI_STAGES picks stages (default "default asan tsan fuzz"), e.g. VF2_CI_STAGES=default for a quick check.
+# VF2_CI_STAGES picks stages (default "default tsan fuzz"), e.g. VF2_CI_STAGES=default for a quick check.
+# asan is NOT in CI's default yet: at -O0 (needed: at -O1 g++ 12 + sanitizers breaks -Werror with
+# -Wmaybe-uninitialized in std::regex) one sim-board scenario test ran over 5 minutes, so the stage does not
+# fit CI's 30 minutes. `VF2_CI_STAGES=asan` (or `cmake --workflow --preset asan-ci`) runs it by hand.
 # CI's time is bounded (30 min on 2 cores): a sanitizer/fuzz stage starts only if its expected duration still
 # fits in VF2_CI_BUDGET_S (default 1620 s = 27 min) after the stages before it; a stage that does not fit is
 # reported as SKIPPED (never silently). The default stage always runs. Expected durations: estimates for
@@ -19,11 +22,11 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 bash tools/scripts/install-deps.sh
 
-stages=${VF2_CI_STAGES:-"default asan tsan fuzz"}
+stages=${VF2_CI_STAGES:-"default tsan fuzz"}
 budget=${VF2_CI_BUDGET_S:-1620}
 timings=()
 skipped=()
-declare -A expected=([default]=0 [asan]=660 [tsan]=150 [fuzz]=270)
+declare -A expected=([default]=0 [asan]=1500 [tsan]=150 [fuzz]=360)
 run_stage() {
   local name=$1; shift
   if (( SECONDS + ${expected[$name]:-0} > budget )); then

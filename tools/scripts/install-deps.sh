@@ -5,7 +5,7 @@ set -euo pipefail
 
 PACKAGES=(
   build-essential cmake ninja-build pkg-config git
-  g++ clang lld
+  g++ clang lld libclang-rt-14-dev
   libeigen3-dev catch2 libtomlplusplus-dev libcli11-dev libbenchmark-dev
   libserialport-dev libftdi1-dev libsodium-dev libnanoflann-dev
   g++-aarch64-linux-gnu
