@@ -26,7 +26,7 @@ stages=${VF2_CI_STAGES:-"default tsan fuzz"}
 budget=${VF2_CI_BUDGET_S:-1620}
 timings=()
 skipped=()
-declare -A expected=([default]=0 [asan]=1500 [tsan]=150 [fuzz]=360)
+declare -A expected=([default]=0 [asan]=1500 [tsan]=240 [fuzz]=420)
 run_stage() {
   local name=$1; shift
   if (( SECONDS + ${expected[$name]:-0} > budget )); then
