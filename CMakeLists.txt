@@ -35,6 +35,8 @@ set(VF2_SOURCE_CONFIG_DIR "${CMAKE_CURRENT_SOURCE_DIR}/config")
 if(NOT VF2_CORE_ONLY)
   find_package(tomlplusplus REQUIRED)
   find_package(CLI11 REQUIRED)
+  # The command-line tools' JSON documents (reports, diagnostics); header-only, never in a real-time path.
+  find_package(nlohmann_json 3.11 REQUIRED)
 endif()
 
 add_subdirectory(core)
