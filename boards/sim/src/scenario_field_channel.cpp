@@ -7,8 +7,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
+#include <utility>
 
+#include "scenario_common.hpp"
 #include "vf2/boards/sim_world.hpp"
 #include "vf2/core/haptic/operator_model.hpp"
 #include "vf2/core/scene/bridge_scene.hpp"
@@ -71,8 +72,8 @@ ScenarioSummary run_field_channel(const ScenarioOptions& opt) {
   // (intrusions, lost telemetry and refused steps are added by SimWorld::finish)
 
   constexpr double kKgf = 9.80665;
-  const std::string report_path = (std::filesystem::path(opt.out_dir) / "report.md").string();
-  if (std::FILE* md = std::fopen(report_path.c_str(), "w")) {
+  std::FILE* md = open_report(opt, sum);
+  if (md != nullptr) {
     std::fprintf(md,
                  "# field-channel — channel-section field test (thesis §4.5.4, Figs. 4.32–4.35)\n\n"
                  "Generated bridge scene (%zu points), raster 600 × 100 mm on the channel web between its flanges, "
@@ -89,13 +90,8 @@ ScenarioSummary run_field_channel(const ScenarioOptions& opt) {
                  sum.haptic_force_max_n / kKgf, sum.mean_ee_speed_mps, sum.min_clearance_m * 1e3,
                  static_cast<unsigned long long>(sum.intrusions), static_cast<unsigned long long>(sum.overruns),
                  sum.failures.empty() ? "PASSED" : "FAILED");
-    std::fclose(md);
-  } else {
-    sum.failures.push_back("report.md could not be written");
   }
-  sum.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  sum.passed = sum.failures.empty();
-  return sum;
+  return finish_scenario(std::move(sum), wall_start, md);
 }
 
 }  // namespace vf2::boards

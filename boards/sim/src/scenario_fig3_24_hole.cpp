@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <utility>
 
 #include "scenario_figs_support.hpp"
 #include "vf2/core/scene/bridge_scene.hpp"
@@ -87,7 +88,8 @@ ScenarioSummary run_fig_3_24_hole(const ScenarioOptions& opt) {
   if (!(sum.min_clearance_m > 0.0)) sum.failures.push_back("a link touched its D_min (minimum clearance ≤ 0)");
   if (sum.overruns > 0) sum.failures.push_back(std::to_string(sum.overruns) + " overrun(s)");
 
-  if (std::FILE* md = open_report(opt, sum)) {
+  std::FILE* md = open_report(opt, sum);
+  if (md != nullptr) {
     std::fprintf(md,
                  "# fig-3-24-hole — through the hole of a plate to targets 2, 3, 4 (thesis §3.7.2.1, Figs. 3.24–3.25)\n\n"
                  "Plate 1.2 × 1.0 m at x = %.2f m with a hole of radius %.0f mm centred on (%.2f, %.2f, %.2f) m (%zu points). "
@@ -116,11 +118,8 @@ ScenarioSummary run_fig_3_24_hole(const ScenarioOptions& opt) {
                                                 [&](const Reached& r) { return r.measured && r.error_m < kTolerance && r.spot_x > kPlateX; })),
                  sum.min_clearance_m * 1e3, static_cast<unsigned long long>(sum.intrusions),
                  static_cast<unsigned long long>(sum.overruns), sum.failures.empty() ? "PASSED" : "FAILED");
-    std::fclose(md);
   }
-  sum.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  sum.passed = sum.failures.empty();
-  return sum;
+  return finish_scenario(std::move(sum), wall_start, md);
 }
 
 }  // namespace vf2::boards

@@ -13,6 +13,7 @@
 // along the second, at every speed, so each run has the same two corners in its measured window.
 #include <chrono>
 #include <cmath>
+#include <utility>
 
 #include "scenario_figs_support.hpp"
 #include "vf2/core/scene/bridge_scene.hpp"
@@ -60,17 +61,10 @@ ScenarioSummary run_fig_3_27_speed(const ScenarioOptions& opt) {
       start.direction = normal;
       parked = settled_pose(default_app_params(), cloud, start, 4000);
     }
-    const std::string name = "v" + std::to_string(static_cast<int>(std::lround(v * 1000))) + "mm_s";
-    runs.push_back(run_tracking(opt, name, cloud, path, v, parked));
+    runs.push_back(run_tracking(opt, speed_run_name(v), cloud, path, v, parked));
   }
 
-  std::vector<RunResult> results;
-  for (const TrackingRun& r : runs) results.push_back(r.run);
-  combine_runs(opt, results, sum);
-  for (const TrackingRun& r : runs) {
-    if (!r.finished) sum.failures.push_back(r.run.name + ": the path was not followed to its end");
-    if (r.samples == 0) sum.failures.push_back(r.run.name + ": nothing measured (the run never moved past 1 s)");
-  }
+  combine_tracking_runs(opt, runs, "path", sum);
   for (std::size_t k = 1; k < runs.size(); ++k)
     if (!(runs[k - 1].mean_speed_error < runs[k].mean_speed_error))
       sum.failures.push_back("the speed error did not grow from " + runs[k - 1].run.name + " to " + runs[k].run.name);
@@ -78,7 +72,8 @@ ScenarioSummary run_fig_3_27_speed(const ScenarioOptions& opt) {
     sum.failures.push_back("at 15 mm/s the mean speed error is not under half the speed");
   if (sum.overruns > 0) sum.failures.push_back(std::to_string(sum.overruns) + " overrun(s)");
 
-  if (std::FILE* md = open_report(opt, sum)) {
+  std::FILE* md = open_report(opt, sum);
+  if (md != nullptr) {
     std::fprintf(md,
                  "# fig-3-27-speed — constant-speed raster on the I-beam web (thesis §3.7.2.2, Figs. 3.26–3.27)\n\n"
                  "Bridge scene (%zu points); PathFollow on a raster 2 mm in front of the web, stream normal to it; %s; "
@@ -103,11 +98,8 @@ ScenarioSummary run_fig_3_27_speed(const ScenarioOptions& opt) {
                  "Plots: ee_speed.png (Fig. 3.27 style), ee_trajectory.png (Fig. 3.26 style), ee_orientation.png.\n",
                  clearance_text(runs).c_str(), static_cast<unsigned long long>(sum.intrusions),
                  static_cast<unsigned long long>(sum.overruns), sum.failures.empty() ? "PASSED" : "FAILED");
-    std::fclose(md);
   }
-  sum.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  sum.passed = sum.failures.empty();
-  return sum;
+  return finish_scenario(std::move(sum), wall_start, md);
 }
 
 }  // namespace vf2::boards

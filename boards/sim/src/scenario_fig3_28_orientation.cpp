@@ -10,6 +10,7 @@
 // Full: the whole 500 mm line at every speed. Quick (CI): the first 2 s of it at every speed.
 #include <chrono>
 #include <cmath>
+#include <utility>
 
 #include "scenario_figs_support.hpp"
 #include "vf2/core/scene/bridge_scene.hpp"
@@ -42,24 +43,18 @@ ScenarioSummary run_fig_3_28_orientation(const ScenarioOptions& opt) {
     const double length = opt.quick ? std::min(0.5, 2.0 * v) : 0.5;
     const Vec3 end = point1 + (point2 - point1).normalized() * length;
     const std::vector<Waypoint> line = {Waypoint{point1, normal, stream}, Waypoint{end, normal, stream}};
-    const std::string name = "v" + std::to_string(static_cast<int>(std::lround(v * 1000))) + "mm_s";
-    runs.push_back(run_tracking(opt, name, cloud, line, v, parked));
+    runs.push_back(run_tracking(opt, speed_run_name(v), cloud, line, v, parked));
   }
 
-  std::vector<RunResult> results;
-  for (const TrackingRun& r : runs) results.push_back(r.run);
-  combine_runs(opt, results, sum);
-  for (const TrackingRun& r : runs) {
-    if (!r.finished) sum.failures.push_back(r.run.name + ": the line was not followed to its end");
-    if (r.samples == 0) sum.failures.push_back(r.run.name + ": nothing measured (the run never moved past 1 s)");
-  }
+  combine_tracking_runs(opt, runs, "line", sum);
   for (std::size_t k = 1; k < runs.size(); ++k)
     if (!(runs[k - 1].mean_angle_error < runs[k].mean_angle_error))
       sum.failures.push_back("the orientation error did not grow from " + runs[k - 1].run.name + " to " +
                              runs[k].run.name);
   if (sum.overruns > 0) sum.failures.push_back(std::to_string(sum.overruns) + " overrun(s)");
 
-  if (std::FILE* md = open_report(opt, sum)) {
+  std::FILE* md = open_report(opt, sum);
+  if (md != nullptr) {
     std::fprintf(md,
                  "# fig-3-28-orientation — orientation along a 500 mm line (thesis §3.7.2.3, Fig. 3.28)\n\n"
                  "Bridge scene (%zu points); PathFollow from point 1 to point 2 on the I-beam web, 2 mm in front "
@@ -82,11 +77,8 @@ ScenarioSummary run_fig_3_28_orientation(const ScenarioOptions& opt) {
                  "Plots: ee_orientation.png (Fig. 3.28 d style), ee_speed.png, ee_trajectory.png.\n",
                  clearance_text(runs).c_str(), static_cast<unsigned long long>(sum.intrusions),
                  static_cast<unsigned long long>(sum.overruns), sum.failures.empty() ? "PASSED" : "FAILED");
-    std::fclose(md);
   }
-  sum.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  sum.passed = sum.failures.empty();
-  return sum;
+  return finish_scenario(std::move(sum), wall_start, md);
 }
 
 }  // namespace vf2::boards

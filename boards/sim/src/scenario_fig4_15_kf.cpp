@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <utility>
 
 #include "scenario_figs_support.hpp"
 #include "vf2/core/field/forces.hpp"
@@ -152,7 +153,8 @@ ScenarioSummary run_fig_4_15_kf(const ScenarioOptions& opt) {
   if (sum.overruns > 0) sum.failures.push_back(std::to_string(sum.overruns) + " overrun(s)");
 
   constexpr double kKgf = 9.80665;
-  if (std::FILE* md = open_report(opt, sum)) {
+  std::FILE* md = open_report(opt, sum);
+  if (md != nullptr) {
     std::fprintf(md,
                  "# fig-4-15-kf — the cursor pulled behind a wall, K_f from (4.36) and below it (thesis §4.3, Fig. 4.15)\n\n"
                  "Wall x = %.2f m (2.0 × 1.5 m, %zu points). Teleop: the simulated operator pulls the cursor in 1 s to "
@@ -189,11 +191,8 @@ ScenarioSummary run_fig_4_15_kf(const ScenarioOptions& opt) {
                  "wall, no overrun. Result: **%s**.\n\n"
                  "Plots: ee_trajectory.png (spot and cursor against the wall), clearance.png, haptic_force.png.\n",
                  static_cast<unsigned long long>(sum.overruns), sum.failures.empty() ? "PASSED" : "FAILED");
-    std::fclose(md);
   }
-  sum.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  sum.passed = sum.failures.empty();
-  return sum;
+  return finish_scenario(std::move(sum), wall_start, md);
 }
 
 }  // namespace vf2::boards

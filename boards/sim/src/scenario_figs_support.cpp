@@ -224,13 +224,6 @@ void combine_runs(const ScenarioOptions& opt, const std::vector<RunResult>& runs
   std::filesystem::remove_all(std::filesystem::path(opt.out_dir) / "runs", ec);
 }
 
-std::FILE* open_report(const ScenarioOptions& opt, ScenarioSummary& sum) {
-  const std::string path = (std::filesystem::path(opt.out_dir) / "report.md").string();
-  std::FILE* f = std::fopen(path.c_str(), "w");
-  if (f == nullptr) sum.failures.push_back("report.md could not be written to " + path);
-  return f;
-}
-
 double angle_between(const Vec3& a, const Vec3& b) { return std::atan2(a.cross(b).norm(), a.dot(b)); }
 
 }  // namespace vf2::boards::figs
@@ -245,6 +238,10 @@ std::string clearance_text(const std::vector<TrackingRun>& runs) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.1f mm", m * 1e3);
   return buf;
+}
+
+std::string speed_run_name(double speed) {
+  return "v" + std::to_string(static_cast<int>(std::lround(speed * 1000))) + "mm_s";
 }
 
 TrackingRun run_tracking(const ScenarioOptions& opt, const std::string& name, const std::vector<MapPoint>& cloud,
@@ -291,6 +288,17 @@ TrackingRun run_tracking(const ScenarioOptions& opt, const std::string& name, co
     tr.mean_angle_error = angle_sum / n;
   }
   return tr;
+}
+
+void combine_tracking_runs(const ScenarioOptions& opt, const std::vector<TrackingRun>& runs,
+                           const std::string& path_word, ScenarioSummary& sum) {
+  std::vector<RunResult> results;
+  for (const TrackingRun& r : runs) results.push_back(r.run);
+  combine_runs(opt, results, sum);
+  for (const TrackingRun& r : runs) {
+    if (!r.finished) sum.failures.push_back(r.run.name + ": the " + path_word + " was not followed to its end");
+    if (r.samples == 0) sum.failures.push_back(r.run.name + ": nothing measured (the run never moved past 1 s)");
+  }
 }
 
 }  // namespace vf2::boards::figs

@@ -1,13 +1,14 @@
 #pragma once
 // What the chapter 3/4 figure scenarios (fig-3-24-hole, fig-3-27-speed, fig-3-28-orientation,
 // fig-4-15-kf) share: the bring-up, PathFollow in legs with a dwell at each end, the arm parked at a
-// path's start, several runs (one SimWorld each) folded into one scenario with one telemetry.csv, and
-// the report file. Private to boards/sim (src/).
+// path's start, several runs (one SimWorld each) folded into one scenario with one telemetry.csv; the
+// report file and the scenario's end come from scenario_common.hpp. Private to boards/sim (src/).
 #include <cstdio>
 #include <functional>
 #include <string>
 #include <vector>
 
+#include "scenario_common.hpp"
 #include "vf2/boards/sim_world.hpp"
 #include "vf2/core/path.hpp"
 
@@ -96,9 +97,6 @@ struct RunResult {
 // FNV-1a over the runs' produced hashes in run order.
 void combine_runs(const ScenarioOptions& opt, const std::vector<RunResult>& runs, ScenarioSummary& sum);
 
-// OUT/report.md opened for writing; on failure a failure is recorded in `sum` and null returned.
-[[nodiscard]] std::FILE* open_report(const ScenarioOptions& opt, ScenarioSummary& sum);
-
 // Angle between two directions (rad), robust near 0 and π.
 [[nodiscard]] double angle_between(const Vec3& a, const Vec3& b);
 
@@ -123,8 +121,14 @@ struct TrackingRun {
 };
 // "12.3 mm" (the smallest over the runs), or "— (no obstacle came within any field)".
 [[nodiscard]] std::string clearance_text(const std::vector<TrackingRun>& runs);
+// A tracking run's name from its speed (m/s): "v15mm_s". plot_run.py reads the desired speed back from it.
+[[nodiscard]] std::string speed_run_name(double speed);
 [[nodiscard]] TrackingRun run_tracking(const ScenarioOptions& opt, const std::string& name,
                                        const std::vector<MapPoint>& cloud, const std::vector<Waypoint>& path,
                                        double speed, const JointVec& parked);
+// The tracking runs folded into the scenario (combine_runs), and a failure for each run that did not
+// follow its `path_word` ("path", "line") to the end or measured nothing.
+void combine_tracking_runs(const ScenarioOptions& opt, const std::vector<TrackingRun>& runs,
+                           const std::string& path_word, ScenarioSummary& sum);
 
 }  // namespace vf2::boards::figs

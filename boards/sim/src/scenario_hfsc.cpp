@@ -21,7 +21,9 @@
 #include <filesystem>
 #include <string>
 #include <vector>
+#include <utility>
 
+#include "scenario_common.hpp"
 #include "vf2/boards/scenario.hpp"
 #include "vf2/boards/sim_board.hpp"
 #include "vf2/core/haptic/haptic_loop.hpp"
@@ -233,8 +235,8 @@ ScenarioSummary run_table_5_8_hfsc(const ScenarioOptions& opt) {
         sum.failures.push_back(buf);
       }
 
-  const std::string report_path = (std::filesystem::path(opt.out_dir) / "report.md").string();
-  if (std::FILE* md = std::fopen(report_path.c_str(), "w")) {
+  std::FILE* md = open_report(opt, sum);
+  if (md != nullptr) {
     std::fprintf(md,
                  "# table-5-8-hfsc — HFSC on the circular track (thesis §5.4.2, Tables 5.7 and 5.8)\n\n"
                  "r_b = 375 mm, k_sc = 25, G_x = 1.75; simulated operator on the mock Falcon through the real driver; "
@@ -263,9 +265,6 @@ ScenarioSummary run_table_5_8_hfsc(const ScenarioOptions& opt) {
                  "Plots (β2, φ = 40 mm, first seed): cursor_scatter.png (Fig. 5.34 right: r_a round the track), "
                  "force_speed.png (Fig. 5.34 left: haptic force vs end-effector speed), ee_speed.png.\n",
                  sum.failures.empty() ? "PASSED" : "FAILED");
-    std::fclose(md);
-  } else {
-    sum.failures.push_back("report.md could not be written");
   }
   for (std::size_t b = 0; b < 3; ++b) {
     std::printf("  beta%zu sigma mm (off/on):", b + 1);
@@ -273,9 +272,7 @@ ScenarioSummary run_table_5_8_hfsc(const ScenarioOptions& opt) {
     std::printf("\n");
   }
   sum.final_state = "n/a (haptic loop only)";
-  sum.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  sum.passed = sum.failures.empty();
-  return sum;
+  return finish_scenario(std::move(sum), wall_start, md);
 }
 
 }  // namespace vf2::boards

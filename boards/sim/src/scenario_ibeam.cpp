@@ -7,7 +7,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <utility>
 
+#include "scenario_common.hpp"
 #include "vf2/boards/sim_world.hpp"
 #include "vf2/core/haptic/operator_model.hpp"
 #include "vf2/core/path.hpp"
@@ -128,9 +130,7 @@ ScenarioSummary run_ibeam_blast(const ScenarioOptions& opt) {
   if (sum.estop_reaction_ticks > 1) sum.failures.push_back("outputs not gated within one tick of the e-stop input");
   if (path_finished_at == 0) sum.failures.push_back("the PathFollow pass did not finish");
   if (sum.final_state != "Hold") sum.failures.push_back("expected to end in Hold, ended in " + sum.final_state);
-  sum.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  sum.passed = sum.failures.empty();
-  return sum;
+  return finish_scenario(std::move(sum), wall_start);
 }
 
 }  // namespace vf2::boards

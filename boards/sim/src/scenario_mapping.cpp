@@ -26,7 +26,9 @@
 #include <filesystem>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
+#include "scenario_common.hpp"
 #include "vf2/boards/sim_world.hpp"
 #include "vf2/core/haptic/operator_model.hpp"
 #include "vf2/core/scene/bridge_scene.hpp"
@@ -184,8 +186,8 @@ ScenarioSummary run_fig_4_12_mapping(const ScenarioOptions& opt) {
     sum.failures.push_back(buf);
   }
 
-  const std::string report_path = (std::filesystem::path(opt.out_dir) / "report.md").string();
-  if (std::FILE* md = std::fopen(report_path.c_str(), "w")) {
+  std::FILE* md = open_report(opt, sum);
+  if (md != nullptr) {
     std::fprintf(md,
                  "# fig-4-12-mapping — workspace enlarging and drifting (thesis §4.3, Figs. 4.12, 4.13)\n\n"
                  "Start pose → I-beam web, then a rectangle %.0f × %.0f mm on the web, fast strokes (cursor ≤ %.1f m/s), "
@@ -214,18 +216,13 @@ ScenarioSummary run_fig_4_12_mapping(const ScenarioOptions& opt) {
                  static_cast<unsigned long long>(fast_ticks), static_cast<unsigned long long>(edge_ticks),
                  finished_at != 0 ? "yes" : "no", static_cast<unsigned long long>(sum.intrusions),
                  sum.failures.empty() ? "PASSED" : "FAILED");
-    std::fclose(md);
-  } else {
-    sum.failures.push_back("report.md could not be written");
   }
   std::printf("  k_sc %.2f -> max %.3f (%.3f s) -> end %.4f (min %.4f); max cursor step %.3f mm (bound %.1f mm); hand "
               "max %.3f m/s; origin drift %.1f mm; fast ticks %llu; finished at %.3f s\n",
               k_sc_initial, max_k_sc, static_cast<double>(k_max_at) * 1e-9, k_sc_end, min_k_sc, max_step * 1e3,
               max_step_bound * 1e3, max_hand_speed, max_origin_shift * 1e3, static_cast<unsigned long long>(fast_ticks),
               static_cast<double>(finished_at) * 1e-9);
-  sum.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  sum.passed = sum.failures.empty();
-  return sum;
+  return finish_scenario(std::move(sum), wall_start, md);
 }
 
 }  // namespace vf2::boards

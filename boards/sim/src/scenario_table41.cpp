@@ -21,7 +21,9 @@
 #include <filesystem>
 #include <string>
 #include <vector>
+#include <utility>
 
+#include "scenario_common.hpp"
 #include "vf2/boards/scenario.hpp"
 #include "vf2/drivers/denso/denso_link.hpp"
 #include "vf2/hal/byte_stream.hpp"
@@ -319,8 +321,8 @@ ScenarioSummary run_table_4_1(const ScenarioOptions& opt) {
   }
 
   // report.md: ours beside Table 4.1 and §4.5.3.
-  const std::string report_path = (std::filesystem::path(opt.out_dir) / "report.md").string();
-  if (std::FILE* md = std::fopen(report_path.c_str(), "w")) {
+  std::FILE* md = open_report(opt, sum);
+  if (md != nullptr) {
     std::fprintf(md,
                  "# table-4-1 — processing time and time delay (thesis §4.5.2–4.5.3, Table 4.1, Figs. 4.21–4.31)\n\n"
                  "DensoLink ↔ MockDenso (response time 2.7 ms, command buffer 8192) on a lockstep clock (20 µs). "
@@ -351,9 +353,6 @@ ScenarioSummary run_table_4_1(const ScenarioOptions& opt) {
                  "Plots (when python3-matplotlib is installed): joints_<run>.png (Fig. 4.22/4.25/4.28 style: dashed "
                  "virtual, solid actual), delay_<run>.png (Fig. 4.23/4.26 style).\n",
                  sum.failures.empty() ? "PASSED" : "FAILED");
-    std::fclose(md);
-  } else {
-    sum.failures.push_back("report.md could not be written");
   }
   for (const auto& r : results)
     std::printf("  %-22s cycle %6.2f ms (limit %6.2f)  delays P2..P6: %.3f %.3f %.3f %.3f %.3f s  buffer %zu→%zu\n",
@@ -361,9 +360,7 @@ ScenarioSummary run_table_4_1(const ScenarioOptions& opt) {
                 r.delay_s[4], r.delay_s[5], r.queued_at_point[1], r.queued_at_point[5]);
 
   sum.final_state = "n/a (link only)";
-  sum.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  sum.passed = sum.failures.empty();
-  return sum;
+  return finish_scenario(std::move(sum), wall_start, md);
 }
 
 }  // namespace vf2::boards
