@@ -1,10 +1,12 @@
 // vf2hil list | run: runs named scenarios, writes per run telemetry.csv, summary.json, report.md and
-// (when python3-matplotlib is there) PNG plots, into DIR/NAME/.
+// (when python3-matplotlib is there) PNG plots, into DIR/NAME/. The plots of every scenario run are
+// drawn at the end, by one plot_run.py process.
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "hil_commands.hpp"
 #include "vf2/boards/scenario.hpp"
@@ -37,17 +39,28 @@ std::string shell_quote(const std::string& s) {
   return out + "'";
 }
 
-void make_plots(const std::string& dir) {
+// The plots of the run directories `dirs`, all by ONE plot_run.py: python's start and the matplotlib
+// import (≈ 1.5 s) would otherwise be paid per scenario, most of a quick scenario's plotting time.
+void make_plots(const std::vector<std::string>& dirs) {
+  if (dirs.empty()) return;
   if (!can_plot()) {
     std::printf("  plots: skipped (/usr/bin/python3 cannot import matplotlib: install python3-matplotlib)\n");
     return;
   }
   std::fflush(stdout);
-  const std::string cmd = "/usr/bin/python3 " + shell_quote(plot_script()) + " " + shell_quote(dir);
-  if (std::system(cmd.c_str()) != 0) std::printf("  plots: plot_run.py failed for %s\n", dir.c_str());
+  std::string cmd = "/usr/bin/python3 " + shell_quote(plot_script());
+  std::string listed;
+  for (const std::string& d : dirs) {
+    cmd += " " + shell_quote(d);
+    listed += (listed.empty() ? "" : ", ") + d;
+  }
+  if (std::system(cmd.c_str()) != 0) std::printf("  plots: plot_run.py failed for some of %s\n", listed.c_str());
 }
 
-int run_one(const vf2::boards::ScenarioInfo& info, const std::string& out, std::uint64_t seed, bool quick) {
+// Runs one scenario into OUT/NAME/ and prints its summary; its directory is added to `to_plot` when it
+// wrote a telemetry.csv. Returns 0 when it passed.
+int run_one(const vf2::boards::ScenarioInfo& info, const std::string& out, std::uint64_t seed, bool quick,
+            std::vector<std::string>& to_plot) {
   vf2::boards::ScenarioOptions opt;
   opt.out_dir = (std::filesystem::path(out) / info.name).string();
   opt.seed = seed;
@@ -65,7 +78,7 @@ int run_one(const vf2::boards::ScenarioInfo& info, const std::string& out, std::
     s.passed = false;
   }
   std::printf("%s", vf2::boards::format_summary(s).c_str());
-  if (!s.telemetry_csv.empty()) make_plots(opt.out_dir);
+  if (!s.telemetry_csv.empty()) to_plot.push_back(opt.out_dir);
   return s.passed ? 0 : 1;
 }
 
@@ -93,10 +106,12 @@ const Registrar run_registrar([](CLI::App& app, int& exit_code) {
       return;
     }
     int failed = 0;
+    std::vector<std::string> to_plot;
     for (const auto& s : vf2::boards::scenarios()) {
       if (!*all && s.name != *name) continue;
-      failed += run_one(s, *out, *seed, *quick) != 0;
+      failed += run_one(s, *out, *seed, *quick, to_plot) != 0;
       if (!*all) {
+        make_plots(to_plot);
         exit_code = failed ? 1 : 0;
         return;
       }
@@ -106,6 +121,7 @@ const Registrar run_registrar([](CLI::App& app, int& exit_code) {
       exit_code = 2;
       return;
     }
+    make_plots(to_plot);
     std::printf("%d scenario(s) failed\n", failed);
     exit_code = failed ? 1 : 0;
   });

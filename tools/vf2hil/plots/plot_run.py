@@ -1,7 +1,10 @@
 #!/usr/bin/python3
 """PNG plots from a vf2hil run's telemetry.csv, in the style of the thesis's figures.
 
-    plot_run.py RUN_DIR            (reads RUN_DIR/telemetry.csv, writes RUN_DIR/*.png)
+    plot_run.py RUN_DIR [RUN_DIR ...]   (reads each RUN_DIR/telemetry.csv, writes RUN_DIR/*.png)
+
+Several run directories are plotted in one process (`vf2hil run --all` passes every scenario's): the
+python start and the matplotlib import (≈ 1.5 s) are paid once.
 
 Which plots a run gets depends on the columns its CSV has:
   * q_command_<j>[_deg] and q_<j>[_deg]  -> joints_<run>.png: virtual (dashed) vs actual (solid), Fig. 4.22/4.25/4.28
@@ -22,7 +25,8 @@ Which plots a run gets depends on the columns its CSV has:
   * RUN_DIR/workspace.csv (fig-4-12-mapping: cursor/origin/ee, k_sc, cursor_speed_mps, fast)
                                          -> workspace_path.png (Fig. 4.12 style) and workspace_k_sc.png (Fig. 4.13)
 Headless (Agg). Needs only python3 + matplotlib (Debian: python3-matplotlib). Exit 0 when every plot
-that the columns allow was written; 1 on an unreadable CSV.
+that the columns allow was written; 1 when some RUN_DIR's CSV was unreadable (the other directories are
+still plotted); 2 without a RUN_DIR.
 """
 import csv
 import math
@@ -36,12 +40,49 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 KGF = 9.80665
 
+# Fixed margins for the single-axis time plots of SimWorld's telemetry (ee_speed, ee_orientation,
+# clearance): tight_layout would lay each figure out by drawing it once more.
+TIME_PLOT_MARGINS = dict(left=0.1, right=0.97, bottom=0.13, top=0.9)
+
+
+def label_axes(ax, xlabel, ylabel, title, legend=None, grid=True, title_size=None):
+    """The axis labels and title, the light grid every plot here has (unless grid=False), and a legend
+    with the options in `legend` (a dict; None: no legend)."""
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    if title_size is None:
+        ax.set_title(title)
+    else:
+        ax.set_title(title, fontsize=title_size)
+    if grid:
+        ax.grid(True, alpha=0.3)
+    if legend is not None:
+        ax.legend(**legend)
+
+
+def save_figure(fig, out_dir, filename, margins=None):
+    """Writes the figure to out_dir/filename (110 dpi) and closes it; returns the path. `margins`:
+    fixed subplots_adjust margins (a dict), else tight_layout."""
+    path = os.path.join(out_dir, filename)
+    if margins is None:
+        fig.tight_layout()
+    else:
+        fig.subplots_adjust(**margins)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def in_order_of_appearance(values):
+    """The distinct values, in the order they first appear."""
+    return list(dict.fromkeys(values))
+
 
 def read_csv(path):
     with open(path, newline="") as f:
         rows = list(csv.reader(f))
     if not rows:
-        raise ValueError(f"{path}: empty")
+        raise ValueError("empty")
     header = rows[0]
     cols = {name: [] for name in header}
     for r in rows[1:]:
@@ -78,16 +119,9 @@ def plot_joints(out_dir, tag, t, cols, jc):
     for j in range(6):
         line, = ax.plot(t, floats(cols[act[j]]), "-", lw=1.2, label=f"J{j + 1} actual")
         ax.plot(t, floats(cols[virt[j]]), "--", lw=1.0, color=line.get_color(), label=f"J{j + 1} virtual")
-    ax.set_xlabel("time (s)")
-    ax.set_ylabel(f"joint angle ({unit})")
-    ax.set_title(f"Joint angles, virtual (dashed) and actual (solid) — {tag}")
-    ax.grid(True, alpha=0.3)
-    ax.legend(ncol=3, fontsize=7)
-    name = os.path.join(out_dir, f"joints_{tag}.png")
-    fig.tight_layout()
-    fig.savefig(name, dpi=110)
-    plt.close(fig)
-    return name
+    label_axes(ax, "time (s)", f"joint angle ({unit})", f"Joint angles, virtual (dashed) and actual (solid) — {tag}",
+               legend=dict(ncol=3, fontsize=7))
+    return save_figure(fig, out_dir, f"joints_{tag}.png")
 
 
 def delay_series(t, virt, act, tol):
@@ -110,28 +144,18 @@ def plot_delay(out_dir, tag, t, cols, jc):
     dt, dd = delay_series(t, virt, act, 0.5 if jc[2] == "deg" else 0.01)
     fig, ax = plt.subplots(figsize=(8, 4))
     ax.plot(dt, dd, ".", ms=2)
-    ax.set_xlabel("time (s)")
-    ax.set_ylabel("delay of J1 (s)")
-    ax.set_title(f"Time delay, actual behind virtual — {tag}")
-    ax.grid(True, alpha=0.3)
-    name = os.path.join(out_dir, f"delay_{tag}.png")
-    fig.tight_layout()
-    fig.savefig(name, dpi=110)
-    plt.close(fig)
-    return name
+    label_axes(ax, "time (s)", "delay of J1 (s)", f"Time delay, actual behind virtual — {tag}")
+    return save_figure(fig, out_dir, f"delay_{tag}.png")
 
 
 def split_runs(cols, n):
     """[(run name, row indices)] in order of appearance; one run "run" without a `run` column."""
     if "run" not in cols:
         return [("run", list(range(n)))]
-    order, idx = [], {}
+    idx = {}
     for i, r in enumerate(cols["run"]):
-        if r not in idx:
-            idx[r] = []
-            order.append(r)
-        idx[r].append(i)
-    return [(r, idx[r]) for r in order]
+        idx.setdefault(r, []).append(i)
+    return list(idx.items())  # (dicts keep the order of insertion)
 
 
 def thin(idx, max_points=1500):
@@ -165,16 +189,9 @@ def plot_sim_ee_speed(out_dir, t_all, cols):
             top = max(top, 2.0 * v * 1e3)
     if top > 0:
         ax.set_ylim(0, top)
-    ax.set_xlabel("time (s)")
-    ax.set_ylabel("end-effector speed (mm/s)")
-    ax.set_title("End-effector (blasting spot) speed; desired dashed")
-    ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=7, loc="upper left")
-    fig.subplots_adjust(left=0.1, right=0.97, bottom=0.13, top=0.9)
-    name = os.path.join(out_dir, "ee_speed.png")
-    fig.savefig(name, dpi=110)
-    plt.close(fig)
-    return name
+    label_axes(ax, "time (s)", "end-effector speed (mm/s)", "End-effector (blasting spot) speed; desired dashed",
+               legend=dict(fontsize=7, loc="upper left"))
+    return save_figure(fig, out_dir, "ee_speed.png", TIME_PLOT_MARGINS)
 
 
 def plot_ee_trajectory(out_dir, cols):
@@ -198,17 +215,10 @@ def plot_ee_trajectory(out_dir, cols):
                         alpha=0.6, label=f"target {run}")
             if idx:
                 ax.plot(p[i][idx[0]], p[j][idx[0]], "o", ms=4, color=line.get_color())
-        ax.set_xlabel(f"{lx} (m)")
-        ax.set_ylabel(f"{ly} (m)")
-        ax.set_title(f"Blasting spot, {title} view", fontsize=9)
         ax.set_aspect("equal", adjustable="datalim")
-        ax.grid(True, alpha=0.3)
+        label_axes(ax, f"{lx} (m)", f"{ly} (m)", f"Blasting spot, {title} view", title_size=9)
     axes[0].legend(fontsize=6)
-    name = os.path.join(out_dir, "ee_trajectory.png")
-    fig.subplots_adjust(left=0.06, right=0.98, bottom=0.12, top=0.92, wspace=0.3)
-    fig.savefig(name, dpi=110)
-    plt.close(fig)
-    return name
+    return save_figure(fig, out_dir, "ee_trajectory.png", dict(left=0.06, right=0.98, bottom=0.12, top=0.92, wspace=0.3))
 
 
 def plot_ee_orientation(out_dir, t_all, cols):
@@ -235,16 +245,9 @@ def plot_ee_orientation(out_dir, t_all, cols):
     if not plotted:
         plt.close(fig)
         return None
-    ax.set_xlabel("time since the first directed target (s)")
-    ax.set_ylabel("orientation error (deg)")
-    ax.set_title("Stream direction vs desired direction")
-    ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=7)
-    name = os.path.join(out_dir, "ee_orientation.png")
-    fig.subplots_adjust(left=0.1, right=0.97, bottom=0.13, top=0.9)
-    fig.savefig(name, dpi=110)
-    plt.close(fig)
-    return name
+    label_axes(ax, "time since the first directed target (s)", "orientation error (deg)",
+               "Stream direction vs desired direction", legend=dict(fontsize=7))
+    return save_figure(fig, out_dir, "ee_orientation.png", TIME_PLOT_MARGINS)
 
 
 def plot_clearance(out_dir, t_all, cols):
@@ -259,16 +262,8 @@ def plot_clearance(out_dir, t_all, cols):
         ax.plot([t_all[k] for k in idx], [c[k] * 1e3 if abs(c[k]) < 10 else float("nan") for k in idx], lw=0.8,
                 label=run)
     ax.axhline(0.0, color="r", lw=0.8, ls="--", label="D_min")
-    ax.set_xlabel("time (s)")
-    ax.set_ylabel("clearance to D_min (mm)")
-    ax.set_title("Smallest link-to-obstacle clearance")
-    ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=7)
-    name = os.path.join(out_dir, "clearance.png")
-    fig.subplots_adjust(left=0.1, right=0.97, bottom=0.13, top=0.9)
-    fig.savefig(name, dpi=110)
-    plt.close(fig)
-    return name
+    label_axes(ax, "time (s)", "clearance to D_min (mm)", "Smallest link-to-obstacle clearance", legend=dict(fontsize=7))
+    return save_figure(fig, out_dir, "clearance.png", TIME_PLOT_MARGINS)
 
 
 def time_axis(cols):
@@ -282,25 +277,14 @@ def time_axis(cols):
 def plot_force_speed(out_dir, cols):
     """Fig. 5.34 left: the haptic force against the end-effector speed, one colour per case."""
     groups = cols.get("case", ["all"] * len(cols["ee_speed_mps"]))
-    names = []
-    for g in groups:
-        if g not in names:
-            names.append(g)
     fig, ax = plt.subplots(figsize=(6, 5))
-    for g in names[:8]:
+    for g in in_order_of_appearance(groups)[:8]:
         idx = [i for i, x in enumerate(groups) if x == g]
         ax.plot([float(cols["ee_speed_mps"][i]) for i in idx], [float(cols["haptic_force_n"][i]) / KGF for i in idx],
                 ".", ms=1.5, label=g)
-    ax.set_xlabel("end-effector speed (m/s)")
-    ax.set_ylabel("haptic force (kgf)")
-    ax.set_title("Haptic force vs end-effector speed")
-    ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=6, markerscale=6)
-    name = os.path.join(out_dir, "force_speed.png")
-    fig.tight_layout()
-    fig.savefig(name, dpi=110)
-    plt.close(fig)
-    return name
+    label_axes(ax, "end-effector speed (m/s)", "haptic force (kgf)", "Haptic force vs end-effector speed",
+               legend=dict(fontsize=6, markerscale=6))
+    return save_figure(fig, out_dir, "force_speed.png")
 
 
 def plot_workspace(out_dir):
@@ -328,16 +312,8 @@ def plot_workspace(out_dir):
     ax.plot(series("ee_y_m"), series("ee_z_m"), "-", lw=1.2, color="k", label="end-effector")
     ax.plot(series("origin_y_m"), series("origin_z_m"), "--", lw=0.8, color="tab:blue", label="workspace origin 0_p_h")
     ax.set_aspect("equal", adjustable="datalim")
-    ax.set_xlabel("y (m)")
-    ax.set_ylabel("z (m)")
-    ax.set_title("Workspace mapping: paths on the I-beam web")
-    ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=7)
-    name = os.path.join(out_dir, "workspace_path.png")
-    fig.tight_layout()
-    fig.savefig(name, dpi=110)
-    plt.close(fig)
-    written.append(name)
+    label_axes(ax, "y (m)", "z (m)", "Workspace mapping: paths on the I-beam web", legend=dict(fontsize=7))
+    written.append(save_figure(fig, out_dir, "workspace_path.png"))
 
     fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
     ax1.plot(t, series("k_sc"), lw=1.0)
@@ -357,37 +333,65 @@ def plot_workspace(out_dir):
             elif f <= 0.5 and start is not None:
                 ax.axvspan(t[start], t[min(k, len(t) - 1)], color="tab:orange", alpha=0.2, lw=0)
                 start = None
-    name = os.path.join(out_dir, "workspace_k_sc.png")
-    fig.tight_layout()
-    fig.savefig(name, dpi=110)
-    plt.close(fig)
-    written.append(name)
+    written.append(save_figure(fig, out_dir, "workspace_k_sc.png"))
     return written
 
 
-def main(argv):
-    if len(argv) != 2:
-        print(__doc__.strip().splitlines()[2], file=sys.stderr)
-        return 2
-    out_dir = argv[1]
+def plot_haptic_force(out_dir, t_all, cols):
+    """|F_h| (force_haptic_x/y/z) over time in kgf, Fig. 4.24/4.34."""
+    fx, fy, fz = (floats(cols[f"force_haptic_{a}"]) for a in "xyz")
+    mag = [math.sqrt(x * x + y * y + z * z) / KGF for x, y, z in zip(fx, fy, fz)]
+    fig, ax = plt.subplots(figsize=(8, 4))
+    ax.plot(t_all, mag, lw=0.8)
+    label_axes(ax, "time (s)", "|F_h| (kgf)", "Haptic force over time")
+    return save_figure(fig, out_dir, "haptic_force.png")
+
+
+def plot_ee_speed_mps(out_dir, t_all, cols):
+    """The link tests' ee_speed_mps over time (m/s), Fig. 3.27/4.35."""
+    fig, ax = plt.subplots(figsize=(8, 4))
+    ax.plot(t_all, floats(cols["ee_speed_mps"]), lw=0.8)
+    label_axes(ax, "time (s)", "end-effector speed (m/s)", "End-effector speed")
+    return save_figure(fig, out_dir, "ee_speed.png")
+
+
+def plot_cursor_scatter(out_dir, cols):
+    """Fig. 5.34 right: the cursor (cursor_u_mm, cursor_v_mm) around the track, one colour per case."""
+    fig, ax = plt.subplots(figsize=(6, 6))
+    groups = cols.get("case", ["all"] * len(cols["cursor_u_mm"]))
+    for g in in_order_of_appearance(groups)[:8]:
+        idx = [i for i, x in enumerate(groups) if x == g]
+        ax.plot([float(cols["cursor_u_mm"][i]) for i in idx], [float(cols["cursor_v_mm"][i]) for i in idx], ".",
+                ms=1, label=g)
+    if "track_radius_mm" in cols and cols["track_radius_mm"]:
+        r = float(cols["track_radius_mm"][0])
+        th = [2 * math.pi * i / 360 for i in range(361)]
+        ax.plot([r * math.cos(a) for a in th], [r * math.sin(a) for a in th], "k-", lw=0.8)
+    ax.set_aspect("equal")
+    label_axes(ax, "u (mm)", "v (mm)", "Cursor scatter around the track", legend=dict(fontsize=6, markerscale=6),
+               grid=False)
+    return save_figure(fig, out_dir, "cursor_scatter.png")
+
+
+def plot_run_dir(out_dir):
+    """Every plot OUT_DIR/telemetry.csv's columns (and workspace.csv) allow; the paths written, or None
+    when telemetry.csv cannot be read."""
     path = os.path.join(out_dir, "telemetry.csv")
     try:
         header, cols = read_csv(path)
         t_all = time_axis(cols)
-    except (OSError, ValueError) as e:
+    except OSError as e:  # (its message names the file)
         print(f"plot_run.py: {e}", file=sys.stderr)
-        return 1
+        return None
+    except ValueError as e:
+        print(f"plot_run.py: {path}: {e}", file=sys.stderr)
+        return None
     written = []
     jc = joint_columns(header)
     if jc and "run" in cols and "ee_position_x" in cols:
         pass  # SimWorld runs folded into one CSV (fig-3-27/3-28/4-15): the ee_* plots below tell them apart
     elif jc and "run" in cols:
-        runs = []
-        for r in cols["run"]:
-            if r not in runs:
-                runs.append(r)
-        for run in runs:
-            idx = [i for i, r in enumerate(cols["run"]) if r == run]
+        for run, idx in split_runs(cols, len(t_all)):
             sub = {k: [v[i] for i in idx] for k, v in cols.items()}
             t = [t_all[i] for i in idx]
             written.append(plot_joints(out_dir, run, t, sub, jc))
@@ -395,31 +399,9 @@ def main(argv):
     elif jc:
         written.append(plot_joints(out_dir, "run", t_all, cols, jc))
     if all(f"force_haptic_{a}" in cols for a in "xyz"):
-        fx, fy, fz = (floats(cols[f"force_haptic_{a}"]) for a in "xyz")
-        mag = [math.sqrt(x * x + y * y + z * z) / KGF for x, y, z in zip(fx, fy, fz)]
-        fig, ax = plt.subplots(figsize=(8, 4))
-        ax.plot(t_all, mag, lw=0.8)
-        ax.set_xlabel("time (s)")
-        ax.set_ylabel("|F_h| (kgf)")
-        ax.set_title("Haptic force over time")
-        ax.grid(True, alpha=0.3)
-        name = os.path.join(out_dir, "haptic_force.png")
-        fig.tight_layout()
-        fig.savefig(name, dpi=110)
-        plt.close(fig)
-        written.append(name)
+        written.append(plot_haptic_force(out_dir, t_all, cols))
     if "ee_speed_mps" in cols:
-        fig, ax = plt.subplots(figsize=(8, 4))
-        ax.plot(t_all, floats(cols["ee_speed_mps"]), lw=0.8)
-        ax.set_xlabel("time (s)")
-        ax.set_ylabel("end-effector speed (m/s)")
-        ax.set_title("End-effector speed")
-        ax.grid(True, alpha=0.3)
-        name = os.path.join(out_dir, "ee_speed.png")
-        fig.tight_layout()
-        fig.savefig(name, dpi=110)
-        plt.close(fig)
-        written.append(name)
+        written.append(plot_ee_speed_mps(out_dir, t_all, cols))
     if "ee_speed" in cols:
         written.append(plot_sim_ee_speed(out_dir, t_all, cols))
     if all(f"ee_position_{a}" in cols for a in "xyz"):
@@ -431,41 +413,32 @@ def main(argv):
     if "clearance_link_1" in cols and "run" in cols:
         written.append(plot_clearance(out_dir, t_all, cols))
     if "cursor_u_mm" in cols and "cursor_v_mm" in cols:
-        fig, ax = plt.subplots(figsize=(6, 6))
-        groups = cols.get("case", ["all"] * len(cols["cursor_u_mm"]))
-        names = []
-        for g in groups:
-            if g not in names:
-                names.append(g)
-        for g in names[:8]:
-            idx = [i for i, x in enumerate(groups) if x == g]
-            ax.plot([float(cols["cursor_u_mm"][i]) for i in idx], [float(cols["cursor_v_mm"][i]) for i in idx], ".",
-                    ms=1, label=g)
-        if "track_radius_mm" in cols and cols["track_radius_mm"]:
-            r = float(cols["track_radius_mm"][0])
-            th = [2 * math.pi * i / 360 for i in range(361)]
-            ax.plot([r * math.cos(a) for a in th], [r * math.sin(a) for a in th], "k-", lw=0.8)
-        ax.set_aspect("equal")
-        ax.set_xlabel("u (mm)")
-        ax.set_ylabel("v (mm)")
-        ax.set_title("Cursor scatter around the track")
-        ax.legend(fontsize=6, markerscale=6)
-        name = os.path.join(out_dir, "cursor_scatter.png")
-        fig.tight_layout()
-        fig.savefig(name, dpi=110)
-        plt.close(fig)
-        written.append(name)
+        written.append(plot_cursor_scatter(out_dir, cols))
     if "haptic_force_n" in cols and "ee_speed_mps" in cols:
         written.append(plot_force_speed(out_dir, cols))
     try:
         written.extend(plot_workspace(out_dir))
     except (OSError, ValueError) as e:
         print(f"plot_run.py: workspace.csv: {e}", file=sys.stderr)
-    for w in written:
-        print(f"  plot {w}")
-    if not written:
-        print("  plot_run.py: no plottable columns in telemetry.csv")
-    return 0
+    return written
+
+
+def main(argv):
+    if len(argv) < 2:
+        print(__doc__.strip().splitlines()[2], file=sys.stderr)
+        return 2
+    unreadable = 0
+    for out_dir in argv[1:]:
+        written = plot_run_dir(out_dir)
+        if written is None:
+            unreadable += 1
+            continue
+        for w in written:
+            print(f"  plot {w}")
+        if not written:
+            print(f"  plot_run.py: no plottable columns in {os.path.join(out_dir, 'telemetry.csv')}")
+        sys.stdout.flush()  # (vf2hil's own output and ours share the terminal)
+    return 1 if unreadable else 0
 
 
 if __name__ == "__main__":
