@@ -21,3 +21,25 @@ if(TARGET vf2hil)
   set_tests_properties("vf2hil: fig-3-28-orientation writes telemetry, report and the end-effector plots"
                        PROPERTIES TIMEOUT 300 LABELS hil)
 endif()
+if(TARGET vf2hil)
+  # plot_run.py plots several run directories in one process (vf2hil run --all hands it every scenario's).
+  add_test(NAME "vf2hil: plot_run.py plots several run directories in one process, naming an unreadable one"
+           COMMAND ${CMAKE_COMMAND} -DMODE=several_dirs -DPLOT_RUN=${CMAKE_SOURCE_DIR}/tools/vf2hil/plots/plot_run.py
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/plot-several -P ${CMAKE_CURRENT_SOURCE_DIR}/check_plots.cmake)
+  set_tests_properties("vf2hil: plot_run.py plots several run directories in one process, naming an unreadable one"
+                       PROPERTIES TIMEOUT 120 LABELS hil SKIP_REGULAR_EXPRESSION "python3-matplotlib missing: skipped")
+  # Without matplotlib the plots are skipped with a message and the scenario's criteria alone decide.
+  add_test(NAME "vf2hil: without matplotlib the plots are skipped and fig-4-15-kf still passes"
+           COMMAND ${CMAKE_COMMAND} -DMODE=no_matplotlib -DVF2HIL=$<TARGET_FILE:vf2hil> -DNAME=fig-4-15-kf
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/no-matplotlib -P ${CMAKE_CURRENT_SOURCE_DIR}/check_plots.cmake)
+  set_tests_properties("vf2hil: without matplotlib the plots are skipped and fig-4-15-kf still passes"
+                       PROPERTIES TIMEOUT 300 LABELS hil)
+endif()
+if(TARGET vf2hil)
+  # A report that cannot be written (report.md → /dev/full) fails the scenario.
+  add_test(NAME "vf2hil: fig-3-24-hole fails when its report.md cannot be written"
+           COMMAND ${CMAKE_COMMAND} -DVF2HIL=$<TARGET_FILE:vf2hil> -DNAME=fig-3-24-hole
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/report-unwritable -P ${CMAKE_CURRENT_SOURCE_DIR}/check_report_unwritable.cmake)
+  set_tests_properties("vf2hil: fig-3-24-hole fails when its report.md cannot be written"
+                       PROPERTIES TIMEOUT 300 LABELS hil SKIP_REGULAR_EXPRESSION "no /dev/full: skipped")
+endif()
