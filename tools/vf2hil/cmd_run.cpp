@@ -54,7 +54,8 @@ void make_plots(const std::vector<std::string>& dirs) {
     cmd += " " + shell_quote(d);
     listed += (listed.empty() ? "" : ", ") + d;
   }
-  if (std::system(cmd.c_str()) != 0) std::printf("  plots: plot_run.py failed for some of %s\n", listed.c_str());
+  if (std::system(cmd.c_str()) != 0)
+    std::printf("  plots: plot_run.py failed for some of %s (its message above names which)\n", listed.c_str());
 }
 
 // Runs one scenario into OUT/NAME/ and prints its summary; its directory is added to `to_plot` when it
