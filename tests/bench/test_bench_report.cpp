@@ -1,4 +1,4 @@
-// Specification of vf2bench's report machinery: the JSON writer every report goes through, the one
+// Specification of vf2bench's report machinery: how every report's JSON is written (nlohmann), the one
 // percentile definition of all benchmarks, and how targets state met/missed and by how much.
 // Expected values are worked by hand in the comments.
 #include <catch2/catch.hpp>
@@ -8,52 +8,84 @@
 #include <string>
 #include <vector>
 
-#include "bench_json.hpp"
 #include "bench_stats.hpp"
+#include "vf2/tools/json_out.hpp"
 
 using vf2bench::Json;
+using vf2::tools::json_text;
 
-TEST_CASE("Json: objects keep insertion order and set() replaces in place") {
+// The report documents are nlohmann::ordered_json (tools/common/include/vf2/tools/json_out.hpp): what
+// is specified here is what vf2bench relies on of it — key order, numbers, null for non-finite
+// values, escaping that round-trips, and the two layouts (pretty, one line).
+
+TEST_CASE("report JSON: objects keep insertion order, assigning a key again replaces it in place") {
   Json o = Json::object();
-  o.set("b", 1).set("a", Json()).set("b", 2.5);
-  CHECK(o.dump(0) == R"({"b":2.5,"a":null})");
-  REQUIRE(o.find("b") != nullptr);
-  CHECK(o.find("b")->number() == 2.5);
-  CHECK(o.find("missing") == nullptr);
-  CHECK(o.keys() == std::vector<std::string>{"b", "a"});
+  o["b"] = 1;
+  o["a"] = nullptr;
+  o["b"] = 2.5;
+  CHECK(json_text(o, -1) == R"({"b":2.5,"a":null})");
+  REQUIRE(o.contains("b"));
+  CHECK(o.at("b").get<double>() == 2.5);
+  CHECK_FALSE(o.contains("missing"));
+  std::vector<std::string> keys;
+  for (const auto& [key, value] : o.items()) keys.push_back(key);
+  CHECK(keys == std::vector<std::string>{"b", "a"});
 }
 
-TEST_CASE("Json: scalars — integers exact, doubles to 9 significant digits, non-finite as null") {
-  CHECK(Json(std::size_t{12'345'678'901}).dump() == "12345678901");
-  CHECK(Json(-7).dump() == "-7");
-  CHECK(Json(0.1).dump() == "0.1");
-  CHECK(Json(1.0 / 3.0).dump() == "0.333333333");
-  CHECK(Json(15.634167).dump() == "15.634167");
-  CHECK(Json(1e-7).dump() == "1e-07");
-  CHECK(Json(std::numeric_limits<double>::quiet_NaN()).dump() == "null");
-  CHECK(Json(std::numeric_limits<double>::infinity()).dump() == "null");
-  CHECK(Json(true).dump() == "true");
-  CHECK(Json(false).dump() == "false");
-  CHECK(Json().dump() == "null");
-  CHECK(std::isnan(Json("text").number()));
-  CHECK(Json(42).number() == 42.0);
+TEST_CASE("report JSON: integers exact, doubles shortest round-trip text, non-finite as null") {
+  CHECK(json_text(Json(std::size_t{12'345'678'901})) == "12345678901");
+  CHECK(json_text(Json(-7)) == "-7");
+  CHECK(json_text(Json(0.1)) == "0.1");
+  CHECK(json_text(Json(15.634167)) == "15.634167");
+  CHECK(json_text(Json(5.0)) == "5.0");  // a double stays a double: Python reads 5.0, still == 5
+  CHECK(Json::parse(json_text(Json(1.0 / 3.0))).get<double>() == 1.0 / 3.0);  // every bit survives
+  CHECK(json_text(Json(std::numeric_limits<double>::quiet_NaN())) == "null");
+  CHECK(json_text(Json(std::numeric_limits<double>::infinity())) == "null");
+  CHECK(json_text(Json(-std::numeric_limits<double>::infinity())) == "null");
+  CHECK(json_text(Json(true)) == "true");
+  CHECK(json_text(Json()) == "null");
 }
 
-TEST_CASE("Json: strings are escaped (quote, backslash, newline, tab, other control bytes)") {
-  CHECK(Json("a\"b\\c\nd\te\x01").dump() == R"("a\"b\\c\nd\te\u0001")");
-  CHECK(Json("µs ≤ 20").dump() == "\"µs ≤ 20\"");  // UTF-8 passes through
-  CHECK(vf2bench::json_escape("plain") == "plain");
+TEST_CASE("report JSON: strings with quotes, backslashes, control bytes and UTF-8 round-trip") {
+  const std::string nasty = "a\"b\\c\nd\te\x01\x1f µs ≤ 20 \"quoted\" C:\\path";
+  const std::string text = json_text(Json{{"k", nasty}}, -1);
+  // Escaped as JSON requires (control bytes as \u00XX or their short forms), UTF-8 as it is.
+  CHECK(text == "{\"k\":\"a\\\"b\\\\c\\nd\\te\\u0001\\u001f µs ≤ 20 \\\"quoted\\\" C:\\\\path\"}");
+  CHECK(Json::parse(text).at("k").get<std::string>() == nasty);
+  // Keys are escaped the same way.
+  const std::string key = "x\"y\n";
+  CHECK(Json::parse(json_text(Json{{key, 1}})).contains(key));
 }
 
-TEST_CASE("Json: pretty printing indents nested containers, empty containers stay on one line") {
+TEST_CASE("report JSON: invalid UTF-8 is replaced by U+FFFD instead of failing the report") {
+  const std::string bad = std::string("cpu \xff\xfe model");
+  const std::string text = json_text(Json(bad));
+  CHECK(text == "\"cpu \xEF\xBF\xBD\xEF\xBF\xBD model\"");
+  CHECK(Json::parse(text).get<std::string>() == "cpu \xEF\xBF\xBD\xEF\xBF\xBD model");
+}
+
+TEST_CASE("report JSON: pretty printing indents nested containers, empty containers stay on one line") {
   Json o = Json::object();
-  Json a = Json::array();
-  a.push(1).push("x");
-  o.set("a", std::move(a));
-  o.set("e", Json::object());
-  o.set("f", Json::array());
-  CHECK(o.dump(2) == "{\n  \"a\": [\n    1,\n    \"x\"\n  ],\n  \"e\": {},\n  \"f\": []\n}");
-  CHECK(o.dump(0) == R"({"a":[1,"x"],"e":{},"f":[]})");
+  o["a"] = Json::array({1, "x"});
+  o["e"] = Json::object();
+  o["f"] = Json::array();
+  CHECK(json_text(o, 2) == "{\n  \"a\": [\n    1,\n    \"x\"\n  ],\n  \"e\": {},\n  \"f\": []\n}");
+  CHECK(json_text(o, -1) == R"({"a":[1,"x"],"e":{},"f":[]})");
+}
+
+TEST_CASE("float_value: a float32 is written as its shortest decimal, not its double expansion") {
+  CHECK(json_text(Json(static_cast<double>(0.1f))) == "0.10000000149011612");  // what it would be
+  CHECK(json_text(Json(vf2::tools::float_value(0.1f))) == "0.1");
+  CHECK(json_text(Json(vf2::tools::float_value(-2.5f))) == "-2.5");
+  CHECK(json_text(Json(vf2::tools::float_value(16777217.0f))) == "16777216.0");  // 2^24 + 1 is not a float
+  CHECK(json_text(Json(vf2::tools::float_value(std::numeric_limits<float>::infinity()))) == "null");
+}
+
+TEST_CASE("rounded: to a number of decimal places, half away from zero") {
+  CHECK(vf2::tools::rounded(812.123456, 4) == 812.1235);
+  CHECK(vf2::tools::rounded(-0.00005, 4) == -0.0001);
+  CHECK(vf2::tools::rounded(6.123233995736766e-17, 9) == 0.0);
+  CHECK(json_text(Json(vf2::tools::rounded(0.70710678118, 9))) == "0.707106781");
 }
 
 TEST_CASE("percentile: nearest rank at index round(p·(n−1)) of the sorted samples") {
@@ -86,8 +118,8 @@ TEST_CASE("distribution: n, mean, min, max and the percentiles of unsorted sampl
   CHECK(d.p50 == 6);   // sorted 2 4 6 8, index round(1.5) = 2 (not the median 5: nearest rank)
   CHECK(d.p99 == 8);   // index round(2.97) = 3
   CHECK(d.p999 == 8);
-  CHECK(vf2bench::to_json(d, "ms").dump(0) ==
-        R"({"n":4,"mean_ms":5,"min_ms":2,"p50_ms":6,"p99_ms":8,"p999_ms":8,"max_ms":8})");
+  CHECK(json_text(vf2bench::to_json(d, "ms"), -1) ==
+        R"({"n":4,"mean_ms":5.0,"min_ms":2.0,"p50_ms":6.0,"p99_ms":8.0,"p999_ms":8.0,"max_ms":8.0})");
   const vf2bench::Distribution empty = vf2bench::distribution({});
   CHECK(empty.n == 0);
   CHECK(empty.max == 0);
@@ -104,8 +136,8 @@ TEST_CASE("Target: an upper limit met says how far below it") {
   const vf2bench::Target t{"cycle", 15.0, 20.0, "ms", true};
   CHECK(t.met());
   CHECK(t.describe() == "cycle: 15 ms (target <= 20 ms): met (25.0 % below the limit)");
-  CHECK(t.to_json().dump(0) ==
-        R"({"name":"cycle","value":15,"limit":20,"unit":"ms","comparison":"<=","met":true,"ratio_to_limit":0.75})");
+  CHECK(json_text(t.to_json(), -1) ==
+        R"({"name":"cycle","value":15.0,"limit":20.0,"unit":"ms","comparison":"<=","met":true,"ratio_to_limit":0.75})");
   CHECK(vf2bench::Target{"edge", 20.0, 20.0, "ms", true}.met());  // the limit itself is allowed
 }
 
@@ -117,7 +149,12 @@ TEST_CASE("Target: a lower limit (a speed-up factor) met or missed") {
   CHECK_FALSE(missed.met());
   CHECK(missed.ratio() == 0.25);
   CHECK(missed.describe() == "kd / ours: 0.75 x (target >= 3 x): MISSED: 0.25x of the minimum (2.25 x short)");
-  CHECK(missed.to_json().find("comparison")->string() == ">=");
+  CHECK(missed.to_json().at("comparison") == ">=");
+  // A list of targets is a JSON array of the same objects, in order.
+  const Json list = vf2bench::to_json(std::vector<vf2bench::Target>{met, missed});
+  REQUIRE(list.size() == 2);
+  CHECK(list[0].at("name") == "brute / ours");
+  CHECK(list[1].at("met") == false);
 }
 
 TEST_CASE("format: printf into a string of any length") {

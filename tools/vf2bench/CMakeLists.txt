@@ -3,7 +3,7 @@
 find_package(benchmark REQUIRED)
 file(GLOB VF2BENCH_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
 add_executable(vf2bench ${VF2BENCH_SOURCES})
-target_link_libraries(vf2bench PRIVATE vf2::core vf2_warnings benchmark::benchmark)
+target_link_libraries(vf2bench PRIVATE vf2::core vf2_tools_common vf2_warnings benchmark::benchmark)
 foreach(lib vf2_config vf2_hal vf2_mocks vf2_rtos vf2_boards_sim vf2_board_common vf2_drivers_denso vf2_drivers_serial)
   if(TARGET ${lib})
     target_link_libraries(vf2bench PRIVATE ${lib})

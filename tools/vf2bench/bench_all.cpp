@@ -9,16 +9,15 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <cstring>
 #include <ctime>
 #include <exception>
 #include <fstream>
 #include <string>
 #include <vector>
 
-#include "bench_json.hpp"
 #include "bench_registry.hpp"
 #include "bench_stats.hpp"
+#include "vf2/tools/cli_main.hpp"
 
 namespace {
 
@@ -31,64 +30,48 @@ std::string utc_now() {
   return buf;
 }
 
-void usage(std::FILE* out) {
-  std::fprintf(out,
-               "usage: vf2bench all [--json FILE] [--quick] [--only NAME,NAME,...]\n"
-               "  Runs kin, step, loop, link and mapload in one process and writes one JSON document to FILE\n"
-               "  ('-' = stdout, the summary then goes to stderr), with a human summary on stdout.\n"
-               "  --quick: the CI size (well under a minute); each benchmark states what it reduces.\n");
-}
-
-int run_all(int argc, char** argv) {
-  std::string json_path;
-  std::string only;
-  vf2bench::SuiteOptions suite;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--help" || a == "-h") {
-      usage(stdout);
-      return 0;
-    } else if (a == "--quick") {
-      suite.quick = true;
-    } else if (a == "--json" && i + 1 < argc) {
-      json_path = argv[++i];
-    } else if (a == "--only" && i + 1 < argc) {
-      only = argv[++i];
-    } else {
-      std::fprintf(stderr, "vf2bench all: unknown option or missing value '%s'\n", a.c_str());
-      usage(stderr);
-      return 2;
-    }
-  }
+// The suite: every registered benchmark with a collector, in suite order.
+std::vector<const vf2bench::Command*> suite_plan() {
   std::vector<const vf2bench::Command*> plan;
   for (const auto& c : vf2bench::registry())
     if (c.collect) plan.push_back(&c);
   std::sort(plan.begin(), plan.end(), [](const auto* a, const auto* b) { return a->suite_order < b->suite_order; });
+  return plan;
+}
+
+int run_all(int argc, char** argv) {
+  std::vector<const vf2bench::Command*> plan = suite_plan();
+  std::vector<std::string> suite_names;
+  for (const auto* c : plan) suite_names.push_back(c->name);
+
+  CLI::App app{"Runs kin, step, loop, link and mapload in one process and writes one JSON document (schema "
+               "vf2bench-all/1), with a human summary on stdout.",
+               "vf2bench all"};
+  std::string json_path;
+  std::vector<std::string> only;
+  vf2bench::SuiteOptions suite;
+  app.add_option("--json", json_path, "write the JSON document to FILE ('-' = stdout; the summary then goes to stderr)")
+      ->type_name("FILE");
+  app.add_flag("--quick", suite.quick, "the CI size (well under a minute); each benchmark states what it reduces");
+  app.add_option("--only", only, "run only these suite benchmarks, in this order")
+      ->delimiter(',')
+      ->check(CLI::IsMember(suite_names))
+      ->type_name("NAME,...");
+  if (auto code = vf2::tools::parse_command_line(app, argc, argv)) return *code;
   if (!only.empty()) {
     std::vector<const vf2bench::Command*> chosen;
-    for (std::size_t pos = 0; pos < only.size();) {
-      const std::size_t end = std::min(only.find(',', pos), only.size());
-      const std::string name = only.substr(pos, end - pos);
-      const vf2bench::Command* found = nullptr;
+    for (const std::string& name : only)
       for (const auto* c : plan)
-        if (c->name == name) found = c;
-      if (found == nullptr) {
-        std::fprintf(stderr, "vf2bench all: --only: '%s' is not a suite benchmark\n", name.c_str());
-        return 2;
-      }
-      chosen.push_back(found);
-      pos = end + 1;
-    }
+        if (c->name == name) chosen.push_back(c);
     plan = chosen;
   }
 
   std::FILE* text = json_path == "-" ? stderr : stdout;  // the human summary
   const auto t0 = std::chrono::steady_clock::now();
-  vf2bench::Json doc = vf2bench::Json::object();
-  doc.set("schema", "vf2bench-all/1");
-  doc.set("machine", vf2bench::machine_description());
-  doc.set("started_utc", utc_now());
-  doc.set("quick", suite.quick);
+  vf2bench::Json doc{{"schema", "vf2bench-all/1"},
+                     {"machine", vf2bench::machine_description()},
+                     {"started_utc", utc_now()},
+                     {"quick", suite.quick}};
   vf2bench::Json benchmarks = vf2bench::Json::object();
   vf2bench::Json all_targets = vf2bench::Json::array();
   bool all_met = true;
@@ -97,7 +80,6 @@ int run_all(int argc, char** argv) {
   std::fflush(text);
   for (const auto* c : plan) {
     const auto b0 = std::chrono::steady_clock::now();
-    vf2bench::Json entry = vf2bench::Json::object();
     vf2bench::Section s;
     std::string error;
     try {
@@ -106,25 +88,22 @@ int run_all(int argc, char** argv) {
       error = e.what();
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - b0).count();
-    entry.set("wall_s", wall);
-    entry.set("quick_reduces", s.quick_reduces);
+    vf2bench::Json entry{{"wall_s", wall}, {"quick_reduces", s.quick_reduces}};
     if (!error.empty()) {
-      entry.set("error", error);
+      entry["error"] = error;
       any_error = true;
     }
-    entry.set("results", std::move(s.results));
-    vf2bench::Json targets = vf2bench::Json::array();
+    entry["results"] = std::move(s.results);
+    entry["targets"] = vf2bench::to_json(s.targets);
+    // The top-level list: each target again, with the benchmark's name first.
     for (const auto& t : s.targets) {
-      targets.push(t.to_json());
-      vf2bench::Json tagged = t.to_json();
-      vf2bench::Json with_name = vf2bench::Json::object();
-      with_name.set("benchmark", c->name);
-      for (std::size_t k = 0; k < tagged.keys().size(); ++k) with_name.set(tagged.keys()[k], tagged.items()[k]);
-      all_targets.push(std::move(with_name));
+      vf2bench::Json tagged{{"benchmark", c->name}};
+      const vf2bench::Json fields = t.to_json();
+      for (const auto& [key, value] : fields.items()) tagged[key] = value;
+      all_targets.push_back(std::move(tagged));
       all_met = all_met && t.met();
     }
-    entry.set("targets", std::move(targets));
-    benchmarks.set(c->name, std::move(entry));
+    benchmarks[c->name] = std::move(entry);
 
     std::fprintf(text, "\n== %s (%.1f s)%s\n", c->name.c_str(), wall, error.empty() ? "" : "  ERROR");
     if (!error.empty()) std::fprintf(text, "  could not run: %s\n", error.c_str());
@@ -134,16 +113,16 @@ int run_all(int argc, char** argv) {
     std::fflush(text);
   }
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  doc.set("wall_s", total);
-  doc.set("all_targets_met", all_met);
-  doc.set("benchmarks", std::move(benchmarks));
-  doc.set("targets", std::move(all_targets));
-
   int met = 0, missed = 0;
-  for (const auto& t : doc.find("targets")->items()) (t.find("met")->boolean() ? met : missed) += 1;
+  for (const auto& t : all_targets) (t.at("met").get<bool>() ? met : missed) += 1;
+  doc["wall_s"] = total;
+  doc["all_targets_met"] = all_met;
+  doc["benchmarks"] = std::move(benchmarks);
+  doc["targets"] = std::move(all_targets);
+
   std::fprintf(text, "\n%d targets met, %d missed; %.1f s in all\n", met, missed, total);
   if (!json_path.empty()) {
-    const std::string out = doc.dump(2) + "\n";
+    const std::string out = vf2::tools::json_text(doc) + "\n";
     if (json_path == "-") {
       std::fputs(out.c_str(), stdout);
     } else {

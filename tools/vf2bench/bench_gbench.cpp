@@ -79,17 +79,14 @@ std::vector<GbenchResult> run_gbench(const std::string& filter_regex, const Gben
 Json to_json(const std::vector<GbenchResult>& results) {
   Json list = Json::array();
   for (const GbenchResult& r : results) {
-    Json j = Json::object();
-    j.set("name", r.name);
-    j.set("iterations", r.iterations);
-    j.set("repetitions", r.cpu_ns.size());
-    j.set("cpu_ns_median", r.cpu_ns_median);
-    j.set("real_ns_median", r.real_ns_median);
-    Json reps = Json::array();
-    for (double v : r.cpu_ns) reps.push(v);
-    j.set("cpu_ns_per_repetition", std::move(reps));
-    if (!r.error.empty()) j.set("error", r.error);
-    list.push(std::move(j));
+    Json j{{"name", r.name},
+           {"iterations", r.iterations},
+           {"repetitions", r.cpu_ns.size()},
+           {"cpu_ns_median", r.cpu_ns_median},
+           {"real_ns_median", r.real_ns_median},
+           {"cpu_ns_per_repetition", r.cpu_ns}};
+    if (!r.error.empty()) j["error"] = r.error;
+    list.push_back(std::move(j));
   }
   return list;
 }

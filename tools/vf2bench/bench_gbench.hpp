@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "bench_json.hpp"
+#include "bench_stats.hpp"
 
 namespace vf2bench {
 

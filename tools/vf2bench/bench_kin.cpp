@@ -2,13 +2,13 @@
 // the controller step. Google Benchmark; extra arguments are passed to it (e.g. --benchmark_format=json).
 #include <benchmark/benchmark.h>
 
-#include <cstring>
 #include <string>
 #include <vector>
 
 #include "bench_gbench.hpp"
 #include "bench_registry.hpp"
 #include "vf2/core/kinematics.hpp"
+#include "vf2/tools/cli_main.hpp"
 
 namespace {
 
@@ -50,12 +50,22 @@ BENCHMARK(BM_Kin_FkPlus13Jacobians);
 constexpr const char* kKinFilter = "^BM_Kin_";
 
 int run(int argc, char** argv) {
-  std::vector<char*> args(argv, argv + argc);
+  CLI::App app{"Forward kinematics of the 13 frames and the 13 Jacobians of a tick (Google Benchmark).", "vf2bench kin"};
+  app.allow_extras();  // everything else is Google Benchmark's
+  app.footer("Other arguments go to Google Benchmark, e.g. --benchmark_format=json, --benchmark_repetitions=N,\n"
+             "--benchmark_min_time=S, --benchmark_filter=REGEX (default: this family, ^BM_Kin_).");
+  if (auto code = vf2::tools::parse_command_line(app, argc, argv)) return *code;
+  // Google Benchmark parses its own flags from an argv: the program name, then what CLI11 left over.
+  std::vector<std::string> rest = app.remaining();
+  std::vector<char*> args{argv[0]};
   bool filtered = false;
-  for (char* a : args) filtered = filtered || std::strncmp(a, "--benchmark_filter", 18) == 0;
+  for (std::string& a : rest) {
+    filtered = filtered || a.rfind("--benchmark_filter", 0) == 0;
+    args.push_back(a.data());
+  }
   int n = static_cast<int>(args.size());
   benchmark::Initialize(&n, args.data());
-  if (benchmark::ReportUnrecognizedArguments(n, args.data())) return 2;
+  if (benchmark::ReportUnrecognizedArguments(n, args.data())) return vf2::tools::kExitUsage;
   // Only this family unless asked otherwise (every vf2bench family lives in the one registry).
   if (filtered) benchmark::RunSpecifiedBenchmarks();
   else benchmark::RunSpecifiedBenchmarks(kKinFilter);
@@ -69,7 +79,7 @@ vf2bench::Section collect(const vf2bench::SuiteOptions& suite) {
   g.repetitions = suite.quick ? 3 : 5;
   const auto runs = vf2bench::run_gbench(kKinFilter, g);
   vf2bench::Section s;
-  s.results.set("google_benchmark", vf2bench::to_json(runs));
+  s.results["google_benchmark"] = vf2bench::to_json(runs);
   if (suite.quick) s.quick_reduces = "min time 0.02 s instead of 0.2 s per repetition, 3 repetitions instead of 5";
   for (const auto& r : runs)
     s.summary.push_back(vf2bench::format("%-28s %9.1f ns CPU (median of %zu)%s", r.name.c_str(), r.cpu_ns_median,

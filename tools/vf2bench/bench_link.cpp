@@ -45,6 +45,7 @@
 #include "vf2/hal/line_protocol.hpp"
 #include "vf2/mocks/mock_denso.hpp"
 #include "vf2/rtos/monotonic_clock.hpp"
+#include "vf2/tools/cli_main.hpp"
 
 namespace {
 
@@ -295,26 +296,23 @@ CycleRun run_realtime(const LinkCase& c, std::size_t cycles, const RealtimeOptio
 }
 
 vf2bench::Json run_json(const CycleRun& r) {
-  vf2bench::Json j = vf2bench::Json::object();
-  j.set("mode", mode_name(r.link_case.mode));
-  j.set("baud", r.link_case.baud);
-  j.set("limit_ms", r.limit_ms);
-  if (!r.error.empty()) j.set("error", r.error);
+  vf2bench::Json j{{"mode", mode_name(r.link_case.mode)}, {"baud", r.link_case.baud}, {"limit_ms", r.limit_ms}};
+  if (!r.error.empty()) j["error"] = r.error;
   const vf2bench::Distribution d = vf2bench::distribution(r.cycles_ms);
-  j.set("cycle", vf2bench::to_json(d, "ms"));
-  j.set("ratio_mean_to_limit", r.limit_ms > 0 ? d.mean / r.limit_ms : 0.0);
-  j.set("ratio_p50_to_limit", r.limit_ms > 0 ? d.p50 / r.limit_ms : 0.0);
-  j.set("ratio_p99_to_limit", r.limit_ms > 0 ? d.p99 / r.limit_ms : 0.0);
-  if (!r.interval_ms.empty()) j.set("command_interval", vf2bench::to_json(vf2bench::distribution(r.interval_ms), "ms"));
+  j["cycle"] = vf2bench::to_json(d, "ms");
+  j["ratio_mean_to_limit"] = r.limit_ms > 0 ? d.mean / r.limit_ms : 0.0;
+  j["ratio_p50_to_limit"] = r.limit_ms > 0 ? d.p50 / r.limit_ms : 0.0;
+  j["ratio_p99_to_limit"] = r.limit_ms > 0 ? d.p99 / r.limit_ms : 0.0;
+  if (!r.interval_ms.empty()) j["command_interval"] = vf2bench::to_json(vf2bench::distribution(r.interval_ms), "ms");
   if (!r.robot_side_ms.empty())
-    j.set("robot_side_cycle", vf2bench::to_json(vf2bench::distribution(r.robot_side_ms), "ms"));
-  j.set("reply_timeouts", r.reply_timeouts);
-  j.set("send_overruns", r.send_overruns);
-  j.set("checksum_errors", r.checksum_errors);
-  j.set("robot_parse_errors", r.parse_errors);
-  j.set("wall_s", r.wall_s);
-  if (r.simulated_s > 0) j.set("simulated_s", r.simulated_s);
-  if (!r.sched.empty()) j.set("sched", r.sched);
+    j["robot_side_cycle"] = vf2bench::to_json(vf2bench::distribution(r.robot_side_ms), "ms");
+  j["reply_timeouts"] = r.reply_timeouts;
+  j["send_overruns"] = r.send_overruns;
+  j["checksum_errors"] = r.checksum_errors;
+  j["robot_parse_errors"] = r.parse_errors;
+  j["wall_s"] = r.wall_s;
+  if (r.simulated_s > 0) j["simulated_s"] = r.simulated_s;
+  if (!r.sched.empty()) j["sched"] = r.sched;
   return j;
 }
 
@@ -477,15 +475,15 @@ LinkMeasurement measure(const LinkOptions& o) {
 
 vf2bench::Section section(const LinkMeasurement& m, const LinkOptions& o) {
   vf2bench::Section s;
-  s.results.set("response_time_ms", ms(kResponseTime));
-  s.results.set("lockstep_step_us", static_cast<double>(kLockstepStep) / 1000.0);
+  s.results["response_time_ms"] = ms(kResponseTime);
+  s.results["lockstep_step_us"] = static_cast<double>(kLockstepStep) / 1000.0;
   vf2bench::Json lock = vf2bench::Json::array();
-  for (const CycleRun& r : m.lockstep) lock.push(run_json(r));
-  s.results.set("lockstep", std::move(lock));
+  for (const CycleRun& r : m.lockstep) lock.push_back(run_json(r));
+  s.results["lockstep"] = std::move(lock);
   vf2bench::Json rt = vf2bench::Json::array();
-  for (const CycleRun& r : m.realtime) rt.push(run_json(r));
-  s.results.set("realtime", std::move(rt));
-  s.results.set("cpu", vf2bench::to_json(m.cpu));
+  for (const CycleRun& r : m.realtime) rt.push_back(run_json(r));
+  s.results["realtime"] = std::move(rt);
+  s.results["cpu"] = vf2bench::to_json(m.cpu);
   for (const CycleRun& r : m.lockstep) s.summary.push_back(run_line("lockstep", r));
   for (const CycleRun& r : m.realtime) s.summary.push_back(run_line("realtime", r));
   for (const auto& g : m.cpu)
@@ -507,69 +505,38 @@ vf2bench::Section section(const LinkMeasurement& m, const LinkOptions& o) {
   return s;
 }
 
-void usage(std::FILE* out) {
-  std::fprintf(out,
-               "usage: vf2bench link [--quick] [--json] [--no-realtime] [--no-cpu] [--poll-us N] [--priority P]\n"
-               "  DensoLink <-> MockDenso (2.7 ms response) in open and closed loop at 115,200 and 38,400 baud:\n"
-               "  cycle mean/p50/p99 against wire time + response time, in lockstep (simulated clock, 20 us\n"
-               "  steps) and in real time over a pty (link polled every N us, default 1000, host thread\n"
-               "  SCHED_FIFO P, default 80, 0 = SCHED_OTHER), and the host's CPU cost per cycle (Google Benchmark).\n"
-               "  --quick: 100 lockstep cycles, ~0.5 s real time per case, short Google Benchmark runs.\n");
-}
-
 int run_link(int argc, char** argv) {
+  CLI::App app{"DensoLink <-> MockDenso (2.7 ms response) in open and closed loop at 115,200 and 38,400 baud: cycle "
+               "mean/p50/p99 against wire time + response time, in lockstep (simulated clock, 20 us steps) and in "
+               "real time over a pty, and the host's CPU cost per cycle (Google Benchmark).",
+               "vf2bench link"};
   LinkOptions o;
   bool json = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto number = [&](long lo, long hi, long& out) {
-      if (i + 1 >= argc) return false;
-      char* end = nullptr;
-      out = std::strtol(argv[++i], &end, 10);
-      return end != nullptr && *end == '\0' && out >= lo && out <= hi;
-    };
-    long v = 0;
-    if (a == "--help" || a == "-h") {
-      usage(stdout);
-      return 0;
-    } else if (a == "--quick") {
-      o.quick = true;
-    } else if (a == "--json") {
-      json = true;
-    } else if (a == "--no-realtime") {
-      o.realtime = false;
-    } else if (a == "--no-cpu") {
-      o.cpu = false;
-    } else if (a == "--poll-us") {
-      if (!number(20, 100'000, v)) {
-        std::fprintf(stderr, "vf2bench link: --poll-us needs a whole number of microseconds in 20..100000\n");
-        return 2;
-      }
-      o.rt.poll_period = v * 1000;
-    } else if (a == "--priority") {
-      if (!number(0, 99, v)) {
-        std::fprintf(stderr, "vf2bench link: --priority needs a whole number in 0..99\n");
-        return 2;
-      }
-      o.rt.host_priority = static_cast<int>(v);
-      o.rt.mock_priority = v > 10 ? static_cast<int>(v) - 10 : 0;
-    } else {
-      std::fprintf(stderr, "vf2bench link: unknown option '%s'\n", a.c_str());
-      usage(stderr);
-      return 2;
-    }
-  }
+  long poll_us = o.rt.poll_period / 1000;
+  app.add_flag("--quick", o.quick, "100 lockstep cycles, ~0.5 s real time per case, short Google Benchmark runs");
+  app.add_flag("--json", json, "print one JSON document (machine, results, targets) instead of the summary");
+  app.add_flag_callback("--no-realtime", [&o] { o.realtime = false; }, "leave out the real-time runs over a pty");
+  app.add_flag_callback("--no-cpu", [&o] { o.cpu = false; }, "leave out the Google Benchmark CPU cost");
+  app.add_option("--poll-us", poll_us, "real time: the link is polled every N us (the control task's 1 kHz)")
+      ->check(vf2::tools::whole_number(20L, 100'000L))
+      ->type_name("N")
+      ->capture_default_str();
+  app.add_option("--priority", o.rt.host_priority,
+                 "real time: the host thread's SCHED_FIFO priority, the mock's 10 below (0 = SCHED_OTHER)")
+      ->check(vf2::tools::whole_number(0, 99))
+      ->type_name("P")
+      ->capture_default_str();
+  if (auto code = vf2::tools::parse_command_line(app, argc, argv)) return *code;
+  o.rt.poll_period = static_cast<Nanoseconds>(poll_us) * 1000;
+  if (app.count("--priority") > 0) o.rt.mock_priority = o.rt.host_priority > 10 ? o.rt.host_priority - 10 : 0;
   o.console = false;
   const LinkMeasurement m = measure(o);
   const vf2bench::Section s = section(m, o);
   if (json) {
-    vf2bench::Json doc = vf2bench::Json::object();
-    doc.set("machine", vf2bench::machine_description());
-    doc.set("results", s.results);
-    vf2bench::Json t = vf2bench::Json::array();
-    for (const auto& target : s.targets) t.push(target.to_json());
-    doc.set("targets", std::move(t));
-    std::printf("%s\n", doc.dump(2).c_str());
+    const vf2bench::Json doc{{"machine", vf2bench::machine_description()},
+                             {"results", s.results},
+                             {"targets", vf2bench::to_json(s.targets)}};
+    std::printf("%s\n", vf2::tools::json_text(doc).c_str());
   } else {
     std::printf("machine: %s\n", vf2bench::machine_description().c_str());
     for (const auto& l : s.summary) std::printf("%s\n", l.c_str());

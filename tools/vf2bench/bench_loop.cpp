@@ -37,6 +37,7 @@
 #include "vf2/rtos/histogram.hpp"
 #include "vf2/rtos/monotonic_clock.hpp"
 #include "vf2/rtos/realtime.hpp"
+#include "vf2/tools/cli_main.hpp"
 
 namespace {
 
@@ -58,65 +59,33 @@ struct Options {
   long phase_us = -1;  // --phase: align our releases to whole ms + this offset (µs); default unaligned
 };
 
-void usage(std::FILE* out) {
-  std::fprintf(out,
-               "usage: vf2bench loop [--seconds N] [--json] [--priority P] [--cpu C] [--rounds R] [--phase US] [--no-cyclictest]\n"
-               "  Runs the vf2 1 kHz periodic loop for N seconds (default 10) at SCHED_FIFO priority P (default 80;\n"
-               "  0 = SCHED_OTHER), then cyclictest for N seconds at the same priority (the machine's floor), and\n"
-               "  reports wake-up latency p50/p99/p99.9/max, overruns and the ratio of the p99.9s.\n"
-               "  --cpu C pins both to CPU C; --rounds R alternates the two in R slices of N/R s each;\n"
-               "  --phase US puts our releases on whole milliseconds + US (default: unaligned, like cyclictest).\n"
-               "  --json prints {\"ours\": {...}, \"cyclictest\": {...} | null, \"ratio_p999\": x | null}.\n");
-}
-
-bool parse_number(const char* text, double& out) {
-  char* end = nullptr;
-  errno = 0;
-  out = std::strtod(text, &end);
-  return errno == 0 && end != text && *end == '\0';
-}
-
-// Returns an error message, or nothing when the options are valid.
-std::optional<std::string> parse(int argc, char** argv, Options& o, bool& help) {
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    auto value = [&](double lo, double hi, double& out) -> std::optional<std::string> {
-      if (i + 1 >= argc) return arg + " needs a value";
-      const char* text = argv[++i];
-      if (!parse_number(text, out) || out < lo || out > hi || out != static_cast<double>(static_cast<long>(out))) {
-        char range[64];
-        std::snprintf(range, sizeof range, "%.0f..%.0f", lo, hi);
-        return arg + ": '" + text + "' is not a whole number in " + range;
-      }
-      return std::nullopt;
-    };
-    double v = 0;
-    if (arg == "--help" || arg == "-h") {
-      help = true;
-    } else if (arg == "--json") {
-      o.json = true;
-    } else if (arg == "--no-cyclictest") {
-      o.cyclictest = false;
-    } else if (arg == "--seconds") {
-      if (auto e = value(1, 86'400, v)) return e;
-      o.seconds = v;
-    } else if (arg == "--priority") {
-      if (auto e = value(0, 99, v)) return e;
-      o.priority = static_cast<int>(v);
-    } else if (arg == "--cpu") {
-      if (auto e = value(0, 4095, v)) return e;
-      o.cpu = static_cast<int>(v);
-    } else if (arg == "--phase") {
-      if (auto e = value(0, 999, v)) return e;
-      o.phase_us = static_cast<long>(v);
-    } else if (arg == "--rounds") {
-      if (auto e = value(1, 1000, v)) return e;
-      o.rounds = static_cast<int>(v);
-    } else {
-      return "unknown option '" + arg + "'";
-    }
+// Fills `o` from the command line. Returns the exit code when the command should stop here (0 after
+// --help, 2 after a usage error, CLI11 having printed the help or the error naming the option).
+std::optional<int> parse(int argc, char** argv, Options& o) {
+  CLI::App app{"Runs the vf2 1 kHz periodic loop for N seconds at SCHED_FIFO priority P, then cyclictest for N "
+               "seconds at the same priority (the machine's floor), and reports wake-up latency "
+               "p50/p99/p99.9/max, overruns and the ratio of the p99.9s.",
+               "vf2bench loop"};
+  int seconds = static_cast<int>(o.seconds);
+  app.add_option("--seconds", seconds, "seconds for each side")->check(vf2::tools::whole_number(1, 86'400))->type_name("N")
+      ->capture_default_str();
+  app.add_flag("--json", o.json,
+               "print {\"ours\": {...}, \"cyclictest\": {...} | null, \"ratio_p999\": x | null} instead of the summary");
+  app.add_option("--priority", o.priority, "SCHED_FIFO priority of both (0 = SCHED_OTHER)")
+      ->check(vf2::tools::whole_number(0, 99))->type_name("P")->capture_default_str();
+  app.add_option("--cpu", o.cpu, "pin both to this CPU")->check(vf2::tools::whole_number(0, 4095))->type_name("C");
+  app.add_option("--rounds", o.rounds, "alternate the two in R slices of N/R s each")
+      ->check(vf2::tools::whole_number(1, 1000))->type_name("R")->capture_default_str();
+  app.add_option("--phase", o.phase_us, "put our releases on whole milliseconds + US (default: unaligned, like cyclictest)")
+      ->check(vf2::tools::whole_number(0L, 999L))->type_name("US");
+  app.add_flag_callback("--no-cyclictest", [&o] { o.cyclictest = false; }, "measure our loop only");
+  if (auto code = vf2::tools::parse_command_line(app, argc, argv)) return code;
+  o.seconds = seconds;
+  if (o.seconds / o.rounds < 1.0) {
+    std::fprintf(stderr, "vf2bench loop: --seconds / --rounds must be at least 1 s per slice (%d s / %d rounds)\n",
+                 seconds, o.rounds);
+    return vf2::tools::kExitUsage;
   }
-  if (o.seconds / o.rounds < 1.0) return "--seconds / --rounds must be at least 1 s per slice";
   return std::nullopt;
 }
 
@@ -228,14 +197,15 @@ void run_cyclictest(const Options& o, const std::string& exe, int seconds, Side&
 
 double us(Nanoseconds ns) { return static_cast<double>(ns) / 1000.0; }
 
-std::string json_side(const Side& s) {
-  if (!s.ok) return "null";
+// The --json form of one side: its latency summary, or null when it was not measured.
+vf2bench::Json json_side(const Side& s) {
+  if (!s.ok) return nullptr;
   const auto h = s.latency.summary();
-  char buf[256];
-  std::snprintf(buf, sizeof buf,
-                "{\"p50_us\": %.3f, \"p99_us\": %.3f, \"p999_us\": %.3f, \"max_us\": %.3f, \"overruns\": %" PRIu64 "}",
-                us(h.p50), us(h.p99), us(h.p999), us(h.max), s.overruns);
-  return buf;
+  return vf2bench::Json{{"p50_us", us(h.p50)},
+                        {"p99_us", us(h.p99)},
+                        {"p999_us", us(h.p999)},
+                        {"max_us", us(h.max)},
+                        {"overruns", s.overruns}};
 }
 
 void print_side(const char* name, const Side& s) {
@@ -303,16 +273,7 @@ std::string ratio_line(const LoopMeasurement& m) {
 
 int run_loop_bench(int argc, char** argv) {
   Options o;
-  bool help = false;
-  if (auto error = parse(argc, argv, o, help)) {
-    std::fprintf(stderr, "vf2bench loop: %s\n", error->c_str());
-    usage(stderr);
-    return 2;
-  }
-  if (help) {
-    usage(stdout);
-    return 0;
-  }
+  if (auto code = parse(argc, argv, o)) return *code;
   if (!o.json)
     std::printf("vf2bench loop: 1 kHz for %d x %d s each, priority %d%s — %s\n", o.rounds,
                 static_cast<int>(o.seconds / o.rounds), o.priority,
@@ -320,10 +281,10 @@ int run_loop_bench(int argc, char** argv) {
   LoopMeasurement m;
   measure(o, m);
   if (o.json) {
-    char ratio_text[32] = "null";
-    if (m.ratio) std::snprintf(ratio_text, sizeof ratio_text, "%.3f", *m.ratio);
-    std::printf("{\"ours\": %s, \"cyclictest\": %s, \"ratio_p999\": %s}\n", json_side(m.ours).c_str(),
-                json_side(m.ct).c_str(), ratio_text);
+    const vf2bench::Json doc{{"ours", json_side(m.ours)},
+                             {"cyclictest", json_side(m.ct)},
+                             {"ratio_p999", m.ratio ? vf2bench::Json(*m.ratio) : vf2bench::Json()}};
+    std::printf("%s\n", vf2::tools::json_text(doc, -1).c_str());
     if (!m.ct.ok) std::fprintf(stderr, "vf2bench loop: cyclictest not measured: %s\n", m.ct.error.c_str());
     return 0;
   }
@@ -336,23 +297,13 @@ int run_loop_bench(int argc, char** argv) {
   return 0;
 }
 
+// The `vf2bench all` form of one side: always an object, with the reason when it was not measured.
 vf2bench::Json side_json(const Side& s) {
-  vf2bench::Json j = vf2bench::Json::object();
-  j.set("measured", s.ok);
-  if (!s.ok) {
-    j.set("error", s.error);
-    return j;
-  }
+  if (!s.ok) return vf2bench::Json{{"measured", false}, {"error", s.error}};
   const auto h = s.latency.summary();
-  j.set("sched", s.sched);
-  j.set("samples", h.count);
-  j.set("p50_us", us(h.p50));
-  j.set("p99_us", us(h.p99));
-  j.set("p999_us", us(h.p999));
-  j.set("max_us", us(h.max));
-  j.set("overruns", s.overruns);
-  j.set("beyond_histogram", h.overflow);
-  return j;
+  return vf2bench::Json{{"measured", true},         {"sched", s.sched},     {"samples", h.count},
+                        {"p50_us", us(h.p50)},      {"p99_us", us(h.p99)},  {"p999_us", us(h.p999)},
+                        {"max_us", us(h.max)},      {"overruns", s.overruns}, {"beyond_histogram", h.overflow}};
 }
 
 std::string side_line(const char* name, const Side& s) {
@@ -374,13 +325,13 @@ vf2bench::Section collect(const vf2bench::SuiteOptions& suite) {
   // must; the benchmarks after this one in the same process measure ordinary memory again.
   (void)munlockall();
   vf2bench::Section s;
-  s.results.set("period_us", static_cast<double>(kPeriod) / 1000.0);
-  s.results.set("seconds_each", o.seconds);
-  s.results.set("rounds", o.rounds);
-  s.results.set("priority", o.priority);
-  s.results.set("ours", side_json(m.ours));
-  s.results.set("cyclictest", side_json(m.ct));
-  s.results.set("ratio_p999", m.ratio ? vf2bench::Json(*m.ratio) : vf2bench::Json());
+  s.results = vf2bench::Json{{"period_us", static_cast<double>(kPeriod) / 1000.0},
+                             {"seconds_each", o.seconds},
+                             {"rounds", o.rounds},
+                             {"priority", o.priority},
+                             {"ours", side_json(m.ours)},
+                             {"cyclictest", side_json(m.ct)},
+                             {"ratio_p999", m.ratio ? vf2bench::Json(*m.ratio) : vf2bench::Json()}};
   if (m.ratio) s.targets.push_back({"loop p99.9 ours / cyclictest", *m.ratio, 1.5, "x", true});
   if (suite.quick) s.quick_reduces = "2 s for each side (2 rounds of 1 s) instead of 10 s (2 rounds of 5 s)";
   s.summary.push_back(side_line("ours", m.ours));

@@ -35,6 +35,7 @@
 #include "vf2/board/point_import.hpp"
 #include "vf2/core/field/occupancy_map.hpp"
 #include "vf2/core/scene/bridge_scene.hpp"
+#include "vf2/tools/cli_main.hpp"
 
 namespace {
 
@@ -278,9 +279,9 @@ double mib(double bytes) { return bytes / (1024.0 * 1024.0); }
 
 vf2bench::Section section(const std::vector<SizeRun>& runs, const MaploadOptions& o) {
   vf2bench::Section s;
-  s.results.set("repeats", repeats_of(o));
-  s.results.set("target_s", kTargetSeconds);
-  s.results.set("target_points", kTargetPoints);
+  s.results["repeats"] = repeats_of(o);
+  s.results["target_s"] = kTargetSeconds;
+  s.results["target_points"] = kTargetPoints;
   vf2bench::Json rows = vf2bench::Json::array();
   s.summary.push_back("wall s (median; read is part of import, alloc part of build), CPU s of this thread "
                       "(median), memory of the last repeat:");
@@ -289,31 +290,27 @@ vf2bench::Section section(const std::vector<SizeRun>& runs, const MaploadOptions
                                        "cpu_alc", "cpu_bld", "cpu_tot", "peak_MiB", "grid_MiB"));
   for (const SizeRun& sr : runs) {
     for (const FormatRun& f : sr.formats) {
-      vf2bench::Json j = vf2bench::Json::object();
-      j.set("format", format_name(f.format));
-      j.set("points", f.points);
-      j.set("file_bytes", f.file_bytes);
-      j.set("generate_s", sr.generate_s);
-      j.set("read_s_median", vf2bench::median(f.read_s));
-      j.set("import_s_median", vf2bench::median(f.import_s));
-      j.set("build_s_median", vf2bench::median(f.build_s));
-      j.set("construct_s_median", vf2bench::median(f.construct_s));
-      j.set("total_s_median", vf2bench::median(f.total_s));
-      j.set("import_cpu_s_median", vf2bench::median(f.import_cpu_s));
-      j.set("build_cpu_s_median", vf2bench::median(f.build_cpu_s));
-      j.set("construct_cpu_s_median", vf2bench::median(f.construct_cpu_s));
-      j.set("total_cpu_s_median", vf2bench::median(f.total_cpu_s));
-      vf2bench::Json reps = vf2bench::Json::array();
-      for (double v : f.total_s) reps.push(v);
-      j.set("total_s_per_repeat", std::move(reps));
-      j.set("points_in_grid", f.accepted);
-      j.set("occupied_voxels", f.occupied_voxels);
-      j.set("max_points_per_query", f.max_points_per_query);
-      j.set("grid_reserved_bytes", f.grid_reserved_bytes);
-      j.set("rss_before_kib", f.rss_before_kib);
-      j.set("peak_rss_kib", f.peak_rss_kib);
-      j.set("peak_rss_was_reset", f.peak_reset);
-      rows.push(std::move(j));
+      rows.push_back(vf2bench::Json{{"format", format_name(f.format)},
+                                    {"points", f.points},
+                                    {"file_bytes", f.file_bytes},
+                                    {"generate_s", sr.generate_s},
+                                    {"read_s_median", vf2bench::median(f.read_s)},
+                                    {"import_s_median", vf2bench::median(f.import_s)},
+                                    {"build_s_median", vf2bench::median(f.build_s)},
+                                    {"construct_s_median", vf2bench::median(f.construct_s)},
+                                    {"total_s_median", vf2bench::median(f.total_s)},
+                                    {"import_cpu_s_median", vf2bench::median(f.import_cpu_s)},
+                                    {"build_cpu_s_median", vf2bench::median(f.build_cpu_s)},
+                                    {"construct_cpu_s_median", vf2bench::median(f.construct_cpu_s)},
+                                    {"total_cpu_s_median", vf2bench::median(f.total_cpu_s)},
+                                    {"total_s_per_repeat", f.total_s},
+                                    {"points_in_grid", f.accepted},
+                                    {"occupied_voxels", f.occupied_voxels},
+                                    {"max_points_per_query", f.max_points_per_query},
+                                    {"grid_reserved_bytes", f.grid_reserved_bytes},
+                                    {"rss_before_kib", f.rss_before_kib},
+                                    {"peak_rss_kib", f.peak_rss_kib},
+                                    {"peak_rss_was_reset", f.peak_reset}});
       s.summary.push_back(vf2bench::format(
           "%-11s %9zu %8.1f %7.3f %7.3f %7.3f %7.3f %7.3f %7.3f %7.3f %7.3f %7.3f %8.1f %8.1f", format_name(f.format),
           f.points, mib(static_cast<double>(f.file_bytes)), vf2bench::median(f.read_s), vf2bench::median(f.import_s),
@@ -329,7 +326,7 @@ vf2bench::Section section(const std::vector<SizeRun>& runs, const MaploadOptions
       }
     }
   }
-  s.results.set("rows", std::move(rows));
+  s.results["rows"] = std::move(rows);
   if (s.targets.empty())
     s.summary.push_back("(the 10 M points target is not evaluated at these sizes)");
   if (o.quick)
@@ -338,65 +335,32 @@ vf2bench::Section section(const std::vector<SizeRun>& runs, const MaploadOptions
   return s;
 }
 
-void usage(std::FILE* out) {
-  std::fprintf(out,
-               "usage: vf2bench mapload [--quick] [--json] [--sizes N,N,...] [--repeats R] [--keep]\n"
-               "  Writes the bridge scene at each size as binary PCD, XYZ text and a vf2 map file into a fresh\n"
-               "  temporary directory, then per format: read + import + grid build (as the board), median wall\n"
-               "  time of R repeats (default 5), peak RSS and grid bytes. Default sizes 1,000,000 and 10,000,000\n"
-               "  (target: 10 M points under 2 s); --quick: 100,000 and 1,000,000, 2 repeats; --keep: keep the files.\n");
-}
-
 int run_mapload(int argc, char** argv) {
+  CLI::App app{"Writes the bridge scene at each size as binary PCD, XYZ text and a vf2 map file into a fresh "
+               "temporary directory, then per format: read + import + grid build (as the board), median wall time "
+               "of the repeats, peak RSS and grid bytes. Target: 10 M points under 2 s.",
+               "vf2bench mapload"};
   MaploadOptions o;
   bool json = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--help" || a == "-h") {
-      usage(stdout);
-      return 0;
-    } else if (a == "--quick") {
-      o.quick = true;
-    } else if (a == "--json") {
-      json = true;
-    } else if (a == "--keep") {
-      o.keep = true;
-    } else if (a == "--repeats" && i + 1 < argc) {
-      o.repeats = std::atoi(argv[++i]);
-      if (o.repeats < 1 || o.repeats > 1000) {
-        std::fprintf(stderr, "vf2bench mapload: --repeats needs a whole number in 1..1000\n");
-        return 2;
-      }
-    } else if (a == "--sizes" && i + 1 < argc) {
-      const std::string list = argv[++i];
-      for (std::size_t pos = 0; pos < list.size();) {
-        const std::size_t end = std::min(list.find(',', pos), list.size());
-        const std::string item = list.substr(pos, end - pos);
-        const long long v = std::atoll(item.c_str());
-        if (v <= 0 || v > 100'000'000) {
-          std::fprintf(stderr, "vf2bench mapload: bad --sizes entry '%s' (1..100000000)\n", item.c_str());
-          return 2;
-        }
-        o.sizes.push_back(static_cast<std::size_t>(v));
-        pos = end + 1;
-      }
-    } else {
-      std::fprintf(stderr, "vf2bench mapload: unknown option '%s'\n", a.c_str());
-      usage(stderr);
-      return 2;
-    }
-  }
+  app.add_flag("--quick", o.quick, "100,000 and 1,000,000 points, 2 repeats");
+  app.add_flag("--json", json, "print one JSON document (machine, results, targets) instead of the table");
+  app.add_option("--sizes", o.sizes, "point counts (default 1,000,000 and 10,000,000)")
+      ->delimiter(',')
+      ->check(vf2::tools::whole_number<std::size_t>(1, 100'000'000))
+      ->type_name("N,N,...");
+  app.add_option("--repeats", o.repeats, "repeats per format (default 5, --quick 2)")
+      ->check(vf2::tools::whole_number(1, 1000))
+      ->type_name("R");
+  app.add_flag("--keep", o.keep, "keep the written files (their directory is printed)");
+  if (auto code = vf2::tools::parse_command_line(app, argc, argv)) return *code;
   o.progress = !json;
   try {
     const vf2bench::Section s = section(measure(o), o);
     if (json) {
-      vf2bench::Json doc = vf2bench::Json::object();
-      doc.set("machine", vf2bench::machine_description());
-      doc.set("results", s.results);
-      vf2bench::Json t = vf2bench::Json::array();
-      for (const auto& target : s.targets) t.push(target.to_json());
-      doc.set("targets", std::move(t));
-      std::printf("%s\n", doc.dump(2).c_str());
+      const vf2bench::Json doc{{"machine", vf2bench::machine_description()},
+                               {"results", s.results},
+                               {"targets", vf2bench::to_json(s.targets)}};
+      std::printf("%s\n", vf2::tools::json_text(doc).c_str());
     } else {
       std::printf("machine: %s\n", vf2bench::machine_description().c_str());
       for (const auto& l : s.summary) std::printf("%s\n", l.c_str());

@@ -38,27 +38,25 @@ Distribution distribution(std::vector<double> samples) {
 }
 
 Json to_json(const Distribution& d, const std::string& unit) {
-  Json j = Json::object();
-  j.set("n", d.n);
-  j.set("mean_" + unit, d.mean);
-  j.set("min_" + unit, d.min);
-  j.set("p50_" + unit, d.p50);
-  j.set("p99_" + unit, d.p99);
-  j.set("p999_" + unit, d.p999);
-  j.set("max_" + unit, d.max);
-  return j;
+  return Json{{"n", d.n},
+              {"mean_" + unit, d.mean},
+              {"min_" + unit, d.min},
+              {"p50_" + unit, d.p50},
+              {"p99_" + unit, d.p99},
+              {"p999_" + unit, d.p999},
+              {"max_" + unit, d.max}};
 }
 
 Json Target::to_json() const {
-  Json j = Json::object();
-  j.set("name", name);
-  j.set("value", value);
-  j.set("limit", limit);
-  j.set("unit", unit);
-  j.set("comparison", at_most ? "<=" : ">=");
-  j.set("met", met());
-  j.set("ratio_to_limit", ratio());
-  return j;
+  return Json{{"name", name},           {"value", value}, {"limit", limit},
+              {"unit", unit},           {"comparison", at_most ? "<=" : ">="},
+              {"met", met()},           {"ratio_to_limit", ratio()}};
+}
+
+Json to_json(const std::vector<Target>& targets) {
+  Json list = Json::array();
+  for (const Target& t : targets) list.push_back(t.to_json());
+  return list;
 }
 
 std::string Target::describe() const {

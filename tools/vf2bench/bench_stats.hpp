@@ -6,9 +6,13 @@
 #include <string>
 #include <vector>
 
-#include "bench_json.hpp"
+#include "vf2/tools/json_out.hpp"
 
 namespace vf2bench {
+
+// Every report is an nlohmann::ordered_json document: keys in the order they are set (the report reads
+// top-down as the run happened), non-finite numbers written as null. vf2::tools::json_text writes it.
+using Json = vf2::tools::Json;
 
 // Nearest-rank percentile with rounding: the sample at index round(p·(n−1)) of the sorted samples.
 // (The same definition `step` has always used; p in [0, 1].)
@@ -37,6 +41,8 @@ struct Target {
   // "name: 94.7 us (limit <= 20 us): MISSED, 4.73x the limit"
   [[nodiscard]] std::string describe() const;
 };
+// [target.to_json(), ...]
+[[nodiscard]] Json to_json(const std::vector<Target>& targets);
 
 struct SuiteOptions {
   bool quick = false;  // CI size: what it reduces is stated by each benchmark (Section::quick_reduces)

@@ -26,6 +26,7 @@
 #include "vf2/core/controller.hpp"
 #include "vf2/core/field/geometry.hpp"
 #include "vf2/core/scene/bridge_scene.hpp"
+#include "vf2/tools/cli_main.hpp"
 
 namespace {
 std::atomic<long> g_allocs{0};
@@ -249,18 +250,11 @@ std::string measure(const StepOptions& o, std::vector<Result>& results) {
 vf2bench::Json results_json(const std::vector<Result>& results) {
   vf2bench::Json rows = vf2bench::Json::array();
   for (const Result& r : results) {
-    vf2bench::Json j = vf2bench::Json::object();
-    j.set("method", r.method);
-    j.set("points", r.points);
-    j.set("ticks", r.ticks);
-    j.set("p50_us", r.p50);
-    j.set("p99_us", r.p99);
-    j.set("p999_us", r.p999);
-    j.set("max_us", r.max);
-    j.set("allocs", r.allocs);
-    j.set("max_visited", r.max_visited);
-    if (r.method == "ours") j.set("visit_bound", r.bound);
-    rows.push(std::move(j));
+    vf2bench::Json j{{"method", r.method},   {"points", r.points},   {"ticks", r.ticks},
+                     {"p50_us", r.p50},      {"p99_us", r.p99},      {"p999_us", r.p999},
+                     {"max_us", r.max},      {"allocs", r.allocs},   {"max_visited", r.max_visited}};
+    if (r.method == "ours") j["visit_bound"] = r.bound;
+    rows.push_back(std::move(j));
   }
   return rows;
 }
@@ -300,36 +294,20 @@ std::string table_row(const Result& r) {
 }
 
 int bench_step(int argc, char** argv) {
+  CLI::App app{"Full Controller::step latency on the default bridge scene for brute force, the thesis's voxel "
+               "index, a nanoflann kd-tree baseline and ours, at 10k / 92,841 / 1M / 10M points.",
+               "vf2bench step"};
   bool json = false;
   StepOptions o;
-  std::string only;
-  for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--json") == 0) json = true;
-    else if (std::strcmp(argv[i], "--quick") == 0) o.quick = true;
-    else if (std::strcmp(argv[i], "--cpu-time") == 0) g_cpu_time = true;
-    else if (std::strcmp(argv[i], "--sizes") == 0 && i + 1 < argc) only = argv[++i];
-    else if (std::strcmp(argv[i], "--help") == 0 || std::strcmp(argv[i], "-h") == 0) {
-      std::printf("usage: vf2bench step [--json] [--quick] [--cpu-time] [--sizes N,N,...]\n"
-                  "  full Controller::step latency on the default bridge scene for brute force, the thesis's\n"
-                  "  voxel index, a nanoflann kd-tree baseline and ours, at 10k / 92,841 / 1M / 10M points\n"
-                  "  (--quick: 10k and 92,841 points, fewer ticks, for CI; --cpu-time: time each tick with the\n"
-                  "  thread's CPU clock, which leaves out preemption by other processes; --sizes: only these)\n");
-      return 0;
-    } else {
-      std::fprintf(stderr, "vf2bench step: unknown option '%s' (see --help)\n", argv[i]);
-      return 2;
-    }
-  }
-  for (std::size_t pos = 0; pos < only.size();) {
-    const std::size_t end = std::min(only.find(',', pos), only.size());
-    const long long v = std::atoll(only.substr(pos, end - pos).c_str());
-    if (v <= 0) {
-      std::fprintf(stderr, "vf2bench step: bad --sizes entry '%s'\n", only.substr(pos, end - pos).c_str());
-      return 2;
-    }
-    o.sizes.push_back(static_cast<std::size_t>(v));
-    pos = end + 1;
-  }
+  app.add_flag("--json", json, "print one JSON document (machine, clock, results, targets) instead of the table");
+  app.add_flag("--quick", o.quick, "10k and 92,841 points, fewer ticks (for CI)");
+  app.add_flag("--cpu-time", g_cpu_time,
+               "time each tick with the thread's CPU clock (leaves out preemption by other processes)");
+  app.add_option("--sizes", o.sizes, "only these point counts")
+      ->delimiter(',')
+      ->check(vf2::tools::whole_number<std::size_t>(1, 100'000'000))
+      ->type_name("N,N,...");
+  if (auto code = vf2::tools::parse_command_line(app, argc, argv)) return *code;
   o.progress = !json;
   std::vector<Result> results;
   if (const std::string error = measure(o, results); !error.empty()) {
@@ -337,14 +315,11 @@ int bench_step(int argc, char** argv) {
     return 1;
   }
   if (json) {
-    vf2bench::Json doc = vf2bench::Json::object();
-    doc.set("machine", vf2bench::machine_description());
-    doc.set("clock", g_cpu_time ? "thread_cpu" : "wall");
-    doc.set("results", results_json(results));
-    vf2bench::Json t = vf2bench::Json::array();
-    for (const auto& target : targets(results)) t.push(target.to_json());
-    doc.set("targets", std::move(t));
-    std::printf("%s\n", doc.dump(0).c_str());
+    const vf2bench::Json doc{{"machine", vf2bench::machine_description()},
+                             {"clock", g_cpu_time ? "thread_cpu" : "wall"},
+                             {"results", results_json(results)},
+                             {"targets", vf2bench::to_json(targets(results))}};
+    std::printf("%s\n", vf2::tools::json_text(doc, -1).c_str());
   } else {
     std::printf("machine: %s\n", vf2bench::machine_description().c_str());
     std::printf("%s\n", table_header().c_str());
@@ -364,8 +339,8 @@ vf2bench::Section collect(const vf2bench::SuiteOptions& suite) {
   std::vector<Result> results;
   if (const std::string error = measure(o, results); !error.empty()) throw std::runtime_error("step: " + error);
   vf2bench::Section s;
-  s.results.set("clock", "thread_cpu");
-  s.results.set("rows", results_json(results));
+  s.results["clock"] = "thread_cpu";
+  s.results["rows"] = results_json(results);
   s.targets = targets(results);
   if (suite.quick)
     s.quick_reduces = "10,000 and 92,841 points only (not 1 M, 10 M), 2,000 ticks per method instead of 20,000, "

@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include <optional>
+#include <string>
 
 namespace vf2::tools {
 
@@ -20,6 +21,23 @@ inline std::optional<int> parse_command_line(CLI::App& app, int argc, char** arg
     return printed == 0 ? 0 : kExitUsage;
   }
   return std::nullopt;
+}
+
+// A CLI11 check for whole-number options: the value must parse as a T (no fraction, no trailing
+// text) and lie in [lo, hi]. One message for both ways of being wrong, with the option's name put in
+// front by CLI11: "--poll-us: '5' is not a whole number in 20..100000". (CLI::Range alone checks the
+// text as a double, so it lets 1.5 through to a conversion error and prints huge bounds as floats.)
+template <class T>
+[[nodiscard]] CLI::Validator whole_number(T lo, T hi) {
+  const std::string range = std::to_string(lo) + ".." + std::to_string(hi);
+  return CLI::Validator(
+      [lo, hi, range](std::string& text) -> std::string {
+        T value{};
+        if (!CLI::detail::lexical_cast(text, value) || value < lo || value > hi)
+          return "'" + text + "' is not a whole number in " + range;
+        return {};
+      },
+      range);
 }
 
 }  // namespace vf2::tools
