@@ -18,6 +18,7 @@
 #include "command_registry.hpp"
 #include "vf2/core/controller.hpp"
 #include "vf2/core/field/geometry.hpp"
+#include "vf2/tools/json_out.hpp"
 
 namespace vf2ctl {
 namespace {
@@ -132,19 +133,27 @@ int run_clearance(const ClearanceArgs& a) {
   for (const auto& c : out)
     if (c.environment && c.found && c.clearance * 1e3 < a.min_mm) pass = false;
   if (a.json) {
-    std::printf("{\"ok\": %s, \"min_mm\": %.3f, \"map_points\": %zu, \"links\": [", pass ? "true" : "false", a.min_mm,
-                map->points.size());
-    for (std::size_t i = 0; i < out.size(); ++i) {
-      const auto& c = out[i];
-      std::printf("%s\n  {\"capsule\": \"%s\", \"link\": %d, \"environment\": %s, \"radius_mm\": %.1f, ", i ? "," : "",
-                  c.name.c_str(), c.link, c.environment ? "true" : "false", c.radius * 1e3);
-      if (c.found)
-        std::printf("\"clearance_mm\": %.3f, \"obstacle_mm\": %s, \"link_point_mm\": %s}", c.clearance * 1e3,
-                    mm3(c.obstacle).c_str(), mm3(c.surface).c_str());
-      else
-        std::printf("\"clearance_mm\": null, \"obstacle_mm\": null, \"link_point_mm\": null}");
+    // Millimetres to 1 µm (clearance), 0.1 mm (points, radius): the resolution of the text table too.
+    auto mm = [](const vf2::Vec3& p) {
+      return vf2::tools::Json::array({vf2::tools::rounded(p.x() * 1e3, 1), vf2::tools::rounded(p.y() * 1e3, 1),
+                                      vf2::tools::rounded(p.z() * 1e3, 1)});
+    };
+    vf2::tools::Json links = vf2::tools::Json::array();
+    for (const auto& c : out) {
+      vf2::tools::Json l{{"capsule", c.name},
+                         {"link", c.link},
+                         {"environment", c.environment},
+                         {"radius_mm", vf2::tools::rounded(c.radius * 1e3, 1)}};
+      l["clearance_mm"] = c.found ? vf2::tools::Json(vf2::tools::rounded(c.clearance * 1e3, 3)) : nullptr;
+      l["obstacle_mm"] = c.found ? mm(c.obstacle) : nullptr;
+      l["link_point_mm"] = c.found ? mm(c.surface) : nullptr;
+      links.push_back(std::move(l));
     }
-    std::printf("\n]}\n");
+    const vf2::tools::Json doc{{"ok", pass},
+                               {"min_mm", a.min_mm},
+                               {"map_points", map->points.size()},
+                               {"links", std::move(links)}};
+    std::printf("%s\n", vf2::tools::json_text(doc).c_str());
   } else {
     std::printf("%-14s %4s %9s %12s  %-28s %-28s\n", "capsule", "link", "radius", "clearance", "nearest obstacle [mm]",
                 "link surface point [mm]");

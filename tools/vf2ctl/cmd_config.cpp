@@ -8,6 +8,7 @@
 #include "command_registry.hpp"
 #include "config_file.hpp"
 #include "vf2/board/flash_store.hpp"
+#include "vf2/tools/json_out.hpp"
 
 namespace vf2ctl {
 
@@ -31,39 +32,19 @@ void validate_bundle(const toml::table& table, const vf2::board::Bundle& bundle,
                                "; the configuration was validated against another map"});
 }
 
-std::string json_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", c);
-      out += buf;
-    } else {
-      out += c;
-    }
-  }
-  return out;
-}
-
-void print_diagnostics_json(const vf2::config::Diagnostics& d) {
+// {"ok", "errors": [{"file", "line", "key", "value", "message"}], "warnings": [...]}
+vf2::tools::Json diagnostics_json(const vf2::config::Diagnostics& d) {
   auto list = [](const std::vector<vf2::config::Diagnostic>& v) {
-    std::printf("[");
-    for (std::size_t i = 0; i < v.size(); ++i) {
-      const auto& e = v[i];
-      std::printf("%s{\"file\": \"%s\", \"line\": %lld, \"key\": \"%s\", \"value\": \"%s\", \"message\": \"%s\"}",
-                  i ? ", " : "", json_escape(e.file).c_str(), static_cast<long long>(e.line),
-                  json_escape(e.key).c_str(), json_escape(e.value).c_str(), json_escape(e.message).c_str());
-    }
-    std::printf("]");
+    vf2::tools::Json out = vf2::tools::Json::array();
+    for (const auto& e : v)
+      out.push_back({{"file", e.file},
+                     {"line", e.line},
+                     {"key", e.key},
+                     {"value", e.value},
+                     {"message", e.message}});
+    return out;
   };
-  std::printf("{\"ok\": %s, \"errors\": ", d.ok() ? "true" : "false");
-  list(d.errors);
-  std::printf(", \"warnings\": ");
-  list(d.warnings);
-  std::printf("}\n");
+  return {{"ok", d.ok()}, {"errors", list(d.errors)}, {"warnings", list(d.warnings)}};
 }
 
 using Loaded = Validated;
@@ -73,7 +54,7 @@ Loaded load(const std::string& path) { return load_and_validate(path, "", false)
 int run_validate(const std::string& path, const std::string& map, bool json) {
   const Loaded l = load_and_validate(path, map);
   if (json) {
-    print_diagnostics_json(l.result.diagnostics);
+    std::printf("%s\n", vf2::tools::json_text(diagnostics_json(l.result.diagnostics)).c_str());
   } else {
     std::fputs(l.result.diagnostics.to_string().c_str(), stdout);
     std::printf("%s: %s (%zu error(s), %zu warning(s))%s\n", path.c_str(), l.result.ok() ? "valid" : "INVALID",
@@ -90,13 +71,10 @@ int run_show(const std::string& path, bool json) {
     return kExitFailed;
   }
   if (json) {
-    std::printf("{");
-    for (std::size_t i = 0; i < l.values.values.size(); ++i) {
-      const auto& v = l.values.values[i];
-      std::printf("%s\n  \"%s\": {\"value\": \"%s\", \"default\": %s}", i ? "," : "", json_escape(v.path).c_str(),
-                  json_escape(v.value).c_str(), v.defaulted ? "true" : "false");
-    }
-    std::printf("\n}\n");
+    // {"<key path>": {"value": "<as written in TOML>", "default": bool}, ...} in the schema's order.
+    vf2::tools::Json doc = vf2::tools::Json::object();
+    for (const auto& v : l.values.values) doc[v.path] = {{"value", v.value}, {"default", v.defaulted}};
+    std::printf("%s\n", vf2::tools::json_text(doc).c_str());
   } else {
     for (const auto& v : l.values.values)
       std::printf("%-48s = %s%s\n", v.path.c_str(), v.value.c_str(), v.defaulted ? "   # default" : "");
@@ -124,12 +102,10 @@ int run_diff(const std::string& a_path, const std::string& b_path, bool json) {
   for (const auto& [k, v] : bv)
     if (!av.count(k)) changes.push_back({k, "", v});
   if (json) {
-    std::printf("{\"identical\": %s, \"changes\": [", changes.empty() ? "true" : "false");
-    for (std::size_t i = 0; i < changes.size(); ++i)
-      std::printf("%s{\"key\": \"%s\", \"from\": \"%s\", \"to\": \"%s\"}", i ? ", " : "",
-                  json_escape(changes[i].key).c_str(), json_escape(changes[i].from).c_str(),
-                  json_escape(changes[i].to).c_str());
-    std::printf("]}\n");
+    vf2::tools::Json list = vf2::tools::Json::array();
+    for (const auto& c : changes) list.push_back({{"key", c.key}, {"from", c.from}, {"to", c.to}});
+    const vf2::tools::Json doc{{"identical", changes.empty()}, {"changes", std::move(list)}};
+    std::printf("%s\n", vf2::tools::json_text(doc).c_str());
   } else {
     for (const auto& c : changes)
       std::printf("%-48s %s -> %s\n", c.key.c_str(), c.from.empty() ? "(absent)" : c.from.c_str(),

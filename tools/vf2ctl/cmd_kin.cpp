@@ -10,16 +10,18 @@
 #include "command_registry.hpp"
 #include "config_file.hpp"
 #include "vf2/core/kinematics.hpp"
+#include "vf2/tools/json_out.hpp"
 
 namespace vf2ctl {
 namespace {
 
-void print_pose(const vf2::Pose& p) {
-  // Members only: the caller opens and closes the object.
-  std::printf("\"position_mm\": [%.4f, %.4f, %.4f], \"rotation\": [", p.p.x() * 1e3, p.p.y() * 1e3, p.p.z() * 1e3);
-  for (int r = 0; r < 3; ++r)
-    std::printf("%s[%.9f, %.9f, %.9f]", r ? ", " : "", p.R(r, 0), p.R(r, 1), p.R(r, 2));
-  std::printf("]");
+// "position_mm" to 0.1 µm, "rotation" row by row to 1e-9 (the digits that carry information).
+void add_pose(vf2::tools::Json& frame, const vf2::Pose& p) {
+  using vf2::tools::rounded;
+  frame["position_mm"] = {rounded(p.p.x() * 1e3, 4), rounded(p.p.y() * 1e3, 4), rounded(p.p.z() * 1e3, 4)};
+  vf2::tools::Json rows = vf2::tools::Json::array();
+  for (int r = 0; r < 3; ++r) rows.push_back({rounded(p.R(r, 0), 9), rounded(p.R(r, 1), 9), rounded(p.R(r, 2), 9)});
+  frame["rotation"] = std::move(rows);
 }
 
 int run_fk(const std::string& config_path, const std::vector<double>& values) {
@@ -53,18 +55,22 @@ int run_fk(const std::string& config_path, const std::vector<double>& values) {
     return kExitFailed;
   }
   if (!within) std::fprintf(stderr, "vf2ctl kin fk: warning: %s outside the joint limits\n", outside.c_str());
-  std::printf("{\n  \"config\": \"%s\",\n  \"joints\": [", config_path.empty() ? "<built-in default>" : config_path.c_str());
-  for (int j = 0; j < vf2::kJoints; ++j) std::printf("%s%.6g", j ? ", " : "", values[static_cast<std::size_t>(j)]);
-  std::printf("],\n  \"within_limits\": %s,\n  \"frames\": [\n", within ? "true" : "false");
+  vf2::tools::Json frames = vf2::tools::Json::array();
   for (int k = 0; k <= m.frame_count; ++k) {
-    std::printf("    {\"frame\": %d, ", k);
-    print_pose(fk[k]);
-    std::printf("}%s\n", k < m.frame_count ? "," : "");
+    vf2::tools::Json f{{"frame", k}};
+    add_pose(f, fk[k]);
+    frames.push_back(std::move(f));
   }
-  std::printf("  ],\n  \"end_effector\": {\"frame\": %d, ", m.end_effector_frame);
-  print_pose(fk[m.end_effector_frame]);
+  vf2::tools::Json end{{"frame", m.end_effector_frame}};
+  add_pose(end, fk[m.end_effector_frame]);
   const vf2::Vec3 n = vf2::end_effector_direction(m, fk);
-  std::printf(", \"direction\": [%.9f, %.9f, %.9f]}\n}\n", n.x(), n.y(), n.z());
+  end["direction"] = {vf2::tools::rounded(n.x(), 9), vf2::tools::rounded(n.y(), 9), vf2::tools::rounded(n.z(), 9)};
+  const vf2::tools::Json doc{{"config", config_path.empty() ? "<built-in default>" : config_path},
+                             {"joints", values},
+                             {"within_limits", within},
+                             {"frames", std::move(frames)},
+                             {"end_effector", std::move(end)}};
+  std::printf("%s\n", vf2::tools::json_text(doc).c_str());
   return kExitOk;
 }
 

@@ -3,11 +3,11 @@
 #include <sys/stat.h>
 
 #include <iostream>
-#include <sstream>
 
 #include "command_registry.hpp"
 #include "vf2/board/flash_store.hpp"
 #include "vf2/board/map_file.hpp"
+#include "vf2/tools/json_out.hpp"
 
 namespace vf2ctl {
 
@@ -26,27 +26,10 @@ using namespace vf2::board;
 constexpr const char* kDefaultStore = "/var/lib/vf2/store";
 constexpr const char* kDefaultTrustedKey = "/etc/vf2/trusted.pub";
 
-std::string js(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (c == '\n') {
-      out += "\\n";
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      out += ' ';
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
-}
-std::string js_list(const std::vector<std::string>& v) {
-  std::string out = "[";
-  for (std::size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + js(v[i]);
-  return out + "]";
-}
+using vf2::tools::Json;
+
+// Every --json result of the store commands: one pretty-printed document on stdout.
+void print_json(const Json& doc) { std::cout << vf2::tools::json_text(doc) << "\n"; }
 
 bool file_exists(const std::string& p) {
   struct stat st {};
@@ -116,8 +99,9 @@ void add_keygen(CLI::App& app, int& exit_code) {
       const KeyPair k = generate_keypair();
       write_keypair_files(a->prefix, k, a->force);
       if (a->json)
-        std::cout << "{\"public_key\": " << js(a->prefix + ".pub") << ", \"secret_key\": " << js(a->prefix + ".key")
-                  << ", \"key_id\": " << js(k.public_key.id()) << "}\n";
+        print_json({{"public_key", a->prefix + ".pub"},
+                    {"secret_key", a->prefix + ".key"},
+                    {"key_id", k.public_key.id()}});
       else
         std::cout << "wrote " << a->prefix << ".pub (0644) and " << a->prefix << ".key (0600), key id " << k.public_key.id()
                   << "\nkeep " << a->prefix << ".key secret; install " << a->prefix
@@ -177,9 +161,10 @@ void add_sign(CLI::App& app, int& exit_code) {
       }
       write_file_atomically(fs, a->out, bytes);
       if (a->json)
-        std::cout << "{\"bundle\": " << js(a->out) << ", \"content_id\": " << js(b.content_id()) << ", \"map_hash\": "
-                  << (map_hash ? js("blake2b-256:" + to_hex(*map_hash)) : std::string("null"))
-                  << ", \"key_id\": " << (sk ? js(sk->public_key().id()) : std::string("null")) << "}\n";
+        print_json({{"bundle", a->out},
+                    {"content_id", b.content_id()},
+                    {"map_hash", map_hash ? Json("blake2b-256:" + to_hex(*map_hash)) : Json()},
+                    {"key_id", sk ? Json(sk->public_key().id()) : Json()}});
       else
         std::cout << "wrote " << a->out << (sk ? " signed by key " + sk->public_key().id() : std::string(" (unsigned)"))
                   << ", map " << (map_hash ? "blake2b-256:" + to_hex(*map_hash) : std::string("none")) << "\n";
@@ -219,14 +204,15 @@ void add_verify(CLI::App& app, int& exit_code) {
         }
       }
       if (a->json) {
-        std::cout << "{\"bundle\": " << js(a->bundle) << ", \"ok\": " << (check.ok() ? "true" : "false");
+        Json doc{{"bundle", a->bundle}, {"ok", check.ok()}};
         if (check.bundle) {
-          std::cout << ", \"content_id\": " << js(check.bundle->content_id()) << ", \"signed_by\": "
-                    << (check.bundle->signature ? js(check.bundle->signature->key_id) : std::string("null"))
-                    << ", \"map_hash\": "
-                    << (check.bundle->map_hash ? js("blake2b-256:" + to_hex(*check.bundle->map_hash)) : std::string("null"));
+          doc["content_id"] = check.bundle->content_id();
+          doc["signed_by"] = check.bundle->signature ? Json(check.bundle->signature->key_id) : Json();
+          doc["map_hash"] = check.bundle->map_hash ? Json("blake2b-256:" + to_hex(*check.bundle->map_hash)) : Json();
         }
-        std::cout << ", \"errors\": " << js_list(check.errors) << ", \"warnings\": " << js_list(check.warnings) << "}\n";
+        doc["errors"] = check.errors;
+        doc["warnings"] = check.warnings;
+        print_json(doc);
       } else {
         print_check(a->bundle, check);
       }
@@ -240,10 +226,12 @@ void add_verify(CLI::App& app, int& exit_code) {
 
 void print_result(const char* cmd, const StoreResult& r, bool json) {
   if (json) {
-    std::cout << "{\"ok\": " << (r.ok ? "true" : "false") << ", \"active\": "
-              << (r.active ? js(to_string(*r.active)) : std::string("null")) << ", \"generation\": " << r.generation
-              << ", \"message\": " << js(r.message) << ", \"errors\": " << js_list(r.errors)
-              << ", \"warnings\": " << js_list(r.warnings) << "}\n";
+    print_json({{"ok", r.ok},
+                {"active", r.active ? Json(to_string(*r.active)) : Json()},
+                {"generation", r.generation},
+                {"message", r.message},
+                {"errors", r.errors},
+                {"warnings", r.warnings}});
     return;
   }
   for (const auto& e : r.errors) std::cerr << "error: " << e << "\n";
@@ -323,27 +311,31 @@ void add_status(CLI::App& app, int& exit_code) {
       FlashStore store(fs, a->store, a->policy.resolve(), bundle_validator());
       const StoreStatus s = store.status();
       auto slot_json = [](const SlotStatus& st) {
-        std::ostringstream o;
-        o << "{\"slot\": " << js(to_string(st.slot)) << ", \"present\": " << (st.present ? "true" : "false")
-          << ", \"valid\": " << (st.check.ok() ? "true" : "false");
-        if (st.check.bundle)
-          o << ", \"content_id\": " << js(st.check.bundle->content_id()) << ", \"signed_by\": "
-            << (st.check.bundle->signature ? js(st.check.bundle->signature->key_id) : std::string("null"));
-        o << ", \"errors\": " << js_list(st.check.errors) << ", \"warnings\": " << js_list(st.check.warnings) << "}";
-        return o.str();
+        Json j{{"slot", to_string(st.slot)}, {"present", st.present}, {"valid", st.check.ok()}};
+        if (st.check.bundle) {
+          j["content_id"] = st.check.bundle->content_id();
+          j["signed_by"] = st.check.bundle->signature ? Json(st.check.bundle->signature->key_id) : Json();
+        }
+        j["errors"] = st.check.errors;
+        j["warnings"] = st.check.warnings;
+        return j;
       };
       if (a->json) {
-        std::cout << "{\"store\": " << js(a->store) << ", \"record\": ";
-        if (s.record)
-          std::cout << "{\"active\": " << js(to_string(s.record->active)) << ", \"generation\": " << s.record->generation
-                    << ", \"reason\": " << js(s.record->reason) << "}";
-        else
-          std::cout << "null";
-        std::cout << ", \"record_error\": " << js(s.record_error) << ", \"slots\": [" << slot_json(s.slots[0]) << ", "
-                  << slot_json(s.slots[1]) << "], \"load\": {\"armable\": " << (s.load.armable() ? "true" : "false")
-                  << ", \"slot\": " << (s.load.slot ? js(to_string(*s.load.slot)) : std::string("null"))
-                  << ", \"fell_back\": " << (s.load.fell_back ? "true" : "false") << ", \"summary\": " << js(s.load.summary)
-                  << ", \"errors\": " << js_list(s.load.errors) << ", \"warnings\": " << js_list(s.load.warnings) << "}}\n";
+        const Json record = s.record ? Json{{"active", to_string(s.record->active)},
+                                            {"generation", s.record->generation},
+                                            {"reason", s.record->reason}}
+                                     : Json();
+        print_json({{"store", a->store},
+                    {"record", record},
+                    {"record_error", s.record_error},
+                    {"slots", {slot_json(s.slots[0]), slot_json(s.slots[1])}},
+                    {"load",
+                     {{"armable", s.load.armable()},
+                      {"slot", s.load.slot ? Json(to_string(*s.load.slot)) : Json()},
+                      {"fell_back", s.load.fell_back},
+                      {"summary", s.load.summary},
+                      {"errors", s.load.errors},
+                      {"warnings", s.load.warnings}}}});
       } else {
         std::cout << "store " << a->store << "\n";
         if (s.record)

@@ -12,6 +12,7 @@
 #include "vf2/board/point_import.hpp"
 #include "vf2/core/scene/bridge_scene.hpp"
 #include "vf2/tools/cli_main.hpp"
+#include "vf2/tools/json_out.hpp"
 
 namespace {
 
@@ -31,23 +32,13 @@ std::string num(float v) {
   s << v;
   return s.str();
 }
-std::string json_string(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(static_cast<unsigned char>(c)));
-      out += buf;
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
+std::string text_vec(const vf2::MapPoint& p) { return "[" + num(p.x()) + ", " + num(p.y()) + ", " + num(p.z()) + "]"; }
+
+using vf2::tools::Json;
+// A float32 point as a JSON [x, y, z], each the shortest decimal of its float.
+Json json_vec(const vf2::MapPoint& p) {
+  return Json::array({vf2::tools::float_value(p.x()), vf2::tools::float_value(p.y()), vf2::tools::float_value(p.z())});
 }
-std::string json_vec(const vf2::MapPoint& p) { return "[" + num(p.x()) + ", " + num(p.y()) + ", " + num(p.z()) + "]"; }
 
 struct ImportArgs {
   std::string input;
@@ -120,12 +111,18 @@ int run_import(const ImportArgs& a) {
   write_map_file(a.output, pts, params);
   const MapFile m = read_map_file(a.output);  // what was written is what the daemon will load
   if (a.json) {
-    std::cout << "{\"input\": " << json_string(a.input) << ", \"encoding\": " << json_string(cloud.encoding)
-              << ", \"read\": " << read_count << ", \"dropped_non_finite\": " << cloud.dropped_non_finite
-              << ", \"cropped\": " << cropped << ", \"merged_by_voxel\": " << (before_voxel - pts.size())
-              << ", \"points\": " << m.points.size() << ", \"bounds_min\": " << json_vec(m.bounds_min)
-              << ", \"bounds_max\": " << json_vec(m.bounds_max) << ", \"hash\": \"blake2b-256:" << to_hex(m.hash)
-              << "\", \"output\": " << json_string(a.output) << "}\n";
+    const Json doc{{"input", a.input},
+                   {"encoding", cloud.encoding},
+                   {"read", read_count},
+                   {"dropped_non_finite", cloud.dropped_non_finite},
+                   {"cropped", cropped},
+                   {"merged_by_voxel", before_voxel - pts.size()},
+                   {"points", m.points.size()},
+                   {"bounds_min", json_vec(m.bounds_min)},
+                   {"bounds_max", json_vec(m.bounds_max)},
+                   {"hash", "blake2b-256:" + to_hex(m.hash)},
+                   {"output", a.output}};
+    std::cout << vf2::tools::json_text(doc) << "\n";
   } else {
     std::cout << a.input << " (" << cloud.encoding << "): " << read_count << " points read";
     if (cloud.dropped_non_finite) std::cout << ", " << cloud.dropped_non_finite << " non-finite dropped";
@@ -143,20 +140,28 @@ int run_info(const std::string& path, double voxel_m, bool json) {
   const CloudStats s = cloud_stats(m.points, edge);
   const vf2::MapPoint extent = m.bounds_max - m.bounds_min;
   if (json) {
-    std::cout << "{\"file\": " << json_string(path) << ", \"version\": " << kMapVersion << ", \"points\": " << s.count
-              << ", \"bounds_min\": " << json_vec(m.bounds_min) << ", \"bounds_max\": " << json_vec(m.bounds_max)
-              << ", \"extent\": " << json_vec(extent) << ", \"box_volume_m3\": " << num(s.box_volume_m3)
-              << ", \"points_per_m3\": " << num(s.points_per_m3) << ", \"downsample_voxel_m\": " << num(m.params.downsample_voxel_m)
-              << ", \"index_voxel_m\": " << num(m.params.index_voxel_m) << ", \"stats_voxel_m\": " << num(edge)
-              << ", \"occupied_voxels\": " << s.occupied_voxels << ", \"mean_points_per_voxel\": " << num(s.mean_points_per_voxel)
-              << ", \"max_points_per_voxel\": " << s.max_points_per_voxel << ", \"hash\": \"blake2b-256:" << to_hex(m.hash)
-              << "\"}\n";
+    const Json doc{{"file", path},
+                   {"version", kMapVersion},
+                   {"points", s.count},
+                   {"bounds_min", json_vec(m.bounds_min)},
+                   {"bounds_max", json_vec(m.bounds_max)},
+                   {"extent", json_vec(extent)},
+                   {"box_volume_m3", s.box_volume_m3},
+                   {"points_per_m3", s.points_per_m3},
+                   {"downsample_voxel_m", vf2::tools::float_value(m.params.downsample_voxel_m)},
+                   {"index_voxel_m", vf2::tools::float_value(m.params.index_voxel_m)},
+                   {"stats_voxel_m", edge},
+                   {"occupied_voxels", s.occupied_voxels},
+                   {"mean_points_per_voxel", s.mean_points_per_voxel},
+                   {"max_points_per_voxel", s.max_points_per_voxel},
+                   {"hash", "blake2b-256:" + to_hex(m.hash)}};
+    std::cout << vf2::tools::json_text(doc) << "\n";
     return kExitOk;
   }
   std::cout << path << ": vf2 map version " << kMapVersion << "\n"
             << "  points            " << s.count << "\n"
-            << "  bounds [m]        " << json_vec(m.bounds_min) << " … " << json_vec(m.bounds_max) << "\n"
-            << "  extent [m]        " << json_vec(extent) << " (box " << num(s.box_volume_m3) << " m³)\n"
+            << "  bounds [m]        " << text_vec(m.bounds_min) << " … " << text_vec(m.bounds_max) << "\n"
+            << "  extent [m]        " << text_vec(extent) << " (box " << num(s.box_volume_m3) << " m³)\n"
             << "  density           " << num(s.points_per_m3) << " points/m³ of the bounding box\n"
             << "  voxels at " << num(edge) << " m  " << s.occupied_voxels << " occupied, " << num(s.mean_points_per_voxel)
             << " points each on average, at most " << s.max_points_per_voxel << "\n"
@@ -252,8 +257,9 @@ int main(int argc, char** argv) {
       const vf2::board::MapFile m = vf2::board::read_map_file(gen_out);  // read back: what was written loads
       const std::string hash = "blake2b-256:" + vf2::board::to_hex(m.hash);
       if (gen_json)
-        std::cout << "{\"out\": \"" << gen_out << "\", \"points\": " << m.points.size() << ", \"seed\": " << gen_seed
-                  << ", \"hash\": \"" << hash << "\"}\n";
+        std::cout << vf2::tools::json_text(
+                         Json{{"out", gen_out}, {"points", m.points.size()}, {"seed", gen_seed}, {"hash", hash}})
+                  << "\n";
       else
         std::cout << gen_out << ": " << m.points.size() << " points (bridge scene, seed " << gen_seed << "), hash " << hash
                   << "\n";
