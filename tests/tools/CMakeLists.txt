@@ -27,6 +27,13 @@ add_test(NAME "vf2ctl: show lists defaults" COMMAND vf2ctl show ${VF2_SOURCE_CON
 set_tests_properties("vf2ctl: show lists defaults" PROPERTIES PASS_REGULAR_EXPRESSION "robot.frames\\[0\\].alpha_deg +\\= 0   # default")
 add_test(NAME "vf2ctl: diff of a file with itself is empty" COMMAND vf2ctl diff --json ${VF2_SOURCE_CONFIG_DIR}/vm6083.toml ${VF2_SOURCE_CONFIG_DIR}/vm6083.toml)
 set_tests_properties("vf2ctl: diff of a file with itself is empty" PROPERTIES PASS_REGULAR_EXPRESSION "\"identical\": true")
+# Every --json document of vf2ctl validate/show/diff and vf2map gen/import/info: parses, documented keys
+# in order, paths with quotes, backslash, tab and UTF-8 intact (nlohmann::ordered_json writes them all).
+if(TARGET vf2map)
+  add_test(NAME "tools: --json documents of vf2ctl and vf2map parse and keep awkward strings intact"
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_json_outputs.py ${VF2CTL} $<TARGET_FILE:vf2map>
+                   ${VF2_SOURCE_CONFIG_DIR} ${CMAKE_SOURCE_DIR}/tests/config/fixtures ${CMAKE_CURRENT_BINARY_DIR}/json_outputs)
+endif()
 # The key reference is generated from the schema: the committed copy must match what the code says.
 add_test(NAME "docs: core/config/REFERENCE.md matches the schema"
          COMMAND ${CMAKE_COMMAND} -DCMD=${VF2CTL} -DDOC=${CMAKE_SOURCE_DIR}/core/config/REFERENCE.md

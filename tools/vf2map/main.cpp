@@ -150,7 +150,7 @@ int run_info(const std::string& path, double voxel_m, bool json) {
                    {"points_per_m3", s.points_per_m3},
                    {"downsample_voxel_m", vf2::tools::float_value(m.params.downsample_voxel_m)},
                    {"index_voxel_m", vf2::tools::float_value(m.params.index_voxel_m)},
-                   {"stats_voxel_m", edge},
+                   {"stats_voxel_m", voxel_m > 0.0 ? voxel_m : vf2::tools::float_value(m.params.index_voxel_m)},
                    {"occupied_voxels", s.occupied_voxels},
                    {"mean_points_per_voxel", s.mean_points_per_voxel},
                    {"max_points_per_voxel", s.max_points_per_voxel},
