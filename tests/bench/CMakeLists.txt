@@ -61,3 +61,5 @@ add_test(NAME "vf2bench: mapload bookkeeping on 2,000 points (formats, file size
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_mapload_small.py ${VF2BENCH})
 add_test(NAME "vf2bench: loop --json is one document of the documented shape (1 s, no cyclictest)"
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_loop_json.py ${VF2BENCH})
+add_test(NAME "vf2bench: kin passes the other arguments to Google Benchmark (format, filter)"
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_kin_passthrough.py ${VF2BENCH})
