@@ -73,21 +73,6 @@ TEST_CASE("report JSON: pretty printing indents nested containers, empty contain
   CHECK(json_text(o, -1) == R"({"a":[1,"x"],"e":{},"f":[]})");
 }
 
-TEST_CASE("float_value: a float32 is written as its shortest decimal, not its double expansion") {
-  CHECK(json_text(Json(static_cast<double>(0.1f))) == "0.10000000149011612");  // what it would be
-  CHECK(json_text(Json(vf2::tools::float_value(0.1f))) == "0.1");
-  CHECK(json_text(Json(vf2::tools::float_value(-2.5f))) == "-2.5");
-  CHECK(json_text(Json(vf2::tools::float_value(16777217.0f))) == "16777216.0");  // 2^24 + 1 is not a float
-  CHECK(json_text(Json(vf2::tools::float_value(std::numeric_limits<float>::infinity()))) == "null");
-}
-
-TEST_CASE("rounded: to a number of decimal places, half away from zero") {
-  CHECK(vf2::tools::rounded(812.123456, 4) == 812.1235);
-  CHECK(vf2::tools::rounded(-0.00005, 4) == -0.0001);
-  CHECK(vf2::tools::rounded(6.123233995736766e-17, 9) == 0.0);
-  CHECK(json_text(Json(vf2::tools::rounded(0.70710678118, 9))) == "0.707106781");
-}
-
 TEST_CASE("percentile: nearest rank at index round(p·(n−1)) of the sorted samples") {
   const std::vector<double> ten{1, 2, 3, 4, 5, 6, 7, 8, 9, 10};
   CHECK(vf2bench::percentile_of_sorted(ten, 0.0) == 1);

@@ -2,6 +2,9 @@
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 set(VF2CTL $<TARGET_FILE:vf2ctl>)
 
+# tools/common itself: parse_command_line's exit codes, whole_number, the JSON number helpers.
+vf2_add_catch_test(NAME vf2_tools_common_tests SOURCES test_tools_common.cpp LIBS vf2_tools_common)
+
 add_test(NAME "vf2ctl: kin fk prints the thesis pose as JSON"
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_kin_fk.py ${VF2CTL} ${VF2_SOURCE_CONFIG_DIR}/vm6083.toml)
 add_test(NAME "vf2ctl: kin fk --help exits 0" COMMAND vf2ctl kin fk --help)
