@@ -152,6 +152,18 @@ void Controller::apply_field(ForceRecord& r, double k_max, const JointVec& qd, J
   torque += j.transpose() * r.wrench;  // Γ += H_i(q, p_f) F, (3.14)
 }
 
+double Controller::force_depth(int link, const Vec3& point, const Vec3& obstacle, double er, const JointVec& qd) const {
+  if (cfg_.vf2.er.mode != field::ErMode::ApproachSpeed) return er;
+  // (3.54) with the approach speed of the link's closest point in place of ‖ṗ_e‖. With ‖ṗ_e‖ the field is
+  // as deep while the link recedes as while it closes in, so a stiff field throws the arm back and keeps
+  // pushing: the arm oscillates in the field at its speed limits (fig-4-15-kf). Deep only while closing in,
+  // the field does more work against an approach than for the retreat that follows: it dissipates.
+  const Jacobian j = point_jacobian(cfg_.model, fk_, link, point);
+  const Vec3 away = unit_or(point - obstacle, Vec3::UnitZ());
+  const double approach = -(j.bottomRows<3>() * qd).dot(away);  // > 0 while closing in
+  return std::min(er, field::er_from_speed(std::max(0.0, approach), cfg_.vf2.er));
+}
+
 const StepOutput& Controller::step(const StepInput& in, const field::OccupancyMap* map) {
   const Targets& t = in.targets;
   if (!t.point.allFinite() || !t.direction.allFinite() || !std::isfinite(t.stream_length) ||
@@ -180,9 +192,11 @@ const StepOutput& Controller::step(const StepInput& in, const field::OccupancyMa
   const Vec3 v_ee = j_ee.bottomRows<3>() * s0.qd;
 
   // 2. Field depth Er: (3.54) or (3.57)–(3.59), floored at er_min.
+  //    approach_speed (ours): the query reaches Er_max; each force's Er is (3.54) of its own approach speed.
   JointVec er_joint = JointVec::Constant(k.er.er_min);
   double er_scalar = k.er.er_fixed;
   if (k.er.mode == field::ErMode::EndEffectorSpeed) er_scalar = field::er_from_speed(v_ee.norm(), k.er);
+  if (k.er.mode == field::ErMode::ApproachSpeed) er_scalar = k.er.er_max;
   if (k.er.mode == field::ErMode::JointVelocity) er_joint = field::er_from_joint_velocity(j_ee, s0.qd, k.er);
 
   JointVec torque = JointVec::Zero();
@@ -222,7 +236,8 @@ const StepOutput& Controller::step(const StepInput& in, const field::OccupancyMa
       const double d0 = ps.distance - c.radius;                                     // (3.51)
       out_.clearance[ii] = d0;
       out_.obstacle_found[ii] = true;
-      const Vec3 f = field::repulsive_force(ps.point, nr.point, d0, er, k.k_f, Vec3::UnitZ());  // (3.53)
+      const double er_force = force_depth(c.link, ps.point, nr.point, er, s0.qd);
+      const Vec3 f = field::repulsive_force(ps.point, nr.point, d0, er_force, k.k_f, Vec3::UnitZ());  // (3.53)
       if (f.squaredNorm() == 0.0) continue;
       ForceRecord r;
       r.kind = ForceKind::Repulsive;
@@ -243,7 +258,11 @@ const StepOutput& Controller::step(const StepInput& in, const field::OccupancyMa
       out_.points_visited += nr.visited;
       hint_[ii] = nr.found ? nr.index : field::kNoHint;
       if (!nr.found) continue;
-      const field::EllipsoidField ef = field::ellipsoid_field(nr.point, a, b, c.k_p, er, k.k_f);
+      field::EllipsoidField ef = field::ellipsoid_field(nr.point, a, b, c.k_p, er, k.k_f);
+      if (k.er.mode == field::ErMode::ApproachSpeed) {
+        const double er_force = force_depth(c.link, ef.p_cl3, nr.point, er, s0.qd);
+        ef = field::ellipsoid_field(nr.point, a, b, c.k_p, er_force, k.k_f);
+      }
       const double d0 = 0.5 * (nr.distance - ef.d_min);  // gap to D_min along the major axis
       out_.clearance[ii] = d0;
       out_.obstacle_found[ii] = true;

@@ -2,6 +2,7 @@
 // the environment forces (ours ≡ brute force bit for bit), bad input.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <vector>
@@ -78,6 +79,40 @@ TEST_CASE("controller: Γ equals the sum of H_i F over every recorded force (3.1
     REQUIRE((sum - o.torque).norm() <= 1e-9 * (1.0 + o.torque.norm()));
   }
   CHECK(with_repulsion > 0);  // the scene is close enough to produce repulsion: not vacuous
+}
+
+TEST_CASE("controller: approach_speed Er is (3.54) of each point's own approach speed (ours)") {
+  const auto cloud = scene::default_bridge_cloud(20'000, 4);
+  OccupancyMap map(scene_map_config(20'000));
+  REQUIRE(map.load(cloud).status == Status::Ok);
+  ControllerConfig cfg;
+  cfg.vf2.er.mode = field::ErMode::ApproachSpeed;
+  cfg.vf2.field_damping = 0.0;  // the force is then the sigmoid (3.53) alone
+  Controller c(cfg);
+  StepInput in;
+  in.targets.point = Vec3(1.3, 0.0, 1.1);  // pulled into the web: links close in, are pushed back
+  const field::ErParams& e = cfg.vf2.er;
+  int closing = 0;
+  for (int k = 0; k < 800; ++k) {
+    const JointState s = c.robot().state();
+    FrameSet now, ahead, behind;
+    constexpr double h = 1e-6;  // s: central difference of the point's path along q̇ (independent of the Jacobian)
+    (void)forward_kinematics(cfg.model, s.q, now);
+    (void)forward_kinematics(cfg.model, s.q + h * s.qd, ahead);
+    (void)forward_kinematics(cfg.model, s.q - h * s.qd, behind);
+    const auto& o = c.step(in, &map);
+    for (int i = 0; i < o.force_count; ++i) {
+      const ForceRecord& r = o.forces[static_cast<std::size_t>(i)];
+      if (r.kind != ForceKind::Repulsive) continue;
+      const Vec3 local = now[r.link].R.transpose() * (r.point - now[r.link].p);
+      const Vec3 v = (point_on_link(ahead, r.link, local) - point_on_link(behind, r.link, local)) / (2.0 * h);
+      const double approach = -v.dot((r.point - r.source).normalized());
+      const double er = std::clamp(e.k_er * std::max(0.0, approach) / e.ve_max, e.er_min, e.er_max);
+      CHECK(r.wrench.tail<3>().norm() == Approx(field::repulsive_magnitude(r.clearance, er, cfg.vf2.k_f)).epsilon(1e-6));
+      if (approach > 0.0 && er > e.er_min) ++closing;
+    }
+  }
+  CHECK(closing > 0);  // the field deepened by an approach: not vacuous (the floor: scenario 4b, at rest)
 }
 
 TEST_CASE("controller: field damping only adds along the repulsion, only while approaching") {

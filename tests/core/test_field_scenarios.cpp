@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <memory>
+#include <tuple>
 #include <vector>
 
 #include "vf2/core/controller.hpp"
@@ -156,23 +157,36 @@ TEST_CASE("scenario 3 (Fig. 3.28): orientation along a 500 mm line, the error gr
 }
 
 namespace {
-// The cursor (target) is pulled 0.5 m behind a wall; returns the smallest clearance to D_min of any link.
-double wall_run(double k_f) {
+struct WallResult {
+  double worst_clearance = 1e9;  // smallest clearance to D_min of any link (m)
+  double late_joint_speed = 0.0;  // largest |q̇_j|, J1–J6, over the last second (rad/s)
+  double late_swing = 0.0;        // largest max − min of q_j, J1–J6, over the last second (rad)
+};
+// The cursor (target) is pulled 0.5 m behind a wall and held there for 4 s.
+WallResult wall_run(double k_f, field::ErMode mode = field::ErParams{}.mode) {
   scene::Scene s;
   s.rectangle("wall", Vec3(0.80, -1.0, 0.3), Vec3(0, 2.0, 0), Vec3(0, 0, 1.5));  // the plane x = 0.80
   auto map = make_map(s, 20'000);
   ControllerConfig cfg;
   cfg.vf2.k_f = k_f;
+  cfg.vf2.er.mode = mode;
   Controller c(cfg);
   StepInput in;
   in.targets.mode = TargetMode::Position;
   in.targets.point = Vec3(1.30, 0.0, 0.95);
-  double worst = 1e9;
+  WallResult r;
+  JointVec lo = JointVec::Constant(1e9), hi = JointVec::Constant(-1e9);
   for (int t = 0; t < 4000; ++t) {
-    c.step(in, map.get());
-    if (t % 5 == 0) worst = std::min(worst, min_clearance(c, *map));
+    const auto& o = c.step(in, map.get());
+    if (t >= 3000) {
+      r.late_joint_speed = std::max(r.late_joint_speed, o.qd.head<6>().cwiseAbs().maxCoeff());
+      lo = lo.cwiseMin(o.q);
+      hi = hi.cwiseMax(o.q);
+      r.late_swing = (hi - lo).head<6>().maxCoeff();
+    }
+    if (t % 5 == 0) r.worst_clearance = std::min(r.worst_clearance, min_clearance(c, *map));
   }
-  return worst;
+  return r;
 }
 }  // namespace
 
@@ -181,12 +195,38 @@ TEST_CASE("scenario 4 (Fig. 4.15): wall and (4.36): K_f satisfying it holds, vio
   // (4.36) with the separation the cursor is pulled to and the smallest field depth (the floor).
   const double separation = 0.5;
   const double kf_min = field::min_repulsive_gain(p.attractive.k_att1, p.attractive.k_s, separation, p.er.er_min);
-  const double held = wall_run(kf_min);
-  const double broke = wall_run(0.2 * p.attractive.k_att1);  // far below (4.36), and below K_att itself
+  const double held = wall_run(kf_min).worst_clearance;
+  const double broke = wall_run(0.2 * p.attractive.k_att1).worst_clearance;  // far below (4.36), and below K_att itself
   WARN("wall: (4.36) K_f = " << kf_min << " N → smallest clearance " << held * 1000 << " mm; K_f = "
                              << 0.2 * p.attractive.k_att1 << " N → " << broke * 1000 << " mm");
   CHECK(held > 0.0);
   CHECK(broke < 0.0);
+}
+
+TEST_CASE("scenario 4b: with (4.36)'s stiff K_f the arm comes to rest at the wall with approach_speed Er, not with (3.54)") {
+  // (3.54) scales Er with ‖ṗ_e‖ whichever way the arm moves: thrown back by the stiff field it keeps a deep
+  // field while it recedes, is pushed on, and is pulled in again: a limit cycle at the joint speed limits.
+  // approach_speed deepens a link's field only while that link closes in, so the field dissipates.
+  const field::Vf2Params p{};
+  const double kf_min = field::min_repulsive_gain(p.attractive.k_att1, p.attractive.k_s, 0.5, p.er.er_min);
+  const WallResult thesis = wall_run(kf_min, field::ErMode::EndEffectorSpeed);
+  const WallResult ours = wall_run(kf_min, field::ErMode::ApproachSpeed);
+  const WallResult thesis_default = wall_run(p.k_f, field::ErMode::EndEffectorSpeed);
+  const WallResult ours_default = wall_run(p.k_f, field::ErMode::ApproachSpeed);
+  for (const auto& [name, kf, th, us] : {std::tuple{"(4.36)", kf_min, thesis, ours}, std::tuple{"default", p.k_f, thesis_default, ours_default}})
+    WARN("wall, " << name << " K_f = " << kf << " N, last second, (3.54) / approach_speed: joint swing "
+                  << th.late_swing / kDegToRad << " / " << us.late_swing / kDegToRad << " deg, largest joint speed "
+                  << th.late_joint_speed / kDegToRad << " / " << us.late_joint_speed / kDegToRad
+                  << " deg/s; clearance " << th.worst_clearance * 1000 << " / " << us.worst_clearance * 1000 << " mm");
+  // Settled: what remains with approach_speed is a chatter of a few deg/s from the sampled surface (also there
+  // with a fixed Er) and a slow drift along the wall; (3.54) keeps the arm swinging at 100+ deg/s.
+  for (const WallResult* r : {&ours, &ours_default}) {
+    CHECK(r->worst_clearance > 0.0);
+    CHECK(r->late_joint_speed < 20.0 * kDegToRad);
+  }
+  // The negative control: with (3.54) the arm is still swinging through the field.
+  CHECK(thesis.late_joint_speed > 60.0 * kDegToRad);
+  CHECK(thesis_default.late_joint_speed > 60.0 * kDegToRad);
 }
 
 TEST_CASE("scenario 5 (Fig. 3.19–3.20): narrow passage between two surfaces, oscillation stays bounded") {

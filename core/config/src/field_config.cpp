@@ -119,9 +119,10 @@ Vf2Config read_vf2(Section& s) {
                         Range{0.0, 1e5});
   p.k_f_platform = s.number({"k_f_platform_n", "N", "maximum repulsive force from the platform (3.71)"},
                             d.k_f_platform, Range{0.0, 1e5});
-  const std::size_t mode = s.choice({"er_mode", "", "field depth Er: fixed, end-effector speed (3.54) or joint "
-                                                    "velocity (3.57)-(3.59)"},
-                                    {"fixed", "speed", "joint_velocity"}, 1);
+  const std::size_t mode = s.choice({"er_mode", "", "field depth Er: fixed, end-effector speed (3.54), joint "
+                                                    "velocity (3.57)-(3.59) or approach_speed (ours: (3.54) with "
+                                                    "each link's approach speed; does not pump energy)"},
+                                    {"fixed", "speed", "joint_velocity", "approach_speed"}, 1);
   p.er.mode = static_cast<field::ErMode>(mode);
   p.er.er_fixed = s.number({"er_fixed_mm", "mm", "Er when er_mode = \"fixed\""}, d.er.er_fixed / kMm,
                            Range{0.0, 5000.0, true, false}) * kMm;

@@ -128,6 +128,9 @@ class Controller {
   void add_record(const ForceRecord& r);
   void apply(int link, const Vec3& point, const Vec6& wrench, JointVec& torque) const;
   void apply_field(ForceRecord& r, double k_max, const JointVec& qd, JointVec& torque) const;
+  // Er for the force of an obstacle point found with reach `er`: `er` itself, or in the approach_speed
+  // mode (3.54) of the speed at which `point` of `link` closes in on `obstacle`, at most `er`.
+  [[nodiscard]] double force_depth(int link, const Vec3& point, const Vec3& obstacle, double er, const JointVec& qd) const;
 
   ControllerConfig cfg_;
   VirtualRobot robot_;

@@ -81,6 +81,8 @@ enum class ErMode : std::uint8_t {
   Fixed,             // Er = er_fixed
   EndEffectorSpeed,  // (3.54): Er = k_Er ‖ṗ_e‖ / Ve_max
   JointVelocity,     // (3.57)–(3.59): per joint, Er_j = k_Er |q̇_j| / |q̇max_j|
+  ApproachSpeed,     // ours: (3.54) with the speed at which each link's closest point approaches its
+                     // obstacle point in place of ‖ṗ_e‖ (the field deepens only while closing in: passive)
 };
 struct ErParams {
   ErMode mode = ErMode::EndEffectorSpeed;
