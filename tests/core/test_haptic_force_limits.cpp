@@ -160,3 +160,27 @@ TEST_CASE("haptic: passivity bound b > K·T/2 (Colgate & Schenkel)", "[haptic][l
   // At 100 Hz the same stiffness needs ten times the damping.
   CHECK_FALSE(check_passivity(1740.0, 1.0, 1e-2).passive);
 }
+
+TEST_CASE("haptic: reseat(): the next sample is the reference without a jump check, force from zero",
+          "[haptic][limits][bounds]") {
+  ForceLimiter lim{ForceLimitParams{}};
+  const double dt = 1e-3;
+  (void)lim.apply(Vec3::Zero(), Vec3::Zero(), dt);
+  for (int i = 0; i < 100; ++i) (void)lim.apply(Vec3{2.0, 0, 0}, Vec3::Zero(), dt);
+  REQUIRE(lim.last_force().x() == Approx(2.0));
+  lim.reseat();
+  CHECK(lim.last_force().isZero(0.0));
+  // 30 mm away (more than 3 mm + 2 mm): a new reference, not a jump; the force ramps up from zero.
+  const LimitedForce a = lim.apply(Vec3{2.0, 0, 0}, Vec3{0.03, 0, 0}, dt);
+  CHECK(a.fault == ForceFault::None);
+  CHECK(a.force.norm() == Approx(ForceLimitParams{}.max_rate_N_per_s * dt));
+  // Only one sample is exempt: a further 6 mm in one tick is a jump again.
+  CHECK(lim.apply(Vec3{2.0, 0, 0}, Vec3{0.036, 0, 0}, dt).fault == ForceFault::PositionJump);
+  // Without a reference (first sample, after a non-finite one) reseat() keeps the Recovering tick.
+  ForceLimiter fresh{ForceLimitParams{}};
+  fresh.reseat();
+  CHECK(fresh.apply(Vec3{2.0, 0, 0}, Vec3{0.03, 0, 0}, dt).fault == ForceFault::Recovering);
+  // A non-finite sample after reseat() is still refused.
+  lim.reseat();
+  CHECK(lim.apply(Vec3{2.0, 0, 0}, Vec3{std::nan(""), 0, 0}, dt).fault == ForceFault::NonFiniteInput);
+}

@@ -141,3 +141,78 @@ TEST_CASE("haptic: loop: grip button switches the 3-DOF device to orientation co
   CHECK(o.targets[0].isApprox(r.p_e1));  // blast spot locked
   CHECK(o.targets[1].isApprox(r.p_e2));  // second point taken from where it is
 }
+
+TEST_CASE("haptic: loop: re-entering after the grip moved unobserved is no position jump", "[haptic][loop][bounds]") {
+  // Outside Teleop the controller calls place_cursor() every tick and does not step the loop. The grip
+  // moves 20 mm meanwhile (more than the 3 m/s·1 ms + 2 mm = 5 mm the guard allows per tick). The first
+  // step afterwards must not report PositionJump: the guard's reference is re-seated with the cursor.
+  HapticLoopParams p = still_mapping(DeviceKind::ThreeDof);
+  p.limits.max_rate_N_per_s = 300.0;
+  HapticLoop loop(p);
+  loop.place_cursor(Vec3{1.0, 0.0, 0.5});
+  DeviceSample s;
+  RobotFeedback r;
+  r.p_e1 = Vec3{1.0, 0.05, 0.5};
+  r.p_e2 = r.p_e1 - Vec3{0.3, 0, 0};
+  (void)loop.step(s, r, kDt);
+  for (int i = 0; i < 100; ++i) REQUIRE(loop.step(s, r, kDt).fault == ForceFault::None);
+  REQUIRE(loop.step(s, r, kDt).wrench.force.norm() == Approx(2.0));  // F_h = 40 N/m · 50 mm, ramped up
+  // Teleop ends: the cursor is kept on the spot; the grip travels 20 mm.
+  const Vec3 spot{1.2, 0.1, 0.4};
+  for (int i = 0; i < 50; ++i) loop.place_cursor(spot);
+  s.position = Vec3{0.02, 0.0, 0.0};
+  r.p_e1 = spot + Vec3{0.0, 0.05, 0.0};  // the spring asks for 2 N again
+  const HapticLoopOutput o = loop.step(s, r, kDt);
+  CHECK(o.fault == ForceFault::None);  // was PositionJump (20 mm > 5 mm against the stale reference)
+  CHECK(o.status == Status::Ok);
+  CHECK(o.mapping.cursor_world.isApprox(spot, 1e-12));
+  // The force memory is re-seated too: outside Teleop nothing was rendered, so the force ramps up from
+  // zero at 300 N/s (0.3 N this tick), not from the 2 N of the last Teleop tick.
+  CHECK(o.spring_force_device.norm() == Approx(2.0));
+  CHECK(o.wrench.force.norm() == Approx(300.0 * kDt));
+  // The guard watches again from the new reference.
+  s.position.x() += 0.0051 + 0.003;
+  CHECK(loop.step(s, r, kDt).fault == ForceFault::PositionJump);
+}
+
+TEST_CASE("haptic: loop: a refused jump is not integrated by the mapping (no cursor jump, no fake speed)",
+          "[haptic][loop][bounds]") {
+  // A 10 mm grip step in one tick (10 m/s) is refused by the guard. The next tick from the new place is
+  // accepted; the mapping must start there at rest: the cursor stays where it was held (not k_sc·10 mm =
+  // 250 mm away), the origin moves by exactly −k_sc·R·Δgrip, the hand speed is zero, nothing drifts.
+  HapticLoopParams p = still_mapping(DeviceKind::ThreeDof);
+  p.workspace.scaling_enabled = p.workspace.drifting_enabled = true;  // (4.27), (4.28) live
+  HapticLoop loop(p);
+  loop.place_cursor(Vec3{1.0, 0.0, 0.5});
+  DeviceSample s;
+  RobotFeedback r;
+  r.p_e1 = Vec3{1.0, 0.0, 0.5};
+  r.p_e2 = r.p_e1 - Vec3{0.3, 0, 0};
+  for (int i = 0; i < 100; ++i) (void)loop.step(s, r, kDt);
+  const WorkspaceState before = loop.mapper().state();
+  DeviceSample jump = s;
+  jump.position = Vec3{0.010, 0.0, 0.0};
+  HapticLoopOutput o = loop.step(jump, r, kDt);
+  REQUIRE(o.fault == ForceFault::PositionJump);
+  CHECK(o.mapping.cursor_world == before.cursor_world);
+  o = loop.step(jump, r, kDt);  // the grip stays at the new place: accepted
+  REQUIRE(o.fault == ForceFault::None);
+  CHECK(o.mapping.cursor_world.isApprox(before.cursor_world, 1e-12));
+  CHECK(o.mapping.hand_velocity.isZero(0.0));
+  CHECK_FALSE(o.mapping.fast);
+  CHECK(o.mapping.k_sc == before.k_sc);
+  // yaw = 90°: device x = world y, so the origin moves by −25·(0, 10 mm, 0).
+  CHECK((o.mapping.origin_world - before.origin_world).isApprox(Vec3{0.0, -0.25, 0.0}, 1e-9));
+  for (int i = 0; i < 500; ++i) o = loop.step(jump, r, kDt);
+  CHECK(o.mapping.cursor_world.isApprox(before.cursor_world, 1e-12));  // no drift, no growth afterwards
+  CHECK(o.mapping.k_sc == before.k_sc);
+}
+
+TEST_CASE("haptic: loop: the mapping's hand-speed bound is the guard's device speed", "[haptic][loop][bounds]") {
+  HapticLoopParams p = still_mapping(DeviceKind::ThreeDof);
+  p.limits.max_device_speed_m_per_s = 1.5;
+  p.workspace.max_hand_speed_m_per_s = 99.0;  // overridden: one physical bound, haptic.max_device_speed_m_per_s
+  const HapticLoop loop(p);
+  CHECK(loop.mapper().params().max_hand_speed_m_per_s == 1.5);
+  CHECK(loop.params().workspace.max_hand_speed_m_per_s == 1.5);
+}

@@ -1,6 +1,7 @@
 // Workspace mapping (4.22)–(4.29) and the scenarios of Fig. 4.11 a–d and Fig. 4.12–4.13.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 #include "vf2/core/haptic/workspace.hpp"
@@ -334,4 +335,97 @@ TEST_CASE("haptic: Fig. 4.12/4.13: fast phase enlarges, slow phase shrinks and s
   // "returns to the original size" (Fig. 4.12 b), "remains small" (Fig. 4.13): k_sc_initial.
   CHECK(m.state().k_sc == p.k_sc_initial);
   CHECK_FALSE(m.state().fast);
+}
+
+namespace {
+// Independent of the mapper: the filtered speed after one clamped step of v0 decays as α·v0·(1−α)^k;
+// the drift (4.28) and the expansion (4.27) integrate it while the branch is fast (above v_ht + band
+// on entry, until below v_ht − band). Returns Σ speed·dt over the fast ticks.
+double fast_travel_after_one_step(double v0, const WorkspaceParams& p) {
+  const double alpha = 1.0 - std::exp(-2.0 * kPi * p.filter_cutoff_hz * kDt);
+  double speed = alpha * v0;
+  bool fast = speed > p.v_ht_m_per_s + p.v_hysteresis_m_per_s;
+  double travel = 0.0;
+  for (int k = 0; k < 10000 && fast; ++k) {
+    travel += speed * kDt;
+    speed *= 1.0 - alpha;
+    fast = !(speed < p.v_ht_m_per_s - p.v_hysteresis_m_per_s);
+  }
+  return travel;
+}
+}  // namespace
+
+TEST_CASE("haptic: (4.28) a 10 mm grip jump in one 1 ms tick drifts the origin by at most what 3 m/s allows",
+          "[haptic][workspace][bounds]") {
+  // Hand-worked: the 10 m/s difference quotient is clamped to max_hand_speed = 3 m/s, so the hand travel
+  // the filter releases is 3 m/s · 1 ms = 3 mm in total; (4.28) drifts the origin by k_dp·k_sc·(that part
+  // of it spent in the fast branch). α = 1 − e^{−2π·15·0.001} = 0.0899428; first speed α·3 = 0.26983 m/s,
+  // fast until it decays below 45 mm/s: 20 ticks, Σ speed·dt = 3 mm·(1 − 0.910057^20) = 2.54449 mm, drift
+  // 0.5·25·2.54449 mm = 31.806 mm. Bound: k_dp·k_sc·v_max·dt = 0.5·25·3 mm = 37.5 mm. (Without the clamp:
+  // 10 m/s → 9.51 mm of fast travel, 118.9 mm of drift — and a 100 mm jump drifted it by over a metre.)
+  WorkspaceParams p;
+  p.scaling_enabled = false;
+  p.edge_motion_enabled = false;
+  p.k_sc_initial = 25.0;
+  REQUIRE(p.max_hand_speed_m_per_s == 3.0);
+  WorkspaceMapper m(p);
+  for (int i = 0; i < 200; ++i) REQUIRE(m.update(Vec3::Zero(), Vec3::Zero(), kDt) == Status::Ok);
+  const Vec3 origin0 = m.state().origin_world;
+  const Vec3 jumped{0.010, 0.0, 0.0};
+  double top_speed = 0.0;
+  for (int i = 0; i < 2000; ++i) {
+    REQUIRE(m.update(jumped, Vec3::Zero(), kDt) == Status::Ok);
+    top_speed = std::max(top_speed, m.state().hand_velocity.norm());
+  }
+  const double drift = (m.state().origin_world - origin0).norm();
+  CHECK(fast_travel_after_one_step(3.0, p) == Approx(2.54449e-3).epsilon(1e-5));
+  CHECK(drift == Approx(0.031806).epsilon(1e-4));
+  CHECK(drift == Approx(p.k_dp * 25.0 * fast_travel_after_one_step(3.0, p)).epsilon(1e-9));
+  CHECK(drift <= p.k_dp * 25.0 * 3.0 * kDt);
+  CHECK(top_speed == Approx(0.0899428 * 3.0).epsilon(1e-5));  // the clamped step, once through the filter
+  CHECK_FALSE(m.state().fast);
+  // The position mapping (4.25) itself still follows the grip: the HapticLoop's guard refuses such a step.
+  CHECK((m.state().cursor_world - m.state().origin_world).isApprox(25.0 * jumped, 1e-12));
+}
+
+TEST_CASE("haptic: (4.27) a 10 mm grip jump in one tick enlarges k_sc by at most k_sp·v_max·dt",
+          "[haptic][workspace][bounds]") {
+  // Hand-worked as above: k_sc grows by k_sp·Σ speed·dt over the fast ticks = 200·2.54449 mm = 0.50890,
+  // bound k_sp·v_max·dt = 200·3 mm = 0.6; then (4.27) contracts it back to the original 25.
+  WorkspaceParams p;
+  p.drifting_enabled = false;
+  p.edge_motion_enabled = false;
+  p.k_sc_initial = 25.0;
+  WorkspaceMapper m(p);
+  for (int i = 0; i < 200; ++i) REQUIRE(m.update(Vec3::Zero(), Vec3::Zero(), kDt) == Status::Ok);
+  const Vec3 jumped{0.0, -0.006, 0.008};  // 10 mm
+  double k_peak = 0.0;
+  Vec3 cursor_after_jump = Vec3::Zero();
+  for (int i = 0; i < 2000; ++i) {
+    REQUIRE(m.update(jumped, Vec3::Zero(), kDt) == Status::Ok);
+    if (i == 0) cursor_after_jump = m.state().cursor_world;
+    k_peak = std::max(k_peak, m.state().k_sc);
+    REQUIRE(m.state().hand_velocity.norm() <= p.max_hand_speed_m_per_s);
+  }
+  CHECK(k_peak == Approx(25.0 + 200.0 * 2.54449e-3).epsilon(1e-5));
+  CHECK(k_peak <= 25.0 + p.k_sp_per_m * p.max_hand_speed_m_per_s * kDt);
+  CHECK(m.state().k_sc == 25.0);
+  // Scaling happens about the cursor: after the jump tick the cursor stays put while k_sc changes.
+  CHECK((m.state().cursor_world - cursor_after_jump).norm() < 1e-12);
+}
+
+TEST_CASE("haptic: the hand-speed bound leaves physical motion untouched and can be disabled",
+          "[haptic][workspace][bounds]") {
+  // 2.9 m/s (under the 3 m/s bound) is filtered as before; with the bound off a 10 m/s step is not clamped.
+  const double alpha = 1.0 - std::exp(-2.0 * kPi * 15.0 * kDt);
+  WorkspaceParams p = plain();
+  WorkspaceMapper m(p);
+  REQUIRE(m.update(Vec3::Zero(), Vec3::Zero(), kDt) == Status::Ok);
+  REQUIRE(m.update(Vec3{0.0029, 0, 0}, Vec3::Zero(), kDt) == Status::Ok);
+  CHECK(m.state().hand_velocity.x() == Approx(alpha * 2.9).epsilon(1e-12));
+  p.max_hand_speed_m_per_s = 0.0;
+  WorkspaceMapper off(p);
+  REQUIRE(off.update(Vec3::Zero(), Vec3::Zero(), kDt) == Status::Ok);
+  REQUIRE(off.update(Vec3{0.010, 0, 0}, Vec3::Zero(), kDt) == Status::Ok);
+  CHECK(off.state().hand_velocity.x() == Approx(alpha * 10.0).epsilon(1e-12));
 }

@@ -22,6 +22,12 @@ void ForceLimiter::reset() {
   last_force_.setZero();
   last_position_.setZero();
   have_position_ = false;
+  seat_next_ = false;
+}
+
+void ForceLimiter::reseat() {
+  last_force_.setZero();
+  if (have_position_) seat_next_ = true;
 }
 
 ForceFault ForceLimiter::check_sample(const Vec3& device_position, double dt) {
@@ -36,6 +42,12 @@ ForceFault ForceLimiter::check_sample(const Vec3& device_position, double dt) {
     have_position_ = true;
     last_force_.setZero();
     return ForceFault::Recovering;
+  }
+  if (seat_next_) {
+    // After reseat(): the grip may have moved while nobody watched; this sample is the new reference.
+    last_position_ = device_position;
+    seat_next_ = false;
+    return ForceFault::None;
   }
   const double step = (device_position - last_position_).norm();
   last_position_ = device_position;

@@ -4,7 +4,9 @@ namespace vf2::haptic {
 
 void HapticLoop::configure(const HapticLoopParams& p) {
   p_ = p;
-  mapper_.configure(p.workspace);
+  // One physical bound: the hand speed the mapping integrates is the grip speed the guard accepts.
+  p_.workspace.max_hand_speed_m_per_s = p.limits.max_device_speed_m_per_s;
+  mapper_.configure(p_.workspace);
   three_.configure(p.three_dof);
   limiter_.configure(p.limits);
   last_ = HapticLoopOutput{};
@@ -32,6 +34,10 @@ HapticLoopOutput HapticLoop::step(const DeviceSample& sample, const RobotFeedbac
     out.fault = ForceFault::NonFiniteInput;
   }
   if (out.fault == ForceFault::NonFiniteInput || out.fault == ForceFault::PositionJump) {
+    // A refused step is not motion: the mapping is re-seated on the held cursor, so the next accepted
+    // sample starts from there at rest instead of integrating the jump as hand speed in (4.27)/(4.28)
+    // (an accepted 100 mm jump moved the origin by metres) and moving the cursor by k_sc·jump.
+    mapper_.place_cursor(mapper_.state().cursor_world);
     out.status = Status::NonFiniteInput;
     last_ = out;
     return out;  // zero force, state held

@@ -60,7 +60,11 @@ Status WorkspaceMapper::update(const Vec3& h_p_a, const Vec3& h_n_a, double dt) 
     place_pending_ = false;
   } else {
     // Difference quotient through a first-order low-pass (see the header for cut-off and delay).
-    const Vec3 raw = (h_p_a - last_h_p_a_) / dt;
+    Vec3 raw = (h_p_a - last_h_p_a_) / dt;
+    // Bounded: a step faster than the grip can move is integrated as the physical limit (see header).
+    const double raw_speed = raw.norm();
+    const double v_max = p_.max_hand_speed_m_per_s;
+    if (std::isfinite(v_max) && v_max > 0.0 && raw_speed > v_max) raw *= v_max / raw_speed;
     const double alpha = 1.0 - std::exp(-2.0 * kPi * p_.filter_cutoff_hz * dt);
     s_.hand_velocity += alpha * (raw - s_.hand_velocity);
     last_h_p_a_ = h_p_a;

@@ -62,6 +62,12 @@ class ForceLimiter {
   explicit ForceLimiter(const ForceLimitParams& p) : p_(p) {}
   void configure(const ForceLimitParams& p) { p_ = p; reset(); }
   void reset();
+  // The caller re-seated the mapping (the cursor placed elsewhere; outside Teleop the grip may have
+  // moved unobserved, nothing was rendered). The next finite sample becomes the position reference
+  // without a jump check — it is no jump, the guard did not watch — and the force memory is zeroed so
+  // the force ramps up from the zero actually rendered. A limiter without a reference (first sample,
+  // after a fault) keeps its Recovering tick.
+  void reseat();
 
   // `requested` is the wanted device force (N, device frame); `device_position` the grip position the
   // force was computed from (m, device frame); `dt` the tick, s.
@@ -81,6 +87,7 @@ class ForceLimiter {
   Vec3 last_force_ = Vec3::Zero();
   Vec3 last_position_ = Vec3::Zero();
   bool have_position_ = false;
+  bool seat_next_ = false;  // reseat(): the next finite sample re-seats the reference, not checked
 };
 
 // Colgate & Schenkel: a virtual wall of stiffness K sampled with period T on a device with physical

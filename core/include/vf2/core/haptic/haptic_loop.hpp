@@ -61,8 +61,13 @@ class HapticLoop {
   explicit HapticLoop(const HapticLoopParams& p) { configure(p); }
   void configure(const HapticLoopParams& p);
   void reset();
-  // Re-seat the cursor on a world point (start-up: on the end-effector, so the spring starts relaxed).
-  void place_cursor(const Vec3& world) { mapper_.place_cursor(world); }
+  // Re-seat the cursor on a world point (start-up: on the end-effector, so the spring starts relaxed;
+  // outside Teleop the controller does it every tick). The device guard is re-seated with it: the grip
+  // may move while the loop is not stepped, and its first sample afterwards is no position jump.
+  void place_cursor(const Vec3& world) {
+    mapper_.place_cursor(world);
+    limiter_.reseat();
+  }
 
   [[nodiscard]] HapticLoopOutput step(const DeviceSample& sample, const RobotFeedback& robot, double dt);
 

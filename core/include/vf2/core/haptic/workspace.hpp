@@ -22,6 +22,12 @@
 // with a hysteresis band ±v_hyst so a speed hovering at v_ht does not toggle the branch every tick.
 // All thresholds use the HAND speed ‖h_v_a‖ (the thesis writes ‖0ṗ_a‖ in (4.28); one threshold on one
 // speed keeps (4.27) and (4.28) switching together).
+//
+// Bounded hand speed: the raw difference quotient is clamped in magnitude to max_hand_speed_m_per_s (the
+// fastest physical grip motion, the force limiter's max_device_speed_m_per_s) before the low-pass, so
+// the filtered speed never exceeds it either (a convex combination of bounded vectors). What (4.27) and
+// (4.28) integrate from one grip step is then at most max_hand_speed·dt of hand travel: a sensor jump
+// cannot move the origin further than a hand moving at the physical limit for that tick would.
 #include <cstdint>
 
 #include "vf2/core/types.hpp"
@@ -47,6 +53,9 @@ struct WorkspaceParams {
   double edge_fraction = 0.9;            // (4.29): 90 % of the device workspace
   double workspace_radius_m = 0.05;      // ‖h_p_a,max‖: Falcon ≈ 100 mm cube → 50 mm from its centre
   double filter_cutoff_hz = 15.0;        // cursor-speed low-pass cut-off
+  // Bound of the hand speed fed to (4.27)/(4.28), m/s (> 0; a non-positive or non-finite value disables
+  // the bound). HapticLoop sets it from ForceLimitParams::max_device_speed_m_per_s: one physical fact.
+  double max_hand_speed_m_per_s = 3.0;
   bool scaling_enabled = true;
   bool drifting_enabled = true;
   bool edge_motion_enabled = true;
