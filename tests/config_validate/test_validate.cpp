@@ -227,3 +227,48 @@ TEST_CASE("Every section is in the schema", "[validate][schema]") {
     CHECK(found);
   }
 }
+
+TEST_CASE("Falcon plausibility bound: ceil(K·v·1 ms + 1) counts/ms, hand-worked", "[validate][falcon]") {
+  // K = 74,496 counts/m (the worst point of the ±40 mm workspace, recomputed from the kinematics in
+  // tests/drivers_falcon). v = 3 m/s: 74,496·0.003 = 223.488 counts in 1 ms, + 1 count → 225.
+  CHECK(kFalconMaxCountsPerMetre == 74496.0);
+  CHECK(falcon_min_counts_per_ms(3.0) == 225);
+  CHECK(falcon_min_counts_per_ms(1.0) == 76);    // 74.496 + 1 = 75.496
+  CHECK(falcon_min_counts_per_ms(2.0) == 150);   // 148.992 + 1
+  CHECK(falcon_min_counts_per_ms(4.0) == 299);   // 297.984 + 1
+  CHECK(falcon_min_counts_per_ms(100.0) == 7451);  // 7449.6 + 1, inside the key's range [0, 32767]
+  // The default accepts the default speed: 280 ≥ 225.
+  CHECK(FalconConfig{}.io.max_counts_per_ms == 280);
+  CHECK(FalconConfig{}.io.max_counts_per_ms >= falcon_min_counts_per_ms(haptic::ForceLimitParams{}.max_device_speed_m_per_s));
+}
+
+TEST_CASE("Rule: the Falcon's plausibility bound must accept the force limiter's device speed", "[validate][falcon]") {
+  // The old default 64 accepts (64 − 1)/74.496 = 0.846 m/s at the worst point — the limiter says 3 m/s.
+  const LoadResult r = load_config("[falcon.io]\nmax_counts_per_ms = 64\n", "f.toml");
+  CHECK(only_error(r) ==
+        "f.toml:2: key 'falcon.io.max_counts_per_ms' = 64: is below what the force limiter's "
+        "haptic.max_device_speed_m_per_s = 3 m/s needs: a grip at that speed moves an encoder by up to 223.49 "
+        "counts per ms (74496 counts/m at the worst point of the ±40 mm workspace) + 1 count of quantisation = "
+        "225 counts/ms; allowed: max_counts_per_ms ≥ 225 (or 0 = off), or lower haptic.max_device_speed_m_per_s "
+        "to ≤ 0.84 m/s. Why: the driver drops a packet faster than its bound and two in a row are a lost device "
+        "(Hold), so an operator moving fast but physically plausibly would lose Teleop");
+  CHECK_FALSE(load_config("[falcon.io]\nmax_counts_per_ms = 224\n", "f.toml").ok());
+  CHECK(load_config("[falcon.io]\nmax_counts_per_ms = 225\n", "f.toml").ok());
+  CHECK(load_config("[falcon.io]\nmax_counts_per_ms = 0\n", "f.toml").ok());  // off: nothing dropped
+  // A slower limiter makes a smaller driver bound consistent: 1 m/s needs 76.
+  CHECK(load_config("[haptic]\nmax_device_speed_m_per_s = 1.0\n[falcon.io]\nmax_counts_per_ms = 76\n", "f.toml").ok());
+  CHECK_FALSE(load_config("[haptic]\nmax_device_speed_m_per_s = 1.0\n[falcon.io]\nmax_counts_per_ms = 75\n", "f.toml").ok());
+}
+
+TEST_CASE("Rule: Falcon plausibility — a faster limiter refuses the default driver bound, at the speed's line",
+          "[validate][falcon]") {
+  // 4 m/s: 297.984 + 1 → 299 > 280; 280 accepts (280 − 1)/74.496 = 3.745 m/s → "≤ 3.74".
+  const LoadResult r = load_config("[haptic]\nmax_device_speed_m_per_s = 4.0\n", "f.toml");
+  CHECK(only_error(r) ==
+        "f.toml:2: key 'falcon.io.max_counts_per_ms' = 280 (default): is below what the force limiter's "
+        "haptic.max_device_speed_m_per_s = 4 m/s needs: a grip at that speed moves an encoder by up to 297.98 "
+        "counts per ms (74496 counts/m at the worst point of the ±40 mm workspace) + 1 count of quantisation = "
+        "299 counts/ms; allowed: max_counts_per_ms ≥ 299 (or 0 = off), or lower haptic.max_device_speed_m_per_s "
+        "to ≤ 3.74 m/s. Why: the driver drops a packet faster than its bound and two in a row are a lost device "
+        "(Hold), so an operator moving fast but physically plausibly would lose Teleop");
+}

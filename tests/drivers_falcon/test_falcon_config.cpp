@@ -49,7 +49,7 @@ TEST_CASE("Falcon config: [falcon] absent: the defaults", "[falcon][config]") {
   REQUIRE(r.cfg.io.handshake_attempts == 5);
   REQUIRE(r.cfg.io.load_attempts == 3);
   REQUIRE(r.cfg.io.chunk_bytes == 64);
-  REQUIRE(r.cfg.io.max_counts_per_ms == 64);
+  REQUIRE(r.cfg.io.max_counts_per_ms == 280);  // accepts 3 m/s over the workspace (needs 225)
   REQUIRE(r.cfg.max_force_xy_n == Approx(0.7 * 9.80665));
   REQUIRE(r.cfg.max_force_z_n == Approx(1.8 * 9.80665));
   // The struct's own defaults and the reader's agree.

@@ -2,6 +2,7 @@
 // force through the real packets, lifecycle, lost device within 2 ms, and injected faults.
 #include "falcon_rig.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "vf2/hal/falcon_kinematics.hpp"
@@ -21,6 +22,20 @@ Vec3 quantisation_bound(const Vec3& p_device) {
   REQUIRE(fk::jacobian(fk::device_to_kinematic(p_device), J) == fk::KinStatus::Ok);
   const double half_count = 0.5 * fk::kArmDegPerCount * vf2::kDegToRad;
   return J.cwiseAbs() * Vec3::Constant(half_count);
+}
+
+// The largest position error an encoder error the plausibility filter lets through can cause: every motor
+// off by up to `counts` (a box in count space, whose image's largest norm is at a vertex), + quantisation.
+double plausibility_error_bound(const Vec3& p_device, std::int64_t counts) {
+  vf2::Mat3 J;
+  REQUIRE(fk::jacobian(fk::device_to_kinematic(p_device), J) == fk::KinStatus::Ok);
+  const double rad = static_cast<double>(counts) * fk::kArmDegPerCount * vf2::kDegToRad;
+  double worst = 0.0;
+  for (int m = 0; m < 8; ++m) {
+    const Vec3 s((m & 1) ? 1.0 : -1.0, (m & 2) ? 1.0 : -1.0, (m & 4) ? 1.0 : -1.0);
+    worst = std::max(worst, (J * s).norm() * rad);
+  }
+  return worst + 1e-4;
 }
 
 Rig& ready(Rig& rig) {
@@ -357,6 +372,11 @@ TEST_CASE("Injected faults: dropped, corrupted, truncated and garbage bytes are 
   SECTION("sparse random drops and corruption (0.05 % per byte, fixed seed) over 2 s: survived, counted") {
     rig.mock.faults().drop_probability = 0.0005;
     rig.mock.faults().corrupt_probability = 0.0005;
+    // What a decodable corruption can move the position by: every motor off by ≤ max_counts_per_ms (the
+    // default 280 accepts 3 m/s over the workspace: 19.6 mm here; the old 64 bounded it to 4.5 mm). The
+    // core's device guard (3 m/s·dt + 2 mm per tick) refuses such a step as a position jump.
+    const double bound = plausibility_error_bound(Vec3(0.01, 0.02, -0.01), rig.cfg.io.max_counts_per_ms);
+    REQUIRE(bound == Approx(0.0197).margin(2e-4));
     int fresh = 0;
     int off = 0;
     for (int k = 0; k < 2000; ++k) {
@@ -365,7 +385,7 @@ TEST_CASE("Injected faults: dropped, corrupted, truncated and garbage bytes are 
       if (t.sample.fresh) {
         ++fresh;
         const double err = (t.sample.position_m - Vec3(0.01, 0.02, -0.01)).norm();
-        REQUIRE(err < 5e-3);     // a low-nibble flip can pass (no checksum), a gross one cannot
+        REQUIRE(err < bound);    // a low-nibble flip can pass (no checksum), a gross one cannot
         if (err > 1e-4) ++off;
       }
     }
@@ -377,7 +397,8 @@ TEST_CASE("Injected faults: dropped, corrupted, truncated and garbage bytes are 
   }
   SECTION("dense random bit flips (2 % per byte): bounded position error until reported lost") {
     // Without a checksum a low-nibble flip can decode; the plausibility filter bounds what passes
-    // to max_counts_per_ms (64 counts ≈ 0.04 rad ≈ a few mm), and gross jumps never pass.
+    // to max_counts_per_ms per motor (280 counts ≈ 0.18 rad: ≤ 19.6 mm here), and gross jumps never pass.
+    const double bound = plausibility_error_bound(Vec3(0.01, 0.02, -0.01), rig.cfg.io.max_counts_per_ms);
     rig.mock.faults().drop_probability = 0.02;
     rig.mock.faults().corrupt_probability = 0.02;
     HapticResult r = HapticResult::Ok;
@@ -388,8 +409,8 @@ TEST_CASE("Injected faults: dropped, corrupted, truncated and garbage bytes are 
       if (r == HapticResult::Ok && t.sample.fresh)
         worst = std::max(worst, (t.sample.position_m - Vec3(0.01, 0.02, -0.01)).norm());
     }
-    INFO("worst accepted error " << worst * 1e3 << " mm");
-    REQUIRE(worst < 5e-3);
+    INFO("worst accepted error " << worst * 1e3 << " mm, bound " << bound * 1e3 << " mm");
+    REQUIRE(worst < bound);
     REQUIRE(r == HapticResult::DeviceLost);
   }
   SECTION("an implausible encoder jump (a high-nibble flip) is rejected and counted") {

@@ -1,8 +1,16 @@
 #include "vf2/config/falcon_config.hpp"
 
+#include <cmath>
+
 #include "vf2/config/reader.hpp"
 
 namespace vf2::config {
+
+std::int64_t falcon_min_counts_per_ms(double max_grip_speed_m_per_s) {
+  // 1e-9 absorbs the rounding of K·v·T when it lands on an integer (no extra count for it).
+  return static_cast<std::int64_t>(
+      std::ceil(kFalconMaxCountsPerMetre * max_grip_speed_m_per_s * kFalconPacketPeriodS + 1.0 - 1e-9));
+}
 
 FalconConfig read_falcon(Section& s) {
   FalconConfig c;
@@ -30,8 +38,10 @@ FalconConfig read_falcon(Section& s) {
   c.io.usb_read_timeout_ms =
       io.integer({"usb_read_timeout_ms", "ms", "libftdi1 bulk-read timeout (bounds one read call)"}, 1, Range{1, 100});
   c.io.max_counts_per_ms = io.integer({"max_counts_per_ms", "counts/ms",
-                                      "largest plausible encoder step per ms (64 ≈ 2.4 m/s at the knee); 0 = off"},
-                                     64, Range{0, 32767});
+                                      "largest plausible encoder step per ms; must accept haptic.max_device_speed_m_per_s "
+                                      "everywhere in the ±40 mm workspace (74,496 counts/m at the worst point: 3 m/s "
+                                      "needs 225; 280 accepts 3.74 m/s); 0 = off"},
+                                     280, Range{0, 32767});
   io.finish();
 
   Section force = s.sub({"force", "", "force capacity used to clamp commands"});

@@ -69,7 +69,8 @@ HapticConfig read_haptic(Section& s) {
   c.limits.max_rate_N_per_s = s.number({"max_force_rate_N_per_s", "N/s", "force-rate limit ‖Δf‖/dt"}, 300.0,
                                        positive(1e6));
   c.limits.max_device_speed_m_per_s = s.number({"max_device_speed_m_per_s", "m/s", "fastest physical grip motion; "
-                                                                                 "a faster step is a fault"},
+                                                                                 "a faster step is a fault; also bounds "
+                                                                                 "the hand speed of (4.27)/(4.28)"},
                                                3.0, positive(100.0));
   c.limits.jump_allowance_m = s.number({"jump_allowance_mm", "mm", "per-tick allowance on top of the speed bound "
                                                                  "(encoder quantisation, jitter)"},

@@ -218,6 +218,31 @@ void stop_times(const Config& c, Rules& r) {
               "cut power); shorter, it cuts the drives while the arm is still braking under control");
 }
 
+// The Falcon driver's packet plausibility bound must accept every grip motion the force limiter calls
+// physical: otherwise an operator moving fast, but within haptic.max_device_speed_m_per_s, has packets
+// dropped, two in a row are a lost device (Hold) — the driver and the limiter disagree on what is
+// possible. 0 disables the driver's bound (nothing is dropped), which is consistent.
+void falcon_plausibility(const Config& c, Rules& r) {
+  const std::int64_t allowed = c.falcon.io.max_counts_per_ms;
+  if (allowed <= 0) return;
+  const double v = c.haptic.limits.max_device_speed_m_per_s;
+  const std::int64_t need = falcon_min_counts_per_ms(v);
+  if (allowed >= need) return;
+  const double accepts = static_cast<double>(allowed - 1) / (kFalconMaxCountsPerMetre * kFalconPacketPeriodS);
+  r.error_at("falcon.io.max_counts_per_ms", "haptic.max_device_speed_m_per_s",
+             r.value_of("falcon.io.max_counts_per_ms", std::to_string(allowed)),
+             "is below what the force limiter's haptic.max_device_speed_m_per_s = " + format_number(v) +
+                 " m/s needs: a grip at that speed moves an encoder by up to " +
+                 format_number(std::round(kFalconMaxCountsPerMetre * v * kFalconPacketPeriodS * 100.0) / 100.0) +
+                 " counts per ms (" + format_number(kFalconMaxCountsPerMetre) +
+                 " counts/m at the worst point of the ±40 mm workspace) + 1 count of quantisation = " +
+                 std::to_string(need) + " counts/ms; allowed: max_counts_per_ms ≥ " + std::to_string(need) +
+                 " (or 0 = off), or lower haptic.max_device_speed_m_per_s to ≤ " +
+                 format_number(std::floor(accepts * 100.0) / 100.0) +
+                 " m/s. Why: the driver drops a packet faster than its bound and two in a row are a lost device "
+                 "(Hold), so an operator moving fast but physically plausibly would lose Teleop");
+}
+
 }  // namespace
 
 double no_penetration_min_k_f(double k_att, double k_s, double er_min) {
@@ -253,6 +278,7 @@ void validate_config(const Config& c, const toml::table* root, const std::string
   joint_limits(c, r);
   capsule_coverage(c, r);
   stop_times(c, r);
+  falcon_plausibility(c, r);
 }
 
 }  // namespace vf2::config

@@ -23,8 +23,28 @@ struct FalconIoConfig {
   std::int64_t usb_read_timeout_ms = 1; // libftdi1 bulk-read bound (real hardware only)
   // Plausibility: an encoder that moved more than this per millisecond since the last accepted
   // packet is rejected unless the next packet confirms it (the protocol has no checksum). 0 = off.
-  std::int64_t max_counts_per_ms = 64;
+  // It must let through every grip motion the force limiter calls physical
+  // (haptic.max_device_speed_m_per_s): see falcon_min_counts_per_ms() and the validator's rule.
+  // 280 covers 3 m/s everywhere in the ±40 mm workspace (needs 225) with 24 % margin.
+  std::int64_t max_counts_per_ms = 280;
 };
+
+// The largest encoder rate per grip speed anywhere in the Falcon's verified workspace (the ±40 mm cube
+// around the device origin that the driver reports as its workspace, drivers/falcon/README.md), in
+// counts per metre: max over the cube and the three legs of ‖∂θ1_i/∂p‖ / (rad per count)
+// = 1/(a·|sin θ3·sin(θ1 − θ2)|·rad per count). Computed from the delta kinematics (hal/falcon_kinematics):
+// 74,495.98 counts/m at the device point (25.2, −4.8, −40.0) mm, rounded up; at the device origin it is
+// 28,623. A test in tests/drivers_falcon recomputes it from the inverse kinematics by finite differences.
+// (Beyond the cube the legs approach their singularities and counts per metre grow without bound: no
+// finite threshold covers the whole mechanical reach; the ball of 45 mm, where the edge motion (4.29)
+// starts, needs 88,850.) A constant because vf2::config depends on the core only, not on the hal.
+inline constexpr double kFalconMaxCountsPerMetre = 74496.0;
+inline constexpr double kFalconPacketPeriodS = 1e-3;  // the plausibility bound is per millisecond
+
+// The smallest falcon.io.max_counts_per_ms that accepts a grip moving at `max_grip_speed_m_per_s` in the
+// worst direction at the worst point of the workspace: ceil(K·v·1 ms + 1), the + 1 count because two
+// rounded encoder readings differ by up to one count more than the motion between them.
+[[nodiscard]] std::int64_t falcon_min_counts_per_ms(double max_grip_speed_m_per_s);
 
 struct FalconConfig {
   std::string serial_number;  // "" = the first Falcon found
