@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "vf2/core/haptic/haptic_loop.hpp"
+#include "vf2/core/haptic/random.hpp"
 
 using namespace vf2;
 using namespace vf2::haptic;
@@ -215,4 +216,45 @@ TEST_CASE("haptic: loop: the mapping's hand-speed bound is the guard's device sp
   const HapticLoop loop(p);
   CHECK(loop.mapper().params().max_hand_speed_m_per_s == 1.5);
   CHECK(loop.params().workspace.max_hand_speed_m_per_s == 1.5);
+}
+
+TEST_CASE("haptic: loop: under random grip jumps the cursor steps at most what an accepted hand step allows",
+          "[haptic][loop][bounds]") {
+  // The adversarial "jerks": the grip jumps to a random point every 5–50 ticks, wanders slowly between.
+  // Per tick the cursor may move by k_sc·(the step the guard accepts, ≤ v_max·dt + allowance) plus the
+  // drift (≤ k_dp·k_sc·v_max·dt) and the edge motion (k_em·dt); a refused jump moves it not at all.
+  HapticLoopParams p;
+  p.hfsc.enabled = false;
+  HapticLoop loop(p);
+  loop.place_cursor(Vec3{1.0, 0.0, 0.5});
+  Rng rng(7);
+  DeviceSample s;
+  RobotFeedback r;
+  r.p_e1 = Vec3{1.0, 0.0, 0.5};
+  r.p_e2 = r.p_e1 - Vec3{0.3, 0, 0};
+  (void)loop.step(s, r, kDt);
+  const double k_max = p.workspace.k_sc_max;
+  const double bound = k_max * (p.limits.max_device_speed_m_per_s * kDt + p.limits.jump_allowance_m) +
+                       (p.workspace.k_dp * k_max * p.limits.max_device_speed_m_per_s + p.workspace.k_em_m_per_s) * kDt;
+  int next_jump = 10, jumps = 0, refused = 0;
+  Vec3 last_cursor = loop.mapper().state().cursor_world;
+  for (int i = 0; i < 20000; ++i) {
+    if (--next_jump <= 0) {
+      s.position = Vec3(rng.uniform(-0.04, 0.04), rng.uniform(-0.04, 0.04), rng.uniform(-0.04, 0.04));
+      next_jump = 5 + static_cast<int>(rng.uniform(0.0, 45.0));
+      ++jumps;
+    } else {
+      s.position += Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)) * 3e-4;
+    }
+    const HapticLoopOutput o = loop.step(s, r, kDt);
+    if (o.fault == ForceFault::PositionJump) ++refused;
+    const Vec3 c = loop.mapper().state().cursor_world;
+    REQUIRE((c - last_cursor).norm() <= bound);
+    last_cursor = c;
+    r.p_e1 = c;  // the robot follows the cursor
+    r.p_e2 = c - Vec3{0.3, 0, 0};
+  }
+  CHECK(jumps > 600);
+  CHECK(refused >= jumps * 9 / 10);  // nearly every jump exceeds 5 mm
+  CHECK(loop.mapper().state().cursor_world.allFinite());
 }

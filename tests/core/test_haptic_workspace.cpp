@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "vf2/core/haptic/random.hpp"
 #include "vf2/core/haptic/workspace.hpp"
 
 using namespace vf2;
@@ -428,4 +429,37 @@ TEST_CASE("haptic: the hand-speed bound leaves physical motion untouched and can
   REQUIRE(off.update(Vec3::Zero(), Vec3::Zero(), kDt) == Status::Ok);
   REQUIRE(off.update(Vec3{0.010, 0, 0}, Vec3::Zero(), kDt) == Status::Ok);
   CHECK(off.state().hand_velocity.x() == Approx(alpha * 10.0).epsilon(1e-12));
+}
+
+TEST_CASE("haptic: whatever the grip does, (4.27)/(4.28) move at most at the physical hand speed per tick",
+          "[haptic][workspace][bounds]") {
+  // Random grip: slow wandering with jumps of up to 100 mm every 5–50 ticks (the adversarial jerks).
+  // Every tick: filtered speed ≤ v_max; |Δk_sc| ≤ max(k_sp·v_max, |k_sn|)·dt; and, with the origin's
+  // scale compensation −Δk·R·h_p_a taken out, the origin moves by at most (k_dp·k_sc·v_max + k_em)·dt.
+  WorkspaceParams p;
+  p.yaw_rad = 0.7;
+  p.pitch_rad = -0.2;
+  WorkspaceMapper m(p);
+  Rng rng(42);
+  Vec3 h = Vec3::Zero();
+  REQUIRE(m.update(h, Vec3::Zero(), kDt) == Status::Ok);
+  int next_jump = 10;
+  const double dk_max = std::max(p.k_sp_per_m * p.max_hand_speed_m_per_s, -p.k_sn_per_s) * kDt;
+  for (int i = 0; i < 20000; ++i) {
+    if (--next_jump <= 0) {
+      h = Vec3(rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05));
+      next_jump = 5 + static_cast<int>(rng.uniform(0.0, 45.0));
+    } else {
+      h += Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)) * 2e-4;
+    }
+    const WorkspaceState before = m.state();
+    REQUIRE(m.update(h, Vec3::Zero(), kDt) == Status::Ok);
+    const WorkspaceState& now = m.state();
+    REQUIRE(now.hand_velocity.norm() <= p.max_hand_speed_m_per_s * (1.0 + 1e-12));
+    const double dk = now.k_sc - before.k_sc;
+    REQUIRE(std::abs(dk) <= dk_max + 1e-12);
+    const Vec3 compensation = -dk * (m.rotation() * h);
+    const double drift = (now.origin_world - before.origin_world - compensation).norm();
+    REQUIRE(drift <= (p.k_dp * now.k_sc * p.max_hand_speed_m_per_s + p.k_em_m_per_s) * kDt + 1e-12);
+  }
 }
