@@ -1,6 +1,6 @@
 // The multi-run figure scenarios fold their runs into one telemetry.csv (a `run` column first, each
 // run's footer kept) and one hash, and stay bit-reproducible. fig-4-15-kf (quick) is the cheapest
-// (two SimWorlds, ≈ 5.5 s simulated).
+// (three SimWorlds, ≈ 8 s simulated).
 #include <catch2/catch.hpp>
 
 #include <filesystem>
@@ -10,7 +10,7 @@
 
 #include "vf2/boards/scenario.hpp"
 
-TEST_CASE("fig-4-15-kf (quick): passes, merges both runs into one CSV and is bit-reproducible", "[sim][figs]") {
+TEST_CASE("fig-4-15-kf (quick): passes, merges its three runs into one CSV and is bit-reproducible", "[sim][figs]") {
   const vf2::boards::ScenarioInfo* info = vf2::boards::find_scenario("fig-4-15-kf");
   REQUIRE(info != nullptr);
   vf2::boards::ScenarioOptions opt;
@@ -47,8 +47,8 @@ TEST_CASE("fig-4-15-kf (quick): passes, merges both runs into one CSV and is bit
     runs.insert(line.substr(0, line.find(',')));
   }
   CHECK(rows == a.telemetry_records);
-  CHECK(runs == std::set<std::string>{"kf_4_36", "kf_low"});
-  CHECK(footers >= 4);  // each run's summary and hash lines
+  CHECK(runs == std::set<std::string>{"kf_4_36", "kf_low", "kf_4_36_approach"});
+  CHECK(footers >= 6);  // each run's summary and hash lines
   CHECK(std::filesystem::exists(std::filesystem::path(a.summary_json).parent_path() / "report.md"));
 }
 

@@ -4,12 +4,16 @@
 // simulated operator pulls the cursor in 1 s to (1.30, 0, 0.95) m — 0.5 m behind the wall — and holds
 // it there; the operator sees the cursor, so its hand goes where the inverse of the workspace mapping
 // (4.25)–(4.26) puts that aim (as the operator model does), whatever force it feels (a stiff hand).
-// Two runs, one SimWorld each:
+// Three runs, one SimWorld each:
 //   kf_4_36 — K_f = K_s·K_att·d²/(13.8·Er) of (4.36) with d = 0.5 m and Er = Er_min (the smallest field
 //             depth, the strictest bound): the field's energy (4.35) exceeds the attraction's (4.32);
-//   kf_low  — K_f = 0.2·K_att1, far below (4.36) and below the attraction's own limit.
-// Pass (as the core test "scenario 4"): with (4.36) no link enters its D_min (minimum clearance > 0);
-// with the violating K_f a link breaks through (minimum clearance < 0); no overrun in either.
+//   kf_low  — K_f = 0.2·K_att1, far below (4.36) and below the attraction's own limit;
+//   kf_4_36_approach — kf_4_36 with er_mode = approach_speed (ours, core/README-field.md): each force's Er
+//             follows its link's approach speed instead of ‖ṗ_e‖ (3.54), so the stiff field dissipates.
+// Pass (as the core tests "scenario 4" and "4b"): with (4.36) no link enters its D_min (minimum clearance
+// > 0); with the violating K_f a link breaks through (minimum clearance < 0); with approach_speed no link
+// enters D_min and the arm is settled (joint speeds J1–J6 < 20 °/s over the last 500 ms; (3.54) keeps it
+// swinging at 100+ °/s); no overrun in any.
 // Full: 4 s holding the cursor behind the wall; quick (CI): 1 s.
 #include <algorithm>
 #include <chrono>
@@ -37,6 +41,7 @@ struct WallRun {
   double cursor_spot_distance = 0.0;  // at the end
   double hold_clearance_min = 1e9, hold_clearance_max = -1e9;  // link clearance while held (m)
   double hold_max_joint_speed = 0.0;  // rad/s, joints 1–6, while held
+  double settled_max_joint_speed = 0.0;  // rad/s, joints 1–6, over the last 500 ms
   double hold_speed_sum = 0.0;        // the spot's speed while the cursor is held behind the wall
   std::uint64_t hold_samples = 0;
   [[nodiscard]] double hold_speed() const { return hold_samples ? hold_speed_sum / static_cast<double>(hold_samples) : 0.0; }
@@ -44,12 +49,13 @@ struct WallRun {
 };
 
 WallRun wall_run(const ScenarioOptions& opt, const std::string& name, const std::vector<MapPoint>& cloud, double k_f,
-                 const Vec3& goal) {
+                 const Vec3& goal, field::ErMode er_mode) {
   WallRun wr;
   wr.run.name = name;
   wr.k_f = k_f;
   runtime::AppParams params = boards::default_app_params();
   params.controller.vf2.k_f = k_f;
+  params.controller.vf2.er.mode = er_mode;
   SimWorld world(figs::run_options(opt, name), cloud, params);
 
   const figs::BringUp bring_up{};
@@ -106,6 +112,8 @@ WallRun wall_run(const ScenarioOptions& opt, const std::string& name, const std:
       }
       wr.hold_speed_sum += o.end_effector_speed;
       wr.hold_max_joint_speed = std::max(wr.hold_max_joint_speed, o.qd.head<6>().cwiseAbs().maxCoeff());
+      if (now > limit - 500 * kMs)
+        wr.settled_max_joint_speed = std::max(wr.settled_max_joint_speed, o.qd.head<6>().cwiseAbs().maxCoeff());
       ++wr.hold_samples;
     }
     return false;
@@ -135,12 +143,14 @@ ScenarioSummary run_fig_4_15_kf(const ScenarioOptions& opt) {
   const double kf_436 = field::min_repulsive_gain(p.attractive.k_att1, p.attractive.k_s, kSeparation, p.er.er_min);
   const double kf_low = 0.2 * p.attractive.k_att1;
 
-  WallRun held = wall_run(opt, "kf_4_36", cloud, kf_436, goal);
-  WallRun broke = wall_run(opt, "kf_low", cloud, kf_low, goal);
+  const field::ErMode thesis_er = p.er.mode;  // the configured (3.54)
+  WallRun held = wall_run(opt, "kf_4_36", cloud, kf_436, goal, thesis_er);
+  WallRun broke = wall_run(opt, "kf_low", cloud, kf_low, goal, thesis_er);
+  WallRun settled = wall_run(opt, "kf_4_36_approach", cloud, kf_436, goal, field::ErMode::ApproachSpeed);
   broke.run.intrusion_expected = true;
-  combine_runs(opt, {held.run, broke.run}, sum);
+  combine_runs(opt, {held.run, broke.run, settled.run}, sum);
 
-  for (const WallRun* r : {&held, &broke})
+  for (const WallRun* r : {&held, &broke, &settled})
     if (!r->teleop) sum.failures.push_back(r->run.name + ": the controller never reached Teleop");
   if (!(held.min_clearance_m > 0.0))
     sum.failures.push_back("with K_f of (4.36) a link entered its D_min (minimum clearance " +
@@ -148,6 +158,13 @@ ScenarioSummary run_fig_4_15_kf(const ScenarioOptions& opt) {
   if (!(broke.min_clearance_m < 0.0))
     sum.failures.push_back("with K_f violating (4.36) no link broke through (minimum clearance " +
                            std::to_string(broke.min_clearance_m * 1e3) + " mm)");
+  constexpr double kSettledJointSpeed = 20.0 * kDegToRad;
+  if (!(settled.min_clearance_m > 0.0))
+    sum.failures.push_back("with K_f of (4.36) and approach_speed a link entered its D_min (minimum clearance " +
+                           std::to_string(settled.min_clearance_m * 1e3) + " mm)");
+  if (!(settled.settled_max_joint_speed < kSettledJointSpeed))
+    sum.failures.push_back("with approach_speed the arm did not settle at the wall (largest joint speed over the last "
+                           "500 ms " + std::to_string(settled.settled_max_joint_speed / kDegToRad) + " °/s, allowed < 20)");
   if (!(held.max_cursor_x > kWallX + 0.4))
     sum.failures.push_back("the cursor was not pulled behind the wall (max x " + std::to_string(held.max_cursor_x) + " m)");
   if (sum.overruns > 0) sum.failures.push_back(std::to_string(sum.overruns) + " overrun(s)");
@@ -162,33 +179,38 @@ ScenarioSummary run_fig_4_15_kf(const ScenarioOptions& opt) {
                  "drivers and the mocks. (4.36): K_f ≥ K_s·K_att·d²/(13.8·Er) with K_s = %.0f 1/m, K_att = %.1f N, "
                  "d = %.1f m, Er = Er_min = %.0f mm.\n\n"
                  "| run | K_f | minimum clearance to D_min | clearance while held | nozzle tip's largest x | spot's largest x | cursor–spot "
-                 "distance at the end | spot's mean speed while held | largest joint speed while held | haptic force "
-                 "| thesis (Fig. 4.15) |\n|---|---|---|---|---|---|---|---|---|---|---|\n",
+                 "distance at the end | spot's mean speed while held | largest joint speed while held | … over the last 500 ms "
+                 "| haptic force | thesis (Fig. 4.15) |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n",
                  kWallX, kPoints, goal.x(), goal.y(), goal.z(), kSeparation,
                  static_cast<double>(opt.quick ? 1000 : 4000) * 1e-3, p.attractive.k_s, p.attractive.k_att1, kSeparation,
                  p.er.er_min * 1e3);
-    for (const WallRun* r : {&held, &broke})
+    for (const WallRun* r : {&held, &broke, &settled})
       std::fprintf(md,
-                   "| %s | %.1f N | %.1f mm | %.0f – %.0f mm | %.3f m | %.3f m | %.3f m | %.0f mm/s | %.0f °/s | %.2f – %.2f "
-                   "kgf | %s |\n",
+                   "| %s | %.1f N | %.1f mm | %.0f – %.0f mm | %.3f m | %.3f m | %.3f m | %.0f mm/s | %.0f °/s | %.0f °/s "
+                   "| %.2f – %.2f kgf | %s |\n",
                    r->run.name.c_str(), r->k_f, r->min_clearance_m * 1e3, r->hold_clearance_min * 1e3,
                    r->hold_clearance_max * 1e3, r->max_tip_x, r->max_spot_x,
                    r->cursor_spot_distance, r->hold_speed() * 1e3, r->hold_max_joint_speed / kDegToRad,
+                   r->settled_max_joint_speed / kDegToRad,
                    r->run.summary.haptic_force_min_n / kKgf, r->run.summary.haptic_force_max_n / kKgf,
-                   r == &held ? "(a) the manipulator cannot penetrate the wall" : "(b) the manipulator breaks through");
+                   r == &broke ? "(b) the manipulator breaks through" : "(a) the manipulator cannot penetrate the wall");
     std::fprintf(md,
                  "\nWith K_f of (4.36) (≈ 70 × K_att1) the smallest clearance is the parked pose's at the start of Teleop; "
                  "once the cursor is behind the wall the field throws the arm back and holds it well off the wall, "
-                 "but NOT at rest: the arm oscillates in the field (clearance while held, spot and joint speeds; "
-                 "mostly J2 and J5). (4.36) with Er = Er_min gives a K_f ≈ 70 × K_att1, far above what holds the "
-                 "arm; the core test checks the clearance only. With the violating K_f the nozzle settles a few "
-                 "mm inside D_min, at rest.\n"
+                 "but NOT at rest with the field depth of (3.54): the arm oscillates in the field (clearance while "
+                 "held, spot and joint speeds; mostly J2 and J5). (3.54) scales Er with ‖ṗ_e‖ whichever way the arm "
+                 "moves, so the field is as deep while the arm is thrown back as while it closes in and keeps pushing: "
+                 "it pumps energy. kf_4_36_approach is the same K_f with er_mode = approach_speed (ours): each "
+                 "force's Er follows its own link's approach speed, the field is deep only while closing in and "
+                 "dissipates; the arm settles against the field (a chatter of a few °/s from the sampled surface "
+                 "remains). With the violating K_f the nozzle settles a few mm inside D_min, at rest.\n"
                  "\nThe spot is the end of the blast stream, whose length (J7) is free in Teleop: it can reach past the "
                  "wall while the nozzle stays in front of it; the clearance is the links' (nozzle included).\n\n"
                  "Thesis: the haptic forces of (a) and (b) are about the same amplitude (the attraction is limited by "
                  "K_att through δ_a in both).\n\nOverruns %llu.\n\n"
-                 "Pass: minimum clearance > 0 with (4.36), < 0 with the violating K_f, the cursor pulled behind the "
-                 "wall, no overrun. Result: **%s**.\n\n"
+                 "Pass: minimum clearance > 0 with (4.36), < 0 with the violating K_f; with approach_speed > 0 and "
+                 "joint speeds < 20 °/s over the last 500 ms; the cursor pulled behind the wall, no overrun. "
+                 "Result: **%s**.\n\n"
                  "Plots: ee_trajectory.png (spot and cursor against the wall), clearance.png, haptic_force.png.\n",
                  static_cast<unsigned long long>(sum.overruns), sum.failures.empty() ? "PASSED" : "FAILED");
   }
