@@ -4,29 +4,27 @@
 #                 the quick benchmark collection);
 #   2. asan     — every Catch2 test executable (vf2_*_tests: units, drivers against the mocks, sim board, fault
 #                 campaign cases, fuzz regressions) again under AddressSanitizer + UndefinedBehaviorSanitizer
-#                 (`asan-ci` presets; -O0: at -O1 g++ 12 with the sanitizers gives -Wmaybe-uninitialized false
-#                 positives in std::regex). Left out to keep CI inside its time: the command-line tools' CTests
-#                 (`cmake --workflow --preset asan` runs those too), and what measures time (soak, benchmarks);
+#                 (`asan-ci` presets, -O1 -g1, -Wno-maybe-uninitialized: g++ 12's sanitizer false positives in
+#                 std::regex). Left out: the command-line tools' CTests (`cmake --workflow --preset asan` runs
+#                 those too), and what measures time (soak, benchmarks);
 #   3. tsan     — the lock-free structures and the real-time executor's threads (vf2_rtos_tests) under
 #                 ThreadSanitizer (the soak's threads under TSan: tools/vf2hil/RELIABILITY.md, by hand);
 #   4. fuzz     — every libFuzzer target for VF2_CI_FUZZ_SECONDS (default 10) seconds (tests/fuzz/run_quick.sh).
-# VF2_CI_STAGES picks stages (default "default tsan fuzz"), e.g. VF2_CI_STAGES=default for a quick check.
-# asan is NOT in CI's default yet: at -O0 (needed: at -O1 g++ 12 + sanitizers breaks -Werror with
-# -Wmaybe-uninitialized in std::regex) one sim-board scenario test ran over 5 minutes, so the stage does not
-# fit CI's 30 minutes. `VF2_CI_STAGES=asan` (or `cmake --workflow --preset asan-ci`) runs it by hand.
-# CI's time is bounded (30 min on 2 cores): a sanitizer/fuzz stage starts only if its expected duration still
-# fits in VF2_CI_BUDGET_S (default 1620 s = 27 min) after the stages before it; a stage that does not fit is
-# reported as SKIPPED (never silently). The default stage always runs. Expected durations: estimates for
-# an idle 2-core machine, to be refreshed from the stage times this script prints.
+# VF2_CI_STAGES picks stages (default "default asan tsan fuzz"), e.g. VF2_CI_STAGES=default for a quick check.
+# CI's time is bounded (90 min on 2 cores): a sanitizer/fuzz stage starts only if its expected duration still
+# fits in VF2_CI_BUDGET_S (default 4800 s = 80 min) after the stages before it; a stage that does not fit is
+# reported as SKIPPED (never silently). The default stage always runs. Expected durations: from the stage
+# times this script prints (asan: build 16 min of CPU on 2 cores + tests 5.5 min, measured on a loaded
+# machine), to be refreshed from later runs.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 bash tools/scripts/install-deps.sh
 
-stages=${VF2_CI_STAGES:-"default tsan fuzz"}
-budget=${VF2_CI_BUDGET_S:-1620}
+stages=${VF2_CI_STAGES:-"default asan tsan fuzz"}
+budget=${VF2_CI_BUDGET_S:-4800}
 timings=()
 skipped=()
-declare -A expected=([default]=0 [asan]=1500 [tsan]=240 [fuzz]=420)
+declare -A expected=([default]=0 [asan]=1800 [tsan]=240 [fuzz]=420)
 run_stage() {
   local name=$1; shift
   if (( SECONDS + ${expected[$name]:-0} > budget )); then

@@ -121,10 +121,10 @@ class Adversary {
         (void)f.set_grip_position(hold_ + Vec3(0.02 * std::sin(2 * kPi * 0.5 * t), 0.0, 0.02 * std::cos(2 * kPi * 0.5 * t)));
         break;
       case Attacker::WorldJerks:
-        // A new target every 5–50 ms, the hand jerking toward it at 1.0–2.2 m/s: fast, yet under the Falcon
-        // driver's plausibility bound (falcon.max_counts_per_ms = 64 ≈ 2.4 m/s: two faster packets in a
-        // row read as a lost device → Hold) and the force limiter's 3 m/s. Instantaneous jumps of the grip
-        // are the device-space `jerks` and the faults campaign's falcon-jump.
+        // A new target every 5–50 ms, the hand jerking toward it at 1.0–2.2 m/s: fast, yet under the force
+        // limiter's 3 m/s, which the Falcon driver's plausibility bound (falcon.io.max_counts_per_ms = 280,
+        // validated against haptic.max_device_speed_m_per_s) accepts everywhere in the device's workspace.
+        // Instantaneous jumps of the grip are the device-space `jerks` and the faults campaign's falcon-jump.
         if (k >= next_jump_) {
           aim_ = aim_behind(pick(pools_.reachable), 0.0, 0.3);
           next_jump_ = k + uniform_int(5, 50);
