@@ -16,9 +16,14 @@ if(VF2_PCH)
                             <array> <cmath> <string> <vector>)
 endif()
 
+# Every Catch2 executable, as one target: the sanitizer presets build it (`asan-ci`), so a new test executable
+# is never left unbuilt there (catch_discover_tests would then register a failing <name>_NOT_BUILT test).
+add_custom_target(vf2_catch_tests)
+
 function(vf2_add_catch_test)
   cmake_parse_arguments(T "" "NAME" "SOURCES;LIBS" ${ARGN})
   add_executable(${T_NAME} ${T_SOURCES})
+  add_dependencies(vf2_catch_tests ${T_NAME})
   target_link_libraries(${T_NAME} PRIVATE vf2_catch_main vf2::warnings ${T_LIBS})
   if(VF2_PCH)
     target_link_libraries(${T_NAME} PRIVATE Eigen3::Eigen)
