@@ -9,7 +9,7 @@ PACKAGES=(
   libeigen3-dev catch2 libtomlplusplus-dev libcli11-dev libbenchmark-dev
   libserialport-dev libftdi1-dev libsodium-dev libnanoflann-dev nlohmann-json3-dev
   g++-aarch64-linux-gnu
-  rt-tests socat
+  rt-tests socat ccache
   python3 python3-matplotlib
 )
 
