@@ -54,8 +54,10 @@ RobotModel thesis_vm6083_model() {
   // Table 3.1 as read in core/README.md ("Reading Table 3.1"):
   //          θ (rad)    α (rad)     a (m)       b (m)        slot              joint
   m.frames[0] = {-90 * d, 0.0, 0.0, 290 * mm, JointSlot::Theta, 0, 1.0};   // J1: θ1 = q1 − 90°
-  m.frames[1] = {0.0, 0.0, 0.0, 185 * mm, JointSlot::None, -1, 1.0};
-  m.frames[2] = {0.0, 90 * d, 0.0, 180 * mm, JointSlot::None, -1, 1.0};
+  // Frames 2-3, the shoulder: α2 = −90° (lost in print) and α3 = 180° (printed 90°) put J2's axis 475 mm up
+  // and 180 mm in front of J1's, the VM-6083's geometry; α2 + α3 = 90° keeps frames 4-13 as printed.
+  m.frames[1] = {0.0, -90 * d, 0.0, 185 * mm, JointSlot::None, -1, 1.0};
+  m.frames[2] = {0.0, 180 * d, 0.0, 180 * mm, JointSlot::None, -1, 1.0};
   m.frames[3] = {0.0, -90 * d, -170 * mm, 0.0, JointSlot::Alpha, 1, 1.0};  // J2: α4 = q2 − 90°
   m.frames[4] = {0.0, 0.0, 0.0, 385 * mm, JointSlot::None, -1, 1.0};
   m.frames[5] = {0.0, 0.0, 170 * mm, 0.0, JointSlot::Alpha, 2, 1.0};       // J3: α6 = q3

@@ -1,9 +1,11 @@
 // The PathFollow path file: the shipped example, and every malformation with its line.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
+#include "vf2/core/scene/bridge_scene.hpp"
 #include "vf2/config/path_file.hpp"
 #include "vf2/core/path.hpp"
 
@@ -30,8 +32,16 @@ TEST_CASE("The shipped I-beam raster path parses and loads into the follower", "
   REQUIRE(p->waypoints.size() == 14);
   REQUIRE(p->speed.has_value());
   REQUIRE(*p->speed == Approx(0.035));
-  REQUIRE((p->waypoints[0].position - Vec3(1.05, -0.3, 1.65)).norm() < 1e-12);
+  REQUIRE((p->waypoints[0].position - Vec3(1.05, -0.3, 1.25)).norm() < 1e-12);
   REQUIRE(p->waypoints[0].stream_length == Approx(0.25));
+  // Every waypoint on the default scene's 600 × 300 mm blasting area of the web, the nozzle normal to it.
+  const scene::BridgeLayout layout;
+  for (const auto& w : p->waypoints) {
+    INFO("waypoint " << w.position.transpose());
+    CHECK(w.position.x() == Approx(layout.beam_web_x).margin(1e-12));
+    CHECK(std::abs(w.position.y() - layout.raster_center.y()) <= 0.3 + 1e-12);
+    CHECK(std::abs(w.position.z() - layout.raster_center.z()) <= 0.15 + 1e-12);
+  }
   PathFollower f;
   REQUIRE(f.load(p->waypoints.data(), p->waypoints.size()) == Status::Ok);
   REQUIRE(f.length() == Approx(7 * 0.6 + 6 * 0.05));

@@ -145,8 +145,9 @@ TEST_CASE("field config: default pairs follow self_min_gap") {
   auto s = d.section("capsules");
   const auto caps = read_capsules(s, thesis_vm6083_model());
   REQUIRE(d.diag.ok());
-  // 7 capsules, pairs with j − i ≥ 3: 4 + 3 + 2 + 1 = 10
-  CHECK(caps.pair_count == 10);
+  // 8 capsules, pairs with j − i ≥ 3: 5 + 4 + 3 + 2 + 1 = 15
+  CHECK(caps.count == 8);
+  CHECK(caps.pair_count == 15);
 }
 
 namespace {

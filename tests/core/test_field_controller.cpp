@@ -255,8 +255,8 @@ TEST_CASE("controller: bad input is refused and the state held") {
 
 TEST_CASE("controller: invalid configuration is refused at init with the culprit named") {
   ControllerConfig cfg;
-  cfg.capsules.capsules[2].frame_b = 40;
-  CHECK_THROWS_WITH(Controller(cfg), Catch::Contains("capsule 2 (elbow)"));
+  cfg.capsules.capsules[3].frame_b = 40;
+  CHECK_THROWS_WITH(Controller(cfg), Catch::Contains("capsule 3 (elbow)"));
   cfg = ControllerConfig{};
   cfg.vf2.er.er_min = 0.0;
   CHECK_THROWS_WITH(Controller(cfg), Catch::Contains("er_min"));

@@ -162,10 +162,12 @@ struct WallResult {
   double late_joint_speed = 0.0;  // largest |q̇_j|, J1–J6, over the last second (rad/s)
   double late_swing = 0.0;        // largest max − min of q_j, J1–J6, over the last second (rad)
 };
-// The cursor (target) is pulled 0.5 m behind a wall and held there for 4 s.
+// The cursor (target) is pulled 0.5 m behind a wall and held there for 4 s. The wall stands 50 mm in front of
+// the nozzle tip capsule at the zero pose (tip capsule up to x = 0.898 m + r 30 mm; the plane x = 0.98), and the
+// target 0.5 m behind it at the height of the zero pose's blasting spot (z 0.76 m + 10 mm).
 WallResult wall_run(double k_f, field::ErMode mode = field::ErParams{}.mode) {
   scene::Scene s;
-  s.rectangle("wall", Vec3(0.80, -1.0, 0.3), Vec3(0, 2.0, 0), Vec3(0, 0, 1.5));  // the plane x = 0.80
+  s.rectangle("wall", Vec3(0.98, -1.0, 0.12), Vec3(0, 2.0, 0), Vec3(0, 0, 1.5));  // the plane x = 0.98
   auto map = make_map(s, 20'000);
   ControllerConfig cfg;
   cfg.vf2.k_f = k_f;
@@ -173,7 +175,7 @@ WallResult wall_run(double k_f, field::ErMode mode = field::ErParams{}.mode) {
   Controller c(cfg);
   StepInput in;
   in.targets.mode = TargetMode::Position;
-  in.targets.point = Vec3(1.30, 0.0, 0.95);
+  in.targets.point = Vec3(1.48, 0.0, 0.77);
   WallResult r;
   JointVec lo = JointVec::Constant(1e9), hi = JointVec::Constant(-1e9);
   for (int t = 0; t < 4000; ++t) {

@@ -1,6 +1,11 @@
 // Forward kinematics (3.1)-(3.6), Jacobian and force mapping (3.14)-(3.22) of the thesis model.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <cstdint>
+#include <cstdio>
+#include <utility>
+#include <vector>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -30,18 +35,21 @@ TEST_CASE("FK at the zero pose matches the hand-worked frame origins of Table 3.
   REQUIRE(forward_kinematics(m, joints_deg(0, 0, 0, 0, 0, 0, 100), fk) == Status::Ok);
   // Worked by hand in core/README.md ("Zero pose, by hand"), metres.
   require_near(fk[1].p, {0, 0, 0.290}, 1e-12);
-  require_near(fk[3].p, {0, 0, 0.655}, 1e-12);
-  require_near(fk[4].p, {0, 0.170, 0.655}, 1e-12);   // J2 axis, offset a4 = -170 mm along x3 = -y
-  require_near(fk[5].p, {0, 0.170, 1.040}, 1e-12);   // upper arm vertical
-  require_near(fk[6].p, {0, 0, 1.040}, 1e-12);
-  require_near(fk[7].p, {0, 0, 1.140}, 1e-12);
-  require_near(fk[9].p, {0.445, 0, 1.140}, 1e-12);   // forearm 116 + 329 mm along +x (J1 offset -90 deg)
-  require_near(fk[10].p, {0.535, 0, 1.140}, 1e-12);  // flange
-  require_near(fk[11].p, {0.627, 0, 1.140}, 1e-12);
-  require_near(fk[12].p, {0.627, 0, 0.873}, 1e-12);
+  require_near(fk[2].p, {0, 0, 0.475}, 1e-12);       // top of the J1 column
+  require_near(fk[2].R.col(2), {1, 0, 0}, 1e-12);    // α2 = −90°: z2 points forward
+  require_near(fk[3].p, {0.180, 0, 0.475}, 1e-12);   // the shoulder's 180 mm, forward
+  require_near(fk[3].R.col(2), {-1, 0, 0}, 1e-12);   // α2 + α3 = 90°: frame 3 as printed
+  require_near(fk[4].p, {0.180, 0.170, 0.475}, 1e-12);  // J2 axis, offset a4 = -170 mm along x3 = -y
+  require_near(fk[5].p, {0.180, 0.170, 0.860}, 1e-12);  // upper arm vertical
+  require_near(fk[6].p, {0.180, 0, 0.860}, 1e-12);
+  require_near(fk[7].p, {0.180, 0, 0.960}, 1e-12);
+  require_near(fk[9].p, {0.625, 0, 0.960}, 1e-12);   // forearm 116 + 329 mm along +x (J1 offset -90 deg)
+  require_near(fk[10].p, {0.715, 0, 0.960}, 1e-12);  // flange
+  require_near(fk[11].p, {0.807, 0, 0.960}, 1e-12);
+  require_near(fk[12].p, {0.807, 0, 0.693}, 1e-12);
   const double s110 = std::sin(110 * d), c110 = std::cos(110 * d);
   require_near(fk[12].R.col(2), {s110, 0, -c110}, 1e-12);  // stream direction 20 deg above +x
-  require_near(fk[13].p, Vec3(0.627, 0, 0.873) + 0.197 * Vec3(s110, 0, -c110), 1e-12);
+  require_near(fk[13].p, Vec3(0.807, 0, 0.693) + 0.197 * Vec3(s110, 0, -c110), 1e-12);
   // (3.6): the stream length is ||p13 - p12|| - 97 mm (nozzle exit) = q7
   REQUIRE((fk[13].p - fk[12].p).norm() - 0.097 == Approx(0.100).margin(1e-12));
   // (3.26): n_e is the stream direction
@@ -53,13 +61,13 @@ TEST_CASE("FK at hand-worked poses", "[kinematics][3.4]") {
   FrameSet fk;
   SECTION("J1 = 90 deg rotates the whole arm about the world z axis") {
     REQUIRE(forward_kinematics(m, joints_deg(90, 0, 0, 0, 0, 0, 100), fk) == Status::Ok);
-    require_near(fk[13].p, {0.0, 0.81211944, 0.94037796}, 1e-6);  // (-y, x, z) of the zero pose's p13
+    require_near(fk[13].p, {0.0, 0.99211945, 0.76037797}, 1e-6);  // (-y, x, z) of the zero pose's p13
   }
   SECTION("J2 = 30 deg tilts everything above the J2 axis about x4 = -y") {
     REQUIRE(forward_kinematics(m, joints_deg(0, 30, 0, 0, 0, 0, 100), fk) == Status::Ok);
-    // p13 - p4 = (0.81211944, -0.170, 0.28537796) rotated by -30 deg about +y, added to p4 = (0, 0.17, 0.655):
-    // x = 0.81211944 cos30 - 0.28537796 sin30, z = 0.655 + 0.81211944 sin30 + 0.28537796 cos30
-    require_near(fk[13].p, {0.56062708, 0.0, 1.30820428}, 1e-6);
+    // p13 - p4 = (0.81211945, -0.170, 0.28537797) rotated by -30 deg about +y, added to p4 = (0.18, 0.17, 0.475):
+    // x = 0.18 + 0.81211945 cos30 - 0.28537797 sin30, z = 0.475 + 0.81211945 sin30 + 0.28537797 cos30
+    require_near(fk[13].p, {0.74062709, 0.0, 1.12820429}, 1e-6);
   }
   SECTION("J7 moves the blasting spot along the stream only") {
     FrameSet fk2;
@@ -183,7 +191,7 @@ TEST_CASE("Force mapping: a pure force at the blasting spot gives the virtual-wo
   const Vec3 f(0, 0, -10.0);
   const Vec3 axis2(0, -1, 0);
   REQUIRE(tau[1] == Approx(axis2.dot((p - fk[4].p).cross(f))).margin(1e-12));
-  REQUIRE(tau[1] == Approx(-(p.x() - 0.0) * 10.0).margin(1e-9));  // lever arm x = 0.812 m
+  REQUIRE(tau[1] == Approx(-(p.x() - 0.180) * 10.0).margin(1e-9));  // lever arm 0.992 − 0.180 = 0.812 m
   // J7: the stream direction's share of the force
   REQUIRE(tau[6] == Approx(fk[12].R.col(2).dot(f)).margin(1e-12));
   // A pure moment about world z at any point drives only the joints whose axis has a z part.
@@ -192,4 +200,150 @@ TEST_CASE("Force mapping: a pure force at the blasting spot gives the virtual-wo
   const JointVec tm = joint_torque(m, fk, 13, p, M);
   REQUIRE(tm[0] == Approx(1.0).margin(1e-12));
   REQUIRE(tm[6] == Approx(0.0).margin(1e-12));
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// The VM-6083's published geometry, as a technician checks it with a tape measure: distances between joint
+// axes, independent of the joint zeros and signs (and of how the model's frames are laid). Each joint axis is
+// recovered from the motion itself: turn joint j by a small angle, and the axis is the line of the rigid
+// motion of the distal frames (its rotation axis and the points it leaves fixed).
+namespace {
+struct Line {
+  Vec3 point;
+  Vec3 dir;  // unit
+};
+
+Line joint_axis(const RobotModel& m, const JointVec& q, int joint) {
+  FrameSet a, b;
+  JointVec q2 = q;
+  q2[joint] += 1e-3;
+  REQUIRE(forward_kinematics(m, q, a) == Status::Ok);
+  REQUIRE(forward_kinematics(m, q2, b) == Status::Ok);
+  const int k = m.end_effector_frame;
+  const Mat3 R = b[k].R * a[k].R.transpose();  // world-frame rotation of the motion
+  const Vec3 t = b[k].p - R * a[k].p;           // x ↦ R x + t
+  const Eigen::AngleAxisd aa(R);
+  // Points c on the axis satisfy (I − R) c = t; the minimum-norm solution is the foot from the origin.
+  const Vec3 c = (Mat3::Identity() - R).completeOrthogonalDecomposition().solve(t);
+  return {c, aa.axis().normalized()};
+}
+
+// Closest points of two lines (not parallel): returns the foot on each.
+std::pair<Vec3, Vec3> closest_points(const Line& l1, const Line& l2) {
+  const Vec3 w = l1.point - l2.point;
+  const double b = l1.dir.dot(l2.dir), dd = l1.dir.dot(w), e = l2.dir.dot(w);
+  const double den = 1.0 - b * b;
+  const double s = (b * e - dd) / den, t = (e - b * dd) / den;
+  return {l1.point + s * l1.dir, l2.point + t * l2.dir};
+}
+
+double distance_parallel(const Line& l1, const Line& l2) { return (l2.point - l1.point).cross(l1.dir).norm(); }
+
+double distance_to_line(const Vec3& p, const Line& l) { return (p - l.point).cross(l.dir).norm(); }
+
+JointVec random_pose(const RobotModel& m, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  JointVec q;
+  for (int j = 0; j < kJoints; ++j) {
+    const JointSpec& s = m.joints[static_cast<std::size_t>(j)];
+    q[j] = s.min + (s.max - s.min) * u(rng);
+  }
+  return q;
+}
+}  // namespace
+
+TEST_CASE("The model has the VM-6083's published geometry at every pose (tape-measure invariants)",
+          "[kinematics][vm6083]") {
+  // Published VM-6083 dimensions (core/README.md, "Reading Table 3.1"): J2 axis 475 mm above the base and
+  // 180 mm in front of the J1 axis; upper arm (J2-J3) 385 mm; 100 mm offset at the elbow; 445 mm from the J3 axis
+  // to the wrist centre along the forearm; 90 mm wrist centre to flange.
+  const RobotModel m = thesis_vm6083_model();
+  std::mt19937_64 rng(2026);
+  for (int trial = 0; trial < 21; ++trial) {
+    const JointVec q = trial == 0 ? JointVec(joints_deg(0, 0, 0, 0, 0, 0, 100)) : random_pose(m, rng);
+    INFO("trial " << trial << " q = " << q.transpose());
+    FrameSet fk;
+    REQUIRE(forward_kinematics(m, q, fk) == Status::Ok);
+    const Line j1 = joint_axis(m, q, 0), j2 = joint_axis(m, q, 1), j3 = joint_axis(m, q, 2);
+    const Line j4 = joint_axis(m, q, 3), j5 = joint_axis(m, q, 4), j6 = joint_axis(m, q, 5);
+    // J1 is the base's vertical; J2 crosses it at right angles, 475 mm up and 180 mm away.
+    REQUIRE(std::abs(j1.dir.dot(Vec3::UnitZ())) == Approx(1.0).margin(1e-9));
+    REQUIRE(std::abs(j1.dir.dot(j2.dir)) == Approx(0.0).margin(1e-9));
+    const auto [on_j1, on_j2] = closest_points(j1, j2);
+    CHECK(on_j1.z() == Approx(0.475).margin(1e-6));
+    CHECK((on_j2 - on_j1).norm() == Approx(0.180).margin(1e-6));
+    // J2 and J3 are parallel, 385 mm apart (the upper arm).
+    REQUIRE(std::abs(j2.dir.dot(j3.dir)) == Approx(1.0).margin(1e-9));
+    CHECK(distance_parallel(j2, j3) == Approx(0.385).margin(1e-6));
+    // The wrist centre: where J4, J5 and J6 meet (a spherical wrist).
+    const auto [on_j4, on_j5] = closest_points(j4, j5);
+    CHECK((on_j4 - on_j5).norm() == Approx(0.0).margin(1e-6));
+    const Vec3 wrist = on_j4;
+    CHECK(distance_to_line(wrist, j6) == Approx(0.0).margin(1e-6));
+    // J3 to the forearm (J4) axis: the 100 mm elbow offset, then 445 mm along the forearm to the wrist centre.
+    REQUIRE(std::abs(j3.dir.dot(j4.dir)) == Approx(0.0).margin(1e-9));
+    const auto [on_j3, foot_j4] = closest_points(j3, j4);
+    CHECK((foot_j4 - on_j3).norm() == Approx(0.100).margin(1e-6));
+    CHECK((wrist - foot_j4).norm() == Approx(0.445).margin(1e-6));
+    // Wrist centre to the flange (frame 10), along J6.
+    CHECK((fk[10].p - wrist).norm() == Approx(0.090).margin(1e-6));
+    CHECK(distance_to_line(fk[10].p, j6) == Approx(0.0).margin(1e-6));
+  }
+}
+
+TEST_CASE("The wrist centre reaches 1,021 mm from the J1 axis, the VM-6083's reach", "[kinematics][vm6083]") {
+  // Hand-worked: 180 mm shoulder + 385 mm upper arm + √(100² + 445²) = 456.10 mm elbow-to-wrist when the upper arm
+  // and the J3-wrist line are aligned: 1,021.10 mm. The joint limits allow the alignment; search J2 × J3 (the only
+  // joints that change the wrist centre's distance from J1) on a 0.1° grid around it, then in 0.01° steps.
+  const RobotModel m = thesis_vm6083_model();
+  const double analytic = 0.180 + 0.385 + std::hypot(0.100, 0.445);
+  auto radial = [&](double q2_deg, double q3_deg) {
+    FrameSet fk;
+    REQUIRE(forward_kinematics(m, joints_deg(0, q2_deg, q3_deg, 0, 0, 0, 100), fk) == Status::Ok);
+    return std::hypot(fk[9].p.x(), fk[9].p.y());
+  };
+  double best = 0.0, b2 = 0.0, b3 = 0.0;
+  for (double q2 = -100.0; q2 <= 100.0; q2 += 1.0)
+    for (double q3 = -70.0; q3 <= 160.0; q3 += 1.0)
+      if (const double r = radial(q2, q3); r > best) best = r, b2 = q2, b3 = q3;
+  for (double q2 = b2 - 1.0; q2 <= b2 + 1.0; q2 += 0.01)
+    for (double q3 = b3 - 1.0; q3 <= b3 + 1.0; q3 += 0.01) best = std::max(best, radial(q2, q3));
+  CHECK(analytic == Approx(1.021098).margin(1e-6));
+  CHECK(best <= analytic + 1e-9);
+  CHECK(best == Approx(analytic).margin(1e-6));
+}
+
+TEST_CASE("Reach and workspace of the blasting spot (README's figures)", "[kinematics][vm6083][workspace]") {
+  // Monte Carlo over the joint ranges (every joint uniform, the stream 100-500 mm): the blasting spot's largest
+  // distance from the J1 axis and the volume of the 50 mm voxels it reaches. The thesis quotes "about 4 m³" and a
+  // 1.6 m maximum reach with the nozzle and stream. Bounds by hand: the spot is at most 1,021.1 mm (wrist centre)
+  // + |p9→p13| from the J1 axis, and |p9→p13| ≤ 90 + 92 + 267 + 97 + 500 = 1,046 mm along the chain (1,767 mm when
+  // straight). The volume is bounded by the sphere of that radius about the J2 axis's middle.
+  const RobotModel m = thesis_vm6083_model();
+  std::mt19937_64 rng(7);
+  constexpr double voxel = 0.05;
+  std::vector<std::int64_t> keys;
+  keys.reserve(400'000);
+  double reach = 0.0, top = -1e9, bottom = 1e9;
+  for (int i = 0; i < 400'000; ++i) {
+    const JointVec q = random_pose(m, rng);
+    FrameSet fk;
+    REQUIRE(forward_kinematics(m, q, fk) == Status::Ok);
+    const Vec3 p = fk[13].p;
+    reach = std::max(reach, std::hypot(p.x(), p.y()));
+    top = std::max(top, p.z());
+    bottom = std::min(bottom, p.z());
+    const auto cell = [&](double v) { return static_cast<std::int64_t>(std::floor(v / voxel)) + 1000; };
+    keys.push_back((cell(p.x()) * 2000 + cell(p.y())) * 2000 + cell(p.z()));
+  }
+  std::sort(keys.begin(), keys.end());
+  const auto cells = static_cast<double>(std::unique(keys.begin(), keys.end()) - keys.begin());
+  const double volume = cells * voxel * voxel * voxel;
+  std::printf("workspace of the blasting spot: reach %.3f m from the J1 axis, z %.3f to %.3f m, %.2f m^3 "
+              "(50 mm voxels, 400,000 random poses)\n",
+              reach, bottom, top, volume);
+  CHECK(reach <= 1.021098 + 1.046);
+  CHECK(reach > 1.5);  // the thesis: 1.6 m with the nozzle and the stream
+  CHECK(volume > 3.0);
+  CHECK(volume < 4.0 / 3.0 * 3.14159265 * std::pow(1.767, 3));
 }

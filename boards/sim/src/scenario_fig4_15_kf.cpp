@@ -131,12 +131,14 @@ ScenarioSummary run_fig_4_15_kf(const ScenarioOptions& opt) {
   ScenarioSummary sum;
   sum.name = "fig-4-15-kf";
 
-  constexpr double kWallX = 0.80;
+  // The wall stands 50 mm in front of the nozzle tip capsule at the zero pose (the tip capsule reaches
+  // x = 0.898 + 0.030 m), the goal 0.5 m behind it at the zero pose's spot height (0.76 m) + 10 mm.
+  constexpr double kWallX = 0.98;
   scene::Scene s;
-  s.rectangle("wall", Vec3(kWallX, -1.0, 0.3), Vec3(0, 2.0, 0), Vec3(0, 0, 1.5));
+  s.rectangle("wall", Vec3(kWallX, -1.0, 0.12), Vec3(0, 2.0, 0), Vec3(0, 0, 1.5));
   constexpr std::size_t kPoints = 20'000;
   const std::vector<MapPoint> cloud = s.sample(kPoints, opt.seed);
-  const Vec3 goal(1.30, 0.0, 0.95);  // the cursor's goal, 0.5 m behind the wall
+  const Vec3 goal(1.48, 0.0, 0.77);  // the cursor's goal, 0.5 m behind the wall
 
   const field::Vf2Params p = default_app_params().controller.vf2;
   constexpr double kSeparation = 0.5;  // ‖p_e − p_t‖ of (4.36): how far behind the wall the cursor is pulled

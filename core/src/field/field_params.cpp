@@ -30,7 +30,8 @@ CapsuleSet thesis_capsules() {
   const Vec3 o = Vec3::Zero();
   int n = 0;
   auto add = [&](const CapsuleSpec& c) { s.capsules[static_cast<std::size_t>(n++)] = c; };
-  add(capsule("turret", 1, o, 3, o, 3, 0.12));        // J1 column, 290 → 655 mm
+  add(capsule("turret", 1, o, 2, o, 3, 0.12));        // J1 column, 290 → 475 mm
+  add(capsule("shoulder", 2, o, 3, o, 3, 0.12));      // J2 housing: 180 mm forward to the J2 axis
   add(capsule("upper_arm", 4, o, 5, o, 5, 0.07));     // 385 mm, offset 170 mm beside the J1 axis
   add(capsule("elbow", 5, o, 6, o, 6, 0.07));         // J3 housing across to the arm axis
   add(capsule("forearm", 7, o, 9, o, 8, 0.07));       // 116 + 329 mm to the wrist centre

@@ -50,7 +50,7 @@ struct CapsuleSet {
 // Every pair of capsules at least `min_gap` indices apart (the default: 2, non-adjacent links).
 void default_self_pairs(CapsuleSet& set, int min_gap = 2);
 
-// The thesis robot: seven capsules (turret, upper arm, elbow, forearm, wrist + flange, nozzle holder,
+// The thesis robot: eight capsules (turret, shoulder, upper arm, elbow, forearm, wrist + flange, nozzle holder,
 // nozzle tip), radii from the VM-6083's outline (Fig. 3.3) — see core/README-field.md.
 [[nodiscard]] CapsuleSet thesis_capsules();
 
