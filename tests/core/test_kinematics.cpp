@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <cstdio>
 #include <utility>
@@ -313,37 +314,62 @@ TEST_CASE("The wrist centre reaches 1,021 mm from the J1 axis, the VM-6083's rea
   CHECK(best == Approx(analytic).margin(1e-6));
 }
 
-TEST_CASE("Reach and workspace of the blasting spot (README's figures)", "[kinematics][vm6083][workspace]") {
-  // Monte Carlo over the joint ranges (every joint uniform, the stream 100-500 mm): the blasting spot's largest
-  // distance from the J1 axis and the volume of the 50 mm voxels it reaches. The thesis quotes "about 4 m³" and a
-  // 1.6 m maximum reach with the nozzle and stream. Bounds by hand: the spot is at most 1,021.1 mm (wrist centre)
-  // + |p9→p13| from the J1 axis, and |p9→p13| ≤ 90 + 92 + 267 + 97 + 500 = 1,046 mm along the chain (1,767 mm when
-  // straight). The volume is bounded by the sphere of that radius about the J2 axis's middle.
+TEST_CASE("Reach and workspace of the flange, the nozzle exit and the blasting spot (README's figures)",
+          "[kinematics][vm6083][workspace]") {
+  // Monte Carlo over the joint ranges (every joint uniform, the stream 100-500 mm): each point's largest distance
+  // from the J1 axis, its height range, and the volume of the 50 mm voxels it reaches. The thesis (§4.3.2) quotes
+  // for the manipulator "a workspace of approximately 4 m³, and a maximum reachable length of 1.6 m", and says it
+  // is "approximately 1.6 m tall when fully extended" (§1). Bounds by hand: the wrist centre is at most
+  // 1,021.1 mm from the J1 axis (the test above), the flange 90 mm further, the nozzle exit at most
+  // 90 + 92 + 267 + 97 = 546 mm beyond the wrist centre, the spot 500 mm beyond that. Fully extended upwards the
+  // flange stands 475 + 385 + 456.1 + 90 = 1,406 mm high; the straight chain bounds the spot's reach by 2,067 mm.
   const RobotModel m = thesis_vm6083_model();
   std::mt19937_64 rng(7);
   constexpr double voxel = 0.05;
-  std::vector<std::int64_t> keys;
-  keys.reserve(400'000);
-  double reach = 0.0, top = -1e9, bottom = 1e9;
-  for (int i = 0; i < 400'000; ++i) {
+  constexpr int kSamples = 400'000;
+  struct Reach {
+    const char* name = "";
+    double reach = 0.0, top = -1e9, bottom = 1e9, volume = 0.0;
+    std::vector<std::int64_t> keys;
+  };
+  std::array<Reach, 3> pts{};
+  pts[0].name = "flange";
+  pts[1].name = "nozzle exit";
+  pts[2].name = "blasting spot";
+  for (auto& r : pts) r.keys.reserve(kSamples);
+  const auto cell = [&](double v) { return static_cast<std::int64_t>(std::floor(v / voxel)) + 1000; };
+  for (int i = 0; i < kSamples; ++i) {
     const JointVec q = random_pose(m, rng);
     FrameSet fk;
     REQUIRE(forward_kinematics(m, q, fk) == Status::Ok);
-    const Vec3 p = fk[13].p;
-    reach = std::max(reach, std::hypot(p.x(), p.y()));
-    top = std::max(top, p.z());
-    bottom = std::min(bottom, p.z());
-    const auto cell = [&](double v) { return static_cast<std::int64_t>(std::floor(v / voxel)) + 1000; };
-    keys.push_back((cell(p.x()) * 2000 + cell(p.y())) * 2000 + cell(p.z()));
+    const std::array<Vec3, 3> at{fk[10].p, fk[12].apply(Vec3(0, 0, 0.097)), fk[13].p};
+    for (std::size_t k = 0; k < 3; ++k) {
+      const Vec3& p = at[k];
+      pts[k].reach = std::max(pts[k].reach, std::hypot(p.x(), p.y()));
+      pts[k].top = std::max(pts[k].top, p.z());
+      pts[k].bottom = std::min(pts[k].bottom, p.z());
+      pts[k].keys.push_back((cell(p.x()) * 2000 + cell(p.y())) * 2000 + cell(p.z()));
+    }
   }
-  std::sort(keys.begin(), keys.end());
-  const auto cells = static_cast<double>(std::unique(keys.begin(), keys.end()) - keys.begin());
-  const double volume = cells * voxel * voxel * voxel;
-  std::printf("workspace of the blasting spot: reach %.3f m from the J1 axis, z %.3f to %.3f m, %.2f m^3 "
-              "(50 mm voxels, 400,000 random poses)\n",
-              reach, bottom, top, volume);
-  CHECK(reach <= 1.021098 + 1.046);
-  CHECK(reach > 1.5);  // the thesis: 1.6 m with the nozzle and the stream
-  CHECK(volume > 3.0);
-  CHECK(volume < 4.0 / 3.0 * 3.14159265 * std::pow(1.767, 3));
+  for (auto& r : pts) {
+    std::sort(r.keys.begin(), r.keys.end());
+    const auto cells = static_cast<double>(std::unique(r.keys.begin(), r.keys.end()) - r.keys.begin());
+    r.volume = cells * voxel * voxel * voxel;
+    std::printf("workspace of the %s: reach %.3f m from the J1 axis, z %.3f to %.3f m, %.2f m^3 (50 mm voxels, "
+                "%d random poses)\n",
+                r.name, r.reach, r.bottom, r.top, r.volume, kSamples);
+  }
+  const Reach &flange = pts[0], &exit = pts[1], &spot = pts[2];
+  CHECK(flange.reach <= 1.021098 + 0.090 + 1e-9);
+  CHECK(flange.reach > 1.05);
+  CHECK(flange.top <= 1.406098 + 1e-9);
+  CHECK(flange.top > 1.35);
+  CHECK(exit.reach <= 1.021098 + 0.546 + 1e-9);
+  CHECK(spot.reach <= 1.021098 + 0.546 + 0.500 + 1e-9);
+  CHECK(spot.reach > 1.6);  // the thesis: 1.6 m with the nozzle and the stream
+  // The flange's region is about the thesis's 4 m³ (a 1.1 m sphere less what the base and limits exclude).
+  CHECK(flange.volume > 2.5);
+  CHECK(flange.volume < 4.0 / 3.0 * 3.14159265 * std::pow(1.111098, 3));
+  CHECK(flange.volume < exit.volume);
+  CHECK(exit.volume < spot.volume);
 }

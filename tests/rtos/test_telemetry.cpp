@@ -54,8 +54,8 @@ TelemetryRecord make_record(std::uint64_t k) {
     r.qd[j] = -0.01 * static_cast<double>(j);
     r.q_command[j] = r.q[j];
     r.joint_force[j] = 3.5;
-    r.clearance_link[j] = 0.25 + 0.01 * static_cast<double>(j);
   }
+  for (std::size_t c = 0; c < r.clearance_link.size(); ++c) r.clearance_link[c] = 0.25 + 0.01 * static_cast<double>(c);
   r.target[0] = {1.0, 2.0, 3.0};
   r.target[2] = {-1.0, -2.0, -3.0};
   r.target_stream_length = 0.3;
@@ -91,7 +91,7 @@ TEST_CASE("Telemetry CSV header: one column per field, in record order", "[rtos]
   const auto columns = split(telemetry_csv_header());
   // 8 scalars, 4 joint arrays of 7, 3 targets of 3, stream length, 5 vectors of 3, end effector (position,
   // direction, speed) and the target direction, 7 link clearances, 3.
-  CHECK(columns.size() == 8 + 4 * 7 + 3 * 3 + 1 + 5 * 3 + (3 + 3 + 1 + 3) + 7 + 3);
+  CHECK(columns.size() == 8 + 4 * 7 + 3 * 3 + 1 + 5 * 3 + (3 + 3 + 1 + 3) + 16 + 3);  // 16: a clearance per capsule
   CHECK(columns[0] == "time_ns");
   CHECK(columns[1] == "tick");
   CHECK(columns[8] == "q_1");
@@ -106,6 +106,7 @@ TEST_CASE("Telemetry CSV header: one column per field, in record order", "[rtos]
   CHECK(columns[67] == "ee_speed");
   CHECK(columns[68] == "target_direction_x");
   CHECK(columns[71] == "clearance_link_1");
+  CHECK(columns[86] == "clearance_link_16");
   CHECK(columns.back() == "clearance_min");
 }
 
@@ -137,7 +138,7 @@ TEST_CASE("Telemetry hash is FNV-1a over each deterministic field's bytes in col
   for (double v : r.target_direction) put(v);
   for (double v : r.clearance_link) put(v);
   put(r.clearance_self); put(r.clearance_platform); put(r.clearance_min);
-  CHECK(bytes.size() == 2 * 8 + 1 + 1 + 2 + 4 + (4 * 7 + 9 + 1 + 15 + 10 + 7 + 3) * 8);
+  CHECK(bytes.size() == 2 * 8 + 1 + 1 + 2 + 4 + (4 * 7 + 9 + 1 + 15 + 10 + 16 + 3) * 8);
   Fnv1a64 reference;
   reference.update(bytes.data(), bytes.size());
   Fnv1a64 ours;

@@ -15,6 +15,7 @@
 #include <string_view>
 #include <thread>
 
+#include "vf2/core/field/field_params.hpp"
 #include "vf2/core/types.hpp"
 #include "vf2/hal/clock.hpp"
 #include "vf2/rtos/fnv1a.hpp"
@@ -26,6 +27,9 @@ using vf2::hal::Nanoseconds;
 using Vec3Array = std::array<double, 3>;
 using JointArray = std::array<double, static_cast<std::size_t>(vf2::kJoints)>;
 inline constexpr std::size_t kTelemetryTargets = 3;  // AF pulls up to three points of the end-effector link
+// One clearance per configured capsule, in [capsules] order (up to the controller's capacity).
+inline constexpr std::size_t kTelemetryCapsules = static_cast<std::size_t>(vf2::field::kMaxCapsules);
+using CapsuleArray = std::array<double, kTelemetryCapsules>;
 
 struct TelemetryRecord {
   Nanoseconds time_ns = 0;          // tick wake-up time on the runner's clock
@@ -52,7 +56,7 @@ struct TelemetryRecord {
   Vec3Array ee_direction{};      // stream direction ⁰n_e (z of frame 13, unit), base frame
   double ee_speed = 0.0;         // ‖ṗ_e‖ of the blasting spot (m/s)
   Vec3Array target_direction{};  // desired stream direction ⁰n_t (unit); NaN when the target has none
-  JointArray clearance_link{};   // minimum distance link i ↔ obstacle map (m)
+  CapsuleArray clearance_link{};  // minimum distance capsule i ([capsules] order) ↔ obstacle map, to D_min (m)
   double clearance_self = 0.0;      // minimum link ↔ link distance (m)
   double clearance_platform = 0.0;  // minimum link ↔ mobile platform distance (m)
   double clearance_min = 0.0;       // minimum of all the above (m)
@@ -73,6 +77,9 @@ void for_each_telemetry_field(const TelemetryRecord& r, F&& f) {
   auto joints = [&f](std::string_view name, const JointArray& a) {
     for (std::size_t i = 0; i < a.size(); ++i) f(name, kJointSuffix[i], a[i], TelemetryFieldKind::kDeterministic);
   };
+  static constexpr const char* kCapsuleSuffix[] = {"_1", "_2",  "_3",  "_4",  "_5",  "_6",  "_7",  "_8",
+                                                   "_9", "_10", "_11", "_12", "_13", "_14", "_15", "_16"};
+  static_assert(std::size(kCapsuleSuffix) == kTelemetryCapsules);
   auto vec3 = [&f](std::string_view name, const Vec3Array& a) {
     for (std::size_t i = 0; i < 3; ++i) f(name, kAxis[i], a[i], TelemetryFieldKind::kDeterministic);
   };
@@ -101,7 +108,8 @@ void for_each_telemetry_field(const TelemetryRecord& r, F&& f) {
   vec3("ee_direction", r.ee_direction);
   f("ee_speed", "", r.ee_speed, kDet);
   vec3("target_direction", r.target_direction);
-  joints("clearance_link", r.clearance_link);
+  for (std::size_t i = 0; i < kTelemetryCapsules; ++i)
+    f("clearance_link", kCapsuleSuffix[i], r.clearance_link[i], kDet);
   f("clearance_self", "", r.clearance_self, kDet);
   f("clearance_platform", "", r.clearance_platform, kDet);
   f("clearance_min", "", r.clearance_min, kDet);

@@ -68,7 +68,9 @@ struct BridgeLayout {
   double beam_web_x = 1.05;          // I-beam web face toward the robot (girder along y)
   double beam_bottom_z = 0.80;       // bottom flange (web 800 mm high)
   Vec3 raster_center = Vec3(1.05, 0.0, 1.10);  // centre of the 600 × 300 mm blasting area on the web
-  double pipe_x = 0.80, pipe_z = 0.62, pipe_radius = 0.05;  // a pipe across, below the nozzle's path
+  // A pipe across, below the nozzle's path: 211 mm clear of the nozzle at the park pose (q = 0), as the arm
+  // stood before the shoulder was corrected (core/README.md): it moved with the distal links, +180 mm x, −180 mm z.
+  double pipe_x = 0.98, pipe_z = 0.44, pipe_radius = 0.05;
   double wall_y = 1.30;              // wall (pier face) on the robot's left
   double channel_y = -1.20;          // channel section on the right, under the deck
   Vec3 plate_center = Vec3(-0.90, 0.0, 0.80);  // plate with a 300 mm hole behind the robot
