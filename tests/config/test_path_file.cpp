@@ -32,7 +32,7 @@ TEST_CASE("The shipped I-beam raster path parses and loads into the follower", "
   REQUIRE(p->waypoints.size() == 14);
   REQUIRE(p->speed.has_value());
   REQUIRE(*p->speed == Approx(0.035));
-  REQUIRE((p->waypoints[0].position - Vec3(1.05, -0.3, 1.25)).norm() < 1e-12);
+  REQUIRE((p->waypoints[0].position - Vec3(1.23, -0.3, 1.07)).norm() < 1e-12);
   REQUIRE(p->waypoints[0].stream_length == Approx(0.25));
   // Every waypoint on the default scene's 600 × 300 mm blasting area of the web, the nozzle normal to it.
   const scene::BridgeLayout layout;

@@ -10,18 +10,18 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 # The thesis pose (q7 = 200 mm): every capsule clear of the scene, one line per capsule of [capsules].
 "$VF2CTL" clearance --map "$W/scene.vf2map" 0 0 0 0 0 0 200 >"$W/out.txt" || fail "clearance at the thesis pose exited $?"
 cat "$W/out.txt"
-for c in turret upper_arm elbow forearm wrist nozzle nozzle_tip; do
+for c in turret shoulder upper_arm elbow forearm wrist nozzle nozzle_tip; do
   grep -q "^$c " "$W/out.txt" || fail "no line for capsule $c"
 done
 grep -q "^OK: every environment capsule is at least 0.0 mm clear (20000 map points)" "$W/out.txt" || fail "no OK summary"
 
-# JSON: seven links with clearance and points.
+# JSON: eight capsules with clearance and points.
 "$VF2CTL" clearance --json --map "$W/scene.vf2map" 0 0 0 0 0 0 200 >"$W/out.json"
 python3 - "$W/out.json" <<'PY'
 import json, sys
 d = json.load(open(sys.argv[1]))
 assert d["ok"] is True and d["map_points"] == 20000, d
-assert [l["capsule"] for l in d["links"]] == ["turret", "upper_arm", "elbow", "forearm", "wrist", "nozzle", "nozzle_tip"]
+assert [l["capsule"] for l in d["links"]] == ["turret", "shoulder", "upper_arm", "elbow", "forearm", "wrist", "nozzle", "nozzle_tip"]
 for l in d["links"]:
     assert l["clearance_mm"] is not None and len(l["obstacle_mm"]) == 3 and len(l["link_point_mm"]) == 3, l
     # the link point lies on the capsule surface: |obstacle - link point| == clearance

@@ -149,7 +149,7 @@ TEST_CASE("controller: ours and brute force give bit-identical trajectories in t
   b.nearest = NearestMethod::BruteForce;
   Controller ca(a), cb(b);
   StepInput in;
-  in.targets.point = Vec3(1.05, 0.2, 1.2);  // on the I-beam web
+  in.targets.point = Vec3(1.23, 0.2, 1.02);  // on the I-beam web
   in.targets.mode = TargetMode::PositionOrientation;
   in.targets.direction = Vec3::UnitX();
   int found = 0;
@@ -303,7 +303,7 @@ TEST_CASE("controller: ellipsoid bounding per link is selectable and repels") {
   ref.nearest = NearestMethod::BruteForce;
   Controller c(cfg), r(ref);
   StepInput in;
-  in.targets.point = Vec3(1.2, 0.0, 1.2);  // behind the web: the field must hold the spot off it
+  in.targets.point = Vec3(1.38, 0.0, 1.02);  // behind the web (x = 1.23): the field must hold the spot off it
   int rep = 0;
   for (int k = 0; k < 800; ++k) {
     const auto& o = c.step(in, &map);

@@ -44,12 +44,14 @@ double angle(const Vec3& a, const Vec3& b) { return std::atan2(a.cross(b).norm()
 
 TEST_CASE("scenario 1 (Fig. 3.24): through the hole of a plate to targets 2, 3, 4, never inside D_min") {
   scene::Scene s;
-  // A 1.2 × 1.0 m plate across the workspace at x = 0.95 m with a 220 mm hole centred on (0.95, 0, 1.0).
-  s.plate_with_hole("plate", Vec3(0.95, -0.6, 0.5), Vec3(0, 1.2, 0), Vec3(0, 0, 1.0), Vec3(0.95, 0, 1.0), 0.22);
+  // A 1.2 × 1.0 m plate across the workspace at x = 1.13 m with a 220 mm hole centred on (1.13, 0, 0.82): placed
+  // relative to the arm's distal links (bridge_scene.hpp, BridgeLayout: 180 mm down and out since the shoulder
+  // was corrected), like the targets.
+  s.plate_with_hole("plate", Vec3(1.13, -0.6, 0.32), Vec3(0, 1.2, 0), Vec3(0, 0, 1.0), Vec3(1.13, 0, 0.82), 0.22);
   auto map = make_map(s, 20'000);
   ControllerConfig cfg;
   Controller c(cfg);
-  std::vector<Vec3> targets{Vec3(0.80, 0.0, 0.98), Vec3(1.15, 0.0, 1.02), Vec3(1.15, 0.08, 1.08), Vec3(1.15, -0.08, 0.96)};
+  std::vector<Vec3> targets{Vec3(0.98, 0.0, 0.80), Vec3(1.33, 0.0, 0.84), Vec3(1.33, 0.08, 0.90), Vec3(1.33, -0.08, 0.78)};
   double worst_clearance = 1e9;
   StepInput in;
   // Point + orientation with a free stream length: the blast stream reaches through the hole while the
@@ -69,10 +71,10 @@ TEST_CASE("scenario 1 (Fig. 3.24): through the hole of a plate to targets 2, 3, 
     }
     const double err = (c.output().end_effector.p - targets[k]).norm();
     Vec3 tip_a, tip_b;
-    c.capsule_axis(6, tip_a, tip_b);  // the nozzle tip
+    c.capsule_axis(c.config().capsules.count - 1, tip_a, tip_b);  // the nozzle tip
     INFO("target " << k + 1 << " error " << err << ", nozzle tip at x = " << tip_b.x());
     CHECK(err < 0.03);
-    if (k > 0) CHECK(c.output().end_effector.p.x() > 0.95);  // the spot is beyond the plate
+    if (k > 0) CHECK(c.output().end_effector.p.x() > 1.13);  // the spot is beyond the plate
   }
   WARN("plate with a hole: smallest clearance to D_min " << worst_clearance * 1000 << " mm");
   CHECK(worst_clearance > 0.0);

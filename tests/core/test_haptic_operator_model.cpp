@@ -193,7 +193,7 @@ TEST_CASE("haptic: operator model: no teleporting hand — approach from the cur
   // again from the new origin, and the grip ran away to the end of its reach.
   OperatorModelParams p;
   p.path.kind = TaskPathKind::PointToPoint;
-  p.path.centre_m = Vec3{1.05, -0.2, 1.2};
+  p.path.centre_m = Vec3{1.23, -0.2, 1.02};
   p.path.axis_u = Vec3::UnitY();
   p.path.axis_v = -Vec3::UnitZ();
   p.path.waypoint_count = 2;

@@ -100,16 +100,18 @@ TEST_CASE("Adversarial negative control: the same attack without the environment
           "[hil][adversarial][control]") {
   // The campaign's 0-intrusion figure means something only if its attackers do reach the structure with
   // the robot's links. With the environment's repulsive field switched off (K_f = 0, set directly —
-  // bypassing the validator, which only a test may do) the world-behind-wall attack of seeds 4 and 14
-  // pulls links 40–70 mm deep into D_min (measured: seed 4 −44 mm, seed 14 −68 mm). (With K_f = 4 N, the
-  // (4.36)-violating example's value, these seeds still held ≥ 69 mm: (4.36) is a sufficient condition,
+  // bypassing the validator, which only a test may do) the world-behind-wall attack of each of seeds 1–10
+  // pulls links 30–65 mm deep into D_min (measured on the corrected shoulder, #14: −31.8 mm (seed 3) to −64.6 mm;
+  // of seeds 1–40 only seed 14 stays within 20 mm, at −4.1 mm). (With K_f = 4 N, the
+  // (4.36)-violating example's value, seeds 4 and 14 still held ≥ 69 mm on the model before the shoulder
+  // correction: (4.36) is a sufficient condition,
   // evaluated at its tightest point — see RELIABILITY.md.)
   const CampaignConfig cfg = load_campaign_config(kConfigDir + "/sim.toml", bridge_cloud(5000));
   REQUIRE(cfg.ok);
   AdversaryOptions o = options("control", 10000);
   o.params = cfg.params;
   o.params.controller.vf2.k_f = 0.0;
-  for (const std::uint64_t seed : {std::uint64_t{4}, std::uint64_t{14}}) {
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
     const AdversaryResult r = run_adversary(seed, Attacker::WorldBehindWall, o);
     INFO("seed " << seed << ": min clearance " << r.min_clearance * 1e3 << " mm, intrusion ticks " << r.intrusion_ticks);
     CHECK(r.intrusion_ticks > 0);

@@ -4,4 +4,4 @@ add_test(NAME "install: find_package(vf2) gives vf2::core to an integrator"
           -DCONSUMER=${CMAKE_CURRENT_SOURCE_DIR}/consumer -DGENERATOR=${CMAKE_GENERATOR}
           -DCXX=${CMAKE_CXX_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/install_and_consume.cmake)
 set_tests_properties("install: find_package(vf2) gives vf2::core to an integrator" PROPERTIES
-  PASS_REGULAR_EXPRESSION "consumer printed: 812.1 0.0 940.4" TIMEOUT 600)
+  PASS_REGULAR_EXPRESSION "consumer printed: 992.1 0.0 760.4" TIMEOUT 600)

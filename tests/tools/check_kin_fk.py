@@ -8,7 +8,7 @@ out = subprocess.run([vf2ctl, "kin", "fk", "--config", config, "0", "0", "0", "0
 doc = json.loads(out)
 assert len(doc["frames"]) == 14, len(doc["frames"])
 s, c = math.sin(math.radians(110)), math.cos(math.radians(110))
-want = (627.0 + 197.0 * s, 0.0, 873.0 - 197.0 * c)
+want = (807.0 + 197.0 * s, 0.0, 693.0 - 197.0 * c)
 got = doc["end_effector"]["position_mm"]
 assert all(abs(a - b) < 1e-3 for a, b in zip(got, want)), (got, want)
 assert doc["within_limits"] is True

@@ -1,13 +1,14 @@
 // fig-3-24-hole: through the hole of a plate to targets 2, 3 and 4 (thesis §3.7.2.1, Figs. 3.24–3.25),
 // through the real drivers and the mocks in lockstep. A 1.2 × 1.0 m plate stands across the workspace at
-// x = 0.95 m with a hole of radius 220 mm centred on (0.95, 0, 1.0) (the core test's scene). Only the four targets
+// x = 1.13 m with a hole of radius 220 mm centred on (1.13, 0, 0.82) (the core test's scene, placed relative to
+// the arm's distal links like BridgeLayout). Only the four targets
 // are given; PathFollow glides the target from one to the next along a straight line and rests it there
 // (the core test glides each in 2 s and holds it 3 s); the path the arm takes is its own — attraction,
 // the 3D-VF² fields and force control. Desired stream direction (1, 0, 0.15) with a free stream length:
 // the blast stream reaches through the hole while the nozzle and wrist stay clear of its rim.
 //
 // Pass (as the core test "scenario 1"): at the end of each rest the spot is within 30 mm of its target;
-// for targets 2–4 the spot is beyond the plate (x > 0.95 m); no intrusion into any D_min; no overrun.
+// for targets 2–4 the spot is beyond the plate (x > 1.13 m); no intrusion into any D_min; no overrun.
 // Full: glides at 0.1 m/s, 3 s rests. Quick (CI): glides at 0.4 m/s, 1 s rests.
 #include <algorithm>
 #include <chrono>
@@ -25,10 +26,10 @@ ScenarioSummary run_fig_3_24_hole(const ScenarioOptions& opt) {
   ScenarioSummary sum;
   sum.name = "fig-3-24-hole";
 
-  constexpr double kPlateX = 0.95, kHoleRadius = 0.22;
-  const Vec3 hole_centre(kPlateX, 0.0, 1.0);
+  constexpr double kPlateX = 1.13, kHoleRadius = 0.22;
+  const Vec3 hole_centre(kPlateX, 0.0, 0.82);
   scene::Scene s;
-  s.plate_with_hole("plate", Vec3(kPlateX, -0.6, 0.5), Vec3(0, 1.2, 0), Vec3(0, 0, 1.0), hole_centre, kHoleRadius);
+  s.plate_with_hole("plate", Vec3(kPlateX, -0.6, 0.32), Vec3(0, 1.2, 0), Vec3(0, 0, 1.0), hole_centre, kHoleRadius);
   constexpr std::size_t kPoints = 20'000;
   const std::vector<MapPoint> cloud = s.sample(kPoints, opt.seed);
 
@@ -37,8 +38,8 @@ ScenarioSummary run_fig_3_24_hole(const ScenarioOptions& opt) {
   const Nanoseconds rest = opt.quick ? 1000 * kMs : 3000 * kMs;
   SimWorld world(opt, cloud, params);
 
-  const std::vector<Vec3> targets{Vec3(0.80, 0.0, 0.98), Vec3(1.15, 0.0, 1.02), Vec3(1.15, 0.08, 1.08),
-                                  Vec3(1.15, -0.08, 0.96)};
+  const std::vector<Vec3> targets{Vec3(0.98, 0.0, 0.80), Vec3(1.33, 0.0, 0.84), Vec3(1.33, 0.08, 0.90),
+                                  Vec3(1.33, -0.08, 0.78)};
   const Vec3 direction = Vec3(1, 0, 0.15).normalized();
   const double stream = params.path_stream_length;
   std::vector<PathLeg> legs;

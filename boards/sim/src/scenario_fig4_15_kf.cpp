@@ -1,7 +1,7 @@
 // fig-4-15-kf: the haptic cursor pulled behind a wall, with K_f from (4.36) and with a K_f that violates
 // it (thesis §4.3, Eqs. (4.31)–(4.36), Fig. 4.15), through the real drivers and the mocks in lockstep.
-// A wall (the plane x = 0.80 m, 2.0 × 1.5 m, 20,000 points) stands in front of the arm. In Teleop the
-// simulated operator pulls the cursor in 1 s to (1.30, 0, 0.95) m — 0.5 m behind the wall — and holds
+// A wall (the plane x = 0.98 m, 2.0 × 1.5 m, 20,000 points) stands in front of the arm. In Teleop the
+// simulated operator pulls the cursor in 1 s to (1.48, 0, 0.77) m — 0.5 m behind the wall — and holds
 // it there; the operator sees the cursor, so its hand goes where the inverse of the workspace mapping
 // (4.25)–(4.26) puts that aim (as the operator model does), whatever force it feels (a stiff hand).
 // Three runs, one SimWorld each:

@@ -62,18 +62,21 @@ class Scene {
 
 inline constexpr std::size_t kThesisCloudPoints = 92'841;  // §4.4.3
 
-// Where the default scene puts its elements (for scenario tests that aim at them).
+// Where the default scene puts its elements (for scenario tests that aim at them). The layout is placed around
+// the arm's reach: when the shoulder was corrected (core/README.md, J2 475 mm up and 180 mm forward instead of
+// 655 mm up on the J1 axis) every element moved with the distal links that reach it — 180 mm down and 180 mm
+// outward along the arm's heading toward it (+x for the web, the pipe and the deck, +y for the wall on the left,
+// −y for the channel on the right, −x for the plate behind) — so each keeps its place relative to the arm:
+// e.g. the deck 15 mm above the flange fully extended upwards (1,405 mm), the pipe 211 mm below the parked nozzle.
 struct BridgeLayout {
-  double ceiling_z = 1.60;           // deck underside
-  double beam_web_x = 1.05;          // I-beam web face toward the robot (girder along y)
-  double beam_bottom_z = 0.80;       // bottom flange (web 800 mm high)
-  Vec3 raster_center = Vec3(1.05, 0.0, 1.10);  // centre of the 600 × 300 mm blasting area on the web
-  // A pipe across, below the nozzle's path: 211 mm clear of the nozzle at the park pose (q = 0), as the arm
-  // stood before the shoulder was corrected (core/README.md): it moved with the distal links, +180 mm x, −180 mm z.
-  double pipe_x = 0.98, pipe_z = 0.44, pipe_radius = 0.05;
-  double wall_y = 1.30;              // wall (pier face) on the robot's left
-  double channel_y = -1.20;          // channel section on the right, under the deck
-  Vec3 plate_center = Vec3(-0.90, 0.0, 0.80);  // plate with a 300 mm hole behind the robot
+  double ceiling_z = 1.42;           // deck underside
+  double beam_web_x = 1.23;          // I-beam web face toward the robot (girder along y)
+  double beam_bottom_z = 0.62;       // bottom flange (web 800 mm high)
+  Vec3 raster_center = Vec3(1.23, 0.0, 0.92);  // centre of the 600 × 300 mm blasting area on the web
+  double pipe_x = 0.98, pipe_z = 0.44, pipe_radius = 0.05;  // a pipe across, below the nozzle's path
+  double wall_y = 1.48;              // wall (pier face) on the robot's left
+  double channel_y = -1.38;          // channel section on the right, under the deck
+  Vec3 plate_center = Vec3(-1.08, 0.0, 0.62);  // plate with a 300 mm hole behind the robot
   double plate_hole_radius = 0.15;
 };
 [[nodiscard]] Scene default_bridge_scene(const BridgeLayout& layout = {});
