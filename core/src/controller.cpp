@@ -106,28 +106,31 @@ void Controller::capsule_axis(int i, Vec3& a, Vec3& b) const {
   b = fk_[c.frame_b].apply(c.local_b);  // (3.38)
 }
 
+double Controller::query_extent(int i) const {
+  const double er_max = cfg_.vf2.er.mode == field::ErMode::Fixed ? cfg_.vf2.er.er_fixed : cfg_.vf2.er.er_max;
+  const CapsuleSpec& c = cfg_.capsules.capsules[static_cast<std::size_t>(i)];
+  const double L = max_length_[static_cast<std::size_t>(i)];
+  const double reach = c.shape == field::FieldShape::Ellipsoid ? field::ellipsoid_reach(L, c.k_p, er_max)
+                                                                : c.radius + er_max;
+  return L + 2.0 * reach;
+}
+
 double Controller::max_query_extent() const {
   double e = 0.0;
-  const double er_max = cfg_.vf2.er.mode == field::ErMode::Fixed ? cfg_.vf2.er.er_fixed : cfg_.vf2.er.er_max;
-  for (int i = 0; i < cfg_.capsules.count; ++i) {
-    const CapsuleSpec& c = cfg_.capsules.capsules[static_cast<std::size_t>(i)];
-    const double L = max_length_[static_cast<std::size_t>(i)];
-    const double reach = c.shape == field::FieldShape::Ellipsoid ? field::ellipsoid_reach(L, c.k_p, er_max)
-                                                                  : c.radius + er_max;
-    e = std::max(e, L + 2.0 * reach);
-  }
+  for (int i = 0; i < cfg_.capsules.count; ++i) e = std::max(e, query_extent(i));
   return e;
 }
 
 std::size_t Controller::max_points_per_tick(const field::OccupancyMap& map) const {
+  // Per environment capsule: the map's window bound for that capsule's own extent (axis length + 2 ×
+  // its largest influence radius), +1 for the warm-start hint. A capsule whose extent exceeds the map's
+  // configured one gets the whole cloud (max_points_in_window says so).
   std::size_t n = 0;
-  for (int i = 0; i < cfg_.capsules.count; ++i)
-    if (cfg_.capsules.capsules[static_cast<std::size_t>(i)].environment) ++n;
-  // The window bound only covers queries up to the map's configured extent; beyond it the honest bound
-  // is the whole cloud per query. +1 per query: the warm-start hint.
-  const std::size_t per_query =
-      map.config().max_query_extent >= max_query_extent() ? map.max_points_per_query() : map.size();
-  return n * (per_query + 1);
+  for (int i = 0; i < cfg_.capsules.count; ++i) {
+    const auto ii = static_cast<std::size_t>(i);
+    if (cfg_.capsules.capsules[ii].environment) n += map.max_points_in_window(query_extent(i)) + 1;
+  }
+  return n;
 }
 
 void Controller::add_record(const ForceRecord& r) {
@@ -181,6 +184,7 @@ const StepOutput& Controller::step(const StepInput& in, const field::OccupancyMa
   const JointState s0 = robot_.state();
   out_.force_count = 0;
   out_.points_visited = 0;
+  out_.nodes_visited = 0;
   out_.map_present = map != nullptr;
 
   // 1. FK of the virtual robot (3.4) and the end-effector speed ṗ_e = J q̇.
@@ -230,6 +234,7 @@ const StepOutput& Controller::step(const StepInput& in, const field::OccupancyMa
         case NearestMethod::External: nr = cfg_.external(cfg_.external_context, a, b, influence); break;
       }
       out_.points_visited += nr.visited;
+      out_.nodes_visited += nr.nodes;
       hint_[ii] = nr.found ? nr.index : field::kNoHint;
       if (!nr.found) continue;
       const field::PointSegment ps = field::closest_point_segment(nr.point, a, b);  // p_cl3 (3.47)–(3.49)
@@ -256,6 +261,7 @@ const StepOutput& Controller::step(const StepInput& in, const field::OccupancyMa
                                     ? map->nearest_ellipsoid_brute_force(a, b, max_sum)
                                     : map->nearest_ellipsoid(a, b, max_sum, hint_[ii]);  // min Cx (3.42)
       out_.points_visited += nr.visited;
+      out_.nodes_visited += nr.nodes;
       hint_[ii] = nr.found ? nr.index : field::kNoHint;
       if (!nr.found) continue;
       field::EllipsoidField ef = field::ellipsoid_field(nr.point, a, b, c.k_p, er, k.k_f);

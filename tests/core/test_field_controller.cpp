@@ -165,6 +165,36 @@ TEST_CASE("controller: ours and brute force give bit-identical trajectories in t
   CHECK(found > 100);
 }
 
+TEST_CASE("controller: the tick's visit bound is the sum of each capsule's own window bound") {
+  const auto cloud = scene::default_bridge_cloud(30'000, 8);
+  MapConfig mc = scene_map_config(30'000);
+  OccupancyMap map(mc);
+  REQUIRE(map.load(cloud).status == Status::Ok);
+  ControllerConfig cfg;
+  const Controller c(cfg);
+  std::size_t sum = 0;
+  int env = 0;
+  for (int i = 0; i < cfg.capsules.count; ++i) {
+    if (!cfg.capsules.capsules[static_cast<std::size_t>(i)].environment) continue;
+    ++env;
+    CHECK(c.query_extent(i) <= c.max_query_extent());
+    sum += map.max_points_in_window(c.query_extent(i)) + 1;
+  }
+  CHECK(c.max_points_per_tick(map) == sum);
+  // Tighter than every capsule at the map's full extent (the bound before issue #21).
+  CHECK(c.max_points_per_tick(map) < static_cast<std::size_t>(env) * (map.max_points_per_query() + 1));
+  // A map configured for smaller queries than the robot's: the capsules beyond it count the whole cloud.
+  mc.max_query_extent = 0.5;
+  OccupancyMap small(mc);
+  REQUIRE(small.load(cloud).status == Status::Ok);
+  std::size_t expect = 0;
+  for (int i = 0; i < cfg.capsules.count; ++i)
+    if (cfg.capsules.capsules[static_cast<std::size_t>(i)].environment)
+      expect += (c.query_extent(i) > 0.5 ? small.size() : small.max_points_in_window(c.query_extent(i))) + 1;
+  CHECK(c.max_points_per_tick(small) == expect);
+  CHECK(expect > small.size());
+}
+
 TEST_CASE("controller: a tick is deterministic (bit-identical over 3000 ticks of two instances)") {
   const auto cloud = scene::default_bridge_cloud(20'000, 2);
   OccupancyMap map(scene_map_config(20'000));

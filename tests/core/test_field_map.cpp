@@ -131,6 +131,50 @@ TEST_CASE("field map: nearest equals brute force on 500 random poses and clouds 
   CHECK(found > 200);  // most queries do find a point: the test is not vacuous
 }
 
+TEST_CASE("field map: the window bound for a query extent, from the prefix sums kept since load") {
+  OccupancyMap map(small_config(100));
+  CHECK(map.max_points_in_window(1.0) == 0);  // nothing loaded
+  // Voxel centres: x = −2 + (i + 0.5)·0.1. 5 points in voxel x = 20, 3 in x = 22, 7 in x = 30 (same y, z).
+  auto at = [](int i) { return MapPoint(static_cast<float>(-2.0 + (i + 0.5) * 0.1), 0.05f, 0.05f); };
+  std::vector<MapPoint> pts;
+  for (int k = 0; k < 5; ++k) pts.push_back(at(20));
+  for (int k = 0; k < 3; ++k) pts.push_back(at(22));
+  for (int k = 0; k < 7; ++k) pts.push_back(at(30));
+  REQUIRE(map.load(pts).status == vf2::Status::Ok);
+  CHECK(map.max_points_in_window(0.05) == 7);   // w = ⌈0.5⌉ + 1 = 2: one voxel's 7
+  CHECK(map.max_points_in_window(0.15) == 8);   // w = 3 covers x = 20..22
+  CHECK(map.max_points_in_window(1.0) == 15);   // w = 11 covers x = 20..30
+  CHECK(map.max_points_in_window(1.6) == map.max_points_per_query());
+  CHECK(map.max_points_in_window(1.7) == 15);   // beyond max_query_extent: the whole cloud
+  CHECK(map.max_points_in_window(std::nan("")) == 15);
+  // A refused load leaves the map empty, and the bound with it.
+  std::vector<MapPoint> big(101, MapPoint(0, 0, 0));
+  REQUIRE(map.load(big).status == vf2::Status::CapacityExceeded);
+  CHECK(map.max_points_in_window(1.0) == 0);
+}
+
+TEST_CASE("field map: every query visits at most the window bound of its own extent (L + 2r)") {
+  std::mt19937_64 rng(77);
+  std::uniform_real_distribution<double> u(-1.6, 1.6);
+  std::uniform_real_distribution<double> rad(0.02, 0.4);
+  OccupancyMap map(small_config(60'000));
+  REQUIRE(map.load(vf2::scene::default_bridge_cloud(60'000, 4)).status == vf2::Status::Ok);
+  int queries = 0, beyond_one_voxel = 0;
+  for (int k = 0; k < 3000; ++k) {
+    const Vec3 a(u(rng), u(rng), u(rng) + 0.5);
+    const Vec3 b = a + Vec3(u(rng), u(rng), u(rng)) * 0.25;
+    const double r = rad(rng);
+    const auto ours = map.nearest(a, b, r);
+    const double extent = (b - a).norm() + 2.0 * r;
+    CHECK(ours.visited <= map.max_points_in_window(extent));
+    ++queries;
+    // Negative control: the bound of a single voxel window (E = 0) is exceeded, so the check above can fail.
+    if (ours.visited > map.max_points_in_window(0.0)) ++beyond_one_voxel;
+  }
+  CHECK(queries == 3000);
+  CHECK(beyond_one_voxel > 0);
+}
+
 TEST_CASE("field map: the thesis voxel query equals brute force when the radius is ≤ one voxel") {
   // Any point within d_vx of the centre line lies in a neighbour (g2) of a crossed voxel (g1).
   std::mt19937_64 rng(5);

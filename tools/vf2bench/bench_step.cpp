@@ -14,6 +14,7 @@
 #include <cstring>
 #include <memory>
 #include <new>
+#include <random>
 #include <stdexcept>
 #include <string>
 #include <time.h>
@@ -25,6 +26,7 @@
 #include "bench_stats.hpp"
 #include "vf2/core/controller.hpp"
 #include "vf2/core/field/geometry.hpp"
+#include "vf2/core/kinematics.hpp"
 #include "vf2/core/scene/bridge_scene.hpp"
 #include "vf2/tools/cli_main.hpp"
 
@@ -71,29 +73,39 @@ struct CloudAdaptor {
 using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, CloudAdaptor>, CloudAdaptor, 3,
                                                    std::uint32_t>;
 
-// A result set that evaluates the exact segment distance of every point the radius search reports and
-// keeps only the best one: no result vector, so no allocation per query.
+// A result set that evaluates the exact segment distance of every point the ball searches report and
+// keeps only the best one: no result vector, so no allocation per query. The ball SHRINKS with the best
+// distance found so far, as a fair kd-tree baseline would: a point p nearer to the segment than √best has
+// its closest axis point q within s/2 of some sample c (samples every s along the axis), and p − q ⊥ axis
+// (or q = an end, which is a sample), so ‖p − c‖² ≤ best + s²/4. nanoflann prunes subtrees with
+// worstDist(), so every search after the first improvement visits less.
 struct ExactSegmentResult {
   const vf2::MapPoint* pts;
   Vec3 a, ab;
   double len_sq;
-  float radius_sq;  // of the ball around the sample (float, as nanoflann compares)
-  double best;      // squared segment distance limit / best so far
+  double quarter_s_sq;  // (s/2)²
+  double best;          // squared segment distance: the limit, then the best so far
   bool found = false;
   std::uint32_t index = 0;
   std::uint32_t visited = 0;
+  float ball_sq = 0.0f;  // float, as nanoflann compares; grown by 10 µm for the float query and distances
+  void update_ball() {
+    const double r = std::sqrt(best + quarter_s_sq) + 1e-5;
+    ball_sq = static_cast<float>(r * r);
+  }
   void init() {}
   [[nodiscard]] std::size_t size() const { return found ? 1 : 0; }
   [[nodiscard]] bool full() const { return true; }
-  [[nodiscard]] float worstDist() const { return radius_sq; }
+  [[nodiscard]] float worstDist() const { return ball_sq; }
   bool addPoint(float dist, std::uint32_t i) {
-    if (dist >= radius_sq) return true;
+    if (dist > ball_sq) return true;
     ++visited;
     const double v = vf2::field::point_segment_distance_sq(pts[i].cast<double>(), a, ab, len_sq);
     if (v < best || (v == best && (!found || i < index))) {
       best = v;
       found = true;
       index = i;
+      update_ball();
     }
     return true;
   }
@@ -108,11 +120,11 @@ NearestResult kd_nearest(const void* ctx, const Vec3& a, const Vec3& b, double r
   const auto& k = *static_cast<const KdContext*>(ctx);
   const Vec3 ab = b - a;
   const double len = ab.norm();
-  // Samples every `radius` along the axis; a ball of sqrt(r² + (s/2)²) around each covers the capsule.
+  // Samples every ≤ radius along the axis; a ball of √(best + (s/2)²) around each covers the capsule.
   const int n = std::max(1, static_cast<int>(std::ceil(len / radius)));
   const double s = len / n;
-  const double ball = std::sqrt(radius * radius + 0.25 * s * s) * (1.0 + 1e-6) + 1e-6;
-  ExactSegmentResult res{k.cloud.pts, a, ab, ab.squaredNorm(), static_cast<float>(ball * ball), radius * radius};
+  ExactSegmentResult res{k.cloud.pts, a, ab, ab.squaredNorm(), 0.25 * s * s, radius * radius};
+  res.update_ball();
   for (int i = 0; i <= n && i <= 4096; ++i) {
     const Vec3 c = a + ab * (static_cast<double>(i) / n);
     const float q[3] = {static_cast<float>(c.x()), static_cast<float>(c.y()), static_cast<float>(c.z())};
@@ -130,15 +142,52 @@ NearestResult kd_nearest(const void* ctx, const Vec3& a, const Vec3& b, double r
 }
 
 // ---- the run -----------------------------------------------------------------------------------------
+// One row: a distribution of per-tick times beside the per-tick work (points whose distance was
+// evaluated, hierarchy nodes visited), so that a slow tick can be told apart as "more work" (algorithmic)
+// or "the same work, slower" (the machine). `slow_*` is the mean work of the ticks at or above p99.9.
 struct Result {
+  std::string kind;  // "step" (whole Controller::step), "replay" or "random" (the nearest queries alone)
   std::string method;
   std::size_t points = 0;
   int ticks = 0;
   double p50 = 0, p99 = 0, p999 = 0, max = 0;
   long allocs = 0;
   std::uint32_t max_visited = 0;
-  std::size_t bound = 0;
+  double p50_visited = 0, p999_visited = 0, slow_visited = 0;
+  std::uint32_t max_nodes = 0;
+  double p50_nodes = 0, p999_nodes = 0, slow_nodes = 0;
+  std::size_t bound = 0;  // ours: points one tick can visit at most (Controller::max_points_per_tick)
+  long mismatches = -1;   // replay/random: answers differing from ours (index or distance bits); -1 = not compared
 };
+
+void summarise(Result& r, std::vector<double> us, const std::vector<std::uint32_t>& visited,
+               const std::vector<std::uint32_t>& nodes) {
+  r.ticks = static_cast<int>(us.size());
+  std::vector<double> v(visited.begin(), visited.end()), n(nodes.begin(), nodes.end());
+  const vf2bench::Distribution dv = vf2bench::distribution(v);
+  const vf2bench::Distribution dn = vf2bench::distribution(n);
+  r.max_visited = static_cast<std::uint32_t>(dv.max);
+  r.p50_visited = dv.p50;
+  r.p999_visited = dv.p999;
+  r.max_nodes = static_cast<std::uint32_t>(dn.max);
+  r.p50_nodes = dn.p50;
+  r.p999_nodes = dn.p999;
+  const vf2bench::Distribution d = vf2bench::distribution(us);
+  r.max = d.max;
+  r.p50 = d.p50;
+  r.p99 = d.p99;
+  r.p999 = d.p999;
+  double sv = 0, sn = 0;
+  int k = 0;
+  for (std::size_t i = 0; i < us.size(); ++i)
+    if (us[i] >= d.p999) {
+      sv += visited[i];
+      sn += nodes[i];
+      ++k;
+    }
+  r.slow_visited = k > 0 ? sv / k : 0;
+  r.slow_nodes = k > 0 ? sn / k : 0;
+}
 
 // The target sweeps the 600 × 300 mm raster on the I-beam web (Fig. 3.26) with the stream normal to it.
 vf2::StepInput target_at(int tick) {
@@ -166,54 +215,226 @@ double now_us() {
   return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-Result run(const std::string& method, const OccupancyMap& map, vf2::ControllerConfig cfg, int ticks) {
+// The queries alone take a few µs per tick, and reading the thread CPU clock costs ~1.4 µs on this VM
+// (a system call under the hypervisor), so they are timed with the monotonic wall clock (vDSO, tens of ns):
+// preemption then shows in their tails only, never in p50/p99 of thousands of ticks in a row.
+double wall_us() {
+  return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// A clock's own cost: the median of 2,001 back-to-back readings (inside every per-tick time it gives).
+double clock_overhead_us(double (*clock)()) {
+  std::vector<double> d(2001);
+  for (double& x : d) {
+    const double t0 = clock();
+    x = clock() - t0;
+  }
+  return vf2bench::median(std::move(d));
+}
+
+// The nearest-point queries of one tick (SSB capsules of the environment), as the controller made them.
+struct Query {
+  Vec3 a, b;
+  double radius;
+  int capsule;
+};
+constexpr int kMaxQueries = static_cast<int>(vf2::field::kMaxCapsules);
+struct TickQueries {
+  std::array<Query, vf2::field::kMaxCapsules> q{};
+  int n = 0;
+};
+
+Result run_step(const std::string& method, const OccupancyMap& map, vf2::ControllerConfig cfg, int ticks,
+                std::vector<TickQueries>* record) {
   vf2::Controller c(cfg);
   for (int k = 0; k < 200; ++k) (void)c.step(target_at(k), &map);  // warm-up: reach the web
   std::vector<double> us(static_cast<std::size_t>(ticks));
+  std::vector<std::uint32_t> visited(us.size()), nodes(us.size());
   Result r;
+  r.kind = "step";
   r.method = method;
   r.points = map.size();
-  r.ticks = ticks;
   r.bound = c.max_points_per_tick(map);
+  if (record != nullptr) record->assign(us.size(), TickQueries{});
+  const auto& caps = cfg.capsules;
   const long a0 = g_allocs.load();
   for (int k = 0; k < ticks; ++k) {
+    const auto kk = static_cast<std::size_t>(k);
     const vf2::StepInput in = target_at(200 + k);
+    if (record != nullptr) {  // the axes the step will query (FK of the current q); radius after the step
+      TickQueries& t = (*record)[kk];
+      for (int i = 0; i < caps.count; ++i) {
+        const auto& cs = caps.capsules[static_cast<std::size_t>(i)];
+        if (!cs.environment || cs.shape != vf2::field::FieldShape::SweptSphere) continue;
+        Query& q = t.q[static_cast<std::size_t>(t.n++)];
+        c.capsule_axis(i, q.a, q.b);
+        q.capsule = i;
+      }
+    }
     const double t0 = now_us();
     const auto& o = c.step(in, &map);
     const double t1 = now_us();
-    us[static_cast<std::size_t>(k)] = t1 - t0;
-    r.max_visited = std::max(r.max_visited, o.points_visited);
+    us[kk] = t1 - t0;
+    visited[kk] = o.points_visited;
+    nodes[kk] = o.nodes_visited;
+    if (record != nullptr)
+      for (int j = 0; j < (*record)[kk].n; ++j) {
+        Query& q = (*record)[kk].q[static_cast<std::size_t>(j)];
+        q.radius = caps.capsules[static_cast<std::size_t>(q.capsule)].radius + o.er[static_cast<std::size_t>(q.capsule)];
+      }
   }
   r.allocs = g_allocs.load() - a0;
-  const vf2bench::Distribution d = vf2bench::distribution(std::move(us));
-  r.max = d.max;
-  r.p50 = d.p50;
-  r.p99 = d.p99;
-  r.p999 = d.p999;
+  summarise(r, std::move(us), visited, nodes);
   return r;
 }
+
+enum class Method { Ours, OursNoHint, Kd, Brute };
+
+// The queries alone, tick by tick (ours carries each capsule's last answer as its hint, as the controller
+// does; random poses have no previous tick, so no hint). Every answer is compared with `reference`
+// (ours' answers) when given: index and distance bits.
+Result run_queries(const std::string& kind, const std::string& method_name, Method method, const OccupancyMap& map,
+                   const KdContext& kd, const std::vector<TickQueries>& ticks, std::size_t count,
+                   std::vector<NearestResult>* answers, const std::vector<NearestResult>* reference) {
+  count = std::min(count, ticks.size());
+  std::vector<double> us(count);
+  std::vector<std::uint32_t> visited(count), nodes(count);
+  std::array<std::uint32_t, vf2::field::kMaxCapsules> hint{};
+  hint.fill(vf2::field::kNoHint);
+  if (answers != nullptr) answers->assign(count * vf2::field::kMaxCapsules, NearestResult{});
+  std::array<NearestResult, vf2::field::kMaxCapsules> out{};
+  Result r;
+  r.kind = kind;
+  r.method = method_name;
+  r.points = map.size();
+  long mism = 0;
+  const long a0 = g_allocs.load();
+  for (std::size_t k = 0; k < count; ++k) {
+    const TickQueries& t = ticks[k];
+    const double t0 = wall_us();
+    for (int j = 0; j < t.n; ++j) {
+      const Query& q = t.q[static_cast<std::size_t>(j)];
+      const auto jj = static_cast<std::size_t>(j);
+      switch (method) {
+        case Method::Ours: out[jj] = map.nearest(q.a, q.b, q.radius, hint[jj]); break;
+        case Method::OursNoHint: out[jj] = map.nearest(q.a, q.b, q.radius); break;
+        case Method::Kd: out[jj] = kd_nearest(&kd, q.a, q.b, q.radius); break;
+        case Method::Brute: out[jj] = map.nearest_brute_force(q.a, q.b, q.radius); break;
+      }
+      hint[jj] = out[jj].found ? out[jj].index : vf2::field::kNoHint;
+    }
+    const double t1 = wall_us();
+    us[k] = t1 - t0;
+    std::uint32_t v = 0, n = 0;
+    for (int j = 0; j < t.n; ++j) {
+      const auto jj = static_cast<std::size_t>(j);
+      v += out[jj].visited;
+      n += out[jj].nodes;
+      const std::size_t slot = k * vf2::field::kMaxCapsules + jj;
+      if (answers != nullptr) (*answers)[slot] = out[jj];
+      if (reference != nullptr) {
+        const NearestResult& ref = (*reference)[slot];
+        if (ref.found != out[jj].found || (ref.found && (ref.index != out[jj].index || ref.distance != out[jj].distance)))
+          ++mism;
+      }
+    }
+    visited[k] = v;
+    nodes[k] = n;
+  }
+  r.allocs = g_allocs.load() - a0;
+  if (reference != nullptr) r.mismatches = mism;
+  summarise(r, std::move(us), visited, nodes);
+  return r;
+}
+
+// Random poses: every joint uniform within its limits, every SSB environment capsule queried with its
+// largest influence radius (r_c + Er_max: the worst case the bound is for).
+std::vector<TickQueries> random_poses(const vf2::ControllerConfig& cfg, int n, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  auto uniform = [&rng] { return static_cast<double>(rng() >> 11) * 0x1.0p-53; };  // [0, 1)
+  const vf2::Controller c(cfg);
+  const double er_max = cfg.vf2.er.mode == vf2::field::ErMode::Fixed ? cfg.vf2.er.er_fixed : cfg.vf2.er.er_max;
+  std::vector<TickQueries> out(static_cast<std::size_t>(n));
+  vf2::FrameSet fk{};
+  for (TickQueries& t : out) {
+    vf2::JointVec q;
+    for (int j = 0; j < vf2::kJoints; ++j) {
+      const auto& js = cfg.model.joints[static_cast<std::size_t>(j)];
+      q[j] = js.min + (js.max - js.min) * uniform();
+    }
+    (void)vf2::forward_kinematics(cfg.model, q, fk);
+    for (int i = 0; i < cfg.capsules.count; ++i) {
+      const auto& cs = cfg.capsules.capsules[static_cast<std::size_t>(i)];
+      if (!cs.environment || cs.shape != vf2::field::FieldShape::SweptSphere) continue;
+      Query& qq = t.q[static_cast<std::size_t>(t.n++)];
+      qq.a = fk[cs.frame_a].apply(cs.local_a);
+      qq.b = fk[cs.frame_b].apply(cs.local_b);
+      qq.radius = cs.radius + er_max;
+      qq.capsule = i;
+    }
+  }
+  return out;
+}
+
+// The load-time bound against the worst observed, per capsule and per tick.
+struct BoundRow {
+  std::size_t points = 0;
+  std::vector<std::string> capsule;
+  std::vector<std::size_t> bound;            // map.max_points_in_window(query_extent) per capsule query
+  std::vector<std::uint32_t> random_max;     // worst points visited over the random poses (no hint)
+  std::vector<std::uint32_t> replay_max;     // worst over the raster trajectory (with hints)
+  std::size_t tick_bound = 0;                // Controller::max_points_per_tick (Σ bound + 1 per query)
+  std::uint32_t random_tick_max = 0, replay_tick_max = 0;
+  double ns_per_point = 0;                   // brute force: query time per point evaluated (p50)
+  double floor_p50 = 0, floor_p999 = 0;      // the step with an empty map
+  [[nodiscard]] double ratio() const { return random_tick_max > 0 ? static_cast<double>(tick_bound) / random_tick_max : 0; }
+  // floor + every point of the bound at brute force's cost per point: the worst-case tick time the
+  // bound implies (node visits are not in the bound; see README-field.md).
+  [[nodiscard]] double implied_tick_us() const { return floor_p999 + static_cast<double>(tick_bound) * ns_per_point * 1e-3; }
+};
 
 struct StepOptions {
   bool quick = false;
   std::vector<std::size_t> sizes;  // empty: the default sizes (quick: the first two)
   bool progress = true;            // "generating and indexing..." on stderr
+  int random_poses = 20'000;
+};
+
+struct Measurement {
+  std::vector<Result> step, floor, queries;
+  std::vector<BoundRow> bounds;
+  double clock_overhead_us = 0;       // the step rows' clock (--cpu-time: the thread CPU clock)
+  double wall_clock_overhead_us = 0;  // the query rows' clock (always the wall clock)
 };
 
 // The whole measurement: every size, every method. Returns an error message instead when a map
 // cannot be loaded.
-std::string measure(const StepOptions& o, std::vector<Result>& results) {
+std::string measure(const StepOptions& o, Measurement& m) {
   std::vector<std::size_t> sizes = o.sizes;
   if (sizes.empty()) {
     sizes = {10'000, vf2::scene::kThesisCloudPoints, 1'000'000, 10'000'000};
     if (o.quick) sizes.resize(2);
   }
+  m.clock_overhead_us = clock_overhead_us(&now_us);
+  m.wall_clock_overhead_us = clock_overhead_us(&wall_us);
   const int fast_ticks = o.quick ? 2'000 : 20'000;
+  const int poses = o.quick ? std::min(o.random_poses, 2'000) : o.random_poses;
+  vf2::field::MapConfig mc;
+  mc.bounds_min = Vec3(-3.0, -3.0, -1.0);
+  mc.bounds_max = Vec3(3.0, 3.0, 2.5);
+  vf2::ControllerConfig base;
+  {  // the tick's floor: the same step with an empty map (the queries return at once)
+    mc.max_points = 1;
+    OccupancyMap empty(mc);
+    (void)empty.load({});
+    Result f = run_step("ours_empty_map", empty, base, fast_ticks, nullptr);
+    f.kind = "floor";
+    m.floor.push_back(f);
+  }
+  const auto random = random_poses(base, poses, 7);
   for (std::size_t n : sizes) {
     if (o.progress) std::fprintf(stderr, "vf2bench step: %zu points: generating and indexing...\n", n);
     const auto cloud = vf2::scene::default_bridge_cloud(n, 1);
-    vf2::field::MapConfig mc;
-    mc.bounds_min = Vec3(-3.0, -3.0, -1.0);
-    mc.bounds_max = Vec3(3.0, 3.0, 2.5);
     mc.max_points = n;
     auto map = std::make_unique<OccupancyMap>(mc);
     const auto rep = map->load(cloud);
@@ -222,109 +443,244 @@ std::string measure(const StepOptions& o, std::vector<Result>& results) {
     kd.cloud = CloudAdaptor{map->points().data(), map->size()};
     kd.tree = std::make_unique<KdTree>(3, kd.cloud, nanoflann::KDTreeSingleIndexAdaptorParams(10));
     kd.tree->buildIndex();
+    if (o.progress) std::fprintf(stderr, "vf2bench step: %zu points: measuring...\n", n);
 
-    vf2::ControllerConfig base;
     const int brute_ticks = std::clamp(static_cast<int>(3e8 / static_cast<double>(n)), 20, fast_ticks);
+    const int brute_run = o.quick ? std::min(brute_ticks, 500) : brute_ticks;
     {
       vf2::ControllerConfig c = base;
       c.nearest = vf2::NearestMethod::BruteForce;
-      results.push_back(run("brute_force", *map, c, o.quick ? std::min(brute_ticks, 500) : brute_ticks));
+      m.step.push_back(run_step("brute_force", *map, c, brute_run, nullptr));
     }
     {
       vf2::ControllerConfig c = base;
       c.nearest = vf2::NearestMethod::Thesis;
-      results.push_back(run("thesis_voxel", *map, c, fast_ticks));
+      m.step.push_back(run_step("thesis_voxel", *map, c, fast_ticks, nullptr));
     }
     {
       vf2::ControllerConfig c = base;
       c.nearest = vf2::NearestMethod::External;
       c.external = &kd_nearest;
       c.external_context = &kd;
-      results.push_back(run("nanoflann_kdtree", *map, c, fast_ticks));
+      m.step.push_back(run_step("nanoflann_kdtree", *map, c, fast_ticks, nullptr));
     }
-    results.push_back(run("ours", *map, base, fast_ticks));
+    std::vector<TickQueries> trajectory;
+    m.step.push_back(run_step("ours", *map, base, fast_ticks, &trajectory));
+    const std::size_t bound = m.step.back().bound;
+
+    // The same queries without the rest of the step, side by side; and the random poses.
+    std::vector<NearestResult> ours_replay, ours_random;
+    const auto all = static_cast<std::size_t>(fast_ticks);
+    m.queries.push_back(run_queries("replay", "ours", Method::Ours, *map, kd, trajectory, all, &ours_replay, nullptr));
+    m.queries.back().bound = bound;
+    m.queries.push_back(run_queries("replay", "nanoflann_kdtree", Method::Kd, *map, kd, trajectory, all, nullptr, &ours_replay));
+    m.queries.push_back(run_queries("replay", "brute_force", Method::Brute, *map, kd, trajectory,
+                                    static_cast<std::size_t>(brute_run), nullptr, &ours_replay));
+    const Result& brute_replay = m.queries.back();
+    const auto rp = static_cast<std::size_t>(poses);
+    m.queries.push_back(run_queries("random", "ours", Method::OursNoHint, *map, kd, random, rp, &ours_random, nullptr));
+    m.queries.back().bound = bound;
+    m.queries.push_back(run_queries("random", "nanoflann_kdtree", Method::Kd, *map, kd, random, rp, nullptr, &ours_random));
+    m.queries.push_back(run_queries("random", "brute_force", Method::Brute, *map, kd, random,
+                                    std::min(rp, static_cast<std::size_t>(brute_run)), nullptr, &ours_random));
+
+    BoundRow br;
+    br.points = map->size();
+    const vf2::Controller ctl(base);
+    const int nq = random.empty() ? 0 : random.front().n;
+    for (int j = 0; j < nq; ++j) {
+      const int ci = random.front().q[static_cast<std::size_t>(j)].capsule;
+      br.capsule.emplace_back(base.capsules.capsules[static_cast<std::size_t>(ci)].name.data());
+      br.bound.push_back(map->max_points_in_window(ctl.query_extent(ci)));
+      std::uint32_t rmax = 0, tmax = 0;
+      for (std::size_t k = 0; k < ours_random.size() / vf2::field::kMaxCapsules; ++k)
+        rmax = std::max(rmax, ours_random[k * vf2::field::kMaxCapsules + static_cast<std::size_t>(j)].visited);
+      for (std::size_t k = 0; k < ours_replay.size() / vf2::field::kMaxCapsules; ++k)
+        tmax = std::max(tmax, ours_replay[k * vf2::field::kMaxCapsules + static_cast<std::size_t>(j)].visited);
+      br.random_max.push_back(rmax);
+      br.replay_max.push_back(tmax);
+    }
+    br.tick_bound = bound;
+    for (const Result& q : m.queries)
+      if (q.points == br.points && q.method == "ours")
+        (q.kind == "random" ? br.random_tick_max : br.replay_tick_max) = q.max_visited;
+    br.ns_per_point = brute_replay.p50_visited > 0 ? brute_replay.p50 * 1e3 / brute_replay.p50_visited : 0;
+    br.floor_p50 = m.floor.front().p50;
+    br.floor_p999 = m.floor.front().p999;
+    m.bounds.push_back(br);
   }
   return {};
 }
 
-vf2bench::Json results_json(const std::vector<Result>& results) {
+vf2bench::Json row_json(const Result& r) {
+  vf2bench::Json j{{"method", r.method},
+                   {"points", r.points},
+                   {"ticks", r.ticks},
+                   {"p50_us", r.p50},
+                   {"p99_us", r.p99},
+                   {"p999_us", r.p999},
+                   {"max_us", r.max},
+                   {"allocs", r.allocs},
+                   {"max_visited", r.max_visited},
+                   {"p50_visited", r.p50_visited},
+                   {"p999_visited", r.p999_visited},
+                   {"slow_visited", r.slow_visited},
+                   {"max_nodes", r.max_nodes},
+                   {"p50_nodes", r.p50_nodes},
+                   {"p999_nodes", r.p999_nodes},
+                   {"slow_nodes", r.slow_nodes}};
+  if (r.method == "ours") j["visit_bound"] = r.bound;
+  if (r.kind != "step") j["kind"] = r.kind;
+  if (r.mismatches >= 0) j["mismatches_vs_ours"] = r.mismatches;
+  return j;
+}
+
+vf2bench::Json rows_json(const std::vector<Result>& results) {
   vf2bench::Json rows = vf2bench::Json::array();
-  for (const Result& r : results) {
-    vf2bench::Json j{{"method", r.method},   {"points", r.points},   {"ticks", r.ticks},
-                     {"p50_us", r.p50},      {"p99_us", r.p99},      {"p999_us", r.p999},
-                     {"max_us", r.max},      {"allocs", r.allocs},   {"max_visited", r.max_visited}};
-    if (r.method == "ours") j["visit_bound"] = r.bound;
-    rows.push_back(std::move(j));
-  }
+  for (const Result& r : results) rows.push_back(row_json(r));
   return rows;
 }
 
-const Result* find(const std::vector<Result>& results, const std::string& method, std::size_t points) {
+vf2bench::Json bounds_json(const std::vector<BoundRow>& bounds) {
+  vf2bench::Json out = vf2bench::Json::array();
+  for (const BoundRow& b : bounds) {
+    vf2bench::Json caps = vf2bench::Json::array();
+    for (std::size_t i = 0; i < b.capsule.size(); ++i)
+      caps.push_back({{"capsule", b.capsule[i]},
+                      {"bound", b.bound[i]},
+                      {"random_max_visited", b.random_max[i]},
+                      {"replay_max_visited", b.replay_max[i]}});
+    out.push_back({{"points", b.points},
+                   {"tick_bound", b.tick_bound},
+                   {"random_tick_max_visited", b.random_tick_max},
+                   {"replay_tick_max_visited", b.replay_tick_max},
+                   {"bound_over_random_worst", b.ratio()},
+                   {"ns_per_point", b.ns_per_point},
+                   {"implied_worst_tick_us", b.implied_tick_us()},
+                   {"capsules", caps}});
+  }
+  return out;
+}
+
+const Result* find(const std::vector<Result>& results, const std::string& kind, const std::string& method,
+                   std::size_t points) {
   for (const Result& r : results)
-    if (r.method == method && r.points == points) return &r;
+    if (r.kind == kind && r.method == method && r.points == points) return &r;
   return nullptr;
 }
 
-// The targets of the step issue (core/README-field.md), for the sizes that were measured.
-std::vector<vf2bench::Target> targets(const std::vector<Result>& results) {
+// The targets of issue #21 (core/README-field.md), for the sizes that were measured. Query-speed targets
+// are on the replayed queries of the raster trajectory (the queries alone: the step's fixed part, the
+// floor, is the same for every method and would hide the ratio).
+std::vector<vf2bench::Target> targets(const Measurement& m) {
   std::vector<vf2bench::Target> t;
   const std::size_t thesis = vf2::scene::kThesisCloudPoints;
-  const Result* ours = find(results, "ours", thesis);
-  if (ours == nullptr) return t;
-  t.push_back({"ours p99.9 at 92,841 points", ours->p999, 20.0, "us", true});
-  if (const Result* big = find(results, "ours", 10'000'000)) {
-    t.push_back({"ours p50 at 10 M / ours p50 at 92,841", big->p50 / ours->p50, 1.5, "x", true});
-    t.push_back({"ours p99 at 10 M / ours p99 at 92,841", big->p99 / ours->p99, 1.5, "x", true});
+  if (const Result* s = find(m.step, "step", "ours", thesis)) t.push_back({"whole tick, ours p99.9 at 92,841 points", s->p999, 20.0, "us", true});
+  for (const BoundRow& b : m.bounds)
+    if (b.points == thesis || b.points == 10'000'000)
+      t.push_back({vf2bench::format("visit bound / worst observed (random poses) at %zu points", b.points), b.ratio(),
+                   2.0, "x", true});
+  for (std::size_t n : {thesis, std::size_t{10'000'000}}) {
+    const Result* ours = find(m.queries, "replay", "ours", n);
+    if (ours == nullptr) continue;
+    if (const Result* kd = find(m.queries, "replay", "nanoflann_kdtree", n)) {
+      t.push_back({vf2bench::format("queries: nanoflann p50 / ours p50 at %zu points", n), kd->p50 / ours->p50, 3.0, "x", false});
+      t.push_back({vf2bench::format("queries: nanoflann p99 / ours p99 at %zu points", n), kd->p99 / ours->p99, 3.0, "x", false});
+    }
+    if (const Result* br = find(m.queries, "replay", "brute_force", n))
+      t.push_back({vf2bench::format("queries: brute force p50 / ours p50 at %zu points", n), br->p50 / ours->p50, 300.0, "x", false});
   }
-  if (const Result* brute = find(results, "brute_force", thesis))
-    t.push_back({"brute force p50 / ours p50 at 92,841", brute->p50 / ours->p50, 300.0, "x", false});
-  if (const Result* kd = find(results, "nanoflann_kdtree", thesis))
-    t.push_back({"nanoflann p50 / ours p50 at 92,841", kd->p50 / ours->p50, 3.0, "x", false});
+  const Result* small = find(m.queries, "replay", "ours", thesis);
+  const Result* big = find(m.queries, "replay", "ours", 10'000'000);
+  if (small != nullptr && big != nullptr)
+    t.push_back({"queries: ours p99 at 10 M / at 92,841", big->p99 / small->p99, 1.5, "x", true});
   return t;
 }
 
 std::string table_header() {
-  return vf2bench::format("%-17s %10s %7s %10s %10s %10s %10s %7s %12s %12s", "method", "points", "ticks", "p50_us",
-                          "p99_us", "p99.9_us", "max_us", "allocs", "max_visited", "visit_bound");
+  return vf2bench::format("%-7s %-17s %10s %6s %9s %9s %9s %9s %6s %9s %9s %9s %9s %9s %10s", "kind", "method", "points",
+                          "ticks", "p50_us", "p99_us", "p99.9_us", "max_us", "allocs", "vis_p50", "vis_max",
+                          "vis_slow", "nodes_p50", "nodes_max", "bound");
 }
 std::string table_row(const Result& r) {
-  return vf2bench::format("%-17s %10zu %7d %10.2f %10.2f %10.2f %10.2f %7ld %12u %12zu", r.method.c_str(), r.points,
-                          r.ticks, r.p50, r.p99, r.p999, r.max, r.allocs, r.max_visited,
+  return vf2bench::format("%-7s %-17s %10zu %6d %9.2f %9.2f %9.2f %9.2f %6ld %9.0f %9u %9.0f %9.0f %9u %10zu", r.kind.c_str(),
+                          r.method.c_str(), r.points, r.ticks, r.p50, r.p99, r.p999, r.max, r.allocs, r.p50_visited,
+                          r.max_visited, r.slow_visited, r.p50_nodes, r.max_nodes,
                           r.method == "ours" ? r.bound : std::size_t{0});
+}
+std::vector<std::string> summary_lines(const Measurement& m) {
+  std::vector<std::string> s;
+  s.push_back(vf2bench::format("clock overhead per reading: step/floor rows (%s) %.3f us, replay/random rows (wall) "
+                               "%.3f us (inside every time below)",
+                               g_cpu_time ? "thread CPU" : "wall", m.clock_overhead_us, m.wall_clock_overhead_us));
+  s.push_back(table_header());
+  for (const auto* v : {&m.floor, &m.step, &m.queries})
+    for (const Result& r : *v) s.push_back(table_row(r));
+  for (const BoundRow& b : m.bounds) {
+    std::string line = vf2bench::format(
+        "bound at %zu points: %zu per tick vs worst observed %u (random poses) / %u (raster): %.1fx; "
+        "implied worst tick %.1f us (floor p99.9 %.2f us + %.2f ns/point); per capsule bound/random/raster:",
+        b.points, b.tick_bound, b.random_tick_max, b.replay_tick_max, b.ratio(), b.implied_tick_us(), b.floor_p999,
+        b.ns_per_point);
+    for (std::size_t i = 0; i < b.capsule.size(); ++i)
+      line += vf2bench::format(" %s %zu/%u/%u", b.capsule[i].c_str(), b.bound[i], b.random_max[i], b.replay_max[i]);
+    s.push_back(line);
+  }
+  for (const auto& target : targets(m)) s.push_back(target.describe());
+  return s;
+}
+
+vf2bench::Json results_of(const Measurement& m) {
+  vf2bench::Json r = vf2bench::Json::object();
+  r["clock"] = g_cpu_time ? "thread_cpu" : "wall";
+  r["clock_overhead_us"] = m.clock_overhead_us;
+  r["query_clock"] = "wall";
+  r["query_clock_overhead_us"] = m.wall_clock_overhead_us;
+  r["rows"] = rows_json(m.step);
+  r["floor"] = rows_json(m.floor);
+  r["queries"] = rows_json(m.queries);
+  r["bounds"] = bounds_json(m.bounds);
+  return r;
 }
 
 int bench_step(int argc, char** argv) {
   CLI::App app{"Full Controller::step latency on the default bridge scene for brute force, the thesis's voxel "
-               "index, a nanoflann kd-tree baseline and ours, at 10k / 92,841 / 1M / 10M points.",
+               "index, a nanoflann kd-tree baseline and ours, at 10k / 92,841 / 1M / 10M points; the step's "
+               "floor (empty map); the queries alone on the same trajectory and on random poses; the load-time "
+               "visit bound against the worst observed.",
                "vf2bench step"};
   bool json = false;
   StepOptions o;
+  std::string commit;
   app.add_flag("--json", json, "print one JSON document (machine, clock, results, targets) instead of the table");
-  app.add_flag("--quick", o.quick, "10k and 92,841 points, fewer ticks (for CI)");
+  app.add_flag("--quick", o.quick, "10k and 92,841 points, fewer ticks and poses (for CI)");
   app.add_flag("--cpu-time", g_cpu_time,
                "time each tick with the thread's CPU clock (leaves out preemption by other processes)");
   app.add_option("--sizes", o.sizes, "only these point counts")
       ->delimiter(',')
       ->check(vf2::tools::whole_number<std::size_t>(1, 100'000'000))
       ->type_name("N,N,...");
+  app.add_option("--poses", o.random_poses, "random poses per size (20,000)")
+      ->check(vf2::tools::whole_number<int>(1, 10'000'000));
+  app.add_option("--commit", commit, "the commit measured, recorded in the JSON document");
   if (auto code = vf2::tools::parse_command_line(app, argc, argv)) return *code;
   o.progress = !json;
-  std::vector<Result> results;
-  if (const std::string error = measure(o, results); !error.empty()) {
+  Measurement m;
+  if (const std::string error = measure(o, m); !error.empty()) {
     std::fprintf(stderr, "vf2bench step: %s\n", error.c_str());
     return 1;
   }
   if (json) {
-    const vf2bench::Json doc{{"machine", vf2bench::machine_description()},
-                             {"clock", g_cpu_time ? "thread_cpu" : "wall"},
-                             {"results", results_json(results)},
-                             {"targets", vf2bench::to_json(targets(results))}};
+    vf2bench::Json doc{{"machine", vf2bench::machine_description()}};
+    if (!commit.empty()) doc["commit"] = commit;
+    doc["command"] = "vf2bench step --json" + std::string(g_cpu_time ? " --cpu-time" : "") + (o.quick ? " --quick" : "");
+    doc["results"] = results_of(m);
+    doc["targets"] = vf2bench::to_json(targets(m));
+    doc["summary"] = summary_lines(m);
     std::printf("%s\n", vf2::tools::json_text(doc, -1).c_str());
   } else {
     std::printf("machine: %s\n", vf2bench::machine_description().c_str());
-    std::printf("%s\n", table_header().c_str());
-    for (const Result& r : results) std::printf("%s\n", table_row(r).c_str());
-    for (const auto& target : targets(results)) std::printf("%s\n", target.describe().c_str());
+    for (const std::string& line : summary_lines(m)) std::printf("%s\n", line.c_str());
   }
   return 0;
 }
@@ -336,17 +692,15 @@ vf2bench::Section collect(const vf2bench::SuiteOptions& suite) {
   StepOptions o;
   o.quick = suite.quick;
   o.progress = false;
-  std::vector<Result> results;
-  if (const std::string error = measure(o, results); !error.empty()) throw std::runtime_error("step: " + error);
+  Measurement m;
+  if (const std::string error = measure(o, m); !error.empty()) throw std::runtime_error("step: " + error);
   vf2bench::Section s;
-  s.results["clock"] = "thread_cpu";
-  s.results["rows"] = results_json(results);
-  s.targets = targets(results);
+  s.results = results_of(m);
+  s.targets = targets(m);
   if (suite.quick)
     s.quick_reduces = "10,000 and 92,841 points only (not 1 M, 10 M), 2,000 ticks per method instead of 20,000, "
-                      "brute force at most 500 ticks";
-  s.summary.push_back(table_header());
-  for (const Result& r : results) s.summary.push_back(table_row(r));
+                      "2,000 random poses instead of 20,000, brute force at most 500 ticks";
+  s.summary = summary_lines(m);
   return s;
 }
 

@@ -79,6 +79,22 @@ def main():
     for r in step:
         for key in ("p50_us", "p99_us", "p999_us"):
             finite(r[key], f"step {r['method']} {key}")
+    sres = benches["step"]["results"]
+    floor = sres["floor"]
+    if len(floor) != 1 or floor[0]["points"] != 0:
+        fail(f"step: the floor row (empty map) is missing: {floor}")
+    finite(floor[0]["p50_us"], "step floor p50_us")
+    kinds = {(q["kind"], q["method"]) for q in sres["queries"]}
+    want = {(k, m) for k in ("replay", "random") for m in ("ours", "nanoflann_kdtree", "brute_force")}
+    if kinds != want:
+        fail(f"step: query rows {sorted(kinds)}")
+    for q in sres["queries"]:
+        finite(q["p50_us"], f"step {q['kind']} {q['method']} p50_us")
+        if q["method"] != "ours" and q.get("mismatches_vs_ours") != 0:
+            fail(f"step: {q['kind']} {q['method']} answers differ from ours: {q.get('mismatches_vs_ours')}")
+    for b in sres["bounds"]:
+        if b["random_tick_max_visited"] > b["tick_bound"] or b["replay_tick_max_visited"] > b["tick_bound"]:
+            fail(f"step: points visited beyond the visit bound: {b}")
     if not benches["step"]["targets"]:
         fail("step: no targets evaluated at 92,841 points")
     loop = benches["loop"]["results"]

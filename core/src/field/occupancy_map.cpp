@@ -33,21 +33,23 @@ double point_aabb_distance(const Vec3& p, const Vec3& lo, const Vec3& hi) {
 struct SegmentMetric {
   Vec3 a, b, ab;
   double len_sq;
-  [[nodiscard]] double value(const Vec3& p) const { return point_segment_distance_sq(p, a, ab, len_sq); }
-  [[nodiscard]] double bound(const OccupancyMap::Node& n) const {
-    const double lb = segment_aabb_lower_bound(a, b, ab, len_sq, node_lo(n), node_hi(n)) - kBoundMargin;
-    return lb > 0.0 ? lb * lb : 0.0;
+  Vec3 inv_ab;  // 1/ab[k] per axis, computed once per query (the slab test used to divide per node)
+  SegmentMetric(const Vec3& a_, const Vec3& b_) : a(a_), b(b_), ab(b_ - a_), len_sq(ab.squaredNorm()) {
+    for (int k = 0; k < 3; ++k) inv_ab[k] = ab[k] != 0.0 ? 1.0 / ab[k] : 0.0;
   }
+  [[nodiscard]] double value(const Vec3& p) const { return point_segment_distance_sq(p, a, ab, len_sq); }
   [[nodiscard]] double distance(double v) const { return std::sqrt(v); }
   // Can the node hold a point with value ≤ best? The segment must meet the box grown by √best on every
-  // side (a superset of box ⊕ ball(√best)): a slab test, cheap and much tighter than `bound` for
-  // segments running diagonally past large flat boxes.
+  // side (a superset of box ⊕ ball(√best)): a slab test, cheap and much tighter than the Euclidean bound
+  // for segments running diagonally past large flat boxes; then the Euclidean bound below.
   mutable double cached_best = -1.0;  // √best is needed per node; recomputed only when best changes
   mutable double cached_grow = 0.0;
-  [[nodiscard]] bool may_contain(const OccupancyMap::Node& n, double best) const {
+  mutable double cached_root = 0.0;   // √best, without the margin
+  [[nodiscard]] bool may_contain(const OccupancyMap::Node& n, double best, double& key) const {
     if (best != cached_best) {
       cached_best = best;
-      cached_grow = std::sqrt(best) + kBoundMargin;
+      cached_root = std::sqrt(best);
+      cached_grow = cached_root + kBoundMargin;
     }
     const double grow = cached_grow;
     double t0 = 0.0, t1 = 1.0;
@@ -58,15 +60,19 @@ struct SegmentMetric {
         if (a[k] < lo || a[k] > hi) return false;
         continue;
       }
-      const double inv = 1.0 / ab[k];
-      double ta = (lo - a[k]) * inv, tb = (hi - a[k]) * inv;
+      double ta = (lo - a[k]) * inv_ab[k], tb = (hi - a[k]) * inv_ab[k];
       if (ta > tb) std::swap(ta, tb);
       t0 = std::max(t0, ta);
       t1 = std::min(t1, tb);
       if (t0 > t1) return false;
     }
-    return true;
+    // Euclidean lower bound (segment_aabb_lower_bound: the larger of the gap to the segment's bounding
+    // box and the sphere around the node box), lowered by the margin: tighter than the slab test for
+    // segments passing a box corner. It also orders the children (nearer first).
+    key = segment_aabb_lower_bound(a, b, ab, len_sq, node_lo(n), node_hi(n)) - kBoundMargin;
+    return key <= cached_root;
   }
+  [[nodiscard]] bool leaf_may_contain(const OccupancyMap::Node&, double) const { return true; }
 };
 
 // ‖p − a‖ + ‖p − b‖, the numerator of Cx (3.41), for EB links.
@@ -79,7 +85,12 @@ struct EllipsoidMetric {
     return point_aabb_distance(a, lo, hi) + point_aabb_distance(b, lo, hi) - kBoundMargin;
   }
   [[nodiscard]] double distance(double v) const { return v; }
-  [[nodiscard]] bool may_contain(const OccupancyMap::Node& n, double best) const { return bound(n) <= best; }
+  // The lower bound both prunes and orders.
+  [[nodiscard]] bool may_contain(const OccupancyMap::Node& n, double best, double& key) const {
+    key = bound(n);
+    return key <= best;
+  }
+  [[nodiscard]] bool leaf_may_contain(const OccupancyMap::Node&, double) const { return true; }
 };
 
 // Brute force with the same value function and the same tie rule (smaller value, then smaller index).
@@ -187,6 +198,7 @@ LoadReport OccupancyMap::load(std::span<const MapPoint> cloud) {
   node_count_ = 0;
   max_points_per_query_ = 0;
   max_points_per_voxel_ = 0;
+  prefix_valid_ = false;  // scratch_ is about to hold the counting sort's cursors
   std::fill_n(voxel_begin_.get(), cells_ + 1, 0u);
   if (cloud.size() > config_.max_points) {
     rep.status = Status::CapacityExceeded;
@@ -248,8 +260,8 @@ LoadReport OccupancyMap::load(std::span<const MapPoint> cloud) {
     }
   }
 
-  // Visit bound: the largest number of points in any w×w×w window of voxels, w = ⌈E/h⌉ + 1.
-  const auto w = static_cast<std::int64_t>(std::ceil(config_.max_query_extent / config_.voxel_size)) + 1;
+  // Visit bound: the largest number of points in any w×w×w window of voxels, w = ⌈E/h⌉ + 1. The prefix
+  // sums stay in scratch_ (nothing else uses it until the next load) for max_points_in_window.
   const std::int64_t px = nx_ + 1, py = ny_ + 1;
   std::uint32_t* prefix = scratch_.get();  // S[x][y][z] = points in voxels [0,x)×[0,y)×[0,z)
   auto S = [&](std::int64_t x, std::int64_t y, std::int64_t z) -> std::uint32_t& {
@@ -267,6 +279,25 @@ LoadReport OccupancyMap::load(std::span<const MapPoint> cloud) {
         S(x, y, z) = here + S(x - 1, y, z) + S(x, y - 1, z) + S(x, y, z - 1) - S(x - 1, y - 1, z) -
                      S(x - 1, y, z - 1) - S(x, y - 1, z - 1) + S(x - 1, y - 1, z - 1);
       }
+  prefix_valid_ = true;
+  max_points_per_query_ = max_points_in_window(config_.max_query_extent);
+
+  rep.message = "map: " + std::to_string(size_) + " of " + std::to_string(cloud.size()) + " points loaded (" +
+                std::to_string(rep.outside) + " outside the bounds, " + std::to_string(rep.non_finite) +
+                " non-finite), " + std::to_string(occupied_) + " occupied voxels, " + std::to_string(node_count_) +
+                " nodes; at most " + std::to_string(max_points_per_query_) + " points per query";
+  return rep;
+}
+
+std::size_t OccupancyMap::max_points_in_window(double extent) const {
+  if (!prefix_valid_ || size_ == 0) return 0;
+  if (!(extent <= config_.max_query_extent)) return size_;  // beyond the configured extent (or NaN)
+  const auto w = static_cast<std::int64_t>(std::ceil(std::max(extent, 0.0) / config_.voxel_size)) + 1;
+  const std::int64_t px = nx_ + 1, py = ny_ + 1;
+  const std::uint32_t* prefix = scratch_.get();
+  auto S = [&](std::int64_t x, std::int64_t y, std::int64_t z) {
+    return prefix[static_cast<std::size_t>(x + px * (y + py * z))];
+  };
   const std::int64_t wx = std::min(w, nx_), wy = std::min(w, ny_), wz = std::min(w, nz_);
   std::uint32_t best = 0;
   for (std::int64_t z = wz; z <= nz_; ++z)
@@ -277,13 +308,7 @@ LoadReport OccupancyMap::load(std::span<const MapPoint> cloud) {
                                 S(x - wx, y - wy, z - wz);
         best = std::max(best, s);
       }
-  max_points_per_query_ = best;
-
-  rep.message = "map: " + std::to_string(size_) + " of " + std::to_string(cloud.size()) + " points loaded (" +
-                std::to_string(rep.outside) + " outside the bounds, " + std::to_string(rep.non_finite) +
-                " non-finite), " + std::to_string(occupied_) + " occupied voxels, " + std::to_string(node_count_) +
-                " nodes; at most " + std::to_string(max_points_per_query_) + " points per query";
-  return rep;
+  return best;
 }
 
 std::uint32_t OccupancyMap::build_voxels(std::uint32_t first, std::uint32_t count, int depth, bool& ok) {
@@ -419,8 +444,9 @@ NearestResult finish(NearestResult r, const MapPoint* pts, const Metric& m, doub
   return r;
 }
 
-// Branch and bound, nearer child first; a node is skipped when its lower bound exceeds the best value so
-// far (ties are still explored, so the smallest index among equal values wins as in brute force).
+// Branch and bound, nearer child first. A child is pushed only if it may hold a point with value ≤ best
+// (ties are still explored, so the smallest index among equal values wins as in brute force); when best
+// has improved since the push, the test is repeated at the pop.
 template <typename Metric>
 NearestResult branch_and_bound(const OccupancyMap::Node* nodes, std::size_t node_count, const MapPoint* pts,
                                std::size_t point_count, const Metric& m, double limit, std::uint32_t hint) {
@@ -428,7 +454,8 @@ NearestResult branch_and_bound(const OccupancyMap::Node* nodes, std::size_t node
   if (node_count == 0) return r;
   struct Entry {
     std::uint32_t node;
-    double bound;
+    double best_at_push;
+    double key;
   };
   std::array<Entry, OccupancyMap::kMaxDepth + 2> stack{};
   std::size_t top = 0;
@@ -445,15 +472,16 @@ NearestResult branch_and_bound(const OccupancyMap::Node* nodes, std::size_t node
   }
   std::uint32_t visited = 0;
   std::uint32_t nodes_visited = 0;
-  if (!m.may_contain(nodes[0], best)) return r.found ? finish(r, pts, m, best, 0, 0) : r;
-  stack[top++] = Entry{0, m.bound(nodes[0])};
+  double key = 0.0;
+  if (!m.may_contain(nodes[0], best, key)) return r.found ? finish(r, pts, m, best, 0, 0) : r;
+  stack[top++] = Entry{0, best, key};
   while (top > 0) {
-    const Entry e = stack[--top];
-    if (e.bound > best) continue;
+    Entry e = stack[--top];
     const OccupancyMap::Node& n = nodes[e.node];
+    if (best != e.best_at_push && !m.may_contain(n, best, e.key)) continue;
     ++nodes_visited;
     if (n.count > 0) {
-      if (!m.may_contain(n, best)) continue;
+      if (!m.leaf_may_contain(n, e.key)) continue;
       for (std::uint32_t i = n.first_or_right; i < n.first_or_right + n.count; ++i) {
         const double v = m.value(to_vec(pts[i]));
         if (v < best || (v == best && (!r.found || i < r.index))) {
@@ -467,20 +495,19 @@ NearestResult branch_and_bound(const OccupancyMap::Node* nodes, std::size_t node
     }
     const std::uint32_t left = e.node + 1;
     const std::uint32_t right = n.first_or_right;
-    const bool ml = m.may_contain(nodes[left], best);
-    const bool mr = m.may_contain(nodes[right], best);
-    const double bl = ml ? m.bound(nodes[left]) : 0.0;
-    const double br = mr ? m.bound(nodes[right]) : 0.0;
+    double kl = 0.0, kr = 0.0;
+    const bool ml = m.may_contain(nodes[left], best, kl);
+    const bool mr = m.may_contain(nodes[right], best, kr);
     // Push the farther child first so the nearer one is searched first. Depth-first with two pushes per
     // level keeps the stack ≤ depth + 1 ≤ kMaxDepth entries (checked at load).
     if (ml && mr) {
-      const bool left_first = bl <= br;
-      stack[top++] = left_first ? Entry{right, br} : Entry{left, bl};
-      stack[top++] = left_first ? Entry{left, bl} : Entry{right, br};
+      const bool left_first = kl <= kr;
+      stack[top++] = left_first ? Entry{right, best, kr} : Entry{left, best, kl};
+      stack[top++] = left_first ? Entry{left, best, kl} : Entry{right, best, kr};
     } else if (ml) {
-      stack[top++] = Entry{left, bl};
+      stack[top++] = Entry{left, best, kl};
     } else if (mr) {
-      stack[top++] = Entry{right, br};
+      stack[top++] = Entry{right, best, kr};
     }
   }
   return finish(r, pts, m, best, visited, nodes_visited);
@@ -488,8 +515,7 @@ NearestResult branch_and_bound(const OccupancyMap::Node* nodes, std::size_t node
 }  // namespace
 
 NearestResult OccupancyMap::nearest(const Vec3& a, const Vec3& b, double radius, std::uint32_t hint) const {
-  const Vec3 ab = b - a;
-  const SegmentMetric m{a, b, ab, ab.squaredNorm()};
+  const SegmentMetric m(a, b);
   return branch_and_bound(nodes_.get(), size_ > 0 ? node_count_ : 0, points_.get(), size_, m, radius * radius, hint);
 }
 
@@ -499,8 +525,7 @@ NearestResult OccupancyMap::nearest_ellipsoid(const Vec3& a, const Vec3& b, doub
 }
 
 NearestResult OccupancyMap::nearest_brute_force(const Vec3& a, const Vec3& b, double radius) const {
-  const Vec3 ab = b - a;
-  const SegmentMetric m{a, b, ab, ab.squaredNorm()};
+  const SegmentMetric m(a, b);
   return brute(points(), m, radius * radius);
 }
 
@@ -563,8 +588,7 @@ NearestResult OccupancyMap::nearest_thesis(const Vec3& a, const Vec3& b, double 
           if (n_cells < kMaxCells) cells[n_cells++] = linear(x, y, z);
         }
   std::sort(cells.begin(), cells.begin() + static_cast<std::ptrdiff_t>(n_cells));
-  const Vec3 ab = b - a;
-  const SegmentMetric m{a, b, ab, ab.squaredNorm()};
+  const SegmentMetric m(a, b);
   NearestResult r;
   double best = radius * radius;
   std::uint32_t visited = 0;

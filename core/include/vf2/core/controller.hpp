@@ -95,6 +95,7 @@ struct StepOutput {
   double min_self_clearance = 0.0;      // smallest d0 between configured pairs
   double min_platform_clearance = 0.0;  // smallest d0 to the platform (exact inside its field, a lower bound beyond)
   std::uint32_t points_visited = 0;     // by the nearest-point queries this tick
+  std::uint32_t nodes_visited = 0;      // hierarchy nodes visited by them (ours; 0 for the other methods)
   bool map_present = false;
 };
 
@@ -116,12 +117,14 @@ class Controller {
   [[nodiscard]] const FrameSet& frames() const { return fk_; }
   // The capsule axis endpoints at the current q (world).
   void capsule_axis(int capsule, Vec3& a, Vec3& b) const;
-  // Points the nearest-point queries of one tick can visit at most with `map` (Ours): the map's
-  // per-query window bound (+1 for the warm start) times the environment capsules (README-field.md);
-  // the whole cloud per query if the map's max_query_extent is smaller than max_query_extent().
+  // Points the nearest-point queries of one tick can visit at most with `map` (Ours): the sum over the
+  // environment capsules of the map's window bound for each capsule's own query_extent (+1 each for the
+  // warm start; README-field.md); the whole cloud for a capsule whose extent exceeds the map's
+  // max_query_extent.
   [[nodiscard]] std::size_t max_points_per_tick(const field::OccupancyMap& map) const;
-  // Largest extent (axis length + 2 × influence radius) of any capsule query: the map's
-  // max_query_extent must be at least this for the bound to hold.
+  // Extent of capsule i's query (its longest axis + 2 × its largest influence radius), and the largest of
+  // all capsules: the map's max_query_extent must be at least this for the bound to hold.
+  [[nodiscard]] double query_extent(int capsule) const;
   [[nodiscard]] double max_query_extent() const;
 
  private:

@@ -101,6 +101,10 @@ class OccupancyMap {
   [[nodiscard]] std::size_t occupied_voxels() const { return occupied_; }
   [[nodiscard]] std::size_t node_count() const { return node_count_; }
   [[nodiscard]] std::size_t max_points_per_query() const { return max_points_per_query_; }
+  // The same bound for queries of a smaller extent E ≤ max_query_extent (one capsule's axis length + 2 ×
+  // its influence radius): the largest point count of any w×w×w voxel window, w = ⌈E/d_vx⌉ + 1, from the
+  // prefix sums kept since the last load. Init-time use (O(voxels)); E > max_query_extent gives size().
+  [[nodiscard]] std::size_t max_points_in_window(double extent) const;
   [[nodiscard]] std::size_t max_points_per_voxel() const { return max_points_per_voxel_; }
   // Voxel index g of (4.38)/(4.39) for a point (floor((p − bounds_min)/d_vx)); false outside the grid.
   [[nodiscard]] bool voxel_of(const Vec3& p, std::array<std::int64_t, 3>& g) const;
@@ -131,7 +135,7 @@ class OccupancyMap {
   std::unique_ptr<MapPoint[]> points_;
   std::unique_ptr<std::uint32_t[]> voxel_begin_;     // cells_ + 1 (CSR)
   std::unique_ptr<std::uint32_t[]> occupied_list_;   // occupied voxel ids (≤ cells_)
-  std::unique_ptr<std::uint32_t[]> scratch_;         // cells_ + 1: cursors, then window sums
+  std::unique_ptr<std::uint32_t[]> scratch_;         // cursors during load, then the window prefix sums
   std::unique_ptr<Node[]> nodes_;
   std::size_t size_ = 0;
   std::uint64_t generation_ = 0;
@@ -139,6 +143,7 @@ class OccupancyMap {
   std::size_t node_count_ = 0;
   std::size_t max_points_per_query_ = 0;
   std::size_t max_points_per_voxel_ = 0;
+  bool prefix_valid_ = false;  // scratch_ holds the voxel-count prefix sums of the current content
 };
 
 }  // namespace vf2::field
