@@ -248,13 +248,16 @@ LoadReport OccupancyMap::load(std::span<const MapPoint> cloud) {
     bool ok = true;
     build_voxels(0, static_cast<std::uint32_t>(occupied_), 0, ok);
     if (!ok) {
+      const std::size_t occupied = occupied_, points = size_;
       size_ = 0;
       occupied_ = 0;
       node_count_ = 0;
       std::fill_n(voxel_begin_.get(), cells_ + 1, 0u);
       rep.status = Status::CapacityExceeded;
       rep.accepted = 0;
-      rep.message = "map: hierarchy exceeds its node capacity or depth " + std::to_string(kMaxDepth) +
+      rep.message = "map: the hierarchy over " + std::to_string(points) + " points in " +
+                    std::to_string(occupied) + " occupied voxels exceeds its node capacity of " +
+                    std::to_string(node_capacity_) + " nodes or the traversal depth of " + std::to_string(kMaxDepth - 2) +
                     "; refused, map left empty";
       return rep;
     }
@@ -514,7 +517,34 @@ NearestResult branch_and_bound(const OccupancyMap::Node* nodes, std::size_t node
 }
 }  // namespace
 
+bool OccupancyMap::box_is_empty(const Vec3& lo, const Vec3& hi) const {
+  if (!prefix_valid_ || size_ == 0) return true;
+  // Voxel index ranges of the box, one voxel wider on each side so that rounding in the division can
+  // never leave out a voxel the box touches; clamped in double first (no out-of-range conversion).
+  const double h = config_.voxel_size;
+  std::int64_t i0[3], i1[3];
+  const std::int64_t n[3] = {nx_, ny_, nz_};
+  for (int k = 0; k < 3; ++k) {
+    const double r0 = std::floor((lo[k] - config_.bounds_min[k]) / h) - 1.0;
+    const double r1 = std::floor((hi[k] - config_.bounds_min[k]) / h) + 1.0;
+    const auto nk = static_cast<double>(n[k]);
+    if (!(r0 <= nk - 1.0) || !(r1 >= 0.0)) return true;  // entirely outside the grid (no point is stored there)
+    i0[k] = static_cast<std::int64_t>(std::max(r0, 0.0));
+    i1[k] = static_cast<std::int64_t>(std::min(r1, nk - 1.0)) + 1;  // exclusive
+  }
+  const std::int64_t px = nx_ + 1, py = ny_ + 1;
+  const std::uint32_t* S = scratch_.get();
+  auto at = [&](std::int64_t x, std::int64_t y, std::int64_t z) { return S[static_cast<std::size_t>(x + px * (y + py * z))]; };
+  const std::uint32_t count = at(i1[0], i1[1], i1[2]) - at(i0[0], i1[1], i1[2]) - at(i1[0], i0[1], i1[2]) -
+                              at(i1[0], i1[1], i0[2]) + at(i0[0], i0[1], i1[2]) + at(i0[0], i1[1], i0[2]) +
+                              at(i1[0], i0[1], i0[2]) - at(i0[0], i0[1], i0[2]);
+  return count == 0;
+}
+
 NearestResult OccupancyMap::nearest(const Vec3& a, const Vec3& b, double radius, std::uint32_t hint) const {
+  // Every point within `radius` of the segment lies in its bounding box grown by `radius`: when the voxels
+  // of that box hold no point (eight prefix-sum reads), there is nothing to find and nothing to traverse.
+  if (box_is_empty(a.cwiseMin(b).array() - radius, a.cwiseMax(b).array() + radius)) return NearestResult{};
   const SegmentMetric m(a, b);
   return branch_and_bound(nodes_.get(), size_ > 0 ? node_count_ : 0, points_.get(), size_, m, radius * radius, hint);
 }

@@ -121,6 +121,9 @@ class OccupancyMap {
   static constexpr int kMaxDepth = 96;  // traversal stack capacity; load refuses deeper hierarchies
 
  private:
+  // No stored point in the voxels meeting the box [lo, hi] (from the prefix sums; conservative: a
+  // voxel more on every side).
+  [[nodiscard]] bool box_is_empty(const Vec3& lo, const Vec3& hi) const;
   std::uint32_t build_voxels(std::uint32_t first, std::uint32_t count, int depth, bool& ok);
   std::uint32_t build_points(std::uint32_t first, std::uint32_t count, int depth, bool& ok);
   std::int64_t linear(std::int64_t x, std::int64_t y, std::int64_t z) const { return x + nx_ * (y + ny_ * z); }
