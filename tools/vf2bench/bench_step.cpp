@@ -12,11 +12,13 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <memory>
 #include <new>
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <sys/resource.h>
 #include <time.h>
 #include <vector>
 
@@ -158,6 +160,7 @@ struct Result {
   double p50_nodes = 0, p999_nodes = 0, slow_nodes = 0;
   std::size_t bound = 0;  // ours: points one tick can visit at most (Controller::max_points_per_tick)
   long mismatches = -1;   // replay/random: answers differing from ours (index or distance bits); -1 = not compared
+  long preempted = 0;     // replay/random: ticks left out of the times (the thread was switched out)
 };
 
 void summarise(Result& r, std::vector<double> us, const std::vector<std::uint32_t>& visited,
@@ -220,6 +223,13 @@ double now_us() {
 // preemption then shows in their tails only, never in p50/p99 of thousands of ticks in a row.
 double wall_us() {
   return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// Involuntary context switches of this thread so far (getrusage RUSAGE_THREAD).
+long involuntary_switches() {
+  rusage u{};
+  getrusage(RUSAGE_THREAD, &u);
+  return u.ru_nivcsw;
 }
 
 // A clock's own cost: the median of 2,001 back-to-back readings (inside every per-tick time it gives).
@@ -308,9 +318,11 @@ Result run_queries(const std::string& kind, const std::string& method_name, Meth
   r.method = method_name;
   r.points = map.size();
   long mism = 0;
+  std::vector<char> switched(count, 0);
   const long a0 = g_allocs.load();
   for (std::size_t k = 0; k < count; ++k) {
     const TickQueries& t = ticks[k];
+    const long cs0 = involuntary_switches();  // outside the timed interval
     const double t0 = wall_us();
     for (int j = 0; j < t.n; ++j) {
       const Query& q = t.q[static_cast<std::size_t>(j)];
@@ -325,6 +337,7 @@ Result run_queries(const std::string& kind, const std::string& method_name, Meth
     }
     const double t1 = wall_us();
     us[k] = t1 - t0;
+    switched[k] = involuntary_switches() != cs0 ? 1 : 0;
     std::uint32_t v = 0, n = 0;
     for (int j = 0; j < t.n; ++j) {
       const auto jj = static_cast<std::size_t>(j);
@@ -343,7 +356,30 @@ Result run_queries(const std::string& kind, const std::string& method_name, Meth
   }
   r.allocs = g_allocs.load() - a0;
   if (reference != nullptr) r.mismatches = mism;
-  summarise(r, std::move(us), visited, nodes);
+  // The ticks during which the thread was switched out (another process took the core: wall time then
+  // includes its time slice) are left out of the times and counted; the work maximum covers every tick.
+  const std::uint32_t all_max_visited = visited.empty() ? 0 : *std::max_element(visited.begin(), visited.end());
+  const std::uint32_t all_max_nodes = nodes.empty() ? 0 : *std::max_element(nodes.begin(), nodes.end());
+  std::vector<double> kept_us;
+  std::vector<std::uint32_t> kept_visited, kept_nodes;
+  for (std::size_t k = 0; k < count; ++k) {
+    if (switched[k] != 0) {
+      ++r.preempted;
+      continue;
+    }
+    kept_us.push_back(us[k]);
+    kept_visited.push_back(visited[k]);
+    kept_nodes.push_back(nodes[k]);
+  }
+  if (kept_us.empty()) {  // every tick was switched out: nothing measured, said so by ticks = 0
+    kept_us.push_back(std::numeric_limits<double>::quiet_NaN());
+    kept_visited.push_back(0);
+    kept_nodes.push_back(0);
+  }
+  summarise(r, std::move(kept_us), kept_visited, kept_nodes);
+  r.ticks = static_cast<int>(count) - static_cast<int>(r.preempted);
+  r.max_visited = all_max_visited;
+  r.max_nodes = all_max_nodes;
   return r;
 }
 
@@ -532,6 +568,7 @@ vf2bench::Json row_json(const Result& r) {
   if (r.method == "ours") j["visit_bound"] = r.bound;
   if (r.kind != "step") j["kind"] = r.kind;
   if (r.mismatches >= 0) j["mismatches_vs_ours"] = r.mismatches;
+  if (r.kind == "replay" || r.kind == "random") j["switched_out_ticks_left_out"] = r.preempted;
   return j;
 }
 
@@ -598,13 +635,13 @@ std::vector<vf2bench::Target> targets(const Measurement& m) {
 }
 
 std::string table_header() {
-  return vf2bench::format("%-7s %-17s %10s %6s %9s %9s %9s %9s %6s %9s %9s %9s %9s %9s %10s", "kind", "method", "points",
-                          "ticks", "p50_us", "p99_us", "p99.9_us", "max_us", "allocs", "vis_p50", "vis_max",
+  return vf2bench::format("%-7s %-17s %10s %6s %5s %9s %9s %9s %9s %6s %9s %9s %9s %9s %9s %10s", "kind", "method",
+                          "points", "ticks", "out", "p50_us", "p99_us", "p99.9_us", "max_us", "allocs", "vis_p50", "vis_max",
                           "vis_slow", "nodes_p50", "nodes_max", "bound");
 }
 std::string table_row(const Result& r) {
-  return vf2bench::format("%-7s %-17s %10zu %6d %9.2f %9.2f %9.2f %9.2f %6ld %9.0f %9u %9.0f %9.0f %9u %10zu", r.kind.c_str(),
-                          r.method.c_str(), r.points, r.ticks, r.p50, r.p99, r.p999, r.max, r.allocs, r.p50_visited,
+  return vf2bench::format("%-7s %-17s %10zu %6d %5ld %9.2f %9.2f %9.2f %9.2f %6ld %9.0f %9u %9.0f %9.0f %9u %10zu",
+                          r.kind.c_str(), r.method.c_str(), r.points, r.ticks, r.preempted, r.p50, r.p99, r.p999, r.max, r.allocs, r.p50_visited,
                           r.max_visited, r.slow_visited, r.p50_nodes, r.max_nodes,
                           r.method == "ours" ? r.bound : std::size_t{0});
 }
