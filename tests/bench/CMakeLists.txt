@@ -26,6 +26,7 @@ foreach(case
     "step --sizes with a bad entry|step --sizes 10,x|--sizes: 'x' is not a whole number"
     "step --sizes negative|step --sizes -5|--sizes: '-5' is not a whole number"
     "step with an unknown option|step --frobnicate|not expected: --frobnicate"
+    "step --poses 0|step --poses 0|--poses: '0' is not a whole number in 1..10000000"
     "loop --seconds with a fraction|loop --seconds 1.5|--seconds: '1.5' is not a whole number in 1..86400"
     "loop --phase above 999 us|loop --phase 1000|--phase: '1000' is not a whole number in 0..999"
     "loop slices shorter than 1 s|loop --seconds 2 --rounds 3|--seconds / --rounds must be at least 1 s per slice"

@@ -161,6 +161,7 @@ struct Result {
   std::size_t bound = 0;  // ours: points one tick can visit at most (Controller::max_points_per_tick)
   long mismatches = -1;   // replay/random: answers differing from ours (index or distance bits); -1 = not compared
   long preempted = 0;     // replay/random: ticks left out of the times (the thread was switched out)
+  std::string clock;      // replay/random: "wall" (ticks switched out left out) or "thread_cpu" (brute force)
 };
 
 void summarise(Result& r, std::vector<double> us, const std::vector<std::uint32_t>& visited,
@@ -208,6 +209,12 @@ vf2::StepInput target_at(int tick) {
 }
 
 bool g_cpu_time = false;  // --cpu-time: per-thread CPU time instead of wall time (excludes preemption)
+
+double cpu_us() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e6 + static_cast<double>(ts.tv_nsec) * 1e-3;
+}
 
 double now_us() {
   if (g_cpu_time) {
@@ -318,12 +325,16 @@ Result run_queries(const std::string& kind, const std::string& method_name, Meth
   r.method = method_name;
   r.points = map.size();
   long mism = 0;
+  // Brute force takes milliseconds per tick, longer than a time slice here: nearly every tick is switched
+  // out once, so it is timed with the thread CPU clock instead (its ~1.3 µs per reading is noise there).
+  const bool cpu_clock = method == Method::Brute;
+  r.clock = cpu_clock ? "thread_cpu" : "wall";
   std::vector<char> switched(count, 0);
   const long a0 = g_allocs.load();
   for (std::size_t k = 0; k < count; ++k) {
     const TickQueries& t = ticks[k];
     const long cs0 = involuntary_switches();  // outside the timed interval
-    const double t0 = wall_us();
+    const double t0 = cpu_clock ? cpu_us() : wall_us();
     for (int j = 0; j < t.n; ++j) {
       const Query& q = t.q[static_cast<std::size_t>(j)];
       const auto jj = static_cast<std::size_t>(j);
@@ -335,9 +346,9 @@ Result run_queries(const std::string& kind, const std::string& method_name, Meth
       }
       hint[jj] = out[jj].found ? out[jj].index : vf2::field::kNoHint;
     }
-    const double t1 = wall_us();
+    const double t1 = cpu_clock ? cpu_us() : wall_us();
     us[k] = t1 - t0;
-    switched[k] = involuntary_switches() != cs0 ? 1 : 0;
+    switched[k] = !cpu_clock && involuntary_switches() != cs0 ? 1 : 0;
     std::uint32_t v = 0, n = 0;
     for (int j = 0; j < t.n; ++j) {
       const auto jj = static_cast<std::size_t>(j);
@@ -568,7 +579,10 @@ vf2bench::Json row_json(const Result& r) {
   if (r.method == "ours") j["visit_bound"] = r.bound;
   if (r.kind != "step") j["kind"] = r.kind;
   if (r.mismatches >= 0) j["mismatches_vs_ours"] = r.mismatches;
-  if (r.kind == "replay" || r.kind == "random") j["switched_out_ticks_left_out"] = r.preempted;
+  if (r.kind == "replay" || r.kind == "random") {
+    j["clock"] = r.clock;
+    j["switched_out_ticks_left_out"] = r.preempted;
+  }
   return j;
 }
 
@@ -648,7 +662,7 @@ std::string table_row(const Result& r) {
 std::vector<std::string> summary_lines(const Measurement& m) {
   std::vector<std::string> s;
   s.push_back(vf2bench::format("clock overhead per reading: step/floor rows (%s) %.3f us, replay/random rows (wall) "
-                               "%.3f us (inside every time below)",
+                               "%.3f us, brute force there thread CPU (inside every time below)",
                                g_cpu_time ? "thread CPU" : "wall", m.clock_overhead_us, m.wall_clock_overhead_us));
   s.push_back(table_header());
   for (const auto* v : {&m.floor, &m.step, &m.queries})
