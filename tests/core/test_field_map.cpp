@@ -153,6 +153,28 @@ TEST_CASE("field map: the window bound for a query extent, from the prefix sums 
   CHECK(map.max_points_in_window(1.0) == 0);
 }
 
+TEST_CASE("field map: a query whose grown box holds no point answers without any traversal") {
+  OccupancyMap map(small_config(100));
+  // The hierarchy's root box spans x ∈ [0, 1.5], so it contains the segment at x = 1: without the
+  // empty-box test the traversal would visit at least the root.
+  const std::vector<MapPoint> pts{{0.0f, 0.0f, 0.5f}, {0.0f, 0.01f, 0.5f}, {1.5f, 0.0f, 0.5f}};
+  REQUIRE(map.load(pts).status == vf2::Status::Ok);
+  const Vec3 a(1.0, -0.1, 0.5), b(1.0, 0.1, 0.5);  // 1.0 m and 0.5 m from the points
+  const auto far = map.nearest(a, b, 0.3);          // box x ∈ [0.7, 1.3]: no point in its voxels (± one)
+  CHECK_FALSE(far.found);
+  CHECK(far.nodes == 0);
+  CHECK(far.visited == 0);
+  const auto near = map.nearest(a, b, 0.45);  // box reaches the voxel of x = 1.5: traversed, nothing within 0.45
+  CHECK_FALSE(near.found);
+  CHECK(near.nodes > 0);
+  const auto reach = map.nearest(a, b, 0.55);
+  const auto ref = map.nearest_brute_force(a, b, 0.55);
+  REQUIRE(reach.found);
+  REQUIRE(ref.found);
+  CHECK(reach.index == ref.index);
+  CHECK(reach.distance == ref.distance);
+}
+
 TEST_CASE("field map: every query visits at most the window bound of its own extent (L + 2r)") {
   std::mt19937_64 rng(77);
   std::uniform_real_distribution<double> u(-1.6, 1.6);
