@@ -70,7 +70,11 @@ RobotModel read_robot(Section& s) {
       {"joints", "", "one table per joint, J1..J7 in order"}, static_cast<std::size_t>(kJoints),
       [&](Section& j, std::size_t i) {
         JointSpec spec;
-        (void)j.string({"name", "", "joint name for messages"}, "J" + std::to_string(i + 1));
+        // Built with append, not `"J" + std::to_string(...)`: g++ 12 at -O3 reports a false -Werror=restrict in
+        // the inlined operator+(const char*, string&&) (GCC PR 105329); append takes another path in libstdc++.
+        std::string default_name("J");
+        default_name.append(std::to_string(i + 1));
+        (void)j.string({"name", "", "joint name for messages"}, default_name);
         const std::size_t type = j.choice({"type", "", "revolute (angles in degrees) or prismatic (lengths in mm)"},
                                           {"revolute", "prismatic"}, std::nullopt);
         spec.type = type == 1 ? JointType::Prismatic : JointType::Revolute;
