@@ -292,7 +292,7 @@ TEST_CASE("signature policy: bridge_pc refuses, sim warns") {
   }
 }
 
-TEST_CASE("rollback flips back to the last-known-good and forth again") {
+TEST_CASE("rollback returns to the last-known-good once, a second one has nothing older to go to") {
   SimulatedDisk disk;
   FlashStore store(disk, kDir, require_policy());
   SECTION("nothing flashed") {
@@ -317,13 +317,22 @@ TEST_CASE("rollback flips back to the last-known-good and forth again") {
     CHECK(r.message == "slot A is active again (generation 3); slot B is now the last-known-good");
     CHECK(yielded(store) == 1);
     CHECK_THAT(store.status().record->reason, Catch::StartsWith("rolled back from slot B to bundle "));
+    // A second rollback would undo the first (slot B holds the newer bundle): refused, nothing changes.
+    r = store.rollback();
+    CHECK_FALSE(r.ok);
+    CHECK(r.message == "rollback refused: nothing older to roll back to; slot A stays active");
+    CHECK(r.errors == std::vector<std::string>{
+                          "nothing older to roll back to: slot A is active since a rollback (generation 3), and slot B "
+                          "holds the newer configuration it replaced; to use that one again, flash its bundle"});
+    CHECK(store.status().record->generation == 3);
+    CHECK(yielded(store) == 1);
+    // The next flash replaces the slot that is not active, and makes a rollback possible again.
+    REQUIRE(store.flash(signed_bundle(3)).ok);
+    CHECK(store.status().record->active == Slot::B);
+    CHECK(yielded(store) == 3);
     r = store.rollback();
     REQUIRE(r.ok);
-    CHECK(yielded(store) == 2);
-    // The next flash replaces the slot that is not active.
-    REQUIRE(store.flash(signed_bundle(3)).ok);
-    CHECK(store.status().record->active == Slot::A);
-    CHECK(yielded(store) == 3);
+    CHECK(yielded(store) == 1);
   }
   SECTION("a tampered last-known-good is not rolled back to") {
     REQUIRE(store.flash(signed_bundle(1)).ok);

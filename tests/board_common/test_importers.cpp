@@ -2,6 +2,7 @@
 // six reference points, every malformed one the exact message.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdio>
@@ -94,7 +95,9 @@ TEST_CASE("PCD malformations: exact messages") {
   CHECK(error_of("bad_pcd_keyword.pcd") ==
         "bad_pcd_keyword.pcd: line 10: unknown header keyword 'COLOUR', expected one of VERSION FIELDS SIZE TYPE COUNT "
         "WIDTH HEIGHT VIEWPOINT POINTS DATA");
-  CHECK(error_of("bad_pcd_no_data.pcd") == "bad_pcd_no_data.pcd: line 10: the header ends without a DATA line");
+  CHECK(error_of("bad_pcd_no_data.pcd") == "bad_pcd_no_data.pcd: line 10: the header ends early at byte " +
+                                               std::to_string(fixture("bad_pcd_no_data.pcd").size()) +
+                                               " without a DATA line (truncated?)");
   CHECK(error_of("bad_pcd_ascii_short.pcd") == "bad_pcd_ascii_short.pcd: line 17: expected 4 values per point, found 3");
   CHECK(error_of("bad_pcd_ascii_number.pcd") == "bad_pcd_ascii_number.pcd: line 14: field y: '1.0.0' is not a number");
   CHECK(error_of("bad_pcd_ascii_truncated.pcd") ==
@@ -102,7 +105,8 @@ TEST_CASE("PCD malformations: exact messages") {
   const std::size_t h = data_offset("bad_pcd_binary_truncated.pcd", "DATA");
   CHECK(error_of("bad_pcd_binary_truncated.pcd") ==
         "bad_pcd_binary_truncated.pcd: byte " + std::to_string(h + 93) + ": truncated point data (7 points × 14 bytes): " +
-            "expected 98 bytes from byte " + std::to_string(h) + ", the file ends after 93");
+            "expected 98 bytes from byte " + std::to_string(h) + " to byte " + std::to_string(h + 98) +
+            ", the file ends at byte " + std::to_string(h + 93) + " (5 bytes missing)");
   CHECK(error_of("bad_pcd_binary_trailing.pcd") == "bad_pcd_binary_trailing.pcd: byte " + std::to_string(h + 98) +
                                                        ": 3 unexpected bytes after the point data (7 points × 14 bytes)");
   const std::size_t hc = data_offset("bad_pcd_compressed_size.pcd", "DATA");
@@ -115,8 +119,42 @@ TEST_CASE("PCD malformations: exact messages") {
   const std::size_t stated = static_cast<unsigned char>(truncated[hc]);  // compressed size (< 256 here)
   CHECK(error_of("bad_pcd_compressed_truncated.pcd") ==
         "bad_pcd_compressed_truncated.pcd: byte " + std::to_string(truncated.size()) + ": truncated compressed data: expected " +
-            std::to_string(stated) + " bytes from byte " + std::to_string(hc + 8) + ", the file ends after " +
-            std::to_string(stated - 3));
+            std::to_string(stated) + " bytes from byte " + std::to_string(hc + 8) + " to byte " +
+            std::to_string(hc + 8 + stated) + ", the file ends at byte " + std::to_string(truncated.size()) +
+            " (3 bytes missing)");
+}
+
+TEST_CASE("PCD cut inside its header: says the header ends early, at which byte (not 'unknown keyword')") {
+  const std::string good = fixture("cloud_ascii.pcd");
+  const auto count = good.find("COUNT");
+  REQUIRE(count != std::string::npos);
+  const std::string cut = good.substr(0, count + 1);  // "... TYPE F F F F\nC"
+  const auto line = 1 + std::count(cut.begin(), cut.end(), '\n');
+  try {
+    (void)import_cloud(cut, CloudFormat::Pcd, "cut.pcd");
+    FAIL("expected an error");
+  } catch (const ImportError& e) {
+    CHECK(std::string(e.what()) == "cut.pcd: line " + std::to_string(line) + ": the header ends early at byte " +
+                                       std::to_string(cut.size()) + ", inside the line 'C' (truncated?)");
+  }
+}
+
+TEST_CASE("PCD of binary garbage: the message echoes printable bytes only, escaped, with the byte offset") {
+  std::string garbage;
+  for (int i = 0; i < 256; ++i) garbage.push_back(static_cast<char>((i * 37 + 11) & 0xff));
+  try {
+    (void)import_cloud(garbage, CloudFormat::Pcd, "garbage.pcd");
+    FAIL("expected an error");
+  } catch (const ImportError& e) {
+    const std::string m = e.what();
+    for (const char c : m) {
+      // Printable ASCII, or the UTF-8 bytes of the message's own "…".
+      CHECK(((static_cast<unsigned char>(c) >= 0x20 && static_cast<unsigned char>(c) < 0x7f) ||
+             static_cast<unsigned char>(c) >= 0x80));
+    }
+    CHECK(m == "garbage.pcd: line 1: binary bytes in the text header at byte 0: '"
+               "\\x0b0Uz\\x9f\\xc4\\xe9\\x0e3X}\\xa2\\xc7\\xec\\x116[\\x80\\xa5\\xca\\xef\\x149^\\x83\\xa8\\xcd\\xf2\\x17<a\\x86\\xab\\xd0\\xf5\\x1a?d\\x89\\xae…' (not a PCD file, or a corrupt header)");
+  }
 }
 
 TEST_CASE("PLY malformations: exact messages") {

@@ -93,7 +93,8 @@ TEST_CASE("Config error kinds: one fixture each, with the exact message", "[conf
   }
   SECTION("unknown key (a typo never becomes a silent default)") {
     REQUIRE(first_error(load_fixture("unknown_key.toml")) ==
-            "unknown_key.toml:3: key 'robot.end_efector_frame' = 12: unknown key (misspelt, or not valid in this section)");
+            "unknown_key.toml:3: key 'robot.end_efector_frame' = 12: unknown key (misspelt, or not valid in this "
+            "section); did you mean 'end_effector_frame'?");
   }
   SECTION("a value outside a set of choices") {
     REQUIRE(first_error(load_fixture("bad_choice.toml")) ==
@@ -105,11 +106,12 @@ TEST_CASE("Config error kinds: one fixture each, with the exact message", "[conf
   }
   SECTION("an array of the wrong length") {
     REQUIRE(first_error(load_fixture("bad_array.toml")) ==
-            "bad_array.toml:2: key 'robot.base.position_mm' = [ 0.0, 0.0 ]: expected an array of exactly 3 numbers");
+            "bad_array.toml:2: key 'robot.base.position_mm' = [0.0, 0.0]: expected an array of exactly 3 numbers");
   }
   SECTION("an unknown section") {
     REQUIRE(first_error(load_fixture("unknown_section.toml")) ==
-            "unknown_section.toml:1: key 'robto' = (a table): unknown key (misspelt, or not valid in this section)");
+            "unknown_section.toml:1: key 'robto' = (a table): unknown key (misspelt, or not valid in this section); "
+            "did you mean 'robot'?");
   }
 }
 

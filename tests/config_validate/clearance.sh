@@ -13,7 +13,16 @@ cat "$W/out.txt"
 for c in turret upper_arm elbow forearm wrist nozzle nozzle_tip; do
   grep -q "^$c " "$W/out.txt" || fail "no line for capsule $c"
 done
-grep -q "^OK: every environment capsule is at least 0.0 mm clear (20000 map points)" "$W/out.txt" || fail "no OK summary"
+# The summary names the measured minimum (the smallest clearance of the table) and its capsule, then the threshold.
+python3 - "$W/out.txt" <<'PY' || fail "the OK summary does not name the real minimum"
+import sys
+lines = open(sys.argv[1]).read().splitlines()
+rows = [(float(l.split()[4]), l.split()[0], l.split()[1]) for l in lines[1:-1] if "(not repelled" not in l]
+c, name, link = min(rows)
+want = (f"OK: minimum clearance {c:.1f} mm ({name}, link {link}); threshold --min-mm 0 mm: every environment capsule "
+        "is at least that clear (20000 map points)")
+assert lines[-1] == want, (lines[-1], want)
+PY
 
 # JSON: seven links with clearance and points.
 "$VF2CTL" clearance --json --map "$W/scene.vf2map" 0 0 0 0 0 0 200 >"$W/out.json"

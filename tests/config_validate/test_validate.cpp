@@ -84,23 +84,24 @@ TEST_CASE("Rule: haptic passivity at the loop rate is a warning, not an error", 
 }
 
 TEST_CASE("Rule: closed loop at 38,400 baud cannot make 10 ms — says so and says what would", "[validate][link]") {
-  // T(149) = 149·10/38400 = 38.80 ms, + 2.7 ms = 41.50 ms → at least 41.6 ms (rounded up to 0.1 ms).
-  // 115200 baud: 12.93 + 2.7 = 15.6 ms > 10 ms, so no baud fits closed loop; open loop at 115200:
-  // T(66) = 5.73 ms ≤ 10 ms.
+  // T(149) = 149·10/38400 = 38.802 ms, + 2.7 ms = 41.502 ms → 41.51 ms (every bound rounded up to 0.01 ms,
+  // one resolution for every figure). 115200 baud: 12.934 + 2.7 = 15.634 → 15.64 ms > 10 ms, so no baud fits
+  // closed loop; open loop at 115200: T(66) = 5.729 → 5.73 ms ≤ 10 ms.
   const LoadResult r = fixture("closed_loop_10ms.toml");
   CHECK(only_error(r) ==
         "closed_loop_10ms.toml:5: key 'robot_link.period_ms' = 10.0: closed loop at 38400 baud cannot make a 10 ms "
-        "period: one exchange ($J + $Q out, $S back = 149 bytes) takes 38.8 ms on the wire + 2.7 ms controller "
-        "response = 41.5 ms (thesis §4.5.2, §4.5.3.2); allowed: period_ms ≥ 41.6 at this baud. What would: "
-        "period_ms = 41.6, or no standard baud makes a 10 ms closed loop (115200 baud needs 15.6 ms); mode = "
-        "\"open_loop\" at 115200 baud would (one $J takes 5.7 ms)");
+        "period: one exchange ($J + $Q out, $S back = 149 bytes) takes 38.81 ms on the wire + 2.7 ms controller "
+        "response = 41.51 ms (thesis §4.5.2, §4.5.3.2); allowed: period_ms ≥ 41.51 at this baud. What would: "
+        "period_ms = 41.51, or no standard baud makes a 10 ms closed loop (115200 baud needs 15.64 ms); mode = "
+        "\"open_loop\" at 115200 baud would (one $J takes 5.73 ms)");
 }
 
 TEST_CASE("Rule: closed loop names the baud that would fit a longer period", "[validate][link]") {
   // 20 ms: 57600 → 25.87 + 2.7 = 28.6 ms no; 115200 → 15.6 ms yes.
   const LoadResult r = load_config("[robot_link]\nmode = \"closed_loop\"\nbaud = 38400\nperiod_ms = 20.0\n", "l.toml");
   const std::string e = only_error(r);
-  CHECK(e.find("What would: period_ms = 41.6, or closed_loop at 115200 baud (15.6 ms)") != std::string::npos);
+  CHECK(e.find("What would: period_ms = 41.51, or baud = 115200 (a closed-loop exchange then takes 15.64 ms)") !=
+        std::string::npos);
   CHECK(load_config("[robot_link]\nmode = \"closed_loop\"\nbaud = 115200\nperiod_ms = 16.0\n", "ok.toml").ok());
 }
 
@@ -162,7 +163,7 @@ TEST_CASE("Rules against the map: capacity, grid bounds, hash", "[validate][map]
         "150. Why: the point cloud P_ob is allocated once at init (§4.4.3) and a map that does not fit is refused "
         "at start");
   CHECK(format(d.errors[1]) ==
-        "small_map.toml:4: key 'map.bounds_max_mm' = [ 1000.0, 1000.0, 1000.0 ]: the map scan.vf2map extends to x = "
+        "small_map.toml:4: key 'map.bounds_max_mm' = [1000.0, 1000.0, 1000.0]: the map scan.vf2map extends to x = "
         "1200 mm, outside the voxel grid [-1000, 1000] mm; allowed: the grid must contain the map's bounds. Why: "
         "points outside the voxel index (4.37)-(4.39) are not found by the nearest-point query, so the robot would "
         "not be repelled by them");

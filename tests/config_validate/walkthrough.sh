@@ -77,6 +77,9 @@ expect 0 "$VF2CTL" flash site/site-v2.bundle --store "$STORE" --pub keys/site.pu
 expect 0 "$VF2CTL" status --store "$STORE" --pub keys/site.pub
 grep -qi "slot B" "$W/last.out" || fail "slot B not active after the second flash"
 expect 0 "$VF2CTL" rollback --store "$STORE" --pub keys/site.pub
+expect 1 "$VF2CTL" rollback --store "$STORE" --pub keys/site.pub
+grep -qF "vf2ctl rollback: rollback refused: nothing older to roll back to; slot A stays active" "$W/last.out" \
+  || fail "a second rollback is not refused with 'nothing older to roll back to'"
 expect 0 "$VF2CTL" status --store "$STORE" --pub keys/site.pub --json
 python3 -c "import json,sys; d=json.load(open(sys.argv[1])); assert d['record']['active']=='A' and d['load']['armable'], d" "$W/last.out" || fail "slot A not active after rollback"
 

@@ -41,3 +41,24 @@ endif()
 add_test(NAME "docs: core/config/REFERENCE.md matches the schema"
          COMMAND ${CMAKE_COMMAND} -DCMD=${VF2CTL} -DDOC=${CMAKE_SOURCE_DIR}/core/config/REFERENCE.md
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_reference.cmake)
+if(TARGET vf2map)
+  # #15 point 9: sign accepts exactly what validate accepts, for every shipped configuration.
+  add_test(NAME "vf2ctl: sign accepts every shipped configuration validate accepts (unsigned, --key, --map)"
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_sign_shipped.py ${VF2CTL} $<TARGET_FILE:vf2map>
+                   ${VF2_SOURCE_CONFIG_DIR} ${CMAKE_CURRENT_BINARY_DIR}/sign_shipped)
+  # #22's table row by row, and #15 point 10's unit-mistake warnings, through the command lines.
+  add_test(NAME "tools: every message of #22 reads as expected, unit-mistake warnings in validate and import"
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_messages.py ${VF2CTL} $<TARGET_FILE:vf2map>
+                   ${VF2_SOURCE_CONFIG_DIR} ${CMAKE_CURRENT_BINARY_DIR}/messages)
+  # Every sub-command's --help and the READMEs' error paths: printable output, no spurious digits.
+  set(VF2_HELP_TOOLS ${VF2CTL} $<TARGET_FILE:vf2map>)
+  foreach(t vf2hil vf2d vf2bench)
+    if(TARGET ${t})
+      list(APPEND VF2_HELP_TOOLS $<TARGET_FILE:${t}>)
+    endif()
+  endforeach()
+  # (Running it needs every tool built: `cmake --build` of the whole tree, as the suite does.)
+  add_test(NAME "tools: every --help and README error path prints only printable text without spurious digits"
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_help_outputs.py ${CMAKE_CURRENT_BINARY_DIR}/help_outputs
+                   ${VF2_SOURCE_CONFIG_DIR} $<TARGET_FILE:vf2map> ${VF2_HELP_TOOLS})
+endif()

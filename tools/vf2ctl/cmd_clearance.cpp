@@ -167,8 +167,19 @@ int run_clearance(const ClearanceArgs& a) {
                   c.environment ? "" : "  (not repelled by the map)",
                   c.environment && c.clearance * 1e3 < a.min_mm ? "  BELOW MINIMUM" : "");
     }
-    std::printf("%s: every environment capsule %s %.1f mm clear (%zu map points)\n", pass ? "OK" : "FAILED",
-                pass ? "is at least" : "is NOT at least", a.min_mm, map->points.size());
+    // The real minimum and where, then the threshold it is judged against (never the threshold as if measured).
+    const LinkClearance* nearest = nullptr;
+    for (const auto& c : out)
+      if (c.environment && c.found && (nearest == nullptr || c.clearance < nearest->clearance)) nearest = &c;
+    if (nearest == nullptr)
+      std::printf("%s: no environment capsule measured (nothing in the map, or no capsule repelled by it; %zu map points)\n",
+                  pass ? "OK" : "FAILED", map->points.size());
+    else
+      std::printf("%s: minimum clearance %.1f mm (%s, link %d); threshold --min-mm %s mm: %s (%zu map points)\n",
+                  pass ? "OK" : "FAILED", nearest->clearance * 1e3, nearest->name.c_str(), nearest->link,
+                  vf2::config::echo_number(a.min_mm).c_str(),
+                  pass ? "every environment capsule is at least that clear" : "an environment capsule is closer",
+                  map->points.size());
   }
   return pass ? kExitOk : kExitFailed;
 }

@@ -46,7 +46,12 @@ int run_fk(const std::string& config_path, const std::vector<double>& values) {
     }
     if (q[j] < spec.min || q[j] > spec.max) {
       within = false;
-      outside += (outside.empty() ? "" : ", ") + std::string("q") + std::to_string(j + 1);
+      // The value as typed and the limits in the same unit ([robot.joints], rounded to what the file can hold).
+      const char* u = spec.type == vf2::JointType::Revolute ? "deg" : "mm";
+      auto lim = [&](double si) { return vf2::config::echo_number(std::round(si / unit * 1e6) / 1e6); };
+      outside += "vf2ctl kin fk: warning: q" + std::to_string(j + 1) + " = " +
+                 vf2::config::echo_number(values[static_cast<std::size_t>(j)]) + " " + u + " is outside the joint limits [" +
+                 lim(spec.min) + ", " + lim(spec.max) + "] " + u + " of J" + std::to_string(j + 1) + "\n";
     }
   }
   vf2::FrameSet fk;
@@ -54,7 +59,7 @@ int run_fk(const std::string& config_path, const std::vector<double>& values) {
     std::fprintf(stderr, "vf2ctl kin fk: forward kinematics failed\n");
     return kExitFailed;
   }
-  if (!within) std::fprintf(stderr, "vf2ctl kin fk: warning: %s outside the joint limits\n", outside.c_str());
+  if (!within) std::fputs(outside.c_str(), stderr);
   vf2::tools::Json frames = vf2::tools::Json::array();
   for (int k = 0; k <= m.frame_count; ++k) {
     vf2::tools::Json f{{"frame", k}};

@@ -4,6 +4,7 @@
 
 #include <iostream>
 
+#include "cmd_common_map.hpp"
 #include "command_registry.hpp"
 #include "vf2/board/flash_store.hpp"
 #include "vf2/board/map_file.hpp"
@@ -63,18 +64,13 @@ std::string read_text(const std::string& path, const char* what) {
   return *t;
 }
 
-// The map hash a configuration names ([map] hash = "blake2b-256:<hex>"), if it names one.
-std::optional<ContentHash> config_map_hash(const std::string& toml_text, const std::string& source) {
-  vf2::config::Diagnostics d;
-  const auto t = vf2::config::parse_toml(toml_text, source, d);
-  if (!t) throw std::runtime_error(d.to_string());
-  const auto* text = (*t)["map"]["hash"].as_string();
-  if (!text) return std::nullopt;
-  std::string_view v = text->get();
+// The map hash a configuration names ([map] hash = "blake2b-256:<hex>"); "" (not pinned) names none. The text
+// has passed the reader's format check (load_and_validate) before this is called.
+std::optional<ContentHash> config_map_hash(const std::string& hash_text) {
+  std::string_view v = hash_text;
+  if (v.empty()) return std::nullopt;
   if (v.starts_with("blake2b-256:")) v.remove_prefix(12);
-  const auto h = hash_from_hex(v);
-  if (!h) throw std::runtime_error(source + ": map.hash must be \"blake2b-256:<64 hex digits>\" (vf2map info prints it)");
-  return h;
+  return hash_from_hex(v);
 }
 
 void print_check(const std::string& what, const BundleCheck& c) {
@@ -138,15 +134,21 @@ void add_sign(CLI::App& app, int& exit_code) {
       }
       PosixFileSystem fs;
       if (!a->force && fs.read(a->out)) throw std::runtime_error(a->out + ": already exists; use --force to replace it");
-      const std::string text = read_text(a->config, "configuration");
-      std::optional<ContentHash> map_hash = config_map_hash(text, a->config);
-      if (!a->map.empty()) {
-        const MapFile m = read_map_file(a->map);  // strict: a corrupt map is refused here
-        if (map_hash && *map_hash != m.hash)
-          throw std::runtime_error(a->config + ": map.hash " + to_hex(*map_hash) + " is not the hash of " + a->map + " (" +
-                                   to_hex(m.hash) + ")");
-        map_hash = m.hash;
+      // The same validation as `vf2ctl validate CONFIG [--map MAP]`, with the same messages: sign accepts
+      // exactly what validate accepts (and a map whose hash differs from a pinned map.hash is refused there).
+      const Validated v = load_and_validate(a->config, a->map);
+      if (!v.result.ok()) {
+        std::cerr << v.result.diagnostics.to_string() << "vf2ctl sign: " << a->config << ": "
+                  << v.result.diagnostics.errors.size() << " error(s), nothing written; fix them (`vf2ctl validate "
+                  << a->config << (a->map.empty() ? "" : " --map " + a->map) << "` lists the same)\n";
+        exit_code = kExitFailed;
+        return;
       }
+      std::cerr << v.result.diagnostics.to_string();  // the warnings
+      const std::string text = read_text(a->config, "configuration");
+      // An unpinned map (map.hash = "") stays unpinned unless --map is given, which pins that map's hash.
+      std::optional<ContentHash> map_hash = config_map_hash(v.result.config.map_file.hash);
+      if (!a->map.empty()) map_hash = v.map->hash;  // read strictly by load_and_validate; equal to map.hash if pinned
       std::optional<SecretKey> sk;
       if (!a->key.empty()) sk = read_secret_key_file(a->key);
       const Bundle b = make_bundle(text, map_hash, sk ? &*sk : nullptr);
@@ -167,7 +169,9 @@ void add_sign(CLI::App& app, int& exit_code) {
                     {"key_id", sk ? Json(sk->public_key().id()) : Json()}});
       else
         std::cout << "wrote " << a->out << (sk ? " signed by key " + sk->public_key().id() : std::string(" (unsigned)"))
-                  << ", map " << (map_hash ? "blake2b-256:" + to_hex(*map_hash) : std::string("none")) << "\n";
+                  << ", map " << (map_hash ? "blake2b-256:" + to_hex(*map_hash)
+                                           : std::string("not pinned (any map is accepted; --map FILE pins one)"))
+                  << "\n";
       exit_code = kExitOk;
     } catch (const std::exception& e) {
       std::cerr << "vf2ctl sign: " << e.what() << "\n";
@@ -285,7 +289,7 @@ void add_flash(CLI::App& app, int& exit_code) {
 
 void add_rollback(CLI::App& app, int& exit_code) {
   auto a = std::make_shared<StoreArgs>();
-  auto* c = app.add_subcommand("rollback", "Make the last-known-good slot active again (after checking it)");
+  auto* c = app.add_subcommand("rollback", "Make the last-known-good slot active again (after checking it); once: a second rollback is refused");
   a->add(c);
   c->callback([a, &exit_code] {
     try {

@@ -3,20 +3,29 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
-#include <sstream>
 
 namespace vf2ctl {
 
 std::optional<std::string> read_text_file(const std::string& path, std::string& error) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    error = path + ": cannot open: " + std::strerror(errno);
+  // fopen, not ifstream: errno is set by the call that failed, so the reason (no such file, permission
+  // denied, is a directory) is the real one.
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (f == nullptr) {
+    error = std::string("cannot open: ") + std::strerror(errno);
     return std::nullopt;
   }
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  std::string text;
+  char buf[65536];
+  std::size_t n = 0;
+  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) text.append(buf, n);
+  const bool failed = std::ferror(f) != 0;
+  const int err = errno;
+  std::fclose(f);
+  if (failed) {
+    error = std::string("cannot read: ") + std::strerror(err);
+    return std::nullopt;
+  }
+  return text;
 }
 
 std::optional<vf2::config::Config> load_config_file(const std::string& path) {
@@ -24,7 +33,7 @@ std::optional<vf2::config::Config> load_config_file(const std::string& path) {
   std::string error;
   const auto text = read_text_file(path, error);
   if (!text) {
-    std::fprintf(stderr, "vf2ctl: %s\n", error.c_str());
+    std::fprintf(stderr, "vf2ctl: %s: %s\n", path.c_str(), error.c_str());
     return std::nullopt;
   }
   const vf2::config::LoadResult r = vf2::config::load_config(*text, path);

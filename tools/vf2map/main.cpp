@@ -2,6 +2,7 @@
 // inspect a map file. Exit codes: 0 ok, 1 failed (bad input, refused), 2 usage error.
 #include <CLI/CLI.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -10,6 +11,8 @@
 #include "vf2/board/file_system.hpp"
 #include "vf2/board/map_file.hpp"
 #include "vf2/board/point_import.hpp"
+#include "vf2/config/validate.hpp"
+#include "vf2/core/robot_model.hpp"
 #include "vf2/core/scene/bridge_scene.hpp"
 #include "vf2/tools/cli_main.hpp"
 #include "vf2/tools/json_out.hpp"
@@ -20,19 +23,25 @@ constexpr int kExitOk = 0;
 constexpr int kExitFailed = 1;
 constexpr int kExitUsage = vf2::tools::kExitUsage;
 
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(9);
-  s << v;
-  return s.str();
+// Numbers as the user should read them: a float32 coordinate as its shortest decimal (0.1f -> "0.1", never
+// 0.100000001); a derived figure rounded to the digits that carry information (sig significant digits).
+std::string num(float v) { return vf2::config::echo_number(v); }
+std::string sig(double v, int digits) {
+  if (v == 0.0 || !std::isfinite(v)) return vf2::config::echo_number(v);
+  const double scale = std::pow(10.0, digits - 1 - static_cast<int>(std::floor(std::log10(std::abs(v)))));
+  return vf2::config::echo_number(std::round(v * scale) / scale);
 }
-std::string num(float v) {
-  std::ostringstream s;
-  s.precision(7);
-  s << v;
-  return s.str();
+// A length from float32 coordinates (differences carry float noise): to the 0.1 mm.
+std::string metres(double v) { return vf2::config::echo_number(std::round(v * 1e4) / 1e4); }
+// A point of the map for a person: to the 0.1 mm, finer than any scan resolves (the JSON keeps the float32).
+std::string text_vec(const vf2::MapPoint& p) {
+  return "[" + metres(static_cast<double>(p.x())) + ", " + metres(static_cast<double>(p.y())) + ", " +
+         metres(static_cast<double>(p.z())) + "]";
 }
-std::string text_vec(const vf2::MapPoint& p) { return "[" + num(p.x()) + ", " + num(p.y()) + ", " + num(p.z()) + "]"; }
+std::string text_extent(const vf2::MapPoint& lo, const vf2::MapPoint& hi) {
+  const vf2::Vec3 e = hi.cast<double>() - lo.cast<double>();
+  return "[" + metres(e.x()) + ", " + metres(e.y()) + ", " + metres(e.z()) + "]";
+}
 
 using vf2::tools::Json;
 // A float32 point as a JSON [x, y, z], each the shortest decimal of its float.
@@ -110,6 +119,15 @@ int run_import(const ImportArgs& a) {
   const MapParams params{static_cast<float>(a.voxel_m), static_cast<float>(a.index_voxel_m)};
   write_map_file(a.output, pts, params);
   const MapFile m = read_map_file(a.output);  // what was written is what the daemon will load
+  // A millimetre scan imported without --scale is 1000 times too large: warn (stderr, also with --json),
+  // measured against the reach of the VM-6083 model from its base (the map is in the base frame).
+  vf2::config::MapSummary summary;
+  summary.source = a.output;
+  summary.point_count = m.points.size();
+  summary.bounds_min = m.bounds_min.cast<double>();
+  summary.bounds_max = m.bounds_max.cast<double>();
+  const auto far = vf2::config::map_scale_warning(summary, vf2::config::arm_reach_m(vf2::thesis_vm6083_model()));
+  if (far) std::cerr << "vf2map import: warning: " << *far << (a.scale != 1.0 ? " (--scale " + vf2::config::echo_number(a.scale) + " was given)" : "") << "\n";
   if (a.json) {
     const Json doc{{"input", a.input},
                    {"encoding", cloud.encoding},
@@ -127,7 +145,7 @@ int run_import(const ImportArgs& a) {
     std::cout << a.input << " (" << cloud.encoding << "): " << read_count << " points read";
     if (cloud.dropped_non_finite) std::cout << ", " << cloud.dropped_non_finite << " non-finite dropped";
     if (cropped) std::cout << ", " << cropped << " cropped";
-    if (a.voxel_m > 0.0) std::cout << ", downsampled at " << num(a.voxel_m) << " m to " << pts.size();
+    if (a.voxel_m > 0.0) std::cout << ", downsampled at " << vf2::config::echo_number(a.voxel_m) << " m to " << pts.size();
     std::cout << "\nwrote " << a.output << ": " << m.points.size() << " points, hash blake2b-256:" << to_hex(m.hash) << "\n";
   }
   return kExitOk;
@@ -158,17 +176,24 @@ int run_info(const std::string& path, double voxel_m, bool json) {
     std::cout << vf2::tools::json_text(doc) << "\n";
     return kExitOk;
   }
+  // One figure per line, the labels in one column; each figure with the digits that carry information.
+  auto row = [](const char* label) {
+    std::string l = std::string("  ") + label;
+    l.resize(22, ' ');
+    return l;
+  };
   std::cout << path << ": vf2 map version " << kMapVersion << "\n"
-            << "  points            " << s.count << "\n"
-            << "  bounds [m]        " << text_vec(m.bounds_min) << " … " << text_vec(m.bounds_max) << "\n"
-            << "  extent [m]        " << text_vec(extent) << " (box " << num(s.box_volume_m3) << " m³)\n"
-            << "  density           " << num(s.points_per_m3) << " points/m³ of the bounding box\n"
-            << "  voxels at " << num(edge) << " m  " << s.occupied_voxels << " occupied, " << num(s.mean_points_per_voxel)
+            << row("points") << s.count << "\n"
+            << row("bounds [m]") << text_vec(m.bounds_min) << " … " << text_vec(m.bounds_max) << "\n"
+            << row("extent [m]") << text_extent(m.bounds_min, m.bounds_max) << " (box " << sig(s.box_volume_m3, 3) << " m³)\n"
+            << row("density") << sig(s.points_per_m3, 3) << " points/m³ of the bounding box\n"
+            << row("stats voxel [m]") << (voxel_m > 0.0 ? vf2::config::echo_number(voxel_m) : num(m.params.index_voxel_m)) << "\n"
+            << row("occupied voxels") << s.occupied_voxels << ", " << sig(s.mean_points_per_voxel, 3)
             << " points each on average, at most " << s.max_points_per_voxel << "\n"
-            << "  downsampled at    " << (m.params.downsample_voxel_m > 0.0f ? num(m.params.downsample_voxel_m) + " m" : std::string("(not downsampled)"))
-            << "\n"
-            << "  index voxel       " << num(m.params.index_voxel_m) << " m\n"
-            << "  hash              blake2b-256:" << to_hex(m.hash) << "\n";
+            << row("downsampled at [m]")
+            << (m.params.downsample_voxel_m > 0.0f ? num(m.params.downsample_voxel_m) : std::string("(not downsampled)")) << "\n"
+            << row("index voxel [m]") << num(m.params.index_voxel_m) << "\n"
+            << row("hash") << "blake2b-256:" << to_hex(m.hash) << "\n";
   return kExitOk;
 }
 

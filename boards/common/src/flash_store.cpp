@@ -5,6 +5,10 @@ namespace vf2::board {
 
 namespace {
 
+// The reason a rollback writes into the record; rollback() recognises its own records by it.
+constexpr std::string_view kRolledBackPrefix = "rolled back from slot ";
+
+
 constexpr std::string_view kRecordMagic = "vf2-store-record 1\n";
 constexpr std::string_view kHashPrefix = "blake2b-256:";
 
@@ -280,6 +284,18 @@ StoreResult FlashStore::rollback() {
     res.message = "rollback refused";
     return res;
   }
+  // The store keeps two slots: after a rollback the other slot holds the configuration just rolled back
+  // from, which is newer, not older. A second rollback would silently undo the first ("slot B is active
+  // again"), so it is refused; going forward again is a flash of that bundle.
+  if (record->reason.starts_with(kRolledBackPrefix)) {
+    res.errors.push_back("nothing older to roll back to: slot " + std::string(to_string(record->active)) +
+                         " is active since a rollback (generation " + std::to_string(record->generation) +
+                         "), and slot " + to_string(other(record->active)) +
+                         " holds the newer configuration it replaced; to use that one again, flash its bundle");
+    res.message = "rollback refused: nothing older to roll back to; slot " + std::string(to_string(record->active)) +
+                  " stays active";
+    return res;
+  }
   const Slot target = other(record->active);
   SlotStatus st = read_slot(target);
   res.warnings = st.check.warnings;
@@ -292,7 +308,7 @@ StoreResult FlashStore::rollback() {
   ActiveRecord next;
   next.active = target;
   next.generation = record->generation + 1;
-  next.reason = "rolled back from slot " + std::string(to_string(record->active)) + " to bundle " +
+  next.reason = std::string(kRolledBackPrefix) + to_string(record->active) + " to bundle " +
                 st.check.bundle->content_id().substr(0, 16);
   try {
     write_file_atomically(fs_, record_path(), encode_record(next));

@@ -64,10 +64,21 @@ class PcdReader {
     bool seen[10] = {};
     std::vector<std::string_view> sizes, types, counts;
     std::size_t fields_line = 0;
+    std::size_t line_start = 0;  // byte offset of the line being parsed
     while (auto raw = lines.next()) {
       const std::size_t ln = lines.line();
       const std::string_view line = detail::trim(*raw);
+      const std::size_t start = line_start;
+      line_start = lines.offset();
       if (line.empty() || line.front() == '#') continue;
+      // A header line is text: binary bytes mean this is not a PCD header at all (or a corrupt one).
+      if (detail::has_binary_bytes(*raw))
+        line_error(ln, "binary bytes in the text header at byte " + std::to_string(start) + ": " + quote(*raw) +
+                           " (not a PCD file, or a corrupt header)");
+      // The file ends inside a header line: a truncated file, whatever the partial line looks like.
+      if (!lines.ended_with_newline() && !detail::split_ws(line).empty() && detail::split_ws(line)[0] != "DATA")
+        line_error(ln, "the header ends early at byte " + std::to_string(bytes_.size()) + ", inside the line " +
+                           quote(line) + " (truncated?)");
       auto tok = detail::split_ws(line);
       const std::string_view key = tok[0];
       int idx = -1;
@@ -118,7 +129,9 @@ class PcdReader {
         break;
       }
     }
-    if (h_.data.empty()) line_error(lines.line(), "the header ends without a DATA line");
+    if (h_.data.empty())
+      line_error(lines.line(), "the header ends early at byte " + std::to_string(bytes_.size()) +
+                                   " without a DATA line (truncated?)");
     for (int k : {1, 2, 3, 5, 8})
       if (!seen[k]) line_error(h_.data_line, std::string("the header has no ") + kOrder[k] + " line");
     if (!seen[6]) h_.height = 1;
@@ -216,9 +229,12 @@ class PcdReader {
   // Checks that `need` bytes exist at `at` in the file and that nothing follows them.
   void expect_exact(std::size_t at, std::uint64_t need, const std::string& what) const {
     const std::size_t have = bytes_.size() - at;
+    // Every offset in these messages is a byte of the file (from its start), never one relative to the data.
     if (need > have)
       byte_error(bytes_.size(), "truncated " + what + ": expected " + std::to_string(need) + " bytes from byte " +
-                                    std::to_string(at) + ", the file ends after " + std::to_string(have));
+                                    std::to_string(at) + " to byte " + std::to_string(at + need) +
+                                    ", the file ends at byte " + std::to_string(bytes_.size()) + " (" +
+                                    std::to_string(need - have) + " bytes missing)");
     if (need < have)
       byte_error(at + need, std::to_string(have - need) + " unexpected bytes after the " + what);
   }

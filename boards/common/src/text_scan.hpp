@@ -112,17 +112,35 @@ inline std::string lower(std::string_view s) {
   return out;
 }
 
-// Quotes a token for messages, shortening hostile lengths.
+// Quotes a token for messages, shortening hostile lengths. Only printable ASCII is echoed: every other byte
+// (control characters, a binary file's bytes, also UTF-8) is written as \xNN, so a message never puts raw
+// bytes on a technician's terminal.
 inline std::string quote(std::string_view t) {
+  static const char* kHex = "0123456789abcdef";
   std::string out = "'";
-  if (t.size() > 40) {
-    out.append(t.substr(0, 40));
-    out += "…";
-  } else {
-    out.append(t);
+  const std::size_t n = t.size() > 40 ? 40 : t.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto c = static_cast<unsigned char>(t[i]);
+    if (c >= 0x20 && c < 0x7f && c != '\\') {
+      out += static_cast<char>(c);
+    } else {
+      out += "\\x";
+      out += kHex[c >> 4];
+      out += kHex[c & 15];
+    }
   }
+  if (t.size() > n) out += "…";
   out += "'";
   return out;
+}
+
+// True when `t` has a byte no text header holds (a control character other than tab/CR, or DEL).
+inline bool has_binary_bytes(std::string_view t) {
+  for (const char ch : t) {
+    const auto c = static_cast<unsigned char>(ch);
+    if ((c < 0x20 && c != '\t' && c != '\r') || c == 0x7f) return true;
+  }
+  return false;
 }
 
 // Little-endian scalar of `size` bytes at `p` as a double. kind: 'F' float, 'I' signed, 'U' unsigned.

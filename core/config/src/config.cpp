@@ -100,13 +100,27 @@ SchemaSink config_schema() {
   return sink;
 }
 
+namespace {
+// A Markdown table cell: `|` would end the cell (also inside backticks, in GitHub's tables), so it is escaped
+// as `\|`, which renders as a pipe; a line break would end the row, so it becomes a space.
+std::string cell(std::string_view text) {
+  std::string out;
+  for (const char c : text) {
+    if (c == '|') out += "\\|";
+    else if (c == '\n' || c == '\r') out += ' ';
+    else out += c;
+  }
+  return out;
+}
+}  // namespace
+
 std::string schema_markdown(const SchemaSink& schema) {
   std::string out = "| key | type | unit | default | allowed | meaning |\n|---|---|---|---|---|---|\n";
   for (const auto& k : schema.keys) {
     if (k.type == "table") continue;
-    out += "| `" + k.path + "` | " + k.type + " | " + k.unit + " | " +
-           (k.default_value.empty() ? "required" : "`" + k.default_value + "`") + " | " + k.allowed + " | " + k.doc +
-           " |\n";
+    out += "| `" + cell(k.path) + "` | " + cell(k.type) + " | " + cell(k.unit) + " | " +
+           (k.default_value.empty() ? "required" : "`" + cell(k.default_value) + "`") + " | " + cell(k.allowed) +
+           " | " + cell(k.doc) + " |\n";
   }
   return out;
 }

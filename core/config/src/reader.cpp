@@ -39,6 +39,61 @@ std::string format_number(double v) {
   return buf;
 }
 
+std::string echo_number(double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf - 1, v);  // no precision: the shortest round-trip form
+  *r.ptr = '\0';
+  return buf;
+}
+
+std::string echo_number(float v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf - 1, v);
+  *r.ptr = '\0';
+  return buf;
+}
+
+namespace {
+// Edit distance with adjacent transpositions (optimal string alignment): insert, delete, substitute or swap
+// two neighbours, each 1 — "robto" is one typo away from "robot", not two.
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  auto lower = [](char c) { return (c >= 'A' && c <= 'Z') ? static_cast<char>(c - 'A' + 'a') : c; };
+  std::vector<std::size_t> before(b.size() + 1), prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t subst = prev[j - 1] + (lower(a[i - 1]) == lower(b[j - 1]) ? 0 : 1);
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, subst});
+      if (i > 1 && j > 1 && lower(a[i - 1]) == lower(b[j - 2]) && lower(a[i - 2]) == lower(b[j - 1]))
+        cur[j] = std::min(cur[j], before[j - 2] + 1);
+    }
+    std::swap(before, prev);
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+}  // namespace
+
+std::string nearest_key(std::string_view word, const std::vector<std::string>& candidates) {
+  const std::size_t limit = std::max<std::size_t>(1, word.size() / 3);
+  std::string best;
+  std::size_t best_d = limit + 1;
+  for (const auto& c : candidates) {
+    const std::size_t d = edit_distance(word, c);
+    if (d < best_d && c != word) {
+      best_d = d;
+      best = c;
+    }
+  }
+  return best;
+}
+
+std::string did_you_mean(std::string_view word, const std::vector<std::string>& candidates) {
+  const std::string n = nearest_key(word, candidates);
+  return n.empty() ? std::string() : "; did you mean '" + n + "'?";
+}
+
 bool Range::contains(double v) const {
   if (!std::isfinite(v)) return false;
   if (min_exclusive ? !(v > min) : !(v >= min)) return false;
@@ -67,6 +122,19 @@ void SchemaSink::record(KeyDoc k) {
 std::string render(const toml::node& n) {
   if (auto s = n.as_string()) return "\"" + s->get() + "\"";
   if (n.is_table()) return "(a table)";
+  if (auto f = n.as_floating_point()) {
+    // A TOML float is written with a point or an exponent: keep `5.0` reading as 5.0, not as the integer 5.
+    std::string t = echo_number(f->get());
+    if (t.find_first_of(".eEn") == std::string::npos) t += ".0";
+    return t;
+  }
+  if (auto a = n.as_array(); a != nullptr && !a->is_array_of_tables()) {
+    std::string out = "[";
+    for (std::size_t i = 0; i < a->size(); ++i) out += (i ? ", " : "") + render(*a->get(i));
+    out += "]";
+    if (out.size() > 80) out = out.substr(0, 77) + "...";
+    return out;
+  }
   std::ostringstream os;
   n.visit([&os](const auto& v) { os << v; });
   std::string s = os.str();
@@ -353,7 +421,9 @@ void Section::finish() {
     const std::string_view name = key.str();
     if (std::find(seen_.begin(), seen_.end(), name) == seen_.end()) {
       diag_->errors.push_back(Diagnostic{file_, static_cast<std::int64_t>(node.source().begin.line), full(name),
-                                         render(node), "unknown key (misspelt, or not valid in this section)"});
+                                         render(node),
+                                         "unknown key (misspelt, or not valid in this section)" +
+                                             did_you_mean(name, seen_)});
     }
   }
 }

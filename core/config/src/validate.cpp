@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "vf2/config/config.hpp"
 
@@ -72,8 +73,11 @@ class Rules {
   Diagnostics& d_;
 };
 
-std::string ms(double s) { return format_number(std::round(s * 1e4) / 10.0); }     // 0.1 ms resolution
-std::string ms_up(double s) { return format_number(std::ceil(s * 1e4 - 1e-9) / 10.0); }  // a bound: never below
+std::string ms(double s) { return echo_number(std::round(s * 1e5) / 100.0); }     // 0.01 ms resolution
+// A time that bounds a period, rounded up to 0.01 ms: a period written as printed always fits. One resolution
+// for every figure of the message, so the figures never contradict each other (a cycle "41.5" beside a bound
+// "41.6" did).
+std::string ms_up(double s) { return echo_number(std::ceil(s * 1e5 - 1e-9) / 100.0); }
 
 // (4.36), evaluated where it is tightest: the smallest field depth Er_min and the largest distance over
 // which the attractive force still grows (beyond 13.8/K_s the sigmoid (3.28) is saturated at K_att).
@@ -103,31 +107,34 @@ void link_timing(const Config& c, Rules& r) {
   std::string would;
   for (std::uint32_t b : kBauds)
     if (closed_loop_cycle_s(b, l.response_time_s) <= l.period_s) {
-      would = "closed_loop at " + std::to_string(b) + " baud (" + ms(closed_loop_cycle_s(b, l.response_time_s)) +
-              " ms)";
+      would = "baud = " + std::to_string(b) + " (a closed-loop exchange then takes " +
+              ms_up(closed_loop_cycle_s(b, l.response_time_s)) + " ms)";
       break;
     }
   if (would.empty()) {
     would = "no standard baud makes a " + ms(l.period_s) + " ms closed loop (115200 baud needs " +
-            ms(closed_loop_cycle_s(115200, l.response_time_s)) + " ms)";
+            ms_up(closed_loop_cycle_s(115200, l.response_time_s)) + " ms)";
     for (std::uint32_t b : kBauds)
       if (wire_time_s(kJointCommandBytes, b) <= l.period_s) {
         would += "; mode = \"open_loop\" at " + std::to_string(b) + " baud would (one $J takes " +
-                 ms(wire_time_s(kJointCommandBytes, b)) + " ms)";
+                 ms_up(wire_time_s(kJointCommandBytes, b)) + " ms)";
         break;
       }
   }
-  const std::string msg = "closed loop at " + std::to_string(l.baud) + " baud cannot make a " + ms(l.period_s) +
-                          " ms period: one exchange ($J + $Q out, $S back = 149 bytes) takes " + ms(cycle - l.response_time_s) +
-                          " ms on the wire + " + ms(l.response_time_s) + " ms controller response = " + ms(cycle) +
-                          " ms (thesis §4.5.2, §4.5.3.2); allowed: period_ms ≥ " + ms_up(cycle) + " at this baud. What would: period_ms = " +
-                          ms_up(cycle) + ", or " + would;
+  const std::string need = ms_up(cycle);
+  const std::string why = "closed loop at " + std::to_string(l.baud) + " baud cannot make a " + ms(l.period_s) +
+                          " ms period: one exchange ($J + $Q out, $S back = 149 bytes) takes " +
+                          ms_up(cycle - l.response_time_s) + " ms on the wire + " + ms(l.response_time_s) +
+                          " ms controller response = " + need + " ms (thesis §4.5.2, §4.5.3.2)";
   // A period the technician wrote is a promise the link cannot keep: an error. The built-in default
   // (20 ms at 38,400 baud) only stretches to the exchange time: a warning, so an empty document stays valid.
   if (r.given("robot_link.period_ms"))
-    r.error("robot_link.period_ms", r.value_of("robot_link.period_ms", ms(l.period_s)), msg);
+    r.error("robot_link.period_ms", r.value_of("robot_link.period_ms", ms(l.period_s)),
+            why + "; allowed: period_ms ≥ " + need + " at this baud. What would: period_ms = " + need + ", or " + would);
   else
-    r.warning("robot_link.period_ms", ms(l.period_s) + " (default)", msg + "; the cycle will run at " + ms(cycle) + " ms");
+    r.warning("robot_link.period_ms", ms(l.period_s) + " (default)",
+              "not set, and the default is too short: " + why + ", so every cycle stretches to " + need +
+                  " ms. Write period_ms = " + need + " in [robot_link] to say what the link really does, or " + would);
 }
 
 void map_rules(const Config& c, const MapSummary& m, Rules& r) {
@@ -243,6 +250,89 @@ void falcon_plausibility(const Config& c, Rules& r) {
                  "(Hold), so an operator moving fast but physically plausibly would lose Teleop");
 }
 
+// Plausibility of units (warnings, never blocking): the classic mistake is a value written in the wrong unit,
+// metres in a `_mm` key or radians in a `_deg` key. Each warning names the key, the value as written and the
+// value to write if the other unit was meant.
+struct PlausibleLength {
+  const char* table;  // dotted; an array of tables is walked element by element
+  const char* key;
+  double min_mm;      // below this (and not 0) the value is implausible in mm
+  double max_mm;      // ×1000 (read as metres) must land in [min_mm, max_mm] for the warning
+  const char* what;
+};
+constexpr PlausibleLength kLengths[] = {
+    {"capsules.link", "radius_mm", 5, 1000, "a capsule radius around a link"},
+    {"robot.frames", "a_mm", 1, 10000, "a link length"},
+    {"robot.frames", "b_mm", 1, 10000, "a link offset"},
+    {"platform", "radius_mm", 1, 1000, "the platform's swept-sphere radius"},
+    {"vf2", "er_fixed_mm", 1, 5000, "a field depth"},
+    {"vf2", "k_er_mm", 1, 5000, "a field depth"},
+    {"vf2", "er_min_mm", 1, 5000, "a field depth"},
+    {"vf2", "er_max_mm", 1, 5000, "a field depth"},
+    {"vf2", "self_er_mm", 1, 5000, "a field depth"},
+    {"vf2", "platform_er_mm", 1, 5000, "a field depth"},
+    {"workspace", "workspace_radius_mm", 5, 1000, "the haptic workspace radius"},
+    {"hfsc", "path_width_mm", 1, 10000, "a path width"},
+    {"operator_model", "radius_mm", 10, 10000, "a track radius"},
+    {"operator_model", "width_mm", 1, 10000, "a track width"},
+};
+
+std::optional<double> number_node(const toml::node* n) {
+  if (n == nullptr) return std::nullopt;
+  if (const auto* f = n->as_floating_point()) return f->get();
+  if (const auto* i = n->as_integer()) return static_cast<double>(i->get());
+  return std::nullopt;
+}
+
+void length_plausibility(Rules& r, const toml::table* root) {
+  if (root == nullptr) return;
+  for (const PlausibleLength& p : kLengths) {
+    const toml::node* t = node_at(root, p.table);
+    std::vector<std::string> tables;
+    if (t != nullptr && t->is_array_of_tables())
+      for (std::size_t i = 0; i < t->as_array()->size(); ++i) tables.push_back(std::string(p.table) + "[" + std::to_string(i) + "]");
+    else if (t != nullptr && t->is_table())
+      tables.emplace_back(p.table);
+    for (const std::string& table : tables) {
+      const std::string key = table + "." + p.key;
+      const std::optional<double> v = number_node(node_at(root, key));
+      if (!v || *v == 0.0 || std::abs(*v) >= p.min_mm) continue;
+      const double as_m = std::abs(*v) * 1000.0;
+      if (as_m < p.min_mm || as_m > p.max_mm) continue;
+      r.warning(key, r.value_of(key, ""),
+                "implausible for " + std::string(p.what) + " in mm (plausible: " + echo_number(p.min_mm) + " to " +
+                    echo_number(p.max_mm) + " mm), plausible in metres; if metres were meant, write " + p.key + " = " +
+                    echo_number(std::round(*v * 1000.0 * 1e6) / 1e6));
+    }
+  }
+}
+
+// A revolute joint whose whole range fits in ±2π as written in degrees is a few degrees wide: plausible in
+// radians, not in degrees (the VM-6083's narrowest range, J5, is ±120°).
+void angle_plausibility(const Config& c, Rules& r) {
+  for (std::size_t j = 0; j < kJoints; ++j) {
+    const JointSpec& a = c.robot.joints[j];
+    if (a.type != JointType::Revolute) continue;
+    const double lo = a.min / kDeg, hi = a.max / kDeg;  // as written, in degrees
+    const double two_pi = 2.0 * kPi;
+    if (!(hi > lo) || std::abs(lo) > two_pi + 1e-9 || std::abs(hi) > two_pi + 1e-9) continue;
+    const std::string base = "robot.joints[" + std::to_string(j) + "].";
+    if (!r.given(base + "max_deg")) continue;
+    auto deg = [](double rad_as_written) { return echo_number(std::round(rad_as_written * 180.0 / kPi * 10.0) / 10.0); };
+    r.warning(base + "max_deg", r.value_of(base + "max_deg", ""),
+              "the range of J" + std::to_string(j + 1) + ", " + echo_number(lo) + " .. " + echo_number(hi) +
+                  " deg, is only " + echo_number(std::round((hi - lo) * 100.0) / 100.0) +
+                  "° wide: plausible in radians, not in degrees; if radians were meant, write min_deg = " + deg(lo) +
+                  ", max_deg = " + deg(hi));
+  }
+}
+
+void map_reach(const Config& c, const MapSummary& m, Rules& r) {
+  if (const auto w = map_scale_warning(m, arm_reach_m(c.robot)))
+    r.warning(c.map_file.file.empty() ? "map" : "map.file",
+              c.map_file.file.empty() ? "" : r.value_of("map.file", ""), *w);
+}
+
 }  // namespace
 
 double no_penetration_min_k_f(double k_att, double k_s, double er_min) {
@@ -254,10 +344,38 @@ double closed_loop_cycle_s(std::uint32_t baud, double response_time_s) {
   return wire_time_s(kClosedLoopExchangeBytes, baud) + response_time_s;
 }
 
+double arm_reach_m(const RobotModel& m) {
+  // Triangle inequality over the chain: every frame moves the next origin by at most |a| + |b| (+ the
+  // prismatic stroke where a joint drives b). Rotations add no length.
+  double reach = 0.0;
+  const int frames = std::min(m.end_effector_frame > 0 ? m.end_effector_frame : m.frame_count, kMaxFrames);
+  for (int f = 0; f < frames; ++f) {
+    const FrameSpec& s = m.frames[static_cast<std::size_t>(f)];
+    reach += std::abs(s.a) + std::abs(s.b);
+    if (s.slot == JointSlot::B && s.joint >= 0 && s.joint < kJoints) {
+      const JointSpec& j = m.joints[static_cast<std::size_t>(s.joint)];
+      reach += std::max(std::abs(j.min), std::abs(j.max));
+    }
+  }
+  return reach;
+}
+
+std::optional<std::string> map_scale_warning(const MapSummary& m, double reach_m) {
+  if (m.point_count == 0 || !(reach_m > 0.0)) return std::nullopt;
+  const Vec3 far = m.bounds_min.cwiseAbs().cwiseMax(m.bounds_max.cwiseAbs());
+  const double d = far.norm();  // the farthest corner of the map's bounds from the base
+  if (d <= kMapFarReachFactor * reach_m) return std::nullopt;
+  return "the map " + m.source + " reaches " + echo_number(std::round(d)) + " m from the robot base, " +
+         echo_number(std::round(d / reach_m)) + " times the arm's reach (" +
+         echo_number(std::round(reach_m * 100.0) / 100.0) + " m): imported in mm without --scale 0.001? "
+         "(re-import it: vf2map import SCAN --scale 0.001 ...)";
+}
+
 void validate_against_map(const Config& c, const toml::table* root, const std::string& file, Diagnostics& diag,
                           const MapSummary& map) {
   Rules r(root, file, diag);
   map_rules(c, map, r);
+  map_reach(c, map, r);
 }
 
 std::int64_t line_of_key(const toml::table* root, const std::string& dotted) {
@@ -274,8 +392,13 @@ void validate_config(const Config& c, const toml::table* root, const std::string
   if (!diag.warnings.empty() && diag.warnings.back().key == "haptic.k_vir_N_per_m")
     diag.warnings.back().line = line_of_key(root, "haptic.k_vir_N_per_m");
   link_timing(c, r);
-  if (map) map_rules(c, *map, r);
+  if (map) {
+    map_rules(c, *map, r);
+    map_reach(c, *map, r);
+  }
   joint_limits(c, r);
+  length_plausibility(r, root);
+  angle_plausibility(c, r);
   capsule_coverage(c, r);
   stop_times(c, r);
   falcon_plausibility(c, r);

@@ -146,8 +146,20 @@ class Section {
 // Parses TOML text. On a syntax error, returns nullopt and records a Diagnostic with its line.
 [[nodiscard]] std::optional<toml::table> parse_toml(std::string_view text, const std::string& file, Diagnostics& diag);
 
-// Renders a node's value the way it was written, for messages.
+// Renders a node's value the way it was written, for messages (a float as its shortest round-trip decimal:
+// `0.3`, never `0.29999999999999999`).
 [[nodiscard]] std::string render(const toml::node& n);
+// A computed number for a message, 10 significant digits (%.10g).
 [[nodiscard]] std::string format_number(double v);
+// A user's number echoed back, or any value that must read as it was typed: the shortest decimal that
+// reads back as the same double (0.3 -> "0.3", 1e-7 -> "1e-07", 120 -> "120"). Every reader and tool uses it.
+[[nodiscard]] std::string echo_number(double v);
+[[nodiscard]] std::string echo_number(float v);  // the shortest decimal of the float (0.1f -> "0.1")
+
+// The nearest of `candidates` to a misspelt `word` by edit distance (insertions, deletions, substitutions and
+// swaps of two neighbours; case-insensitive), if it is close enough to be a likely typo (distance ≤ max(1, |word|/3)); "" otherwise. Ties: the first candidate.
+[[nodiscard]] std::string nearest_key(std::string_view word, const std::vector<std::string>& candidates);
+// "; did you mean 'k_f_n'?" or "" — the suffix every unknown-name message appends.
+[[nodiscard]] std::string did_you_mean(std::string_view word, const std::vector<std::string>& candidates);
 
 }  // namespace vf2::config

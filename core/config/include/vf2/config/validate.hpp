@@ -18,6 +18,7 @@
 #include <string>
 
 #include "vf2/config/reader.hpp"
+#include "vf2/core/robot_model.hpp"
 #include "vf2/core/types.hpp"
 
 namespace vf2::config {
@@ -48,6 +49,16 @@ void validate_against_map(const Config& c, const toml::table* root, const std::s
 [[nodiscard]] double no_penetration_min_k_f(double k_att, double k_s, double er_min);
 // Wire time of one closed-loop exchange plus the response time (s).
 [[nodiscard]] double closed_loop_cycle_s(std::uint32_t baud, double response_time_s);
+
+// An upper bound of the arm's reach from its base (m): Σ (|a_i| + |b_i|) over the chain to the end effector,
+// plus the prismatic stroke where a joint drives b.
+[[nodiscard]] double arm_reach_m(const RobotModel& m);
+// A map whose bounds reach farther than this many arm reaches from the base was almost certainly imported
+// in the wrong unit (a millimetre scan read as metres is 1000 times too large).
+inline constexpr double kMapFarReachFactor = 100.0;
+// The warning for such a map ("… imported in mm without --scale 0.001?"), or nothing. `vf2ctl validate` and
+// `vf2map import` both use it.
+[[nodiscard]] std::optional<std::string> map_scale_warning(const MapSummary& m, double reach_m);
 
 // The source line of a dotted key (with [i] for array elements) in `root`; 0 if absent.
 [[nodiscard]] std::int64_t line_of_key(const toml::table* root, const std::string& dotted);
