@@ -2,6 +2,9 @@
 # The one command: install dependencies, then four stages, each timed:
 #   1. default  — RelWithDebInfo g++ build, the whole test suite (incl. the quick HIL subset, the 60 s soak and
 #                 the quick benchmark collection);
+#   release     — the site build: the `release` preset (-O3, warnings not errors: VF2_WERROR=OFF) builds the
+#                 daemon and the tools, then runs the main job's quick variant with it (vf2d --board sim
+#                 --scenario ibeam-blast --quick); the bridge PC runs an optimised build, so CI builds one;
 #   2. asan     — every Catch2 test executable (vf2_*_tests: units, drivers against the mocks, sim board, fault
 #                 campaign cases, fuzz regressions) again under AddressSanitizer + UndefinedBehaviorSanitizer
 #                 (`asan-ci` presets, -O1 -g1, -Wno-maybe-uninitialized: g++ 12's sanitizer false positives in
@@ -10,7 +13,7 @@
 #   3. tsan     — the lock-free structures and the real-time executor's threads (vf2_rtos_tests) under
 #                 ThreadSanitizer (the soak's threads under TSan: tools/vf2hil/RELIABILITY.md, by hand);
 #   4. fuzz     — every libFuzzer target for VF2_CI_FUZZ_SECONDS (default 10) seconds (tests/fuzz/run_quick.sh).
-# VF2_CI_STAGES picks stages (default "default asan tsan fuzz"), e.g. VF2_CI_STAGES=default for a quick check.
+# VF2_CI_STAGES picks stages (default "default release asan tsan fuzz"), e.g. VF2_CI_STAGES=default for a quick check.
 # CI's time is bounded (90 min on 2 cores): a sanitizer/fuzz stage starts only if its expected duration still
 # fits in VF2_CI_BUDGET_S (default 4800 s = 80 min) after the stages before it; a stage that does not fit is
 # reported as SKIPPED (never silently). The default stage always runs. Expected durations: from the stage
@@ -20,11 +23,13 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 bash tools/scripts/install-deps.sh
 
-stages=${VF2_CI_STAGES:-"default asan tsan fuzz"}
+stages=${VF2_CI_STAGES:-"default release asan tsan fuzz"}
 budget=${VF2_CI_BUDGET_S:-4800}
 timings=()
 skipped=()
-declare -A expected=([default]=0 [asan]=1800 [tsan]=240 [fuzz]=420)
+# release: 1,669 s measured (configure + build of vf2d, vf2ctl, vf2map, vf2hil, vf2bench at -O3 with a cold-ish
+# ccache on the loaded 2-core VM beside other builds: 1,663 s; then the quick main job: 6 s).
+declare -A expected=([default]=0 [release]=1700 [asan]=1800 [tsan]=240 [fuzz]=420)
 run_stage() {
   local name=$1; shift
   if (( SECONDS + ${expected[$name]:-0} > budget )); then
@@ -39,6 +44,15 @@ run_stage() {
   echo "=== ci: stage ${name} passed in $((SECONDS - start)) s ==="
 }
 
+release_stage() {
+  cmake --preset release
+  cmake --build --preset release --target vf2d vf2ctl vf2map vf2hil vf2bench
+  local out
+  out=$(mktemp -d /tmp/vf2-ci-release.XXXXXX)
+  build/release/tools/vf2d/vf2d --board sim --scenario ibeam-blast --quick --out "$out"
+  echo "ci: release main job --quick passed; its output is in $out"
+}
+
 fuzz_stage() {
   FUZZ_SECONDS=${VF2_CI_FUZZ_SECONDS:-10} BUILD_DIR="$PWD/build/fuzz" bash tests/fuzz/run_quick.sh
 }
@@ -46,10 +60,11 @@ fuzz_stage() {
 for stage in $stages; do
   case $stage in
     default) run_stage default cmake --workflow --preset default ;;
+    release) run_stage release release_stage ;;
     asan) run_stage asan cmake --workflow --preset asan-ci ;;
     tsan) run_stage tsan cmake --workflow --preset tsan-ci ;;
     fuzz) run_stage fuzz fuzz_stage ;;
-    *) echo "ci: unknown stage '$stage' (default, asan, tsan, fuzz)" >&2; exit 2 ;;
+    *) echo "ci: unknown stage '$stage' (default, release, asan, tsan, fuzz)" >&2; exit 2 ;;
   esac
 done
 echo "=== ci: passed: ${timings[*]}; total ${SECONDS} s ==="
