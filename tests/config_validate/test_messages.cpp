@@ -72,6 +72,11 @@ TEST_CASE("The nearest valid key is named for a misspelt one", "[messages][neare
   REQUIRE(r.diagnostics.errors.size() == 1);
   CHECK(format(r.diagnostics.errors[0]) ==
         "k.toml:2: key 'vf2.k_fn' = 30: unknown key (misspelt, or not valid in this section); did you mean 'k_f_n'?");
+  const LoadResult c = load_config("[board]\nname = \"bridgepc\"\n", "c.toml");
+  REQUIRE(c.diagnostics.errors.size() == 1);
+  CHECK(format(c.diagnostics.errors[0]) ==
+        "c.toml:2: key 'board.name' = \"bridgepc\": not one of the allowed values; allowed: sim | bridge_pc; did you "
+        "mean 'bridge_pc'?");
   const LoadResult s = load_config("[vf3]\nk_f_n = 30\n", "v.toml");
   REQUIRE(s.diagnostics.errors.size() == 1);
   CHECK(format(s.diagnostics.errors[0]) ==

@@ -1,20 +1,20 @@
 #!/usr/bin/env bash
-# The one command: install dependencies, then four stages, each timed:
+# The one command: install dependencies, then five stages, each timed:
 #   1. default  — RelWithDebInfo g++ build, the whole test suite (incl. the quick HIL subset, the 60 s soak and
 #                 the quick benchmark collection);
-#   release     — the site build: the `release` preset (-O3, warnings not errors: VF2_WERROR=OFF) builds the
+#   2. release  — the site build: the `release` preset (-O3, warnings not errors: VF2_WERROR=OFF) builds the
 #                 daemon and the tools, then runs the main job's quick variant with it (vf2d --board sim
 #                 --scenario ibeam-blast --quick); the bridge PC runs an optimised build, so CI builds one;
-#   2. asan     — every Catch2 test executable (vf2_*_tests: units, drivers against the mocks, sim board, fault
+#   3. asan     — every Catch2 test executable (vf2_*_tests: units, drivers against the mocks, sim board, fault
 #                 campaign cases, fuzz regressions) again under AddressSanitizer + UndefinedBehaviorSanitizer
 #                 (`asan-ci` presets, -O1 -g1, -Wno-maybe-uninitialized: g++ 12's sanitizer false positives in
 #                 std::regex). Left out: the command-line tools' CTests (`cmake --workflow --preset asan` runs
 #                 those too), and what measures time (soak, benchmarks);
-#   3. tsan     — the lock-free structures and the real-time executor's threads (vf2_rtos_tests) under
+#   4. tsan     — the lock-free structures and the real-time executor's threads (vf2_rtos_tests) under
 #                 ThreadSanitizer (the soak's threads under TSan: tools/vf2hil/RELIABILITY.md, by hand);
-#   4. fuzz     — every libFuzzer target for VF2_CI_FUZZ_SECONDS (default 10) seconds (tests/fuzz/run_quick.sh).
+#   5. fuzz     — every libFuzzer target for VF2_CI_FUZZ_SECONDS (default 10) seconds (tests/fuzz/run_quick.sh).
 # VF2_CI_STAGES picks stages (default "default release asan tsan fuzz"), e.g. VF2_CI_STAGES=default for a quick check.
-# CI's time is bounded (90 min on 2 cores): a sanitizer/fuzz stage starts only if its expected duration still
+# CI's time is bounded (90 min on 2 cores): a release/sanitizer/fuzz stage starts only if its expected duration still
 # fits in VF2_CI_BUDGET_S (default 4800 s = 80 min) after the stages before it; a stage that does not fit is
 # reported as SKIPPED (never silently). The default stage always runs. Expected durations: from the stage
 # times this script prints (asan: build 16 min of CPU on 2 cores + tests 5.5 min, measured on a loaded

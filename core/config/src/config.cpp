@@ -118,9 +118,12 @@ std::string schema_markdown(const SchemaSink& schema) {
   std::string out = "| key | type | unit | default | allowed | meaning |\n|---|---|---|---|---|---|\n";
   for (const auto& k : schema.keys) {
     if (k.type == "table") continue;
-    out += "| `" + cell(k.path) + "` | " + cell(k.type) + " | " + cell(k.unit) + " | " +
-           (k.default_value.empty() ? "required" : "`" + cell(k.default_value) + "`") + " | " + cell(k.allowed) +
-           " | " + cell(k.doc) + " |\n";
+    // Built with append: `"`" + std::string&&` draws g++ 12's false -Wrestrict at -O3 (GCC PR 105329).
+    std::string def("`");
+    if (k.default_value.empty()) def = "required";
+    else def.append(cell(k.default_value)).append("`");
+    out.append("| `").append(cell(k.path)).append("` | ").append(cell(k.type)).append(" | ").append(cell(k.unit));
+    out.append(" | ").append(def).append(" | ").append(cell(k.allowed)).append(" | ").append(cell(k.doc)).append(" |\n");
   }
   return out;
 }

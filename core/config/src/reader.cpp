@@ -316,7 +316,9 @@ std::size_t Section::choice_impl(Key k, const std::vector<std::string_view>& cho
     for (std::size_t i = 0; i < choices.size(); ++i)
       if (s->get() == choices[i]) return i;
   }
-  error(k.name, "not one of the allowed values; allowed: " + allowed, render(*n));
+  std::vector<std::string> names(choices.begin(), choices.end());
+  error(k.name, "not one of the allowed values; allowed: " + allowed + (s ? did_you_mean(s->get(), names) : ""),
+        render(*n));
   return def.value_or(0);
 }
 

@@ -174,8 +174,13 @@ void joint_limits(const Config& c, Rules& r) {
     const double unit = rev ? kDeg : kMm;
     const std::string u = rev ? "deg" : "mm";
     const std::string base = "robot.joints[" + std::to_string(j) + "].";
-    const std::string range = "[" + format_number(std::round(h.min / unit * 1e6) / 1e6) + ", " +
-                              format_number(std::round(h.max / unit * 1e6) / 1e6) + "] " + u;
+    // append, not `"[" + std::string&&`: g++ 12 at -O3 reports a false -Wrestrict there (GCC PR 105329).
+    std::string range("[");
+    range.append(format_number(std::round(h.min / unit * 1e6) / 1e6))
+        .append(", ")
+        .append(format_number(std::round(h.max / unit * 1e6) / 1e6))
+        .append("] ")
+        .append(u);
     const std::string why = " of the VM-6083 model (Table 3.1, J" + std::to_string(j + 1) +
                             "); allowed: inside " + range +
                             ". Why: the controller plans within these limits; beyond the mechanical range the arm "
