@@ -100,13 +100,30 @@ SchemaSink config_schema() {
   return sink;
 }
 
+namespace {
+// A Markdown table cell: `|` would end the cell (also inside backticks, in GitHub's tables), so it is escaped
+// as `\|`, which renders as a pipe; a line break would end the row, so it becomes a space.
+std::string cell(std::string_view text) {
+  std::string out;
+  for (const char c : text) {
+    if (c == '|') out += "\\|";
+    else if (c == '\n' || c == '\r') out += ' ';
+    else out += c;
+  }
+  return out;
+}
+}  // namespace
+
 std::string schema_markdown(const SchemaSink& schema) {
   std::string out = "| key | type | unit | default | allowed | meaning |\n|---|---|---|---|---|---|\n";
   for (const auto& k : schema.keys) {
     if (k.type == "table") continue;
-    out += "| `" + k.path + "` | " + k.type + " | " + k.unit + " | " +
-           (k.default_value.empty() ? "required" : "`" + k.default_value + "`") + " | " + k.allowed + " | " + k.doc +
-           " |\n";
+    // Built with append: `"`" + std::string&&` draws g++ 12's false -Wrestrict at -O3 (GCC PR 105329).
+    std::string def("`");
+    if (k.default_value.empty()) def = "required";
+    else def.append(cell(k.default_value)).append("`");
+    out.append("| `").append(cell(k.path)).append("` | ").append(cell(k.type)).append(" | ").append(cell(k.unit));
+    out.append(" | ").append(def).append(" | ").append(cell(k.allowed)).append(" | ").append(cell(k.doc)).append(" |\n");
   }
   return out;
 }
