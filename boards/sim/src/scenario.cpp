@@ -2,6 +2,8 @@
 
 #include <cinttypes>
 #include <cstdio>
+#include <iterator>
+#include <utility>
 
 namespace vf2::boards {
 
@@ -81,12 +83,35 @@ bool write_summary_json(const ScenarioSummary& s, const std::string& path) {
                ",\n  \"step_p50_us\": %.2f,\n  \"step_p99_us\": %.2f,\n  \"step_max_us\": %.2f,\n  \"mean_ee_speed_mps\": %.4f"
                ",\n  \"blast_s\": %.3f,\n  \"path_completed_m\": %.4f,\n  \"path_length_m\": %.4f"
                ",\n  \"telemetry_records\": %" PRIu64 ",\n  \"telemetry_dropped\": %" PRIu64
-               ",\n  \"telemetry_hash\": \"%016" PRIx64 "\",\n  \"final_state\": \"%s\",\n  \"telemetry_csv\": \"%s\"\n}\n",
+               ",\n  \"telemetry_hash\": \"%016" PRIx64 "\",\n  \"final_state\": \"%s\",\n  \"telemetry_csv\": \"%s\"",
                s.ticks, s.simulated_s, s.wall_s, s.overruns, s.min_clearance_m, s.intrusions, s.haptic_force_min_n,
                s.haptic_force_max_n, s.estop_presses, s.estop_reaction_ticks, s.estop_press_to_gate_ticks, s.step_p50_us,
                s.step_p99_us, s.step_max_us, s.mean_ee_speed_mps, s.blast_s, s.path_completed_m, s.path_length_m,
                s.telemetry_records, s.telemetry_dropped, s.telemetry_hash, escape(s.final_state).c_str(),
                escape(s.telemetry_csv).c_str());
+  // The wire-to-wire e-stop figures (null where nothing was measured, the reason in estop_wire_status).
+  if (s.estop_wire.reference >= 0) {
+    const WireReaction& w = s.estop_wire;
+    const std::pair<const char*, const WireFigure*> figs[] = {{"blast_valve_off", &w.blast_valve_off},
+                                                              {"drive_enable_off", &w.drive_enable_off},
+                                                              {"robot_hold", &w.robot_hold},
+                                                              {"zero_force", &w.zero_force}};
+    const char* keys[] = {"estop_wire_ms", "estop_wire_ticks", "estop_wire_status"};
+    for (int k = 0; k < 3; ++k) {
+      std::fprintf(f, ",\n  \"%s\": {", keys[k]);
+      for (std::size_t i = 0; i < std::size(figs); ++i) {
+        const WireFigure& g = *figs[i].second;
+        std::fprintf(f, "%s\"%s\": ", i ? ", " : "", figs[i].first);
+        if (k == 2) std::fprintf(f, "\"%s\"", to_string(g.status));
+        else if (!g.measured()) std::fprintf(f, "null");
+        else if (k == 0) std::fprintf(f, "%.3f", g.ms());
+        else std::fprintf(f, "%" PRId64, g.ticks(hal::kNsPerMs));
+      }
+      std::fprintf(f, "}");
+    }
+    if (w.robot_last_joint.measured()) std::fprintf(f, ",\n  \"estop_wire_last_joint_ms\": %.3f", w.robot_last_joint.ms());
+  }
+  std::fprintf(f, "\n}\n");
   return std::fclose(f) == 0;
 }
 
@@ -99,8 +124,8 @@ std::string format_summary(const ScenarioSummary& s) {
                 "  minimum clearance     %.1f mm (to D_min)\n"
                 "  intrusions into D_min %" PRIu64 " ticks\n"
                 "  haptic force          %.2f .. %.2f N\n"
-                "  e-stop                %" PRIu64 " press(es), reaction %" PRIu64 " tick(s) after the input, %" PRIu64
-                " ms after the button\n"
+                "  e-stop                %" PRIu64 " press(es); controller-internal: gates off %" PRIu64
+                " tick(s) after its input, %" PRIu64 " ms after the button\n"
                 "  step time             p50 %.1f us, p99 %.1f us, max %.1f us (host CPU)\n"
                 "  mean end-effector speed %.3f m/s; blasting %.1f s; path %.2f of %.2f m\n"
                 "  telemetry             %" PRIu64 " records, %" PRIu64 " lost, hash %016" PRIx64 "\n"
@@ -111,6 +136,15 @@ std::string format_summary(const ScenarioSummary& s) {
                 s.mean_ee_speed_mps, s.blast_s, s.path_completed_m, s.path_length_m, s.telemetry_records,
                 s.telemetry_dropped, s.telemetry_hash, s.final_state.c_str());
   std::string out = buf;
+  if (s.estop_wire.reference >= 0) {
+    // On the wires, in the mocks' clock, from the press frame on the CAN bus.
+    const WireReaction& w = s.estop_wire;
+    out += "  e-stop on the wires  (from the press frame on the CAN bus, mock clock)\n";
+    out += "    blast valve off (RPDO)         " + format_wire_figure(w.blast_valve_off, hal::kNsPerMs) + "\n";
+    out += "    drive enable off (RPDO)        " + format_wire_figure(w.drive_enable_off, hal::kNsPerMs) + "\n";
+    out += "    robot hold ($H on the serial)  " + format_wire_figure(w.robot_hold, hal::kNsPerMs) + "\n";
+    out += "    zero force (Falcon packet)     " + format_wire_figure(w.zero_force, hal::kNsPerMs) + "\n";
+  }
   for (const auto& f : s.failures) out += "  FAILED: " + f + "\n";
   return out;
 }

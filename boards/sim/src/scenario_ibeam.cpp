@@ -11,6 +11,8 @@
 
 #include "scenario_common.hpp"
 #include "vf2/boards/sim_world.hpp"
+#include "vf2/boards/wire_reaction.hpp"
+#include "vf2/config/robot_link_config.hpp"
 #include "vf2/core/haptic/operator_model.hpp"
 #include "vf2/core/path.hpp"
 #include "vf2/core/scene/bridge_scene.hpp"
@@ -108,6 +110,9 @@ ScenarioSummary run_ibeam_blast(const ScenarioOptions& opt) {
       measuring_press = false;
     }
     if (now == tl.estop_press + tl.estop_hold) world.board->safety_node().release_estop();
+    // Before the reset, read the wires: the stop is complete (Stopping lasts ≤ stop_timeout_s < the
+    // hold + 1 s), and every edge since the press is still in the mocks' logs.
+    if (now == tl.rearm) sum.estop_wire = measure_wire_reaction(*world.board, estop_press_frame(*world.board, tl.estop_press));
     if (now == tl.rearm) world.app->request(runtime::Request::Reset);
     if (now == tl.path) world.app->request(runtime::Request::Path);
     if (world.app->state() == SafetyState::PathFollow && world.app->path().current().finished && path_finished_at == 0)
@@ -128,6 +133,36 @@ ScenarioSummary run_ibeam_blast(const ScenarioOptions& opt) {
   if (!teleop_done) sum.failures.push_back("teleop phase did not run to the e-stop");
   if (sum.estop_presses < 1) sum.failures.push_back("the e-stop press was not seen by the controller");
   if (sum.estop_reaction_ticks > 1) sum.failures.push_back("outputs not gated within one tick of the e-stop input");
+  // On the wires (mock clock, from the press frame on the bus). Bounds from the configuration: the
+  // RPDO on change reaches the node at its next read (1 tick) — 2 ticks allowed; the zero-force packet
+  // the same over USB; drive enable and the `$H` only once the category-1 stop has ended (≤ the
+  // supervisor's stop timeout), the `$H` then behind at most one closed-loop exchange on the line.
+  {
+    const WireReaction& w = sum.estop_wire;
+    const double tick_ms = params.dt * 1e3;
+    const double stop_ms = params.supervisor.stop_timeout_s * 1e3;
+    const config::RobotLinkConfig& link = world.board->params().robot_link;
+    const double line_ms = (link.period_s + config::wire_time_s(config::kClosedLoopExchangeBytes, link.baud) +
+                            config::wire_time_s(12, link.baud)) * 1e3;
+    const struct { const char* what; const WireFigure* f; double bound_ms; } checks[] = {
+        {"blast valve off (RPDO on the bus)", &w.blast_valve_off, 2 * tick_ms},
+        {"zero force (Falcon packet)", &w.zero_force, 2 * tick_ms},
+        {"drive enable off (RPDO on the bus)", &w.drive_enable_off, stop_ms + 2 * tick_ms},
+        {"robot hold ($H on the serial wire)", &w.robot_hold, stop_ms + line_ms + 2 * tick_ms},
+    };
+    if (w.reference < 0) sum.failures.push_back("the e-stop press frame was not seen on the CAN bus");
+    else
+      for (const auto& c : checks) {
+        char m[160];
+        if (!c.f->measured())
+          std::snprintf(m, sizeof m, "e-stop: %s %s", c.what, to_string(c.f->status));
+        else if (!(c.f->ms() > 0.0) || c.f->ms() > c.bound_ms)
+          std::snprintf(m, sizeof m, "e-stop: %s %.3f ms after the press frame, allowed (0, %.3f] ms", c.what, c.f->ms(), c.bound_ms);
+        else
+          continue;
+        sum.failures.push_back(m);
+      }
+  }
   if (path_finished_at == 0) sum.failures.push_back("the PathFollow pass did not finish");
   if (sum.final_state != "Hold") sum.failures.push_back("expected to end in Hold, ended in " + sum.final_state);
   return finish_scenario(std::move(sum), wall_start);

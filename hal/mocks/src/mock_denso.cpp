@@ -104,6 +104,8 @@ void MockDenso::handle_line(std::span<const std::uint8_t> bytes, Nanoseconds rec
     if (r.error == line::ParseError::BadChecksum) ++stats_.checksum_errors;
     return;  // the robot program ignores a malformed line (the host times out and retries)
   }
+  if (r.frame.type == line::FrameType::Joint) rx_motion_.observe(true, received);
+  if (r.frame.type == line::FrameType::Hold) rx_motion_.observe(false, received);
   if (deaf_requests_ > 0) {
     --deaf_requests_;
     ++stats_.requests_ignored;

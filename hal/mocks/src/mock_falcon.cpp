@@ -184,6 +184,7 @@ void MockFalcon::on_runtime_byte(std::uint8_t b, Nanoseconds now) {
   }
   ++host_packets_;
   motor_ = cmd.motor;
+  rx_force_.observe(cmd.motor[0] != 0 || cmd.motor[1] != 0 || cmd.motor[2] != 0, now);
   leds_ = cmd.leds;
   homing_ = cmd.homing;
   update_homing();
@@ -199,6 +200,7 @@ void MockFalcon::on_runtime_byte(std::uint8_t b, Nanoseconds now) {
     n = std::min<std::size_t>(n, faults_.truncate_keep_bytes);
   }
   emit(std::span<const std::uint8_t>(bytes.data(), n), now);
+  if (n == bytes.size()) tx_button1_.observe((buttons_ & 0x1) != 0, now);
 }
 
 bool MockFalcon::chance(double p) {

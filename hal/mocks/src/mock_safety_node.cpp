@@ -77,7 +77,7 @@ void MockSafetyNode::reconnect(Nanoseconds now, bool reboot) {
 }
 
 void MockSafetyNode::inject_error_frame(std::uint32_t error_classes, std::uint8_t controller_status) {
-  transmit(hal::make_error_frame(error_classes, controller_status));
+  transmit(hal::make_error_frame(error_classes, controller_status), last_step_);
 }
 
 void MockSafetyNode::send_emergency(Nanoseconds now, const co::Emergency& e) {
@@ -106,6 +106,7 @@ void MockSafetyNode::clear_error(std::uint16_t code, Nanoseconds now) {
 }
 
 void MockSafetyNode::step(Nanoseconds now) {
+  last_step_ = now;
   run_script(now);
   flush_delayed(now);
   receive_all(now);
@@ -199,6 +200,9 @@ void MockSafetyNode::handle(const CanFrame& f, Nanoseconds now) {
       ++counters_.rpdos_received;
       clear_error(co::kEmcyPdoLength, now);
       requested_ = out;
+      rx_drive_enable_.observe(out.drive_enable, now);
+      rx_blast_valve_.observe(out.blast_valve_enable, now);
+      rx_outputs_on_.observe(out.drive_enable || out.blast_valve_enable, now);
       rpdo_seen_ = true;
       last_rpdo_ = now;
       return;
@@ -308,14 +312,14 @@ void MockSafetyNode::emit(const CanFrame& original, std::uint8_t frame_class, Na
     delayed_[delayed_count_++] = Delayed{now + delay, f};
     return;
   }
-  transmit(f);
+  transmit(f, now);
 }
 
 void MockSafetyNode::flush_delayed(Nanoseconds now) {
   std::size_t kept = 0;
   for (std::size_t i = 0; i < delayed_count_; ++i) {
     if (delayed_[i].due <= now) {
-      if (connected_) transmit(delayed_[i].frame);
+      if (connected_) transmit(delayed_[i].frame, now);
       else ++counters_.frames_lost_disconnected;
     } else {
       delayed_[kept++] = delayed_[i];
@@ -324,8 +328,18 @@ void MockSafetyNode::flush_delayed(Nanoseconds now) {
   delayed_count_ = kept;
 }
 
-void MockSafetyNode::transmit(const CanFrame& f) {
-  if (!channel_.is_open() || channel_.send(f) != hal::CanStatus::Ok) ++counters_.send_failures;
+void MockSafetyNode::transmit(const CanFrame& f, Nanoseconds now) {
+  if (!channel_.is_open() || channel_.send(f) != hal::CanStatus::Ok) {
+    ++counters_.send_failures;
+    return;
+  }
+  // On the bus: timestamp what the figures are measured from (a corrupted frame carries nothing).
+  if (co::classify(f) == co::FrameKind::Tpdo1) {
+    co::DigitalInputs in;
+    if (co::decode_tpdo1(f, config_.node_id, in) == co::Error::Ok) tx_estop_open_.observe(!in.estop_chain_healthy, now);
+  } else if (co::classify(f) == co::FrameKind::Heartbeat && co::node_of(f) == config_.node_id) {
+    wire_last_heartbeat_ = now;
+  }
 }
 
 }  // namespace vf2::mocks

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "vf2/boards/wire_reaction.hpp"
+
 namespace vf2::boards {
 
 struct ScenarioOptions {
@@ -30,8 +32,13 @@ struct ScenarioSummary {
   std::uint64_t intrusions = 0;             // ticks with an obstacle point inside any D_min
   double haptic_force_min_n = 0.0, haptic_force_max_n = 0.0;
   std::uint64_t estop_presses = 0;
-  std::uint64_t estop_reaction_ticks = 0;   // input seen by the controller → outputs gated (worst case)
-  std::uint64_t estop_press_to_gate_ticks = 0;  // the node's button → outputs gated (incl. CAN), worst case
+  // Supervisor-internal: the tick the controller saw the e-stop input → the tick its gates were off
+  // (computed inside ControlApp from its own inputs: 0 unless the supervisor itself is broken).
+  std::uint64_t estop_reaction_ticks = 0;
+  std::uint64_t estop_press_to_gate_ticks = 0;  // the node's button → the controller's gates off (incl. CAN), worst case
+  // On the wires, in the mocks' clock (wire_reaction.hpp): the press frame on the bus → each gated
+  // output off on its own wire. reference < 0: the scenario has no e-stop press.
+  WireReaction estop_wire{};
   double step_p50_us = 0.0, step_p99_us = 0.0, step_max_us = 0.0;
   double mean_ee_speed_mps = 0.0;
   double blast_s = 0.0;

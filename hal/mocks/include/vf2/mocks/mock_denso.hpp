@@ -21,6 +21,7 @@
 #include "vf2/hal/clock.hpp"
 #include "vf2/hal/line_protocol.hpp"
 #include "vf2/hal/robot_link.hpp"
+#include "vf2/mocks/wire_signal.hpp"
 
 namespace vf2::mocks {
 
@@ -84,6 +85,10 @@ class MockDenso {
   [[nodiscard]] const MockDensoStats& stats() const { return stats_; }
   [[nodiscard]] const CommandTiming& last_command() const { return last_command_; }
   [[nodiscard]] const MockDensoConfig& config() const { return cfg_; }
+  // What crossed the serial wire to the robot, at the time its CR finished on the modelled wire:
+  // level true = motion commanded (a `$J`), false = held (a `$H`); an off edge's previous_last is the
+  // last `$J` before the `$H`. Every well-formed line counts, also one the robot program then ignores.
+  [[nodiscard]] const WireSignal& wire_motion() const { return rx_motion_; }
 
   // ---- controller events
   // A controller error (e.g. 0x84204051 "J1 command speed limit over"): the servo stops, the buffer
@@ -168,6 +173,7 @@ class MockDenso {
 
   MockDensoStats stats_;
   CommandTiming last_command_;
+  WireSignal rx_motion_;
 };
 
 }  // namespace vf2::mocks

@@ -19,6 +19,7 @@
 #include "vf2/hal/clock.hpp"
 #include "vf2/hal/falcon_protocol.hpp"
 #include "vf2/hal/ftdi_link.hpp"
+#include "vf2/mocks/wire_signal.hpp"
 
 namespace vf2::mocks {
 
@@ -93,6 +94,11 @@ class MockFalcon {
   [[nodiscard]] std::uint64_t handshakes_answered() const { return handshakes_answered_; }
   [[nodiscard]] std::uint64_t uploads_completed() const { return uploads_completed_; }
   [[nodiscard]] std::size_t image_bytes_received() const { return image_index_; }
+  // What crossed the USB wire, at the step that decoded / sent the packet: a host packet with any motor
+  // command non-zero (level true) or all zero (the zero-force packet); the device packets' first grip
+  // button (0x1, the sim's dead-man).
+  [[nodiscard]] const WireSignal& wire_force() const { return rx_force_; }
+  [[nodiscard]] const WireSignal& wire_button1() const { return tx_button1_; }
 
  private:
   bool rate_matches(std::uint32_t actual, std::uint32_t expected) const;
@@ -138,6 +144,7 @@ class MockFalcon {
   void outbox_push(hal::Nanoseconds due, std::uint8_t b);
   std::uint64_t rng_;
   std::uint64_t host_packets_ = 0;
+  WireSignal rx_force_, tx_button1_;
   std::uint64_t bad_host_packets_ = 0;
   std::uint64_t garbled_bytes_ = 0;
   std::uint64_t handshakes_answered_ = 0;

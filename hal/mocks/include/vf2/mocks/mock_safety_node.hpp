@@ -21,6 +21,7 @@
 
 #include "vf2/hal/can_channel.hpp"
 #include "vf2/hal/canopen.hpp"
+#include "vf2/mocks/wire_signal.hpp"
 
 namespace vf2::mocks {
 
@@ -144,6 +145,16 @@ class MockSafetyNode {
   [[nodiscard]] hal::Nanoseconds last_tpdo_sent() const { return last_tpdo_sent_; }
   [[nodiscard]] const MockSafetyNodeConfig& config() const { return config_; }
 
+  // What crossed the bus, in the node's clock (the time of the step that sent / read the frame; the
+  // node reads the bus once a step). TPDO1 as it went onto the bus: level = the e-stop chain open
+  // (the "press frame" is its rising edge). RPDO1 as received: drive enable, blast valve, either.
+  [[nodiscard]] const WireSignal& wire_estop_open() const { return tx_estop_open_; }
+  [[nodiscard]] const WireSignal& wire_drive_enable() const { return rx_drive_enable_; }
+  [[nodiscard]] const WireSignal& wire_blast_valve() const { return rx_blast_valve_; }
+  [[nodiscard]] const WireSignal& wire_outputs_on() const { return rx_outputs_on_; }
+  // Heartbeats as they went onto the bus (level always true: its edges are not the point, last_seen is).
+  [[nodiscard]] hal::Nanoseconds wire_last_heartbeat() const { return wire_last_heartbeat_; }
+
  private:
   struct Delayed { hal::Nanoseconds due; hal::CanFrame frame; };
 
@@ -156,7 +167,7 @@ class MockSafetyNode {
   void update_relays();
   void produce(hal::Nanoseconds now);
   void emit(const hal::CanFrame& f, std::uint8_t frame_class, hal::Nanoseconds now);
-  void transmit(const hal::CanFrame& f);
+  void transmit(const hal::CanFrame& f, hal::Nanoseconds now);
   void flush_delayed(hal::Nanoseconds now);
   void raise_error(std::uint16_t code, hal::Nanoseconds now);
   void clear_error(std::uint16_t code, hal::Nanoseconds now);
@@ -198,6 +209,10 @@ class MockSafetyNode {
   std::size_t delayed_count_ = 0;
 
   MockSafetyNodeCounters counters_;
+
+  hal::Nanoseconds last_step_ = 0;  // the clock of frames injected between steps
+  WireSignal tx_estop_open_, rx_drive_enable_, rx_blast_valve_, rx_outputs_on_;
+  hal::Nanoseconds wire_last_heartbeat_ = WireSignal::kNever;
 };
 
 }  // namespace vf2::mocks
