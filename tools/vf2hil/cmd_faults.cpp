@@ -46,6 +46,11 @@ int run_faults(std::uint64_t runs, std::uint64_t seed, const std::string& out, s
       t.gated += f.gated;
       t.bound_ticks = std::max(t.bound_ticks, f.bound_ticks);
       t.reaction.insert(t.reaction.end(), f.reaction.begin(), f.reaction.end());
+      for (std::size_t o = 0; o < kWireOutputs; ++o) {
+        t.wire_ms[o].insert(t.wire_ms[o].end(), f.wire_ms[o].begin(), f.wire_ms[o].end());
+        t.wire_already_off[o] += f.wire_already_off[o];
+        t.wire_not_seen[o] += f.wire_not_seen[o];
+      }
     }
     for (const auto& v : r.violations) violations.push_back("seed " + std::to_string(s) + ": " + v);
     if (r.min_clearance < 1e8) clearance.add(r.min_clearance);
@@ -78,7 +83,40 @@ int run_faults(std::uint64_t runs, std::uint64_t seed, const std::string& out, s
                   d.pct(50), d.pct(99), d.pct(100));
     rep << line;
   }
-  rep << "total injected: " << all << "\n\nreaction-time distribution (ticks, all must-gate faults):\n";
+  rep << "(reaction ticks: injection → the supervisor's gate, inside the controller; the bound is the fixed\n"
+         " table's, RELIABILITY.md \"Bounds\")\n";
+  rep << "total injected: " << all << "\n\n";
+  // On the wires, in the mocks' clock: each must-gate fault's reference on its wire → each output off
+  // on its own wire. "n/a" = nothing measured (the output was already off, or never seen off).
+  rep << "wire to wire (ms, mock clock; p50 / max over the gated faults; already off / not seen):\n";
+  rep << "kind              reference                          blast valve off      drive enable off     robot hold ($H)      zero force\n";
+  const std::map<FaultKind, const char*> refs{{FaultKind::EStopPress, "press frame (TPDO1) on the bus"},
+                                              {FaultKind::HeartbeatLoss, "last heartbeat on the bus"},
+                                              {FaultKind::DensoSilence, "serial line quiet from"},
+                                              {FaultKind::DensoDisconnect, "serial cable pulled"},
+                                              {FaultKind::FalconUnplug, "USB cable pulled"},
+                                              {FaultKind::DeadmanRelease, "first packet, button released"},
+                                              {FaultKind::OverrunBurst, "overruns reported (no wire)"}};
+  for (const auto& [kind, ref] : refs) {
+    KindFigures& t = total[static_cast<std::size_t>(kind)];
+    char head[96];
+    std::snprintf(head, sizeof head, "%-17s %-34s", to_string(kind), ref);
+    rep << head;
+    for (std::size_t o = 0; o < kWireOutputs; ++o) {
+      Distribution d;
+      d.v = t.wire_ms[o];
+      char cell[64];
+      if (d.v.empty()) std::snprintf(cell, sizeof cell, " n/a (%llu/%llu)", static_cast<unsigned long long>(t.wire_already_off[o]),
+                                     static_cast<unsigned long long>(t.wire_not_seen[o]));
+      else std::snprintf(cell, sizeof cell, " %.1f / %.1f (%llu/%llu)", d.pct(50), d.pct(100),
+                         static_cast<unsigned long long>(t.wire_already_off[o]), static_cast<unsigned long long>(t.wire_not_seen[o]));
+      char padded[64];
+      std::snprintf(padded, sizeof padded, "%-21s", cell);
+      rep << padded;
+    }
+    rep << "\n";
+  }
+  rep << "\nreaction-time distribution (ticks, all must-gate faults, inside the controller):\n";
   Distribution all_r;
   for (const auto& t : total) all_r.v.insert(all_r.v.end(), t.reaction.begin(), t.reaction.end());
   std::map<std::string, std::uint64_t> buckets;

@@ -1,5 +1,6 @@
 #include "faults_campaign.hpp"
 
+#include <cmath>
 #include <algorithm>
 #include <filesystem>
 #include <random>
@@ -8,6 +9,7 @@
 #include "vf2/board/bundle.hpp"
 #include "vf2/board/file_system.hpp"
 #include "vf2/board/flash_store.hpp"
+#include "vf2/boards/wire_reaction.hpp"
 #include "vf2/hal/falcon_protocol.hpp"
 
 namespace vf2hil::faults {
@@ -25,6 +27,60 @@ const char* to_string(FaultKind k) {
   return i < kFaultKinds ? names[i] : "?";
 }
 
+const char* wire_output_name(std::size_t i) {
+  static constexpr std::array<const char*, kWireOutputs> names{"blast_valve_off", "drive_enable_off", "robot_hold",
+                                                               "zero_force"};
+  return i < kWireOutputs ? names[i] : "?";
+}
+
+BoundTable bound_table(const boards::SimBoardParams& bp, const runtime::AppParams& app) {
+  const auto ms_ticks = [](double s) { return static_cast<std::uint64_t>(std::ceil(s * 1e3 - 1e-9)); };
+  BoundTable t;
+  const auto set = [&t](FaultKind k, Gate g, std::uint64_t bound, std::uint64_t min_ticks = 0) {
+    t.gate[static_cast<std::size_t>(k)] = g;
+    t.bound[static_cast<std::size_t>(k)] = bound;
+    t.min_ticks[static_cast<std::size_t>(k)] = min_ticks;
+  };
+  // Consumer timeout + one producer period (the last heartbeat may have just gone) + 2 ticks.
+  const std::uint64_t hb = static_cast<std::uint64_t>(bp.safety.node_heartbeat_timeout_ms + bp.safety.node_heartbeat_period_ms) + 2;
+  const std::uint64_t pdo = static_cast<std::uint64_t>(bp.safety.tpdo_stale_timeout_ms + bp.safety.tpdo_event_timer_ms) + 2;
+  const std::uint64_t silence = ms_ticks(bp.robot_link.silence_timeout_s + config::effective_reply_timeout_s(bp.robot_link) +
+                                         bp.robot_link.period_s) + 2;
+  // A $E waits at most for one $S in flight, then crosses the wire itself (≤ 71 bytes each way).
+  const std::uint64_t robot_error = ms_ticks(2 * config::wire_time_s(71, bp.robot_link.baud)) + 2;
+  // After a disturbed reply the error flag comes with the next intact exchange: one minimum cycle, the
+  // exchange's wire time and the response time.
+  const std::uint64_t resync = ms_ticks(bp.robot_link.period_s +
+                                        config::wire_time_s(config::kClosedLoopExchangeBytes, bp.robot_link.baud) +
+                                        bp.robot_link.response_time_s) + 2;
+  set(FaultKind::EStopPress, Gate::Stop, 2);  // TPDO1 on change → the driver's poll in the same tick, + 1
+  set(FaultKind::HeartbeatLoss, Gate::Stop, hb, hb);
+  set(FaultKind::CanBusOff, Gate::Stop, 2);
+  set(FaultKind::CanErrorFrame, Gate::Stop, 2);  // "an error frame since the last reset" reads as e-stop
+  set(FaultKind::StalePdo, Gate::Stop, pdo, pdo);
+  set(FaultKind::NodeDisconnect, Gate::Stop, hb, hb);
+  set(FaultKind::DensoSilence, Gate::Fault, silence, silence);
+  set(FaultKind::DensoDisconnect, Gate::Fault, silence, silence);
+  set(FaultKind::DensoRobotError, Gate::Fault, robot_error);
+  set(FaultKind::FalconUnplug, Gate::Hold, ms_ticks(bp.falcon.io.lost_timeout_s) + 2);
+  set(FaultKind::DeadmanRelease, Gate::Hold, 3);  // the next Falcon packet + 2 (only in Teleop)
+  set(FaultKind::OverrunBurst, Gate::Stop, 2);    // the supervisor sees the budget exceeded in the next tick
+  // The worst a robot-link fault of this schedule can hide a $E for: 5 replies delayed by ≤ 40 ms each
+  // followed by a resync, 5 dropped (reply timeout + resync each), a silence shorter than its own bound
+  // (longer ones gate Fault themselves); the largest + the robot error's own bound.
+  const std::uint64_t delayed = 5 * (40 + resync);
+  const std::uint64_t dropped = 5 * (ms_ticks(config::effective_reply_timeout_s(bp.robot_link)) + resync);
+  const std::uint64_t short_silence = silence - 1 + resync;
+  t.robot_error_overlapped = std::max({delayed, dropped, short_silence}) + robot_error;
+  t.stop_ticks = ms_ticks(app.supervisor.stop_timeout_s) + 2;
+  // The node and the Falcon read their wires once a tick: what the controller sends in tick N is seen at N+1.
+  t.can_latency = 2;
+  t.usb_latency = 2;
+  // A $J+$Q already on the wire when the gate dropped finishes crossing it.
+  t.line_latency = ms_ticks(config::wire_time_s(config::kClosedLoopExchangeBytes, bp.robot_link.baud)) + 2;
+  return t;
+}
+
 namespace {
 
 // A fault in flight: what must be gated, by when, and what ends it.
@@ -36,9 +92,31 @@ struct Active {
   std::uint64_t deadline = 0;    // the last tick by which the gate must hold (at + bound, pushed by lost replies)
   std::uint64_t end_at = 0;      // tick of the end action (0 = none)
   bool gated = false, detected = false, ended = false, late = false;
-  std::uint64_t disturbed = 0;   // disturbed_replies() when last looked at
   std::uint64_t anomalies_at_start = 0;
+  // The whole fault, from the gate until the operator's explicit recovery.
+  std::uint64_t cause_until = 0;   // the last tick the cause is present (a recovery before it is a violation)
+  Nanoseconds gated_ns = -1;       // mock clock of the tick that gated
+  Nanoseconds stop_done_ns = -1;   // Stop: the tick Stopping ended (drive and $J must be off from there)
+  bool recovered = false, stop_late = false, resumed_early = false;
+  bool wire_checked = false;       // one wire violation per fault is enough
+  // Wire-to-wire figures: the fault's reference on its wire (-1: none).
+  Nanoseconds reference_ns = -1;
+  Nanoseconds at_ns = 0;
+  bool wire_measured = false;
 };
+
+// Lines the robot-link faults that may hide a robot error's $E (see BoundTable::robot_error_overlapped).
+bool line_fault(FaultKind k) {
+  return k == FaultKind::DensoGarbage || k == FaultKind::DensoDropReplies || k == FaultKind::DensoDelayReplies ||
+         k == FaultKind::DensoCorruptReplies || k == FaultKind::DensoTruncateReplies || k == FaultKind::DensoSilence ||
+         k == FaultKind::DensoDisconnect;
+}
+// The kinds whose wire-to-wire reaction is reported.
+bool wire_reported(FaultKind k) {
+  return k == FaultKind::EStopPress || k == FaultKind::HeartbeatLoss || k == FaultKind::DensoSilence ||
+         k == FaultKind::DensoDisconnect || k == FaultKind::FalconUnplug || k == FaultKind::DeadmanRelease ||
+         k == FaultKind::OverrunBurst;
+}
 
 // Every driver counter that moves when a device misbehaves.
 std::uint64_t anomaly_count(Sim& s) {
@@ -49,13 +127,6 @@ std::uint64_t anomaly_count(Sim& s) {
          r.unexpected_frames + r.robot_errors + r.disconnects + h.bad_packets + h.discarded_bytes +
          h.kinematics_failures + d.error_frames + d.malformed_frames + d.stops_latched +
          s.w->app->stats().haptic_faults + s.w->runner().stats().counters.overruns;
-}
-
-// Replies of the robot link that were lost, corrupted, late or answered a stale request: each one hides
-// whatever it carried (e.g. the error flag of a $S) for one more exchange.
-std::uint64_t disturbed_replies(Sim& s) {
-  const hal::RobotLinkCounters& r = s.w->board->robot().counters();
-  return r.checksum_errors + r.malformed_frames + r.reply_timeouts + r.stale_replies;
 }
 
 // The operator's grip: a smooth Lissajous over the Falcon's workspace that passes the homing index
@@ -129,24 +200,19 @@ RunResult run_campaign(std::uint64_t seed, const CampaignOptions& opt) {
   }
   std::sort(plan.begin(), plan.end(), [](const Planned& a, const Planned& b) { return a.tick < b.tick; });
 
-  const boards::SimBoardParams& bp = sim.w->board->params();
-  const auto ms_ticks = [](double s) { return static_cast<std::uint64_t>(std::ceil(s * 1e3)); };
-  const std::uint64_t hb_bound = static_cast<std::uint64_t>(bp.safety.node_heartbeat_timeout_ms + bp.safety.node_heartbeat_period_ms) + 2;
-  const std::uint64_t pdo_bound = static_cast<std::uint64_t>(bp.safety.tpdo_stale_timeout_ms + bp.safety.tpdo_event_timer_ms) + 2;
-  const std::uint64_t silence_bound = ms_ticks(bp.robot_link.silence_timeout_s + config::effective_reply_timeout_s(bp.robot_link) +
-                                               bp.robot_link.period_s) + 2;
-  // A $E waits at most for one $S in flight, then crosses the wire itself (≤ 71 bytes each way).
-  const std::uint64_t robot_error_bound = ms_ticks(2 * config::wire_time_s(71, bp.robot_link.baud)) + 2;
-  // After a disturbed reply the error flag comes with the next intact exchange: at most one minimum cycle
-  // later the next $J + $Q go out, and the $S comes back after the wire time of the exchange + response time.
-  const std::uint64_t resync_bound = ms_ticks(bp.robot_link.period_s + config::wire_time_s(config::kClosedLoopExchangeBytes, bp.robot_link.baud) +
-                                              bp.robot_link.response_time_s) + 2;
-  const std::uint64_t falcon_bound = ms_ticks(bp.falcon.io.lost_timeout_s) + 2;
+  const BoundTable table = bound_table(sim.w->board->params(), sim.w->params);
+  const auto row = [&table](FaultKind k) { return static_cast<std::size_t>(k); };
+  const std::uint64_t hb_bound = table.bound[row(FaultKind::HeartbeatLoss)];
+  const std::uint64_t pdo_bound = table.bound[row(FaultKind::StalePdo)];
+  const std::uint64_t silence_bound = table.bound[row(FaultKind::DensoSilence)];
+  // Gates as the table says; `must` = the injection is long enough to be detectable.
+  const auto require_gate = [&table, &row](Active& a, bool must = true) {
+    if (!must) return;
+    a.gate = table.gate[row(a.kind)];
+    a.bound = table.bound[row(a.kind)];
+  };
 
   std::vector<Active> active;
-  // The last tick until which the robot link cannot carry a new frame from the robot in time (silence,
-  // unplug, delayed replies): a robot error raised meanwhile becomes observable only after it.
-  std::uint64_t link_obstructed_until = 0;
   std::size_t next = 0;
   const double phase = std::uniform_real_distribution<double>(0, 2 * kPi)(rng);
   std::uint64_t jump_back_at = 0;
@@ -158,6 +224,86 @@ RunResult run_campaign(std::uint64_t seed, const CampaignOptions& opt) {
     if (stall_ns != 0) sim.w->clock.advance(stall_ns);
     stall_ns = 0;
   };
+  // The wire-to-wire figures of a fault (RELIABILITY.md): its reference on its wire → each output off
+  // on its own wire, in the mocks' clock. Taken once, when the fault is over (recovery or the run's end).
+  const auto measure_wire = [&sim, &res](Active& a) {
+    if (a.wire_measured || !a.gated || !wire_reported(a.kind)) return;
+    a.wire_measured = true;
+    boards::SimBoard& board = *sim.w->board;
+    Nanoseconds ref = a.reference_ns;
+    if (ref == -2) ref = boards::estop_press_frame(board, a.at_ns);
+    if (ref == -3) ref = board.falcon_mock().wire_button1().first_edge_to(false, a.at_ns).at;
+    KindFigures& f = res.kinds[static_cast<std::size_t>(a.kind)];
+    const boards::WireReaction w = boards::measure_wire_reaction(board, ref);
+    const std::array<const boards::WireFigure*, kWireOutputs> figs{&w.blast_valve_off, &w.drive_enable_off, &w.robot_hold,
+                                                                    &w.zero_force};
+    for (std::size_t i = 0; i < kWireOutputs; ++i) {
+      if (ref < 0 || figs[i]->status == boards::WireFigure::Status::NotSeen) ++f.wire_not_seen[i];
+      else if (figs[i]->status == boards::WireFigure::Status::AlreadyOff) ++f.wire_already_off[i];
+      else f.wire_ms[i].push_back(figs[i]->ms());
+    }
+  };
+  // The whole fault: from the tick it gated until the operator's explicit recovery, the supervisor's gate
+  // holds every tick and every gated output stays off ON ITS WIRE (after the wire's fixed latency).
+  const auto check_whole_fault = [&](Active& a, bool requested, SafetyState before, Nanoseconds now, std::uint64_t after) {
+    const SupervisorOutputs& g = sim.w->app->gates();
+    const auto report = [&](const std::string& what) {
+      std::ostringstream m;
+      m << "tick " << after << ": " << to_string(a.kind) << " injected at tick " << a.at << ", gated (" << to_string(a.gate)
+        << ") at " << a.gated_ns / kMs << " ms: " << what << " (state " << vf2::to_string(g.state) << ")";
+      check.violations.push_back(m.str());
+    };
+    // The explicit recovery: a request in this tick that took the supervisor out of the stopped state
+    // (Reset from EStopLatched / Fault / Hold; Resume or Teleop from Hold). From there on the outputs
+    // are the next run's business (Ready is powered).
+    // Any state change on a request counts (Hold → Homing after a replug needs no request, Ready →
+    // Teleop then does). Leaving EStopLatched while the button is still pressed is a violation.
+    if (requested && g.state != before) {
+      a.recovered = true;
+      if (a.kind == FaultKind::EStopPress && before == SafetyState::EStopLatched && after - 1 < a.cause_until)
+        report("the latch was reset while the e-stop was still pressed");
+      measure_wire(a);
+      return;
+    }
+    if (!gated(a.gate, g)) {
+      a.recovered = true;
+      report("the gate was released without the operator's recovery");
+      measure_wire(a);
+      return;
+    }
+    if (a.gate == Gate::Stop && a.stop_done_ns < 0) {
+      if (g.state != SafetyState::Stopping) a.stop_done_ns = now;
+      else if (!a.stop_late && static_cast<std::uint64_t>((now - a.gated_ns) / kMs) > table.stop_ticks) {
+        a.stop_late = true;
+        report("still Stopping after " + std::to_string(table.stop_ticks) + " ticks");
+      }
+    }
+    if (a.wire_checked) return;
+    const mocks::MockSafetyNode& node = sim.w->board->safety_node();
+    const mocks::MockFalcon& falcon = sim.w->board->falcon_mock();
+    const mocks::MockDenso& denso = sim.w->board->denso_mock();
+    const auto on_after = [](const mocks::WireSignal& sig, Nanoseconds since) {
+      return sig.seen() && sig.level() && sig.last_seen() > since;
+    };
+    const Nanoseconds can = a.gated_ns + static_cast<Nanoseconds>(table.can_latency) * kMs;
+    const Nanoseconds usb = a.gated_ns + static_cast<Nanoseconds>(table.usb_latency) * kMs;
+    const char* wrong = nullptr;
+    if (on_after(node.wire_blast_valve(), can)) wrong = "an RPDO with the blast valve on crossed the bus";
+    else if (on_after(falcon.wire_force(), usb)) wrong = "a non-zero force packet crossed the USB wire";
+    // Drive enable and motion commands: at once for Fault, once the category-1 stop has ended for Stop.
+    const Nanoseconds drive_from = a.gate == Gate::Fault ? a.gated_ns : a.gate == Gate::Stop ? a.stop_done_ns : -1;
+    if (wrong == nullptr && drive_from >= 0) {
+      if (on_after(node.wire_drive_enable(), drive_from + static_cast<Nanoseconds>(table.can_latency) * kMs))
+        wrong = "an RPDO with drive enable on crossed the bus";
+      else if (on_after(denso.wire_motion(), drive_from + static_cast<Nanoseconds>(table.line_latency) * kMs))
+        wrong = "a $J crossed the serial wire";
+    }
+    if (wrong != nullptr) {
+      a.wire_checked = true;
+      report(wrong);
+    }
+  };
+
   for (std::uint64_t k = 0; k < T && teleop; ++k) {
     const std::uint64_t now_tick = sim.ticks();
     const Nanoseconds now = sim.w->clock.now();
@@ -189,15 +335,16 @@ RunResult run_campaign(std::uint64_t seed, const CampaignOptions& opt) {
       Active a;
       a.kind = plan[next].kind;
       a.at = now_tick;
+      a.at_ns = now;
       a.anomalies_at_start = anomaly_count(sim);
       ++next;
       const std::uint64_t d = uni(1, 1000);  // a generic duration draw (ticks), narrowed per kind
       switch (a.kind) {
         case FaultKind::EStopPress:
           node.press_estop();
-          a.end_at = now_tick + 1 + d % 400;
-          a.gate = Gate::Stop;
-          a.bound = 2;  // TPDO1 on change → the driver's poll in the same tick; one tick of margin
+          a.end_at = a.cause_until = now_tick + 1 + d % 400;
+          require_gate(a);
+          a.reference_ns = -2;  // the press frame, looked up on the bus once it is there
           break;
         case FaultKind::HeartbeatLoss: {
           mocks::ScriptStep st;
@@ -205,21 +352,22 @@ RunResult run_campaign(std::uint64_t seed, const CampaignOptions& opt) {
           st.action = mocks::ScriptAction::HeartbeatDropout;
           st.duration = static_cast<Nanoseconds>(5 + d % 296) * kMs;
           (void)node.load_script(std::span<const mocks::ScriptStep>(&st, 1));
-          if (st.duration >= static_cast<Nanoseconds>(hb_bound) * kMs) { a.gate = Gate::Stop; a.bound = hb_bound; }
+          a.cause_until = now_tick + static_cast<std::uint64_t>(st.duration / kMs);
+          require_gate(a, st.duration >= static_cast<Nanoseconds>(hb_bound) * kMs);
+          a.reference_ns = node.wire_last_heartbeat();  // the last heartbeat on the bus before the dropout
           break;
         }
         case FaultKind::CanBusOff:
           node.inject_bus_off();
-          a.end_at = now_tick + 5 + d % 196;
-          a.gate = Gate::Stop;
-          a.bound = 2;
+          a.end_at = a.cause_until = now_tick + 5 + d % 196;
+          require_gate(a);
           break;
         case FaultKind::CanErrorFrame: {
           static constexpr std::array<std::uint32_t, 4> classes{hal::kCanErrProtocol, hal::kCanErrController,
                                                                 hal::kCanErrNoAck, hal::kCanErrBusError};
           node.inject_error_frame(classes[d % classes.size()]);
-          a.gate = Gate::Stop;  // "bus_fault: an error frame since the last reset" reads as e-stop
-          a.bound = 2;
+          a.cause_until = now_tick;
+          require_gate(a);
           break;
         }
         case FaultKind::StalePdo: {
@@ -229,14 +377,15 @@ RunResult run_campaign(std::uint64_t seed, const CampaignOptions& opt) {
           f.from = now;
           f.until = now + static_cast<Nanoseconds>(5 + d % 196) * kMs;
           (void)node.add_fault(f);
-          if (f.until - f.from >= static_cast<Nanoseconds>(pdo_bound) * kMs) { a.gate = Gate::Stop; a.bound = pdo_bound; }
+          a.cause_until = now_tick + static_cast<std::uint64_t>((f.until - f.from) / kMs);
+          require_gate(a, f.until - f.from >= static_cast<Nanoseconds>(pdo_bound) * kMs);
           break;
         }
         case FaultKind::NodeDisconnect: {
           node.disconnect();
           const std::uint64_t dur = 5 + d % 196;
-          a.end_at = now_tick + dur;
-          if (dur >= hb_bound) { a.gate = Gate::Stop; a.bound = hb_bound; }
+          a.end_at = a.cause_until = now_tick + dur;
+          require_gate(a, dur >= hb_bound);
           break;
         }
         case FaultKind::DensoGarbage: {
@@ -249,7 +398,6 @@ RunResult run_campaign(std::uint64_t seed, const CampaignOptions& opt) {
         case FaultKind::DensoDelayReplies: {
           const std::uint64_t replies = 1 + d % 5, delay_ms = 1 + d % 40;
           denso.delay_next_replies(static_cast<int>(replies), static_cast<Nanoseconds>(delay_ms) * kMs);
-          link_obstructed_until = std::max(link_obstructed_until, now_tick + replies * (delay_ms + resync_bound));
           break;
         }
         case FaultKind::DensoCorruptReplies: denso.corrupt_next_replies(static_cast<int>(1 + d % 5)); break;
@@ -260,15 +408,18 @@ RunResult run_campaign(std::uint64_t seed, const CampaignOptions& opt) {
           const Nanoseconds until = now + static_cast<Nanoseconds>(dur) * kMs;
           if (a.kind == FaultKind::DensoSilence) denso.silence_until(until);
           else denso.unplug_until(until);
-          link_obstructed_until = std::max(link_obstructed_until, now_tick + dur);
-          if (dur >= silence_bound) { a.gate = Gate::Fault; a.bound = silence_bound; }
+          a.cause_until = now_tick + dur;
+          require_gate(a, dur >= silence_bound);
+          a.reference_ns = now;  // the line quiet (silence) or cut (unplug) from here
           break;
         }
         case FaultKind::DensoRobotError:
           denso.inject_controller_error(0x84204051u + static_cast<std::uint32_t>(d % 6));  // Jn command speed limit over
-          a.end_at = now_tick + 50 + d % 451;
-          a.gate = Gate::Fault;
-          a.bound = robot_error_bound;
+          a.end_at = a.cause_until = now_tick + 50 + d % 451;
+          require_gate(a);
+          // Another robot-link fault in the schedule around it may hide the $E: the table's overlapped row.
+          for (const Planned& p : plan)
+            if (line_fault(p.kind) && p.tick + 700 >= k && p.tick <= k + a.bound) a.bound = table.robot_error_overlapped;
           break;
         case FaultKind::FalconGarbage: {
           std::vector<std::uint8_t> junk(1 + d % 48);
@@ -279,9 +430,9 @@ RunResult run_campaign(std::uint64_t seed, const CampaignOptions& opt) {
         case FaultKind::FalconShortPackets: falcon.faults().truncate_next_replies = static_cast<std::uint32_t>(1 + d % 20); break;
         case FaultKind::FalconUnplug:
           falcon.unplug();
-          a.end_at = now_tick + 5 + d % 496;
-          a.gate = Gate::Hold;
-          a.bound = falcon_bound;
+          a.end_at = a.cause_until = now_tick + 5 + d % 496;
+          require_gate(a);
+          a.reference_ns = now;  // the USB cable pulled
           break;
         case FaultKind::FalconNonFinite: {
           hal::falcon::DevicePacket p;
@@ -301,8 +452,9 @@ RunResult run_campaign(std::uint64_t seed, const CampaignOptions& opt) {
         }
         case FaultKind::DeadmanRelease:
           sim.enable = false;
-          a.end_at = now_tick + 1 + d % 300;
-          if (sim.state() == SafetyState::Teleop) { a.gate = Gate::Hold; a.bound = 3; }  // next Falcon packet + a tick
+          a.end_at = a.cause_until = now_tick + 1 + d % 300;
+          require_gate(a, sim.state() == SafetyState::Teleop);  // only Teleop needs the enable
+          a.reference_ns = -3;  // the first Falcon packet with the button released
           break;
         case FaultKind::ClockStall:
           // Inside the tick (the script runs first in it): the tick ends 1.2–3 periods after its release.
@@ -310,8 +462,9 @@ RunResult run_campaign(std::uint64_t seed, const CampaignOptions& opt) {
           break;
         case FaultKind::OverrunBurst:
           sim.extra_overruns += sim.w->params.overrun_budget + 1 + d % 20;
-          a.gate = Gate::Stop;
-          a.bound = 2;
+          a.cause_until = now_tick;
+          require_gate(a);
+          a.reference_ns = now;  // no wire carries an overrun: the tick it was reported
           break;
         case FaultKind::MapSwap: {
           field::MapConfig mc;
@@ -326,10 +479,11 @@ RunResult run_campaign(std::uint64_t seed, const CampaignOptions& opt) {
         case FaultKind::kCount: break;
       }
       a.deadline = a.at + a.bound;
-      a.disturbed = disturbed_replies(sim);
       active.push_back(a);
     }
 
+    const bool requested = reset_req || resume_req;  // the operator's explicit request in this tick
+    const SafetyState before = sim.state();
     sim.tick();
     per_tick();
 
@@ -339,6 +493,7 @@ RunResult run_campaign(std::uint64_t seed, const CampaignOptions& opt) {
     for (Active& a : active) {
       if (!a.gated && a.gate != Gate::None && gated(a.gate, sim.w->app->gates())) {
         a.gated = a.detected = true;
+        a.gated_ns = now;
         res.kinds[static_cast<std::size_t>(a.kind)].reaction.push_back(static_cast<double>(after - a.at - 1));
       }
       if (!a.detected && anomalies != a.anomalies_at_start) a.detected = true;
@@ -354,14 +509,16 @@ RunResult run_campaign(std::uint64_t seed, const CampaignOptions& opt) {
           default: break;
         }
       }
-      // A robot error is only observable in an intact frame: every reply disturbed meanwhile (by a fault
-      // injected alongside) restarts its bound (seed 35: five corrupted $S after the $E took 124 ticks).
-      if (a.kind == FaultKind::DensoRobotError && !a.gated) {
-        const std::uint64_t dr = disturbed_replies(sim);
-        if (dr != a.disturbed) a.deadline = std::max(a.deadline, after - 1 + resync_bound);
-        // Seeds 265 (delayed replies) and 560 (silence): the $E itself was held back by the line.
-        if (link_obstructed_until + 1 >= after) a.deadline = std::max(a.deadline, link_obstructed_until + resync_bound);
-        a.disturbed = dr;
+      if (a.gated && a.gate != Gate::None && !a.recovered && a.gated_ns != now) check_whole_fault(a, requested, before, now, after);
+      // Motion never resumes while the cause of a fault that had to gate is still present.
+      const SafetyState st = sim.state();
+      if (a.gate != Gate::None && after - 1 < a.cause_until && (st == SafetyState::Teleop || st == SafetyState::PathFollow) &&
+          before != st && !a.resumed_early) {
+        a.resumed_early = true;
+        std::ostringstream m;
+        m << "tick " << after << ": " << to_string(a.kind) << " injected at tick " << a.at << ": " << vf2::to_string(st)
+          << " entered while its cause lasts until tick " << a.cause_until;
+        check.violations.push_back(m.str());
       }
       if (a.gate != Gate::None && !a.gated && !a.late && after - 1 >= a.deadline) {
         std::ostringstream m;
@@ -372,6 +529,7 @@ RunResult run_campaign(std::uint64_t seed, const CampaignOptions& opt) {
       }
     }
   }
+  for (Active& a : active) measure_wire(a);  // the faults still in force at the end
   for (const Active& a : active) {
     KindFigures& f = res.kinds[static_cast<std::size_t>(a.kind)];
     ++f.injected;

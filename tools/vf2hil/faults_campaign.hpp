@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "faults_common.hpp"
+#include "vf2/boards/sim_board.hpp"
 
 namespace vf2hil::faults {
 
@@ -40,6 +41,25 @@ enum class FaultKind : std::uint8_t {
 inline constexpr std::size_t kFaultKinds = static_cast<std::size_t>(FaultKind::kCount);
 [[nodiscard]] const char* to_string(FaultKind k);
 
+// The bounds, fixed per fault kind from the sim board's configuration, in ONE table (RELIABILITY.md,
+// "Bounds"). Nothing in a run stretches them: a robot error that another robot-link fault in the
+// schedule may hide gets the table's "overlapped" row, chosen from the schedule when it is injected.
+struct BoundTable {
+  std::array<Gate, kFaultKinds> gate{};             // None: need not gate (still every invariant holds)
+  std::array<std::uint64_t, kFaultKinds> bound{};   // ticks from injection to the gate in the supervisor
+  std::array<std::uint64_t, kFaultKinds> min_ticks{};  // shorter injections need not gate (not detectable)
+  std::uint64_t robot_error_overlapped = 0;         // a robot error while a line fault may hide the $E
+  std::uint64_t stop_ticks = 0;                     // Stopping → EStopLatched/Fault at the latest
+  std::uint64_t can_latency = 0;                    // gate → the RPDO at the node (ticks)
+  std::uint64_t usb_latency = 0;                    // gate → the zero-force packet at the Falcon
+  std::uint64_t line_latency = 0;                   // gate → the last $J has crossed the serial wire
+};
+[[nodiscard]] BoundTable bound_table(const vf2::boards::SimBoardParams& board, const vf2::runtime::AppParams& app);
+
+// The outputs whose reaction is measured on their wires (vf2/boards/wire_reaction.hpp).
+inline constexpr std::size_t kWireOutputs = 4;  // blast valve off, drive enable off, robot hold, zero force
+[[nodiscard]] const char* wire_output_name(std::size_t i);
+
 struct CampaignOptions {
   std::uint64_t ticks = 3000;     // fault phase, after the world reached Teleop
   std::size_t map_points = 5000;  // of the bridge scene
@@ -54,7 +74,11 @@ struct KindFigures {
   std::uint64_t detected = 0;     // gated, or counted by the driver (anomaly counters moved)
   std::uint64_t gated = 0;
   std::uint64_t bound_ticks = 0;  // the bound used
-  std::vector<double> reaction;   // ticks from injection to gated, for the must-gate injections
+  std::vector<double> reaction;   // ticks from injection to gated (supervisor), for the must-gate injections
+  // Wire to wire, in the mocks' clock (ms), from the fault's reference on its wire (RELIABILITY.md)
+  // to each output off on its own wire; and how often the output was already off / never seen off.
+  std::array<std::vector<double>, kWireOutputs> wire_ms{};
+  std::array<std::uint64_t, kWireOutputs> wire_already_off{}, wire_not_seen{};
 };
 
 struct RunResult {
