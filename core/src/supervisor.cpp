@@ -1,4 +1,5 @@
 #include "vf2/core/supervisor.hpp"
+#include "vf2/core/mutation.hpp"
 
 namespace vf2 {
 
@@ -69,11 +70,12 @@ SupervisorOutputs Supervisor::step(const SupervisorInputs& in, double dt) {
   // 1. Conditions that override every state (highest priority first).
   if (s != SafetyState::Boot && s != SafetyState::Fault && !in.config_valid) {
     go(SafetyState::Fault, SafetyReason::ConfigInvalid);
-  } else if (s != SafetyState::Boot && s != SafetyState::Fault && in.robot_error != 0) {
+  } else if (s != SafetyState::Boot && s != SafetyState::Fault && in.robot_error != 0 && !VF2_MUTANT(8)) {
     go(SafetyState::Fault, SafetyReason::RobotError);
-  } else if (robot_in_use(s) && !in.robot_link_ok) {
+  } else if (robot_in_use(s) && !in.robot_link_ok && !VF2_MUTANT(9)) {
     go(SafetyState::Fault, SafetyReason::RobotLinkLost);
-  } else if (s != SafetyState::Boot && !latched && s != SafetyState::Stopping && (!in.estop_ok || !in.heartbeat_ok)) {
+  } else if (s != SafetyState::Boot && !latched && s != SafetyState::Stopping &&
+             (!in.estop_ok || (!in.heartbeat_ok && !VF2_MUTANT(10)))) {
     // A lost heartbeat also reads as e-stop on the safety I/O: name the root cause.
     const SafetyReason why = in.heartbeat_ok ? SafetyReason::EStop : SafetyReason::HeartbeatLost;
     stop_target_ = SafetyState::EStopLatched;
@@ -81,7 +83,7 @@ SupervisorOutputs Supervisor::step(const SupervisorInputs& in, double dt) {
   } else if (s != SafetyState::Boot && !latched && s != SafetyState::Stopping && in.request_stop) {
     stop_target_ = SafetyState::EStopLatched;
     go(moving_or_powered(s) ? SafetyState::Stopping : SafetyState::EStopLatched, SafetyReason::StopRequest);
-  } else if (s != SafetyState::Boot && !latched && s != SafetyState::Stopping && in.overrun_budget_exceeded) {
+  } else if (s != SafetyState::Boot && !latched && s != SafetyState::Stopping && in.overrun_budget_exceeded && !VF2_MUTANT(11)) {
     stop_target_ = SafetyState::Fault;
     go(moving_or_powered(s) ? SafetyState::Stopping : SafetyState::Fault, SafetyReason::OverrunBudget);
   } else {
@@ -112,11 +114,11 @@ SupervisorOutputs Supervisor::step(const SupervisorInputs& in, double dt) {
         break;
       case SafetyState::Teleop:
       case SafetyState::PathFollow:
-        if (!in.haptic_ok) {
+        if (!in.haptic_ok && !VF2_MUTANT(13)) {
           needs_rehome_ = true;
           resume_to_ = s;
           go(SafetyState::Hold, SafetyReason::HapticLost);
-        } else if (!in.enable_held) {
+        } else if (!in.enable_held && !VF2_MUTANT(14)) {
           resume_to_ = s;
           go(SafetyState::Hold, SafetyReason::EnableReleased);
         } else if (in.request_pause) {
@@ -136,20 +138,21 @@ SupervisorOutputs Supervisor::step(const SupervisorInputs& in, double dt) {
         break;
       case SafetyState::Stopping:
         stopping_for_s_ += dt;
-        if (in.robot_at_rest) {
-          go(stop_target_, SafetyReason::AtRest);
-        } else if (stopping_for_s_ >= cfg_.stop_timeout_s) {
-          go(stop_target_, SafetyReason::StopTimeout);
+        if (in.robot_at_rest && !VF2_MUTANT(7)) {
+          go(VF2_MUTANT(3) ? SafetyState::Ready : stop_target_, SafetyReason::AtRest);
+        } else if (stopping_for_s_ >= cfg_.stop_timeout_s * (VF2_MUTANT(7) ? 2.0 : 1.0)) {
+          go(VF2_MUTANT(3) ? SafetyState::Ready : stop_target_, SafetyReason::StopTimeout);
         }
         break;
       case SafetyState::EStopLatched:
-        if (in.request_reset && in.estop_ok && in.heartbeat_ok && in.config_valid) {
+        if (in.request_reset && (in.estop_ok || VF2_MUTANT(1)) && in.heartbeat_ok && in.config_valid) {
           needs_rehome_ = true;
           go(SafetyState::Configured, SafetyReason::Reset);
         }
         break;
       case SafetyState::Fault:
-        if (in.request_reset && in.config_valid && in.robot_error == 0 && in.robot_link_ok &&
+        if (in.request_reset && in.config_valid && (in.robot_error == 0 || VF2_MUTANT(12)) &&
+            (in.robot_link_ok || VF2_MUTANT(17)) &&
             !in.overrun_budget_exceeded && in.estop_ok && in.heartbeat_ok) {
           needs_rehome_ = true;
           go(SafetyState::Configured, SafetyReason::Reset);
@@ -169,6 +172,8 @@ SupervisorOutputs Supervisor::outputs(const SupervisorInputs& in) const {
     case SafetyState::Hold:
       o.drive_enable = true;
       o.robot_hold = true;
+      if (state_ == SafetyState::Hold && VF2_MUTANT(4)) o.blast_valve = true;
+      if (state_ == SafetyState::Hold && VF2_MUTANT(19)) o.haptic_force = true;
       break;
     case SafetyState::Teleop:
     case SafetyState::PathFollow:
@@ -182,12 +187,17 @@ SupervisorOutputs Supervisor::outputs(const SupervisorInputs& in) const {
       o.drive_enable = true;
       o.decelerate = true;
       o.send_robot_command = true;
+      o.haptic_force = VF2_MUTANT(5);
+      o.blast_valve = VF2_MUTANT(6) && in.enable_held;
+      o.motion_from_operator = VF2_MUTANT(18);
       break;
     case SafetyState::Boot:
     case SafetyState::Configured:
     case SafetyState::Homing:
     case SafetyState::EStopLatched:
     case SafetyState::Fault:
+      o.drive_enable = (state_ == SafetyState::EStopLatched && VF2_MUTANT(2)) || (state_ == SafetyState::Fault && VF2_MUTANT(15));
+      o.send_robot_command = state_ == SafetyState::Fault && VF2_MUTANT(16);
       break;
   }
   return o;

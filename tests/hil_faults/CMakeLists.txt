@@ -27,3 +27,8 @@ add_test(NAME vf2hil_adversarial_refuses_violates_4_36
 # windows over the budget in an idle CI run); memory growth, intrusions and lost telemetry still fail it here.
 add_test(NAME vf2hil_soak_60s COMMAND vf2hil soak --seconds 60 --budget-advisory --out ${CMAKE_CURRENT_BINARY_DIR}/soak-60)
 set_tests_properties(vf2hil_soak_60s PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)  # real time: alone on the machine
+# The mutation test at CI size (25 seeds per mutant, a few minutes): every broken variant of the
+# supervisor, the gates and the drivers' fail-safe paths must be killed by the fault campaign, or be a
+# documented equivalent mutant (tools/vf2hil/RELIABILITY.md, "Mutation testing"); exit 1 otherwise.
+add_test(NAME vf2hil_mutants_quick COMMAND vf2hil mutants --quick --json --out ${CMAKE_CURRENT_BINARY_DIR}/mutants-quick)
+set_tests_properties(vf2hil_mutants_quick PROPERTIES TIMEOUT 1800)

@@ -11,3 +11,7 @@ install(TARGETS vf2hil)
 if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/plots")
   install(DIRECTORY plots/ DESTINATION ${CMAKE_INSTALL_DATADIR}/vf2/plots)
 endif()
+# The mutation test (`vf2hil mutants` runs it): its own build of the safety sources, never installed.
+add_subdirectory(mutants)
+add_dependencies(vf2hil vf2hil_mutants)
+target_compile_definitions(vf2hil PRIVATE VF2HIL_MUTANTS_BIN="$<TARGET_FILE:vf2hil_mutants>")

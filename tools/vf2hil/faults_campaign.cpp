@@ -63,6 +63,10 @@ BoundTable bound_table(const boards::SimBoardParams& bp, const runtime::AppParam
   set(FaultKind::DensoDisconnect, Gate::Fault, silence, silence);
   set(FaultKind::DensoRobotError, Gate::Fault, robot_error);
   set(FaultKind::FalconUnplug, Gate::Hold, ms_ticks(bp.falcon.io.lost_timeout_s) + 2);
+  // Replies cut short for ≥ lost_timeout + 2 ticks: the device is silent though plugged (the driver's
+  // lost-device timeout is the only thing that can see it); shorter bursts need not gate.
+  set(FaultKind::FalconShortPackets, Gate::Hold, ms_ticks(bp.falcon.io.lost_timeout_s) + 3,
+      ms_ticks(bp.falcon.io.lost_timeout_s) + 2);
   set(FaultKind::DeadmanRelease, Gate::Hold, 3);  // the next Falcon packet + 2 (only in Teleop)
   set(FaultKind::OverrunBurst, Gate::Stop, 2);    // the supervisor sees the budget exceeded in the next tick
   // The worst a robot-link fault of this schedule can hide a $E for: 5 replies delayed by ≤ 40 ms each
@@ -262,6 +266,13 @@ RunResult run_campaign(std::uint64_t seed, const CampaignOptions& opt) {
       a.recovered = true;
       if (a.kind == FaultKind::EStopPress && before == SafetyState::EStopLatched && after - 1 < a.cause_until)
         report("the latch was reset while the e-stop was still pressed");
+      // A Fault reset while its cause is observably present: the robot controller still in error, or the
+      // line still silent / unplugged after it was long enough to be detected.
+      if (a.kind == FaultKind::DensoRobotError && before == SafetyState::Fault && sim.w->board->denso_mock().in_error())
+        report("Fault was reset while the robot controller still reported its error");
+      if ((a.kind == FaultKind::DensoSilence || a.kind == FaultKind::DensoDisconnect) && before == SafetyState::Fault &&
+          after - 1 >= a.at + a.bound && after - 1 < a.cause_until)
+        report("Fault was reset while the robot link was still down");
       measure_wire(a);
       return;
     }
@@ -427,7 +438,15 @@ RunResult run_campaign(std::uint64_t seed, const CampaignOptions& opt) {
           falcon.inject_bytes(junk, now);
           break;
         }
-        case FaultKind::FalconShortPackets: falcon.faults().truncate_next_replies = static_cast<std::uint32_t>(1 + d % 20); break;
+        case FaultKind::FalconShortPackets: {
+          // One reply a tick cut short: n ticks without a valid packet. From the lost-device timeout on
+          // that is a silent (still plugged) device, which must hold like an unplugged one.
+          const std::uint64_t cut = 1 + d % 20;
+          falcon.faults().truncate_next_replies = static_cast<std::uint32_t>(cut);
+          a.cause_until = now_tick + cut;
+          require_gate(a, cut >= table.min_ticks[row(a.kind)] && sim.state() == SafetyState::Teleop);
+          break;
+        }
         case FaultKind::FalconUnplug:
           falcon.unplug();
           a.end_at = a.cause_until = now_tick + 5 + d % 496;

@@ -1,5 +1,6 @@
 // DensoLink — see denso_link.hpp.
 #include "vf2/drivers/denso/denso_link.hpp"
+#include "vf2/core/mutation.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -122,7 +123,7 @@ void DensoLink::resume(Nanoseconds /*now*/) {
 hal::LinkHealth DensoLink::health(Nanoseconds now) const {
   if (!active_) return hal::LinkHealth::Inactive;
   if (!connected_) return hal::LinkHealth::Disconnected;
-  if (supervised() && now - last_valid_rx_at_ > silence_timeout_) return hal::LinkHealth::Silent;
+  if (supervised() && now - last_valid_rx_at_ > silence_timeout_ * (VF2_MUTANT(25) ? 2 : 1)) return hal::LinkHealth::Silent;
   if (robot_error_active_ || robot_estop_) return hal::LinkHealth::RobotError;
   return hal::LinkHealth::Healthy;
 }
@@ -221,7 +222,7 @@ void DensoLink::handle_line(std::span<const std::uint8_t> bytes, Nanoseconds now
       last_robot_error_ = f.code;
       // A watchdog hold or a refused target is reported but is not a controller fault.
       if (f.code != line::robot_code::kWatchdogHold && f.code != line::robot_code::kTargetOutOfRange)
-        robot_error_active_ = true;
+        robot_error_active_ = !VF2_MUTANT(24);
       return;
     case line::FrameType::Ack:
       return;

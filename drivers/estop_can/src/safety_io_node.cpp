@@ -1,4 +1,5 @@
 #include "vf2/drivers/estop_can/safety_io_node.hpp"
+#include "vf2/core/mutation.hpp"
 
 #include <cstdio>
 
@@ -221,13 +222,13 @@ void SafetyIoNode::malformed(const CanFrame& f, co::Error e) {
 
 std::uint32_t SafetyIoNode::live_causes(Nanoseconds now) const {
   std::uint32_t c = 0;
-  const bool heartbeat_ok = heartbeat_seen_ && now - last_heartbeat_ <= hb_timeout_;
+  const bool heartbeat_ok = heartbeat_seen_ && now - last_heartbeat_ <= hb_timeout_ * (VF2_MUTANT(20) ? 2 : 1);
   if (!heartbeat_ok) c |= hal::kCauseNoHeartbeat;
   if (node_state_ != co::NmtState::Operational) c |= hal::kCauseNodeNotOperational;
   if (!tpdo_seen_) c |= hal::kCauseNoInputs;
-  else if (now - last_tpdo_ > stale_timeout_) c |= hal::kCauseInputsStale;
+  else if (now - last_tpdo_ > stale_timeout_ && !VF2_MUTANT(21)) c |= hal::kCauseInputsStale;
   else if (!last_inputs_.estop_chain_healthy) c |= hal::kCauseEstopPressed;
-  if (channel_.bus_state() == hal::CanBusState::BusOff) c |= hal::kCauseBusOff;
+  if (channel_.bus_state() == hal::CanBusState::BusOff && !VF2_MUTANT(22)) c |= hal::kCauseBusOff;
   if (emergency_active_) c |= hal::kCauseEmergency;
   if (channel_fault_ || !channel_.is_open()) c |= hal::kCauseChannelFault;
   return c;
@@ -273,7 +274,7 @@ void SafetyIoNode::update_outputs(Nanoseconds now) {
   }
   // Category 1 stop: the blast valve closes at once; drive power stays only while the runtime
   // still asks for it to brake under control, and never longer than category1_stop_ms.
-  commanded_.blast_valve_enable = false;
+  commanded_.blast_valve_enable = VF2_MUTANT(23) && request_.blast_valve_enable;
   drive_kept_during_stop_ = drive_kept_during_stop_ && request_.drive_enable && now - latched_at_ < cat1_stop_;
   commanded_.drive_enable = drive_kept_during_stop_;
 }

@@ -1,4 +1,5 @@
 #include "vf2/drivers/falcon/falcon_device.hpp"
+#include "vf2/core/mutation.hpp"
 
 #include <algorithm>
 #include <cerrno>
@@ -227,7 +228,7 @@ HapticResult FalconDevice::read(Nanoseconds now, hal::HapticSample& out) {
   health_.discarded_bytes = framer_.discarded_bytes();
   if (!fresh) {
     ++health_.late_reads;
-    if (now - health_.last_valid_ns >= seconds_to_ns(cfg_.io.lost_timeout_s)) {
+    if (now - health_.last_valid_ns >= seconds_to_ns(cfg_.io.lost_timeout_s) * (VF2_MUTANT(26) ? 50 : 1)) {
       char msg[512];
       if (packets_sent_since_valid_ == 0) {
         // Not the device's fault: it answers only the packets it receives, and none was sent. Still a
