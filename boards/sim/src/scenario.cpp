@@ -72,23 +72,28 @@ std::string escape(const std::string& in) {
 bool write_summary_json(const ScenarioSummary& s, const std::string& path) {
   std::FILE* f = std::fopen(path.c_str(), "w");
   if (f == nullptr) return false;
+  // null, never 0.0, when no obstacle point was ever in range of a field (min_clearance_status says so).
+  char num[32];
+  std::snprintf(num, sizeof num, "%.6f", s.min_clearance_m);
+  const std::string clearance = s.clearance_measured ? std::string(num) : std::string("null");
   std::fprintf(f, "{\n  \"scenario\": \"%s\",\n  \"passed\": %s,\n  \"failures\": [", escape(s.name).c_str(),
                s.passed ? "true" : "false");
   for (std::size_t i = 0; i < s.failures.size(); ++i) std::fprintf(f, "%s\"%s\"", i ? ", " : "", escape(s.failures[i]).c_str());
   std::fprintf(f,
                "],\n  \"ticks\": %" PRIu64 ",\n  \"simulated_s\": %.3f,\n  \"wall_s\": %.3f,\n  \"overruns\": %" PRIu64
-               ",\n  \"min_clearance_m\": %.6f,\n  \"intrusions\": %" PRIu64
+               ",\n  \"min_clearance_m\": %s,\n  \"intrusions\": %" PRIu64
                ",\n  \"haptic_force_min_n\": %.4f,\n  \"haptic_force_max_n\": %.4f,\n  \"estop_presses\": %" PRIu64
                ",\n  \"estop_reaction_ticks\": %" PRIu64 ",\n  \"estop_press_to_gate_ticks\": %" PRIu64
                ",\n  \"step_p50_us\": %.2f,\n  \"step_p99_us\": %.2f,\n  \"step_max_us\": %.2f,\n  \"mean_ee_speed_mps\": %.4f"
                ",\n  \"blast_s\": %.3f,\n  \"path_completed_m\": %.4f,\n  \"path_length_m\": %.4f"
                ",\n  \"telemetry_records\": %" PRIu64 ",\n  \"telemetry_dropped\": %" PRIu64
                ",\n  \"telemetry_hash\": \"%016" PRIx64 "\",\n  \"final_state\": \"%s\",\n  \"telemetry_csv\": \"%s\"",
-               s.ticks, s.simulated_s, s.wall_s, s.overruns, s.min_clearance_m, s.intrusions, s.haptic_force_min_n,
+               s.ticks, s.simulated_s, s.wall_s, s.overruns, clearance.c_str(), s.intrusions, s.haptic_force_min_n,
                s.haptic_force_max_n, s.estop_presses, s.estop_reaction_ticks, s.estop_press_to_gate_ticks, s.step_p50_us,
                s.step_p99_us, s.step_max_us, s.mean_ee_speed_mps, s.blast_s, s.path_completed_m, s.path_length_m,
                s.telemetry_records, s.telemetry_dropped, s.telemetry_hash, escape(s.final_state).c_str(),
                escape(s.telemetry_csv).c_str());
+  std::fprintf(f, ",\n  \"min_clearance_status\": \"%s\"", s.clearance_measured ? "measured" : "no obstacle in range");
   // The wire-to-wire e-stop figures (null where nothing was measured, the reason in estop_wire_status).
   if (s.estop_wire.reference >= 0) {
     const WireReaction& w = s.estop_wire;
@@ -116,25 +121,35 @@ bool write_summary_json(const ScenarioSummary& s, const std::string& path) {
 }
 
 std::string format_summary(const ScenarioSummary& s) {
+  char clearance[64];
+  if (s.clearance_measured) std::snprintf(clearance, sizeof clearance, "%.1f mm (to D_min)", s.min_clearance_m * 1e3);
+  else std::snprintf(clearance, sizeof clearance, "n/a (no obstacle point in range of any field)");
+  char hash[24];
+  if (s.telemetry_records > 0) std::snprintf(hash, sizeof hash, "%016" PRIx64, s.telemetry_hash);
+  else std::snprintf(hash, sizeof hash, "n/a (no record)");
+  char stepbuf[96];
+  std::snprintf(stepbuf, sizeof stepbuf, "p50 %.1f us, p99 %.1f us, max %.1f us (host CPU)", s.step_p50_us, s.step_p99_us,
+                s.step_max_us);
+  const std::string step = s.step_max_us > 0.0 ? std::string(stepbuf) : std::string("n/a (no control-task step timed)");
   char buf[2048];
   std::snprintf(buf, sizeof buf,
                 "%s: %s\n"
-                "  ticks                 %" PRIu64 " (%.1f s simulated in %.1f s)\n"
+                "  ticks                 %" PRIu64 " (%.1f s simulated, in %.1f s of wall time)\n"
                 "  overruns              %" PRIu64 "\n"
-                "  minimum clearance     %.1f mm (to D_min)\n"
+                "  minimum clearance     %s\n"
                 "  intrusions into D_min %" PRIu64 " ticks\n"
                 "  haptic force          %.2f .. %.2f N\n"
                 "  e-stop                %" PRIu64 " press(es); controller-internal: gates off %" PRIu64
                 " tick(s) after its input, %" PRIu64 " ms after the button\n"
-                "  step time             p50 %.1f us, p99 %.1f us, max %.1f us (host CPU)\n"
+                "  step time             %s\n"
                 "  mean end-effector speed %.3f m/s; blasting %.1f s; path %.2f of %.2f m\n"
-                "  telemetry             %" PRIu64 " records, %" PRIu64 " lost, hash %016" PRIx64 "\n"
+                "  telemetry             %" PRIu64 " records, %" PRIu64 " lost, hash %s\n"
                 "  final state           %s\n",
                 s.name.c_str(), s.passed ? "PASSED" : "FAILED", s.ticks, s.simulated_s, s.wall_s, s.overruns,
-                s.min_clearance_m * 1e3, s.intrusions, s.haptic_force_min_n, s.haptic_force_max_n, s.estop_presses,
-                s.estop_reaction_ticks, s.estop_press_to_gate_ticks, s.step_p50_us, s.step_p99_us, s.step_max_us,
+                clearance, s.intrusions, s.haptic_force_min_n, s.haptic_force_max_n, s.estop_presses,
+                s.estop_reaction_ticks, s.estop_press_to_gate_ticks, step.c_str(),
                 s.mean_ee_speed_mps, s.blast_s, s.path_completed_m, s.path_length_m, s.telemetry_records,
-                s.telemetry_dropped, s.telemetry_hash, s.final_state.c_str());
+                s.telemetry_dropped, hash, s.final_state.c_str());
   std::string out = buf;
   if (s.estop_wire.reference >= 0) {
     // On the wires, in the mocks' clock, from the press frame on the CAN bus.

@@ -193,7 +193,8 @@ void combine_runs(const ScenarioOptions& opt, const std::vector<RunResult>& runs
       sum.failures.push_back(r.name + ": " + f);
     }
   }
-  if (sum.min_clearance_m > 1e8) sum.min_clearance_m = 0.0;
+  sum.clearance_measured = sum.min_clearance_m < 1e8;
+  if (!sum.clearance_measured) sum.min_clearance_m = 0.0;
   sum.haptic_force_min_n = sum.haptic_force_max_n > 0.0 ? force_min : 0.0;
   sum.mean_ee_speed_mps = runs.empty() ? 0.0 : speed_sum / static_cast<double>(runs.size());
   sum.telemetry_hash = hash.value();

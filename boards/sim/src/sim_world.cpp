@@ -81,11 +81,14 @@ void SimWorld::run(hal::Nanoseconds limit, const std::function<bool(hal::Nanosec
       next_status = now + (tty ? 250 : 5000) * hal::kNsPerMs;
       const auto& st = app->stats();
       const auto host = runner_->host_compute();
-      std::fprintf(stderr, "%s[%8.3f s] %-12s ticks %8llu  step p99 %6.1f us  min clearance %7.1f mm  |F_h| %5.2f N%s",
+      // Nothing measured is said as such: no obstacle point in any field yet is not a clearance of 0 mm.
+      char clearance[40];
+      if (st.min_clearance < 1e8) std::snprintf(clearance, sizeof clearance, "%7.1f mm", st.min_clearance * 1e3);
+      else std::snprintf(clearance, sizeof clearance, "n/a (no obstacle in range)");
+      std::fprintf(stderr, "%s[%8.3f s] %-12s ticks %8llu  step p99 %6.1f us  min clearance %s  |F_h| %5.2f N%s",
                    tty ? "\r" : "", static_cast<double>(now) * 1e-9, to_string(app->state()),
-                   static_cast<unsigned long long>(st.ticks), static_cast<double>(host.p99) * 1e-3,
-                   st.min_clearance < 1e8 ? st.min_clearance * 1e3 : 0.0, app->haptic_output().wrench.force.norm(),
-                   tty ? "   " : "\n");
+                   static_cast<unsigned long long>(st.ticks), static_cast<double>(host.p99) * 1e-3, clearance,
+                   app->haptic_output().wrench.force.norm(), tty ? "   " : "\n");
     }
     if (done && done(now)) break;
     if (stopping && (app->state() == SafetyState::EStopLatched || app->state() == SafetyState::Fault)) break;
@@ -101,7 +104,8 @@ void SimWorld::finish(ScenarioSummary& s) {
   s.ticks = st.ticks;
   s.simulated_s = static_cast<double>(clock.now()) * 1e-9;
   s.overruns = es.counters.overruns;
-  s.min_clearance_m = st.min_clearance < 1e8 ? st.min_clearance : 0.0;
+  s.clearance_measured = st.min_clearance < 1e8;
+  s.min_clearance_m = s.clearance_measured ? st.min_clearance : 0.0;
   s.intrusions = st.intrusion_ticks;
   s.haptic_force_min_n = st.haptic_force_max > 0.0 ? st.haptic_force_min : 0.0;
   s.haptic_force_max_n = st.haptic_force_max;

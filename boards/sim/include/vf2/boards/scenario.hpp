@@ -28,7 +28,8 @@ struct ScenarioSummary {
   double simulated_s = 0.0;
   double wall_s = 0.0;
   std::uint64_t overruns = 0;
-  double min_clearance_m = 0.0;
+  double min_clearance_m = 0.0;             // meaningful only when clearance_measured
+  bool clearance_measured = false;          // some capsule found an obstacle point in range (else: none in range)
   std::uint64_t intrusions = 0;             // ticks with an obstacle point inside any D_min
   double haptic_force_min_n = 0.0, haptic_force_max_n = 0.0;
   std::uint64_t estop_presses = 0;
