@@ -88,7 +88,10 @@ SupervisorOutputs Supervisor::step(const SupervisorInputs& in, double dt) {
     // 2. The state's own transitions.
     switch (s) {
       case SafetyState::Boot:
+        // An invalid configuration is a Fault with its reason, not a silent Boot: the status line,
+        // telemetry and summary then say why nothing arms.
         if (in.config_valid) go(SafetyState::Configured, SafetyReason::ConfigValid);
+        else go(SafetyState::Fault, SafetyReason::ConfigInvalid);
         break;
       case SafetyState::Configured:
         if (in.haptic_ok) go(SafetyState::Homing, SafetyReason::DevicePresent);

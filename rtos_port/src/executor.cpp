@@ -85,6 +85,7 @@ void LockstepRunner::step() {
   if (clock_.now() < release) clock_.set(release);  // the lockstep "sleep"
   const Nanoseconds wake = clock_.now();
   const Nanoseconds host_start = monotonic_now();
+  task_.begin_cycle(accounting_.counters());
   task_.tick(wake);
   host_compute_.record(monotonic_now() - host_start);
   accounting_.complete_cycle(wake, clock_.now());
@@ -124,6 +125,7 @@ void RealtimeRunner::loop() {
   while (!stop_requested_.load(std::memory_order_acquire)) {
     sleep_until(release);
     const Nanoseconds wake = monotonic_now();
+    task_.begin_cycle(accounting_->counters());
     task_.tick(wake);
     const Nanoseconds end = monotonic_now();
     release = accounting_->complete_cycle(wake, end);

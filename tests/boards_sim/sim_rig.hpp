@@ -18,10 +18,11 @@ using hal::Nanoseconds;
 inline constexpr Nanoseconds kMs = hal::kNsPerMs;
 
 struct Rig {
-  explicit Rig(const std::string& name, std::size_t points = 20'000) {
+  explicit Rig(const std::string& name, std::size_t points = 20'000,
+               const runtime::AppParams& params = default_app_params()) {
     opt.out_dir = (std::filesystem::temp_directory_path() / ("vf2_sim_test_" + name)).string();
     opt.live_status = false;
-    w = std::make_unique<SimWorld>(opt, scene::default_bridge_cloud(points, 3));
+    w = std::make_unique<SimWorld>(opt, scene::default_bridge_cloud(points, 3), params);
     w->script = [this](Nanoseconds now) {
       mocks::MockFalcon& f = w->board->falcon_mock();
       if (now < 600 * kMs) f.set_grip_position(Vec3(0, 0, 0.04 * std::sin(kPi * static_cast<double>(now) / 600e6)));

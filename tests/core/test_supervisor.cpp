@@ -94,8 +94,8 @@ TEST_CASE("The helper reaches every state", "[supervisor]") {
 TEST_CASE("Every transition of the supervisor, table-driven", "[supervisor][table]") {
   const std::vector<Row> rows = {
       {S::Boot, "config valid", [](auto&) {}, S::Configured, R::ConfigValid},
-      {S::Boot, "config invalid stays", [](auto& i) { i.config_valid = false; }, S::Boot, R::None},
-      {S::Boot, "e-stop ignored before configuration", [](auto& i) { i.estop_ok = false; i.config_valid = false; }, S::Boot, R::None},
+      {S::Boot, "config invalid", [](auto& i) { i.config_valid = false; }, S::Fault, R::ConfigInvalid},
+      {S::Boot, "e-stop ignored before configuration", [](auto& i) { i.estop_ok = false; }, S::Configured, R::ConfigValid},
       {S::Configured, "device present", [](auto&) {}, S::Homing, R::DevicePresent},
       {S::Configured, "no device waits", [](auto& i) { i.haptic_ok = false; }, S::Configured, R::ConfigValid},
       {S::Configured, "e-stop latches", [](auto& i) { i.estop_ok = false; }, S::EStopLatched, R::EStop},

@@ -1,6 +1,7 @@
 // vf2d — the vf2 controller daemon.
 //   vf2d --board sim --scenario ibeam-blast [--out DIR] [--quick] [--seed N]   the main job, anywhere
-//   vf2d --board bridge_pc (--config FILE | --store DIR) --map FILE            the bridge site
+//   vf2d --board bridge_pc --store DIR --map FILE [--check]                     the bridge site (signed bundle)
+//   vf2d --board bridge_pc --config FILE --dev-unsigned-config --map FILE       a test bench: unsigned, no blasting
 // SIGINT/SIGTERM perform a category 1 stop, then the daemon exits. Exit code: 0 ok, 1 a safety
 // violation or failed check, 2 usage.
 #include <CLI/CLI.hpp>
@@ -13,9 +14,9 @@
 #include <sstream>
 
 #include "vf2/board/file_system.hpp"
-#include "vf2/board/flash_store.hpp"
 #include "vf2/boards/bridge_pc.hpp"
 #include "vf2/boards/scenario.hpp"
+#include "vf2/boards/site_config.hpp"
 #include "vf2/tools/cli_main.hpp"
 
 namespace {
@@ -54,15 +55,6 @@ int run_sim(const std::string& scenario, const std::string& out, bool quick, std
   return sum.passed ? 0 : 1;
 }
 
-bool read_file(const std::string& path, std::string& out) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return false;
-  std::stringstream ss;
-  ss << in.rdbuf();
-  out = ss.str();
-  return true;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -78,12 +70,19 @@ int main(int argc, char** argv) {
   app.add_flag("--quick", quick, "sim: the short variant (CI)");
   app.add_option("--seed", seed, "sim: seed of the simulated operator and scene");
   app.add_flag("--list-scenarios", list, "list the sim scenarios");
-  app.add_option("--config", config, "bridge_pc: configuration file");
+  app.add_option("--config", config, "bridge_pc: unsigned configuration file (refused without --dev-unsigned-config)");
   app.add_option("--store", store, "bridge_pc: flash store directory (takes its active slot)");
   app.add_option("--map", map, "bridge_pc: vf2 map file of the structure");
   std::string path;
   app.add_option("--path", path, "bridge_pc: PathFollow path file (vf2-path 1, see config/paths/)");
   app.add_option("--pubkey", pubkey, "bridge_pc: the trusted Ed25519 public key (PREFIX.pub) for --store bundles");
+  bool dev_unsigned = false, check = false;
+  std::string telemetry_dir;
+  app.add_flag("--dev-unsigned-config", dev_unsigned,
+               "bridge_pc: allow --config FILE (unsigned) on a test bench; logged, shown, blast valve disabled");
+  app.add_flag("--check", check, "bridge_pc: open every configured device once, one line each; exit 0 only if all are ready");
+  app.add_option("--telemetry-dir", telemetry_dir,
+                 "bridge_pc: where session folders (telemetry.csv, vf2d.log, summary.json) go (default /var/lib/vf2/telemetry)");
   app.add_flag("--no-status", no_status, "no live status line");
   if (const auto code = vf2::tools::parse_command_line(app, argc, argv)) return *code;  // --help, usage error
   std::signal(SIGINT, on_signal);
@@ -94,40 +93,25 @@ int main(int argc, char** argv) {
   }
   if (board == "sim") return run_sim(scenario, out, quick, seed, !no_status);
 
+  vf2::boards::SiteRequest req;
+  req.config_file = config;
+  req.development_override = dev_unsigned || check;  // --check only opens the devices: nothing can move
+  req.store_dir = store;
+  req.pubkey_path = pubkey;
+  vf2::board::PosixFileSystem files;
+  std::string error;
+  const auto site = vf2::boards::resolve_site_config(files, req, error);
+  if (!site) {
+    std::fprintf(stderr, "vf2d: %s\n", error.c_str());
+    return config.empty() && store.empty() ? 2 : 1;
+  }
   vf2::boards::BridgePcOptions opt;
+  opt.site = *site;
   opt.map_path = map;
   opt.path_file = path;
+  opt.telemetry_dir = telemetry_dir;
+  opt.check_only = check;
   opt.stop_requested = &g_stop;
   opt.status_line = !no_status;
-  if (!config.empty()) {
-    if (!read_file(config, opt.config_text)) {
-      std::fprintf(stderr, "vf2d: cannot read %s\n", config.c_str());
-      return 1;
-    }
-    opt.config_name = config;
-  } else if (!store.empty()) {
-    // The site refuses unsigned or tampered bundles: a signature by the trusted key is required.
-    vf2::board::SignaturePolicy policy;
-    policy.require_signature = true;
-    try {
-      policy.trusted_key = vf2::board::read_public_key_file(pubkey);
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "vf2d: %s\n", e.what());
-      return 1;
-    }
-    vf2::board::PosixFileSystem files;
-    vf2::board::FlashStore fs(files, store, policy);
-    const vf2::board::LoadReport rep = fs.load_active();
-    if (!rep.bundle) {
-      std::fprintf(stderr, "vf2d: store %s has no valid configuration: refusing to arm\n", store.c_str());
-      return 1;
-    }
-    if (rep.fell_back) std::fprintf(stderr, "vf2d: WARNING: the active slot is invalid; running the LAST-KNOWN-GOOD configuration\n");
-    opt.config_text = rep.bundle->config_toml;
-    opt.config_name = store + " (active slot)";
-  } else {
-    std::fprintf(stderr, "vf2d: --board bridge_pc needs --config FILE or --store DIR\n");
-    return 2;
-  }
   return vf2::boards::run_bridge_pc(opt);
 }

@@ -1,6 +1,8 @@
 #include "vf2/boards/bridge_pc.hpp"
 
 #include <chrono>
+#include <ctime>
+#include <filesystem>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -18,6 +20,7 @@
 #include "vf2/drivers/falcon/libftdi_link.hpp"
 #include "vf2/drivers/serial/serial_factory.hpp"
 #include "vf2/rtos/executor.hpp"
+#include "vf2/rtos/telemetry.hpp"
 #include "vf2/runtime/control_app.hpp"
 
 namespace vf2::boards {
@@ -37,29 +40,144 @@ BridgePcBoard::BridgePcBoard(const config::Config& cfg) {
 
 BridgePcBoard::~BridgePcBoard() = default;
 
+std::vector<DeviceCheck> check_devices(const config::Config& cfg) {
+  std::vector<DeviceCheck> out;
+  {
+    DeviceCheck d;
+    d.device = "robot link " + cfg.robot_link.port + " (" + std::to_string(cfg.robot_link.baud) + " baud)";
+    auto stream = drivers::serial::make_serial_stream(cfg.robot_link.port, cfg.robot_link.baud, cfg.robot_link.backend);
+    if (!stream) {
+      d.why = "no serial backend can open '" + cfg.robot_link.port + "'";
+    } else if (stream->open() != hal::StreamError::Ok) {
+      d.why = stream->detail().empty() ? std::string("open failed") : std::string(stream->detail());
+    } else {
+      d.ready = true;
+      stream->close();
+    }
+    out.push_back(d);
+  }
+  {
+    DeviceCheck d;
+    d.device = "safety node " + std::to_string(cfg.safety_io.node_id) + " on CAN interface " + cfg.safety_io.interface;
+    drivers::estop_can::SocketCanChannel can(cfg.safety_io.interface);
+    const hal::CanStatus st = can.open();
+    if (st != hal::CanStatus::Ok) {
+      d.why = std::string(hal::to_string(st)) + ": " + can.last_error();
+    } else {
+      d.ready = true;
+      can.close();
+    }
+    out.push_back(d);
+  }
+  {
+    DeviceCheck d;
+    d.device = "Falcon (USB" + (cfg.falcon.serial_number.empty() ? std::string(", first found") : ", serial " + cfg.falcon.serial_number) + ")";
+    drivers::falcon::LibFtdiOptions fo;
+    fo.serial_number = cfg.falcon.serial_number;
+    drivers::falcon::LibFtdiLink link(fo);
+    if (link.open() != hal::LinkStatus::Ok) {
+      d.why = link.last_error();
+      if (d.why.empty()) d.why = "open failed";
+    } else {
+      d.ready = true;
+      link.close();
+    }
+    out.push_back(d);
+  }
+  return out;
+}
+
+std::string format_device_check(const DeviceCheck& d) {
+  return d.device + ": " + (d.ready ? std::string("ready") : "FAILED: " + d.why);
+}
+
+namespace {
+
+std::string utc_stamp() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y%m%dT%H%M%SZ", &tm);
+  return buf;
+}
+
+std::string json_string(const std::string& s) {
+  std::string o = "\"";
+  for (const char c : s) {
+    if (c == '"' || c == '\\') o += '\\';
+    if (static_cast<unsigned char>(c) < 0x20) { o += ' '; continue; }
+    o += c;
+  }
+  return o + "\"";
+}
+
+// What the monitor says about each device, from the control task's published codes (DeviceStatus).
+struct DeviceView {
+  std::string name;
+  std::string problem;  // "" = ok
+};
+
+std::vector<DeviceView> view_devices(const runtime::DeviceStatus& d, const config::Config& cfg) {
+  std::vector<DeviceView> v(3);
+  v[0].name = "robot link " + cfg.robot_link.port;
+  const auto open = static_cast<hal::LinkResult>(d.robot_open.load(std::memory_order_relaxed));
+  const auto health = static_cast<hal::LinkHealth>(d.robot_health.load(std::memory_order_relaxed));
+  if (open != hal::LinkResult::Ok) v[0].problem = std::string("cannot open: ") + hal::to_string(open) + " (retrying)";
+  else if (health == hal::LinkHealth::Silent) v[0].problem = "no reply from the robot controller (silent)";
+  else if (health != hal::LinkHealth::Healthy) v[0].problem = hal::to_string(health);
+  v[1].name = "safety node on " + cfg.safety_io.interface;
+  const auto ss = static_cast<hal::SafetyIoStatus>(d.safety_status.load(std::memory_order_relaxed));
+  if (ss != hal::SafetyIoStatus::Ok) v[1].problem = std::string(hal::to_string(ss)) + " (retrying)";
+  else if (!d.safety_heartbeat.load(std::memory_order_relaxed))
+    v[1].problem = "no heartbeat from node " + std::to_string(cfg.safety_io.node_id);
+  v[2].name = "Falcon";
+  const auto hs = static_cast<hal::HapticState>(d.haptic_state.load(std::memory_order_relaxed));
+  const auto hr = static_cast<hal::HapticResult>(d.haptic_result.load(std::memory_order_relaxed));
+  // The last result, not the state: a missing device cycles Unconfigured → Fault → Unconfigured.
+  if (hs != hal::HapticState::Active)
+    v[2].problem = hr != hal::HapticResult::Ok && hr != hal::HapticResult::Pending
+                       ? std::string("not ready: ") + hal::to_string(hr) + " (retrying)"
+                       : std::string("starting (") + hal::to_string(hs) + ")";
+  return v;
+}
+
+}  // namespace
+
 int run_bridge_pc(const BridgePcOptions& opt) {
-  const config::LoadResult loaded = config::load_config(opt.config_text, opt.config_name);
+  const config::LoadResult loaded = config::load_config(opt.site.config_text, opt.site.config_name);
   std::fputs(loaded.diagnostics.to_string().c_str(), stderr);
   if (!loaded.ok()) {
-    std::fprintf(stderr, "vf2d: %s is invalid: refusing to arm\n", opt.config_name.c_str());
+    std::fprintf(stderr, "vf2d: %s is invalid: refusing to arm\n", opt.site.config_name.c_str());
     return 1;
   }
+  for (const auto& w : opt.site.warnings) std::fprintf(stderr, "vf2d: WARNING: %s\n", w.c_str());
+  if (opt.check_only) {
+    bool all = true;
+    for (const DeviceCheck& d : check_devices(loaded.config)) {
+      std::printf("%s\n", format_device_check(d).c_str());
+      all = all && d.ready;
+    }
+    std::printf("vf2d --check: %s\n", all ? "all devices ready" : "NOT all devices ready");
+    return all ? 0 : 1;
+  }
+  const bool dev = opt.site.development_override;
+  if (dev)
+    std::fprintf(stderr, "vf2d: DEVELOPMENT OVERRIDE: running the UNSIGNED configuration %s; the blast valve stays disabled\n",
+                 opt.site.config_name.c_str());
   const std::string map_path = !opt.map_path.empty() ? opt.map_path : loaded.config.map_file.file;
   if (map_path.empty()) {
     std::fprintf(stderr, "vf2d: no map ([map] file or --map FILE): without the structure's point cloud the robot must not move\n");
     return 1;
   }
   field::MapExchange maps;
+  std::string map_id;
   try {
-    const board::MapFile mf = board::read_map_file(map_path);
-    // The configuration pins its map: a different map (another scan, a corrupted copy) is refused.
-    const std::string pinned = loaded.config.map_file.hash;
-    const std::string actual = "blake2b-256:" + board::to_hex(mf.hash);
-    if (!pinned.empty() && pinned != actual)
-      throw std::runtime_error("hash " + actual + " differs from the configuration's [map] hash " + pinned);
-    field::MapConfig mc;
-    mc.max_points = mf.points.size() + 16;
-    auto map = std::make_unique<field::OccupancyMap>(mc);
+    const board::MapFile mf = load_site_map(opt.site, loaded.config, map_path);
+    map_id = "blake2b-256:" + board::to_hex(mf.hash);
+    // The configuration's own grid and capacity, so the control task's check (AppParams::check_map_grid)
+    // holds for this map and for any map swapped in later.
+    auto map = std::make_unique<field::OccupancyMap>(loaded.config.map);
     const field::LoadReport rep = map->load(mf.points);
     if (rep.status != Status::Ok) throw std::runtime_error(rep.message);
     std::unique_ptr<field::OccupancyMap> first = std::move(map);
@@ -68,15 +186,49 @@ int run_bridge_pc(const BridgePcOptions& opt) {
     std::fprintf(stderr, "vf2d: map %s: %s: refusing to arm\n", map_path.c_str(), e.what());
     return 1;
   }
+  // Where this session's records go: a folder per session (telemetry.csv, vf2d.log, summary.json).
+  const std::string tdir_root = !opt.telemetry_dir.empty() ? opt.telemetry_dir : std::string("/var/lib/vf2/telemetry");
+  const std::string session_dir = (std::filesystem::path(tdir_root) / ("session-" + utc_stamp())).string();
+  std::error_code ec;
+  std::filesystem::create_directories(session_dir, ec);
+  if (ec) {
+    std::fprintf(stderr, "vf2d: telemetry directory %s: %s: refusing to run without a record\n", session_dir.c_str(),
+                 ec.message().c_str());
+    return 1;
+  }
+  std::FILE* log = std::fopen((std::filesystem::path(session_dir) / "vf2d.log").c_str(), "w");
+  auto say = [&](const std::string& line) {
+    std::fprintf(stderr, "%svf2d: %s\n", opt.status_line ? "\r\n" : "", line.c_str());
+    if (log != nullptr) {
+      std::fprintf(log, "%s %s\n", utc_stamp().c_str(), line.c_str());
+      std::fflush(log);
+    }
+  };
+  say("configuration " + opt.site.config_name + (dev ? " [DEVELOPMENT OVERRIDE: unsigned, blast valve disabled]" : " [signed]"));
+  say("map " + map_path + " " + map_id);
+  // Every device once at start, with the OS's own reason: the technician sees at once what is missing.
+  for (const DeviceCheck& d : check_devices(loaded.config)) say(format_device_check(d));
+
   std::unique_ptr<BridgePcBoard> board;
   try {
     board = std::make_unique<BridgePcBoard>(loaded.config);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "vf2d: %s\n", e.what());
+    say(e.what());
+    if (log != nullptr) std::fclose(log);
     return 1;
   }
-  const runtime::AppParams params = runtime::app_params_from(loaded.config);
-  runtime::ControlApp app(params, board->haptic(), board->robot(), board->safety(), maps, nullptr);
+  runtime::AppParams params = runtime::app_params_from(loaded);
+  params.blast_valve_allowed = !dev;
+  rtos::TelemetryRecorder telemetry(static_cast<std::size_t>(loaded.config.telemetry.ring_capacity));
+  const std::string csv = (std::filesystem::path(session_dir) / "telemetry.csv").string();
+  try {
+    telemetry.open(csv);
+  } catch (const std::exception& e) {
+    say(std::string("telemetry: ") + e.what() + ": refusing to run without a record");
+    if (log != nullptr) std::fclose(log);
+    return 1;
+  }
+  runtime::ControlApp app(params, board->haptic(), board->robot(), board->safety(), maps, &telemetry);
   if (!opt.path_file.empty()) {
     std::ifstream in(opt.path_file, std::ios::binary);
     std::stringstream text;
@@ -86,36 +238,93 @@ int run_bridge_pc(const BridgePcOptions& opt) {
     if (!in) std::fprintf(stderr, "vf2d: cannot read the path file %s\n", opt.path_file.c_str());
     std::fputs(diag.to_string().c_str(), stderr);
     if (!path || app.load_path(path->waypoints.data(), path->waypoints.size()) != Status::Ok) {
-      std::fprintf(stderr, "vf2d: path %s refused: PathFollow is not available\n", opt.path_file.c_str());
+      say("path " + opt.path_file + " refused: PathFollow is not available");
+      if (log != nullptr) std::fclose(log);
       return 1;
     }
   }
   rtos::RealtimeRunnerConfig rc;
   rc.schedule.period = static_cast<hal::Nanoseconds>(params.dt * 1e9);
+  // The ControlApp is the runner's task: its overruns arrive through Task::begin_cycle on the
+  // real-time thread before every tick, exactly as on the sim board.
   rtos::RealtimeRunner runner(app, rc);
-  (void)runner.start();
+  telemetry.start_writer();
+  try {
+    const rtos::RtReport rt = runner.start();
+    say(std::string("control thread started: ") + (rt.fifo_granted ? "SCHED_FIFO " + std::to_string(rt.priority_granted) : "NOT real-time (SCHED_OTHER)") +
+        (rt.memory_locked ? ", memory locked" : ", memory NOT locked") + (rt.degraded() ? " [degraded: " + rt.limits + "]" : ""));
+  } catch (const std::exception& e) {
+    say(std::string("the control thread cannot start: ") + e.what());
+    (void)telemetry.finish();
+    if (log != nullptr) std::fclose(log);
+    return 1;
+  }
   bool stopping = false;
+  std::vector<std::string> last_problem(3);
+  std::vector<std::string> problems_seen;
   while (true) {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    app.set_overruns(runner.stats().counters.overruns);
     if (!stopping && opt.stop_requested != nullptr && opt.stop_requested->load()) {
       app.request(runtime::Request::Stop);
       stopping = true;
     }
     const SafetyState s = app.state();
+    // Each device named on every change (lost, back), on stderr and in the log.
+    std::string failing;
+    const std::vector<DeviceView> view = view_devices(app.devices(), loaded.config);
+    for (std::size_t i = 0; i < view.size(); ++i) {
+      if (view[i].problem != last_problem[i]) {
+        say(view[i].name + ": " + (view[i].problem.empty() ? std::string("ready") : view[i].problem));
+        if (!view[i].problem.empty()) problems_seen.push_back(view[i].name + ": " + view[i].problem);
+        last_problem[i] = view[i].problem;
+      }
+      if (!view[i].problem.empty()) failing += (failing.empty() ? "" : ", ") + view[i].name;
+    }
     if (opt.status_line) {
       const auto st = runner.stats();
-      std::fprintf(stderr, "\r%-12s overruns %llu  wake p99 %.1f us  step p99 %.1f us  min clearance %.1f mm   ",
-                   to_string(s), static_cast<unsigned long long>(st.counters.overruns),
-                   static_cast<double>(st.wake_latency.p99) * 1e-3, static_cast<double>(st.compute.p99) * 1e-3,
-                   app.stats().min_clearance < 1e8 ? app.stats().min_clearance * 1e3 : 0.0);
+      const double mc = app.stats().min_clearance;
+      char clearance[32];
+      if (mc < 1e8) std::snprintf(clearance, sizeof clearance, "%.1f mm", mc * 1e3);
+      else std::snprintf(clearance, sizeof clearance, "not measured");
+      std::fprintf(stderr, "\r%s%-12s overruns %llu  wake p99 %.1f us  step p99 %.1f us  min clearance %s  %s%s   ",
+                   dev ? "[DEV UNSIGNED, NO BLAST] " : "", to_string(s), static_cast<unsigned long long>(st.counters.overruns),
+                   static_cast<double>(st.wake_latency.p99) * 1e-3, static_cast<double>(st.compute.p99) * 1e-3, clearance,
+                   failing.empty() ? "devices ok" : "DEVICE PROBLEM: ", failing.c_str());
     }
     if (stopping && (s == SafetyState::EStopLatched || s == SafetyState::Fault || s == SafetyState::Boot ||
                      s == SafetyState::Configured))
       break;
   }
   runner.stop();
-  std::fprintf(stderr, "\nvf2d: stopped in %s\n", to_string(app.state()));
+  const rtos::TelemetrySummary ts = telemetry.finish();
+  const rtos::ExecutorStats es = runner.stats();
+  const runtime::RunStats& st = app.stats();
+  say(std::string("stopped in ") + to_string(app.state()) + "; telemetry " + std::to_string(ts.written) + " records in " + csv +
+      (ts.complete() ? "" : " (" + std::to_string(ts.dropped + ts.write_errors) + " LOST)"));
+  // summary.json of the session: what a reader of the incident needs first.
+  const std::string summary = (std::filesystem::path(session_dir) / "summary.json").string();
+  if (std::FILE* f = std::fopen(summary.c_str(), "w")) {
+    std::fprintf(f, "{\n  \"board\": \"bridge_pc\",\n  \"configuration\": %s,\n  \"signed\": %s,\n  \"development_override\": %s,\n",
+                 json_string(opt.site.config_name).c_str(), opt.site.bundle && opt.site.bundle->signature ? "true" : "false",
+                 dev ? "true" : "false");
+    std::fprintf(f, "  \"map\": %s,\n  \"map_hash\": %s,\n  \"final_state\": %s,\n  \"ticks\": %llu,\n  \"overruns\": %llu,\n",
+                 json_string(map_path).c_str(), json_string(map_id).c_str(), json_string(to_string(app.state())).c_str(),
+                 static_cast<unsigned long long>(st.ticks), static_cast<unsigned long long>(es.counters.overruns));
+    if (st.min_clearance < 1e8) std::fprintf(f, "  \"min_clearance_m\": %.6f,\n", st.min_clearance);
+    else std::fprintf(f, "  \"min_clearance_m\": null,\n");
+    std::fprintf(f, "  \"intrusion_ticks\": %llu,\n  \"telemetry_csv\": %s,\n  \"telemetry_records\": %llu,\n  \"telemetry_lost\": %llu,\n",
+                 static_cast<unsigned long long>(st.intrusion_ticks), json_string(csv).c_str(),
+                 static_cast<unsigned long long>(ts.written), static_cast<unsigned long long>(ts.dropped + ts.write_errors));
+    std::fprintf(f, "  \"device_problems\": [");
+    for (std::size_t i = 0; i < problems_seen.size(); ++i)
+      std::fprintf(f, "%s%s", i ? ", " : "", json_string(problems_seen[i]).c_str());
+    std::fprintf(f, "]\n}\n");
+    std::fclose(f);
+    say("summary " + summary);
+  } else {
+    say("cannot write " + summary);
+  }
+  if (log != nullptr) std::fclose(log);
   return 0;
 }
 

@@ -19,9 +19,12 @@ ControlApp::ControlApp(const AppParams& params, hal::HapticDevice& haptic, hal::
       telemetry_(telemetry),
       supervisor_(params.supervisor),
       controller_(params.controller),
-      haptic_loop_(params.haptic) {
+      haptic_loop_(params.haptic),
+      overrun_window_(params.overrun_budget) {
   (void)path_.set_speed(params.path_speed);
-  (void)safety_.configure();
+  const hal::SafetyIoStatus s = safety_.configure();  // opens the CAN channel; retried in tick() if it fails
+  safety_configured_ = s == hal::SafetyIoStatus::Ok;
+  devices_.safety_status.store(static_cast<std::uint8_t>(s), std::memory_order_relaxed);
 }
 
 void ControlApp::request(Request r) { requests_.fetch_or(bit(r), std::memory_order_relaxed); }
@@ -33,11 +36,17 @@ void ControlApp::service_haptic(hal::Nanoseconds now, bool& ok, bool& fresh) {
   fresh = false;
   switch (haptic_.state()) {
     case hal::HapticState::Unconfigured:
-    case hal::HapticState::Configuring:
-      (void)haptic_.configure(now);  // Pending while the firmware loads; one step per tick
+    case hal::HapticState::Configuring: {
+      // Nothing on the bus (unplugged, powered off): look again every device_retry, not every tick
+      // (a USB scan per millisecond costs the loop its deadlines).
+      if (now < haptic_retry_at_) return;
+      const hal::HapticResult r = haptic_.configure(now);  // Pending while the firmware loads
+      devices_.haptic_result.store(static_cast<std::uint8_t>(r), std::memory_order_relaxed);
+      if (r == hal::HapticResult::DeviceNotFound || r == hal::HapticResult::IoError) haptic_retry_at_ = now + p_.device_retry;
       return;
+    }
     case hal::HapticState::Inactive:
-      (void)haptic_.activate(now);
+      devices_.haptic_result.store(static_cast<std::uint8_t>(haptic_.activate(now)), std::memory_order_relaxed);
       return;
     case hal::HapticState::Fault:
       ++stats_.haptic_faults;
@@ -45,11 +54,21 @@ void ControlApp::service_haptic(hal::Nanoseconds now, bool& ok, bool& fresh) {
       return;
     case hal::HapticState::Active: {
       const hal::HapticResult r = haptic_.read(now, sample_);
+      devices_.haptic_result.store(static_cast<std::uint8_t>(r), std::memory_order_relaxed);
       ok = r == hal::HapticResult::Ok && sample_.health.connected;
       fresh = ok && sample_.fresh;
       return;
     }
   }
+}
+
+bool ControlApp::map_fits_grid(const field::OccupancyMap& m) const {
+  const field::MapConfig& have = m.config();
+  const field::MapConfig& want = p_.map_grid;
+  constexpr double kTol = 1e-9;  // m: the same grid read once in mm and once in m
+  return (have.bounds_min - want.bounds_min).cwiseAbs().maxCoeff() <= kTol &&
+         (have.bounds_max - want.bounds_max).cwiseAbs().maxCoeff() <= kTol &&
+         std::fabs(have.voxel_size - want.voxel_size) <= kTol && m.size() <= want.max_points;
 }
 
 haptic::RobotFeedback ControlApp::robot_feedback() const {
@@ -69,37 +88,64 @@ void ControlApp::tick(hal::Nanoseconds now) {
   ++stats_.ticks;
 
   // 1. Devices: lifecycle steps and non-blocking I/O.
-  if (!safety_activated_) safety_activated_ = safety_.activate(now) == hal::SafetyIoStatus::Ok;
-  (void)safety_.poll(now);
+  // A device that could not be opened (unplugged, interface down) is tried again every device_retry:
+  // hot-plug without a restart, and without arming (the supervisor still needs a reset).
+  if (!safety_configured_ && now >= safety_retry_at_) {
+    safety_retry_at_ = now + p_.device_retry;
+    const hal::SafetyIoStatus s = safety_.configure();
+    safety_configured_ = s == hal::SafetyIoStatus::Ok;
+    devices_.safety_status.store(static_cast<std::uint8_t>(s), std::memory_order_relaxed);
+  }
+  if (safety_configured_ && !safety_activated_) {
+    const hal::SafetyIoStatus s = safety_.activate(now);
+    safety_activated_ = s == hal::SafetyIoStatus::Ok;
+    devices_.safety_status.store(static_cast<std::uint8_t>(s), std::memory_order_relaxed);
+  }
+  if (safety_activated_) devices_.safety_status.store(static_cast<std::uint8_t>(safety_.poll(now)), std::memory_order_relaxed);
   const hal::SafetyInputs& si = safety_.inputs();
+  devices_.safety_heartbeat.store(si.node_heartbeat_healthy, std::memory_order_relaxed);
+  devices_.enable_switch.store(si.enable_switch, std::memory_order_relaxed);
   bool haptic_ok = false, fresh = false;
   service_haptic(now, haptic_ok, fresh);
-  if (!link_activated_) link_activated_ = robot_.activate(now) == hal::LinkResult::Ok;
+  devices_.haptic_state.store(static_cast<std::uint8_t>(haptic_.state()), std::memory_order_relaxed);
+  if (!link_activated_ && now >= robot_retry_at_) {
+    const hal::LinkResult r = robot_.activate(now);
+    link_activated_ = r == hal::LinkResult::Ok;
+    if (!link_activated_) robot_retry_at_ = now + p_.device_retry;
+    devices_.robot_open.store(static_cast<std::uint8_t>(r), std::memory_order_relaxed);
+  }
   robot_.poll(now);
   const hal::LinkHealth health = robot_.health(now);
+  devices_.robot_health.store(static_cast<std::uint8_t>(health), std::memory_order_relaxed);
   const hal::RobotFeedback& fb = robot_.feedback();
 
   // 2. The supervisor's view of the world.
   const std::uint32_t req = requests_.exchange(0, std::memory_order_relaxed);
   if (req & bit(Request::Reset)) (void)safety_.reset_latch(now);
   if (fresh) last_fresh_ns_ = now;
-  if (now - window_start_ns_ >= hal::kNsPerSec) {
-    window_start_ns_ = now;
-    overruns_window_start_ = overruns_.load(std::memory_order_relaxed);
+  const std::uint64_t injected = injected_overruns_.load(std::memory_order_relaxed);
+  overrun_window_.observe(now, injected > runner_overruns_ ? injected : runner_overruns_);
+  const field::OccupancyMap* const current_map = maps_.begin_tick();
+  if (current_map != checked_map_) {  // a map handed over (at start or swapped in): once per map
+    checked_map_ = current_map;
+    map_ok_ = !p_.check_map_grid || current_map == nullptr || map_fits_grid(*current_map);
   }
   SupervisorInputs in;
-  in.config_valid = true;  // the daemon refuses to construct the app from an invalid configuration
+  in.config_valid = p_.config_valid && map_ok_;
+  config_problem_ = !p_.config_valid ? "the configuration did not pass validation"
+                    : !map_ok_        ? "the map's grid or size differs from the configuration's [map]"
+                                      : "";
   in.estop_ok = !si.estop;
   in.heartbeat_ok = si.node_heartbeat_healthy;
   in.haptic_ok = haptic_ok;
   in.haptic_homed = haptic_ok && sample_.homed;
   in.robot_link_ok = health == hal::LinkHealth::Healthy || health == hal::LinkHealth::RobotError;
   if (health == hal::LinkHealth::RobotError) in.robot_error = robot_.last_robot_error() != 0 ? robot_.last_robot_error() : 1u;
-  in.overrun_budget_exceeded = overruns_.load(std::memory_order_relaxed) - overruns_window_start_ > p_.overrun_budget;
+  in.overrun_budget_exceeded = overrun_window_.exceeded(now);
   const SafetyState current = supervisor_.state();
   in.command_stale = current == SafetyState::PathFollow ? path_.size() < 2
                                                          : now - last_fresh_ns_ > p_.haptic_stale_after;
-  in.enable_held = haptic_ok && (sample_.buttons & p_.enable_buttons) != 0;
+  in.enable_held = haptic_ok && (sample_.buttons & p_.enable_buttons) != 0 && (!p_.enable_switch_used || si.enable_switch);
   const JointVec& qd = controller_.robot().state().qd;
   in.robot_at_rest = qd.cwiseAbs().maxCoeff() < p_.at_rest_speed && !fb.status.moving;
   in.request_reset = (req & bit(Request::Reset)) != 0;
@@ -124,7 +170,7 @@ void ControlApp::tick(hal::Nanoseconds now) {
   }
 
   // 4. Motion: the operator's cursor (Teleop), the planned path (PathFollow) or a controlled stop.
-  const field::OccupancyMap* map = maps_.begin_tick();
+  const field::OccupancyMap* map = current_map;
   StepInput step_in;
   step_in.dt = p_.dt;
   bool run_controller = false;
@@ -180,7 +226,8 @@ void ControlApp::tick(hal::Nanoseconds now) {
   hal::HapticCommand cmd;
   if (gates_.haptic_force && haptic_valid) cmd.force_n = haptic_out_.wrench.force;
   if (haptic_.state() == hal::HapticState::Active) (void)haptic_.write(now, cmd);
-  (void)safety_.set_outputs(hal::SafetyOutputRequest{gates_.drive_enable, gates_.blast_valve});
+  const bool blast = gates_.blast_valve && p_.blast_valve_allowed;
+  (void)safety_.set_outputs(hal::SafetyOutputRequest{gates_.drive_enable, blast});
 
   // 6. Figures and telemetry.
   const StepOutput& o = controller_.output();
@@ -201,7 +248,7 @@ void ControlApp::tick(hal::Nanoseconds now) {
     stats_.ee_speed_sum += o.end_effector_speed;
     ++stats_.ee_speed_samples;
   }
-  if (gates_.blast_valve) stats_.blast_seconds += p_.dt;
+  if (blast) stats_.blast_seconds += p_.dt;  // the valve actually opened (not under the development override)
   const bool estop = !in.estop_ok;
   if (estop && !estop_prev_) {
     ++stats_.estop_events;
@@ -228,7 +275,7 @@ void ControlApp::record(hal::Nanoseconds now, const SupervisorInputs& in, const 
   r.flags = static_cast<std::uint16_t>((gates_.drive_enable ? 1u : 0u) | (gates_.blast_valve ? 2u : 0u) |
                                        (gates_.haptic_force ? 4u : 0u) | (gates_.send_robot_command ? 8u : 0u) |
                                        (in.estop_ok ? 0u : 16u) | (in.enable_held ? 32u : 0u));
-  r.overruns = static_cast<std::uint32_t>(overruns_.load(std::memory_order_relaxed));
+  r.overruns = static_cast<std::uint32_t>(overrun_window_.total());
   const JointState& js = controller_.robot().state();
   for (std::size_t j = 0; j < 7; ++j) {
     r.q[j] = js.q[static_cast<int>(j)];
@@ -284,8 +331,17 @@ void ControlApp::record(hal::Nanoseconds now, const SupervisorInputs& in, const 
 
 namespace vf2::runtime {
 
+AppParams app_params_from(const config::LoadResult& loaded) {
+  AppParams p = app_params_from(loaded.config);
+  p.config_valid = loaded.ok();
+  return p;
+}
+
 AppParams app_params_from(const config::Config& c) {
   AppParams p;
+  p.config_valid = true;  // the caller's promise (see the header); the LoadResult overload checks it
+  p.check_map_grid = true;
+  p.map_grid = c.map;
   p.controller.model = c.robot;
   p.controller.capsules = c.capsules;
   p.controller.platform = c.platform;
@@ -300,6 +356,7 @@ AppParams app_params_from(const config::Config& c) {
   p.dt = c.haptic.period_s;
   p.supervisor = c.safety.supervisor;
   p.overrun_budget = static_cast<std::uint32_t>(c.safety.overrun_budget_per_s);
+  p.enable_switch_used = c.safety_io.enable_switch_wired;
   return p;
 }
 

@@ -12,6 +12,9 @@ namespace vf2::boards {
 runtime::AppParams default_app_params() {
   runtime::AppParams p;
   p.controller.q_initial = (JointVec() << 0, 0, 0, 0, 0, 0, 0.25).finished();
+  // The built-in thesis defaults, not read from a file: the Controller, HapticLoop and map
+  // constructors check them (they throw), so a sim world that constructs at all runs a valid one.
+  p.config_valid = true;
   return p;
 }
 
@@ -60,10 +63,7 @@ haptic::OperatorOutput SimWorld::operator_step(haptic::OperatorModel& op) {
   return out;
 }
 
-void SimWorld::step_once() {
-  runner_->step();
-  app->set_overruns(runner_->stats().counters.overruns);
-}
+void SimWorld::step_once() { runner_->step(); }
 
 void SimWorld::run(hal::Nanoseconds limit, const std::function<bool(hal::Nanoseconds)>& done) {
   const bool tty = isatty(STDERR_FILENO) != 0;

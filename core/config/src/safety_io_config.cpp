@@ -59,6 +59,10 @@ SafetyIoConfig read_safety_io(Section& s) {
   c.category1_stop_ms = s.integer(
       {"category1_stop_ms", "ms", "after a latched stop, drive enable drops at the latest this long after it"},
       c.category1_stop_ms, Range{0, 10000});
+  c.enable_switch_wired = s.boolean(
+      {"enable_switch_wired", "",
+       "the node's enable switch is a second dead-man, ANDed with the Falcon's grip button (false = not wired)"},
+      c.enable_switch_wired);
 
   // Relations between keys: a consumer timeout not longer than the producer period would trip on
   // every healthy heartbeat's jitter; CiA 301 practice is timeout >= 1.5 x period.

@@ -1,7 +1,7 @@
 #pragma once
 // The safety supervisor: one state machine that gates every output of every tick.
 //
-//   Boot ─config valid→ Configured ─device present→ Homing ─homed→ Ready ─enable+request→ Teleop | PathFollow
+//   Boot ─config invalid→ Fault;  Boot ─config valid→ Configured ─device present→ Homing ─homed→ Ready ─enable+request→ Teleop | PathFollow
 //   Teleop/PathFollow ─dead-man released, pause, stale command, haptic loss→ Hold (category 2: powered, at rest)
 //   any ─e-stop, heartbeat loss, overrun budget, stop request→ Stopping (category 1: decelerate to rest, then drop drive
 //        enable) → EStopLatched (e-stop / heartbeat) or Fault (overruns)

@@ -33,6 +33,8 @@ namespace vf2::rtos {
 
 using vf2::hal::Nanoseconds;
 
+struct CycleCounters;
+
 class Task {
  public:
   virtual ~Task() = default;
@@ -42,6 +44,11 @@ class Task {
   // accounting().release() is this cycle's release time (wake latency = now − release) and its
   // counters() are those of the cycles before this one — what the telemetry record wants.
   virtual void tick(Nanoseconds now) = 0;
+  // Called by both runners on the runner's own thread immediately before every tick(), with the
+  // counters of the cycles before this one (so an overrun of cycle k is seen at the start of k+1).
+  // This is how a task learns its overruns: the same path on the real-time thread and in lockstep,
+  // never a sample taken by another thread. Same rules as tick() (no block, no allocation).
+  virtual void begin_cycle(const CycleCounters& before) noexcept { (void)before; }
 };
 
 enum class OverrunPolicy : std::uint8_t { kSkip, kCatchUp };

@@ -3,6 +3,7 @@
 #include <atomic>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "vf2/config/config.hpp"
 #include "vf2/hal/byte_stream.hpp"
@@ -11,6 +12,7 @@
 #include "vf2/hal/haptic_device.hpp"
 #include "vf2/hal/robot_link.hpp"
 #include "vf2/hal/safety_io.hpp"
+#include "vf2/boards/site_config.hpp"
 
 namespace vf2::boards {
 
@@ -32,16 +34,31 @@ class BridgePcBoard {
   std::unique_ptr<hal::SafetyIo> safety_;
 };
 
+// One configured device, opened once: what `vf2d --check` prints and what the daemon reports at start.
+struct DeviceCheck {
+  std::string device;  // e.g. "robot link /dev/ttyUSB0 (libserialport, 115200 baud)"
+  bool ready = false;
+  std::string why;     // what failed and why ("" when ready)
+};
+// Opens (and closes again) every device the configuration names: the DENSO serial port, the
+// safety node's CAN interface, the Falcon's USB chip. No protocol traffic: a device that opens but
+// does not answer is reported by the running daemon (robot link silent, heartbeat lost).
+[[nodiscard]] std::vector<DeviceCheck> check_devices(const config::Config& cfg);
+// "ready" or "FAILED: why", one line per device.
+[[nodiscard]] std::string format_device_check(const DeviceCheck& d);
+
 struct BridgePcOptions {
-  std::string config_text;   // the configuration to run (from --config or the flash store)
-  std::string config_name;   // for messages
-  std::string map_path;      // vf2 map file ("" = no map: the controller refuses to arm)
+  SiteConfig site;           // the configuration to run (resolve_site_config)
+  std::string map_path;      // vf2 map file ("" = the configuration's [map] file)
   std::string path_file;     // PathFollow path (vf2-path 1, config/paths/); "" = Teleop only
+  std::string telemetry_dir; // "" = [telemetry] dir of the configuration, else /var/lib/vf2/telemetry
+  bool check_only = false;   // --check: open every device once, print one line each, exit
   const std::atomic<bool>* stop_requested = nullptr;
   bool status_line = true;
 };
 
-// Runs the site until a stop is requested (category 1 stop, then return). Returns the exit code.
+// Runs the site until a stop is requested (category 1 stop, then return). Returns the exit code:
+// 0 stopped in order, 1 refused to start (configuration, map, devices for --check, control thread).
 int run_bridge_pc(const BridgePcOptions& opt);
 
 }  // namespace vf2::boards

@@ -22,6 +22,7 @@
 #include "vf2/hal/safety_io.hpp"
 #include "vf2/rtos/executor.hpp"
 #include "vf2/rtos/telemetry.hpp"
+#include "vf2/runtime/overrun_window.hpp"
 
 namespace vf2::runtime {
 
@@ -39,6 +40,36 @@ struct AppParams {
   double path_speed = 0.035;              // m/s, PathFollow's constant speed (§3.7.2.2)
   double path_stream_length = 0.25;       // m
   TargetMode teleop_mode = TargetMode::Position;
+  // The result of validating the configuration these parameters came from (load_config(...).ok()).
+  // false (the default: nothing validated) keeps the supervisor out of every powered state: Fault.
+  bool config_valid = false;
+  // The map grid the configuration was validated with ([map]). When set, every map the control task
+  // is handed (at start or swapped in later) must have this grid (bounds, voxel size) and fit its
+  // max_points; any other map makes the configuration invalid for this run: Fault.
+  bool check_map_grid = false;
+  field::MapConfig map_grid{};
+  // false: the blast valve output stays off whatever the supervisor allows (the bridge PC's
+  // development override runs an unsigned configuration: motion may be tested, blasting may not).
+  bool blast_valve_allowed = true;
+  // The safety node's enable switch (a second dead-man, [safety_io] enable_switch): when used, the
+  // operator's enable is the Falcon's dead-man button AND this switch; when not used (not wired), the
+  // Falcon's button alone. See boards/README.md.
+  bool enable_switch_used = false;
+  // A device that failed to open is tried again after this long (hot-plug, without arming).
+  hal::Nanoseconds device_retry = 500 * hal::kNsPerMs;
+};
+
+// The devices as the control task last saw them: written by the control task every tick, read by any
+// thread (the daemon's monitor names a device that fails). Codes only: the drivers' error texts belong
+// to the real-time thread.
+struct DeviceStatus {
+  std::atomic<std::uint8_t> haptic_state{0};   // hal::HapticState
+  std::atomic<std::uint8_t> haptic_result{0};  // hal::HapticResult of the last configure/activate/read
+  std::atomic<std::uint8_t> robot_open{0};     // hal::LinkResult of the last activate (Ok once open)
+  std::atomic<std::uint8_t> robot_health{1};   // hal::LinkHealth
+  std::atomic<std::uint8_t> safety_status{1};  // hal::SafetyIoStatus of the last configure/activate/poll
+  std::atomic<bool> safety_heartbeat{false};
+  std::atomic<bool> enable_switch{false};      // the safety node's enable input
 };
 
 enum class Request : std::uint8_t { Reset, Teleop, Path, Pause, Resume, Stop };
@@ -70,8 +101,17 @@ class ControlApp final : public rtos::Task {
 
   // Any thread: queued for the next tick.
   void request(Request r);
-  // The runner's overrun counter (cumulative); the supervisor enforces the per-second budget.
-  void set_overruns(std::uint64_t cumulative) { overruns_.store(cumulative, std::memory_order_relaxed); }
+  // The runner's counters before this tick, on the runner's thread (both runners, every tick): the
+  // overruns the supervisor's budget counts (a sliding one-second window, overrun_window.hpp).
+  void begin_cycle(const rtos::CycleCounters& before) noexcept override { runner_overruns_ = before.overruns; }
+  // Fault injection (tools/vf2hil) and tests, any thread: a cumulative overrun count; the task counts
+  // the larger of it and the runner's own (so an injected burst adds to what the runner reports).
+  void set_overruns(std::uint64_t cumulative) { injected_overruns_.store(cumulative, std::memory_order_relaxed); }
+  [[nodiscard]] const DeviceStatus& devices() const { return devices_; }
+  // The overrun count the budget saw at the last tick.
+  [[nodiscard]] std::uint64_t overruns() const { return overrun_window_.total(); }
+  // Why the configuration is invalid in this run ("" = valid): the loader's verdict or a map refused.
+  [[nodiscard]] const char* config_problem() const { return config_problem_; }
   // PathFollow's path (init or while not in PathFollow).
   [[nodiscard]] Status load_path(const Waypoint* points, std::size_t count);
 
@@ -91,6 +131,7 @@ class ControlApp final : public rtos::Task {
   // `stepped`: the targets of this tick's controller step, null when the controller did not step.
   void record(hal::Nanoseconds now, const SupervisorInputs& in, const Targets* stepped);
   haptic::RobotFeedback robot_feedback() const;
+  [[nodiscard]] bool map_fits_grid(const field::OccupancyMap& m) const;
 
   AppParams p_;
   hal::HapticDevice& haptic_;
@@ -109,10 +150,18 @@ class ControlApp final : public rtos::Task {
   hal::ArmJoints last_command_{};
 
   std::atomic<std::uint32_t> requests_{0};
-  std::atomic<std::uint64_t> overruns_{0};
+  std::atomic<std::uint64_t> injected_overruns_{0};
+  std::uint64_t runner_overruns_ = 0;
+  OverrunWindow overrun_window_;
   std::atomic<std::uint8_t> state_{0};
-  std::uint64_t overruns_window_start_ = 0;
-  hal::Nanoseconds window_start_ns_ = 0;
+  const field::OccupancyMap* checked_map_ = nullptr;
+  bool map_ok_ = true;
+  const char* config_problem_ = "";
+  DeviceStatus devices_;
+  hal::Nanoseconds safety_retry_at_ = 0;
+  hal::Nanoseconds haptic_retry_at_ = 0;
+  hal::Nanoseconds robot_retry_at_ = 0;
+  bool safety_configured_ = false;
   hal::Nanoseconds last_fresh_ns_ = 0;
   std::uint64_t tick_index_ = 0;
   std::uint64_t last_feedback_count_ = 0;
@@ -132,6 +181,10 @@ class ControlApp final : public rtos::Task {
 
 namespace vf2::runtime {
 // The application parameters a configuration gives (robot, capsules, platform, VF², haptic, workspace,
-// HFSC, safety): what the bridge_pc board runs, and what the sim can run from a file.
+// HFSC, safety, the map grid): what the bridge_pc board runs, and what the sim can run from a file.
+// config_valid is the loader's verdict.
+[[nodiscard]] AppParams app_params_from(const config::LoadResult& loaded);
+// The same for a configuration the caller has already checked with load_config(...).ok() (config_valid
+// = true); prefer the LoadResult overload, which cannot get this wrong.
 [[nodiscard]] AppParams app_params_from(const config::Config& c);
 }  // namespace vf2::runtime

@@ -50,6 +50,9 @@ class SimWorld {
   struct SimTask final : rtos::Task {
     SimWorld* w = nullptr;
     void tick(hal::Nanoseconds now) override;
+    // The runner's counters reach the control task exactly as on the bridge PC, where the task is the
+    // ControlApp itself: before every tick, on the runner's thread.
+    void begin_cycle(const rtos::CycleCounters& before) noexcept override { w->app->begin_cycle(before); }
   };
   SimTask task_;
   std::unique_ptr<rtos::LockstepRunner> runner_;

@@ -27,6 +27,9 @@ struct SafetyIoConfig {
   // supervisor's own Stopping timeout (SupervisorConfig::stop_timeout_s, 1.0 s): longer than it, so
   // the supervisor ends a normal category 1 stop itself and this only acts if it does not.
   std::int64_t category1_stop_ms = 1200;
+  // The node's enable-switch input (TPDO1 bit 1) is a second dead-man, ANDed with the Falcon's grip
+  // button. true (the default, the safe choice): nothing arms unless it is held; false: not wired.
+  bool enable_switch_wired = true;
 };
 
 // Reads [safety_io]; every bad value is recorded in the section's diagnostics (file, line, key,
