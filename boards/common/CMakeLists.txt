@@ -4,5 +4,5 @@
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
 vf2_glob_library(NAME vf2_board_common EXPORT_NAME board_common
-                 PUBLIC vf2::core vf2::config
+                 PUBLIC vf2::core vf2::config vf2::rtos
                  PRIVATE PkgConfig::SODIUM)

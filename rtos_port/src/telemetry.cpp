@@ -73,6 +73,15 @@ void TelemetryRecorder::open(const std::string& path) {
     throw std::runtime_error("telemetry: cannot write the CSV header to '" + path + "': " + std::strerror(errno));
 }
 
+void TelemetryRecorder::open(TelemetrySink& sink) {
+  if (file_ != nullptr || sink_ != nullptr || finished_ || produced() > 0)
+    throw std::logic_error("vf2::rtos::TelemetryRecorder::open: a recorder writes one record, opened before the first "
+                           "record");
+  sink_ = &sink;
+  path_ = "(sink)";
+  sink.begin(telemetry_csv_header() + "\n");
+}
+
 bool TelemetryRecorder::record(const TelemetryRecord& record) noexcept {
   // The produced hash covers every tick, kept or not, so it depends only on what the loop computed.
   hash_telemetry_record(producer_hash_state_, record);
@@ -91,7 +100,9 @@ std::size_t TelemetryRecorder::write_pending() {
   while (ring_.try_pop(record)) {
     line_ = telemetry_csv_row(record);
     line_ += '\n';
-    if (file_ == nullptr || std::fwrite(line_.data(), 1, line_.size(), file_) != line_.size()) {
+    const bool ok = sink_ != nullptr ? sink_->write_row(line_)
+                                     : file_ != nullptr && std::fwrite(line_.data(), 1, line_.size(), file_) == line_.size();
+    if (!ok) {
       ++write_errors_;
       continue;
     }
@@ -134,6 +145,18 @@ TelemetrySummary TelemetryRecorder::finish() {
   s.first_dropped_tick = first_dropped_tick_.load(std::memory_order_relaxed);
   s.produced_hash = produced_hash();
   s.written_hash = written_hash_.value();
+  if (sink_ != nullptr) {
+    char footer[512];
+    int n = std::snprintf(footer, sizeof footer,
+                          "# telemetry summary: produced=%" PRIu64 " written=%" PRIu64 " dropped=%" PRIu64
+                          " write_errors=%" PRIu64 "%s\n# fnv1a64: produced=0x%016" PRIx64 " written=0x%016" PRIx64 "\n",
+                          s.produced, s.written, s.dropped, s.write_errors, s.complete() ? " (complete)" : " (INCOMPLETE)",
+                          s.produced_hash, s.written_hash);
+    if (n < 0) n = 0;
+    if (!sink_->end(std::string_view(footer, static_cast<std::size_t>(n) < sizeof footer ? static_cast<std::size_t>(n) : sizeof footer - 1)))
+      ++s.write_errors;
+    sink_ = nullptr;
+  }
   if (file_ != nullptr) {
     std::fprintf(file_,
                  "# telemetry summary: produced=%" PRIu64 " written=%" PRIu64 " dropped=%" PRIu64

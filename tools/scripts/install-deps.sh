@@ -7,7 +7,7 @@ PACKAGES=(
   build-essential cmake ninja-build pkg-config git
   g++ clang lld libclang-rt-14-dev
   libeigen3-dev catch2 libtomlplusplus-dev libcli11-dev libbenchmark-dev
-  libserialport-dev libftdi1-dev libsodium-dev libnanoflann-dev nlohmann-json3-dev
+  libserialport-dev libftdi1-dev libsodium-dev libnanoflann-dev nlohmann-json3-dev zlib1g-dev
   g++-aarch64-linux-gnu
   rt-tests socat ccache
   python3 python3-matplotlib

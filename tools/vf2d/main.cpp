@@ -9,7 +9,13 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <cerrno>
+#include <cstring>
+#include <ctime>
 #include <filesystem>
+#include <vector>
+
+#include <zlib.h>
 #include <fstream>
 #include <sstream>
 
@@ -24,7 +30,48 @@ namespace {
 std::atomic<bool> g_stop{false};
 extern "C" void on_signal(int) { g_stop.store(true); }
 
-int run_sim(const std::string& scenario, const std::string& out, bool quick, std::uint64_t seed, bool status) {
+std::string utc_stamp() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y%m%dT%H%M%SZ", &tm);
+  return buf;
+}
+
+// telemetry.csv → telemetry.csv.gz (zlib, ~10× smaller), the plain file removed. false (and the CSV
+// kept) when anything fails, with the reason in `error`.
+bool gzip_file(const std::string& from, const std::string& to, std::string& error) {
+  std::FILE* in = std::fopen(from.c_str(), "rb");
+  if (in == nullptr) {
+    error = "cannot read " + from + ": " + std::strerror(errno);
+    return false;
+  }
+  gzFile out = gzopen(to.c_str(), "wb6");
+  if (out == nullptr) {
+    std::fclose(in);
+    error = "cannot create " + to + ": " + std::strerror(errno);
+    return false;
+  }
+  std::vector<char> buf(1 << 20);
+  bool ok = true;
+  for (std::size_t n; ok && (n = std::fread(buf.data(), 1, buf.size(), in)) > 0;)
+    ok = gzwrite(out, buf.data(), static_cast<unsigned>(n)) == static_cast<int>(n);
+  ok = ok && std::ferror(in) == 0;
+  std::fclose(in);
+  ok = gzclose(out) == Z_OK && ok;
+  if (!ok) {
+    error = "compressing " + from + " into " + to + " failed";
+    std::remove(to.c_str());
+    return false;
+  }
+  std::remove(from.c_str());
+  return true;
+}
+
+int run_sim(const std::string& scenario, std::string out, bool quick, std::uint64_t seed, bool status, bool keep_csv) {
+  // By default a run gets its own folder under ./runs (git-ignored), never the current folder itself.
+  if (out.empty()) out = (std::filesystem::path("runs") / (scenario + "-" + utc_stamp())).string();
   const vf2::boards::ScenarioInfo* info = vf2::boards::find_scenario(scenario);
   if (info == nullptr) {
     std::fprintf(stderr, "vf2d: unknown scenario '%s'; known:", scenario.c_str());
@@ -45,12 +92,23 @@ int run_sim(const std::string& scenario, const std::string& out, bool quick, std
     std::fprintf(stderr, "vf2d: scenario %s could not run: %s\n", scenario.c_str(), e.what());
     return 1;
   }
+  std::string csv_note;
+  if (!keep_csv && !sum.telemetry_csv.empty() && std::filesystem::exists(sum.telemetry_csv)) {
+    std::string error;
+    const std::string gz = sum.telemetry_csv + ".gz";
+    if (gzip_file(sum.telemetry_csv, gz, error)) {
+      sum.telemetry_csv = gz;
+      csv_note = " (compressed; --csv keeps it plain)";
+    } else {
+      std::fprintf(stderr, "vf2d: %s: the plain CSV is kept\n", error.c_str());
+    }
+  }
   if (!vf2::boards::write_summary_json(sum, sum.summary_json)) {
     std::fprintf(stderr, "vf2d: cannot write %s\n", sum.summary_json.c_str());
     sum.passed = false;
   }
   std::printf("%s", vf2::boards::format_summary(sum).c_str());
-  std::printf("  telemetry CSV         %s\n  JSON summary          %s\n", sum.telemetry_csv.c_str(),
+  std::printf("  telemetry CSV         %s%s\n  JSON summary          %s\n", sum.telemetry_csv.c_str(), csv_note.c_str(),
               sum.summary_json.c_str());
   return sum.passed ? 0 : 1;
 }
@@ -59,14 +117,16 @@ int run_sim(const std::string& scenario, const std::string& out, bool quick, std
 
 int main(int argc, char** argv) {
   CLI::App app{"vf2d — the vf2 haptic teleoperation controller"};
-  std::string board = "sim", scenario = "ibeam-blast", out = ".", config, store, map,
+  std::string board = "sim", scenario = "ibeam-blast", out, config, store, map,
               pubkey = "/etc/vf2/trusted.pub";  // the same default as vf2ctl
   bool quick = false, no_status = false, list = false;
   std::uint64_t seed = 1;
   app.add_option("--board", board, "sim (mocks, lockstep) or bridge_pc (the real devices)")
       ->check(CLI::IsMember({"sim", "bridge_pc"}));
   app.add_option("--scenario", scenario, "sim: the scenario to run");
-  app.add_option("--out", out, "sim: where telemetry.csv and summary.json go");
+  app.add_option("--out", out, "sim: the run folder (default runs/<scenario>-<UTC time>/ under the current folder)");
+  bool keep_csv = false;
+  app.add_flag("--csv", keep_csv, "sim: keep the full telemetry.csv (default: compressed to telemetry.csv.gz)");
   app.add_flag("--quick", quick, "sim: the short variant (CI)");
   app.add_option("--seed", seed, "sim: seed of the simulated operator and scene");
   app.add_flag("--list-scenarios", list, "list the sim scenarios");
@@ -91,7 +151,7 @@ int main(int argc, char** argv) {
     for (const auto& s : vf2::boards::scenarios()) std::printf("%-16s %s\n", s.name.c_str(), s.description.c_str());
     return 0;
   }
-  if (board == "sim") return run_sim(scenario, out, quick, seed, !no_status);
+  if (board == "sim") return run_sim(scenario, out, quick, seed, !no_status, keep_csv);
 
   vf2::boards::SiteRequest req;
   req.config_file = config;

@@ -12,6 +12,7 @@
 
 #include "vf2/board/content_hash.hpp"
 #include "vf2/board/map_file.hpp"
+#include "vf2/board/telemetry_files.hpp"
 #include "vf2/config/path_file.hpp"
 #include "vf2/drivers/denso/denso_link.hpp"
 #include "vf2/drivers/estop_can/safety_io_node.hpp"
@@ -186,8 +187,9 @@ int run_bridge_pc(const BridgePcOptions& opt) {
     std::fprintf(stderr, "vf2d: map %s: %s: refusing to arm\n", map_path.c_str(), e.what());
     return 1;
   }
-  // Where this session's records go: a folder per session (telemetry.csv, vf2d.log, summary.json).
-  const std::string tdir_root = !opt.telemetry_dir.empty() ? opt.telemetry_dir : std::string("/var/lib/vf2/telemetry");
+  // Where the records go: the rotating telemetry segments of every session under the telemetry
+  // directory (bounded in total), and a small folder per session (vf2d.log, summary.json).
+  const std::string tdir_root = !opt.telemetry_dir.empty() ? opt.telemetry_dir : loaded.config.telemetry.dir;
   const std::string session_dir = (std::filesystem::path(tdir_root) / ("session-" + utc_stamp())).string();
   std::error_code ec;
   std::filesystem::create_directories(session_dir, ec);
@@ -220,9 +222,17 @@ int run_bridge_pc(const BridgePcOptions& opt) {
   runtime::AppParams params = runtime::app_params_from(loaded);
   params.blast_valve_allowed = !dev;
   rtos::TelemetryRecorder telemetry(static_cast<std::size_t>(loaded.config.telemetry.ring_capacity));
-  const std::string csv = (std::filesystem::path(session_dir) / "telemetry.csv").string();
+  board::PosixFileSystem disk;
+  std::unique_ptr<board::RotatingTelemetryFiles> files;
+  std::string last_segment;
+  const std::string csv = tdir_root + "/telemetry-*.csv";
   try {
-    telemetry.open(csv);
+    board::TelemetryFilesLimits lim;
+    lim.segment_bytes = static_cast<std::uint64_t>(loaded.config.telemetry.segment_mib) << 20;
+    lim.total_bytes = static_cast<std::uint64_t>(loaded.config.telemetry.total_mib) << 20;
+    files = std::make_unique<board::RotatingTelemetryFiles>(disk, tdir_root, lim);
+    if (!files->last_error().empty()) say("telemetry: " + files->last_error());
+    telemetry.open(*files);
   } catch (const std::exception& e) {
     say(std::string("telemetry: ") + e.what() + ": refusing to run without a record");
     if (log != nullptr) std::fclose(log);
@@ -297,10 +307,13 @@ int run_bridge_pc(const BridgePcOptions& opt) {
   }
   runner.stop();
   const rtos::TelemetrySummary ts = telemetry.finish();
+  if (!files->last_error().empty()) say("telemetry: " + files->last_error());
+  if (!files->segments().empty()) last_segment = files->segments().back().name;
   const rtos::ExecutorStats es = runner.stats();
   const runtime::RunStats& st = app.stats();
-  say(std::string("stopped in ") + to_string(app.state()) + "; telemetry " + std::to_string(ts.written) + " records in " + csv +
-      (ts.complete() ? "" : " (" + std::to_string(ts.dropped + ts.write_errors) + " LOST)"));
+  const std::uint64_t lost = ts.dropped + ts.write_errors + files->lost_rows();
+  say(std::string("stopped in ") + to_string(app.state()) + "; telemetry " + std::to_string(ts.written - files->lost_rows()) +
+      " records in " + csv + " (last segment " + last_segment + ")" + (lost == 0 ? "" : " (" + std::to_string(lost) + " LOST)"));
   // summary.json of the session: what a reader of the incident needs first.
   const std::string summary = (std::filesystem::path(session_dir) / "summary.json").string();
   if (std::FILE* f = std::fopen(summary.c_str(), "w")) {
@@ -314,7 +327,8 @@ int run_bridge_pc(const BridgePcOptions& opt) {
     else std::fprintf(f, "  \"min_clearance_m\": null,\n");
     std::fprintf(f, "  \"intrusion_ticks\": %llu,\n  \"telemetry_csv\": %s,\n  \"telemetry_records\": %llu,\n  \"telemetry_lost\": %llu,\n",
                  static_cast<unsigned long long>(st.intrusion_ticks), json_string(csv).c_str(),
-                 static_cast<unsigned long long>(ts.written), static_cast<unsigned long long>(ts.dropped + ts.write_errors));
+                 static_cast<unsigned long long>(ts.written - files->lost_rows()), static_cast<unsigned long long>(lost));
+    std::fprintf(f, "  \"telemetry_last_segment\": %s,\n", json_string(last_segment).c_str());
     std::fprintf(f, "  \"device_problems\": [");
     for (std::size_t i = 0; i < problems_seen.size(); ++i)
       std::fprintf(f, "%s%s", i ? ", " : "", json_string(problems_seen[i]).c_str());

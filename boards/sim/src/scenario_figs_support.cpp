@@ -115,7 +115,7 @@ JointVec settled_pose(const runtime::AppParams& params, const std::vector<MapPoi
 }
 
 SimBoardParams board_parked_at(const ScenarioOptions& opt, const JointVec& q) {
-  SimBoardParams p = default_sim_params(opt.out_dir, opt.seed);
+  SimBoardParams p = default_sim_params(sim_firmware_dir(), opt.seed);
   for (std::size_t j = 0; j < hal::kArmJoints; ++j) p.mock_denso.initial_q[j] = q[static_cast<int>(j)];
   return p;
 }

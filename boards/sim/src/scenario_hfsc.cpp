@@ -214,7 +214,7 @@ ScenarioSummary run_table_5_8_hfsc(const ScenarioOptions& opt) {
           // Only the β2, φ = 40 mm cases go to the scatter CSV in full (Fig. 5.34 style); the rest are
           // summarised, to keep the file small.
           std::FILE* rows = (b == 1 && w == 1 && s == 0) ? csv : nullptr;
-          const CaseResult r = run_case(kBeta[b], h == 1, kWidths[w], seed, seconds, settle, opt.out_dir, rows, tag);
+          const CaseResult r = run_case(kBeta[b], h == 1, kWidths[w], seed, seconds, settle, sim_firmware_dir(), rows, tag);
           if (!r.device_ok) sum.failures.push_back(std::string(tag) + ": the mock Falcon did not come up / was lost");
           sum.ticks += static_cast<std::uint64_t>(seconds * 1000);
           sum.simulated_s += seconds;

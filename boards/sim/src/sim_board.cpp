@@ -2,6 +2,10 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <string>
+#include <thread>
+#include <unistd.h>
 
 namespace vf2::boards {
 
@@ -17,9 +21,15 @@ SimBoardParams default_sim_params(const std::string& firmware_dir, std::uint64_t
     b = static_cast<std::uint8_t>(x >> 24);
   }
   std::filesystem::create_directories(firmware_dir);
-  const std::string path = (std::filesystem::path(firmware_dir) / "falcon_sim_test_image.bin").string();
-  std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(image.data()),
-                                              static_cast<std::streamsize>(image.size()));
+  // One file per seed, written to a private name and renamed into place, so concurrent runs (ctest -j)
+  // never read each other's half-written image.
+  const std::string path =
+      (std::filesystem::path(firmware_dir) / ("falcon_sim_test_image-" + std::to_string(seed) + ".bin")).string();
+  const std::string tmp = path + "." + std::to_string(::getpid()) + "-" +
+                          std::to_string(std::hash<std::thread::id>{}(std::this_thread::get_id())) + ".tmp";
+  std::ofstream(tmp, std::ios::binary).write(reinterpret_cast<const char*>(image.data()),
+                                             static_cast<std::streamsize>(image.size()));
+  std::filesystem::rename(tmp, path);
   p.falcon.firmware_path = path;
   p.mock_falcon.firmware = image;
   p.mock_falcon.firmware_running = false;
@@ -31,6 +41,8 @@ SimBoardParams default_sim_params(const std::string& firmware_dir, std::uint64_t
   p.mock_node.controller_node_id = p.safety.controller_node_id;
   return p;
 }
+
+std::string sim_firmware_dir() { return (std::filesystem::temp_directory_path() / "vf2-sim-firmware").string(); }
 
 SimBoard::SimBoard(const SimBoardParams& params)
     : params_(params),

@@ -21,7 +21,7 @@ runtime::AppParams default_app_params() {
 SimWorld::SimWorld(const ScenarioOptions& o, std::vector<MapPoint> cloud, const runtime::AppParams& app_params,
                    const SimBoardParams* board_params)
     : opt(o), params(app_params) {
-  board = std::make_unique<SimBoard>(board_params != nullptr ? *board_params : default_sim_params(opt.out_dir, opt.seed));
+  board = std::make_unique<SimBoard>(board_params != nullptr ? *board_params : default_sim_params(sim_firmware_dir(), opt.seed));
   field::MapConfig mc;
   mc.max_points = cloud.size() + 16;
   auto map = std::make_unique<field::OccupancyMap>(mc);

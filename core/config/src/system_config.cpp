@@ -36,6 +36,17 @@ TelemetryConfig read_telemetry(Section& s) {
                               c.ring_capacity, Range{16, 1 << 24});
   if (c.ring_capacity > 0 && (c.ring_capacity & (c.ring_capacity - 1)) != 0)
     s.error("ring_capacity", "must be a power of two (16 .. 16777216)", std::to_string(c.ring_capacity));
+  c.dir = s.string({"dir", "", "bridge_pc: where the session folders go (rotating telemetry segments, vf2d.log, summary.json)"},
+                   c.dir);
+  c.segment_mib = s.integer({"segment_mib", "MiB", "bridge_pc: a telemetry segment is written whole (atomically) once it "
+                                                  "holds this much; a power cut loses at most the segment being filled"},
+                            c.segment_mib, Range{1, 1024});
+  c.total_mib = s.integer({"total_mib", "MiB", "bridge_pc: all telemetry segments under dir together (every session); the "
+                                              "oldest are deleted first"},
+                          c.total_mib, Range{1, 1 << 20});
+  if (c.total_mib < c.segment_mib)
+    s.error("total_mib", "must hold at least one segment (segment_mib = " + std::to_string(c.segment_mib) + ")",
+            std::to_string(c.total_mib));
   s.finish();
   return c;
 }

@@ -127,6 +127,19 @@ struct TelemetrySummary {
   [[nodiscard]] bool complete() const noexcept { return dropped == 0 && write_errors == 0 && written == produced; }
 };
 
+// Where the writer thread puts the CSV when it is not one plain file: e.g. the site's rotating files
+// (boards/common telemetry_files.hpp). Called from the non-real-time writer only.
+class TelemetrySink {
+ public:
+  virtual ~TelemetrySink() = default;
+  // The CSV header line (with its '\n'), once, before any row.
+  virtual void begin(std::string_view header) = 0;
+  // One CSV row with its '\n'. false = the row is lost (counted as a write error).
+  virtual bool write_row(std::string_view row) = 0;
+  // At finish: the footer comment lines; writes out whatever is buffered. false = the tail was lost.
+  virtual bool end(std::string_view footer) = 0;
+};
+
 class TelemetryRecorder {
  public:
   // ring_capacity: power of two (records held between the RT side and the writer).
@@ -139,6 +152,8 @@ class TelemetryRecorder {
   // the reason (init time). One file per recorder, opened before the first record (else
   // std::logic_error); without open() the recorder still counts and hashes (rows → write_errors).
   void open(const std::string& path);
+  // The same, into a sink (kept by reference until finish()).
+  void open(TelemetrySink& sink);
 
   // RT side (one producer): never blocks, never allocates. False (counted) when the ring is full.
   bool record(const TelemetryRecord& record) noexcept;
@@ -164,6 +179,7 @@ class TelemetryRecorder {
   std::size_t write_pending();
   SpscRing<TelemetryRecord> ring_;
   std::FILE* file_ = nullptr;
+  TelemetrySink* sink_ = nullptr;
   std::string path_;
   std::thread writer_;
   std::atomic<bool> stop_{false};

@@ -36,6 +36,9 @@ struct SimBoardParams {
 // loader); the DENSO link at 115,200 baud in closed loop with the thesis's 2.7 ms response time; the
 // safety node at the CANopen defaults.
 [[nodiscard]] SimBoardParams default_sim_params(const std::string& firmware_dir, std::uint64_t seed = 1);
+// Where the sim keeps that stand-in image: a folder under the system's temporary directory
+// ($TMPDIR or /tmp), never the user's run folder — it is an implementation detail of the simulation.
+[[nodiscard]] std::string sim_firmware_dir();
 
 class SimBoard {
  public:

@@ -20,7 +20,7 @@ namespace vf2::boards {
 
 class SimWorld {
  public:
-  // `board` defaults to default_sim_params(opt.out_dir, opt.seed).
+  // `board` defaults to default_sim_params(sim_firmware_dir(), opt.seed).
   SimWorld(const ScenarioOptions& opt, std::vector<MapPoint> cloud, const runtime::AppParams& params = default_app_params(),
            const SimBoardParams* board = nullptr);
 

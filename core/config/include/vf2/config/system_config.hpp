@@ -29,6 +29,10 @@ struct BoardConfig {
 struct TelemetryConfig {
   std::string csv_path;                     // "" = no CSV log
   std::int64_t ring_capacity = 4096;        // records; a power of two
+  // The bridge PC's rotating telemetry files (boards/common telemetry_files.hpp): one folder per session.
+  std::string dir = "/var/lib/vf2/telemetry";
+  std::int64_t segment_mib = 4;             // a segment is written whole once it holds this much
+  std::int64_t total_mib = 2048;            // all sessions' segments under dir together; oldest deleted first
 };
 
 // [map] file and hash: which map the configuration was validated against (the field reader
