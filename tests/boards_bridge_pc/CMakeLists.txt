@@ -4,3 +4,9 @@
 file(GLOB VF2_BRIDGE_PC_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp")
 vf2_add_catch_test(NAME vf2_boards_bridge_pc_tests SOURCES ${VF2_BRIDGE_PC_TEST_SOURCES} LIBS vf2::boards_bridge_pc)
 target_include_directories(vf2_boards_bridge_pc_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/../board_common")
+
+# The daemon's command line on this machine (no devices): refusals, --check naming each device.
+if(TARGET vf2d AND NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME "vf2d bridge_pc: --config refused, --check names every missing device"
+           COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/vf2d_site.sh" $<TARGET_FILE:vf2d> "${CMAKE_SOURCE_DIR}/config")
+endif()
