@@ -35,7 +35,7 @@ std::unique_ptr<field::OccupancyMap> make_map(const field::MapConfig& mc, std::s
 }
 }  // namespace
 
-TEST_CASE("Sim: a map swapped in mid-motion that is not the configured grid → Fault; the same grid runs on",
+TEST_CASE("Sim: a map swapped in mid-motion that is not the configured grid → Fault, the same grid runs on",
           "[sim][config]") {
   constexpr std::size_t kPoints = 5'000;
   runtime::AppParams p = default_app_params();

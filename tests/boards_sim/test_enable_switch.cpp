@@ -12,7 +12,7 @@ runtime::AppParams with_switch(bool used) {
 }
 }  // namespace
 
-TEST_CASE("Sim: with the enable switch wired, Teleop needs it held AND the Falcon's button; releasing it holds",
+TEST_CASE("Sim: with the enable switch wired, Teleop needs it held AND the Falcon's button, releasing it holds",
           "[sim][enable]") {
   Rig r("enable_switch", 5'000, with_switch(true));
   r.w->board->safety_node().set_enable_switch(false);

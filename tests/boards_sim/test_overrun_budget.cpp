@@ -102,7 +102,7 @@ void slow_ticks(Rig& r, int n) {
 }
 }  // namespace
 
-TEST_CASE("Sim: budget + 1 real overruns in a row stop the robot within 2 ticks of the last; the budget itself does not",
+TEST_CASE("Sim: budget + 1 real overruns in a row stop the robot within 2 ticks of the last, the budget itself does not",
           "[sim][overrun]") {
   const std::uint32_t budget = default_app_params().overrun_budget;
   SECTION("budget + 1") {

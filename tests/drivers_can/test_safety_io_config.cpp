@@ -142,7 +142,8 @@ TEST_CASE("[safety_io] every key is documented with its unit for the reference d
   CHECK(diag.ok());
   const char* keys[] = {"interface", "node_id", "controller_node_id", "node_heartbeat_period_ms",
                         "node_heartbeat_timeout_ms", "controller_heartbeat_period_ms", "tpdo_event_timer_ms",
-                        "tpdo_stale_timeout_ms", "rpdo_period_ms", "nmt_start_retry_ms", "category1_stop_ms"};
+                        "tpdo_stale_timeout_ms", "rpdo_period_ms", "nmt_start_retry_ms", "category1_stop_ms",
+                        "enable_switch_wired"};
   REQUIRE(schema.keys.size() == std::size(keys));
   for (const char* k : keys) {
     const std::string path = std::string("safety_io.") + k;
