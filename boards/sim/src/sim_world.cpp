@@ -12,13 +12,16 @@ namespace vf2::boards {
 runtime::AppParams default_app_params() {
   runtime::AppParams p;
   p.controller.q_initial = (JointVec() << 0, 0, 0, 0, 0, 0, 0.25).finished();
+  // The built-in thesis defaults, not read from a file: the Controller, HapticLoop and map
+  // constructors check them (they throw), so a sim world that constructs at all runs a valid one.
+  p.config_valid = true;
   return p;
 }
 
 SimWorld::SimWorld(const ScenarioOptions& o, std::vector<MapPoint> cloud, const runtime::AppParams& app_params,
                    const SimBoardParams* board_params)
     : opt(o), params(app_params) {
-  board = std::make_unique<SimBoard>(board_params != nullptr ? *board_params : default_sim_params(opt.out_dir, opt.seed));
+  board = std::make_unique<SimBoard>(board_params != nullptr ? *board_params : default_sim_params(sim_firmware_dir(), opt.seed));
   field::MapConfig mc;
   mc.max_points = cloud.size() + 16;
   auto map = std::make_unique<field::OccupancyMap>(mc);
@@ -60,10 +63,7 @@ haptic::OperatorOutput SimWorld::operator_step(haptic::OperatorModel& op) {
   return out;
 }
 
-void SimWorld::step_once() {
-  runner_->step();
-  app->set_overruns(runner_->stats().counters.overruns);
-}
+void SimWorld::step_once() { runner_->step(); }
 
 void SimWorld::run(hal::Nanoseconds limit, const std::function<bool(hal::Nanoseconds)>& done) {
   const bool tty = isatty(STDERR_FILENO) != 0;

@@ -20,7 +20,7 @@ namespace vf2::boards {
 
 class SimWorld {
  public:
-  // `board` defaults to default_sim_params(opt.out_dir, opt.seed).
+  // `board` defaults to default_sim_params(sim_firmware_dir(), opt.seed).
   SimWorld(const ScenarioOptions& opt, std::vector<MapPoint> cloud, const runtime::AppParams& params = default_app_params(),
            const SimBoardParams* board = nullptr);
 
@@ -50,6 +50,9 @@ class SimWorld {
   struct SimTask final : rtos::Task {
     SimWorld* w = nullptr;
     void tick(hal::Nanoseconds now) override;
+    // The runner's counters reach the control task exactly as on the bridge PC, where the task is the
+    // ControlApp itself: before every tick, on the runner's thread.
+    void begin_cycle(const rtos::CycleCounters& before) noexcept override { w->app->begin_cycle(before); }
   };
   SimTask task_;
   std::unique_ptr<rtos::LockstepRunner> runner_;

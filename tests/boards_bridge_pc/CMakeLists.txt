@@ -1,0 +1,12 @@
+# Tests of vf2::boards_bridge_pc that need no hardware: what the site may run (signed bundle, map through
+# its signed hash, the development override), the device check against devices that do not exist here
+# (no /dev/ttyNOPE, no CAN kernel support, no Falcon), and the site telemetry writer on a simulated disk.
+file(GLOB VF2_BRIDGE_PC_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp")
+vf2_add_catch_test(NAME vf2_boards_bridge_pc_tests SOURCES ${VF2_BRIDGE_PC_TEST_SOURCES} LIBS vf2::boards_bridge_pc)
+target_include_directories(vf2_boards_bridge_pc_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/../board_common")
+
+# The daemon's command line on this machine (no devices): refusals, --check naming each device.
+if(TARGET vf2d AND NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME "vf2d bridge_pc: --config refused, --check names every missing device"
+           COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/vf2d_site.sh" $<TARGET_FILE:vf2d> "${CMAKE_SOURCE_DIR}/config")
+endif()
