@@ -107,6 +107,10 @@ struct Active {
   Nanoseconds reference_ns = -1;
   Nanoseconds at_ns = 0;
   bool wire_measured = false;
+  // The gate was already held when this fault came (an earlier fault's stop or fault): the earlier fault's
+  // whole-fault check covers the outputs; when that gate is released, this fault — if its cause still lasts —
+  // must gate again within its own bound, counted from the release.
+  bool pre_gated = false, handed_over = false;
 };
 
 // Lines the robot-link faults that may hide a robot error's $E (see BoundTable::robot_error_overlapped).
@@ -498,6 +502,7 @@ RunResult run_campaign(std::uint64_t seed, const CampaignOptions& opt) {
         case FaultKind::kCount: break;
       }
       a.deadline = a.at + a.bound;
+      a.pre_gated = a.gate != Gate::None && gated(a.gate, sim.w->app->gates());
       active.push_back(a);
     }
 
@@ -513,7 +518,8 @@ RunResult run_campaign(std::uint64_t seed, const CampaignOptions& opt) {
       if (!a.gated && a.gate != Gate::None && gated(a.gate, sim.w->app->gates())) {
         a.gated = a.detected = true;
         a.gated_ns = now;
-        res.kinds[static_cast<std::size_t>(a.kind)].reaction.push_back(static_cast<double>(after - a.at - 1));
+        if (!a.handed_over)  // a re-gate after a hand-over is checked against its new deadline, not a reaction
+          res.kinds[static_cast<std::size_t>(a.kind)].reaction.push_back(static_cast<double>(after - a.at - 1));
       }
       if (!a.detected && anomalies != a.anomalies_at_start) a.detected = true;
       if (!a.ended && a.end_at != 0 && after >= a.end_at) {
@@ -528,11 +534,36 @@ RunResult run_campaign(std::uint64_t seed, const CampaignOptions& opt) {
           default: break;
         }
       }
-      if (a.gated && a.gate != Gate::None && !a.recovered && a.gated_ns != now) check_whole_fault(a, requested, before, now, after);
-      // Motion never resumes while the cause of a fault that had to gate is still present.
+      if (a.pre_gated && a.gated && !a.recovered) {
+        // The gate was already held when this fault came. The operator's recovery request (of the earlier
+        // fault) must pass this fault's recovery checks too (no e-stop latch reset while pressed, no Fault reset
+        // while its cause is observable); when the gate is released, the fault — if its cause still lasts — is
+        // handed over to its own detection.
+        if (requested && sim.state() != before) {
+          const std::size_t reported = check.violations.size();
+          check_whole_fault(a, requested, before, now, after);
+          a.recovered = check.violations.size() != reported;
+        }
+        if (!a.recovered && !gated(a.gate, sim.w->app->gates())) {
+          a.pre_gated = false;
+          if (after - 1 >= a.cause_until) {
+            a.recovered = true;  // its cause ended while the gate was held: it was gated all the while
+          } else {
+            a.gated = false;
+            a.handed_over = true;
+            a.deadline = after + a.bound;
+          }
+        }
+      } else if (a.gated && a.gate != Gate::None && !a.recovered && !a.pre_gated && a.gated_ns != now) {
+        check_whole_fault(a, requested, before, now, after);
+      }
+      // Motion never resumes while the cause of a fault that had to gate is still present — once the supervisor
+      // could know of it: after it gated, or after its detection bound (before that, entering Teleop is the same
+      // as the fault arriving in Teleop, and the bound check covers it).
       const SafetyState st = sim.state();
-      if (a.gate != Gate::None && after - 1 < a.cause_until && (st == SafetyState::Teleop || st == SafetyState::PathFollow) &&
-          before != st && !a.resumed_early) {
+      const bool knowable = (a.gated && !a.pre_gated) || after - 1 >= a.at + a.bound;
+      if (a.gate != Gate::None && knowable && after - 1 < a.cause_until &&
+          (st == SafetyState::Teleop || st == SafetyState::PathFollow) && before != st && !a.resumed_early) {
         a.resumed_early = true;
         std::ostringstream m;
         m << "tick " << after << ": " << to_string(a.kind) << " injected at tick " << a.at << ": " << vf2::to_string(st)
