@@ -13,3 +13,12 @@ void sleep_until(Nanoseconds t) noexcept {
 }
 
 }  // namespace vf2::rtos
+
+std::string vf2::rtos::utc_time_text(const char* strftime_format) {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[64];
+  const std::size_t n = std::strftime(buf, sizeof buf, strftime_format, &tm);
+  return std::string(buf, n);
+}

@@ -17,18 +17,10 @@
 
 #include "bench_registry.hpp"
 #include "bench_stats.hpp"
+#include "vf2/rtos/monotonic_clock.hpp"
 #include "vf2/tools/cli_main.hpp"
 
 namespace {
-
-std::string utc_now() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
 
 // The suite: every registered benchmark with a collector, in suite order.
 std::vector<const vf2bench::Command*> suite_plan() {
@@ -70,7 +62,7 @@ int run_all(int argc, char** argv) {
   const auto t0 = std::chrono::steady_clock::now();
   vf2bench::Json doc{{"schema", "vf2bench-all/1"},
                      {"machine", vf2bench::machine_description()},
-                     {"started_utc", utc_now()},
+                     {"started_utc", vf2::rtos::utc_time_text(vf2::rtos::kUtcIso)},
                      {"quick", suite.quick}};
   vf2bench::Json benchmarks = vf2bench::Json::object();
   vf2bench::Json all_targets = vf2bench::Json::array();

@@ -23,21 +23,13 @@
 #include "vf2/boards/bridge_pc.hpp"
 #include "vf2/boards/scenario.hpp"
 #include "vf2/boards/site_config.hpp"
+#include "vf2/rtos/monotonic_clock.hpp"
 #include "vf2/tools/cli_main.hpp"
 
 namespace {
 
 std::atomic<bool> g_stop{false};
 extern "C" void on_signal(int) { g_stop.store(true); }
-
-std::string utc_stamp() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y%m%dT%H%M%SZ", &tm);
-  return buf;
-}
 
 // telemetry.csv → telemetry.csv.gz (zlib, ~10× smaller), the plain file removed. false (and the CSV
 // kept) when anything fails, with the reason in `error`.
@@ -71,7 +63,7 @@ bool gzip_file(const std::string& from, const std::string& to, std::string& erro
 
 int run_sim(const std::string& scenario, std::string out, bool quick, std::uint64_t seed, bool status, bool keep_csv) {
   // By default a run gets its own folder under ./runs (git-ignored), never the current folder itself.
-  if (out.empty()) out = (std::filesystem::path("runs") / (scenario + "-" + utc_stamp())).string();
+  if (out.empty()) out = (std::filesystem::path("runs") / (scenario + "-" + vf2::rtos::utc_time_text(vf2::rtos::kUtcCompact))).string();
   const vf2::boards::ScenarioInfo* info = vf2::boards::find_scenario(scenario);
   if (info == nullptr) {
     std::fprintf(stderr, "vf2d: unknown scenario '%s'; known:", scenario.c_str());

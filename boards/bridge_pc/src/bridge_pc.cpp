@@ -21,6 +21,7 @@
 #include "vf2/drivers/falcon/libftdi_link.hpp"
 #include "vf2/drivers/serial/serial_factory.hpp"
 #include "vf2/rtos/executor.hpp"
+#include "vf2/rtos/monotonic_clock.hpp"
 #include "vf2/rtos/telemetry.hpp"
 #include "vf2/runtime/control_app.hpp"
 
@@ -93,15 +94,6 @@ std::string format_device_check(const DeviceCheck& d) {
 }
 
 namespace {
-
-std::string utc_stamp() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y%m%dT%H%M%SZ", &tm);
-  return buf;
-}
 
 std::string json_string(const std::string& s) {
   std::string o = "\"";
@@ -190,7 +182,7 @@ int run_bridge_pc(const BridgePcOptions& opt) {
   // Where the records go: the rotating telemetry segments of every session under the telemetry
   // directory (bounded in total), and a small folder per session (vf2d.log, summary.json).
   const std::string tdir_root = !opt.telemetry_dir.empty() ? opt.telemetry_dir : loaded.config.telemetry.dir;
-  const std::string session_dir = (std::filesystem::path(tdir_root) / ("session-" + utc_stamp())).string();
+  const std::string session_dir = (std::filesystem::path(tdir_root) / ("session-" + vf2::rtos::utc_time_text(vf2::rtos::kUtcCompact))).string();
   std::error_code ec;
   std::filesystem::create_directories(session_dir, ec);
   if (ec) {
@@ -202,7 +194,7 @@ int run_bridge_pc(const BridgePcOptions& opt) {
   auto say = [&](const std::string& line) {
     std::fprintf(stderr, "%svf2d: %s\n", opt.status_line ? "\r\n" : "", line.c_str());
     if (log != nullptr) {
-      std::fprintf(log, "%s %s\n", utc_stamp().c_str(), line.c_str());
+      std::fprintf(log, "%s %s\n", vf2::rtos::utc_time_text(vf2::rtos::kUtcCompact).c_str(), line.c_str());
       std::fflush(log);
     }
   };

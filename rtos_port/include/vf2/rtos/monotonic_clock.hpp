@@ -2,6 +2,7 @@
 // The real clock of the runtime: CLOCK_MONOTONIC (never steps with NTP/date changes, the same clock
 // clock_nanosleep(TIMER_ABSTIME) sleeps on, so deadlines and timestamps share one time base).
 #include <ctime>
+#include <string>
 
 #include "vf2/hal/clock.hpp"
 
@@ -31,5 +32,11 @@ class MonotonicClock final : public vf2::hal::Clock {
 // Sleeps until the absolute CLOCK_MONOTONIC time `t` (clock_nanosleep TIMER_ABSTIME). Restarts after
 // signals (EINTR) without drift, because the target is absolute. Returns at once if `t` has passed.
 void sleep_until(Nanoseconds t) noexcept;
+
+// The wall-clock time (UTC) formatted by strftime: run-folder names, log lines and report stamps. Never in a
+// real-time path (it allocates). kUtcCompact = "20261218T163000Z" (a file name), kUtcIso = "2026-12-18T16:30:00Z".
+inline constexpr const char* kUtcCompact = "%Y%m%dT%H%M%SZ";
+inline constexpr const char* kUtcIso = "%Y-%m-%dT%H:%M:%SZ";
+[[nodiscard]] std::string utc_time_text(const char* strftime_format);
 
 }  // namespace vf2::rtos
