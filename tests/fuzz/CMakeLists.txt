@@ -45,6 +45,9 @@ vf2_fuzz_objects(NAME vf2_fuzz_can SOURCES
 file(GLOB vf2_fuzz_config_sources CONFIGURE_DEPENDS "${R}/core/config/src/*.cpp")
 vf2_fuzz_objects(NAME vf2_fuzz_config SOURCES ${vf2_fuzz_config_sources} LIBS vf2_fuzz_core tomlplusplus::tomlplusplus)
 file(GLOB vf2_fuzz_board_sources CONFIGURE_DEPENDS "${R}/boards/common/src/*.cpp")
+# The site's telemetry segments stand on rtos_port's recorder, which no fuzz target parses: left out, so the
+# instrumented objects stay the parsers' and boards/common's own.
+list(FILTER vf2_fuzz_board_sources EXCLUDE REGEX "/telemetry_files\\.cpp$")
 vf2_fuzz_objects(NAME vf2_fuzz_board SOURCES ${vf2_fuzz_board_sources}
                  LIBS vf2_fuzz_config tomlplusplus::tomlplusplus PkgConfig::VF2_FUZZ_SODIUM)
 
