@@ -9,6 +9,10 @@ add_library(vf2_test_allocation_counter OBJECT src/allocation_counter.cpp)
 target_include_directories(vf2_test_allocation_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(vf2_test_allocation_counter PRIVATE vf2::warnings)
 
+# vf2_test_support: header-only helpers (vf2/testing/read_file.hpp: a fixture file as one string).
+add_library(vf2_test_support INTERFACE)
+target_include_directories(vf2_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+
 # The counter's own specification: every replaced form counts, the windows see what they should.
 find_package(Threads REQUIRED)
 vf2_add_catch_test(NAME vf2_test_common_tests SOURCES test_allocation_counter.cpp

@@ -8,18 +8,13 @@
 #include "vf2/config/config.hpp"
 #include "vf2/config/robot_config.hpp"
 #include "vf2/core/kinematics.hpp"
+#include "vf2/testing/read_file.hpp"
 
 using namespace vf2;
 using namespace vf2::config;
 
 namespace {
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  REQUIRE(in.good());
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+std::string slurp(const std::string& path) { return vf2::testing::read_text_file(path); }
 LoadResult load_fixture(const std::string& name) {
   return load_config(slurp(std::string(VF2_FIXTURE_DIR) + "/" + name), name);
 }

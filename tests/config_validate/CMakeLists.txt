@@ -1,6 +1,6 @@
 # The cross-section validation rules (core/config/src/validate.cpp): one failing fixture per rule with
 # its exact message; the shipped configurations; the technician's walkthrough (README) as a shell test.
-vf2_add_catch_test(NAME vf2_config_validate_tests SOURCES test_validate.cpp test_messages.cpp LIBS vf2::config)
+vf2_add_catch_test(NAME vf2_config_validate_tests SOURCES test_validate.cpp test_messages.cpp LIBS vf2::config vf2_test_support)
 target_compile_definitions(vf2_config_validate_tests PRIVATE
   VF2_FIXTURE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures" VF2_CONFIG_DIR="${VF2_SOURCE_CONFIG_DIR}")
 

@@ -10,18 +10,13 @@
 
 #include "vf2/config/config.hpp"
 #include "vf2/config/validate.hpp"
+#include "vf2/testing/read_file.hpp"
 
 using namespace vf2;
 using namespace vf2::config;
 
 namespace {
-std::string slurp(const std::string& path) {
-  std::ifstream f(path);
-  REQUIRE(f.good());
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+std::string slurp(const std::string& path) { return vf2::testing::read_text_file(path); }
 std::string config_file(const std::string& name) { return slurp(std::string(VF2_CONFIG_DIR) + "/" + name); }
 // Replaces the value after `key = ` at the first occurrence of `key` after `anchor`; returns its line.
 std::int64_t set_value(std::string& text, const std::string& anchor, const std::string& key, const std::string& value) {

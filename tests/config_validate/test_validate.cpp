@@ -9,18 +9,13 @@
 
 #include "vf2/config/config.hpp"
 #include "vf2/config/validate.hpp"
+#include "vf2/testing/read_file.hpp"
 
 using namespace vf2;
 using namespace vf2::config;
 
 namespace {
-std::string slurp(const std::string& path) {
-  std::ifstream f(path);
-  REQUIRE(f.good());
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+std::string slurp(const std::string& path) { return vf2::testing::read_text_file(path); }
 LoadResult fixture(const std::string& name) {
   return load_config(slurp(std::string(VF2_FIXTURE_DIR) + "/" + name), name);
 }

@@ -7,17 +7,12 @@
 
 #include "vf2/config/falcon_config.hpp"
 #include "vf2/config/reader.hpp"
+#include "vf2/testing/read_file.hpp"
 
 using namespace vf2::config;
 
 namespace {
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  REQUIRE(in.good());
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+std::string slurp(const std::string& path) { return vf2::testing::read_text_file(path); }
 struct Read {
   FalconConfig cfg;
   Diagnostics diag;
