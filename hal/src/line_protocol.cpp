@@ -1,7 +1,8 @@
-// vf2 line protocol v1 codec. Fixed layouts: every field sits at a known offset, so parsing is a
+// vf2 line protocol v1.1 codec. Fixed layouts: every field sits at a known offset, so parsing is a
 // sequence of position checks with no allocation and no library number parsing.
 #include "vf2/hal/line_protocol.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace vf2::hal::line {
@@ -59,6 +60,20 @@ bool parse_joint(std::span<const std::uint8_t> s, std::int32_t& out) {
   return true;
 }
 
+// ±dddd.ddd (a $C position, mm) → micrometres.
+constexpr std::size_t kPositionChars = 9;
+bool parse_position(std::span<const std::uint8_t> s, std::int32_t& out) {
+  if (s.size() != kPositionChars) return false;
+  if (s[0] != '+' && s[0] != '-') return false;
+  if (s[5] != '.') return false;
+  std::uint32_t whole = 0;
+  std::uint32_t frac = 0;
+  if (!parse_decimal(s.subspan(1, 4), whole) || !parse_decimal(s.subspan(6, 3), frac)) return false;
+  const auto magnitude = static_cast<std::int32_t>(whole * 1000 + frac);
+  out = s[0] == '-' ? -magnitude : magnitude;
+  return true;
+}
+
 class Writer {
  public:
   explicit Writer(std::span<std::uint8_t> out) : out_(out) {}
@@ -81,6 +96,13 @@ class Writer {
     put(mdeg < 0 ? '-' : '+');
     const auto mag = static_cast<std::uint32_t>(mdeg < 0 ? -static_cast<std::int64_t>(mdeg) : mdeg);
     decimal(mag / 1000, 3);
+    put('.');
+    decimal(mag % 1000, 3);
+  }
+  void position(std::int32_t um) {
+    put(um < 0 ? '-' : '+');
+    const auto mag = static_cast<std::uint32_t>(um < 0 ? -static_cast<std::int64_t>(um) : um);
+    decimal(mag / 1000, 4);
     put('.');
     decimal(mag % 1000, 3);
   }
@@ -133,6 +155,7 @@ const char* to_string(ParseError e) {
     case ParseError::BadSpeed: return "speed override is not 3 digits in 001-100";
     case ParseError::BadFlags: return "status flags are not 4 upper-case hex digits";
     case ParseError::BadCode: return "error code is not 8 upper-case hex digits";
+    case ParseError::BadPose: return "pose value is not +dddd.ddd mm / +ddd.ddd degrees within +-180.000";
   }
   return "unknown parse error";
 }
@@ -166,6 +189,8 @@ ParseResult parse_frame(std::span<const std::uint8_t> s) {
     case 'S': f.type = FrameType::State; break;
     case 'E': f.type = FrameType::Error; break;
     case 'A': f.type = FrameType::Ack; break;
+    case 'P': f.type = FrameType::PoseRequest; break;
+    case 'C': f.type = FrameType::Pose; break;
     default: r.error = ParseError::UnknownType; return r;
   }
   if (n != frame_bytes(f.type)) { r.error = ParseError::WrongLength; return r; }
@@ -220,6 +245,22 @@ ParseResult parse_frame(std::span<const std::uint8_t> s) {
     if (!parse_hex(s.subspan(pos, 8), f.code)) { r.error = ParseError::BadCode; return r; }
     pos += 8;
   }
+  if (f.type == FrameType::Pose) {
+    for (std::size_t i = 0; i < 3; ++i) {
+      if (!expect_comma()) { r.error = ParseError::BadSeparator; return r; }
+      if (!parse_position(s.subspan(pos, kPositionChars), f.position_um[i])) { r.error = ParseError::BadPose; return r; }
+      pos += kPositionChars;
+    }
+    for (std::size_t i = 0; i < 3; ++i) {
+      if (!expect_comma()) { r.error = ParseError::BadSeparator; return r; }
+      if (!parse_joint(s.subspan(pos, kJointChars), f.rotation_mdeg[i]) ||
+          f.rotation_mdeg[i] > kMaxAbsRotationMilliDeg || f.rotation_mdeg[i] < -kMaxAbsRotationMilliDeg) {
+        r.error = ParseError::BadPose;
+        return r;
+      }
+      pos += kJointChars;
+    }
+  }
   // With fixed lengths the fields must end exactly at the '*'; anything else is a misplaced separator.
   if (pos != star) { r.error = ParseError::BadSeparator; return r; }
   r.error = ParseError::Ok;
@@ -259,6 +300,67 @@ std::size_t format_hold(std::span<std::uint8_t> out, std::uint32_t seq) {
 }
 std::size_t format_ack(std::span<std::uint8_t> out, std::uint32_t seq) {
   return format_seq_only(out, FrameType::Ack, seq);
+}
+
+std::size_t format_pose_request(std::span<std::uint8_t> out, std::uint32_t seq) {
+  return format_seq_only(out, FrameType::PoseRequest, seq);
+}
+
+std::size_t format_pose(std::span<std::uint8_t> out, std::uint32_t seq, const std::array<std::int32_t, 3>& position_um,
+                        const std::array<std::int32_t, 3>& rotation_mdeg) {
+  if (seq > kMaxSequence || out.size() < kPoseFrameBytes) return 0;
+  for (std::int32_t v : position_um)
+    if (v > kMaxAbsPositionMicron || v < -kMaxAbsPositionMicron) return 0;
+  for (std::int32_t v : rotation_mdeg)
+    if (v > kMaxAbsRotationMilliDeg || v < -kMaxAbsRotationMilliDeg) return 0;
+  Writer w(out);
+  w.header(FrameType::Pose, seq);
+  for (std::int32_t v : position_um) { w.put(','); w.position(v); }
+  for (std::int32_t v : rotation_mdeg) { w.put(','); w.joint(v); }
+  return w.finish();
+}
+
+bool pose_to_wire(const Pose& pose, std::array<std::int32_t, 3>& position_um, std::array<std::int32_t, 3>& rotation_mdeg) {
+  if (!pose.p.allFinite() || !pose.R.allFinite()) return false;
+  std::array<std::int32_t, 3> p{};
+  for (int i = 0; i < 3; ++i) {
+    const double um = std::round(pose.p[i] * 1e6);
+    if (um > kMaxAbsPositionMicron || um < -kMaxAbsPositionMicron) return false;
+    p[static_cast<std::size_t>(i)] = static_cast<std::int32_t>(um);
+  }
+  // R = Rz(c)·Ry(b)·Rx(a): R20 = −sin b, R21 = cos b sin a, R22 = cos b cos a, R10 = sin c cos b, R00 = cos c cos b.
+  const Mat3& R = pose.R;
+  const double b = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
+  double a = 0.0;
+  double c = 0.0;
+  if (std::abs(R(2, 0)) < 1.0 - 1e-12) {
+    a = std::atan2(R(2, 1), R(2, 2));
+    c = std::atan2(R(1, 0), R(0, 0));
+  } else {  // gimbal lock: only a ∓ c is defined; put a = 0
+    c = std::atan2(-R(0, 1), R(1, 1));
+  }
+  std::array<std::int32_t, 3> r{};
+  const std::array<double, 3> angles{a, b, c};
+  for (std::size_t i = 0; i < 3; ++i) {
+    double mdeg = std::round(angles[i] / kDegToRad * 1000.0);
+    if (mdeg < -kMaxAbsRotationMilliDeg) mdeg += 360'000.0;  // −180.000° and +180.000° are one angle
+    if (mdeg > kMaxAbsRotationMilliDeg) mdeg -= 360'000.0;
+    r[i] = static_cast<std::int32_t>(mdeg);
+  }
+  position_um = p;
+  rotation_mdeg = r;
+  return true;
+}
+
+Pose wire_to_pose(const std::array<std::int32_t, 3>& position_um, const std::array<std::int32_t, 3>& rotation_mdeg) {
+  Pose out;
+  for (std::size_t i = 0; i < 3; ++i) out.p[static_cast<Eigen::Index>(i)] = static_cast<double>(position_um[i]) * 1e-6;
+  const double a = static_cast<double>(rotation_mdeg[0]) * 1e-3 * kDegToRad;
+  const double b = static_cast<double>(rotation_mdeg[1]) * 1e-3 * kDegToRad;
+  const double c = static_cast<double>(rotation_mdeg[2]) * 1e-3 * kDegToRad;
+  out.R = (Eigen::AngleAxisd(c, Vec3::UnitZ()) * Eigen::AngleAxisd(b, Vec3::UnitY()) * Eigen::AngleAxisd(a, Vec3::UnitX()))
+              .toRotationMatrix();
+  return out;
 }
 
 std::size_t format_speed(std::span<std::uint8_t> out, std::uint32_t seq, int percent) {
@@ -301,6 +403,8 @@ std::size_t format_frame(std::span<std::uint8_t> out, const Frame& f) {
     case FrameType::State: return format_state(out, f.seq, f.joints_mdeg, f.flags);
     case FrameType::Error: return format_error(out, f.seq, f.code);
     case FrameType::Ack: return format_ack(out, f.seq);
+    case FrameType::PoseRequest: return format_pose_request(out, f.seq);
+    case FrameType::Pose: return format_pose(out, f.seq, f.position_um, f.rotation_mdeg);
   }
   return 0;
 }

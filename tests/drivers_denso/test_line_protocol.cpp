@@ -1,7 +1,8 @@
-// vf2 line protocol v1 conformance: every frame type formatted byte for byte (checksums worked out
+// vf2 line protocol v1.1 conformance: every frame type formatted byte for byte (checksums worked out
 // independently), its size, the round trip, and every malformed variant with its precise error.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <string>
 
 #include "vf2/hal/line_protocol.hpp"
@@ -173,7 +174,7 @@ TEST_CASE("every malformed variant gets its own error") {
         ParseError::BadFlags);
   CHECK(parse_frame(reseal("$E,00003,8420405Z*00\r")).error == ParseError::BadCode);
   CHECK(parse_frame(reseal("$E,00003,84204051*00\r")).ok());
-  for (int e = 0; e <= static_cast<int>(ParseError::BadCode); ++e)
+  for (int e = 0; e <= static_cast<int>(ParseError::BadPose); ++e)
     CHECK(std::string(to_string(static_cast<ParseError>(e))) != "unknown parse error");
 }
 
@@ -223,4 +224,72 @@ TEST_CASE("the line assembler resynchronises on '$' and counts garbage") {
   for (char c : std::string("$Q,00001*4C\r")) got += a.push(static_cast<std::uint8_t>(c)) ? 1u : 0u;
   CHECK(got == 1);
   CHECK(a.dropped_lines() == 2);
+}
+
+// ---- v1.1: the controller's own flange pose ($P → $C), for vf2ctl robot check-model.
+// Checksums worked out independently (a Python one-liner XOR-ing the bytes between '$' and '*').
+TEST_CASE("v1.1 pose request and pose frames: sizes, bytes, fields") {
+  CHECK(kPoseRequestFrameBytes == 12);
+  CHECK(kPoseFrameBytes == 69);
+  CHECK(kMaxFrameBytes >= kPoseFrameBytes);
+  FrameBuffer b{};
+  std::size_t n = format_pose_request(b, 5);
+  CHECK(fmt(n, b) == "$P,00005*49\r");
+  n = format_pose(b, 7, {807'000, 0, 960'000}, {0, 90'000, 0});
+  CHECK(n == 69);
+  CHECK(fmt(n, b) == "$C,00007,+0807.000,+0000.000,+0960.000,+000.000,+090.000,+000.000*61\r");
+  const auto r = parse_frame("$C,00007,-1234.567,+0000.001,+9999.999,-180.000,-045.500,+179.999*6D\r");
+  REQUIRE(r.ok());
+  CHECK(r.frame.type == FrameType::Pose);
+  CHECK(r.frame.seq == 7);
+  CHECK(r.frame.position_um == std::array<std::int32_t, 3>{-1'234'567, 1, 9'999'999});
+  CHECK(r.frame.rotation_mdeg == std::array<std::int32_t, 3>{-180'000, -45'500, 179'999});
+  FrameBuffer again{};
+  CHECK(fmt(format_frame(again, r.frame), again) ==
+        "$C,00007,-1234.567,+0000.001,+9999.999,-180.000,-045.500,+179.999*6D\r");
+  CHECK(parse_frame("$P,00005*49\r").frame.type == FrameType::PoseRequest);
+}
+
+TEST_CASE("v1.1 pose frames: what the wire cannot carry is refused, malformed fields named") {
+  FrameBuffer b{};
+  CHECK(format_pose(b, 1, {10'000'000, 0, 0}, {0, 0, 0}) == 0);  // 10 m
+  CHECK(format_pose(b, 1, {0, 0, 0}, {0, 180'001, 0}) == 0);
+  const std::string good = "$C,00007,+0807.000,+0000.000,+0960.000,+000.000,+090.000,+000.000*61\r";
+  std::string bad = good;
+  bad[14] = ',';  // the position's decimal point
+  CHECK(parse_frame(reseal(bad)).error == ParseError::BadPose);
+  CHECK(parse_frame(reseal("$C,00007,+0807.000,+0000.000,+0960.000,+000.000,+180.001,+000.000*00\r")).error ==
+        ParseError::BadPose);
+  CHECK(parse_frame(reseal("$C,00007,+0807.000,+0000.000,+0960.000,+000.000,+090.000;+000.000*00\r")).error ==
+        ParseError::BadSeparator);
+  CHECK(parse_frame("$C,00007,+0807.000*61\r").error == ParseError::WrongLength);
+  CHECK(std::string(to_string(ParseError::BadPose)) ==
+        "pose value is not +dddd.ddd mm / +ddd.ddd degrees within +-180.000");
+}
+
+TEST_CASE("v1.1 pose ↔ wire: R = Rz(RZ)·Ry(RY)·Rx(RX), hand-worked and round trip") {
+  // RX = 90°: y → z, z → −y. Hand-worked matrix, no library rotation used.
+  vf2::Pose p;
+  p.p = vf2::Vec3(0.5, -0.25, 1.0);
+  p.R << 1, 0, 0, 0, 0, -1, 0, 1, 0;
+  std::array<std::int32_t, 3> pos{}, rot{};
+  REQUIRE(pose_to_wire(p, pos, rot));
+  CHECK(pos == std::array<std::int32_t, 3>{500'000, -250'000, 1'000'000});
+  CHECK(rot == std::array<std::int32_t, 3>{90'000, 0, 0});
+  // RY = 30°, RZ = 90° (about the fixed axes, X first, then Y, then Z): column 0 of Rz(90°)·Ry(30°) is
+  // Rz(90°)·(cos 30°, 0, −sin 30°) = (0, cos 30°, −sin 30°).
+  const vf2::Pose q = wire_to_pose({0, 0, 0}, {0, 30'000, 90'000});
+  CHECK(q.R(0, 0) == Approx(0.0).margin(1e-12));
+  CHECK(q.R(1, 0) == Approx(std::cos(30.0 * vf2::kDegToRad)));
+  CHECK(q.R(2, 0) == Approx(-0.5));
+  for (const auto& angles : {std::array<std::int32_t, 3>{12'345, -67'890, 170'000},
+                             std::array<std::int32_t, 3>{-179'999, 5'000, -90'000},
+                             std::array<std::int32_t, 3>{0, 89'000, 45'000}}) {
+    REQUIRE(pose_to_wire(wire_to_pose({1, 2, 3}, angles), pos, rot));
+    CHECK(rot == angles);
+    CHECK(pos == std::array<std::int32_t, 3>{1, 2, 3});
+  }
+  vf2::Pose nan_pose;
+  nan_pose.p.x() = std::nan("");
+  CHECK_FALSE(pose_to_wire(nan_pose, pos, rot));
 }

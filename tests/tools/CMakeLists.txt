@@ -4,6 +4,10 @@ set(VF2CTL $<TARGET_FILE:vf2ctl>)
 
 # tools/common itself: parse_command_line's exit codes, whole_number, the JSON number helpers.
 vf2_add_catch_test(NAME vf2_tools_common_tests SOURCES test_tools_common.cpp LIBS vf2_tools_common)
+# vf2ctl robot check-model's analysis: a planted wrong frame height / joint zero / sign is found.
+vf2_add_catch_test(NAME vf2ctl_model_check_tests
+                   SOURCES test_model_check.cpp ${CMAKE_SOURCE_DIR}/tools/vf2ctl/model_check.cpp LIBS vf2::core vf2::config)
+target_include_directories(vf2ctl_model_check_tests PRIVATE ${CMAKE_SOURCE_DIR}/tools/vf2ctl)
 
 add_test(NAME "vf2ctl: kin fk prints the thesis pose as JSON"
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_kin_fk.py ${VF2CTL} ${VF2_SOURCE_CONFIG_DIR}/vm6083.toml)

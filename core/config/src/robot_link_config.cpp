@@ -1,6 +1,8 @@
 #include "vf2/config/robot_link_config.hpp"
 
 #include <array>
+#include <string>
+#include <vector>
 
 #include "vf2/config/reader.hpp"
 
@@ -60,6 +62,23 @@ RobotLinkConfig read_robot_link(Section& s) {
                                      c.speed_override * 1e2, Range{1.0, 100.0});
   c.reconnect_interval_s = 1e-3 * s.number({"reconnect_interval_ms", "ms", "retry period for a lost port"},
                                            c.reconnect_interval_s * 1e3, Range{10.0, 60'000.0});
+
+  constexpr double kPi = 3.14159265358979323846;
+  const std::vector<double> zero_deg =
+      s.numbers({"joint_zero_deg", "deg", "the controller's joint reading when the model's joint J1-J6 is at 0 "
+                                          "(q_controller = zero + sign * q_model; see vf2ctl robot check-model)"},
+                6, std::vector<double>(6, 0.0), Range{-180.0, 180.0});
+  const std::vector<double> sign =
+      s.numbers({"joint_sign", "", "+1 when the controller counts joint J1-J6 in the model's direction, -1 when "
+                                   "opposite"},
+                6, std::vector<double>(6, 1.0), Range{-1.0, 1.0});
+  for (std::size_t j = 0; j < 6 && j < zero_deg.size() && j < sign.size(); ++j) {
+    c.joint_zero_rad[j] = zero_deg[j] * kPi / 180.0;
+    if (sign[j] == 1.0 || sign[j] == -1.0)
+      c.joint_sign[j] = sign[j];
+    else
+      s.error("joint_sign", "J" + std::to_string(j + 1) + " must be 1 or -1", format_number(sign[j]));
+  }
 
   // Cross-checks: timing the line cannot meet.
   const double exchange_s = wire_time_s(kClosedLoopExchangeBytes, c.baud) + c.response_time_s;

@@ -96,7 +96,8 @@ hal::LinkResult DensoLink::set_target(const hal::ArmJoints& q) {
   line::JointsMilliDeg mdeg{};
   for (std::size_t j = 0; j < hal::kArmJoints; ++j) {
     if (!std::isfinite(q[j])) return hal::LinkResult::InvalidArgument;
-    if (!line::degrees_to_mdeg(q[j] * kRadToDeg, mdeg[j])) return hal::LinkResult::OutOfRange;
+    if (!line::degrees_to_mdeg(config::controller_joint(cfg_, j, q[j]) * kRadToDeg, mdeg[j]))
+      return hal::LinkResult::OutOfRange;
   }
   target_mdeg_ = mdeg;
   has_target_ = true;
@@ -202,7 +203,7 @@ void DensoLink::handle_line(std::span<const std::uint8_t> bytes, Nanoseconds now
       if (awaiting_ && f.seq == awaiting_seq_) {
         awaiting_ = false;
         for (std::size_t j = 0; j < hal::kArmJoints; ++j)
-          feedback_.q[j] = line::mdeg_to_degrees(f.joints_mdeg[j]) * kDegToRad;
+          feedback_.q[j] = config::model_joint(cfg_, j, line::mdeg_to_degrees(f.joints_mdeg[j]) * kDegToRad);
         feedback_.status = decode(f.flags);
         feedback_.received_at = now;
         feedback_.cycle_time = now - sent_at_;
@@ -230,7 +231,11 @@ void DensoLink::handle_line(std::span<const std::uint8_t> bytes, Nanoseconds now
     case line::FrameType::Query:
     case line::FrameType::Hold:
     case line::FrameType::Speed:
+    case line::FrameType::PoseRequest:
       ++counters_.unexpected_frames;  // host → robot types coming back: a loopback or a crossed cable
+      return;
+    case line::FrameType::Pose:
+      ++counters_.unexpected_frames;  // the real-time link never asks for the pose (vf2ctl robot does)
       return;
   }
 }

@@ -1,6 +1,8 @@
 // MockDenso — see mock_denso.hpp for what it models and why.
 #include "vf2/mocks/mock_denso.hpp"
 
+#include "vf2/core/kinematics.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -104,6 +106,10 @@ void MockDenso::handle_line(std::span<const std::uint8_t> bytes, Nanoseconds rec
     if (r.error == line::ParseError::BadChecksum) ++stats_.checksum_errors;
     return;  // the robot program ignores a malformed line (the host times out and retries)
   }
+  if (r.frame.type == line::FrameType::PoseRequest && !cfg_.answers_pose_requests) {
+    ++stats_.parse_errors;  // a v1 robot program: 'P' is an unknown type, the line is dropped
+    return;
+  }
   if (r.frame.type == line::FrameType::Joint) rx_motion_.observe(true, received);
   if (r.frame.type == line::FrameType::Hold) rx_motion_.observe(false, received);
   if (deaf_requests_ > 0) {
@@ -186,11 +192,35 @@ void MockDenso::process_event(const Event& e) {
       send_frame(a, e.due);
       return;
     }
+    case line::FrameType::PoseRequest: {
+      ++stats_.pose_requests;
+      line::Frame c{};
+      c.type = line::FrameType::Pose;
+      c.seq = f.seq;
+      if (!flange_pose_wire(c.position_um, c.rotation_mdeg)) return;  // a pose the wire cannot carry: no reply
+      send_frame(c, e.due);
+      return;
+    }
     case line::FrameType::State:
     case line::FrameType::Error:
     case line::FrameType::Ack:
+    case line::FrameType::Pose:
       return;  // robot → host types: a robot never acts on them
   }
+}
+
+bool MockDenso::flange_pose_wire(std::array<std::int32_t, 3>& position_um, std::array<std::int32_t, 3>& rotation_mdeg) const {
+  // The controller's pose is computed from its own (wire-resolution) joint readings, as CURPOS is.
+  const line::JointsMilliDeg reading = measured_mdeg();
+  JointVec q = JointVec::Zero();
+  for (std::size_t j = 0; j < hal::kArmJoints; ++j)
+    q[static_cast<Eigen::Index>(j)] = line::mdeg_to_degrees(reading[j]) * kDegToRad;
+  RobotModel chain = cfg_.true_model;
+  chain.base = Pose{};  // the controller's base frame, not the platform's world pose
+  FrameSet fk;
+  if (forward_kinematics(chain, q, fk) != Status::Ok || cfg_.flange_frame < 0 || cfg_.flange_frame > fk.count)
+    return false;
+  return line::pose_to_wire(fk[cfg_.flange_frame], position_um, rotation_mdeg);
 }
 
 void MockDenso::advance_servo(Nanoseconds until) {

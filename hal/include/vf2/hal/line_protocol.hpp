@@ -1,5 +1,5 @@
 #pragma once
-// The vf2 line protocol v1: ASCII frames between the host and the program running on the DENSO robot
+// The vf2 line protocol v1.1: ASCII frames between the host and the program running on the DENSO robot
 // controller (drivers/denso/PROTOCOL.md is the specification; this is its codec).
 //
 //   frame   = '$' type { ',' field } '*' HH CR        HH = XOR of every byte between '$' and '*',
@@ -11,6 +11,10 @@
 //   robot → host   $S,sssss,±ddd.ddd×6,ffff  measured joints + flags   71 bytes
 //                  $E,sssss,cccccccc     controller error code         21 bytes
 //                  $A,sssss              acknowledge ($H, $V)          12 bytes
+//   v1.1 (commissioning, never sent by the real-time link; a v1 robot program drops it unanswered):
+//   host → robot   $P,sssss              flange pose request           12 bytes
+//   robot → host   $C,sssss,±dddd.ddd×3,±ddd.ddd×3   the controller's own flange pose (CURPOS):
+//                                        x y z in mm, RX RY RZ in degrees               69 bytes
 //
 // Pure and allocation-free: format_* write into a caller's buffer, parse_frame reads a span, the
 // LineAssembler splits a byte stream into lines inside a fixed array. Joint values travel as integer
@@ -21,6 +25,7 @@
 #include <span>
 #include <string_view>
 
+#include "vf2/core/types.hpp"
 #include "vf2/hal/clock.hpp"
 
 namespace vf2::hal::line {
@@ -36,6 +41,8 @@ inline constexpr std::size_t kSpeedFrameBytes = 16;
 inline constexpr std::size_t kStateFrameBytes = 71;
 inline constexpr std::size_t kErrorFrameBytes = 21;
 inline constexpr std::size_t kAckFrameBytes = 12;
+inline constexpr std::size_t kPoseRequestFrameBytes = 12;
+inline constexpr std::size_t kPoseFrameBytes = 69;
 inline constexpr std::size_t kMaxFrameBytes = kStateFrameBytes;
 // A line longer than this cannot be a frame: the assembler drops it as garbage.
 inline constexpr std::size_t kMaxLineBytes = 96;
@@ -44,6 +51,8 @@ inline constexpr std::uint32_t kMaxSequence = 99'999;          // 5 decimal digi
 inline constexpr std::int32_t kMaxAbsJointMilliDeg = 360'000;  // protocol range ±360.000°
 inline constexpr int kMinSpeedPercent = 1;
 inline constexpr int kMaxSpeedPercent = 100;
+inline constexpr std::int32_t kMaxAbsPositionMicron = 9'999'999;  // ±9999.999 mm on the wire
+inline constexpr std::int32_t kMaxAbsRotationMilliDeg = 180'000;  // ±180.000°
 
 // Status flags of $S (4 hex digits). Bits not listed are reserved: sent as 0, ignored on receipt.
 namespace flag {
@@ -63,7 +72,7 @@ inline constexpr std::uint32_t kWatchdogHold = 0x0F000002;      // no frame for 
 inline constexpr std::uint32_t kJ1SpeedLimitOver = 0x84204051;  // DENSO: J1 command speed limit over
 }  // namespace robot_code
 
-enum class FrameType : std::uint8_t { Joint, Query, Hold, Speed, State, Error, Ack };
+enum class FrameType : std::uint8_t { Joint, Query, Hold, Speed, State, Error, Ack, PoseRequest, Pose };
 [[nodiscard]] constexpr char type_letter(FrameType t) {
   switch (t) {
     case FrameType::Joint: return 'J';
@@ -73,6 +82,8 @@ enum class FrameType : std::uint8_t { Joint, Query, Hold, Speed, State, Error, A
     case FrameType::State: return 'S';
     case FrameType::Error: return 'E';
     case FrameType::Ack: return 'A';
+    case FrameType::PoseRequest: return 'P';
+    case FrameType::Pose: return 'C';
   }
   return '?';
 }
@@ -85,13 +96,15 @@ enum class FrameType : std::uint8_t { Joint, Query, Hold, Speed, State, Error, A
     case FrameType::State: return kStateFrameBytes;
     case FrameType::Error: return kErrorFrameBytes;
     case FrameType::Ack: return kAckFrameBytes;
+    case FrameType::PoseRequest: return kPoseRequestFrameBytes;
+    case FrameType::Pose: return kPoseFrameBytes;
   }
   return 0;
 }
 
 // Every way a line can fail to be a frame. Checked in this order: Empty, MissingStart, MissingCR,
 // NonAscii, UnknownType, WrongLength, MissingChecksum, BadChecksumDigits, BadChecksum, BadSeparator,
-// BadSequence, BadJoint, JointOutOfRange, BadSpeed, BadFlags, BadCode — so a frame damaged in
+// BadSequence, BadJoint, JointOutOfRange, BadSpeed, BadFlags, BadCode, BadPose — so a frame damaged in
 // transit is reported as a checksum error, not as whatever its damaged field happens to look like.
 enum class ParseError : std::uint8_t {
   Ok = 0,
@@ -99,7 +112,7 @@ enum class ParseError : std::uint8_t {
   MissingStart,       // first byte is not '$'
   MissingCR,          // last byte is not CR (includes LF-terminated lines)
   NonAscii,           // a byte outside printable ASCII 0x20–0x7E before the CR
-  UnknownType,        // type letter not one of J Q H V S E A
+  UnknownType,        // type letter not one of J Q H V S E A P C
   WrongLength,        // length differs from the fixed length of that type
   MissingChecksum,    // no '*' three bytes before the end
   BadChecksumDigits,  // checksum not two upper-case hex digits
@@ -111,6 +124,7 @@ enum class ParseError : std::uint8_t {
   BadSpeed,           // percent not 3 digits in 001–100
   BadFlags,           // flags not 4 upper-case hex digits
   BadCode,            // error code not 8 upper-case hex digits
+  BadPose,            // $C: position not ±dddd.ddd or angle not ±ddd.ddd within ±180.000°
 };
 [[nodiscard]] const char* to_string(ParseError e);
 
@@ -121,6 +135,8 @@ struct Frame {
   std::uint16_t flags = 0;       // $S
   std::uint32_t code = 0;        // $E
   int speed_percent = 0;         // $V
+  std::array<std::int32_t, 3> position_um{};    // $C: flange x, y, z in micrometres (the wire's resolution)
+  std::array<std::int32_t, 3> rotation_mdeg{};  // $C: RX, RY, RZ in millidegrees, R = Rz(RZ)·Ry(RY)·Rx(RX)
 };
 
 struct ParseResult {
@@ -147,6 +163,10 @@ using FrameBuffer = std::array<std::uint8_t, kMaxFrameBytes>;
                                        std::uint16_t flags);
 [[nodiscard]] std::size_t format_error(std::span<std::uint8_t> out, std::uint32_t seq, std::uint32_t code);
 [[nodiscard]] std::size_t format_ack(std::span<std::uint8_t> out, std::uint32_t seq);
+[[nodiscard]] std::size_t format_pose_request(std::span<std::uint8_t> out, std::uint32_t seq);
+[[nodiscard]] std::size_t format_pose(std::span<std::uint8_t> out, std::uint32_t seq,
+                                      const std::array<std::int32_t, 3>& position_um,
+                                      const std::array<std::int32_t, 3>& rotation_mdeg);
 // Any parsed frame back to bytes (used by the mock and by round-trip tests).
 [[nodiscard]] std::size_t format_frame(std::span<std::uint8_t> out, const Frame& f);
 
@@ -154,6 +174,14 @@ using FrameBuffer = std::array<std::uint8_t, kMaxFrameBytes>;
 // one beyond the protocol range; `out` is then untouched.
 [[nodiscard]] bool degrees_to_mdeg(double deg, std::int32_t& out);
 [[nodiscard]] constexpr double mdeg_to_degrees(std::int32_t mdeg) { return static_cast<double>(mdeg) / 1000.0; }
+
+// A pose ↔ its $C fields: position in metres ↔ micrometres, rotation matrix ↔ RX, RY, RZ (DENSO's
+// fixed-axis X-Y-Z angles, R = Rz·Ry·Rx). False (outputs untouched) for a non-finite value or one the
+// wire cannot carry. At RY = ±90° RX and RZ are not unique; the decomposition puts RX = 0 there.
+[[nodiscard]] bool pose_to_wire(const Pose& pose, std::array<std::int32_t, 3>& position_um,
+                                std::array<std::int32_t, 3>& rotation_mdeg);
+[[nodiscard]] Pose wire_to_pose(const std::array<std::int32_t, 3>& position_um,
+                                const std::array<std::int32_t, 3>& rotation_mdeg);
 
 // Sequence arithmetic modulo 100000: the next number, and whether `a` is older than `b` (within half
 // the range, so a wrap 99999 → 00000 is "newer").

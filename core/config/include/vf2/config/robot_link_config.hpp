@@ -1,6 +1,8 @@
 #pragma once
 // [robot_link]: how the controller talks to the DENSO controller over RS-232 (vf2 line protocol v1,
 // drivers/denso/PROTOCOL.md). Plain data in SI units; read at init by read_robot_link().
+#include <array>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 
@@ -30,7 +32,19 @@ struct RobotLinkConfig {
   double heartbeat_period_s = 0.1;         // open loop: $Q every this long to detect silence (0 = never)
   double speed_override = 0.25;            // fraction of the robot's maximum speed (teach pendant %)
   double reconnect_interval_s = 1.0;       // retry opening a lost port this often
+  // The controller's joint convention against the model's (checked on site with `vf2ctl robot
+  // check-model`): q_controller = joint_zero + joint_sign · q_model, per arm joint (rad, ±1).
+  std::array<double, 6> joint_zero_rad{};
+  std::array<double, 6> joint_sign{1.0, 1.0, 1.0, 1.0, 1.0, 1.0};
 };
+
+// The joint convention of [robot_link] applied: model joint → what the controller reads, and back.
+[[nodiscard]] inline double controller_joint(const RobotLinkConfig& c, std::size_t j, double q_model) {
+  return c.joint_zero_rad[j] + c.joint_sign[j] * q_model;
+}
+[[nodiscard]] inline double model_joint(const RobotLinkConfig& c, std::size_t j, double q_controller) {
+  return c.joint_sign[j] * (q_controller - c.joint_zero_rad[j]);  // sign is ±1: its own inverse
+}
 
 // Wire time of one closed-loop exchange ($J + $Q out, $S back: 66 + 12 + 71 bytes at 10 bits each)
 // plus the response time; and of one $J (66 bytes). Kept equal to vf2::hal::line's by a test.

@@ -1,6 +1,6 @@
 #pragma once
 // MockDenso: the DENSO robot controller running the vf2 robot program, as seen from its RS-232C port.
-// It speaks the vf2 line protocol v1 over any ByteStream (a MemoryBytePipe end in lockstep tests,
+// It speaks the vf2 line protocol v1.1 over any ByteStream (a MemoryBytePipe end in lockstep tests,
 // the master side of a pty in real-time tests) and models what matters for the host:
 //  * the line: every byte takes 10 bit times at the configured baud, in both directions (a pty or a
 //    memory pipe has no baud rate of its own, so the mock paces what it reads and what it writes);
@@ -9,6 +9,8 @@
 //  * a command buffer of configurable depth, executed in order — so commands sent faster than the
 //    robot can move pile up and the open-loop buffering delay of thesis §4.5.3.1 appears;
 //  * controller errors ($E), e-stop, hold, and its own watchdog hold;
+//  * the controller's own flange pose ($P → $C, v1.1) from a "true robot" model that may differ from the
+//    host's (so commissioning tests can plant a wrong frame height or joint zero);
 //  * faults: drop, delay, corrupt, truncate outgoing frames, garbage, silence, deaf input, unplug.
 // step(now) advances it; events inside one step are processed at their own times, so a coarse step
 // gives the same trajectory as a fine one (lockstep determinism).
@@ -17,6 +19,7 @@
 #include <span>
 #include <vector>
 
+#include "vf2/core/robot_model.hpp"
 #include "vf2/hal/byte_stream.hpp"
 #include "vf2/hal/clock.hpp"
 #include "vf2/hal/line_protocol.hpp"
@@ -38,6 +41,12 @@ struct MockDensoConfig {
   hal::ArmJoints initial_q{};
   double speed_override = 1.0;            // until a $V arrives
   hal::Nanoseconds watchdog = 500'000'000;  // hold when no valid frame arrives this long (0 = off)
+  // The robot as it really is, for $P (protocol v1.1): the controller computes its flange pose (tool 0,
+  // base frame) from its own joint readings with this chain — its joint values are the controller's
+  // readings (J7 unused) — and the pose of frame `flange_frame`. Default: the host's model.
+  RobotModel true_model = thesis_vm6083_model();
+  int flange_frame = 10;
+  bool answers_pose_requests = true;  // false: a v1 robot program, which drops $P as an unknown frame
 
   static constexpr double kDeg = 3.14159265358979323846 / 180.0;
 };
@@ -51,6 +60,7 @@ struct MockDensoStats {
   std::uint64_t queries = 0;
   std::uint64_t holds = 0;
   std::uint64_t speed_changes = 0;
+  std::uint64_t pose_requests = 0;
   std::uint64_t buffer_overwrites = 0;  // a $J replaced the newest queued target (buffer full)
   std::uint64_t rejected_targets = 0;   // outside the joint range
   std::uint64_t watchdog_holds = 0;
@@ -130,6 +140,8 @@ class MockDenso {
   void flush_tx(hal::Nanoseconds now);
   void stop_motion();
   [[nodiscard]] hal::line::JointsMilliDeg measured_mdeg() const;
+  [[nodiscard]] bool flange_pose_wire(std::array<std::int32_t, 3>& position_um,
+                                      std::array<std::int32_t, 3>& rotation_mdeg) const;
   [[nodiscard]] hal::Nanoseconds byte_time() const { return hal::line::wire_time(1, cfg_.baud); }
 
   hal::ByteStream& stream_;
