@@ -8,6 +8,14 @@ vf2_add_catch_test(NAME vf2_tools_common_tests SOURCES test_tools_common.cpp LIB
 vf2_add_catch_test(NAME vf2ctl_model_check_tests
                    SOURCES test_model_check.cpp ${CMAKE_SOURCE_DIR}/tools/vf2ctl/model_check.cpp LIBS vf2::core vf2::config)
 target_include_directories(vf2ctl_model_check_tests PRIVATE ${CMAKE_SOURCE_DIR}/tools/vf2ctl)
+# vf2ctl robot ping/state/jog/check-model against vf2hil mock-robot on a pty (the real serial path):
+# a planted wrong frame height and joint zero found, the equal robot passing, the dead-man's release.
+if(TARGET vf2hil)
+  add_test(NAME "vf2ctl robot: commissioning against the mock controller on a pty"
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_robot_commissioning.py ${VF2CTL}
+                   $<TARGET_FILE:vf2hil> ${CMAKE_CURRENT_BINARY_DIR}/robot_commissioning)
+  set_tests_properties("vf2ctl robot: commissioning against the mock controller on a pty" PROPERTIES TIMEOUT 600)
+endif()
 
 add_test(NAME "vf2ctl: kin fk prints the thesis pose as JSON"
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_kin_fk.py ${VF2CTL} ${VF2_SOURCE_CONFIG_DIR}/vm6083.toml)

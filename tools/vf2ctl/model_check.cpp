@@ -298,16 +298,20 @@ ModelCheckResult check_model(const vf2::RobotModel& model, const vf2::config::Ro
   for (std::size_t k : order) {
     if (out.best_single.size() == 3) break;
     if (reported[k] || fits[k].rms_mm >= out.rms_mm * 0.999) continue;
-    ParameterFix fix = describe(cands[k], start, fits[k]);
-    reported[k] = true;
+    // The group of candidates these poses cannot tell from k (parallel effect, the same result up to the
+    // wire's rounding); the first in candidate order is named, the others listed.
+    std::vector<std::size_t> group{k};
     for (std::size_t other : order) {
       if (other == k || reported[other]) continue;
       const bool parallel = std::abs(cosine(fits[k].gradient, fits[other].gradient)) > 0.999;
       const bool same_result = std::abs(fits[other].rms_mm - fits[k].rms_mm) <= std::max(0.01, 0.02 * fits[k].rms_mm);
-      if (parallel && same_result) {
-        fix.equally_likely.push_back(name_of(cands[other]) + " (" + key_of(cands[other]) + ")");
-        reported[other] = true;
-      }
+      if (parallel && same_result) group.push_back(other);
+    }
+    std::sort(group.begin(), group.end());
+    ParameterFix fix = describe(cands[group.front()], start, fits[group.front()]);
+    for (std::size_t g : group) {
+      reported[g] = true;
+      if (g != group.front()) fix.equally_likely.push_back(name_of(cands[g]) + " (" + key_of(cands[g]) + ")");
     }
     out.best_single.push_back(std::move(fix));
   }

@@ -17,6 +17,7 @@
 #define VF2_LEN_Q        11
 #define VF2_LEN_H        11
 #define VF2_LEN_V        15
+#define VF2_LEN_P        11      ' v1.1: flange pose request
 
 ' Status flags of $S
 #define FLG_SERVO        &H0001

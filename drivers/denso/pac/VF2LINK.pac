@@ -1,4 +1,4 @@
-' VF2LINK — vf2 robot program, communication task (vf2 line protocol v1, drivers/denso/PROTOCOL.md).
+' VF2LINK — vf2 robot program, communication task (vf2 line protocol v1.1, drivers/denso/PROTOCOL.md).
 '
 ' Runs on the DENSO robot controller. Reads frames from the RS-232C port (#1) with LINEINPUT, checks
 ' them strictly (start, length, checksum, separators, fields), and
@@ -7,6 +7,7 @@
 '   $Q  answers $S with the measured joints (CURJNT) and the status flags
 '   $H  asks VF2MOT to hold (stop, drop the queue), answers $A
 '   $V  sets the external speed override (EXTSPEED), answers $A
+'   $P  (v1.1) answers $C with the controller's own flange pose (CURPOS, tool 0, base frame)
 ' Malformed frames are dropped without a reply (the host's reply timeout covers them). Pending error
 ' and watchdog reports go out as $E after the next frame handled.
 '
@@ -22,6 +23,7 @@ PROGRAM VF2LINK
   DEFSTR ln, body, t, reply
   DEFINT n, k, seq, sum, pct, ok, slot
   DEFDBL deg(6)
+  DEFPOS here
 
   G_HEAD = 0 : G_TAIL = 0 : G_HOLD = 0 : G_FULL = 0 : G_MOVING = 0
   G_ERROR = 0 : G_ERRPEND = 0 : G_STARTED = 0 : G_WDPEND = 0 : G_BADFRAMES = 0
@@ -82,6 +84,10 @@ PROGRAM VF2LINK
       ELSE
         G_BADFRAMES = G_BADFRAMES + 1
       END IF
+
+    ELSEIF t = "P" AND n = VF2_LEN_P THEN
+      GOSUB *Heard
+      GOSUB *SendPose
 
     ELSE
       G_BADFRAMES = G_BADFRAMES + 1             ' known letter but wrong length, or unknown type
@@ -148,6 +154,31 @@ END
   IF G_HOLD <> 0 THEN pct = pct OR FLG_HOLDING
   IF G_FULL <> 0 THEN pct = pct OR FLG_FULL
   reply = reply + "," + RIGHT$("000" + HEX$(pct), 4)
+  GOSUB *SendFrame
+  RETURN
+
+' $C,<seq>,<x y z as ±dddd.ddd mm>,<RX RY RZ as ±ddd.ddd deg> — CURPOS in tool 0 (the flange) and the
+' base frame: what the controller itself computes from its joints. CHECK on site that TOOL 0 and WORK 0
+' are active and that the RX/RY/RZ convention is the fixed-axis X-Y-Z one (PROTOCOL.md).
+*SendPose:
+  here = CURPOS
+  reply = "C," + RIGHT$("0000" + STR$(seq), 5)
+  deg(1) = POSX(here) : deg(2) = POSY(here) : deg(3) = POSZ(here)
+  deg(4) = POSRX(here) : deg(5) = POSRY(here) : deg(6) = POSRZ(here)
+  FOR k = 1 TO 6
+    slot = CINT(deg(k) * 1000)                  ' micrometres (X Y Z) or millidegrees (RX RY RZ)
+    IF slot < 0 THEN
+      reply = reply + ",-"
+      slot = -slot
+    ELSE
+      reply = reply + ",+"
+    END IF
+    IF k <= 3 THEN
+      reply = reply + RIGHT$("000" + STR$(slot \ 1000), 4) + "." + RIGHT$("00" + STR$(slot MOD 1000), 3)
+    ELSE
+      reply = reply + RIGHT$("00" + STR$(slot \ 1000), 3) + "." + RIGHT$("00" + STR$(slot MOD 1000), 3)
+    END IF
+  NEXT k
   GOSUB *SendFrame
   RETURN
 
