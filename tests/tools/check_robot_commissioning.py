@@ -135,7 +135,21 @@ rc, out, err = ctl(m, "check-model", "--override-percent", "25", stdin=b"y" * 2_
 m.stop()
 check(rc == 1 and "older than protocol v1.1" in out, "check-model against a v1 robot program: %s" % out.strip())
 
-# 9. a port that does not exist: exit 1, named.
+# 9. link-test: at 115200 the exchanges fit; against a mock that drops every reply the verdict says what to do.
+m = Mock("lt", "--max-speed-deg-s", "720")
+r = subprocess.run([VF2CTL, "link-test", "--port", m.link, "--baud", "115200", "--count", "30", "--json"],
+                   capture_output=True, text=True, timeout=120)
+stats = m.stop()
+doc = json.loads(r.stdout)
+check(doc["completed"] + doc["lost"] == 30 and doc["cycle_ms"] is not None and doc["cycle_ms"]["min"] >= doc["wire_limit_ms"] * 0.98,
+      "link-test: 30 exchanges, none faster than the wire limit %s ms (min %s)" % (doc["wire_limit_ms"], doc["cycle_ms"]))
+check(stats["joint_commands"] == 30 and stats["holds"] == 1 and stats["joints_deg"] == [0.0] * 6,
+      "link-test: 30 hold-position $J, one $H at the end, the robot did not move")
+r = subprocess.run([VF2CTL, "link-test", "--port", os.path.join(WORK, "nothing-here"), "--count", "3"],
+                   capture_output=True, text=True, timeout=60)
+check(r.returncode == 1 and "cannot open" in r.stderr, "link-test on a missing port: exit 1, 'cannot open'")
+
+# 10. a port that does not exist: exit 1, named.
 rc, out, err = subprocess.run([VF2CTL, "robot", "--port", os.path.join(WORK, "ttyNOPE"), "state"], capture_output=True,
                               text=True).returncode, "", ""
 check(rc == 1, "state on a missing port: exit 1")

@@ -468,6 +468,93 @@ int run_jog(const Options& opt) {
   return kExitOk;
 }
 
+// N closed-loop exchanges as the daemon makes them ($J + $Q back to back, wait for the $S), the $J asking
+// the robot to stay where it is: the cycle distribution against the wire limit and the reply timeout.
+int run_link_test(const Options& opt) {
+  auto s = open_session(opt);
+  if (!s) return kExitFailed;
+  const auto& link = s->cfg.robot_link;
+  std::string why;
+  const auto here = query(*s, why);
+  if (!here) {
+    std::fprintf(stderr, "vf2ctl link-test: %s\n", why.c_str());
+    return kExitFailed;
+  }
+  line::Frame j = frame_of(line::FrameType::Joint);
+  for (std::size_t k = 0; k < 6; ++k) (void)line::degrees_to_mdeg(here->q_controller[k] / kDeg, j.joints_mdeg[k]);
+  const std::uint32_t baud = opt.baud != 0 ? opt.baud : link.baud;
+  const double limit_ms =
+      static_cast<double>(line::closed_loop_exchange_time(baud, static_cast<Nanoseconds>(link.response_time_s * 1e9))) / 1e6;
+  vf2::config::RobotLinkConfig at_baud = link;
+  at_baud.baud = baud;
+  const double timeout_ms = vf2::config::effective_reply_timeout_s(at_baud) * 1e3;
+  std::vector<double> cycles;
+  int lost = 0, refused = 0;
+  for (int i = 0; i < opt.count; ++i) {
+    const Nanoseconds start = steady_ns();
+    if (const std::string err = s->client->send(j); !err.empty()) {
+      std::fprintf(stderr, "vf2ctl link-test: %s\n", err.c_str());
+      return kExitFailed;
+    }
+    const auto r = s->client->exchange(frame_of(line::FrameType::Query), line::FrameType::State);
+    const double ms = static_cast<double>(steady_ns() - start) / 1e6;
+    if (!r.frame) ++lost;
+    else if (r.frame->type == line::FrameType::Error) ++refused;
+    else if (ms > timeout_ms) ++lost;  // answered, but later than the daemon would wait
+    else cycles.push_back(ms);
+    const double rest_ms = link.period_s * 1e3 - ms;  // not sooner than the period, as the daemon
+    if (rest_ms > 0) ::usleep(static_cast<useconds_t>(rest_ms * 1e3));
+  }
+  std::string hold_why;
+  const bool held = send_hold(*s, hold_why);
+  std::sort(cycles.begin(), cycles.end());
+  auto pct = [&](double p) { return cycles[std::min(cycles.size() - 1, static_cast<std::size_t>(p * static_cast<double>(cycles.size())))]; };
+  const bool fits = lost == 0 && refused == 0 && !cycles.empty();
+  std::string advice;
+  if (cycles.empty()) advice = "no exchange completed: check the cable, the port, the baud on both ends and that VF2LINK runs";
+  else if (lost > 0)
+    advice = "replies later than the reply timeout (" + vf2::config::echo_number(rounded(timeout_ms, 3)) +
+             " ms): raise robot_link.baud if the option board allows (RC5: at most 38400), or set reply_timeout_ms >= " +
+             vf2::config::echo_number(std::ceil(pct(0.99) * 1.2));
+  else if (refused > 0) advice = "the robot refused the hold-position target ($E): clear its error on the pendant";
+  else if (link.mode == vf2::config::RobotLinkMode::ClosedLoop && pct(0.5) > link.period_s * 1e3)
+    advice = "closed loop will run at the line's pace, one exchange per ~" + vf2::config::echo_number(rounded(pct(0.5), 1)) +
+             " ms (period_ms " + vf2::config::echo_number(link.period_s * 1e3) + " is only the minimum cycle)";
+  if (opt.json) {
+    Json doc;
+    doc["port"] = opt.port;
+    doc["baud"] = baud;
+    doc["exchanges"] = opt.count;
+    doc["completed"] = cycles.size();
+    doc["lost"] = lost;
+    doc["refused"] = refused;
+    doc["wire_limit_ms"] = rounded(limit_ms, 3);
+    doc["reply_timeout_ms"] = rounded(timeout_ms, 3);
+    if (cycles.empty()) doc["cycle_ms"] = nullptr;
+    else
+      doc["cycle_ms"] = {{"min", rounded(cycles.front(), 3)}, {"p50", rounded(pct(0.5), 3)}, {"p99", rounded(pct(0.99), 3)},
+                         {"max", rounded(cycles.back(), 3)}};
+    doc["fits"] = fits;
+    doc["advice"] = advice;
+    doc["held"] = held;
+    std::puts(vf2::tools::json_text(doc).c_str());
+  } else {
+    std::printf("link-test on %s at %u baud: %zu of %d exchanges completed, %d lost, %d refused\n", opt.port.c_str(), baud,
+                cycles.size(), opt.count, lost, refused);
+    std::printf("wire limit ($J 66 + $Q 12 + $S 71 bytes + response time): %s ms; reply timeout %s ms\n",
+                vf2::config::echo_number(rounded(limit_ms, 3)).c_str(), vf2::config::echo_number(rounded(timeout_ms, 3)).c_str());
+    if (cycles.empty()) std::printf("cycle: nothing measured\n");
+    else
+      std::printf("cycle: min %s, p50 %s, p99 %s, max %s ms\n", vf2::config::echo_number(rounded(cycles.front(), 3)).c_str(),
+                  vf2::config::echo_number(rounded(pct(0.5), 3)).c_str(), vf2::config::echo_number(rounded(pct(0.99), 3)).c_str(),
+                  vf2::config::echo_number(rounded(cycles.back(), 3)).c_str());
+    std::printf("verdict: %s%s%s\n", fits ? "the link fits this configuration" : "the link does NOT fit",
+                advice.empty() ? "" : "; ", advice.c_str());
+    std::printf("%s\n", held ? "held ($H acknowledged)" : ("$H NOT acknowledged: " + hold_why).c_str());
+  }
+  return fits ? kExitOk : kExitFailed;
+}
+
 std::optional<std::vector<std::array<double, 6>>> read_poses(const std::string& path) {
   if (path.empty()) return builtin_check_poses_deg();
   std::ifstream in(path);
@@ -649,6 +736,19 @@ const Registrar reg([](CLI::App& app, int& exit_code) {
   check->add_option("--flange-frame", opt->flange_frame, "model frame of the controller's flange (thesis model: 10)");
   motion_options(check);
   check->callback([opt, &exit_code] { exit_code = run_check_model(*opt); });
+
+  // `vf2ctl link-test` (a top-level command of its own: the first thing to run on a new cable).
+  auto lt = std::make_shared<Options>();
+  CLI::App* link_test = app.add_subcommand("link-test", "robot link: N closed-loop exchanges against the wire-time limit");
+  link_test->add_option("--port", lt->port, "serial port of the robot controller (or a pty / socat link)")->required();
+  link_test->add_option("--baud", lt->baud, "line rate (default: [robot_link] baud of --config)");
+  link_test->add_option("--config", lt->config, "configuration file (default: the built-in one)");
+  link_test->add_option("--count", lt->count, "number of exchanges (default 200)")->check(CLI::Range(1, 1000000));
+  link_test->add_option("--timeout-ms", lt->timeout_ms, "give up on one reply after this long (default: derived)")
+      ->check(CLI::Range(1.0, 10000.0));
+  link_test->add_flag("--json", lt->json, "machine-readable output");
+  lt->count = 200;
+  link_test->callback([lt, &exit_code] { exit_code = run_link_test(*lt); });
 });
 
 }  // namespace
