@@ -47,32 +47,23 @@ bool parse_hex(std::span<const std::uint8_t> s, std::uint32_t& out) {
   return true;
 }
 
-// ±ddd.ddd → millidegrees.
-bool parse_joint(std::span<const std::uint8_t> s, std::int32_t& out) {
-  if (s.size() != kJointChars) return false;
+// Sign, `whole` digits, '.', 3 digits → thousandths (±ddd.ddd degrees → millidegrees; ±dddd.ddd mm → µm).
+bool parse_fixed3(std::span<const std::uint8_t> s, std::size_t whole_digits, std::int32_t& out) {
+  if (s.size() != whole_digits + 5) return false;
   if (s[0] != '+' && s[0] != '-') return false;
-  if (s[4] != '.') return false;
+  if (s[1 + whole_digits] != '.') return false;
   std::uint32_t whole = 0;
   std::uint32_t frac = 0;
-  if (!parse_decimal(s.subspan(1, 3), whole) || !parse_decimal(s.subspan(5, 3), frac)) return false;
+  if (!parse_decimal(s.subspan(1, whole_digits), whole) || !parse_decimal(s.subspan(2 + whole_digits, 3), frac))
+    return false;
   const auto magnitude = static_cast<std::int32_t>(whole * 1000 + frac);
   out = s[0] == '-' ? -magnitude : magnitude;
   return true;
 }
+bool parse_joint(std::span<const std::uint8_t> s, std::int32_t& out) { return parse_fixed3(s, 3, out); }
 
-// ±dddd.ddd (a $C position, mm) → micrometres.
-constexpr std::size_t kPositionChars = 9;
-bool parse_position(std::span<const std::uint8_t> s, std::int32_t& out) {
-  if (s.size() != kPositionChars) return false;
-  if (s[0] != '+' && s[0] != '-') return false;
-  if (s[5] != '.') return false;
-  std::uint32_t whole = 0;
-  std::uint32_t frac = 0;
-  if (!parse_decimal(s.subspan(1, 4), whole) || !parse_decimal(s.subspan(6, 3), frac)) return false;
-  const auto magnitude = static_cast<std::int32_t>(whole * 1000 + frac);
-  out = s[0] == '-' ? -magnitude : magnitude;
-  return true;
-}
+constexpr std::size_t kPositionChars = 9;  // ±dddd.ddd, a $C position in mm
+bool parse_position(std::span<const std::uint8_t> s, std::int32_t& out) { return parse_fixed3(s, 4, out); }
 
 class Writer {
  public:
@@ -92,20 +83,16 @@ class Writer {
   void hex(std::uint32_t v, std::size_t digits) {
     for (std::size_t i = digits; i-- > 0;) put(kHex[(v >> (4 * i)) & 0xF]);
   }
-  void joint(std::int32_t mdeg) {
-    put(mdeg < 0 ? '-' : '+');
-    const auto mag = static_cast<std::uint32_t>(mdeg < 0 ? -static_cast<std::int64_t>(mdeg) : mdeg);
-    decimal(mag / 1000, 3);
+  // Thousandths as sign, `whole` digits, '.', 3 digits.
+  void fixed3(std::int32_t thousandths, std::size_t whole) {
+    put(thousandths < 0 ? '-' : '+');
+    const auto mag = static_cast<std::uint32_t>(thousandths < 0 ? -static_cast<std::int64_t>(thousandths) : thousandths);
+    decimal(mag / 1000, whole);
     put('.');
     decimal(mag % 1000, 3);
   }
-  void position(std::int32_t um) {
-    put(um < 0 ? '-' : '+');
-    const auto mag = static_cast<std::uint32_t>(um < 0 ? -static_cast<std::int64_t>(um) : um);
-    decimal(mag / 1000, 4);
-    put('.');
-    decimal(mag % 1000, 3);
-  }
+  void joint(std::int32_t mdeg) { fixed3(mdeg, 3); }
+  void position(std::int32_t um) { fixed3(um, 4); }
   void header(FrameType t, std::uint32_t seq) {
     put(kStart);
     put(type_letter(t));
