@@ -15,6 +15,9 @@ if(TARGET vf2hil)
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_robot_commissioning.py ${VF2CTL}
                    $<TARGET_FILE:vf2hil> ${CMAKE_CURRENT_BINARY_DIR}/robot_commissioning)
   set_tests_properties("vf2ctl robot: commissioning against the mock controller on a pty" PROPERTIES TIMEOUT 600)
+  # vf2ctl estop watch/press-test against vf2hil mock-safety-node over a socketpair (no SocketCAN here).
+  add_test(NAME "vf2ctl estop: watch and press-test against the mock safety node"
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_estop_commissioning.py ${VF2CTL} $<TARGET_FILE:vf2hil>)
 endif()
 
 add_test(NAME "vf2ctl: kin fk prints the thesis pose as JSON"

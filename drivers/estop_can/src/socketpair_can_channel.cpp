@@ -30,6 +30,20 @@ CanStatus SocketpairCanChannel::create_pair(SocketpairCanChannel& a, SocketpairC
   return CanStatus::Ok;
 }
 
+bool SocketpairCanChannel::adopt(int fd) {
+  int type = 0;
+  socklen_t len = sizeof type;
+  if (fd < 0 || ::getsockopt(fd, SOL_SOCKET, SO_TYPE, &type, &len) != 0 || type != SOCK_SEQPACKET) {
+    error_.set("not a SOCK_SEQPACKET socket: cannot be a socketpair CAN end");
+    return false;
+  }
+  close();
+  fd_ = fd;
+  filter_.reset_bus_state();
+  error_.set("no error");
+  return true;
+}
+
 CanStatus SocketpairCanChannel::open() {
   if (fd_ >= 0) return CanStatus::Ok;
   error_.set("socketpair CAN end is not connected: call SocketpairCanChannel::create_pair() first");

@@ -18,6 +18,9 @@ class SocketpairCanChannel final : public hal::CanChannel {
 
   // Connects `a` and `b` (closing whatever they had). Both are open on success.
   static hal::CanStatus create_pair(SocketpairCanChannel& a, SocketpairCanChannel& b);
+  // Takes over one end created elsewhere (e.g. inherited across exec by a tool run under `vf2hil
+  // mock-safety-node --exec`); true when `fd` is an AF_UNIX SOCK_SEQPACKET socket.
+  bool adopt(int fd);
 
   hal::CanStatus open() override;  // Ok if this end is connected; it cannot reconnect by itself
   void close() override;
