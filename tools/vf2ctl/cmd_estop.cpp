@@ -20,6 +20,7 @@
 #include "vf2/drivers/estop_can/socketpair_can_channel.hpp"
 #include "vf2/hal/canopen.hpp"
 #include "vf2/tools/json_out.hpp"
+#include "vf2/tools/steady_ns.hpp"
 
 namespace vf2ctl {
 namespace {
@@ -29,9 +30,7 @@ using vf2::hal::Nanoseconds;
 using vf2::tools::Json;
 using vf2::tools::rounded;
 
-Nanoseconds steady_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
+using vf2::tools::steady_ns;
 
 struct Options {
   std::string interface = "can0";

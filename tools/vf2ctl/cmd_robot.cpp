@@ -29,6 +29,7 @@
 #include "vf2/drivers/serial/serial_factory.hpp"
 #include "vf2/hal/line_protocol.hpp"
 #include "vf2/tools/json_out.hpp"
+#include "vf2/tools/steady_ns.hpp"
 
 namespace vf2ctl {
 namespace {
@@ -39,9 +40,7 @@ using vf2::tools::Json;
 using vf2::tools::rounded;
 constexpr double kDeg = vf2::kDegToRad;
 
-Nanoseconds steady_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
+using vf2::tools::steady_ns;
 
 struct Options {
   std::string port;

@@ -27,6 +27,7 @@
 #include "vf2/drivers/serial/termios_stream.hpp"
 #include "vf2/mocks/mock_denso.hpp"
 #include "vf2/tools/json_out.hpp"
+#include "vf2/tools/steady_ns.hpp"
 
 namespace vf2hil {
 namespace {
@@ -34,9 +35,7 @@ namespace {
 std::atomic<bool> g_stop{false};
 void on_signal(int) { g_stop = true; }
 
-vf2::hal::Nanoseconds steady_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
+using vf2::tools::steady_ns;
 
 struct Options {
   std::string link;

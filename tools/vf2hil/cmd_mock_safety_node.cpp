@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "hil_commands.hpp"
+#include "vf2/tools/steady_ns.hpp"
 #include "vf2/drivers/estop_can/socketpair_can_channel.hpp"
 #include "vf2/hal/canopen.hpp"
 #include "vf2/mocks/memory_can_bus.hpp"
@@ -29,9 +30,7 @@ namespace {
 namespace co = vf2::hal::canopen;
 using vf2::hal::Nanoseconds;
 
-Nanoseconds steady_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
+using vf2::tools::steady_ns;
 
 struct Options {
   std::vector<std::string> exec;
