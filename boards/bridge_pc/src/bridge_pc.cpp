@@ -32,12 +32,15 @@ BridgePcBoard::BridgePcBoard(const config::Config& cfg) {
   fo.serial_number = cfg.falcon.serial_number;
   fo.usb_read_timeout_ms = static_cast<int>(cfg.falcon.io.usb_read_timeout_ms);
   ftdi_ = std::make_unique<drivers::falcon::LibFtdiLink>(fo);
-  haptic_ = std::make_unique<drivers::falcon::FalconDevice>(*ftdi_, cfg.falcon);
+  kept_ftdi_ = std::make_unique<KeptFtdiLink>("Falcon", *ftdi_);
+  haptic_ = std::make_unique<drivers::falcon::FalconDevice>(*kept_ftdi_, cfg.falcon);
   serial_ = drivers::serial::make_serial_stream(cfg.robot_link.port, cfg.robot_link.baud, cfg.robot_link.backend);
   if (!serial_) throw std::runtime_error("robot_link: no serial backend for port '" + cfg.robot_link.port + "'");
-  robot_ = std::make_unique<drivers::denso::DensoLink>(*serial_, cfg.robot_link);
+  kept_serial_ = std::make_unique<KeptByteStream>("robot link " + cfg.robot_link.port, *serial_);
+  robot_ = std::make_unique<drivers::denso::DensoLink>(*kept_serial_, cfg.robot_link);
   can_ = std::make_unique<drivers::estop_can::SocketCanChannel>(cfg.safety_io.interface);
-  safety_ = std::make_unique<drivers::estop_can::SafetyIoNode>(*can_, cfg.safety_io);
+  kept_can_ = std::make_unique<KeptCanChannel>("safety node on " + cfg.safety_io.interface, *can_);
+  safety_ = std::make_unique<drivers::estop_can::SafetyIoNode>(*kept_can_, cfg.safety_io);
 }
 
 BridgePcBoard::~BridgePcBoard() = default;
@@ -230,6 +233,12 @@ int run_bridge_pc(const BridgePcOptions& opt) {
     if (log != nullptr) std::fclose(log);
     return 1;
   }
+  // The devices are opened (and re-opened after a loss) by the keeper's thread, before and while the
+  // control task runs: a USB scan or a port open never costs the real-time loop its deadlines.
+  DeviceKeeperOptions ko;
+  ko.report = say;
+  DeviceKeeper keeper(board->kept_devices(), ko);
+  keeper.start();
   runtime::ControlApp app(params, board->haptic(), board->robot(), board->safety(), maps, &telemetry);
   if (!opt.path_file.empty()) {
     std::ifstream in(opt.path_file, std::ios::binary);
@@ -241,6 +250,7 @@ int run_bridge_pc(const BridgePcOptions& opt) {
     std::fputs(diag.to_string().c_str(), stderr);
     if (!path || app.load_path(path->waypoints.data(), path->waypoints.size()) != Status::Ok) {
       say("path " + opt.path_file + " refused: PathFollow is not available");
+      keeper.stop();  // it reports through `say`: stopped before the log closes
       if (log != nullptr) std::fclose(log);
       return 1;
     }
@@ -257,6 +267,7 @@ int run_bridge_pc(const BridgePcOptions& opt) {
         (rt.memory_locked ? ", memory locked" : ", memory NOT locked") + (rt.degraded() ? " [degraded: " + rt.limits + "]" : ""));
   } catch (const std::exception& e) {
     say(std::string("the control thread cannot start: ") + e.what());
+    keeper.stop();
     (void)telemetry.finish();
     if (log != nullptr) std::fclose(log);
     return 1;
@@ -298,6 +309,7 @@ int run_bridge_pc(const BridgePcOptions& opt) {
       break;
   }
   runner.stop();
+  keeper.stop();  // the control task no longer runs: every device is closed
   const rtos::TelemetrySummary ts = telemetry.finish();
   if (!files->last_error().empty()) say("telemetry: " + files->last_error());
   if (!files->segments().empty()) last_segment = files->segments().back().name;

@@ -12,25 +12,33 @@
 #include "vf2/hal/haptic_device.hpp"
 #include "vf2/hal/robot_link.hpp"
 #include "vf2/hal/safety_io.hpp"
+#include "vf2/boards/device_keeper.hpp"
 #include "vf2/boards/site_config.hpp"
 
 namespace vf2::boards {
 
+// The drivers sit on kept transports (device_keeper.hpp): the real USB chip, serial port and CAN
+// socket are opened and re-opened by the DeviceKeeper's thread, never by the control task.
 class BridgePcBoard {
  public:
-  // Builds the backends; throws std::runtime_error naming the device and what failed.
+  // Builds the backends (closed); throws std::runtime_error naming the device and what failed.
   explicit BridgePcBoard(const config::Config& cfg);
   ~BridgePcBoard();
   [[nodiscard]] hal::HapticDevice& haptic() { return *haptic_; }
   [[nodiscard]] hal::RobotLink& robot() { return *robot_; }
   [[nodiscard]] hal::SafetyIo& safety() { return *safety_; }
+  // What the DeviceKeeper looks after: the serial port, the CAN interface, the Falcon.
+  [[nodiscard]] std::vector<KeptDevice*> kept_devices() { return {kept_serial_.get(), kept_can_.get(), kept_ftdi_.get()}; }
 
  private:
   std::unique_ptr<hal::FtdiLink> ftdi_;
+  std::unique_ptr<KeptFtdiLink> kept_ftdi_;
   std::unique_ptr<hal::HapticDevice> haptic_;
   std::unique_ptr<hal::ByteStream> serial_;
+  std::unique_ptr<KeptByteStream> kept_serial_;
   std::unique_ptr<hal::RobotLink> robot_;
   std::unique_ptr<hal::CanChannel> can_;
+  std::unique_ptr<KeptCanChannel> kept_can_;
   std::unique_ptr<hal::SafetyIo> safety_;
 };
 
