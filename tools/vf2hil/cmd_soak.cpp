@@ -43,6 +43,9 @@ struct SoakTask final : rtos::Task {
   Nanoseconds offset = -1;
   std::atomic<std::uint64_t> ticks{0};
   std::atomic<bool> homing{true};
+  // The runner's counters reach the control task on the real-time thread before every tick, as on the
+  // bridge PC (where the ControlApp is the runner's task): the budget sees each overrun the next tick.
+  void begin_cycle(const rtos::CycleCounters& before) noexcept override { w->app->begin_cycle(before); }
   void tick(Nanoseconds now) override {
     if (offset < 0) offset = now - kMs;
     const Nanoseconds t = now - offset;
@@ -80,7 +83,8 @@ int run_soak(double seconds, const std::string& out, bool budget_advisory) {
   double teleop_at = -1, next_sample = 0;
   std::uint64_t rss_init = 0, rss_max = 0, rss_last = 0, samples = 0, teleop_requests = 0;
   std::uint64_t budget_trips = 0, transitions = 0;
-  // Overruns per one-second window of the main loop (10 samples of 100 ms), against the budget.
+  // For the report only (the budget itself is the control task's sliding window, fed per tick through
+  // begin_cycle): overruns per one-second window of the main loop (10 samples of 100 ms).
   std::uint64_t window_start_overruns = 0, windows = 0, windows_over_budget = 0, worst_window = 0;
   int window_samples = 0;
   SafetyState prev = SafetyState::Boot;
@@ -88,7 +92,6 @@ int run_soak(double seconds, const std::string& out, bool budget_advisory) {
   while (elapsed() < seconds) {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
     const std::uint64_t overruns_now = runner.stats().counters.overruns;
-    w.app->set_overruns(overruns_now);
     if (++window_samples == 10) {
       const std::uint64_t in_window = overruns_now - window_start_overruns;
       worst_window = std::max(worst_window, in_window);
@@ -155,6 +158,11 @@ int run_soak(double seconds, const std::string& out, bool budget_advisory) {
       << (es.counters.cycles ? 100.0 * static_cast<double>(es.counters.overruns) / static_cast<double>(es.counters.cycles) : 0.0)
       << " %), skipped releases " << es.counters.skipped_releases << ", overrun-budget stops " << budget_trips
       << " (budget " << w.params.overrun_budget << "/s)\n";
+  // What the budget counted: the runner's overruns as handed to the task before each tick (the last
+  // tick's own overrun, if any, is never seen — there is no next tick).
+  const std::uint64_t budget_saw = w.app->overruns();
+  rep << "overruns the control task's budget saw (per tick, begin_cycle): " << budget_saw << " of the runner's "
+      << es.counters.overruns << "\n";
   rep << "operator: " << reset_requests << " resets, " << teleop_requests << " teleop requests; in Teleop "
       << (state_samples ? 100.0 * static_cast<double>(teleop_samples) / static_cast<double>(state_samples) : 0.0)
       << " % of the 100 ms samples\n";
@@ -171,7 +179,8 @@ int run_soak(double seconds, const std::string& out, bool budget_advisory) {
       << samples << " samples\n";
   rep << "control: ticks " << st.ticks << ", robot commands " << st.robot_commands << ", intrusions " << st.intrusion_ticks
       << ", controller refusals " << st.controller_refusals << ", haptic faults " << st.haptic_faults << ", e-stop events "
-      << st.estop_events << ", min clearance " << (st.min_clearance < 1e8 ? st.min_clearance * 1e3 : 0.0) << " mm\n";
+      << st.estop_events << ", min clearance "
+      << (st.min_clearance < 1e8 ? std::to_string(st.min_clearance * 1e3) + " mm" : std::string("not measured")) << "\n";
   rep << "robot link: frames sent " << lc.frames_sent << ", received " << lc.frames_received << ", reply timeouts "
       << lc.reply_timeouts << ", checksum errors " << lc.checksum_errors << ", malformed " << lc.malformed_frames
       << ", send overruns " << lc.send_overruns << "\n";
@@ -184,6 +193,9 @@ int run_soak(double seconds, const std::string& out, bool budget_advisory) {
   if (samples < 2) failures.push_back("too few RSS samples after init (run longer than ~8 s)");
   if (growth > 0) failures.push_back("RSS grew by " + std::to_string(growth / 1024) + " KiB after init");
   if (st.intrusion_ticks > 0) failures.push_back("intrusions into D_min");
+  if (budget_saw + 1 < es.counters.overruns || budget_saw > es.counters.overruns)
+    failures.push_back("the control task's budget saw " + std::to_string(budget_saw) + " overruns, the runner counted " +
+                       std::to_string(es.counters.overruns) + " (they must reach the task every tick)");
   // "No overruns beyond the budget": no one-second window over it, and the supervisor never stopped on it.
   if (windows_over_budget > 0 || budget_trips > 0) {
     const std::string what = "overrun budget exceeded: " + std::to_string(windows_over_budget) + " window(s), " +
