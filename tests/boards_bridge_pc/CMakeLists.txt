@@ -11,3 +11,14 @@ if(TARGET vf2d AND NOT CMAKE_CROSSCOMPILING)
   add_test(NAME "vf2d bridge_pc: --config refused, --check names every missing device"
            COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/vf2d_site.sh" $<TARGET_FILE:vf2d> "${CMAKE_SOURCE_DIR}/config")
 endif()
+
+# `vf2hil plot` of a site recording: two bridge_pc-like sessions written through the site's rotating
+# telemetry writer (one segment gzip-compressed afterwards), plotted per session and per telemetry folder.
+find_package(ZLIB REQUIRED)
+add_executable(vf2_site_recording site_recording.cpp)
+target_link_libraries(vf2_site_recording PRIVATE vf2::boards_sim ZLIB::ZLIB vf2_warnings)
+if(TARGET vf2hil AND NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME "vf2hil plot: a site recording (sessions, rotated and compressed segments) gets the HIL plots"
+           COMMAND ${CMAKE_COMMAND} -DRECORD=$<TARGET_FILE:vf2_site_recording> -DVF2HIL=$<TARGET_FILE:vf2hil>
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/site-plot -P ${CMAKE_CURRENT_SOURCE_DIR}/check_site_plot.cmake)
+endif()

@@ -39,13 +39,15 @@ std::string shell_quote(const std::string& s) {
   return out + "'";
 }
 
+}  // namespace
+
 // The plots of the run directories `dirs`, all by ONE plot_run.py: python's start and the matplotlib
 // import (≈ 1.5 s) would otherwise be paid per scenario, most of a quick scenario's plotting time.
-void make_plots(const std::vector<std::string>& dirs) {
-  if (dirs.empty()) return;
+bool make_plots(const std::vector<std::string>& dirs) {
+  if (dirs.empty()) return true;
   if (!can_plot()) {
     std::printf("  plots: skipped (/usr/bin/python3 cannot import matplotlib: install python3-matplotlib)\n");
-    return;
+    return false;
   }
   std::fflush(stdout);
   std::string cmd = "/usr/bin/python3 " + shell_quote(plot_script());
@@ -54,9 +56,14 @@ void make_plots(const std::vector<std::string>& dirs) {
     cmd += " " + shell_quote(d);
     listed += (listed.empty() ? "" : ", ") + d;
   }
-  if (std::system(cmd.c_str()) != 0)
+  if (std::system(cmd.c_str()) != 0) {
     std::printf("  plots: plot_run.py failed for some of %s (its message above names which)\n", listed.c_str());
+    return false;
+  }
+  return true;
 }
+
+namespace {
 
 // Runs one scenario into OUT/NAME/ and prints its summary; its directory is added to `to_plot` when it
 // wrote a telemetry.csv. Returns 0 when it passed.

@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include <functional>
+#include <string>
 #include <vector>
 
 namespace vf2hil {
@@ -14,5 +15,8 @@ std::vector<Installer>& installers();
 struct Registrar {
   explicit Registrar(Installer f) { installers().push_back(std::move(f)); }
 };
+// The HIL plots (plots/plot_run.py) of run directories holding telemetry.csv, by one python process
+// (cmd_run.cpp). false when skipped (no python3-matplotlib) or when plot_run.py failed for any of them.
+bool make_plots(const std::vector<std::string>& dirs);
 
 }  // namespace vf2hil

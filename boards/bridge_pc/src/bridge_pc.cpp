@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <cstdio>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -220,12 +221,14 @@ int run_bridge_pc(const BridgePcOptions& opt) {
   board::PosixFileSystem disk;
   std::unique_ptr<board::RotatingTelemetryFiles> files;
   std::string last_segment;
+  std::set<std::string> earlier_segments;  // of the sessions before: this session's are the others
   const std::string csv = tdir_root + "/telemetry-*.csv";
   try {
     board::TelemetryFilesLimits lim;
     lim.segment_bytes = static_cast<std::uint64_t>(loaded.config.telemetry.segment_mib) << 20;
     lim.total_bytes = static_cast<std::uint64_t>(loaded.config.telemetry.total_mib) << 20;
     files = std::make_unique<board::RotatingTelemetryFiles>(disk, tdir_root, lim);
+    for (const auto& seg : files->segments()) earlier_segments.insert(seg.name);
     if (!files->last_error().empty()) say("telemetry: " + files->last_error());
     telemetry.open(*files);
   } catch (const std::exception& e) {
@@ -333,6 +336,15 @@ int run_bridge_pc(const BridgePcOptions& opt) {
                  static_cast<unsigned long long>(st.intrusion_ticks), json_string(csv).c_str(),
                  static_cast<unsigned long long>(ts.written - files->lost_rows()), static_cast<unsigned long long>(lost));
     std::fprintf(f, "  \"telemetry_last_segment\": %s,\n", json_string(last_segment).c_str());
+    // This session's segments, oldest first (what `vf2hil plot SESSION_DIR` joins), and where they are.
+    std::fprintf(f, "  \"telemetry_dir\": %s,\n  \"telemetry_segments\": [", json_string(tdir_root).c_str());
+    bool first_seg = true;
+    for (const auto& seg : files->segments()) {
+      if (earlier_segments.count(seg.name) != 0) continue;
+      std::fprintf(f, "%s%s", first_seg ? "" : ", ", json_string(seg.name).c_str());
+      first_seg = false;
+    }
+    std::fprintf(f, "],\n");
     std::fprintf(f, "  \"device_problems\": [");
     for (std::size_t i = 0; i < problems_seen.size(); ++i)
       std::fprintf(f, "%s%s", i ? ", " : "", json_string(problems_seen[i]).c_str());
