@@ -20,6 +20,7 @@ include(GNUInstallDirs)
 include(Vf2Warnings)
 include(Vf2Helpers)
 include(Vf2Pch)
+include(Vf2Version)
 
 # VF2_CORE_ONLY: build only core/ and its tests (used by the aarch64 cross build, where the
 # device libraries are not installed for the target architecture).
@@ -46,13 +47,18 @@ if(NOT VF2_CORE_ONLY)
   find_package(nlohmann_json 3.11 REQUIRED)
 endif()
 
+# Install components (cmake/Vf2Package.cmake): the libraries, headers and CMake package are "dev"
+# (package vf2-dev), the programs and what they need on site are "runtime" (package vf2).
+set(CMAKE_INSTALL_DEFAULT_COMPONENT_NAME dev)
 add_subdirectory(core)
 if(NOT VF2_CORE_ONLY)
   add_subdirectory(hal)
   add_subdirectory(drivers)
   add_subdirectory(rtos_port)
   add_subdirectory(boards)
+  set(CMAKE_INSTALL_DEFAULT_COMPONENT_NAME runtime)
   add_subdirectory(tools)
+  set(CMAKE_INSTALL_DEFAULT_COMPONENT_NAME dev)
 endif()
 if(VF2_BUILD_TESTS)
   add_subdirectory(tests)
@@ -60,3 +66,4 @@ endif()
 
 vf2_apply_precompiled_headers()
 include(Vf2Install)
+include(Vf2Package)

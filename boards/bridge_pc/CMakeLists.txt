@@ -3,6 +3,7 @@
 # task on a real-time thread; plus the systemd unit and udev rules installed with the daemon.
 vf2_glob_library(NAME vf2_boards_bridge_pc EXPORT_NAME boards_bridge_pc
   PUBLIC vf2::runtime vf2::drivers_falcon vf2::drivers_denso vf2::drivers_serial vf2::drivers_estop_can
-         vf2::board_common)
-install(FILES systemd/vf2d.service DESTINATION lib/systemd/system)
-install(FILES udev/60-vf2.rules DESTINATION lib/udev/rules.d)
+         vf2::board_common
+  PRIVATE vf2::version)
+install(FILES systemd/vf2d.service DESTINATION lib/systemd/system COMPONENT runtime)
+install(FILES udev/60-vf2.rules DESTINATION lib/udev/rules.d COMPONENT runtime)

@@ -10,6 +10,7 @@ PACKAGES=(
   libserialport-dev libftdi1-dev libsodium-dev libnanoflann-dev nlohmann-json3-dev zlib1g-dev
   g++-aarch64-linux-gnu
   rt-tests socat ccache
+  dpkg-dev  # dpkg-shlibdeps: the Depends of the .deb packages (cpack, cmake/Vf2Package.cmake)
   python3 python3-matplotlib
 )
 

@@ -3,6 +3,7 @@
 
 #include "command_registry.hpp"
 #include "vf2/tools/cli_main.hpp"
+#include "vf2/version.hpp"
 
 namespace vf2ctl {
 std::vector<CommandInstaller>& installers() {
@@ -14,6 +15,7 @@ std::vector<CommandInstaller>& installers() {
 int main(int argc, char** argv) {
   CLI::App app{"vf2ctl — configuration, commissioning and diagnostics for the vf2 controller"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", vf2::version_line("vf2ctl"), "print the version, the commit and the build type, and exit");
   int exit_code = vf2ctl::kExitOk;
   for (auto& install : vf2ctl::installers()) install(app, exit_code);
   static_assert(vf2ctl::kExitUsage == vf2::tools::kExitUsage);

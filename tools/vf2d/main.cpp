@@ -25,6 +25,7 @@
 #include "vf2/boards/site_config.hpp"
 #include "vf2/rtos/monotonic_clock.hpp"
 #include "vf2/tools/cli_main.hpp"
+#include "vf2/version.hpp"
 
 namespace {
 
@@ -109,6 +110,7 @@ int run_sim(const std::string& scenario, std::string out, bool quick, std::uint6
 
 int main(int argc, char** argv) {
   CLI::App app{"vf2d — the vf2 haptic teleoperation controller"};
+  app.set_version_flag("--version", vf2::version_line("vf2d"), "print the version, the commit and the build type, and exit");
   std::string board = "sim", scenario = "ibeam-blast", out, config, store, map,
               pubkey = "/etc/vf2/trusted.pub";  // the same default as vf2ctl
   bool quick = false, no_status = false, list = false;

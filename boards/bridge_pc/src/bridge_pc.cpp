@@ -25,6 +25,7 @@
 #include "vf2/rtos/monotonic_clock.hpp"
 #include "vf2/rtos/telemetry.hpp"
 #include "vf2/runtime/control_app.hpp"
+#include "vf2/version.hpp"
 
 namespace vf2::boards {
 
@@ -202,6 +203,7 @@ int run_bridge_pc(const BridgePcOptions& opt) {
       std::fflush(log);
     }
   };
+  say(version_line("vf2d"));
   say("configuration " + opt.site.config_name + (dev ? " [DEVELOPMENT OVERRIDE: unsigned, blast valve disabled]" : " [signed]"));
   say("map " + map_path + " " + map_id);
   // Every device once at start, with the OS's own reason: the technician sees at once what is missing.
@@ -324,7 +326,10 @@ int run_bridge_pc(const BridgePcOptions& opt) {
   // summary.json of the session: what a reader of the incident needs first.
   const std::string summary = (std::filesystem::path(session_dir) / "summary.json").string();
   if (std::FILE* f = std::fopen(summary.c_str(), "w")) {
-    std::fprintf(f, "{\n  \"board\": \"bridge_pc\",\n  \"configuration\": %s,\n  \"signed\": %s,\n  \"development_override\": %s,\n",
+    const BuildInfo& bi = build_info();
+    std::fprintf(f, "{\n  \"vf2_version\": %s,\n  \"commit\": %s,\n  \"build_type\": %s,\n", json_string(bi.version).c_str(),
+                 json_string(bi.commit).c_str(), json_string(bi.build_type).c_str());
+    std::fprintf(f, "  \"board\": \"bridge_pc\",\n  \"configuration\": %s,\n  \"signed\": %s,\n  \"development_override\": %s,\n",
                  json_string(opt.site.config_name).c_str(), opt.site.bundle && opt.site.bundle->signature ? "true" : "false",
                  dev ? "true" : "false");
     std::fprintf(f, "  \"map\": %s,\n  \"map_hash\": %s,\n  \"final_state\": %s,\n  \"ticks\": %llu,\n  \"overruns\": %llu,\n",
