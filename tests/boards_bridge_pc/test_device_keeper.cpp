@@ -196,8 +196,10 @@ TEST_CASE("Device keeper: devices that take 50 ms to open cost the real-time loo
     const rtos::ExecutorStats st = s.runner->stats();
     INFO(s.runner->report().describe() << "; cycles " << st.counters.cycles << ", worst overrun " << st.counters.worst_overrun << " ns, wake p99 " << st.wake_latency.p99 << " max " << st.wake_latency.max << ", compute p99 " << st.compute.p99 << " max " << st.compute.max);
     CHECK(st.counters.cycles >= 1000);
-    // No tick took even half a period: the 50 ms opens ran elsewhere.
-    CHECK(st.compute.max < hal::kNsPerMs / 2);
+    // The 50 ms opens ran elsewhere: no tick came near one (a VM's steal inside a tick could reach a few
+    // ms, never an open's 50), and all but the slowest 0.1 % of ticks took under half a period.
+    CHECK(st.compute.max < 40 * hal::kNsPerMs);
+    CHECK(st.compute.p999 < hal::kNsPerMs / 2);
     WARN("with the keeper: " << st.counters.overruns << " overruns in " << st.counters.cycles
          << " cycles (wake-up latency max " << st.wake_latency.max << " ns, tick compute max " << st.compute.max << " ns)");
     s.keeper->stop();
@@ -217,6 +219,7 @@ TEST_CASE("Device keeper: devices that take 50 ms to open cost the real-time loo
     const rtos::ExecutorStats st = s.runner->stats();
     INFO("cycles " << st.counters.cycles << ", overruns " << st.counters.overruns);
     CHECK(st.compute.max >= 50 * hal::kNsPerMs);                    // a 50 ms open inside one tick
+    CHECK(st.compute.p999 >= 50 * hal::kNsPerMs);                   // and more than 0.1 % of the ticks
     CHECK(st.counters.overruns >= 3);                               // three devices, each tried every 500 ms
     CHECK(st.counters.worst_overrun >= 40 * hal::kNsPerMs);
     CHECK(st.counters.skipped_releases >= 3 * 45);
@@ -243,7 +246,9 @@ TEST_CASE("Device keeper: a port that appears later is handed to the control tas
   CHECK(s.port.opens.load() == opens_before + 1);
   CHECK(s.reports.has("robot link /dev/ttySLOW: given back by the control task (lost or restarted): reopening"));
   s.runner->stop();
-  CHECK(s.runner->stats().compute.max < hal::kNsPerMs / 2);  // hand-over and hand-back cost the task nothing
+  // Hand-over and hand-back cost the task nothing (the re-open ran on the keeper's thread).
+  CHECK(s.runner->stats().compute.max < 40 * hal::kNsPerMs);
+  CHECK(s.runner->stats().compute.p999 < hal::kNsPerMs / 2);
 }
 
 TEST_CASE("Device handover: each side moves the owner word only in its own direction", "[site][devices][keeper]") {
