@@ -22,3 +22,8 @@ if(TARGET vf2hil AND NOT CMAKE_CROSSCOMPILING)
            COMMAND ${CMAKE_COMMAND} -DRECORD=$<TARGET_FILE:vf2_site_recording> -DVF2HIL=$<TARGET_FILE:vf2hil>
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/site-plot -P ${CMAKE_CURRENT_SOURCE_DIR}/check_site_plot.cmake)
 endif()
+if(TARGET vf2d AND TARGET vf2map AND TARGET vf2hil AND NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME "vf2d bridge_pc: a 3 s session names its build in the log, summary and segments, vf2hil plots it"
+           COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/vf2d_session_plot.sh" $<TARGET_FILE:vf2d> $<TARGET_FILE:vf2map>
+                   $<TARGET_FILE:vf2hil> "${CMAKE_SOURCE_DIR}/config")
+endif()

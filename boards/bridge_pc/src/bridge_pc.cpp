@@ -110,6 +110,20 @@ std::string json_string(const std::string& s) {
   return o + "\"";
 }
 
+// Every telemetry segment names the build that wrote it: a comment line before its CSV header
+// ("# vf2d 0.1.0 (commit …, Release)"); readers skip '#' lines (vf2hil plot does).
+class ProvenanceSink final : public rtos::TelemetrySink {
+ public:
+  ProvenanceSink(rtos::TelemetrySink& inner, const std::string& line) : inner_(inner), line_("# " + line + "\n") {}
+  void begin(std::string_view header) override { inner_.begin(line_ + std::string(header)); }
+  bool write_row(std::string_view row) override { return inner_.write_row(row); }
+  bool end(std::string_view footer) override { return inner_.end(footer); }
+
+ private:
+  rtos::TelemetrySink& inner_;
+  std::string line_;
+};
+
 // What the monitor says about each device, from the control task's published codes (DeviceStatus).
 struct DeviceView {
   std::string name;
@@ -222,6 +236,7 @@ int run_bridge_pc(const BridgePcOptions& opt) {
   rtos::TelemetryRecorder telemetry(static_cast<std::size_t>(loaded.config.telemetry.ring_capacity));
   board::PosixFileSystem disk;
   std::unique_ptr<board::RotatingTelemetryFiles> files;
+  std::unique_ptr<ProvenanceSink> provenance;
   std::string last_segment;
   std::set<std::string> earlier_segments;  // of the sessions before: this session's are the others
   const std::string csv = tdir_root + "/telemetry-*.csv";
@@ -232,7 +247,8 @@ int run_bridge_pc(const BridgePcOptions& opt) {
     files = std::make_unique<board::RotatingTelemetryFiles>(disk, tdir_root, lim);
     for (const auto& seg : files->segments()) earlier_segments.insert(seg.name);
     if (!files->last_error().empty()) say("telemetry: " + files->last_error());
-    telemetry.open(*files);
+    provenance = std::make_unique<ProvenanceSink>(*files, version_line("vf2d"));
+    telemetry.open(*provenance);
   } catch (const std::exception& e) {
     say(std::string("telemetry: ") + e.what() + ": refusing to run without a record");
     if (log != nullptr) std::fclose(log);
