@@ -5,6 +5,8 @@
 #   2. release  — the site build: the `release` preset (-O3, warnings not errors: VF2_WERROR=OFF) builds the
 #                 daemon and the tools, then runs the main job's quick variant with it (vf2d --board sim
 #                 --scenario ibeam-blast --quick); the bridge PC runs an optimised build, so CI builds one;
+#                 and it builds and runs the core and driver test executables (vf2_core_tests,
+#                 vf2_drivers_{can,denso,falcon}_tests) at -O3, where an optimiser-dependent bug would show;
 #   3. asan     — every Catch2 test executable (vf2_*_tests: units, drivers against the mocks, sim board, fault
 #                 campaign cases, fuzz regressions) again under AddressSanitizer + UndefinedBehaviorSanitizer
 #                 (`asan-ci` presets, -O1 -g1, -Wno-maybe-uninitialized: g++ 12's sanitizer false positives in
@@ -28,8 +30,11 @@ budget=${VF2_CI_BUDGET_S:-4800}
 timings=()
 skipped=()
 # release: 1,669 s measured (configure + build of vf2d, vf2ctl, vf2map, vf2hil, vf2bench at -O3 with a cold-ish
-# ccache on the loaded 2-core VM beside other builds: 1,663 s; then the quick main job: 6 s).
-declare -A expected=([default]=0 [release]=1700 [asan]=1800 [tsan]=240 [fuzz]=420)
+# ccache on the loaded 2-core VM beside other builds: 1,663 s; then the quick main job: 6 s), plus the core and
+# driver tests: measured cold (no ccache hit, niced, beside four other engineers' builds) 1,868 s to configure and
+# build the four executables with their libraries — of which ~1,000 s the 48 test sources, the libraries being
+# the ones the tools build anyway — and 59 s to run them; a warm ccache makes the build a few seconds.
+declare -A expected=([default]=0 [release]=2800 [asan]=1800 [tsan]=240 [fuzz]=420)
 run_stage() {
   local name=$1; shift
   if (( SECONDS + ${expected[$name]:-0} > budget )); then
@@ -51,6 +56,15 @@ release_stage() {
   out=$(mktemp -d /tmp/vf2-ci-release.XXXXXX)
   build/release/tools/vf2d/vf2d --board sim --scenario ibeam-blast --quick --out "$out"
   echo "ci: release main job --quick passed; its output is in $out"
+  # The core and the drivers as the site's optimiser builds them. Each executable is run whole (one
+  # process, every TEST_CASE), not through CTest's one-process-per-case.
+  local tests=(core/vf2_core_tests drivers_can/vf2_drivers_can_tests drivers_denso/vf2_drivers_denso_tests
+               drivers_falcon/vf2_drivers_falcon_tests)
+  cmake --build --preset release --target "${tests[@]##*/}"
+  for t in "${tests[@]}"; do
+    (cd "build/release/tests/${t%%/*}" && "./${t##*/}")
+  done
+  echo "ci: release core and driver tests passed"
 }
 
 fuzz_stage() {
