@@ -1,7 +1,8 @@
 # vf2ctl — one executable; each cmd_*.cpp registers its sub-commands (command_registry.hpp).
 file(GLOB VF2CTL_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
 add_executable(vf2ctl ${VF2CTL_SOURCES})
-target_link_libraries(vf2ctl PRIVATE vf2::core vf2::config vf2::version CLI11::CLI11 vf2_tools_common vf2_warnings)
+target_link_libraries(vf2ctl PRIVATE vf2::core vf2::config CLI11::CLI11 vf2_tools_common vf2_warnings)
+target_link_libraries(vf2ctl PRIVATE vf2::version)  # --version
 foreach(lib vf2_hal vf2_board_common vf2_drivers_serial vf2_boards_sim)
   if(TARGET ${lib})
     target_link_libraries(vf2ctl PRIVATE ${lib})
