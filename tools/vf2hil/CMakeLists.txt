@@ -3,8 +3,6 @@
 file(GLOB VF2HIL_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
 add_executable(vf2hil ${VF2HIL_SOURCES})
 target_link_libraries(vf2hil PRIVATE vf2::boards_sim CLI11::CLI11 vf2_tools_common vf2_warnings)
-find_package(ZLIB REQUIRED)  # `vf2hil plot`: site telemetry segments compressed after the fact (.csv.gz)
-target_link_libraries(vf2hil PRIVATE ZLIB::ZLIB)
 target_compile_definitions(vf2hil PRIVATE VF2HIL_PLOT_DIR="${CMAKE_CURRENT_SOURCE_DIR}/plots"
                                           VF2HIL_INSTALLED_PLOT_DIR="${CMAKE_INSTALL_FULL_DATADIR}/vf2/plots"
                                           VF2HIL_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
@@ -17,3 +15,5 @@ endif()
 add_subdirectory(mutants)
 add_dependencies(vf2hil vf2hil_mutants)
 target_compile_definitions(vf2hil PRIVATE VF2HIL_MUTANTS_BIN="$<TARGET_FILE:vf2hil_mutants>")
+find_package(ZLIB REQUIRED)  # `vf2hil plot`: site telemetry segments compressed after the fact (.csv.gz)
+target_link_libraries(vf2hil PRIVATE ZLIB::ZLIB)
