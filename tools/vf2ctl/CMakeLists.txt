@@ -10,3 +10,4 @@ endforeach()
 target_compile_definitions(vf2ctl PRIVATE VF2_DEFAULT_CONFIG_DIR="${CMAKE_INSTALL_FULL_DATADIR}/vf2/config"
                                           VF2_SOURCE_CONFIG_DIR="${VF2_SOURCE_CONFIG_DIR}")
 install(TARGETS vf2ctl)
+target_link_libraries(vf2ctl PRIVATE vf2::version)  # --version

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <cstdio>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -24,6 +25,7 @@
 #include "vf2/rtos/monotonic_clock.hpp"
 #include "vf2/rtos/telemetry.hpp"
 #include "vf2/runtime/control_app.hpp"
+#include "vf2/version.hpp"
 
 namespace vf2::boards {
 
@@ -32,12 +34,15 @@ BridgePcBoard::BridgePcBoard(const config::Config& cfg) {
   fo.serial_number = cfg.falcon.serial_number;
   fo.usb_read_timeout_ms = static_cast<int>(cfg.falcon.io.usb_read_timeout_ms);
   ftdi_ = std::make_unique<drivers::falcon::LibFtdiLink>(fo);
-  haptic_ = std::make_unique<drivers::falcon::FalconDevice>(*ftdi_, cfg.falcon);
+  kept_ftdi_ = std::make_unique<KeptFtdiLink>("Falcon", *ftdi_);
+  haptic_ = std::make_unique<drivers::falcon::FalconDevice>(*kept_ftdi_, cfg.falcon);
   serial_ = drivers::serial::make_serial_stream(cfg.robot_link.port, cfg.robot_link.baud, cfg.robot_link.backend);
   if (!serial_) throw std::runtime_error("robot_link: no serial backend for port '" + cfg.robot_link.port + "'");
-  robot_ = std::make_unique<drivers::denso::DensoLink>(*serial_, cfg.robot_link);
+  kept_serial_ = std::make_unique<KeptByteStream>("robot link " + cfg.robot_link.port, *serial_);
+  robot_ = std::make_unique<drivers::denso::DensoLink>(*kept_serial_, cfg.robot_link);
   can_ = std::make_unique<drivers::estop_can::SocketCanChannel>(cfg.safety_io.interface);
-  safety_ = std::make_unique<drivers::estop_can::SafetyIoNode>(*can_, cfg.safety_io);
+  kept_can_ = std::make_unique<KeptCanChannel>("safety node on " + cfg.safety_io.interface, *can_);
+  safety_ = std::make_unique<drivers::estop_can::SafetyIoNode>(*kept_can_, cfg.safety_io);
 }
 
 BridgePcBoard::~BridgePcBoard() = default;
@@ -104,6 +109,20 @@ std::string json_string(const std::string& s) {
   }
   return o + "\"";
 }
+
+// Every telemetry segment names the build that wrote it: a comment line before its CSV header
+// ("# vf2d 0.1.0 (commit …, Release)"); readers skip '#' lines (vf2hil plot does).
+class ProvenanceSink final : public rtos::TelemetrySink {
+ public:
+  ProvenanceSink(rtos::TelemetrySink& inner, const std::string& line) : inner_(inner), line_("# " + line + "\n") {}
+  void begin(std::string_view header) override { inner_.begin(line_ + std::string(header)); }
+  bool write_row(std::string_view row) override { return inner_.write_row(row); }
+  bool end(std::string_view footer) override { return inner_.end(footer); }
+
+ private:
+  rtos::TelemetrySink& inner_;
+  std::string line_;
+};
 
 // What the monitor says about each device, from the control task's published codes (DeviceStatus).
 struct DeviceView {
@@ -198,6 +217,7 @@ int run_bridge_pc(const BridgePcOptions& opt) {
       std::fflush(log);
     }
   };
+  say(version_line("vf2d"));
   say("configuration " + opt.site.config_name + (dev ? " [DEVELOPMENT OVERRIDE: unsigned, blast valve disabled]" : " [signed]"));
   say("map " + map_path + " " + map_id);
   // Every device once at start, with the OS's own reason: the technician sees at once what is missing.
@@ -216,20 +236,30 @@ int run_bridge_pc(const BridgePcOptions& opt) {
   rtos::TelemetryRecorder telemetry(static_cast<std::size_t>(loaded.config.telemetry.ring_capacity));
   board::PosixFileSystem disk;
   std::unique_ptr<board::RotatingTelemetryFiles> files;
+  std::unique_ptr<ProvenanceSink> provenance;
   std::string last_segment;
+  std::set<std::string> earlier_segments;  // of the sessions before: this session's are the others
   const std::string csv = tdir_root + "/telemetry-*.csv";
   try {
     board::TelemetryFilesLimits lim;
     lim.segment_bytes = static_cast<std::uint64_t>(loaded.config.telemetry.segment_mib) << 20;
     lim.total_bytes = static_cast<std::uint64_t>(loaded.config.telemetry.total_mib) << 20;
     files = std::make_unique<board::RotatingTelemetryFiles>(disk, tdir_root, lim);
+    for (const auto& seg : files->segments()) earlier_segments.insert(seg.name);
     if (!files->last_error().empty()) say("telemetry: " + files->last_error());
-    telemetry.open(*files);
+    provenance = std::make_unique<ProvenanceSink>(*files, version_line("vf2d"));
+    telemetry.open(*provenance);
   } catch (const std::exception& e) {
     say(std::string("telemetry: ") + e.what() + ": refusing to run without a record");
     if (log != nullptr) std::fclose(log);
     return 1;
   }
+  // The devices are opened (and re-opened after a loss) by the keeper's thread, before and while the
+  // control task runs: a USB scan or a port open never costs the real-time loop its deadlines.
+  DeviceKeeperOptions ko;
+  ko.report = say;
+  DeviceKeeper keeper(board->kept_devices(), ko);
+  keeper.start();
   runtime::ControlApp app(params, board->haptic(), board->robot(), board->safety(), maps, &telemetry);
   if (!opt.path_file.empty()) {
     std::ifstream in(opt.path_file, std::ios::binary);
@@ -241,6 +271,7 @@ int run_bridge_pc(const BridgePcOptions& opt) {
     std::fputs(diag.to_string().c_str(), stderr);
     if (!path || app.load_path(path->waypoints.data(), path->waypoints.size()) != Status::Ok) {
       say("path " + opt.path_file + " refused: PathFollow is not available");
+      keeper.stop();  // it reports through `say`: stopped before the log closes
       if (log != nullptr) std::fclose(log);
       return 1;
     }
@@ -257,6 +288,7 @@ int run_bridge_pc(const BridgePcOptions& opt) {
         (rt.memory_locked ? ", memory locked" : ", memory NOT locked") + (rt.degraded() ? " [degraded: " + rt.limits + "]" : ""));
   } catch (const std::exception& e) {
     say(std::string("the control thread cannot start: ") + e.what());
+    keeper.stop();
     (void)telemetry.finish();
     if (log != nullptr) std::fclose(log);
     return 1;
@@ -298,6 +330,7 @@ int run_bridge_pc(const BridgePcOptions& opt) {
       break;
   }
   runner.stop();
+  keeper.stop();  // the control task no longer runs: every device is closed
   const rtos::TelemetrySummary ts = telemetry.finish();
   if (!files->last_error().empty()) say("telemetry: " + files->last_error());
   if (!files->segments().empty()) last_segment = files->segments().back().name;
@@ -309,7 +342,10 @@ int run_bridge_pc(const BridgePcOptions& opt) {
   // summary.json of the session: what a reader of the incident needs first.
   const std::string summary = (std::filesystem::path(session_dir) / "summary.json").string();
   if (std::FILE* f = std::fopen(summary.c_str(), "w")) {
-    std::fprintf(f, "{\n  \"board\": \"bridge_pc\",\n  \"configuration\": %s,\n  \"signed\": %s,\n  \"development_override\": %s,\n",
+    const BuildInfo& bi = build_info();
+    std::fprintf(f, "{\n  \"vf2_version\": %s,\n  \"commit\": %s,\n  \"build_type\": %s,\n", json_string(bi.version).c_str(),
+                 json_string(bi.commit).c_str(), json_string(bi.build_type).c_str());
+    std::fprintf(f, "  \"board\": \"bridge_pc\",\n  \"configuration\": %s,\n  \"signed\": %s,\n  \"development_override\": %s,\n",
                  json_string(opt.site.config_name).c_str(), opt.site.bundle && opt.site.bundle->signature ? "true" : "false",
                  dev ? "true" : "false");
     std::fprintf(f, "  \"map\": %s,\n  \"map_hash\": %s,\n  \"final_state\": %s,\n  \"ticks\": %llu,\n  \"overruns\": %llu,\n",
@@ -321,6 +357,15 @@ int run_bridge_pc(const BridgePcOptions& opt) {
                  static_cast<unsigned long long>(st.intrusion_ticks), json_string(csv).c_str(),
                  static_cast<unsigned long long>(ts.written - files->lost_rows()), static_cast<unsigned long long>(lost));
     std::fprintf(f, "  \"telemetry_last_segment\": %s,\n", json_string(last_segment).c_str());
+    // This session's segments, oldest first (what `vf2hil plot SESSION_DIR` joins), and where they are.
+    std::fprintf(f, "  \"telemetry_dir\": %s,\n  \"telemetry_segments\": [", json_string(tdir_root).c_str());
+    bool first_seg = true;
+    for (const auto& seg : files->segments()) {
+      if (earlier_segments.count(seg.name) != 0) continue;
+      std::fprintf(f, "%s%s", first_seg ? "" : ", ", json_string(seg.name).c_str());
+      first_seg = false;
+    }
+    std::fprintf(f, "],\n");
     std::fprintf(f, "  \"device_problems\": [");
     for (std::size_t i = 0; i < problems_seen.size(); ++i)
       std::fprintf(f, "%s%s", i ? ", " : "", json_string(problems_seen[i]).c_str());
