@@ -20,7 +20,31 @@ Vec3 unit_or(const Vec3& v, const Vec3& fallback) {
   const double n = v.norm();
   return n > 1e-12 ? Vec3(v / n) : fallback;
 }
+// A non-negative number with two decimals, for init-time messages ("101.85").
+std::string two_decimals(double v) {
+  const long long c = std::llround(v * 100.0);
+  const long long frac = c % 100;
+  return std::to_string(c / 100) + (frac < 10 ? ".0" : ".") + std::to_string(frac);
+}
+std::string mm(double m) { return two_decimals(m * 1e3); }
 }  // namespace
+
+double shortest_axis_length(const RobotModel& model, const CapsuleSpec& c, const JointVec& q) {
+  double shortest = std::numeric_limits<double>::infinity();
+  for (int end = 0; end < 2; ++end) {
+    JointVec qq = q;
+    for (int j = 0; j < kJoints; ++j) {
+      const JointSpec& js = model.joints[static_cast<std::size_t>(j)];
+      if (js.type == JointType::Prismatic) qq[j] = end == 0 ? js.min : js.max;
+    }
+    FrameSet fk{};
+    if (forward_kinematics(model, qq, fk) != Status::Ok) continue;
+    const Vec3 a = fk[c.frame_a].apply(c.local_a);
+    const Vec3 b = fk[c.frame_b].apply(c.local_b);
+    shortest = std::min(shortest, (b - a).norm());
+  }
+  return shortest;
+}
 
 Controller::Controller(const ControllerConfig& config) : cfg_(config) {
   int offender = 0;
@@ -40,8 +64,20 @@ Controller::Controller(const ControllerConfig& config) : cfg_(config) {
       throw std::invalid_argument(who + ": frame or link outside 0.." + std::to_string(nf));
     if (!(c.radius >= 0.0) || !c.local_a.allFinite() || !c.local_b.allFinite())
       throw std::invalid_argument(who + ": radius must be ≥ 0 and offsets finite");
-    if (c.shape == field::FieldShape::Ellipsoid && !(c.k_p > 1.0))
-      throw std::invalid_argument(who + ": ellipsoid K_p must be > 1 (3.39)");
+    if (c.shape == field::FieldShape::Ellipsoid) {
+      if (!(c.k_p == 0.0 || c.k_p > 1.0))
+        throw std::invalid_argument(who + ": ellipsoid K_p must be > 1 (3.39), or 0 = derived from the radius");
+      const double len = shortest_axis_length(cfg_.model, c, cfg_.q_initial);
+      if (!(len > 1e-6))
+        throw std::invalid_argument(who + ": an ellipsoid needs an axis longer than 1 µm (its foci, (3.39))");
+      // D_min must cover the link: ‖R1‖ + ‖R2‖ reaches L + 2 r_c on the capsule (field::ellipsoid_shape).
+      if (c.k_p > 0.0 && c.k_p * len < len + 2.0 * c.radius - 1e-12)
+        throw std::invalid_argument(who + ": ellipsoid D_min does not cover the link: K_p·L = " + mm(c.k_p * len) +
+                                    " mm < L + 2·r_c = " + mm(len + 2.0 * c.radius) + " mm at its shortest axis L = " +
+                                    mm(len) + " mm (3.39); K_p ≥ " +
+                                    two_decimals(std::ceil(field::ellipsoid_cover_k_p(len, c.radius) * 100.0) / 100.0) +
+                                    " needed, or 0 = derived");
+    }
   }
   if (cs.pair_count < 0 || cs.pair_count > field::kMaxSelfPairs)
     throw std::invalid_argument("controller: too many self-collision pairs");
@@ -110,8 +146,13 @@ double Controller::query_extent(int i) const {
   const double er_max = cfg_.vf2.er.mode == field::ErMode::Fixed ? cfg_.vf2.er.er_fixed : cfg_.vf2.er.er_max;
   const CapsuleSpec& c = cfg_.capsules.capsules[static_cast<std::size_t>(i)];
   const double L = max_length_[static_cast<std::size_t>(i)];
-  const double reach = c.shape == field::FieldShape::Ellipsoid ? field::ellipsoid_reach(L, c.k_p, er_max)
-                                                                : c.radius + er_max;
+  double reach = c.radius + er_max;
+  if (c.shape == field::FieldShape::Ellipsoid) {
+    // With a configured K_p, D_max's major diameter K_p·L + 2·Er grows with L; with a derived one it is
+    // L + 2(r_c + Er). Either way the longest axis gives the widest ellipsoid.
+    const field::EllipsoidShape sh = field::ellipsoid_shape(L, c.k_p, c.radius, er_max);
+    reach = std::max(field::ellipsoid_reach(L, sh.k_p, sh.er), 0.5 * (sh.d_max - L));
+  }
   return L + 2.0 * reach;
 }
 
@@ -255,19 +296,21 @@ const StepOutput& Controller::step(const StepInput& in, const field::OccupancyMa
       apply_field(r, k.k_f, s0.qd, torque);
       add_record(r);
     } else {
-      const double len = (b - a).norm();
-      const double max_sum = (c.k_p + er) * len;  // d_max (3.40)
+      // K_p and Er as the ratios (3.39)/(3.40)/(3.45) need, from r_c and the depth in metres.
+      const double len = std::max((b - a).norm(), 1e-6);  // > 1 µm at init (constructor); no division by 0
+      const field::EllipsoidShape sh = field::ellipsoid_shape(len, c.k_p, c.radius, er);
       field::NearestResult nr = cfg_.nearest == NearestMethod::BruteForce
-                                    ? map->nearest_ellipsoid_brute_force(a, b, max_sum)
-                                    : map->nearest_ellipsoid(a, b, max_sum, hint_[ii]);  // min Cx (3.42)
+                                    ? map->nearest_ellipsoid_brute_force(a, b, sh.d_max)
+                                    : map->nearest_ellipsoid(a, b, sh.d_max, hint_[ii]);  // min Cx (3.42)
       out_.points_visited += nr.visited;
       out_.nodes_visited += nr.nodes;
       hint_[ii] = nr.found ? nr.index : field::kNoHint;
       if (!nr.found) continue;
-      field::EllipsoidField ef = field::ellipsoid_field(nr.point, a, b, c.k_p, er, k.k_f);
+      field::EllipsoidField ef = field::ellipsoid_field(nr.point, a, b, sh.k_p, sh.er, k.k_f);
       if (k.er.mode == field::ErMode::ApproachSpeed) {
         const double er_force = force_depth(c.link, ef.p_cl3, nr.point, er, s0.qd);
-        ef = field::ellipsoid_field(nr.point, a, b, c.k_p, er_force, k.k_f);
+        const field::EllipsoidShape shf = field::ellipsoid_shape(len, c.k_p, c.radius, er_force);
+        ef = field::ellipsoid_field(nr.point, a, b, shf.k_p, shf.er, k.k_f);
       }
       const double d0 = 0.5 * (nr.distance - ef.d_min);  // gap to D_min along the major axis
       out_.clearance[ii] = d0;

@@ -67,7 +67,7 @@ frame_b = 9
 link = 8
 radius_mm = 70
 shape = "eb"
-k_p = 1.2
+k_p = 1.35
 platform = false
 [[capsules.link]]
 name = "tip"
@@ -114,7 +114,7 @@ max_voxels = 2000000
   REQUIRE(caps.count == 3);
   CHECK(caps.capsules[0].radius == Approx(0.08));
   CHECK(caps.capsules[1].shape == field::FieldShape::Ellipsoid);
-  CHECK(caps.capsules[1].k_p == 1.2);
+  CHECK(caps.capsules[1].k_p == 1.35);  // covers the 70 mm forearm: 1.35·435 ≥ 435 + 140 mm
   CHECK(caps.capsules[1].local_a.z() == Approx(0.01));
   CHECK_FALSE(caps.capsules[1].platform);
   CHECK(caps.capsules[2].local_b.z() == Approx(0.097));

@@ -125,6 +125,28 @@ TEST_CASE("Rule: capsules must cover every link", "[validate][capsules]") {
         "the structure");
 }
 
+TEST_CASE("Rule: an EB capsule's D_min must cover its link (3.39)", "[validate][capsules][eb]") {
+  // Nozzle tip: L = 97 mm, r_c = 30 mm. K_p·L = 1.05·97 = 101.85 mm < L + 2 r_c = 157 mm; the smallest covering
+  // K_p is 1 + 60/97 = 1.618557 → 1.6186 (rounded up).
+  const LoadResult r = fixture("eb_uncovered.toml");
+  CHECK(only_error(r) ==
+        "eb_uncovered.toml:54: key 'capsules.link[7].k_p' = 1.05: capsule 'nozzle_tip' (shape = \"eb\"): D_min does "
+        "not cover the link: K_p·L = 101.85 mm < L + 2·radius_mm = 157 mm (L = 97 mm, its axis at the shortest); "
+        "allowed: k_p ≥ 1.6186, or k_p = 0 (derived: 1 + 2·radius_mm/L). Why: (3.39)'s K_p must make D_min cover the "
+        "whole body of the link; an obstacle inside the link but outside D_min gets no force from (3.45)");
+  std::string text = slurp(std::string(VF2_FIXTURE_DIR) + "/eb_uncovered.toml");
+  const auto pos = text.find("k_p = 1.05");
+  REQUIRE(pos != std::string::npos);
+  std::string covering = text;
+  covering.replace(pos, 10, "k_p = 1.6186");
+  const LoadResult ok1 = load_config(covering, "covering.toml");
+  INFO(ok1.diagnostics.to_string());
+  CHECK(ok1.ok());
+  std::string derived = text;
+  derived.erase(pos, 10);  // k_p left out: derived
+  CHECK(load_config(derived, "derived.toml").ok());
+}
+
 TEST_CASE("Rule: joint limits inside the VM-6083 model's (Table 3.1)", "[validate][limits]") {
   std::string text = slurp(std::string(VF2_CONFIG_DIR) + "/vm6083.toml");
   const auto pos = text.find("min_deg = -170.0\nmax_deg = 170.0");

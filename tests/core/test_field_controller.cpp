@@ -327,7 +327,7 @@ TEST_CASE("controller: ellipsoid bounding per link is selectable and repels") {
   ControllerConfig cfg;
   for (int i = 0; i < cfg.capsules.count; ++i) {
     cfg.capsules.capsules[static_cast<std::size_t>(i)].shape = field::FieldShape::Ellipsoid;
-    cfg.capsules.capsules[static_cast<std::size_t>(i)].k_p = 1.3;
+    cfg.capsules.capsules[static_cast<std::size_t>(i)].k_p = 0.0;  // derived: D_min covers r_c (3.39)
   }
   ControllerConfig ref = cfg;
   ref.nearest = NearestMethod::BruteForce;

@@ -40,7 +40,7 @@ TEST_CASE("field alloc: no allocation in 12,000 controller ticks, every method a
   thesis.nearest = NearestMethod::Thesis;
   ControllerConfig ellipsoid;
   ellipsoid.capsules.capsules[3].shape = field::FieldShape::Ellipsoid;
-  ellipsoid.capsules.capsules[3].k_p = 1.2;
+  ellipsoid.capsules.capsules[3].k_p = 1.2 + 2.0 * 0.07 / 0.17;  // configured, covering the elbow (L 170, r 70 mm)
   ellipsoid.vf2.er.mode = field::ErMode::JointVelocity;
   Controller c1(ours), c2(thesis), c3(ellipsoid);
   StepInput in;

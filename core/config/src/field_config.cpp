@@ -40,8 +40,13 @@ field::CapsuleSet read_capsules(Section& s, const RobotModel& model) {
         c.shape = t.choice({"shape", "", "ssb = swept-sphere capsule, eb = ellipsoid"}, {"ssb", "eb"}, 0) == 0
                       ? field::FieldShape::SweptSphere
                       : field::FieldShape::Ellipsoid;
-        c.k_p = t.number({"k_p", "", "EB: K_p of (3.39), the D_min ellipsoid's size factor"}, 1.05,
-                         Range{1.0, 10.0, true, false});
+        c.k_p = t.number({"k_p", "", "EB: K_p of (3.39), the D_min ellipsoid's size factor; 0 = derived per tick as "
+                                     "1 + 2·radius_mm/L, the smallest D_min that covers the link (else > 1 and "
+                                     "K_p·L ≥ L + 2·radius_mm)"},
+                         0.0, Range{0.0, 10.0});
+        if (c.k_p > 0.0 && c.k_p <= 1.0)
+          t.error("k_p", "must be > 1 (3.39: D_min must be longer than its axis), or 0 = derived from radius_mm",
+                  echo_number(c.k_p));
         c.environment = t.boolean({"environment", "", "repelled by the point cloud"}, true);
         c.platform = t.boolean({"platform", "", "repelled by the platform (3.69)"}, true);
         if (i < static_cast<std::size_t>(field::kMaxCapsules)) set.capsules[i] = c;

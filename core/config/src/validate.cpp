@@ -5,6 +5,8 @@
 #include <vector>
 
 #include "vf2/config/config.hpp"
+#include "vf2/core/controller.hpp"
+#include "vf2/core/field/forces.hpp"
 
 namespace vf2::config {
 
@@ -218,6 +220,33 @@ void capsule_coverage(const Config& c, Rules& r) {
   }
 }
 
+// EB (3.39): "K_p ... ensures that these ellipsoids will cover the whole body of the link". The link is the
+// capsule of radius_mm around the axis; ‖R1‖ + ‖R2‖ is largest on it at the end-cap tips (L + 2 r_c), so a
+// configured K_p must give K_p·L ≥ L + 2 r_c at the axis' shortest (prismatic joints at the end that
+// shortens it; revolute joints at 0, clamped into their range). k_p = 0 derives the covering K_p per tick.
+void eb_coverage(const Config& c, Rules& r) {
+  JointVec q0 = JointVec::Zero();
+  for (int j = 0; j < kJoints; ++j) {
+    const JointSpec& js = c.robot.joints[static_cast<std::size_t>(j)];
+    q0[j] = std::clamp(0.0, std::min(js.min, js.max), std::max(js.min, js.max));
+  }
+  for (int k = 0; k < c.capsules.count; ++k) {
+    const auto& cap = c.capsules.capsules[static_cast<std::size_t>(k)];
+    if (cap.shape != field::FieldShape::Ellipsoid || !(cap.k_p > 0.0)) continue;
+    const double len = shortest_axis_length(c.robot, cap, q0);
+    if (!(len > 0.0) || cap.k_p * len >= len + 2.0 * cap.radius - 1e-12) continue;
+    const std::string key = "capsules.link[" + std::to_string(k) + "].k_p";
+    const double need = std::ceil(field::ellipsoid_cover_k_p(len, cap.radius) * 1e4) / 1e4;
+    auto mm = [](double m) { return format_number(std::round(m / kMm * 100.0) / 100.0); };
+    r.error(key, r.value_of(key, echo_number(cap.k_p)),
+            "capsule '" + std::string(cap.name.data()) + "' (shape = \"eb\"): D_min does not cover the link: K_p·L = " +
+                mm(cap.k_p * len) + " mm < L + 2·radius_mm = " + mm(len + 2.0 * cap.radius) + " mm (L = " + mm(len) +
+                " mm, its axis at the shortest); allowed: k_p ≥ " + format_number(need) +
+                ", or k_p = 0 (derived: 1 + 2·radius_mm/L). Why: (3.39)'s K_p must make D_min cover the whole body "
+                "of the link; an obstacle inside the link but outside D_min gets no force from (3.45)");
+  }
+}
+
 void stop_times(const Config& c, Rules& r) {
   const double io_s = static_cast<double>(c.safety_io.category1_stop_ms) * 1e-3;
   const double sup_s = c.safety.supervisor.stop_timeout_s;
@@ -405,6 +434,7 @@ void validate_config(const Config& c, const toml::table* root, const std::string
   length_plausibility(r, root);
   angle_plausibility(c, r);
   capsule_coverage(c, r);
+  eb_coverage(c, r);
   stop_times(c, r);
   falcon_plausibility(c, r);
 }

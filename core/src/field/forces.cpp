@@ -111,6 +111,15 @@ double ellipsoid_reach(double axis_length, double k_p, double er) {
   return 0.5 * std::sqrt(std::max(0.0, d * d - axis_length * axis_length));
 }
 
+EllipsoidShape ellipsoid_shape(double axis_length, double k_p, double radius, double er_m) {
+  EllipsoidShape s;
+  s.k_p = k_p > 0.0 ? k_p : ellipsoid_cover_k_p(axis_length, radius);
+  s.er = 2.0 * er_m / axis_length;
+  s.d_min = s.k_p * axis_length;          // (3.39)
+  s.d_max = (s.k_p + s.er) * axis_length;  // (3.40) = d_min + 2·er_m
+  return s;
+}
+
 double er_from_speed(double ee_speed, const ErParams& p) {
   const double er = p.ve_max > 0.0 ? p.k_er * ee_speed / p.ve_max : p.er_max;  // (3.54)
   return std::clamp(er, p.er_min, p.er_max);

@@ -99,6 +99,11 @@ struct StepOutput {
   bool map_present = false;
 };
 
+// Length of capsule `c`'s axis at pose `q` with every prismatic joint at the end of its range that makes
+// the axis shorter (both ends are tried): the length EB's D_min must cover the link at, (3.39). Init-time
+// helper (runs FK twice), used by the controller and the configuration validator.
+[[nodiscard]] double shortest_axis_length(const RobotModel& model, const field::CapsuleSpec& c, const JointVec& q);
+
 class Controller {
  public:
   // Validates the configuration; throws std::invalid_argument (init time only) naming what is wrong.

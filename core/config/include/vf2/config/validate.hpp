@@ -11,6 +11,7 @@
 //   map hash                     map.hash                     the daemon refuses a map with another hash
 //   joint limits                 robot.joints[i].min/max      Table 3.1: inside the VM-6083's mechanical limits
 //   capsule coverage             capsules.link                §3.5.2: every moving link inside a D_min volume
+//   EB covers its link           capsules.link[i].k_p         (3.39): K_p·L ≥ L + 2·radius_mm (or k_p = 0, derived)
 //   category-1 stop              safety_io.category1_stop_ms  the I/O backstop must not cut the supervisor's stop
 //   Falcon plausibility          falcon.io.max_counts_per_ms  must accept haptic.max_device_speed_m_per_s over the
 //                                                             ±40 mm workspace (falcon_min_counts_per_ms)

@@ -28,9 +28,12 @@ struct CapsuleSpec {
   int frame_b = 0;
   Vec3 local_b = Vec3::Zero();
   int link = 0;
-  double radius = 0.05;          // r_c: D_min (m)
+  double radius = 0.05;          // r_c: D_min (m); for EB the radius D_min must cover
   FieldShape shape = FieldShape::SweptSphere;
-  double k_p = 1.05;             // EB only, (3.39), > 1
+  // EB only, K_p of (3.39): 0 = derived per tick as 1 + 2 r_c/L (D_min just covers the capsule of radius
+  // r_c, field::ellipsoid_shape); else > 1 and K_p·L ≥ L + 2 r_c at the axis' shortest (the controller
+  // and the configuration validator refuse less).
+  double k_p = 0.0;
   bool environment = true;       // repelled by the point cloud
   bool platform = true;          // repelled by the platform
 };

@@ -76,6 +76,27 @@ struct EllipsoidField {
 // D = (K_p + Er) L — used to bound the search region of an EB link.
 [[nodiscard]] double ellipsoid_reach(double axis_length, double k_p, double er);
 
+// EB's K_p and Er in the units (3.39), (3.40) and (3.45) use them — both are ratios to the axis length L —
+// from a link described like an SSB capsule (radius r_c and a field depth in metres):
+//  * K_p: `k_p` as configured, or, when `k_p` is 0, derived as 1 + 2 r_c/L, the smallest K_p whose D_min
+//    covers the capsule of radius r_c around the axis (‖R1‖ + ‖R2‖ is largest on the capsule at its
+//    end-cap tips, where it is L + 2 r_c; the semi-minor axis is then √(r_c(L + r_c)) ≥ r_c);
+//  * Er: 2·er_m/L, so D_max lies er_m beyond D_min along the axis and farther everywhere else (the
+//    semi-minor axis grows faster than the semi-major one), and (3.45) is (3.53) with
+//    d0 = (‖R1‖ + ‖R2‖ − d_min)/2, the gap along the major axis.
+// L must be > 0.
+struct EllipsoidShape {
+  double k_p = 0.0;    // (3.39)
+  double er = 0.0;     // the Er of (3.40)/(3.45), a ratio
+  double d_min = 0.0;  // (3.39), m
+  double d_max = 0.0;  // (3.40), m
+};
+[[nodiscard]] EllipsoidShape ellipsoid_shape(double axis_length, double k_p, double radius, double er_m);
+// The smallest K_p whose D_min covers a capsule of radius r_c around an axis of length L: 1 + 2 r_c/L.
+[[nodiscard]] constexpr double ellipsoid_cover_k_p(double axis_length, double radius) {
+  return 1.0 + 2.0 * radius / axis_length;
+}
+
 // ---- Field depth Er -----------------------------------------------------------------------------
 enum class ErMode : std::uint8_t {
   Fixed,             // Er = er_fixed
