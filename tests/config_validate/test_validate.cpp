@@ -64,6 +64,50 @@ TEST_CASE("Rule: no-penetration constraint (4.36) refuses a weak K_f", "[validat
         "§4.4.1, Fig. 4.15 (b))");
 }
 
+TEST_CASE("Rule (4.36) with er_mode = \"fixed\" uses er_fixed, not er_min (issue #17)", "[validate][4.36]") {
+  // K_att = 20 N, K_s = 200 1/m, er_fixed = 40 mm: 13.8·20/(200·0.04) = 34.5 N > K_f = 30 N. With er_min = 50 mm the
+  // check computed 27.6 N and let K_f = 30 N pass.
+  const LoadResult r = fixture("violates_4_36_fixed.toml");
+  CHECK(only_error(r) ==
+        "violates_4_36_fixed.toml:5: key 'vf2.k_f_n' = 30.0: violates the no-penetration constraint (4.36) "
+        "K_f ≥ K_s·K_att·‖p_e − p_t‖²/(13.8·Er) = 34.5 N, evaluated at Er = er_fixed_mm = 40 mm (er_mode = \"fixed\") "
+        "and ‖p_e − p_t‖ = 13.8/K_s = 69 mm (where the linear estimate E_af·d of (4.30) reaches K_att; beyond it the "
+        "sigmoid (3.28) is saturated) with K_att = k_att1_n = 20 N, K_s = k_s_per_m = 200 1/m; allowed: "
+        "k_f_n ≥ 34.5 (or lower k_att1_n, raise k_s_per_m or er_fixed_mm). Why: the field's potential energy must "
+        "exceed the attractive spring's, else the attractive force pushes a link through an obstacle (thesis "
+        "§4.4.1, Fig. 4.15 (b))");
+  CHECK(no_penetration_min_k_f(20.0, 200.0, 0.05) == Approx(27.6).epsilon(1e-12));  // what er_min gave
+}
+
+TEST_CASE("Rule (4.36) for the self-collision field at its own depth self_er", "[validate][4.36]") {
+  // Defaults K_att = 5 N, K_s = 200 1/m, self_er = 40 mm: 13.8·5/(200·0.04) = 8.625 N > 8 N.
+  const LoadResult r = fixture("violates_4_36_self.toml");
+  CHECK(only_error(r) ==
+        "violates_4_36_self.toml:3: key 'vf2.k_f_self_n' = 8.0: violates the no-penetration constraint (4.36) "
+        "K_f ≥ K_s·K_att·‖p_e − p_t‖²/(13.8·Er) = 8.625 N, evaluated at Er = self_er_mm = 40 mm (the fixed depth "
+        "between links, (3.66)) and ‖p_e − p_t‖ = 13.8/K_s = 69 mm (where the linear estimate E_af·d of (4.30) "
+        "reaches K_att; beyond it the sigmoid (3.28) is saturated) with K_att = k_att1_n = 5 N, K_s = k_s_per_m = "
+        "200 1/m; allowed: k_f_self_n ≥ 8.625 (or lower k_att1_n, raise k_s_per_m or self_er_mm). Why: the field's "
+        "potential energy must exceed the attractive spring's, else the attractive force pushes a link through "
+        "another link (thesis §4.4.1, Fig. 4.15 (b))");
+  CHECK(load_config("[vf2]\nk_f_self_n = 8.625\n", "at_bound.toml").ok());
+}
+
+TEST_CASE("Rule (4.36) for the platform field at its fixed depth platform_er", "[validate][4.36]") {
+  // platform_er = 15 mm: 13.8·5/(200·0.015) = 23 N > K_f_platform = 20 N (default, so the error is reported
+  // at the depth's line).
+  const LoadResult r = fixture("violates_4_36_platform.toml");
+  CHECK(only_error(r) ==
+        "violates_4_36_platform.toml:3: key 'vf2.k_f_platform_n' = 20 (default): violates the no-penetration "
+        "constraint (4.36) K_f ≥ K_s·K_att·‖p_e − p_t‖²/(13.8·Er) = 23 N, evaluated at Er = platform_er_mm = 15 mm "
+        "(the fixed depth toward the platform, (3.71)) and ‖p_e − p_t‖ = 13.8/K_s = 69 mm (where the linear "
+        "estimate E_af·d of (4.30) reaches K_att; beyond it the sigmoid (3.28) is saturated) with K_att = k_att1_n "
+        "= 5 N, K_s = k_s_per_m = 200 1/m; allowed: k_f_platform_n ≥ 23 (or lower k_att1_n, raise k_s_per_m or "
+        "platform_er_mm). Why: the field's potential energy must exceed the attractive spring's, else the "
+        "attractive force pushes a link through the platform (thesis §4.4.1, Fig. 4.15 (b))");
+  CHECK(load_config("[vf2]\nplatform_er_mm = 15.0\nk_f_platform_n = 23\n", "at_bound.toml").ok());
+}
+
 TEST_CASE("Rule (4.36): K_f exactly at the bound passes", "[validate][4.36]") {
   const LoadResult r = load_config("[vf2]\nk_f_n = 6.9\n", "at_bound.toml");
   INFO(r.diagnostics.to_string());

@@ -81,24 +81,46 @@ std::string ms(double s) { return echo_number(std::round(s * 1e5) / 100.0); }   
 // "41.6" did).
 std::string ms_up(double s) { return echo_number(std::ceil(s * 1e5 - 1e-9) / 100.0); }
 
-// (4.36), evaluated where it is tightest: the smallest field depth Er_min and the largest distance over
-// which the attractive force still grows (beyond 13.8/K_s the sigmoid (3.28) is saturated at K_att).
+// (4.36), evaluated where it is tightest: the smallest field depth Er actually in force and the largest
+// distance over which the attractive force still grows (beyond 13.8/K_s the sigmoid (3.28) is saturated at
+// K_att). Each field has its own K_f and Er ((3.53) environment, (3.66) self, (3.71) platform; README-field.md
+// says why), so each is checked with its own: the environment's Er is er_fixed with er_mode = "fixed" and
+// er_min in every speed-scaled mode (their floor); the self and platform fields have fixed depths.
+struct FieldDepth {
+  const char* k_f_key;   // under [vf2]
+  double k_f;
+  const char* er_key;    // under [vf2]
+  double er;
+  std::string er_note;   // why this Er, for the message
+  const char* through;   // what the attractive force would push the link through
+};
+
 void no_penetration(const Config& c, Rules& r) {
   const auto& p = c.vf2.params;
-  const double need = no_penetration_min_k_f(p.attractive.k_att1, p.attractive.k_s, p.er.er_min);
-  if (p.k_f >= need) return;
+  const bool fixed = p.er.mode == field::ErMode::Fixed;
+  const FieldDepth fields[] = {
+      {"k_f_n", p.k_f, fixed ? "er_fixed_mm" : "er_min_mm", fixed ? p.er.er_fixed : p.er.er_min,
+       fixed ? " (er_mode = \"fixed\")" : "", "an obstacle"},
+      {"k_f_self_n", p.k_f_self, "self_er_mm", p.self_er, " (the fixed depth between links, (3.66))", "another link"},
+      {"k_f_platform_n", p.k_f_platform, "platform_er_mm", p.platform_er,
+       " (the fixed depth toward the platform, (3.71))", "the platform"},
+  };
   const double d_sat = 13.8 / p.attractive.k_s;
-  r.error("vf2.k_f_n", r.value_of("vf2.k_f_n", format_number(p.k_f)),
-          "violates the no-penetration constraint (4.36) K_f ≥ K_s·K_att·‖p_e − p_t‖²/(13.8·Er) = " +
-              format_number(std::round(need * 1e3) / 1e3) + " N, evaluated at Er = er_min_mm = " +
-              format_number(p.er.er_min / kMm) + " mm and ‖p_e − p_t‖ = 13.8/K_s = " +
-              format_number(std::round(d_sat / kMm * 10.0) / 10.0) +
-              " mm (where the linear estimate E_af·d of (4.30) reaches K_att; beyond it the sigmoid (3.28) is saturated) with K_att = k_att1_n = " +
-              format_number(p.attractive.k_att1) + " N, K_s = k_s_per_m = " + format_number(p.attractive.k_s) +
-              " 1/m; allowed: k_f_n ≥ " + format_number(std::round(need * 1e3) / 1e3) +
-              " (or lower k_att1_n, raise k_s_per_m or er_min_mm). Why: the field's potential energy must exceed "
-              "the attractive spring's, else the attractive force pushes a link through an obstacle (thesis "
-              "§4.4.1, Fig. 4.15 (b))");
+  for (const FieldDepth& f : fields) {
+    const double need = no_penetration_min_k_f(p.attractive.k_att1, p.attractive.k_s, f.er);
+    if (f.k_f >= need) continue;
+    const std::string key = std::string("vf2.") + f.k_f_key;
+    const std::string need_s = format_number(std::round(need * 1e3) / 1e3);
+    r.error_at(key, std::string("vf2.") + f.er_key, r.value_of(key, format_number(f.k_f)),
+               "violates the no-penetration constraint (4.36) K_f ≥ K_s·K_att·‖p_e − p_t‖²/(13.8·Er) = " + need_s +
+                   " N, evaluated at Er = " + f.er_key + " = " + format_number(f.er / kMm) + " mm" + f.er_note +
+                   " and ‖p_e − p_t‖ = 13.8/K_s = " + format_number(std::round(d_sat / kMm * 10.0) / 10.0) +
+                   " mm (where the linear estimate E_af·d of (4.30) reaches K_att; beyond it the sigmoid (3.28) is saturated) with K_att = k_att1_n = " +
+                   format_number(p.attractive.k_att1) + " N, K_s = k_s_per_m = " + format_number(p.attractive.k_s) +
+                   " 1/m; allowed: " + f.k_f_key + " ≥ " + need_s + " (or lower k_att1_n, raise k_s_per_m or " +
+                   f.er_key + "). Why: the field's potential energy must exceed the attractive spring's, else the "
+                   "attractive force pushes a link through " + f.through + " (thesis §4.4.1, Fig. 4.15 (b))");
+  }
 }
 
 void link_timing(const Config& c, Rules& r) {
