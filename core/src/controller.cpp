@@ -399,7 +399,7 @@ const StepOutput& Controller::step(const StepInput& in, const field::OccupancyMa
     int n_points = 1;
     bool orientation = t.mode == TargetMode::PositionOrientation;
     if (t.mode == TargetMode::Stream || t.mode == TargetMode::Full) {
-      const double l_s = stream_offset_ + t.stream_length;  // nozzle exit to spot
+      const double l_s = stream_offset_ + t.stream_length;  // frame 12 (bend) to spot: 97 mm to the exit + stream
       pt[1] = field::stream_target(t.point, n_t, l_s);      // (3.33)
       n_points = 2;
     }

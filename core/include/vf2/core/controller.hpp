@@ -35,7 +35,7 @@ struct ControllerConfig {
   NearestMethod nearest = NearestMethod::Ours;
   ExternalNearestFn external = nullptr;
   const void* external_context = nullptr;
-  // Frames of the three points of the end-effector link (3.34): p_e1 = spot (13), p_e2 = nozzle exit on
+  // Frames of the three points of the end-effector link (3.34): p_e1 = spot (13), p_e2 = nozzle bend on
   // the stream axis (12), p_e3 = off-axis point above the bend (11). See README-field.md.
   std::array<int, 3> af_frames{13, 12, 11};
   JointVec q_initial = (JointVec() << 0, 0, 0, 0, 0, 0, 0.2).finished();
@@ -44,7 +44,7 @@ struct ControllerConfig {
 enum class TargetMode : std::uint8_t {
   Position,             // (3.30): one point, no orientation
   PositionOrientation,  // (3.27): point + direction n_t at the spot
-  Stream,               // (3.31)–(3.33): two points, the spot and the nozzle exit l_s behind it
+  Stream,               // (3.31)–(3.33): two points, the spot and the nozzle bend (frame 12) l_s behind it
   Full,                 // (3.34)–(3.35): three points, 6-DOF
 };
 

@@ -30,8 +30,9 @@ struct FrameSet {
 // [ω; ṗ] = J q̇; columns of joints that do not move link i are exactly zero.
 [[nodiscard]] Jacobian point_jacobian(const RobotModel& m, const FrameSet& fk, int link, const Vec3& p_world);
 
-// H_i(q, p_f) of (3.14): Γ = H_i F with F = [σ; f] applied at p_f on link i. Equal to Jᵀ (the
-// thesis builds it from L_j and ⁱM₀ of (3.16)–(3.22); both express the same virtual work).
+// H_i(q, p_f) of (3.14): Γ = H_i F with F = [σ; f] applied at p_f on link i, = Jᵀ. (3.16)–(3.22) as printed
+// build a different matrix (inverted case labels in (3.16), the −S(Δp) block of (3.20) on the moment);
+// corrected they give Jᵀ (core/README.md, tests/core/test_force_map_print.cpp).
 [[nodiscard]] inline ForceMap force_map(const RobotModel& m, const FrameSet& fk, int link, const Vec3& p_f) {
   return point_jacobian(m, fk, link, p_f).transpose();
 }

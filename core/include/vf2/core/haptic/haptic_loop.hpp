@@ -32,8 +32,8 @@ struct DeviceSample {
 
 struct RobotFeedback {
   Vec3 p_e1 = Vec3::Zero();   // blast spot
-  Vec3 p_e2 = Vec3::Zero();   // nozzle end / second point of the end-effector link
-  Vec3 p_e3 = Vec3::Zero();   // third point (6-DOF three-point control)
+  Vec3 p_e2 = Vec3::Zero();   // second point, on the stream axis: frame 12, the nozzle bend (thesis p_11)
+  Vec3 p_e3 = Vec3::Zero();   // third point, off the axis: frame 11 (thesis p_10; 6-DOF three-point control)
   Mat3 R_e = Mat3::Identity();
   Vec3 v_e1 = Vec3::Zero();   // 0ṗ_e of the blast spot, m/s
 };
