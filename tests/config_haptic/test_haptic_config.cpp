@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "vf2/config/config.hpp"
 #include "vf2/config/haptic_config.hpp"
 
 using namespace vf2;
@@ -42,7 +43,7 @@ TEST_CASE("absent sections give the documented defaults", "[config][haptic]") {
   CHECK(wc.params.edge_fraction == 0.9);
   CHECK(wc.params.v_ht_m_per_s == Approx(0.05));
   CHECK(fc.params.path_width_m == Approx(0.04));
-  CHECK(fc.params.xhm.k_pw_s_per_N * 9.80665 == Approx(0.00767));
+  CHECK(fc.params.xhm.k_pw_s_per_N * 9.80665 == Approx(2.3e-3 / (2 * kPi * 0.3)));  // (5.17) per rev/s, not 0.00767
   CHECK(fc.params.xhm.sigma0_m == Approx(0.0005675));
   CHECK(oc.params.path.radius_m == Approx(0.375));
   CHECK(oc.params.path.kind == haptic::TaskPathKind::CircularTrack);
@@ -197,4 +198,53 @@ TEST_CASE("every key is documented with its unit and default for the reference d
   CHECK(find("hfsc.sigma0_mm")->unit == "mm");
   REQUIRE(find("operator_model.waypoints[].u_mm") != nullptr);
   CHECK(find("workspace.edge_fraction")->default_value == "0.9");
+}
+
+TEST_CASE("(3.28)/(4.7): one parameter set; the retired [haptic] keys are refused naming the replacement",
+          "[config][haptic][issue17]") {
+  // issue #17: haptic.k_att_N / k_s_per_m / eps0 (20 N, 400 /m) were a second set for the same equation that drove
+  // nothing in the runtime. Each is refused, with the [vf2] key that replaces it.
+  const LoadResult r = load_config("[haptic]\nk_att_N = 20\nk_s_per_m = 400\neps0 = 0.001\n", "old.toml");
+  REQUIRE(r.diagnostics.errors.size() == 3);
+  auto error_for = [&](const std::string& key) {
+    for (const auto& e : r.diagnostics.errors)
+      if (e.key == key) return format(e);
+    return std::string("none for ") + key;
+  };
+  CHECK(error_for("haptic.k_att_N") ==
+        "old.toml:2: key 'haptic.k_att_N' = 20: retired key: (4.7) is (3.28), one parameter set for the controller "
+        "and the haptic loop; write vf2.k_att1_n (K_att, N; default 5) instead");
+  CHECK(error_for("haptic.k_s_per_m") ==
+        "old.toml:3: key 'haptic.k_s_per_m' = 400: retired key: (4.7) is (3.28), one parameter set for the "
+        "controller and the haptic loop; write vf2.k_s_per_m (K_s, 1/m; default 200) instead");
+  CHECK(error_for("haptic.eps0") ==
+        "old.toml:4: key 'haptic.eps0' = 0.001: retired key: (4.7) is (3.28), one parameter set for the controller "
+        "and the haptic loop; write vf2.epsilon0 (ε0; default 0.0001) instead");
+  // Not in the schema any more; a typo near them is still an unknown key, not a retired one.
+  const SchemaSink schema = config_schema();
+  for (const auto& k : schema.keys) {
+    CHECK(k.path != "haptic.k_att_N");
+    CHECK(k.path != "haptic.k_s_per_m");
+    CHECK(k.path != "haptic.eps0");
+  }
+  const LoadResult typo = load_config("[haptic]\nk_at_N = 20\n", "typo.toml");
+  REQUIRE(typo.diagnostics.errors.size() == 1);
+  CHECK(format(typo.diagnostics.errors[0]).find("unknown key") != std::string::npos);
+}
+
+TEST_CASE("(3.28)/(4.7): the haptic loop's attractive gains are [vf2]'s", "[config][haptic][issue17]") {
+  const LoadResult d = load_config("", "empty.toml");
+  REQUIRE(d.ok());
+  CHECK(d.config.haptic.three_dof.attractive.k_att_N == 5.0);  // the runtime's values stay the defaults
+  CHECK(d.config.haptic.three_dof.attractive.k_s_per_m == 200.0);
+  CHECK(d.config.haptic.three_dof.attractive.eps0 == 1e-4);
+  const LoadResult r = load_config("[vf2]\nk_att1_n = 6\nk_s_per_m = 250\nepsilon0 = 0.001\n", "v.toml");
+  INFO(r.diagnostics.to_string());
+  REQUIRE(r.ok());
+  for (const haptic::AttractiveParams& a : {r.config.haptic.three_dof.attractive, r.config.haptic.six_dof.attractive}) {
+    CHECK(a.k_att_N == r.config.vf2.params.attractive.k_att1);
+    CHECK(a.k_s_per_m == 250.0);
+    CHECK(a.eps0 == 0.001);
+  }
+  CHECK(r.config.vf2.params.attractive.k_att1 == 6.0);
 }

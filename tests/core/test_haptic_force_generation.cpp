@@ -143,3 +143,26 @@ TEST_CASE("haptic: device-frame output: rotated by R_cᵀ, moments of 3-DOF-forc
   const DeviceWrench w0 = to_device(f, Vec3::Zero(), R, DeviceKind::ThreeDof);
   CHECK_FALSE(w0.moment_dropped);
 }
+
+TEST_CASE("haptic: (4.7) is (3.28): one implementation and one default parameter set with the field code",
+          "[haptic][force][issue17]") {
+  // The haptic loop's attractive force is field::attractive_force bit for bit, and its defaults are the
+  // controller's (K_att 5 N, K_s 200 /m, ε0 1e-4; before issue #17: 20 N and 400 /m).
+  const AttractiveParams h{};
+  const field::AttractiveParams f{};
+  CHECK(h.k_att_N == f.k_att1);
+  CHECK(h.k_s_per_m == f.k_s);
+  CHECK(h.eps0 == f.epsilon0);
+  CHECK(h.k_att_N == 5.0);
+  CHECK(h.k_s_per_m == 200.0);
+  for (double d : {0.0, 1e-4, 0.01, 0.023, 0.046, 0.069, 0.2, 1.0}) {
+    const Vec3 p{0.3, -0.2, 1.0}, t = p + d * Vec3(0.6, 0.0, 0.8);
+    const Vec3 a = attractive_force(p, t, h), b = field::attractive_force(p, t, f);
+    CHECK(a.x() == b.x());
+    CHECK(a.y() == b.y());
+    CHECK(a.z() == b.z());
+    CHECK(attractive_magnitude(d, h) == field::attractive_magnitude(d, f.k_att1, f.k_s, f.epsilon0));
+  }
+  // Half of K_att at ln(1/ε0)/K_s = 46.05 mm.
+  CHECK(attractive_magnitude(std::log(1e4) / 200.0, h) == Approx(2.5).epsilon(1e-12));
+}

@@ -11,8 +11,9 @@ TEST_CASE("haptic: HFSC adds nothing while the end-effector is slower than v_a",
   p.path_width_m = 0.04;
   p.xhm.G_x = 1.0;
   const double F = 0.3 * kKgfToN;
-  const double v_a = xhm_speed(p.xhm, 0.04, F);  // (0.04 − 0.00227)/(0.1958 + 0.0092) = 0.18405
-  CHECK(v_a == Approx(0.18405).epsilon(1e-3));
+  // k_pw = 2.3/(2π·0.3) mm/(kgf·m/s) (human_factors.hpp): (0.04 − 0.00227)/(0.1958 + 4·0.00122019·0.3) = 0.19127
+  const double v_a = xhm_speed(p.xhm, 0.04, F);
+  CHECK(v_a == Approx(0.19127).epsilon(1e-3));
   const HfscResult r = hfsc_force(p, F, Vec3{0.9 * v_a, 0, 0}, 1.0, Mat3::Identity());
   CHECK_FALSE(r.active);
   CHECK(r.force_device.isZero(0.0));
@@ -46,7 +47,8 @@ TEST_CASE("haptic: F_hf = k_hf (G_h‖ṗ_e‖ − G_h v_a) against the cursor's
 
 TEST_CASE("haptic: a larger felt force lowers v_a, so HFSC starts earlier", "[haptic][hfsc]") {
   HfscParams p;
-  const Vec3 v{0.178, 0, 0};  // v_a(0.1 kgf) = 0.1897, v_a(0.7 kgf) = 0.1737
+  // (0.04 − 0.00227)/(0.1958 + 4·0.00122019·F): v_a(0.1 kgf) = 0.19222, v_a(0.7 kgf) = 0.18939
+  const Vec3 v{0.191, 0, 0};
   CHECK_FALSE(hfsc_force(p, 0.1 * kKgfToN, v, 1.0, Mat3::Identity()).active);
   CHECK(hfsc_force(p, 0.7 * kKgfToN, v, 1.0, Mat3::Identity()).active);
 }

@@ -84,14 +84,16 @@ TEST_CASE("haptic: (5.13)/(5.21)/(5.22) movement time and speed with the accurac
 TEST_CASE("haptic: (5.17) → (5.20): r = 0.3 m turns 2.3 mm/(kgf·rad/s) into 0.00767 m/(kgf·m/s)", "[haptic][hf]") {
   // σ[mm] = 2.3 F ω + 0.5675 with ω = v/r → σ[m] = (2.3/0.3)·1e-3 F v + 0.0005675
   CHECK(k_pw_from_angular(2.3, 0.3) * 1e-3 == Approx(0.00767).margin(1e-5));
+  CHECK(k_pw_from_angular(2.3, 0.3) * 1e-3 == Approx(kThesisPrintedKPw).margin(1e-5));
   XhmParams x;
-  CHECK(x.k_pw_s_per_N * kKgfToN == Approx(0.00767));
+  x.k_pw_s_per_N = kThesisPrintedKPw / kKgfToN;
   // (5.19) hand value: F = 0.5 kgf, v = 0.1 m/s → 0.00767·0.05 + 0.0005675 = 0.0009510 m
   CHECK(xhm_sigma(x, 0.5 * kKgfToN, 0.1) == Approx(0.000951).epsilon(1e-4));
 }
 
 TEST_CASE("haptic: (5.24) reproduced from (5.23) with the thesis's numbers", "[haptic][hf]") {
-  XhmParams x;  // Z_ac = 4, σ0 = 0.5675 mm, k_pw = 0.00767, b = 0.1958, G_x = 1
+  XhmParams x;  // Z_ac = 4, σ0 = 0.5675 mm, b = 0.1958, G_x = 1
+  x.k_pw_s_per_N = kThesisPrintedKPw / kKgfToN;  // k_pw = 0.00767 as printed in (5.20)
   // Z σ0 = 0.00227 ≈ 0.0023, Z k_pw = 0.03068 ≈ 0.0306 (per kgf)
   CHECK(x.Z_ac * x.sigma0_m == Approx(0.0023).margin(5e-5));
   CHECK(x.Z_ac * x.k_pw_s_per_N * kKgfToN == Approx(0.0306).margin(1e-4));
@@ -109,4 +111,24 @@ TEST_CASE("haptic: (5.24) reproduced from (5.23) with the thesis's numbers", "[h
   // (5.23) is (5.22) with σ from (5.19) evaluated at its own speed: a fixed point.
   const double v = xhm_speed(x, 0.04, 3.0);
   CHECK(steering_speed(x.b_s, x.G_x, 0.04, x.Z_ac, xhm_sigma(x, 3.0, v)) == Approx(v));
+}
+
+TEST_CASE("haptic: (5.20) with (5.17)'s 2.3 per rev/s (Table 5.4): the default k_pw is 2π smaller than printed",
+          "[haptic][hf][issue17]") {
+  // Table 5.4's speeds are 15.6/51.4/87 RPM; its OLS fit gives 2.18 per rev/s (test_haptic_calibration.cpp).
+  // Per linear speed on the r = 0.3 m circle: v = 2π r f → k_pw = 2.3/(2π·0.3) = 1.22019 mm/(kgf·m/s).
+  CHECK(k_pw_from_revolutions(2.3, 0.3) == Approx(1.2201878).epsilon(1e-7));
+  CHECK(kDefaultKPw == Approx(0.0012201878).epsilon(1e-7));
+  const XhmParams d;
+  CHECK(d.k_pw_s_per_N * kKgfToN == Approx(kDefaultKPw).epsilon(1e-15));
+  CHECK(kThesisPrintedKPw / kDefaultKPw == Approx(2.0 * kPi).epsilon(2e-3));  // the printed value: 6.29× larger
+  // (5.23)'s force term Z_ac·k_pw·F_h at F_h = 0.5 kgf: 0.00244 s/m with the default, 0.01534 as printed — against
+  // b/G_x = 0.1958 that is 1.2 % instead of 7.8 % of the denominator.
+  CHECK(d.Z_ac * d.k_pw_s_per_N * 0.5 * kKgfToN == Approx(0.0024404).epsilon(1e-4));
+  XhmParams printed = d;
+  printed.k_pw_s_per_N = kThesisPrintedKPw / kKgfToN;
+  CHECK(printed.Z_ac * printed.k_pw_s_per_N * 0.5 * kKgfToN == Approx(0.01534).epsilon(1e-4));
+  // φ = 12.7 mm, F = 0.5 kgf: (0.0127 − 0.00227)/(0.1958 + 0.00244) = 0.05261 m/s (printed: 0.04940 m/s).
+  CHECK(xhm_speed(d, 0.0127, 0.5 * kKgfToN) == Approx(0.05261).epsilon(1e-3));
+  CHECK(xhm_speed(printed, 0.0127, 0.5 * kKgfToN) == Approx(0.04940).epsilon(1e-3));
 }

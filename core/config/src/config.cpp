@@ -34,7 +34,7 @@ void read_sections(const toml::table* root, const std::string& file, Diagnostics
   }
   {
     Section s = top.sub({"haptic", "", "haptic force generation and limits (chapter 4, (4.1)-(4.15))"});
-    out.haptic = read_haptic(s);
+    out.haptic = read_haptic(s, out.vf2.params.attractive);  // (4.7) = (3.28) with [vf2]'s gains
   }
   {
     Section s = top.sub({"workspace", "", "haptic workspace scaling and drift (§4.3)"});

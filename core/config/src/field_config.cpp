@@ -109,15 +109,15 @@ Vf2Config read_vf2(Section& s) {
   Vf2Config c;
   auto& p = c.params;
   auto& a = p.attractive;
-  a.k_att1 = s.number({"k_att1_n", "N", "K_att1: amplitude of the attractive force (3.28)"}, d.attractive.k_att1,
+  a.k_att1 = s.number({"k_att1_n", "N", "K_att1: amplitude of the attractive force (3.28), also the haptic loop's (4.7)"}, d.attractive.k_att1,
                       Range{0.0, 1e4, true, false});
   a.k_att2 = s.number({"k_att2_nm", "N·m", "K_att2: amplitude of the attractive moment (3.29)"}, d.attractive.k_att2,
                       Range{0.0, 1e4});
-  a.k_s = s.number({"k_s_per_m", "1/m", "K_s: slope of the attractive force's sigmoid (3.28)"}, d.attractive.k_s,
+  a.k_s = s.number({"k_s_per_m", "1/m", "K_s: slope of the attractive force's sigmoid (3.28), also the haptic loop's (4.7)"}, d.attractive.k_s,
                    Range{0.0, 1e5, true, false});
   a.k_s_orient = s.number({"k_s_orient_per_rad", "1/rad", "K_s of the attractive moment's sigmoid (3.29)"},
                           d.attractive.k_s_orient, Range{0.0, 1e5, true, false});
-  a.epsilon0 = s.number({"epsilon0", "", "ε0 of (3.28)/(3.29)"}, d.attractive.epsilon0, Range{0.0, 1.0, true, true});
+  a.epsilon0 = s.number({"epsilon0", "", "ε0 of (3.28)/(3.29) and the haptic loop's (4.7)"}, d.attractive.epsilon0, Range{0.0, 1.0, true, true});
   p.k_f = s.number({"k_f_n", "N", "K_f: maximum repulsive force from the environment (3.53)"}, d.k_f,
                    Range{0.0, 1e5});
   p.k_f_self = s.number({"k_f_self_n", "N", "maximum repulsive force between links (3.66)"}, d.k_f_self,

@@ -19,8 +19,10 @@ Range non_negative(double max) { return Range{0.0, max, false, false}; }
 haptic::XhmParams read_xhm(Section& s) {
   haptic::XhmParams x;
   x.k_pw_s_per_N = s.number({"k_pw_m_per_kgf_mps", "m/(kgf·m/s)",
-                             "XHM power-expense coefficient: σ = k_pw·F_h·v_a + σ0 (5.19); thesis 0.00767 (5.20)"},
-                            0.00767, non_negative(1.0)) / kKgf;
+                             "XHM power-expense coefficient: σ = k_pw·F_h·v_a + σ0 (5.19); 2.3/(2π·0.3) mm with "
+                             "(5.17)'s 2.3 per rev/s as Table 5.4 fits it (the thesis prints 0.00767 in (5.20), "
+                             "reading ω in rad/s: 2π times larger)"},
+                            haptic::kDefaultKPw, non_negative(1.0)) / kKgf;
   x.sigma0_m = s.number({"sigma0_mm", "mm", "XHM σ0 (5.19); thesis 0.5675 (5.17)"}, 0.5675, non_negative(100.0)) * kMm;
   x.b_s = s.number({"steering_b_s", "s", "steering-law speed coefficient b (B.1); thesis 0.1958 (B.2)"}, 0.1958,
                    positive(100.0));
@@ -33,7 +35,9 @@ haptic::XhmParams read_xhm(Section& s) {
 }
 }  // namespace
 
-HapticConfig read_haptic(Section& s) {
+HapticConfig read_haptic(Section& s) { return read_haptic(s, field::AttractiveParams{}); }
+
+HapticConfig read_haptic(Section& s, const field::AttractiveParams& attractive) {
   HapticConfig c;
   const std::size_t dev = s.choice({"device", "", "falcon (3-DOF position and force), six_dof_force3 (Phantom "
                                                   "Omni: 6-DOF position, 3-DOF force), six_dof_force6"},
@@ -43,12 +47,16 @@ HapticConfig read_haptic(Section& s) {
                         : haptic::DeviceKind::ThreeDof;
   const double k_vir = s.number({"k_vir_N_per_m", "N/m", "virtual spring F_h = k_vir (p_e − p_a), world metres (4.5)"},
                                 40.0, positive(1e5));
+  // (4.7) is (3.28): one parameter set, [vf2]'s. These keys were a second set (20 N, 400 /m) that drove nothing
+  // in the runtime (the controller applies (3.28) with [vf2]'s gains to the haptic loop's targets).
+  const std::string one_set = "(4.7) is (3.28), one parameter set for the controller and the haptic loop; write ";
+  s.retired("k_att_N", one_set + "vf2.k_att1_n (K_att, N; default 5) instead");
+  s.retired("k_s_per_m", one_set + "vf2.k_s_per_m (K_s, 1/m; default 200) instead");
+  s.retired("eps0", one_set + "vf2.epsilon0 (ε0; default 0.0001) instead");
   haptic::AttractiveParams att;
-  att.k_att_N = s.number({"k_att_N", "N", "K_att: saturation of the attractive force (4.7)"}, 20.0, positive(1e4));
-  att.k_s_per_m = s.number({"k_s_per_m", "1/m", "K_s: steepness of the attractive force (4.7); half force at "
-                                               "ln(1/ε0)/K_s"},
-                           400.0, positive(1e6));
-  att.eps0 = s.number({"eps0", "", "ε0 of (4.7); thesis 0.0001"}, 1e-4, Range{0.0, 1.0, true, true});
+  att.k_att_N = attractive.k_att1;
+  att.k_s_per_m = attractive.k_s;
+  att.eps0 = attractive.epsilon0;
   c.three_dof.attractive = att;
   c.three_dof.k_vir_N_per_m = k_vir;
   c.three_dof.offset_decay_s = s.number({"mode_switch_decay_s", "s", "after a grip-button switch the cursor is "

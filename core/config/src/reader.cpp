@@ -417,11 +417,19 @@ std::size_t Section::tables(Key k, std::size_t max_count, const std::function<vo
   return arr->size();
 }
 
+void Section::retired(std::string_view key, std::string why) { retired_.emplace_back(std::string(key), std::move(why)); }
+
 void Section::finish() {
   if (table_ == nullptr) return;
   for (const auto& [key, node] : *table_) {
     const std::string_view name = key.str();
     if (std::find(seen_.begin(), seen_.end(), name) == seen_.end()) {
+      const auto old = std::find_if(retired_.begin(), retired_.end(), [&](const auto& r) { return r.first == name; });
+      if (old != retired_.end()) {
+        diag_->errors.push_back(Diagnostic{file_, static_cast<std::int64_t>(node.source().begin.line), full(name),
+                                           render(node), "retired key: " + old->second});
+        continue;
+      }
       diag_->errors.push_back(Diagnostic{file_, static_cast<std::int64_t>(node.source().begin.line), full(name),
                                          render(node),
                                          "unknown key (misspelt, or not valid in this section)" +

@@ -21,11 +21,15 @@ double attractive_magnitude(double distance, double k_att, double k_s, double ep
   return k_att / (1.0 + std::exp(-k_s * distance) / epsilon0);
 }
 
-Vec3 attractive_force(const Vec3& p_e, const Vec3& p_t, const AttractiveParams& k) {
+Vec3 attractive_force(const Vec3& p_e, const Vec3& p_t, double k_att, double k_s, double epsilon0) {
   const Vec3 d = p_t - p_e;
   const double dist = d.norm();
   if (dist < kTiny) return Vec3::Zero();
-  return attractive_magnitude(dist, k.k_att1, k.k_s, k.epsilon0) * (d / dist);
+  return attractive_magnitude(dist, k_att, k_s, epsilon0) * (d / dist);
+}
+
+Vec3 attractive_force(const Vec3& p_e, const Vec3& p_t, const AttractiveParams& k) {
+  return attractive_force(p_e, p_t, k.k_att1, k.k_s, k.epsilon0);
 }
 
 Vec3 attractive_moment(const Vec3& n_e, const Vec3& n_t, const AttractiveParams& k) {

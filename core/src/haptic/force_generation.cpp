@@ -5,18 +5,16 @@
 namespace vf2::haptic {
 
 double attractive_magnitude(double d, const AttractiveParams& p) {
-  // (4.7): K_att / (1 + e^{−K_s d}/ε0)
-  return p.k_att_N / (1.0 + std::exp(-p.k_s_per_m * d) / p.eps0);
+  return field::attractive_magnitude(d, p.k_att_N, p.k_s_per_m, p.eps0);  // (4.7) = (3.28)
 }
 
 Vec3 attractive_force(const Vec3& point, const Vec3& target, const AttractiveParams& p) {
-  const Vec3 d = target - point;
-  const double n = d.norm();
-  if (!(n > 0.0)) return Vec3::Zero();
-  return attractive_magnitude(n, p) * (d / n);
+  return field::attractive_force(point, target, p.k_att_N, p.k_s_per_m, p.eps0);  // (4.6)–(4.7) = (3.28)
 }
 
-double attractive_stiffness(const AttractiveParams& p) { return p.k_att_N * p.k_s_per_m / 13.8; }  // (4.30)
+double attractive_stiffness(const AttractiveParams& p) {
+  return field::attractive_elastic_modulus(p.k_att_N, p.k_s_per_m);  // (4.30)
+}
 
 void ThreeDofForceGenerator::reset() {
   orientation_ = false;

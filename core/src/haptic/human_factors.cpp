@@ -64,5 +64,6 @@ double xhm_speed(const XhmParams& p, double w, double F) {
 }
 
 double k_pw_from_angular(double k_hat, double radius) { return k_hat / radius; }
+double k_pw_from_revolutions(double k_hat, double radius) { return k_hat / (2.0 * kPi * radius); }
 
 }  // namespace vf2::haptic

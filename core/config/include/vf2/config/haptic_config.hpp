@@ -34,6 +34,10 @@ struct OperatorModelConfig {
   haptic::OperatorModelParams params{};
 };
 
+// The attractive force of (4.7) is (3.28) with the [vf2] gains (`attractive`: k_att1_n, k_s_per_m,
+// epsilon0; load_config passes the ones it read, the one-argument form their defaults). The retired
+// [haptic] keys k_att_N, k_s_per_m and eps0 are refused with their replacement named.
+[[nodiscard]] HapticConfig read_haptic(Section& s, const field::AttractiveParams& attractive);
 [[nodiscard]] HapticConfig read_haptic(Section& s);
 [[nodiscard]] WorkspaceConfig read_workspace(Section& s);
 [[nodiscard]] HfscConfig read_hfsc(Section& s);

@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "vf2/core/types.hpp"
@@ -106,7 +107,11 @@ class Section {
   std::size_t tables(Key k, std::size_t max_count, const std::function<void(Section&, std::size_t)>& each,
                      bool required = false);
 
-  // Reports every key present in the table that no reader asked for.
+  // A key that was valid once and is not any more: finish() refuses it (if present) with `why`, which names
+  // its replacement, instead of "unknown key". Not recorded in the schema.
+  void retired(std::string_view key, std::string why);
+
+  // Reports every key present in the table that no reader asked for (a retired one with its reason).
   void finish();
 
   void error(std::string_view key, std::string message, std::string value = "");
@@ -140,6 +145,7 @@ class Section {
   SchemaSink* schema_;
   std::int64_t line_;
   std::vector<std::string> seen_;
+  std::vector<std::pair<std::string, std::string>> retired_;  // key, why
   ValueSink* values_ = nullptr;
 };
 

@@ -7,12 +7,16 @@
 namespace vf2::field {
 
 inline constexpr double kDefaultEpsilon0 = 0.0001;  // ε0 of (3.28)/(3.29), as in the thesis
+// The one parameter set of (3.28)/(4.7) (`vf2.k_att1_n`, `vf2.k_s_per_m`): the controller's attractive
+// force and the haptic loop's (haptic::AttractiveParams defaults to the same numbers).
+inline constexpr double kDefaultKAtt1 = 5.0;  // N
+inline constexpr double kDefaultKs = 200.0;   // 1/m
 
 // ---- Attractive Force method -------------------------------------------------------------------
 struct AttractiveParams {
-  double k_att1 = 5.0;       // N, amplitude limit of f_att (3.28)
+  double k_att1 = kDefaultKAtt1;  // N, amplitude limit of f_att (3.28)
   double k_att2 = 1.0;       // N·m, amplitude limit of σ_att (3.29)
-  double k_s = 200.0;        // 1/m, slope of the position sigmoid (Fig. 3.6): half amplitude at 46 mm
+  double k_s = kDefaultKs;   // 1/m, slope of the position sigmoid (Fig. 3.6): half amplitude at 46 mm
   double k_s_orient = 40.0;  // 1/rad, slope of the orientation sigmoid (the K_s of (3.29)): half at 13°
   double epsilon0 = kDefaultEpsilon0;
 };
@@ -23,6 +27,8 @@ struct AttractiveParams {
 // f_att of (3.28), pointing from p_e TOWARD p_t (the printed (p_e − p_t) direction would push the
 // end-effector away; the thesis's text and Fig. 3.5 say the force pulls, so the behaviour wins).
 [[nodiscard]] Vec3 attractive_force(const Vec3& p_e, const Vec3& p_t, const AttractiveParams& k);
+// The same with the gains spelled out: the one implementation of (3.28)/(4.7), also behind haptic::attractive_force.
+[[nodiscard]] Vec3 attractive_force(const Vec3& p_e, const Vec3& p_t, double k_att, double k_s, double epsilon0);
 
 // σ_att of (3.29): a moment about n_e × n_t that turns n_e toward n_t. The angle is taken with atan2
 // (equal to the printed sin⁻¹‖n_e × n_t‖ up to 90°, and still correct beyond). For opposite vectors the

@@ -15,19 +15,24 @@
 #include <array>
 #include <cstdint>
 
+#include "vf2/core/field/forces.hpp"
 #include "vf2/core/types.hpp"
 
 namespace vf2::haptic {
 
+// (4.7) is (3.28): one parameter set and one implementation (field::attractive_magnitude/attractive_force).
+// The defaults are the controller's (`vf2.k_att1_n`, `vf2.k_s_per_m`, `vf2.epsilon0`); the configuration
+// reader fills this struct from those keys (the former `haptic.k_att_N`/`k_s_per_m`/`eps0`, 20 N and
+// 400 /m that drove nothing in the runtime, are refused with their replacement named).
 struct AttractiveParams {
-  double k_att_N = 20.0;     // K_att: saturation magnitude of the attractive force, N
-  double k_s_per_m = 400.0;  // K_s: steepness, 1/m (half force at ln(1/ε0)/K_s = 23 mm)
-  double eps0 = 1e-4;        // ε0 (Fig. 3.6, §4.4.1)
+  double k_att_N = field::kDefaultKAtt1;  // K_att: saturation magnitude of the attractive force, N
+  double k_s_per_m = field::kDefaultKs;   // K_s: steepness, 1/m (half force at ln(1/ε0)/K_s = 46 mm)
+  double eps0 = field::kDefaultEpsilon0;  // ε0 (Fig. 3.6, §4.4.1)
 };
 
-// (4.7) magnitude for a distance d ≥ 0, N.
+// (4.7) magnitude for a distance d ≥ 0, N (field::attractive_magnitude).
 [[nodiscard]] double attractive_magnitude(double distance_m, const AttractiveParams& p);
-// (4.6–4.7) δ_a(point, target): force on `point` toward `target`; zero when they coincide.
+// (4.6–4.7) δ_a(point, target): force on `point` toward `target`; zero when they coincide (field::attractive_force).
 [[nodiscard]] Vec3 attractive_force(const Vec3& point, const Vec3& target, const AttractiveParams& p);
 // (4.30) the linear estimate of the attractive force's stiffness, E_af = K_att·K_s/13.8, N/m.
 [[nodiscard]] double attractive_stiffness(const AttractiveParams& p);
@@ -79,13 +84,15 @@ struct SixDofParams {
   AttractiveParams attractive{};
   double k_vir_N_per_m = 40.0;
   double k_torsion_Nm_per_rad = 0.2;  // σ_h of (4.16); the thesis reuses k_vir, its units differ
-  double stream_length_m = 0.3;        // l_s of (4.17)
+  // l_s of (4.17): p_a2 = p_a1 − n_a·l_s is the target of p_e2, so l_s is measured from the spot back to
+  // p_e2 — with p_e2 = frame 12 (the bend) that is 97 mm + the stream length, not the stream length alone.
+  double stream_length_m = 0.3;
 };
 
 struct SixDofRobot {
   Vec3 p_e1 = Vec3::Zero();  // blast spot (0_p_13)
-  Vec3 p_e2 = Vec3::Zero();  // nozzle end (0_p_11)
-  Vec3 p_e3 = Vec3::Zero();  // third point of the end-effector link (0_p_10)
+  Vec3 p_e2 = Vec3::Zero();  // on the stream axis: frame 12, the nozzle bend (the thesis's 0_p_11, README-field.md)
+  Vec3 p_e3 = Vec3::Zero();  // off the axis: frame 11, above the bend (the thesis's 0_p_10)
   Mat3 R_e = Mat3::Identity();  // end-effector link orientation; n_e = R_e·[0 0 1]ᵀ (3.26)
 };
 

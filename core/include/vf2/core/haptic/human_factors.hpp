@@ -60,8 +60,17 @@ class CircularTrackSigma {
 [[nodiscard]] double steering_speed(double b, double G_x, double width, double Z_ac, double sigma);
 
 // ---- XHM
+// (5.17)'s k̂ = 2.3 mm/(kgf·rev/s). The thesis writes "ω in radian/sec" and turns it into (5.20)'s
+// 0.00767 m/(kgf·m/s) with v = ω·r; but Table 5.4's speeds are 15.6/51.4/87 RPM and its nine cells fit
+// 2.18 per rev/s (0.347 per rad/s, tests/core/test_haptic_calibration.cpp): the 2.3 is per rev/s, so per
+// linear speed (v = 2π r f, r = 0.3 m) k_pw = 2.3/(2π·0.3) = 1.220 mm/(kgf·m/s), 2π times smaller than
+// printed. The default is that value; (5.20)/(5.24) as printed are reproduced with kThesisPrintedKPw.
+inline constexpr double kThesisKHatMmPerKgfRevS = 2.3;  // (5.17), per rev/s (Table 5.4)
+inline constexpr double kThesisRotatingRadiusM = 0.3;   // §5.3.2.1: the rotating point's radius
+inline constexpr double kThesisPrintedKPw = 0.00767;    // (5.20) as printed, m/(kgf·m/s): ω taken in rad/s
+inline constexpr double kDefaultKPw = kThesisKHatMmPerKgfRevS * 1e-3 / (2.0 * kPi * kThesisRotatingRadiusM);
 struct XhmParams {
-  double k_pw_s_per_N = 0.00767 / kKgfToN;  // σ = k_pw·F_h·v_a + σ0 (5.19); (5.20): 0.00767 m/(kgf·m/s)
+  double k_pw_s_per_N = kDefaultKPw / kKgfToN;  // σ = k_pw·F_h·v_a + σ0 (5.19); 0.001220 m/(kgf·m/s), see above
   double sigma0_m = 0.0005675;               // (5.20)
   double b_s = 0.1958;                       // steering-law speed coefficient b (B.2), s
   double a_s = 0.4453;                       // start/stop time a (B.2), s
@@ -72,7 +81,10 @@ struct XhmParams {
 [[nodiscard]] double xhm_sigma(const XhmParams& p, double force_N, double speed);
 // (5.23) v_a = (φ − Z_ac σ0) / (b/G_x + Z_ac k_pw F_h), m/s; 0 when the width cannot hold Z_ac σ0.
 [[nodiscard]] double xhm_speed(const XhmParams& p, double width, double force_N);
-// (5.17) → (5.20): a σ(F, ω) fit on a circle of radius r, rewritten per linear speed: k_pw = k̂/r.
+// (5.17) → (5.20): a σ(F, ω) fit on a circle of radius r, rewritten per linear speed: k_pw = k̂/r (ω in rad/s,
+// the thesis's arithmetic).
 [[nodiscard]] double k_pw_from_angular(double k_hat, double radius);
+// The same for a k̂ fitted per rev/s (Table 5.4's unit): v = 2π r f, k_pw = k̂/(2π r).
+[[nodiscard]] double k_pw_from_revolutions(double k_hat, double radius);
 
 }  // namespace vf2::haptic
