@@ -40,8 +40,13 @@ field::CapsuleSet read_capsules(Section& s, const RobotModel& model) {
         c.shape = t.choice({"shape", "", "ssb = swept-sphere capsule, eb = ellipsoid"}, {"ssb", "eb"}, 0) == 0
                       ? field::FieldShape::SweptSphere
                       : field::FieldShape::Ellipsoid;
-        c.k_p = t.number({"k_p", "", "EB: K_p of (3.39), the D_min ellipsoid's size factor"}, 1.05,
-                         Range{1.0, 10.0, true, false});
+        c.k_p = t.number({"k_p", "", "EB: K_p of (3.39), the D_min ellipsoid's size factor; 0 = derived per tick as "
+                                     "1 + 2·radius_mm/L, the smallest D_min that covers the link (else > 1 and "
+                                     "K_p·L ≥ L + 2·radius_mm)"},
+                         0.0, Range{0.0, 10.0});
+        if (c.k_p > 0.0 && c.k_p <= 1.0)
+          t.error("k_p", "must be > 1 (3.39: D_min must be longer than its axis), or 0 = derived from radius_mm",
+                  echo_number(c.k_p));
         c.environment = t.boolean({"environment", "", "repelled by the point cloud"}, true);
         c.platform = t.boolean({"platform", "", "repelled by the platform (3.69)"}, true);
         if (i < static_cast<std::size_t>(field::kMaxCapsules)) set.capsules[i] = c;
@@ -104,15 +109,15 @@ Vf2Config read_vf2(Section& s) {
   Vf2Config c;
   auto& p = c.params;
   auto& a = p.attractive;
-  a.k_att1 = s.number({"k_att1_n", "N", "K_att1: amplitude of the attractive force (3.28)"}, d.attractive.k_att1,
+  a.k_att1 = s.number({"k_att1_n", "N", "K_att1: amplitude of the attractive force (3.28), also the haptic loop's (4.7)"}, d.attractive.k_att1,
                       Range{0.0, 1e4, true, false});
   a.k_att2 = s.number({"k_att2_nm", "N·m", "K_att2: amplitude of the attractive moment (3.29)"}, d.attractive.k_att2,
                       Range{0.0, 1e4});
-  a.k_s = s.number({"k_s_per_m", "1/m", "K_s: slope of the attractive force's sigmoid (3.28)"}, d.attractive.k_s,
+  a.k_s = s.number({"k_s_per_m", "1/m", "K_s: slope of the attractive force's sigmoid (3.28), also the haptic loop's (4.7)"}, d.attractive.k_s,
                    Range{0.0, 1e5, true, false});
   a.k_s_orient = s.number({"k_s_orient_per_rad", "1/rad", "K_s of the attractive moment's sigmoid (3.29)"},
                           d.attractive.k_s_orient, Range{0.0, 1e5, true, false});
-  a.epsilon0 = s.number({"epsilon0", "", "ε0 of (3.28)/(3.29)"}, d.attractive.epsilon0, Range{0.0, 1.0, true, true});
+  a.epsilon0 = s.number({"epsilon0", "", "ε0 of (3.28)/(3.29) and the haptic loop's (4.7)"}, d.attractive.epsilon0, Range{0.0, 1.0, true, true});
   p.k_f = s.number({"k_f_n", "N", "K_f: maximum repulsive force from the environment (3.53)"}, d.k_f,
                    Range{0.0, 1e5});
   p.k_f_self = s.number({"k_f_self_n", "N", "maximum repulsive force between links (3.66)"}, d.k_f_self,

@@ -21,11 +21,15 @@ double attractive_magnitude(double distance, double k_att, double k_s, double ep
   return k_att / (1.0 + std::exp(-k_s * distance) / epsilon0);
 }
 
-Vec3 attractive_force(const Vec3& p_e, const Vec3& p_t, const AttractiveParams& k) {
+Vec3 attractive_force(const Vec3& p_e, const Vec3& p_t, double k_att, double k_s, double epsilon0) {
   const Vec3 d = p_t - p_e;
   const double dist = d.norm();
   if (dist < kTiny) return Vec3::Zero();
-  return attractive_magnitude(dist, k.k_att1, k.k_s, k.epsilon0) * (d / dist);
+  return attractive_magnitude(dist, k_att, k_s, epsilon0) * (d / dist);
+}
+
+Vec3 attractive_force(const Vec3& p_e, const Vec3& p_t, const AttractiveParams& k) {
+  return attractive_force(p_e, p_t, k.k_att1, k.k_s, k.epsilon0);
 }
 
 Vec3 attractive_moment(const Vec3& n_e, const Vec3& n_t, const AttractiveParams& k) {
@@ -109,6 +113,15 @@ EllipsoidField ellipsoid_field(const Vec3& p_obs, const Vec3& a, const Vec3& b, 
 double ellipsoid_reach(double axis_length, double k_p, double er) {
   const double d = (k_p + er) * axis_length;
   return 0.5 * std::sqrt(std::max(0.0, d * d - axis_length * axis_length));
+}
+
+EllipsoidShape ellipsoid_shape(double axis_length, double k_p, double radius, double er_m) {
+  EllipsoidShape s;
+  s.k_p = k_p > 0.0 ? k_p : ellipsoid_cover_k_p(axis_length, radius);
+  s.er = 2.0 * er_m / axis_length;
+  s.d_min = s.k_p * axis_length;          // (3.39)
+  s.d_max = (s.k_p + s.er) * axis_length;  // (3.40) = d_min + 2·er_m
+  return s;
 }
 
 double er_from_speed(double ee_speed, const ErParams& p) {

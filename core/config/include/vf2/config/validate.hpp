@@ -4,13 +4,15 @@
 // ok()); warnings are reported separately and do not block.
 //
 //   rule                         key                          thesis / reason
-//   no penetration (4.36)        vf2.k_f_n                    §4.4.1: K_f ≥ K_s·K_att·d_sat²/(13.8·Er_min)
+//   no penetration (4.36)        vf2.k_f_n, k_f_self_n,       §4.4.1: K_f ≥ K_s·K_att·d_sat²/(13.8·Er) per field, with
+//                                k_f_platform_n               the Er in force (er_fixed or er_min; self_er; platform_er)
 //   haptic passivity (warning)   haptic.k_vir_N_per_m         b > K·T/2 at the loop period (check_haptic_passivity)
 //   robot-link timing            robot_link.period_ms         §4.5.2/§4.5.3: T(149)+t_r per closed-loop cycle
 //   map capacities               map.max_points, bounds       §4.4.3: P_ob and the voxel grid are fixed at init
 //   map hash                     map.hash                     the daemon refuses a map with another hash
 //   joint limits                 robot.joints[i].min/max      Table 3.1: inside the VM-6083's mechanical limits
 //   capsule coverage             capsules.link                §3.5.2: every moving link inside a D_min volume
+//   EB covers its link           capsules.link[i].k_p         (3.39): K_p·L ≥ L + 2·radius_mm (or k_p = 0, derived)
 //   category-1 stop              safety_io.category1_stop_ms  the I/O backstop must not cut the supervisor's stop
 //   Falcon plausibility          falcon.io.max_counts_per_ms  must accept haptic.max_device_speed_m_per_s over the
 //                                                             ±40 mm workspace (falcon_min_counts_per_ms)

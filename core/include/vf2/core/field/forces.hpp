@@ -7,12 +7,16 @@
 namespace vf2::field {
 
 inline constexpr double kDefaultEpsilon0 = 0.0001;  // ε0 of (3.28)/(3.29), as in the thesis
+// The one parameter set of (3.28)/(4.7) (`vf2.k_att1_n`, `vf2.k_s_per_m`): the controller's attractive
+// force and the haptic loop's (haptic::AttractiveParams defaults to the same numbers).
+inline constexpr double kDefaultKAtt1 = 5.0;  // N
+inline constexpr double kDefaultKs = 200.0;   // 1/m
 
 // ---- Attractive Force method -------------------------------------------------------------------
 struct AttractiveParams {
-  double k_att1 = 5.0;       // N, amplitude limit of f_att (3.28)
+  double k_att1 = kDefaultKAtt1;  // N, amplitude limit of f_att (3.28)
   double k_att2 = 1.0;       // N·m, amplitude limit of σ_att (3.29)
-  double k_s = 200.0;        // 1/m, slope of the position sigmoid (Fig. 3.6): half amplitude at 46 mm
+  double k_s = kDefaultKs;   // 1/m, slope of the position sigmoid (Fig. 3.6): half amplitude at 46 mm
   double k_s_orient = 40.0;  // 1/rad, slope of the orientation sigmoid (the K_s of (3.29)): half at 13°
   double epsilon0 = kDefaultEpsilon0;
 };
@@ -23,6 +27,8 @@ struct AttractiveParams {
 // f_att of (3.28), pointing from p_e TOWARD p_t (the printed (p_e − p_t) direction would push the
 // end-effector away; the thesis's text and Fig. 3.5 say the force pulls, so the behaviour wins).
 [[nodiscard]] Vec3 attractive_force(const Vec3& p_e, const Vec3& p_t, const AttractiveParams& k);
+// The same with the gains spelled out: the one implementation of (3.28)/(4.7), also behind haptic::attractive_force.
+[[nodiscard]] Vec3 attractive_force(const Vec3& p_e, const Vec3& p_t, double k_att, double k_s, double epsilon0);
 
 // σ_att of (3.29): a moment about n_e × n_t that turns n_e toward n_t. The angle is taken with atan2
 // (equal to the printed sin⁻¹‖n_e × n_t‖ up to 90°, and still correct beyond). For opposite vectors the
@@ -75,6 +81,27 @@ struct EllipsoidField {
 // Largest distance of a point of the D_max ellipsoid from its axis segment: sqrt(D² − L²)/2 with
 // D = (K_p + Er) L — used to bound the search region of an EB link.
 [[nodiscard]] double ellipsoid_reach(double axis_length, double k_p, double er);
+
+// EB's K_p and Er in the units (3.39), (3.40) and (3.45) use them — both are ratios to the axis length L —
+// from a link described like an SSB capsule (radius r_c and a field depth in metres):
+//  * K_p: `k_p` as configured, or, when `k_p` is 0, derived as 1 + 2 r_c/L, the smallest K_p whose D_min
+//    covers the capsule of radius r_c around the axis (‖R1‖ + ‖R2‖ is largest on the capsule at its
+//    end-cap tips, where it is L + 2 r_c; the semi-minor axis is then √(r_c(L + r_c)) ≥ r_c);
+//  * Er: 2·er_m/L, so D_max lies er_m beyond D_min along the axis and farther everywhere else (the
+//    semi-minor axis grows faster than the semi-major one), and (3.45) is (3.53) with
+//    d0 = (‖R1‖ + ‖R2‖ − d_min)/2, the gap along the major axis.
+// L must be > 0.
+struct EllipsoidShape {
+  double k_p = 0.0;    // (3.39)
+  double er = 0.0;     // the Er of (3.40)/(3.45), a ratio
+  double d_min = 0.0;  // (3.39), m
+  double d_max = 0.0;  // (3.40), m
+};
+[[nodiscard]] EllipsoidShape ellipsoid_shape(double axis_length, double k_p, double radius, double er_m);
+// The smallest K_p whose D_min covers a capsule of radius r_c around an axis of length L: 1 + 2 r_c/L.
+[[nodiscard]] constexpr double ellipsoid_cover_k_p(double axis_length, double radius) {
+  return 1.0 + 2.0 * radius / axis_length;
+}
 
 // ---- Field depth Er -----------------------------------------------------------------------------
 enum class ErMode : std::uint8_t {
