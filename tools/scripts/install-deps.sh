@@ -11,7 +11,23 @@ PACKAGES=(
   g++-aarch64-linux-gnu
   rt-tests socat ccache
   python3 python3-matplotlib
+  nodejs chromium chromium-driver libjs-three python3-selenium python3-websockets
 )
+# The operator station's tests (tests/viewer): an MCAP reader we did not write, @mcap/core from npm, pinned
+# by tests/viewer/node/package-lock.json and installed there (test time only; nothing of it is shipped).
+install_npm_checkers() {
+  local here node_dir
+  here=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
+  node_dir="$here/tests/viewer/node"
+  [ -d "$node_dir/node_modules/@mcap/core" ] && return 0
+  if ! command -v npm >/dev/null; then
+    echo "install-deps: npm missing; installing Debian's npm"
+    ${SUDO:-} apt-get install -y -qq --no-install-recommends npm
+  fi
+  echo "install-deps: npm ci in $node_dir (@mcap/core, pinned)"
+  (cd "$node_dir" && npm ci --no-audit --no-fund)
+}
+trap install_npm_checkers EXIT
 
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -1,5 +1,7 @@
 #include "vf2/runtime/control_app.hpp"
 
+#include "vf2/runtime/view_snapshot.hpp"
+
 #include <cmath>
 #include <limits>
 
@@ -262,6 +264,7 @@ void ControlApp::tick(hal::Nanoseconds now) {
     estop_reacting_ = false;
   }
   if (telemetry_ != nullptr) record(now, in, run_controller ? &step_in.targets : nullptr);
+  if (view_ != nullptr) view_->publish(now, *this, in);
   prev_state_ = state;
 }
 

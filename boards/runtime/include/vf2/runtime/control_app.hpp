@@ -26,6 +26,8 @@
 
 namespace vf2::runtime {
 
+class ViewPublisher;  // view_snapshot.hpp
+
 struct AppParams {
   ControllerConfig controller{};
   haptic::HapticLoopParams haptic{};
@@ -125,6 +127,9 @@ class ControlApp final : public rtos::Task {
   [[nodiscard]] const PathFollower& path() const { return path_; }
   [[nodiscard]] hal::ArmJoints last_command() const { return last_command_; }
   [[nodiscard]] const hal::HapticSample& haptic_sample() const { return sample_; }
+  // The operator's view (tools/viewer): when set (init, before the runner starts), every tick ends with
+  // a lock-free snapshot into it (ViewPublisher::publish). nullptr = no view.
+  void set_view(ViewPublisher* view) { view_ = view; }
 
  private:
   void service_haptic(hal::Nanoseconds now, bool& ok, bool& fresh);
@@ -139,6 +144,7 @@ class ControlApp final : public rtos::Task {
   hal::SafetyIo& safety_;
   field::MapExchange& maps_;
   rtos::TelemetryRecorder* telemetry_;
+  ViewPublisher* view_ = nullptr;
 
   Supervisor supervisor_;
   Controller controller_;

@@ -1,0 +1,10 @@
+# tools/viewer: the MCAP writer read back by a reader we did not write (@mcap/core, npm, pinned in node/).
+add_executable(vf2_mcap_sample mcap_sample.cpp)
+target_link_libraries(vf2_mcap_sample PRIVATE vf2::viewer nlohmann_json::nlohmann_json vf2_warnings)
+set(VF2_MCAP_CHECK ${CMAKE_CURRENT_SOURCE_DIR}/check_mcap.sh $<TARGET_FILE:vf2_mcap_sample>)
+add_test(NAME "viewer: MCAP read back by @mcap/core (counts, contents, CRCs)"
+         COMMAND ${VF2_MCAP_CHECK} ${CMAKE_CURRENT_BINARY_DIR}/mcap-full full)
+add_test(NAME "viewer: MCAP cut by a power cut is recovered up to the cut (streaming reader)"
+         COMMAND ${VF2_MCAP_CHECK} ${CMAKE_CURRENT_BINARY_DIR}/mcap-cut truncated)
+add_test(NAME "viewer: MCAP negative control: one changed byte fails the check"
+         COMMAND ${VF2_MCAP_CHECK} ${CMAKE_CURRENT_BINARY_DIR}/mcap-corrupt corrupt)

@@ -1,0 +1,56 @@
+#pragma once
+// The view's channels, shared by the live server (Foxglove WebSocket protocol v1) and the MCAP recorder,
+// so a recording opens in Foxglove/Lichtblick with the same layout as the live view. JSON encoding with
+// jsonschema schemas; the foxglove.* schemas where one fits. Non-real-time (allocates strings).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "vf2/runtime/view_snapshot.hpp"
+
+namespace vf2::viewer {
+
+enum class Topic : std::uint8_t { Transforms, Scene, Map, State, Timing, Haptic, Log };
+inline constexpr int kTopicCount = 7;
+
+struct ChannelInfo {
+  Topic topic;
+  std::string name;         // e.g. "/vf2/scene"
+  std::string schema_name;  // e.g. "foxglove.SceneUpdate"
+  std::string schema;       // the JSON Schema text (jsonschema encoding)
+};
+
+// Every channel, in Topic order.
+[[nodiscard]] const std::vector<ChannelInfo>& channels();
+
+// One message of a snapshot on a channel (JSON text). Map and Log have their own functions.
+[[nodiscard]] std::string render(Topic topic, const runtime::ViewSnapshot& s);
+// foxglove.PointCloud of the map (x, y, z float32, base64 in JSON).
+[[nodiscard]] std::string render_map(const runtime::ViewMap& map, std::int64_t time_ns);
+// foxglove.Log: level 1 debug … 5 fatal.
+[[nodiscard]] std::string render_log(std::int64_t time_ns, int level, const std::string& message);
+
+// Log lines derived from consecutive snapshots: supervisor transitions (with the reason), e-stop
+// pressed/released, map swaps. next() returns the lines the step from the previous snapshot produced.
+class LogFromSnapshots {
+ public:
+  struct Line {
+    int level;
+    std::string message;
+  };
+  std::vector<Line> next(const runtime::ViewSnapshot& s);
+
+ private:
+  bool have_ = false;
+  runtime::ViewSnapshot prev_{};
+};
+
+// "Teleop", "E-stop latched", … and the reason text, as the page and the log say them.
+[[nodiscard]] std::string state_text(std::uint8_t state);
+[[nodiscard]] std::string reason_text(std::uint8_t reason);
+
+// Colour of a capsule by its clearance (r, g, b in 0..1): red at or inside D_min, yellow at 0.1 m, green
+// from 0.3 m; grey when no obstacle is in range.
+[[nodiscard]] std::array<double, 3> clearance_colour(bool found, double clearance_m);
+
+}  // namespace vf2::viewer

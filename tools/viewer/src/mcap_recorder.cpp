@@ -1,0 +1,65 @@
+#include "vf2/viewer/mcap_recorder.hpp"
+
+#include <chrono>
+
+namespace vf2::viewer {
+
+McapRecorder::~McapRecorder() { (void)finish(); }
+
+bool McapRecorder::open(const std::string& path, std::string& error, const McapOptions& options) {
+  if (!writer_.open(path, options, error)) return false;
+  summary_.path = path;
+  for (const ChannelInfo& c : channels()) {
+    const std::uint16_t schema = writer_.add_schema(c.schema_name, "jsonschema", c.schema);
+    channel_[static_cast<int>(c.topic)] = writer_.add_channel(schema, c.name, "json");
+  }
+  return true;
+}
+
+void McapRecorder::write_snapshot(const runtime::ViewSnapshot& s) {
+  const auto t = static_cast<std::uint64_t>(s.time_ns < 0 ? 0 : s.time_ns);
+  auto put = [&](Topic topic, const std::string& json) { (void)writer_.write(channel_[static_cast<int>(topic)], t, t, json); };
+  if (s.map_generation != map_generation_written_) {
+    const runtime::ViewMap map = view_.map();
+    put(Topic::Map, render_map(map, s.time_ns));
+    map_generation_written_ = s.map_generation;
+  }
+  for (Topic topic : {Topic::Transforms, Topic::Scene, Topic::State, Topic::Timing, Topic::Haptic}) put(topic, render(topic, s));
+  for (const auto& line : log_.next(s)) put(Topic::Log, render_log(s.time_ns, line.level, line.message));
+  ++summary_.snapshots;
+}
+
+std::size_t McapRecorder::drain() {
+  std::size_t n = 0;
+  runtime::ViewSnapshot s;
+  while (writer_.is_open() && view_.next_recorded(s)) {
+    write_snapshot(s);
+    ++n;
+  }
+  return n;
+}
+
+void McapRecorder::start() {
+  stop_.store(false);
+  thread_ = std::thread([this] {
+    while (!stop_.load(std::memory_order_relaxed)) {
+      (void)drain();
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  });
+}
+
+McapRecordSummary McapRecorder::finish() {
+  if (finished_ || !writer_.is_open()) return summary_;
+  stop_.store(true);
+  if (thread_.joinable()) thread_.join();
+  (void)drain();
+  summary_.messages = writer_.stats().messages;
+  summary_.dropped = view_.recorded_dropped();
+  std::string error;
+  if (!writer_.close(error)) summary_.error = error;
+  finished_ = true;
+  return summary_;
+}
+
+}  // namespace vf2::viewer
