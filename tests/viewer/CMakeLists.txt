@@ -8,3 +8,6 @@ add_test(NAME "viewer: MCAP cut by a power cut is recovered up to the cut (strea
          COMMAND ${VF2_MCAP_CHECK} ${CMAKE_CURRENT_BINARY_DIR}/mcap-cut truncated)
 add_test(NAME "viewer: MCAP negative control: one changed byte fails the check"
          COMMAND ${VF2_MCAP_CHECK} ${CMAKE_CURRENT_BINARY_DIR}/mcap-corrupt corrupt)
+add_test(NAME "viewer: vf2d --record writes every channel to MCAP, read back by @mcap/core"
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_recording.sh ${CMAKE_CURRENT_BINARY_DIR}/vf2d-record
+                 $<TARGET_FILE:vf2d> --board sim --scenario ibeam-blast --quick --no-status --record run.mcap --out out)

@@ -2,6 +2,8 @@
 //   vf2d --board sim --scenario ibeam-blast [--out DIR] [--quick] [--seed N]   the main job, anywhere
 //   vf2d --board bridge_pc --store DIR --map FILE [--check]                     the bridge site (signed bundle)
 //   vf2d --board bridge_pc --config FILE --dev-unsigned-config --map FILE       a test bench: unsigned, no blasting
+//   either board: --view-port PORT (the operator's page and the Foxglove WebSocket protocol; 0 = off),
+//   --record FILE.mcap (the view's channels recorded); the sim: --realtime (paced at 1 kHz of wall time)
 // SIGINT/SIGTERM perform a category 1 stop, then the daemon exits. Exit code: 0 ok, 1 a safety
 // violation or failed check, 2 usage.
 #include <CLI/CLI.hpp>
@@ -24,7 +26,10 @@
 #include "vf2/boards/scenario.hpp"
 #include "vf2/boards/site_config.hpp"
 #include "vf2/rtos/monotonic_clock.hpp"
+#include "vf2/runtime/view_snapshot.hpp"
 #include "vf2/tools/cli_main.hpp"
+#include "vf2/viewer/mcap_recorder.hpp"
+#include "vf2/viewer/view_server.hpp"
 
 namespace {
 
@@ -61,7 +66,61 @@ bool gzip_file(const std::string& from, const std::string& to, std::string& erro
   return true;
 }
 
-int run_sim(const std::string& scenario, std::string out, bool quick, std::uint64_t seed, bool status, bool keep_csv) {
+// The operator's view of either board: the snapshot the control task writes, the live server
+// (--view-port) and the MCAP recording (--record). Lives for the whole run.
+struct View {
+  std::string record;  // "" = no recording
+  vf2::viewer::ViewServerConfig server;
+  vf2::runtime::ViewPublisher publisher{33'333'333};  // a recorded snapshot every 33 ms of the tick clock (30 Hz)
+  std::unique_ptr<vf2::viewer::ViewServer> live;
+  std::unique_ptr<vf2::viewer::McapRecorder> recorder;
+  [[nodiscard]] bool wanted() const { return server.port != 0 || !record.empty(); }
+  // false (and the reason on stderr) when the server or the file cannot start.
+  bool start() {
+    std::string error;
+    if (!record.empty()) {
+      recorder = std::make_unique<vf2::viewer::McapRecorder>(publisher);
+      if (!recorder->open(record, error)) {
+        std::fprintf(stderr, "vf2d: %s\n", error.c_str());
+        return false;
+      }
+      recorder->start();
+    }
+    if (server.port != 0) {
+      live = std::make_unique<vf2::viewer::ViewServer>(publisher, server);
+      if (!live->start(error)) {
+        std::fprintf(stderr, "vf2d: viewer: %s\n", error.c_str());
+        return false;
+      }
+      std::printf("vf2d: operator view at %s (Foxglove WebSocket ws://%s:%u)\n", live->url().c_str(), server.bind.c_str(),
+                  static_cast<unsigned>(live->port()));
+      std::fflush(stdout);
+    }
+    return true;
+  }
+  // Stops the server and closes the recording; false when the recording is incomplete.
+  bool finish() {
+    bool ok = true;
+    if (live) {
+      const auto st = live->stats();
+      live->stop();
+      std::printf("  viewer                %llu client(s), %llu frames sent, %llu dropped (slow clients), %llu client(s) dropped\n",
+                  static_cast<unsigned long long>(st.clients_total), static_cast<unsigned long long>(st.frames_sent),
+                  static_cast<unsigned long long>(st.frames_dropped), static_cast<unsigned long long>(st.clients_dropped));
+    }
+    if (recorder) {
+      const vf2::viewer::McapRecordSummary r = recorder->finish();
+      std::printf("  MCAP recording        %s (%llu messages, %llu snapshots, %llu dropped)%s%s\n", r.path.c_str(),
+                  static_cast<unsigned long long>(r.messages), static_cast<unsigned long long>(r.snapshots),
+                  static_cast<unsigned long long>(r.dropped), r.error.empty() ? "" : " INCOMPLETE: ", r.error.c_str());
+      ok = r.error.empty() && r.dropped == 0;
+    }
+    return ok;
+  }
+};
+
+int run_sim(const std::string& scenario, std::string out, bool quick, std::uint64_t seed, bool status, bool keep_csv,
+            View& view, bool realtime) {
   // By default a run gets its own folder under ./runs (git-ignored), never the current folder itself.
   if (out.empty()) out = (std::filesystem::path("runs") / (scenario + "-" + vf2::rtos::utc_time_text(vf2::rtos::kUtcCompact))).string();
   const vf2::boards::ScenarioInfo* info = vf2::boards::find_scenario(scenario);
@@ -77,11 +136,17 @@ int run_sim(const std::string& scenario, std::string out, bool quick, std::uint6
   opt.seed = seed;
   opt.live_status = status;
   opt.stop_requested = &g_stop;
+  opt.realtime = realtime;
+  if (view.wanted()) {
+    if (!view.start()) return 1;
+    opt.view = &view.publisher;
+  }
   vf2::boards::ScenarioSummary sum;
   try {
     sum = info->run(opt);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "vf2d: scenario %s could not run: %s\n", scenario.c_str(), e.what());
+    (void)view.finish();
     return 1;
   }
   std::string csv_note;
@@ -102,7 +167,8 @@ int run_sim(const std::string& scenario, std::string out, bool quick, std::uint6
   std::printf("%s", vf2::boards::format_summary(sum).c_str());
   std::printf("  telemetry CSV         %s%s\n  JSON summary          %s\n", sum.telemetry_csv.c_str(), csv_note.c_str(),
               sum.summary_json.c_str());
-  return sum.passed ? 0 : 1;
+  const bool view_ok = view.finish();
+  return sum.passed && view_ok ? 0 : 1;
 }
 
 }  // namespace
@@ -136,6 +202,16 @@ int main(int argc, char** argv) {
   app.add_option("--telemetry-dir", telemetry_dir,
                  "bridge_pc: where session folders (telemetry.csv, vf2d.log, summary.json) go (default /var/lib/vf2/telemetry)");
   app.add_flag("--no-status", no_status, "no live status line");
+  View view;
+  app.add_option("--view-port", view.server.port,
+                 "the operator's page and the Foxglove WebSocket protocol v1 on this TCP port (0 = off)");
+  app.add_option("--view-bind", view.server.bind, "address the viewer listens on (default 127.0.0.1; any other needs --view-token)");
+  app.add_option("--view-token", view.server.token, "token a viewer must present (?token= or Authorization: Bearer)");
+  app.add_option("--view-rate", view.server.rate_hz, "viewer messages per second per client (default 30)");
+  app.add_option("--view-allow-origin", view.server.allowed_origins, "an extra page Origin allowed to connect (e.g. Foxglove's)");
+  app.add_option("--record", view.record, "write the view's channels to this MCAP file (Foxglove, Lichtblick, @mcap/core)");
+  bool realtime = false;
+  app.add_flag("--realtime", realtime, "sim: pace the simulation at 1 kHz of wall time (watchable); default lockstep, as fast as it runs");
   if (const auto code = vf2::tools::parse_command_line(app, argc, argv)) return *code;  // --help, usage error
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
@@ -143,7 +219,11 @@ int main(int argc, char** argv) {
     for (const auto& s : vf2::boards::scenarios()) std::printf("%-16s %s\n", s.name.c_str(), s.description.c_str());
     return 0;
   }
-  if (board == "sim") return run_sim(scenario, out, quick, seed, !no_status, keep_csv);
+  if (board == "sim") return run_sim(scenario, out, quick, seed, !no_status, keep_csv, view, realtime);
+  if (realtime) {
+    std::fprintf(stderr, "vf2d: --realtime is for the sim board (the bridge PC always runs in real time)\n");
+    return 2;
+  }
 
   vf2::boards::SiteRequest req;
   req.config_file = config;
@@ -165,5 +245,11 @@ int main(int argc, char** argv) {
   opt.check_only = check;
   opt.stop_requested = &g_stop;
   opt.status_line = !no_status;
-  return vf2::boards::run_bridge_pc(opt);
+  if (view.wanted() && !check) {
+    if (!view.start()) return 1;
+    opt.view = &view.publisher;
+  }
+  const int rc = vf2::boards::run_bridge_pc(opt);
+  const bool view_ok = view.finish();
+  return rc == 0 && !view_ok ? 1 : rc;
 }

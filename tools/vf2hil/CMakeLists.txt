@@ -2,7 +2,7 @@
 # Each cmd_*.cpp adds sub-commands through hil_commands.hpp.
 file(GLOB VF2HIL_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
 add_executable(vf2hil ${VF2HIL_SOURCES})
-target_link_libraries(vf2hil PRIVATE vf2::boards_sim CLI11::CLI11 vf2_tools_common vf2_warnings)
+target_link_libraries(vf2hil PRIVATE vf2::boards_sim vf2::viewer CLI11::CLI11 vf2_tools_common vf2_warnings)
 target_compile_definitions(vf2hil PRIVATE VF2HIL_PLOT_DIR="${CMAKE_CURRENT_SOURCE_DIR}/plots"
                                           VF2HIL_INSTALLED_PLOT_DIR="${CMAKE_INSTALL_FULL_DATADIR}/vf2/plots"
                                           VF2HIL_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"

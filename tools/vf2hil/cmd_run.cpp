@@ -1,5 +1,6 @@
 // vf2hil list | run: runs named scenarios, writes per run telemetry.csv, summary.json, report.md and
-// (when python3-matplotlib is there) PNG plots, into DIR/NAME/. The plots of every scenario run are
+// (when python3-matplotlib is there) PNG plots, and view.mcap (the operator view's channels, tools/viewer),
+// into DIR/NAME/. The plots of every scenario run are
 // drawn at the end, by one plot_run.py process.
 #include <cstdio>
 #include <cstdlib>
@@ -10,6 +11,8 @@
 
 #include "hil_commands.hpp"
 #include "vf2/boards/scenario.hpp"
+#include "vf2/runtime/view_snapshot.hpp"
+#include "vf2/viewer/mcap_recorder.hpp"
 
 namespace vf2hil {
 namespace {
@@ -67,6 +70,18 @@ int run_one(const vf2::boards::ScenarioInfo& info, const std::string& out, std::
   opt.seed = seed;
   opt.quick = quick;
   opt.live_status = false;
+  // The same channels as the live view, 30 snapshots per simulated second, into view.mcap.
+  vf2::runtime::ViewPublisher view(33'333'333);
+  vf2::viewer::McapRecorder recorder(view);
+  std::filesystem::create_directories(opt.out_dir);
+  const std::string mcap = (std::filesystem::path(opt.out_dir) / "view.mcap").string();
+  std::string mcap_error;
+  if (recorder.open(mcap, mcap_error)) {
+    recorder.start();
+    opt.view = &view;
+  } else {
+    std::fprintf(stderr, "vf2hil: %s: no MCAP recording: %s\n", info.name.c_str(), mcap_error.c_str());
+  }
   vf2::boards::ScenarioSummary s;
   try {
     s = info.run(opt);
@@ -74,11 +89,22 @@ int run_one(const vf2::boards::ScenarioInfo& info, const std::string& out, std::
     std::fprintf(stderr, "vf2hil: %s could not run: %s\n", info.name.c_str(), e.what());
     return 1;
   }
+  std::uint64_t snapshots = 0;
+  if (opt.view != nullptr) {
+    const vf2::viewer::McapRecordSummary r = recorder.finish();
+    snapshots = r.snapshots;
+    if (r.snapshots == 0) std::filesystem::remove(mcap);  // no control task ran (e.g. table-4-1: the link alone)
+    if (!r.error.empty() || r.dropped > 0)
+      s.failures.push_back("view.mcap incomplete: " + (r.error.empty() ? std::to_string(r.dropped) + " snapshot(s) dropped" : r.error));
+    s.passed = s.passed && r.error.empty() && r.dropped == 0;
+  }
   if (!vf2::boards::write_summary_json(s, s.summary_json)) {
     s.failures.push_back("summary.json could not be written to " + s.summary_json);
     s.passed = false;
   }
   std::printf("%s", vf2::boards::format_summary(s).c_str());
+  if (opt.view != nullptr)  // a loss is named among the failures above
+    std::printf("  MCAP recording        %s\n", snapshots > 0 ? mcap.c_str() : "none (this scenario runs no control task)");
   if (!s.telemetry_csv.empty()) to_plot.push_back(opt.out_dir);
   return s.passed ? 0 : 1;
 }

@@ -24,6 +24,7 @@
 #include "vf2/rtos/monotonic_clock.hpp"
 #include "vf2/rtos/telemetry.hpp"
 #include "vf2/runtime/control_app.hpp"
+#include "vf2/runtime/view_snapshot.hpp"
 
 namespace vf2::boards {
 
@@ -173,6 +174,11 @@ int run_bridge_pc(const BridgePcOptions& opt) {
     auto map = std::make_unique<field::OccupancyMap>(loaded.config.map);
     const field::LoadReport rep = map->load(mf.points);
     if (rep.status != Status::Ok) throw std::runtime_error(rep.message);
+    if (opt.view != nullptr) {
+      std::vector<std::array<float, 3>> points(mf.points.size());
+      for (std::size_t i = 0; i < points.size(); ++i) points[i] = {mf.points[i].x(), mf.points[i].y(), mf.points[i].z()};
+      opt.view->set_map(points);
+    }
     std::unique_ptr<field::OccupancyMap> first = std::move(map);
     (void)maps.publish(first);
   } catch (const std::exception& e) {
@@ -231,6 +237,7 @@ int run_bridge_pc(const BridgePcOptions& opt) {
     return 1;
   }
   runtime::ControlApp app(params, board->haptic(), board->robot(), board->safety(), maps, &telemetry);
+  app.set_view(opt.view);
   if (!opt.path_file.empty()) {
     std::ifstream in(opt.path_file, std::ios::binary);
     std::stringstream text;
@@ -271,6 +278,10 @@ int run_bridge_pc(const BridgePcOptions& opt) {
       stopping = true;
     }
     const SafetyState s = app.state();
+    if (opt.view != nullptr) {
+      const auto es = runner.stats();
+      opt.view->note_timing(es.compute.p50, es.compute.p99, es.compute.max, es.counters.overruns);
+    }
     // Each device named on every change (lost, back), on stderr and in the log.
     std::string failing;
     const std::vector<DeviceView> view = view_devices(app.devices(), loaded.config);

@@ -5,7 +5,11 @@
 #include <stdexcept>
 #include <unistd.h>
 
+#include <chrono>
+#include <thread>
+
 #include "vf2/core/supervisor.hpp"
+#include "vf2/runtime/view_snapshot.hpp"
 
 namespace vf2::boards {
 
@@ -28,6 +32,11 @@ SimWorld::SimWorld(const ScenarioOptions& o, std::vector<MapPoint> cloud, const 
   const field::LoadReport report = map->load(cloud);
   if (report.status != Status::Ok) throw std::runtime_error("bridge scene refused by the map: " + report.message);
   map_points = report.accepted;
+  if (opt.view != nullptr) {
+    std::vector<std::array<float, 3>> points(cloud.size());
+    for (std::size_t i = 0; i < cloud.size(); ++i) points[i] = {cloud[i].x(), cloud[i].y(), cloud[i].z()};
+    opt.view->set_map(points);
+  }
   std::unique_ptr<field::OccupancyMap> first = std::move(map);
   (void)maps.publish(first);
 
@@ -37,6 +46,7 @@ SimWorld::SimWorld(const ScenarioOptions& o, std::vector<MapPoint> cloud, const 
   telemetry->open(csv_path_);
   app = std::make_unique<runtime::ControlApp>(params, board->haptic(), board->robot(), board->safety(), maps,
                                               telemetry.get());
+  app->set_view(opt.view);
   task_.w = this;
   rtos::ScheduleConfig sc;
   sc.period = static_cast<hal::Nanoseconds>(params.dt * 1e9);
@@ -69,6 +79,9 @@ void SimWorld::run(hal::Nanoseconds limit, const std::function<bool(hal::Nanosec
   const bool tty = isatty(STDERR_FILENO) != 0;
   hal::Nanoseconds next_status = 0;
   bool stopping = false;
+  // --realtime: simulated time t is shown at wall time wall_start + (t − sim_start).
+  const hal::Nanoseconds sim_start = clock.now();
+  const auto wall_start = std::chrono::steady_clock::now();
   while (clock.now() < limit) {
     if (!stopping && opt.stop_requested != nullptr && opt.stop_requested->load()) {
       app->request(runtime::Request::Stop);
@@ -77,6 +90,16 @@ void SimWorld::run(hal::Nanoseconds limit, const std::function<bool(hal::Nanosec
     step_once();
     const hal::Nanoseconds now = clock.now();
     if (app->stats().ticks % 1024 == 0) (void)telemetry->drain();  // lockstep: drain in the loop, nothing dropped
+    if (opt.view != nullptr && app->stats().ticks % 256 == 0) {
+      const auto host = runner_->host_compute();
+      opt.view->note_timing(host.p50, host.p99, host.max, runner_->stats().counters.overruns);
+    }
+    if (opt.realtime) std::this_thread::sleep_until(wall_start + std::chrono::nanoseconds(now - sim_start));
+    // Lockstep with a recorder: wait for it (at most 2 s) rather than let its ring overflow.
+    for (int i = 0; opt.view != nullptr && !opt.realtime && i < 2000 &&
+                    opt.view->recorded_pending() > opt.view->recorded_capacity() / 2;
+         ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
     if (opt.live_status && now >= next_status) {
       next_status = now + (tty ? 250 : 5000) * hal::kNsPerMs;
       const auto& st = app->stats();

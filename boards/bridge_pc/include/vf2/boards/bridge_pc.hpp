@@ -14,6 +14,10 @@
 #include "vf2/hal/safety_io.hpp"
 #include "vf2/boards/site_config.hpp"
 
+namespace vf2::runtime {
+class ViewPublisher;  // vf2/runtime/view_snapshot.hpp
+}
+
 namespace vf2::boards {
 
 class BridgePcBoard {
@@ -55,6 +59,8 @@ struct BridgePcOptions {
   bool check_only = false;   // --check: open every device once, print one line each, exit
   const std::atomic<bool>* stop_requested = nullptr;
   bool status_line = true;
+  // The operator's view (vf2d --view-port / --record): the control task's snapshot, the map. nullptr = none.
+  runtime::ViewPublisher* view = nullptr;
 };
 
 // Runs the site until a stop is requested (category 1 stop, then return). Returns the exit code:

@@ -99,6 +99,10 @@ class ViewPublisher {
   [[nodiscard]] std::uint64_t published() const noexcept { return latest_.version() - 1; }
   // The recorder's single consumer.
   bool next_recorded(ViewSnapshot& out) noexcept { return ring_.try_pop(out); }
+  // Snapshots queued for the recorder now, and the ring's size: a lockstep loop (not real time) waits
+  // for the recorder when the ring is half full, so a lockstep recording loses nothing.
+  [[nodiscard]] std::size_t recorded_pending() const noexcept { return ring_.size_approx(); }
+  [[nodiscard]] std::size_t recorded_capacity() const noexcept { return ring_.capacity(); }
   [[nodiscard]] std::uint64_t recorded_dropped() const noexcept { return dropped_.load(std::memory_order_relaxed); }
   [[nodiscard]] std::uint64_t map_generation() const noexcept { return map_generation_.load(std::memory_order_acquire); }
   // A copy of the current map (non-RT, takes the map lock shared only with set_map).

@@ -10,6 +10,10 @@
 
 #include "vf2/boards/wire_reaction.hpp"
 
+namespace vf2::runtime {
+class ViewPublisher;  // vf2/runtime/view_snapshot.hpp
+}
+
 namespace vf2::boards {
 
 struct ScenarioOptions {
@@ -18,6 +22,12 @@ struct ScenarioOptions {
   std::uint64_t seed = 1;
   bool live_status = true;     // one status line, refreshed
   const std::atomic<bool>* stop_requested = nullptr;  // SIGINT/SIGTERM: category 1 stop, then end
+  // The operator's view (vf2d --view-port / --record, vf2hil run): every SimWorld's control task writes
+  // its snapshot here and hands it the scene's map. nullptr = no view.
+  runtime::ViewPublisher* view = nullptr;
+  // Pace the lockstep simulation at the control period of wall time (1 kHz) so a person can watch it;
+  // false (the default): as fast as the host runs, bit-identical either way.
+  bool realtime = false;
 };
 
 struct ScenarioSummary {
