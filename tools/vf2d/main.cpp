@@ -209,10 +209,14 @@ int main(int argc, char** argv) {
   app.add_option("--view-token", view.server.token, "token a viewer must present (?token= or Authorization: Bearer)");
   app.add_option("--view-rate", view.server.rate_hz, "viewer messages per second per client (default 30)");
   app.add_option("--view-allow-origin", view.server.allowed_origins, "an extra page Origin allowed to connect (e.g. Foxglove's)");
+  std::size_t queue_kib = view.server.max_queue_bytes >> 10;
+  app.add_option("--view-queue-kib", queue_kib, "per-client send queue (KiB); a frame that does not fit is dropped, a client full for 5 s is disconnected")
+      ->check(CLI::Range(std::size_t{64}, std::size_t{1} << 20));
   app.add_option("--record", view.record, "write the view's channels to this MCAP file (Foxglove, Lichtblick, @mcap/core)");
   bool realtime = false;
   app.add_flag("--realtime", realtime, "sim: pace the simulation at 1 kHz of wall time (watchable); default lockstep, as fast as it runs");
   if (const auto code = vf2::tools::parse_command_line(app, argc, argv)) return *code;  // --help, usage error
+  view.server.max_queue_bytes = queue_kib << 10;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   if (list) {

@@ -272,10 +272,13 @@ struct ViewServer::Impl {
     };
     bool ok = false;
     std::string body, type;
-    if (path == "/three/three.module.js") {
-      body = file_text(cfg.three_js, ok);
+    // three.js, served from Debian's libjs-three (the site has no internet): the module and the orbit
+    // controls, which import it as ../../../build/three.module.js (the same URL, one module instance).
+    if (path == "/three/build/three.module.js" || path == "/three/examples/jsm/controls/OrbitControls.js") {
+      const std::string file = cfg.three_dir + path.substr(6);
+      body = file_text(file, ok);
       type = "text/javascript; charset=utf-8";
-      if (!ok) return refuse(c, 500, "Internal Server Error", "three.js not found at " + cfg.three_js + " (Debian package libjs-three)");
+      if (!ok) return refuse(c, 500, "Internal Server Error", "three.js not found at " + file + " (Debian package libjs-three)");
     } else if (const auto f = kFiles.find(path); f != kFiles.end()) {
       body = file_text(cfg.web_dir + "/" + f->second.first, ok);
       type = f->second.second;
@@ -399,6 +402,10 @@ struct ViewServer::Impl {
       }
       const int one = 1;
       (void)setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
+      // A fixed kernel send buffer (no autotuning to megabytes): with the bounded queue, the memory a
+      // client that never reads can hold is max_queue_bytes + this.
+      const int sndbuf = 256 * 1024;
+      (void)setsockopt(fd, SOL_SOCKET, SO_SNDBUF, &sndbuf, sizeof sndbuf);
       Client c;
       c.fd = fd;
       clients.push_back(std::move(c));
@@ -444,7 +451,7 @@ struct ViewServer::Impl {
 
   void sample() {
     runtime::ViewSnapshot s;
-    if (!view.latest(s)) return;
+    if (view.published() == 0 || !view.latest(s)) return;  // no tick yet: nothing to show (not a Boot at t = 0)
     ++st.samples;
     const auto t = static_cast<std::uint64_t>(s.time_ns < 0 ? 0 : s.time_ns);
     std::string rendered[kTopicCount];
@@ -460,9 +467,16 @@ struct ViewServer::Impl {
           continue;
         }
         if (topic == static_cast<int>(Topic::Map)) {
+          // The map is larger than the stream's queue allows (1.1 MB for the thesis's 92,841 points): it
+          // goes out whole once the queue is at most half full, else at a later sample. Bounded: the queue
+          // never holds more than its limit plus one map.
           if (!(c.wants_map || new_map)) continue;
+          c.wants_map = true;
+          if (c.queued > cfg.max_queue_bytes / 2) continue;
           if (map_json.empty()) map_json = render_map(view.map(), s.time_ns);
-          queue(c, ws_frame(0x2, message_payload(sub, t, map_json)), true);
+          queue(c, ws_frame(0x2, message_payload(sub, t, map_json)), false);
+          ++st.frames_sent;
+          c.wants_map = false;
           continue;
         }
         if (!done[topic]) {
@@ -471,7 +485,6 @@ struct ViewServer::Impl {
         }
         queue(c, ws_frame(0x2, message_payload(sub, t, rendered[topic])), true);
       }
-      c.wants_map = false;
     }
     map_generation_sent = s.map_generation;
   }

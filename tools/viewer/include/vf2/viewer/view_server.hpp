@@ -37,7 +37,7 @@ struct ViewServerConfig {
   double drop_client_after_s = 5.0;    // a client whose queue stays full this long is disconnected
   std::size_t max_clients = 16;
   std::string web_dir;                 // the page (index.html, app.js, style.css); "" = the built-in default
-  std::string three_js = "/usr/share/javascript/three/three.module.js";  // Debian libjs-three
+  std::string three_dir = "/usr/share/javascript/three";  // Debian libjs-three (r111): build/ and examples/jsm/
 };
 
 struct ViewServerStats {
