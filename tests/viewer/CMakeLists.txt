@@ -17,3 +17,8 @@ vf2_add_catch_test(NAME vf2_viewer_tests SOURCES test_view_server.cpp LIBS vf2::
 add_test(NAME "viewer: Foxglove WebSocket protocol v1 frames and refusals (python3-websockets)"
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_protocol.py $<TARGET_FILE:vf2d> ${CMAKE_CURRENT_BINARY_DIR}/protocol)
 set_tests_properties("viewer: Foxglove WebSocket protocol v1 frames and refusals (python3-websockets)" PROPERTIES TIMEOUT 300)
+# The operator's page in headless Chromium (chromium, chromium-driver, python3-selenium): banner on the
+# e-stop, a clearance bar per capsule, the robot moving between screenshots (kept in page/), frozen-view control.
+add_test(NAME "viewer: the operator page in headless Chromium (banner on e-stop, bars, robot moves)"
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_page.py $<TARGET_FILE:vf2d> ${CMAKE_CURRENT_BINARY_DIR}/page)
+set_tests_properties("viewer: the operator page in headless Chromium (banner on e-stop, bars, robot moves)" PROPERTIES TIMEOUT 300)

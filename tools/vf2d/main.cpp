@@ -16,6 +16,8 @@
 #include <ctime>
 #include <filesystem>
 #include <vector>
+#include <chrono>
+#include <thread>
 
 #include <zlib.h>
 #include <fstream>
@@ -25,6 +27,7 @@
 #include "vf2/boards/bridge_pc.hpp"
 #include "vf2/boards/scenario.hpp"
 #include "vf2/boards/site_config.hpp"
+#include "vf2/config/config.hpp"
 #include "vf2/rtos/monotonic_clock.hpp"
 #include "vf2/runtime/view_snapshot.hpp"
 #include "vf2/tools/cli_main.hpp"
@@ -70,6 +73,7 @@ bool gzip_file(const std::string& from, const std::string& to, std::string& erro
 // (--view-port) and the MCAP recording (--record). Lives for the whole run.
 struct View {
   std::string record;  // "" = no recording
+  bool wait_for_viewer = false;
   vf2::viewer::ViewServerConfig server;
   vf2::runtime::ViewPublisher publisher{33'333'333};  // a recorded snapshot every 33 ms of the tick clock (30 Hz)
   std::unique_ptr<vf2::viewer::ViewServer> live;
@@ -95,6 +99,9 @@ struct View {
       std::printf("vf2d: operator view at %s (Foxglove WebSocket ws://%s:%u)\n", live->url().c_str(), server.bind.c_str(),
                   static_cast<unsigned>(live->port()));
       std::fflush(stdout);
+      // --view-wait: the run starts once a viewer is connected (at most 60 s), so nothing is missed.
+      for (int i = 0; wait_for_viewer && i < 600 && live->stats().clients_connected == 0 && !g_stop.load(); ++i)
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
     }
     return true;
   }
@@ -203,16 +210,19 @@ int main(int argc, char** argv) {
                  "bridge_pc: where session folders (telemetry.csv, vf2d.log, summary.json) go (default /var/lib/vf2/telemetry)");
   app.add_flag("--no-status", no_status, "no live status line");
   View view;
-  app.add_option("--view-port", view.server.port,
-                 "the operator's page and the Foxglove WebSocket protocol v1 on this TCP port (0 = off)");
-  app.add_option("--view-bind", view.server.bind, "address the viewer listens on (default 127.0.0.1; any other needs --view-token)");
-  app.add_option("--view-token", view.server.token, "token a viewer must present (?token= or Authorization: Bearer)");
-  app.add_option("--view-rate", view.server.rate_hz, "viewer messages per second per client (default 30)");
+  auto* view_port = app.add_option("--view-port", view.server.port,
+                                   "the operator's page and the Foxglove WebSocket protocol v1 on this TCP port (0 = off; "
+                                   "bridge_pc default: [viewer] port)");
+  auto* view_bind = app.add_option("--view-bind", view.server.bind,
+                                   "address the viewer listens on (default 127.0.0.1 or [viewer] bind; any other needs a token)");
+  auto* view_token = app.add_option("--view-token", view.server.token, "token a viewer must present (?token= or Authorization: Bearer)");
+  auto* view_rate = app.add_option("--view-rate", view.server.rate_hz, "viewer messages per second per client (default 30)");
   app.add_option("--view-allow-origin", view.server.allowed_origins, "an extra page Origin allowed to connect (e.g. Foxglove's)");
   std::size_t queue_kib = view.server.max_queue_bytes >> 10;
   app.add_option("--view-queue-kib", queue_kib, "per-client send queue (KiB); a frame that does not fit is dropped, a client full for 5 s is disconnected")
       ->check(CLI::Range(std::size_t{64}, std::size_t{1} << 20));
   app.add_option("--record", view.record, "write the view's channels to this MCAP file (Foxglove, Lichtblick, @mcap/core)");
+  app.add_flag("--view-wait", view.wait_for_viewer, "start the run once a viewer is connected (at most 60 s)");
   bool realtime = false;
   app.add_flag("--realtime", realtime, "sim: pace the simulation at 1 kHz of wall time (watchable); default lockstep, as fast as it runs");
   if (const auto code = vf2::tools::parse_command_line(app, argc, argv)) return *code;  // --help, usage error
@@ -240,6 +250,15 @@ int main(int argc, char** argv) {
   if (!site) {
     std::fprintf(stderr, "vf2d: %s\n", error.c_str());
     return config.empty() && store.empty() ? 2 : 1;
+  }
+  // The configuration's [viewer], where the command line does not say otherwise.
+  {
+    const vf2::config::LoadResult loaded = vf2::config::load_config(site->config_text, site->config_name);
+    const vf2::config::ViewerConfig& vc = loaded.config.viewer;
+    if (view_port->count() == 0) view.server.port = static_cast<std::uint16_t>(vc.port);
+    if (view_bind->count() == 0) view.server.bind = vc.bind;
+    if (view_token->count() == 0) view.server.token = vc.token;
+    if (view_rate->count() == 0) view.server.rate_hz = vc.rate_hz;
   }
   vf2::boards::BridgePcOptions opt;
   opt.site = *site;

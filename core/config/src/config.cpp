@@ -72,6 +72,10 @@ void read_sections(const toml::table* root, const std::string& file, Diagnostics
     Section s = top.sub({"telemetry", "", "the runtime's telemetry ring and CSV log"});
     out.telemetry = read_telemetry(s);
   }
+  {
+    Section s = top.sub({"viewer", "", "the operator station: the page and the Foxglove WebSocket protocol (tools/viewer)"});
+    out.viewer = read_viewer(s);
+  }
   top.finish();
 }
 

@@ -51,6 +51,21 @@ TelemetryConfig read_telemetry(Section& s) {
   return c;
 }
 
+ViewerConfig read_viewer(Section& s) {
+  ViewerConfig c;
+  c.port = s.integer({"port", "", "TCP port of the operator's page and the Foxglove WebSocket protocol v1 (0 = no viewer)"},
+                     c.port, Range{0, 65535});
+  c.bind = s.string({"bind", "", "address the viewer listens on; any but loopback (127.0.0.1, ::1) needs a token"}, c.bind);
+  c.token = s.string({"token", "", "token a viewer must present (?token= in the URL or Authorization: Bearer); \"\" = none"}, c.token);
+  c.rate_hz = s.number({"rate_hz", "Hz", "viewer messages per second per client (the map is sent on subscription and swap)"},
+                       c.rate_hz, Range{1.0, 1000.0});
+  const bool loopback = c.bind == "127.0.0.1" || c.bind == "::1" || c.bind == "localhost" || c.bind.rfind("127.", 0) == 0;
+  if (!loopback && c.token.empty())
+    s.error("bind", "a viewer beyond loopback needs [viewer] token (it is read-only, but shows the site)", "\"" + c.bind + "\"");
+  s.finish();
+  return c;
+}
+
 MapFileConfig read_map_file_keys(Section& s) {
   MapFileConfig c;
   c.file = s.string({"file", "", "the vf2 map file (vf2map import/gen); \"\" = none named"}, c.file);

@@ -125,7 +125,7 @@ function applyMap(pc) {
   if (cloud) scene.remove(cloud);
   const g = new THREE.BufferGeometry();
   g.setAttribute("position", new THREE.BufferAttribute(xyz, 3));
-  cloud = new THREE.Points(g, new THREE.PointsMaterial({ size: 0.012, color: 0x8fa3b8 }));
+  cloud = new THREE.Points(g, new THREE.PointsMaterial({ size: 2, sizeAttenuation: false, color: 0x8fa3b8 }));
   scene.add(cloud);
   view.mapPoints = n;
 }

@@ -32,6 +32,7 @@ struct Config {
   SafetyConfig safety{};
   BoardConfig board{};
   TelemetryConfig telemetry{};
+  ViewerConfig viewer{};
 };
 
 struct LoadResult {

@@ -35,6 +35,15 @@ struct TelemetryConfig {
   std::int64_t total_mib = 2048;            // all sessions' segments under dir together; oldest deleted first
 };
 
+// [viewer]: the operator station (tools/viewer): the page and the Foxglove WebSocket protocol on one port.
+// vf2d's --view-port / --view-bind / --view-token / --view-rate override these.
+struct ViewerConfig {
+  std::int64_t port = 0;             // TCP port; 0 = no viewer
+  std::string bind = "127.0.0.1";    // any address other than loopback needs a token
+  std::string token;                 // "" = none (loopback only)
+  double rate_hz = 30.0;             // messages per second per client
+};
+
 // [map] file and hash: which map the configuration was validated against (the field reader
 // read_map() owns the capacity keys of the same table).
 struct MapFileConfig {
@@ -45,6 +54,7 @@ struct MapFileConfig {
 [[nodiscard]] SafetyConfig read_safety(Section& s);
 [[nodiscard]] BoardConfig read_board(Section& s);
 [[nodiscard]] TelemetryConfig read_telemetry(Section& s);
+[[nodiscard]] ViewerConfig read_viewer(Section& s);
 // Reads only `file` and `hash` and does NOT call finish(): the caller passes the same Section to
 // read_map() afterwards, which reads the rest and finishes it.
 [[nodiscard]] MapFileConfig read_map_file_keys(Section& s);
