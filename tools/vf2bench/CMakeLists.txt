@@ -10,6 +10,8 @@ foreach(lib vf2_config vf2_hal vf2_mocks vf2_rtos vf2_boards_sim vf2_board_commo
   endif()
 endforeach()
 # The kd-tree baseline of `vf2bench step` (nanoflann stays out of core/).
+# The operator view (tools/viewer, defined after this folder: linked by name).
+target_link_libraries(vf2bench PRIVATE vf2_viewer)
 find_package(nanoflann REQUIRED)
 target_link_libraries(vf2bench PRIVATE nanoflann::nanoflann)
 install(TARGETS vf2bench)
