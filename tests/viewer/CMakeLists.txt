@@ -11,7 +11,7 @@ add_test(NAME "viewer: MCAP negative control: one changed byte fails the check"
 add_test(NAME "viewer: vf2d --record writes every channel to MCAP, read back by @mcap/core"
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_recording.sh ${CMAKE_CURRENT_BINARY_DIR}/vf2d-record
                  $<TARGET_FILE:vf2d> --board sim --scenario ibeam-blast --quick --no-status --record run.mcap --out out)
-vf2_add_catch_test(NAME vf2_viewer_tests SOURCES test_view_server.cpp LIBS vf2::viewer)
+vf2_add_catch_test(NAME vf2_viewer_tests SOURCES test_view_server.cpp LIBS vf2::viewer vf2::config)
 # The Foxglove WebSocket protocol v1 and every refusal, checked by python3-websockets (Debian) and raw
 # sockets against a running sim board (ibeam-blast --quick --realtime, stopped by the test).
 add_test(NAME "viewer: Foxglove WebSocket protocol v1 frames and refusals (python3-websockets)"

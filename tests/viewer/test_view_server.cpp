@@ -85,3 +85,19 @@ TEST_CASE("the log channel names supervisor transitions with their reason and th
   CHECK(lines[1].message == "e-stop pressed");
   CHECK(log.next(s).empty());
 }
+
+#include "vf2/config/config.hpp"
+
+TEST_CASE("the configuration refuses a viewer beyond loopback without a token") {
+  const auto r = vf2::config::load_config("[viewer]\nport = 8080\nbind = \"0.0.0.0\"\n", "site.toml");
+  CHECK_FALSE(r.ok());
+  CHECK(r.diagnostics.to_string().find("viewer.bind") != std::string::npos);
+  CHECK(r.diagnostics.to_string().find("a viewer beyond loopback needs [viewer] token") != std::string::npos);
+  const auto ok = vf2::config::load_config("[viewer]\nport = 8080\nbind = \"0.0.0.0\"\ntoken = \"s3cret\"\n", "site.toml");
+  CHECK(ok.ok());
+  CHECK(ok.config.viewer.port == 8080);
+  CHECK(ok.config.viewer.token == "s3cret");
+  const auto none = vf2::config::load_config("", "site.toml");
+  CHECK(none.config.viewer.port == 0);
+  CHECK(none.config.viewer.bind == "127.0.0.1");
+}
