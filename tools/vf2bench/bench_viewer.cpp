@@ -201,14 +201,20 @@ int run_viewer_bench(int argc, char** argv) {
   for (double v : rss) rss_max = std::max(rss_max, v);
   auto us = [](Nanoseconds v) { return static_cast<double>(v) * 1e-3; };
   if (json) {
+    // Nothing measured is null, never 0.
+    char ratio_text[32] = "null";
+    if (a.p999 > 0) std::snprintf(ratio_text, sizeof ratio_text, "%.3f", ratio);
     std::printf("{\"machine\": \"%s\", \"sched\": \"%s\", \"seconds_per_phase\": %g, \"rounds\": %d, \"clients\": %d,\n"
                 " \"no_clients\": {\"p50_us\": %.1f, \"p99_us\": %.1f, \"p999_us\": %.1f, \"max_us\": %.1f, \"overruns\": %" PRIu64 ", \"ticks\": %" PRIu64 "},\n"
                 " \"with_clients\": {\"p50_us\": %.1f, \"p99_us\": %.1f, \"p999_us\": %.1f, \"max_us\": %.1f, \"overruns\": %" PRIu64 ", \"ticks\": %" PRIu64 ", \"bytes_read\": %" PRIu64 "},\n"
-                " \"ratio_p999\": %.3f, \"target_ratio\": 1.1,\n"
-                " \"stalled_client\": {\"seconds\": %zu, \"rss_first_mib\": %.1f, \"rss_last_mib\": %.1f, \"rss_max_mib\": %.1f, \"max_queued_bytes\": %" PRIu64 ", \"clients_dropped\": %" PRIu64 ", \"frames_dropped\": %" PRIu64 "}}\n",
+                " \"ratio_p999\": %s, \"target_ratio\": 1.1,\n",
                 vf2bench::machine_description().c_str(), none.sched.c_str(), seconds, rounds, clients, us(a.p50), us(a.p99), us(a.p999), us(a.max),
-                none.overruns, none.cycles, us(b.p50), us(b.p99), us(b.p999), us(b.max), some.overruns, some.cycles, client_bytes, ratio,
-                rss.size(), rss_first, rss_last, rss_max, max_queued, ss.clients_dropped, ss.frames_dropped);
+                none.overruns, none.cycles, us(b.p50), us(b.p99), us(b.p999), us(b.max), some.overruns, some.cycles, client_bytes, ratio_text);
+    if (rss.empty())
+      std::printf(" \"stalled_client\": null}\n");
+    else
+      std::printf(" \"stalled_client\": {\"seconds\": %zu, \"rss_first_mib\": %.1f, \"rss_last_mib\": %.1f, \"rss_max_mib\": %.1f, \"max_queued_bytes\": %" PRIu64 ", \"clients_dropped\": %" PRIu64 ", \"frames_dropped\": %" PRIu64 "}}\n",
+                  rss.size(), rss_first, rss_last, rss_max, max_queued, ss.clients_dropped, ss.frames_dropped);
   } else {
     std::printf("tick (compute, %s), %g s per phase in %d rounds:\n", none.sched.c_str(), seconds, rounds);
     std::printf("  0 clients  p50 %.1f us  p99 %.1f us  p99.9 %.1f us  max %.1f us  overruns %" PRIu64 " of %" PRIu64 " ticks\n",
