@@ -15,6 +15,10 @@
 #include "vf2/boards/device_keeper.hpp"
 #include "vf2/boards/site_config.hpp"
 
+namespace vf2::runtime {
+class ViewPublisher;  // vf2/runtime/view_snapshot.hpp
+}
+
 namespace vf2::boards {
 
 // The drivers sit on kept transports (device_keeper.hpp): the real USB chip, serial port and CAN
@@ -63,6 +67,8 @@ struct BridgePcOptions {
   bool check_only = false;   // --check: open every device once, print one line each, exit
   const std::atomic<bool>* stop_requested = nullptr;
   bool status_line = true;
+  // The operator's view (vf2d --view-port / --record): the control task's snapshot, the map. nullptr = none.
+  runtime::ViewPublisher* view = nullptr;
 };
 
 // Runs the site until a stop is requested (category 1 stop, then return). Returns the exit code:
