@@ -259,6 +259,31 @@ TEST_CASE("a controller error code reaches the runtime: $E, error flag, unhealth
   CHECK(rig.link.health(rig.now) == LinkHealth::RobotError);
 }
 
+// The error is a state, not an edge: it is read from the flags of every $S (issue 16). A $E lost on the
+// line still faults on the next $S; a second error while in error keeps it until the controller clears.
+TEST_CASE("the robot's error state comes from every $S: a lost $E still reads as error, until the controller clears") {
+  Rig rig(link_config(38'400, RobotLinkMode::ClosedLoop, 0.001), mock_config(38'400));
+  REQUIRE(rig.link.activate(0) == LinkResult::Ok);
+  rig.run_for(100 * kMs);
+  REQUIRE(rig.link.health(rig.now) == LinkHealth::Healthy);
+  rig.mock.drop_next_replies(1);  // the $E is the next frame the robot sends: lost
+  rig.mock.inject_controller_error(line::robot_code::kJ1SpeedLimitOver);
+  rig.run_for(150 * kMs);
+  CHECK(rig.link.counters().robot_errors == 0);  // no $E arrived
+  CHECK(rig.link.last_robot_error() == 0);
+  CHECK(rig.link.feedback().status.error);
+  CHECK(rig.link.health(rig.now) == LinkHealth::RobotError);
+  rig.mock.inject_controller_error(line::robot_code::kJ1SpeedLimitOver + 1);  // a second one while in error
+  rig.run_for(500 * kMs);
+  CHECK(rig.link.counters().robot_errors == 1);
+  CHECK(rig.link.last_robot_error() == 0x84204052u);
+  CHECK(rig.link.health(rig.now) == LinkHealth::RobotError);  // many $S later: still the state
+  rig.mock.clear_error();
+  rig.run_for(100 * kMs);
+  CHECK_FALSE(rig.link.feedback().status.error);
+  CHECK(rig.link.health(rig.now) == LinkHealth::Healthy);
+}
+
 TEST_CASE("a target outside the robot's joint range is refused by the robot with its own code") {
   Rig rig(link_config(115'200, RobotLinkMode::ClosedLoop, 0.001), mock_config(115'200));
   REQUIRE(rig.link.activate(0) == LinkResult::Ok);

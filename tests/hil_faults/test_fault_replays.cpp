@@ -101,3 +101,40 @@ TEST_CASE("Regression seeds 265, 560: robot error behind delayed replies / silen
     REQUIRE(e.gated == e.must_gate);
   }
 }
+
+// Seeds 315, 502, 904 of the 1,000-run campaign (session 4): two robot errors overlapping. The robot
+// controller (and its mock) has ONE error state, so the first error's clear ended the second as well; the
+// controller then saw intact $S frames without the error flag and honoured the reset — correctly — while the
+// campaign still counted the second error present ("not gated within 15 ticks", "Teleop entered while its
+// cause lasts"). The campaign now clears the controller's error once, after the last overlapping error; the
+// second error then outlasts the first fault's resets, which the supervisor must refuse (it does: it keeps the
+// error state of every $S). Each failed before the fix with the violations quoted in RELIABILITY.md.
+TEST_CASE("Regression seeds 315, 502, 904: a robot error outlasting another's clear keeps the Fault until it clears",
+          "[hil][faults][regression]") {
+  for (std::uint64_t seed : {315u, 502u, 904u}) {
+    INFO("seed " << seed);
+    const RunResult r = run_campaign(seed, options("seed" + std::to_string(seed), 3000));
+    require_clean(r);
+    const KindFigures& e = r.kinds[static_cast<std::size_t>(FaultKind::DensoRobotError)];
+    REQUIRE(e.injected == 2);
+    REQUIRE(e.must_gate == 2);
+    REQUIRE(e.gated == 2);
+  }
+}
+
+// Seed 587: a DENSO silence began while the supervisor held (a Falcon fault); 193 ticks in, the operator's
+// reset took Hold to Homing — every output off, so the campaign marked the silence "gated" — and Homing went
+// to Ready by itself (homed, the link not yet timed out), which the campaign read as "the gate released
+// without the operator's recovery". The controller was right: the silence Faulted at 256 ticks, inside its
+// bound of 301. Boot / Configured / Homing hold nothing for a cause, so they no longer count as gating a fault.
+TEST_CASE("Regression seed 587: a power-up state with its outputs off does not count as gating a fault",
+          "[hil][faults][regression]") {
+  const RunResult r = run_campaign(587, options("seed587", 3000));
+  require_clean(r);
+  const KindFigures& s = r.kinds[static_cast<std::size_t>(FaultKind::DensoSilence)];
+  REQUIRE(s.injected == 1);
+  REQUIRE(s.must_gate == 1);
+  REQUIRE(s.gated == 1);
+  REQUIRE(s.reaction.size() == 1);
+  REQUIRE(s.reaction[0] == 255.0);  // the silence Fault of the supervisor, 256 ticks after the line went quiet
+}

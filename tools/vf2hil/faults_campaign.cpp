@@ -119,6 +119,9 @@ bool line_fault(FaultKind k) {
          k == FaultKind::DensoCorruptReplies || k == FaultKind::DensoTruncateReplies || k == FaultKind::DensoSilence ||
          k == FaultKind::DensoDisconnect;
 }
+bool power_up_state(SafetyState s) {
+  return s == SafetyState::Boot || s == SafetyState::Configured || s == SafetyState::Homing;
+}
 // The kinds whose wire-to-wire reaction is reported.
 bool wire_reported(FaultKind k) {
   return k == FaultKind::EStopPress || k == FaultKind::HeartbeatLoss || k == FaultKind::DensoSilence ||
@@ -515,7 +518,12 @@ RunResult run_campaign(std::uint64_t seed, const CampaignOptions& opt) {
     const std::uint64_t anomalies = anomaly_count(sim);
     const std::uint64_t after = sim.ticks();
     for (Active& a : active) {
-      if (!a.gated && a.gate != Gate::None && gated(a.gate, sim.w->app->gates())) {
+      // Boot / Configured / Homing have every output off but hold nothing for a cause: the supervisor leaves
+      // them without a request (homed → Ready). A fault seen there is not yet gated (seed 587: a Hold reset
+      // into Homing 193 ticks into a DENSO silence, then Ready, then the silence Fault at 256 ticks); its
+      // deadline runs on, unchanged.
+      const bool power_up = power_up_state(sim.state());
+      if (!a.gated && a.gate != Gate::None && !power_up && gated(a.gate, sim.w->app->gates())) {
         a.gated = a.detected = true;
         a.gated_ns = now;
         if (!a.handed_over)  // a re-gate after a hand-over is checked against its new deadline, not a reaction
@@ -528,7 +536,19 @@ RunResult run_campaign(std::uint64_t seed, const CampaignOptions& opt) {
           case FaultKind::EStopPress: node.release_estop(); break;
           case FaultKind::CanBusOff: node.inject_bus_restart(); break;
           case FaultKind::NodeDisconnect: node.reconnect(sim.w->clock.now(), false); break;
-          case FaultKind::DensoRobotError: denso.clear_error(); break;
+          case FaultKind::DensoRobotError: {
+            // The robot controller has ONE error state: a clear ends every error in it. So the operator
+            // clears once, after the last of overlapping errors; until then this one's cause lasts too
+            // (seeds 315, 502, 904: the first error's clear ended the second's while the campaign still
+            // counted it present).
+            std::uint64_t later = 0;
+            for (const Active& o : active)
+              if (&o != &a && o.kind == FaultKind::DensoRobotError && !o.ended && o.end_at > a.end_at)
+                later = std::max(later, o.end_at);
+            if (later == 0) denso.clear_error();
+            else a.cause_until = later;
+            break;
+          }
           case FaultKind::FalconUnplug: falcon.replug(sim.w->clock.now()); break;
           case FaultKind::DeadmanRelease: sim.enable = true; break;
           default: break;
@@ -570,7 +590,15 @@ RunResult run_campaign(std::uint64_t seed, const CampaignOptions& opt) {
           << " entered while its cause lasts until tick " << a.cause_until;
         check.violations.push_back(m.str());
       }
-      if (a.gate != Gate::None && !a.gated && !a.late && after - 1 >= a.deadline) {
+      // Past its deadline in a power-up state (outputs off, waiting for a healthy device or link): still off;
+      // leaving it while the cause lasts is then late at once, leaving it after the cause ended closes the fault.
+      if (a.gate != Gate::None && !a.gated && !a.late && power_up && after - 1 >= a.deadline) continue;
+      if (a.gate != Gate::None && !a.gated && !a.late && !a.recovered && after - 1 >= a.deadline &&
+          after - 1 > a.cause_until && power_up_state(before)) {
+        a.recovered = true;  // parked with every output off from its deadline to the end of its cause
+        continue;
+      }
+      if (a.gate != Gate::None && !a.gated && !a.late && !a.recovered && after - 1 >= a.deadline) {
         std::ostringstream m;
         m << "tick " << after << ": " << to_string(a.kind) << " injected at tick " << a.at << " not gated (" << to_string(a.gate)
           << ") within " << a.bound << " ticks (state " << vf2::to_string(sim.state()) << ")";
