@@ -22,7 +22,7 @@ const char* to_string(FaultKind k) {
       "node-disconnect",    "denso-garbage",        "denso-drop-replies", "denso-delay-replies",
       "denso-corrupt",      "denso-truncate",       "denso-silence",      "denso-disconnect",  "denso-robot-error",
       "falcon-garbage",     "falcon-short-packets", "falcon-unplug",      "falcon-non-finite", "falcon-jump",
-      "deadman-release",    "clock-stall",          "overrun-burst",      "map-swap"};
+      "deadman-release",    "clock-stall",          "overrun-burst",      "map-swap",          "falcon-silent"};
   const auto i = static_cast<std::size_t>(k);
   return i < kFaultKinds ? names[i] : "?";
 }
@@ -66,6 +66,9 @@ BoundTable bound_table(const boards::SimBoardParams& bp, const runtime::AppParam
   // Replies cut short for ≥ lost_timeout + 2 ticks: the device is silent though plugged (the driver's
   // lost-device timeout is the only thing that can see it); shorter bursts need not gate.
   set(FaultKind::FalconShortPackets, Gate::Hold, ms_ticks(bp.falcon.io.lost_timeout_s) + 3,
+      ms_ticks(bp.falcon.io.lost_timeout_s) + 2);
+  // Plugged but silent: only the lost-device timeout can see it (no read error, no disconnect): its + 2 ticks.
+  set(FaultKind::FalconSilent, Gate::Hold, ms_ticks(bp.falcon.io.lost_timeout_s) + 2,
       ms_ticks(bp.falcon.io.lost_timeout_s) + 2);
   set(FaultKind::DeadmanRelease, Gate::Hold, 3);  // the next Falcon packet + 2 (only in Teleop)
   set(FaultKind::OverrunBurst, Gate::Stop, 2);    // the supervisor sees the budget exceeded in the next tick
@@ -198,16 +201,28 @@ RunResult run_campaign(std::uint64_t seed, const CampaignOptions& opt) {
 
   // The schedule: 1–5 faults at random ticks of the fault phase (the last 400 ticks stay fault-free to
   // see every reaction through).
-  struct Planned { std::uint64_t tick; FaultKind kind; };
+  struct Planned { std::uint64_t tick; FaultKind kind; std::uint64_t d = 0; };  // d: a pre-drawn size (0: at injection)
   std::vector<Planned> plan;
   const std::uint64_t T = std::max<std::uint64_t>(opt.ticks, 600);
   const std::uint64_t n = uni(1, 5);
   for (std::uint64_t i = 0; i < n; ++i)
   {
     const std::uint64_t at = uni(50, T - 400);
-    const FaultKind kind = opt.kinds.empty() ? static_cast<FaultKind>(uni(0, kFaultKinds - 1))
+    const FaultKind kind = opt.kinds.empty() ? static_cast<FaultKind>(uni(0, kMainDrawKinds - 1))
                                              : opt.kinds[static_cast<std::size_t>(uni(0, opt.kinds.size() - 1))];
     plan.push_back({at, kind});
+  }
+  // The kinds added after the main draw was fixed, from their own stream of the seed (kMainDrawKinds): one
+  // silent Falcon in a third of the runs, its tick and length drawn here.
+  if (opt.kinds.empty()) {
+    std::mt19937_64 extra(seed ^ 0x5f1e17fa1c0ull);
+    const auto xuni = [&extra](std::uint64_t lo, std::uint64_t hi) {
+      return std::uniform_int_distribution<std::uint64_t>(lo, hi)(extra);
+    };
+    if (xuni(0, 2) == 0) {
+      const std::uint64_t at = xuni(50, T - 400);
+      plan.push_back({at, FaultKind::FalconSilent, xuni(1, 1000)});
+    }
   }
   std::sort(plan.begin(), plan.end(), [](const Planned& a, const Planned& b) { return a.tick < b.tick; });
 
@@ -356,7 +371,7 @@ RunResult run_campaign(std::uint64_t seed, const CampaignOptions& opt) {
       a.at_ns = now;
       a.anomalies_at_start = anomaly_count(sim);
       ++next;
-      const std::uint64_t d = uni(1, 1000);  // a generic duration draw (ticks), narrowed per kind
+      const std::uint64_t d = plan[next - 1].d != 0 ? plan[next - 1].d : uni(1, 1000);  // a generic size (ticks), narrowed per kind
       switch (a.kind) {
         case FaultKind::EStopPress:
           node.press_estop();
@@ -452,6 +467,14 @@ RunResult run_campaign(std::uint64_t seed, const CampaignOptions& opt) {
           falcon.faults().truncate_next_replies = static_cast<std::uint32_t>(cut);
           a.cause_until = now_tick + cut;
           require_gate(a, cut >= table.min_ticks[row(a.kind)] && sim.state() == SafetyState::Teleop);
+          break;
+        }
+        case FaultKind::FalconSilent: {
+          // Still enumerated, the USB link up, reads succeed with nothing: every host packet goes unanswered.
+          const std::uint64_t silent = 1 + d % 300;
+          falcon.faults().skip_next_replies = static_cast<std::uint32_t>(silent);
+          a.cause_until = now_tick + silent;
+          require_gate(a, silent >= table.min_ticks[row(a.kind)] && sim.state() == SafetyState::Teleop);
           break;
         }
         case FaultKind::FalconUnplug:

@@ -36,9 +36,13 @@ enum class FaultKind : std::uint8_t {
   ClockStall,        // the tick runs 1.2–3 periods long (ManualClock advanced inside the tick)
   OverrunBurst,      // 11–30 overruns reported at once (beyond the per-second budget)
   MapSwap,           // a map rebuilt from the same cloud published in mid-motion
+  FalconSilent,      // plugged (still enumerated) but sends nothing for 1–300 ms (issue 16); drawn apart, below
   kCount
 };
 inline constexpr std::size_t kFaultKinds = static_cast<std::size_t>(FaultKind::kCount);
+// The kinds of the schedule's main draw. Kinds added later (FalconSilent) come from a second random stream of
+// the seed, so the faults, ticks and sizes every earlier seed drew stay the same (its regressions replay).
+inline constexpr std::size_t kMainDrawKinds = static_cast<std::size_t>(FaultKind::FalconSilent);
 [[nodiscard]] const char* to_string(FaultKind k);
 
 // The bounds, fixed per fault kind from the sim board's configuration, in ONE table (RELIABILITY.md,

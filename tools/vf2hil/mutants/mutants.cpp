@@ -61,8 +61,9 @@ constexpr Mutant kMutants[] = {
      "defence in depth below a correct supervisor: the supervisor closes the valve in the same tick, so the RPDO carries it off either way; it would only show with a broken supervisor as well"},
     {24, "robot-error-frame-ignored", "DENSO driver: a $E controller error is not reported"},
     {25, "silence-timeout-doubled", "DENSO driver: the silence timeout doubled"},
-    {26, "falcon-lost-timeout-x50", "Falcon driver: the lost-device timeout 50 times longer",
-     "every fault of the campaign that silences the Falcon is seen sooner by another path: an unplug by the USB link's connected flag, cut packets by the read's own error, so ControlApp's haptic_ok drops in the same tick; only a plugged device that sends nothing at all would reach the lost-device timeout, and the campaign has no such fault (a new kind would renumber every seed)"},
+    // Equivalent for the campaign until the falcon-silent kind (a plugged device that sends nothing): an unplug
+    // and cut packets are seen sooner by the USB link's connected flag and the read's own error.
+    {26, "falcon-lost-timeout-x50", "Falcon driver: the lost-device timeout 50 times longer"},
 };
 
 struct Outcome {
