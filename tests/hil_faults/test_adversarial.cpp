@@ -78,6 +78,10 @@ TEST_CASE("Adversarial: config/sim.toml passes the campaign's validation", "[hil
   REQUIRE(cfg.ok);
   REQUIRE(cfg.read_error.empty());
   REQUIRE(cfg.params.dt > 0.0);
+  // The sim scenarios and the fault campaign (default_app_params) run the shipped field depth, not the core's
+  // thesis default (3.54): a change of config/sim.toml's er_mode fails here until they follow it.
+  REQUIRE(cfg.params.controller.vf2.er.mode == vf2::boards::default_app_params().controller.vf2.er.mode);
+  REQUIRE(cfg.params.controller.vf2.er.mode == vf2::field::ErMode::ApproachSpeed);
 }
 
 TEST_CASE("Adversarial: a configuration violating (4.36) is refused before any motion", "[hil][adversarial][config]") {

@@ -17,7 +17,9 @@ CampaignOptions options(const std::string& name, std::uint64_t ticks = 1500) {
   return o;
 }
 void require_clean(const RunResult& r) {
-  for (const auto& v : r.violations) UNSCOPED_INFO(v);
+  std::string all;  // every violation in the failure's message (UNSCOPED_INFO would go to the first REQUIRE)
+  for (const auto& v : r.violations) all += v + "\n";
+  INFO(all);
   REQUIRE(r.reached_teleop);
   REQUIRE(r.violations.empty());
   REQUIRE(r.telemetry_dropped == 0);
@@ -137,4 +139,25 @@ TEST_CASE("Regression seed 587: a power-up state with its outputs off does not c
   REQUIRE(s.gated == 1);
   REQUIRE(s.reaction.size() == 1);
   REQUIRE(s.reaction[0] == 255.0);  // the silence Fault of the supervisor, 256 ticks after the line went quiet
+}
+
+// The falcon-silent kind (issue 16): a device that stays plugged and enumerated but answers nothing is seen only
+// by the driver's lost-device timeout; in Teleop it must hold within lost_timeout + 2 ticks (the kind that kills
+// the mutant falcon-lost-timeout-x50).
+TEST_CASE("Campaign: a Falcon plugged but silent holds within its bound", "[hil][faults]") {
+  CampaignOptions o = options("falcon_silent", 2000);
+  o.kinds = {FaultKind::FalconSilent};
+  std::uint64_t must = 0;
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    INFO("seed " << seed);
+    const RunResult r = run_campaign(seed, o);
+    require_clean(r);
+    const KindFigures& k = r.kinds[static_cast<std::size_t>(FaultKind::FalconSilent)];
+    REQUIRE(k.injected >= 1);
+    REQUIRE(k.gated == k.must_gate);
+    REQUIRE(k.bound_ticks <= 4);
+    for (double t : k.reaction) REQUIRE(t <= 4.0);
+    must += k.must_gate;
+  }
+  REQUIRE(must >= 1);
 }

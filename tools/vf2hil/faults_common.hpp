@@ -52,6 +52,7 @@ class InvariantChecker {
   void check(bool reset_requested, bool resume_requested);
   std::vector<std::string> violations;  // in words, with the tick
   double min_clearance = 1e9;           // m, over every tick and capsule that found an obstacle
+  vf2::boards::OscillationMonitor oscillation;  // sustained oscillation in a field is a violation
   std::uint64_t commands_checked = 0;
 
  private:

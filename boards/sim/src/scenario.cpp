@@ -1,4 +1,5 @@
 #include "vf2/boards/scenario.hpp"
+#include "vf2/boards/oscillation.hpp"
 
 #include <cinttypes>
 #include <cstdio>
@@ -94,6 +95,15 @@ bool write_summary_json(const ScenarioSummary& s, const std::string& path) {
                s.telemetry_records, s.telemetry_dropped, s.telemetry_hash, escape(s.final_state).c_str(),
                escape(s.telemetry_csv).c_str());
   std::fprintf(f, ",\n  \"min_clearance_status\": \"%s\"", s.clearance_measured ? "measured" : "no obstacle in range");
+  // Oscillation in a field (oscillation.hpp): null when the arm was never in a field (nothing measured).
+  if (s.oscillation_field_ticks == 0) {
+    std::fprintf(f, ",\n  \"oscillation\": null");
+  } else {
+    char joint[24] = "null";
+    if (s.oscillation_joint >= 0) std::snprintf(joint, sizeof joint, "\"J%d\"", s.oscillation_joint + 1);
+    std::fprintf(f, ",\n  \"oscillation\": {\"worst_reversals_per_window\": %u, \"joint\": %s, \"field_ticks\": %" PRIu64 "}",
+                 s.oscillation_reversals, joint, s.oscillation_field_ticks);
+  }
   // The wire-to-wire e-stop figures (null where nothing was measured, the reason in estop_wire_status).
   if (s.estop_wire.reference >= 0) {
     const WireReaction& w = s.estop_wire;
@@ -151,6 +161,20 @@ std::string format_summary(const ScenarioSummary& s) {
                 s.mean_ee_speed_mps, s.blast_s, s.path_completed_m, s.path_length_m, s.telemetry_records,
                 s.telemetry_dropped, hash, s.final_state.c_str());
   std::string out = buf;
+  if (s.oscillation_field_ticks == 0) {
+    out += "  oscillation in field  n/a (the arm was never in a field)\n";
+  } else {
+    char osc[160];
+    if (s.oscillation_joint < 0)
+      std::snprintf(osc, sizeof osc, "  oscillation in field  no swing reversed (%" PRIu64 " ticks in a field)\n",
+                    s.oscillation_field_ticks);
+    else
+      std::snprintf(osc, sizeof osc, "  oscillation in field  worst J%d: %u speed reversals above %.0f °/s in one %.0f s window "
+                    "(%u fail it; %" PRIu64 " ticks in a field)\n",
+                    s.oscillation_joint + 1, s.oscillation_reversals, OscillationParams{}.speed_threshold * 180.0 / 3.14159265358979323846,
+                    OscillationParams{}.window_ticks * 1e-3, OscillationParams{}.reversals, s.oscillation_field_ticks);
+    out += osc;
+  }
   if (s.estop_wire.reference >= 0) {
     // On the wires, in the mocks' clock, from the press frame on the CAN bus.
     const WireReaction& w = s.estop_wire;

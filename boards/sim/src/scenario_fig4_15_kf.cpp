@@ -60,7 +60,8 @@ WallRun wall_run(const ScenarioOptions& opt, const std::string& name, const std:
 
   const figs::BringUp bring_up{};
   const Nanoseconds pull = 1000 * kMs;
-  const Nanoseconds hold = opt.quick ? 1000 * kMs : 4000 * kMs;
+  // Quick: 2 s, the oscillation window (the negative control needs one whole window held behind the wall).
+  const Nanoseconds hold = opt.quick ? 2000 * kMs : 4000 * kMs;
   Nanoseconds teleop_at = -1;
   Vec3 aim_from = Vec3::Zero();
   bool enable = false;
@@ -145,12 +146,21 @@ ScenarioSummary run_fig_4_15_kf(const ScenarioOptions& opt) {
   const double kf_436 = field::min_repulsive_gain(p.attractive.k_att1, p.attractive.k_s, kSeparation, p.er.er_min);
   const double kf_low = 0.2 * p.attractive.k_att1;
 
-  const field::ErMode thesis_er = p.er.mode;  // the configured (3.54)
+  // The thesis's (3.54) for the figure's two runs; the shipped approach_speed beside them.
+  const field::ErMode thesis_er = field::ErMode::EndEffectorSpeed;
   WallRun held = wall_run(opt, "kf_4_36", cloud, kf_436, goal, thesis_er);
   WallRun broke = wall_run(opt, "kf_low", cloud, kf_low, goal, thesis_er);
   WallRun settled = wall_run(opt, "kf_4_36_approach", cloud, kf_436, goal, field::ErMode::ApproachSpeed);
   broke.run.intrusion_expected = true;
+  // The oscillation invariant's negative control: (3.54) in the stiff wall must be flagged (else the
+  // invariant could not fail); the shipped approach_speed must not (SimWorld::finish fails it then).
+  held.run.oscillation_expected = true;
   combine_runs(opt, {held.run, broke.run, settled.run}, sum);
+  const OscillationParams osc{};
+  if (held.run.summary.oscillation_reversals < osc.reversals)
+    sum.failures.push_back("negative control: with (3.54) in the stiff wall the oscillation invariant did not fire (worst " +
+                           std::to_string(held.run.summary.oscillation_reversals) + " reversals in 1 s, needs " +
+                           std::to_string(osc.reversals) + ")");
 
   for (const WallRun* r : {&held, &broke, &settled})
     if (!r->teleop) sum.failures.push_back(r->run.name + ": the controller never reached Teleop");
@@ -182,18 +192,21 @@ ScenarioSummary run_fig_4_15_kf(const ScenarioOptions& opt) {
                  "d = %.1f m, Er = Er_min = %.0f mm.\n\n"
                  "| run | K_f | minimum clearance to D_min | clearance while held | nozzle tip's largest x | spot's largest x | cursor–spot "
                  "distance at the end | spot's mean speed while held | largest joint speed while held | … over the last 500 ms "
-                 "| haptic force | thesis (Fig. 4.15) |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+                 "| joint speed reversals > 40 °/s in 2 s (worst joint) | haptic force | thesis (Fig. 4.15) |\n"
+                 "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
                  kWallX, kPoints, goal.x(), goal.y(), goal.z(), kSeparation,
-                 static_cast<double>(opt.quick ? 1000 : 4000) * 1e-3, p.attractive.k_s, p.attractive.k_att1, kSeparation,
+                 static_cast<double>(opt.quick ? 2000 : 4000) * 1e-3, p.attractive.k_s, p.attractive.k_att1, kSeparation,
                  p.er.er_min * 1e3);
     for (const WallRun* r : {&held, &broke, &settled})
       std::fprintf(md,
                    "| %s | %.1f N | %.1f mm | %.0f – %.0f mm | %.3f m | %.3f m | %.3f m | %.0f mm/s | %.0f °/s | %.0f °/s "
-                   "| %.2f – %.2f kgf | %s |\n",
+                   "| %u (%s)%s | %.2f – %.2f kgf | %s |\n",
                    r->run.name.c_str(), r->k_f, r->min_clearance_m * 1e3, r->hold_clearance_min * 1e3,
                    r->hold_clearance_max * 1e3, r->max_tip_x, r->max_spot_x,
                    r->cursor_spot_distance, r->hold_speed() * 1e3, r->hold_max_joint_speed / kDegToRad,
-                   r->settled_max_joint_speed / kDegToRad,
+                   r->settled_max_joint_speed / kDegToRad, r->run.summary.oscillation_reversals,
+                   r->run.summary.oscillation_joint >= 0 ? ("J" + std::to_string(r->run.summary.oscillation_joint + 1)).c_str() : "none",
+                   r->run.summary.oscillation_reversals >= osc.reversals ? " **oscillating**" : "",
                    r->run.summary.haptic_force_min_n / kKgf, r->run.summary.haptic_force_max_n / kKgf,
                    r == &broke ? "(b) the manipulator breaks through" : "(a) the manipulator cannot penetrate the wall");
     std::fprintf(md,

@@ -170,6 +170,11 @@ void combine_runs(const ScenarioOptions& opt, const std::vector<RunResult>& runs
     sum.ticks += s.ticks;
     sum.simulated_s += s.simulated_s;
     sum.overruns += s.overruns;
+    if (!r.oscillation_expected && s.oscillation_reversals >= sum.oscillation_reversals) {
+      sum.oscillation_reversals = s.oscillation_reversals;
+      sum.oscillation_joint = s.oscillation_joint;
+    }
+    sum.oscillation_field_ticks += s.oscillation_field_ticks;
     if (!r.intrusion_expected) {
       sum.intrusions += s.intrusions;
       if (r.obstacle_seen) sum.min_clearance_m = std::min(sum.min_clearance_m, s.min_clearance_m);
@@ -190,6 +195,7 @@ void combine_runs(const ScenarioOptions& opt, const std::vector<RunResult>& runs
     sum.final_state = s.final_state;
     for (const std::string& f : s.failures) {
       if (r.intrusion_expected && f.find("inside D_min") != std::string::npos) continue;
+      if (r.oscillation_expected && f.find("sustained oscillation") != std::string::npos) continue;
       sum.failures.push_back(r.name + ": " + f);
     }
   }

@@ -87,6 +87,7 @@ struct RunResult {
   std::string name;
   ScenarioSummary summary;          // SimWorld::finish of the run
   bool intrusion_expected = false;  // the run is meant to break through (fig-4-15-kf's violating K_f)
+  bool oscillation_expected = false;  // the run is meant to oscillate (fig-4-15-kf's thesis Er, the negative control)
   bool obstacle_seen = false;       // some obstacle came within a field (else the clearance is unknown)
 };
 

@@ -12,10 +12,25 @@ namespace vf2::boards {
 runtime::AppParams default_app_params() {
   runtime::AppParams p;
   p.controller.q_initial = (JointVec() << 0, 0, 0, 0, 0, 0, 0.25).finished();
+  // The field depth of the shipped configurations (config/sim.toml, config/bridge_pc.toml: er_mode =
+  // "approach_speed"; a test keeps them equal), not the core's thesis default (3.54), which oscillates in the
+  // stiff wall of Fig. 4.15 (fig-4-15-kf runs it as the oscillation invariant's negative control).
+  p.controller.vf2.er.mode = field::ErMode::ApproachSpeed;
   // The built-in thesis defaults, not read from a file: the Controller, HapticLoop and map
   // constructors check them (they throw), so a sim world that constructs at all runs a valid one.
   p.config_valid = true;
   return p;
+}
+
+std::string oscillation_text(const OscillationMonitor& m) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf,
+                "sustained oscillation in a field: J%d reversed its speed %u times within %.1f s (each swing above "
+                "%.0f °/s; allowed fewer than %u), last at tick %llu",
+                m.worst_joint() + 1, m.worst_reversals(), static_cast<double>(m.params().window_ticks) * 1e-3,
+                m.params().speed_threshold * 180.0 / 3.14159265358979323846, m.params().reversals,
+                static_cast<unsigned long long>(m.worst_tick()));
+  return buf;
 }
 
 SimWorld::SimWorld(const ScenarioOptions& o, std::vector<MapPoint> cloud, const runtime::AppParams& app_params,
@@ -48,6 +63,8 @@ void SimWorld::SimTask::tick(hal::Nanoseconds now) {
   if (w->script) w->script(now);
   w->board->step_devices(now);
   w->app->tick(now);
+  const StepOutput& o = w->app->step_output();
+  w->oscillation.step(w->app->stats().ticks, o.qd, o.force_count > 0 && w->app->gates().send_robot_command);
 }
 
 haptic::OperatorOutput SimWorld::operator_step(haptic::OperatorModel& op) {
@@ -122,6 +139,11 @@ void SimWorld::finish(ScenarioSummary& s) {
   s.final_state = to_string(app->state());
   s.telemetry_csv = ts.path;
   s.summary_json = (std::filesystem::path(opt.out_dir) / "summary.json").string();
+  s.oscillation_reversals = oscillation.worst_reversals();
+  s.oscillation_joint = oscillation.worst_joint();
+  s.oscillation_field_ticks = oscillation.field_ticks();
+  if (oscillation.oscillating() && !oscillation_expected)
+    s.failures.push_back(oscillation_text(oscillation));
   if (s.intrusions > 0) s.failures.push_back(std::to_string(s.intrusions) + " tick(s) with an obstacle point inside D_min");
   if (s.telemetry_dropped > 0) s.failures.push_back(std::to_string(s.telemetry_dropped) + " telemetry record(s) lost");
   if (st.controller_refusals > 0) s.failures.push_back(std::to_string(st.controller_refusals) + " controller step(s) refused");

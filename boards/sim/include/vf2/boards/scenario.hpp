@@ -31,6 +31,11 @@ struct ScenarioSummary {
   double min_clearance_m = 0.0;             // meaningful only when clearance_measured
   bool clearance_measured = false;          // some capsule found an obstacle point in range (else: none in range)
   std::uint64_t intrusions = 0;             // ticks with an obstacle point inside any D_min
+  // Oscillation in a field (oscillation.hpp): the most speed reversals above the threshold of one joint
+  // inside one window, that joint (0-based; -1: no reversal), and the ticks with a field force (0: never in a field).
+  std::uint32_t oscillation_reversals = 0;
+  int oscillation_joint = -1;
+  std::uint64_t oscillation_field_ticks = 0;
   double haptic_force_min_n = 0.0, haptic_force_max_n = 0.0;
   std::uint64_t estop_presses = 0;
   // Supervisor-internal: the tick the controller saw the e-stop input → the tick its gates were off

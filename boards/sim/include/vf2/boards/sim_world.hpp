@@ -5,6 +5,7 @@
 #include <memory>
 #include <vector>
 
+#include "vf2/boards/oscillation.hpp"
 #include "vf2/boards/scenario.hpp"
 #include "vf2/boards/sim_board.hpp"
 #include "vf2/core/haptic/operator_model.hpp"
@@ -44,6 +45,10 @@ class SimWorld {
   std::unique_ptr<runtime::ControlApp> app;
   hal::ManualClock clock;
   std::function<void(hal::Nanoseconds)> script;
+  // Sustained oscillation in a field (oscillation.hpp), fed after every tick; finish() fails the run on it
+  // unless `oscillation_expected` (a negative control that must oscillate, e.g. fig-4-15-kf's thesis Er).
+  OscillationMonitor oscillation;
+  bool oscillation_expected = false;
   std::size_t map_points = 0;
 
  private:
