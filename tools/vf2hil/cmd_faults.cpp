@@ -25,6 +25,9 @@ int run_faults(std::uint64_t runs, std::uint64_t seed, const std::string& out, s
   std::array<KindFigures, kFaultKinds> total{};
   std::vector<std::string> violations;
   Distribution clearance;
+  double self_min = 1e9, platform_min = 1e9;
+  std::uint64_t self_ticks = 0, platform_ticks = 0;
+  std::string self_seeds, platform_seeds;
   std::uint64_t sim_ticks = 0, overruns = 0, records = 0, dropped = 0, flashes = 0;
   std::map<std::string, std::uint64_t> final_states;
   const auto wall0 = std::chrono::steady_clock::now();
@@ -54,6 +57,12 @@ int run_faults(std::uint64_t runs, std::uint64_t seed, const std::string& out, s
     }
     for (const auto& v : r.violations) violations.push_back("seed " + std::to_string(s) + ": " + v);
     if (r.min_clearance < 1e8) clearance.add(r.min_clearance);
+    self_min = std::min(self_min, r.min_self_clearance);
+    platform_min = std::min(platform_min, r.min_platform_clearance);
+    self_ticks += r.self_intrusion_ticks;
+    platform_ticks += r.platform_intrusion_ticks;
+    if (r.self_intrusion_ticks > 0) self_seeds += " " + std::to_string(s);
+    if (r.platform_intrusion_ticks > 0) platform_seeds += " " + std::to_string(s);
     sim_ticks += r.ticks;
     overruns += r.overruns;
     records += r.telemetry_records;
@@ -129,6 +138,12 @@ int run_faults(std::uint64_t runs, std::uint64_t seed, const std::string& out, s
   rep << "  max: " << all_r.pct(100) << "\n\n";
   rep << "minimum clearance per run (m): min " << clearance.pct(0) << ", p1 " << clearance.pct(1) << ", p50 "
       << clearance.pct(50) << "\n";
+  // Self and platform: reported, not (yet) violations (faults_common.cpp); "n/a" when nothing was measured.
+  const auto mm = [](double m) { return m < 1e8 ? std::to_string(m * 1e3) + " mm" : std::string("n/a (nothing measured)"); };
+  rep << "self-collision pairs: minimum clearance " << mm(self_min) << ", " << self_ticks << " tick(s) inside D_min"
+      << (self_seeds.empty() ? "" : " (seeds" + self_seeds + ")") << " — reported, not a violation yet\n";
+  rep << "platform: minimum clearance " << mm(platform_min) << ", " << platform_ticks << " tick(s) inside D_min"
+      << (platform_seeds.empty() ? "" : " (seeds" + platform_seeds + ")") << " — reported, not a violation yet\n";
   rep << "overruns (clock stalls, counted by the runner): " << overruns << "\n";
   rep << "telemetry: " << records << " records for " << sim_ticks << " ticks, dropped " << dropped << "\n";
   rep << "configuration flash + rollback while idle: " << flashes << " runs\n";

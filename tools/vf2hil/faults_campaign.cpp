@@ -655,6 +655,10 @@ RunResult run_campaign(std::uint64_t seed, const CampaignOptions& opt) {
     check.violations.push_back(m.str());
   }
   res.min_clearance = check.min_clearance;
+  res.min_self_clearance = check.min_self_clearance;
+  res.min_platform_clearance = check.min_platform_clearance;
+  res.self_intrusion_ticks = check.self_intrusion_ticks;
+  res.platform_intrusion_ticks = check.platform_intrusion_ticks;
   res.violations = std::move(check.violations);
   return res;
 }

@@ -92,6 +92,8 @@ struct RunResult {
   std::array<KindFigures, kFaultKinds> kinds{};
   std::vector<std::string> violations;
   double min_clearance = 1e9;
+  double min_self_clearance = 1e9, min_platform_clearance = 1e9;  // 1e9: nothing measured
+  std::uint64_t self_intrusion_ticks = 0, platform_intrusion_ticks = 0;
   std::uint64_t telemetry_records = 0, telemetry_dropped = 0;
   std::uint64_t overruns = 0;
   std::string final_state;

@@ -129,6 +129,19 @@ void InvariantChecker::check(bool reset_requested, bool resume_requested) {
   // 3. No obstacle point inside any D_min (the controller's capsule clearances; negative = intrusion).
   const runtime::RunStats& st = app.stats();
   if (st.intrusion_ticks != prev_intrusions_) fail("an obstacle point inside D_min");
+  // Self and platform (issue 16): measured and reported (cmd_faults' report), NOT yet a violation — the first
+  // runs found real self intrusions (seed 265: a configured pair 2.8 mm inside D_min in Teleop) that belong to
+  // the field's owner; RELIABILITY.md, "Fault campaign", says so. Only ticks in which the controller stepped.
+  if (const StepOutput& so = app.step_output(); g.send_robot_command && so.map_present) {
+    if (std::isfinite(so.min_self_clearance)) {
+      min_self_clearance = std::fmin(min_self_clearance, so.min_self_clearance);
+      if (so.min_self_clearance < 0.0) ++self_intrusion_ticks;
+    }
+    if (std::isfinite(so.min_platform_clearance)) {
+      min_platform_clearance = std::fmin(min_platform_clearance, so.min_platform_clearance);
+      if (so.min_platform_clearance < 0.0) ++platform_intrusion_ticks;
+    }
+  }
   prev_intrusions_ = st.intrusion_ticks;
   const StepOutput& o = app.step_output();
   for (int c = 0; c < app.controller().config().capsules.count; ++c) {

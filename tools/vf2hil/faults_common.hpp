@@ -53,6 +53,8 @@ class InvariantChecker {
   std::vector<std::string> violations;  // in words, with the tick
   double min_clearance = 1e9;           // m, over every tick and capsule that found an obstacle
   vf2::boards::OscillationMonitor oscillation;  // sustained oscillation in a field is a violation
+  double min_self_clearance = 1e9, min_platform_clearance = 1e9;  // m; 1e9: nothing measured
+  std::uint64_t self_intrusion_ticks = 0, platform_intrusion_ticks = 0;  // reported, not (yet) violations
   std::uint64_t commands_checked = 0;
 
  private:

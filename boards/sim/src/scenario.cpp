@@ -95,6 +95,16 @@ bool write_summary_json(const ScenarioSummary& s, const std::string& path) {
                s.telemetry_records, s.telemetry_dropped, s.telemetry_hash, escape(s.final_state).c_str(),
                escape(s.telemetry_csv).c_str());
   std::fprintf(f, ",\n  \"min_clearance_status\": \"%s\"", s.clearance_measured ? "measured" : "no obstacle in range");
+  // Clearance per pair: null where nothing was in range (no pair configured, platform off, no obstacle point).
+  const auto pair = [&f](const char* name, bool measured, double m, std::uint64_t intrusions, bool last) {
+    if (measured) std::fprintf(f, "\"%s\": {\"min_m\": %.6f, \"intrusion_ticks\": %" PRIu64 "}%s", name, m, intrusions, last ? "" : ", ");
+    else std::fprintf(f, "\"%s\": {\"min_m\": null, \"intrusion_ticks\": %" PRIu64 "}%s", name, intrusions, last ? "" : ", ");
+  };
+  std::fprintf(f, ",\n  \"clearance\": {");
+  pair("environment", s.clearance_measured, s.min_clearance_m, s.intrusions, false);
+  pair("self", s.self_clearance_measured, s.self_clearance_m, s.self_intrusions, false);
+  pair("platform", s.platform_clearance_measured, s.platform_clearance_m, s.platform_intrusions, true);
+  std::fprintf(f, "}");
   // Oscillation in a field (oscillation.hpp): null when the arm was never in a field (nothing measured).
   if (s.oscillation_field_ticks == 0) {
     std::fprintf(f, ",\n  \"oscillation\": null");
@@ -161,6 +171,15 @@ std::string format_summary(const ScenarioSummary& s) {
                 s.mean_ee_speed_mps, s.blast_s, s.path_completed_m, s.path_length_m, s.telemetry_records,
                 s.telemetry_dropped, hash, s.final_state.c_str());
   std::string out = buf;
+  {
+    char pairs[256];
+    char self_c[48] = "n/a (no pair configured)", plat_c[48] = "n/a (platform off)";
+    if (s.self_clearance_measured) std::snprintf(self_c, sizeof self_c, "%.1f mm", s.self_clearance_m * 1e3);
+    if (s.platform_clearance_measured) std::snprintf(plat_c, sizeof plat_c, "%.1f mm", s.platform_clearance_m * 1e3);
+    std::snprintf(pairs, sizeof pairs, "  self / platform       minimum clearance %s / %s; intrusions %" PRIu64 " / %" PRIu64 " ticks\n",
+                  self_c, plat_c, s.self_intrusions, s.platform_intrusions);
+    out += pairs;
+  }
   if (s.oscillation_field_ticks == 0) {
     out += "  oscillation in field  n/a (the arm was never in a field)\n";
   } else {

@@ -175,6 +175,14 @@ void combine_runs(const ScenarioOptions& opt, const std::vector<RunResult>& runs
       sum.oscillation_joint = s.oscillation_joint;
     }
     sum.oscillation_field_ticks += s.oscillation_field_ticks;
+    if (s.self_clearance_measured &&
+        (!sum.self_clearance_measured || s.self_clearance_m < sum.self_clearance_m)) sum.self_clearance_m = s.self_clearance_m;
+    if (s.platform_clearance_measured &&
+        (!sum.platform_clearance_measured || s.platform_clearance_m < sum.platform_clearance_m)) sum.platform_clearance_m = s.platform_clearance_m;
+    sum.self_clearance_measured = sum.self_clearance_measured || s.self_clearance_measured;
+    sum.platform_clearance_measured = sum.platform_clearance_measured || s.platform_clearance_measured;
+    sum.self_intrusions += s.self_intrusions;
+    sum.platform_intrusions += s.platform_intrusions;
     if (!r.intrusion_expected) {
       sum.intrusions += s.intrusions;
       if (r.obstacle_seen) sum.min_clearance_m = std::min(sum.min_clearance_m, s.min_clearance_m);

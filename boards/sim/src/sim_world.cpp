@@ -1,5 +1,6 @@
 #include "vf2/boards/sim_world.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
@@ -65,6 +66,18 @@ void SimWorld::SimTask::tick(hal::Nanoseconds now) {
   w->app->tick(now);
   const StepOutput& o = w->app->step_output();
   w->oscillation.step(w->app->stats().ticks, o.qd, o.force_count > 0 && w->app->gates().send_robot_command);
+  // Only ticks in which the controller ran (motion or deceleration) a step on the map (SimWorld always publishes
+  // one): otherwise step_output() is the last step's or, after Controller::reset (the re-seat on entering
+  // Teleop), a default StepOutput with 0.0 clearances and map_present false — not a measurement.
+  const bool stepped = w->app->gates().send_robot_command && o.map_present;
+  if (stepped && std::isfinite(o.min_self_clearance)) {
+    w->min_self_clearance = std::fmin(w->min_self_clearance, o.min_self_clearance);
+    if (o.min_self_clearance < 0.0) ++w->self_intrusion_ticks;
+  }
+  if (stepped && std::isfinite(o.min_platform_clearance)) {
+    w->min_platform_clearance = std::fmin(w->min_platform_clearance, o.min_platform_clearance);
+    if (o.min_platform_clearance < 0.0) ++w->platform_intrusion_ticks;
+  }
 }
 
 haptic::OperatorOutput SimWorld::operator_step(haptic::OperatorModel& op) {
@@ -139,6 +152,16 @@ void SimWorld::finish(ScenarioSummary& s) {
   s.final_state = to_string(app->state());
   s.telemetry_csv = ts.path;
   s.summary_json = (std::filesystem::path(opt.out_dir) / "summary.json").string();
+  s.self_clearance_measured = min_self_clearance < 1e299;
+  s.self_clearance_m = s.self_clearance_measured ? min_self_clearance : 0.0;
+  s.self_intrusions = self_intrusion_ticks;
+  s.platform_clearance_measured = min_platform_clearance < 1e299;
+  s.platform_clearance_m = s.platform_clearance_measured ? min_platform_clearance : 0.0;
+  s.platform_intrusions = platform_intrusion_ticks;
+  if (s.self_intrusions > 0)
+    s.failures.push_back(std::to_string(s.self_intrusions) + " tick(s) with two links of a configured pair inside each other's D_min (self)");
+  if (s.platform_intrusions > 0)
+    s.failures.push_back(std::to_string(s.platform_intrusions) + " tick(s) with a link inside the platform's D_min");
   s.oscillation_reversals = oscillation.worst_reversals();
   s.oscillation_joint = oscillation.worst_joint();
   s.oscillation_field_ticks = oscillation.field_ticks();

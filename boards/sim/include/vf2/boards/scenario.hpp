@@ -34,6 +34,12 @@ struct ScenarioSummary {
   // Oscillation in a field (oscillation.hpp): the most speed reversals above the threshold of one joint
   // inside one window, that joint (0-based; -1: no reversal), and the ticks with a field force (0: never in a field).
   std::uint32_t oscillation_reversals = 0;
+  // Clearance per pair (issue 16): environment (min_clearance_m / intrusions above), self (between the configured
+  // capsule pairs) and platform (capsules to the platform box); each `measured` false when nothing was in range
+  // (no pair configured / platform off) — summary.json null, never 0.0. Intrusions: ticks with d0 < 0.
+  double self_clearance_m = 0.0, platform_clearance_m = 0.0;
+  bool self_clearance_measured = false, platform_clearance_measured = false;
+  std::uint64_t self_intrusions = 0, platform_intrusions = 0;
   int oscillation_joint = -1;
   std::uint64_t oscillation_field_ticks = 0;
   double haptic_force_min_n = 0.0, haptic_force_max_n = 0.0;

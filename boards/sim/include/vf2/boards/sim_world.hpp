@@ -49,6 +49,9 @@ class SimWorld {
   // unless `oscillation_expected` (a negative control that must oscillate, e.g. fig-4-15-kf's thesis Er).
   OscillationMonitor oscillation;
   bool oscillation_expected = false;
+  // Self and platform clearance (StepOutput's min_self / min_platform_clearance, +inf when none), every tick.
+  double min_self_clearance = 1e300, min_platform_clearance = 1e300;
+  std::uint64_t self_intrusion_ticks = 0, platform_intrusion_ticks = 0;
   std::size_t map_points = 0;
 
  private:
