@@ -22,7 +22,7 @@ const char* to_string(FaultKind k) {
       "node-disconnect",    "denso-garbage",        "denso-drop-replies", "denso-delay-replies",
       "denso-corrupt",      "denso-truncate",       "denso-silence",      "denso-disconnect",  "denso-robot-error",
       "falcon-garbage",     "falcon-short-packets", "falcon-unplug",      "falcon-non-finite", "falcon-jump",
-      "deadman-release",    "clock-stall",          "overrun-burst",      "map-swap"};
+      "deadman-release",    "clock-stall",          "overrun-burst",      "map-swap",          "falcon-silent"};
   const auto i = static_cast<std::size_t>(k);
   return i < kFaultKinds ? names[i] : "?";
 }
@@ -66,6 +66,9 @@ BoundTable bound_table(const boards::SimBoardParams& bp, const runtime::AppParam
   // Replies cut short for ≥ lost_timeout + 2 ticks: the device is silent though plugged (the driver's
   // lost-device timeout is the only thing that can see it); shorter bursts need not gate.
   set(FaultKind::FalconShortPackets, Gate::Hold, ms_ticks(bp.falcon.io.lost_timeout_s) + 3,
+      ms_ticks(bp.falcon.io.lost_timeout_s) + 2);
+  // Plugged but silent: only the lost-device timeout can see it (no read error, no disconnect): its + 2 ticks.
+  set(FaultKind::FalconSilent, Gate::Hold, ms_ticks(bp.falcon.io.lost_timeout_s) + 2,
       ms_ticks(bp.falcon.io.lost_timeout_s) + 2);
   set(FaultKind::DeadmanRelease, Gate::Hold, 3);  // the next Falcon packet + 2 (only in Teleop)
   set(FaultKind::OverrunBurst, Gate::Stop, 2);    // the supervisor sees the budget exceeded in the next tick
@@ -118,6 +121,9 @@ bool line_fault(FaultKind k) {
   return k == FaultKind::DensoGarbage || k == FaultKind::DensoDropReplies || k == FaultKind::DensoDelayReplies ||
          k == FaultKind::DensoCorruptReplies || k == FaultKind::DensoTruncateReplies || k == FaultKind::DensoSilence ||
          k == FaultKind::DensoDisconnect;
+}
+bool power_up_state(SafetyState s) {
+  return s == SafetyState::Boot || s == SafetyState::Configured || s == SafetyState::Homing;
 }
 // The kinds whose wire-to-wire reaction is reported.
 bool wire_reported(FaultKind k) {
@@ -195,16 +201,28 @@ RunResult run_campaign(std::uint64_t seed, const CampaignOptions& opt) {
 
   // The schedule: 1–5 faults at random ticks of the fault phase (the last 400 ticks stay fault-free to
   // see every reaction through).
-  struct Planned { std::uint64_t tick; FaultKind kind; };
+  struct Planned { std::uint64_t tick; FaultKind kind; std::uint64_t d = 0; };  // d: a pre-drawn size (0: at injection)
   std::vector<Planned> plan;
   const std::uint64_t T = std::max<std::uint64_t>(opt.ticks, 600);
   const std::uint64_t n = uni(1, 5);
   for (std::uint64_t i = 0; i < n; ++i)
   {
     const std::uint64_t at = uni(50, T - 400);
-    const FaultKind kind = opt.kinds.empty() ? static_cast<FaultKind>(uni(0, kFaultKinds - 1))
+    const FaultKind kind = opt.kinds.empty() ? static_cast<FaultKind>(uni(0, kMainDrawKinds - 1))
                                              : opt.kinds[static_cast<std::size_t>(uni(0, opt.kinds.size() - 1))];
     plan.push_back({at, kind});
+  }
+  // The kinds added after the main draw was fixed, from their own stream of the seed (kMainDrawKinds): one
+  // silent Falcon in a third of the runs, its tick and length drawn here.
+  if (opt.kinds.empty()) {
+    std::mt19937_64 extra(seed ^ 0x5f1e17fa1c0ull);
+    const auto xuni = [&extra](std::uint64_t lo, std::uint64_t hi) {
+      return std::uniform_int_distribution<std::uint64_t>(lo, hi)(extra);
+    };
+    if (xuni(0, 2) == 0) {
+      const std::uint64_t at = xuni(50, T - 400);
+      plan.push_back({at, FaultKind::FalconSilent, xuni(1, 1000)});
+    }
   }
   std::sort(plan.begin(), plan.end(), [](const Planned& a, const Planned& b) { return a.tick < b.tick; });
 
@@ -353,7 +371,7 @@ RunResult run_campaign(std::uint64_t seed, const CampaignOptions& opt) {
       a.at_ns = now;
       a.anomalies_at_start = anomaly_count(sim);
       ++next;
-      const std::uint64_t d = uni(1, 1000);  // a generic duration draw (ticks), narrowed per kind
+      const std::uint64_t d = plan[next - 1].d != 0 ? plan[next - 1].d : uni(1, 1000);  // a generic size (ticks), narrowed per kind
       switch (a.kind) {
         case FaultKind::EStopPress:
           node.press_estop();
@@ -451,6 +469,14 @@ RunResult run_campaign(std::uint64_t seed, const CampaignOptions& opt) {
           require_gate(a, cut >= table.min_ticks[row(a.kind)] && sim.state() == SafetyState::Teleop);
           break;
         }
+        case FaultKind::FalconSilent: {
+          // Still enumerated, the USB link up, reads succeed with nothing: every host packet goes unanswered.
+          const std::uint64_t silent = 1 + d % 300;
+          falcon.faults().skip_next_replies = static_cast<std::uint32_t>(silent);
+          a.cause_until = now_tick + silent;
+          require_gate(a, silent >= table.min_ticks[row(a.kind)] && sim.state() == SafetyState::Teleop);
+          break;
+        }
         case FaultKind::FalconUnplug:
           falcon.unplug();
           a.end_at = a.cause_until = now_tick + 5 + d % 496;
@@ -515,7 +541,12 @@ RunResult run_campaign(std::uint64_t seed, const CampaignOptions& opt) {
     const std::uint64_t anomalies = anomaly_count(sim);
     const std::uint64_t after = sim.ticks();
     for (Active& a : active) {
-      if (!a.gated && a.gate != Gate::None && gated(a.gate, sim.w->app->gates())) {
+      // Boot / Configured / Homing have every output off but hold nothing for a cause: the supervisor leaves
+      // them without a request (homed → Ready). A fault seen there is not yet gated (seed 587: a Hold reset
+      // into Homing 193 ticks into a DENSO silence, then Ready, then the silence Fault at 256 ticks); its
+      // deadline runs on, unchanged.
+      const bool power_up = power_up_state(sim.state());
+      if (!a.gated && a.gate != Gate::None && !power_up && gated(a.gate, sim.w->app->gates())) {
         a.gated = a.detected = true;
         a.gated_ns = now;
         if (!a.handed_over)  // a re-gate after a hand-over is checked against its new deadline, not a reaction
@@ -528,7 +559,19 @@ RunResult run_campaign(std::uint64_t seed, const CampaignOptions& opt) {
           case FaultKind::EStopPress: node.release_estop(); break;
           case FaultKind::CanBusOff: node.inject_bus_restart(); break;
           case FaultKind::NodeDisconnect: node.reconnect(sim.w->clock.now(), false); break;
-          case FaultKind::DensoRobotError: denso.clear_error(); break;
+          case FaultKind::DensoRobotError: {
+            // The robot controller has ONE error state: a clear ends every error in it. So the operator
+            // clears once, after the last of overlapping errors; until then this one's cause lasts too
+            // (seeds 315, 502, 904: the first error's clear ended the second's while the campaign still
+            // counted it present).
+            std::uint64_t later = 0;
+            for (const Active& o : active)
+              if (&o != &a && o.kind == FaultKind::DensoRobotError && !o.ended && o.end_at > a.end_at)
+                later = std::max(later, o.end_at);
+            if (later == 0) denso.clear_error();
+            else a.cause_until = later;
+            break;
+          }
           case FaultKind::FalconUnplug: falcon.replug(sim.w->clock.now()); break;
           case FaultKind::DeadmanRelease: sim.enable = true; break;
           default: break;
@@ -570,7 +613,15 @@ RunResult run_campaign(std::uint64_t seed, const CampaignOptions& opt) {
           << " entered while its cause lasts until tick " << a.cause_until;
         check.violations.push_back(m.str());
       }
-      if (a.gate != Gate::None && !a.gated && !a.late && after - 1 >= a.deadline) {
+      // Past its deadline in a power-up state (outputs off, waiting for a healthy device or link): still off;
+      // leaving it while the cause lasts is then late at once, leaving it after the cause ended closes the fault.
+      if (a.gate != Gate::None && !a.gated && !a.late && power_up && after - 1 >= a.deadline) continue;
+      if (a.gate != Gate::None && !a.gated && !a.late && !a.recovered && after - 1 >= a.deadline &&
+          after - 1 > a.cause_until && power_up_state(before)) {
+        a.recovered = true;  // parked with every output off from its deadline to the end of its cause
+        continue;
+      }
+      if (a.gate != Gate::None && !a.gated && !a.late && !a.recovered && after - 1 >= a.deadline) {
         std::ostringstream m;
         m << "tick " << after << ": " << to_string(a.kind) << " injected at tick " << a.at << " not gated (" << to_string(a.gate)
           << ") within " << a.bound << " ticks (state " << vf2::to_string(sim.state()) << ")";
@@ -604,6 +655,10 @@ RunResult run_campaign(std::uint64_t seed, const CampaignOptions& opt) {
     check.violations.push_back(m.str());
   }
   res.min_clearance = check.min_clearance;
+  res.min_self_clearance = check.min_self_clearance;
+  res.min_platform_clearance = check.min_platform_clearance;
+  res.self_intrusion_ticks = check.self_intrusion_ticks;
+  res.platform_intrusion_ticks = check.platform_intrusion_ticks;
   res.violations = std::move(check.violations);
   return res;
 }
