@@ -80,6 +80,28 @@ TEST_CASE("haptic: mode switch offset decays with its time constant", "[haptic][
   CHECK(g.offset().x() == Approx(-0.1 * std::exp(-500e-3 / 0.5)).epsilon(1e-9));
 }
 
+TEST_CASE("haptic: a mode switch carries the felt spring force over and fades it with offset_decay_s", "[haptic][force]") {
+  ThreeDofParams p;
+  p.k_vir_N_per_m = 40.0;
+  p.offset_decay_s = 0.5;
+  ThreeDofForceGenerator g(p);
+  const ThreeDofRobot robot{Vec3{0, 0, 0}, Vec3{0, 0, -0.3}};
+  (void)g.update(Vec3::Zero(), robot, false, 1e-3);
+  (void)g.update(Vec3::Zero(), robot, true, 1e-3);  // press: the cursor takes p_e2 from where it is
+  // The cursor 0.05 m on: the operator feels F_h = 40·(p_e2 − target2) = (−2, 0, 0) N (4.10).
+  ThreeDofResult r = g.update(Vec3{0.05, 0, 0}, robot, true, 1e-3);
+  REQUIRE(r.f_h_world.isApprox(Vec3{-2.0, 0, 0}, 1e-12));
+  // Release: (4.5)'s spring is re-seated on the spot (≈ zero), the −2 N felt is carried over, unchanged.
+  r = g.update(Vec3{0.05, 0, 0}, robot, false, 1e-3);
+  CHECK_FALSE(r.orientation_mode);
+  CHECK(r.f_h_world.isApprox(Vec3{-2.0, 0, 0}, 1e-12));
+  // The carry fades as the re-seat offset does, so with the robot and the grip still the felt force
+  // stays −2 N while it passes from the carry to (4.5) of the cursor's 0.05 m: 40·(p_e1 − cursor − offset).
+  for (int i = 0; i < 500; ++i) r = g.update(Vec3{0.05, 0, 0}, robot, false, 1e-3);
+  CHECK(r.f_h_world.isApprox(Vec3{-2.0, 0, 0}, 1e-9));
+  CHECK(g.offset().x() == Approx(-0.05 * std::exp(-501e-3 / 0.5)).epsilon(1e-9));
+}
+
 TEST_CASE("haptic: (4.16) torsion spring: k·angle about n_a × n_e", "[haptic][force]") {
   const Vec3 n_a = Vec3::UnitZ();
   const Vec3 n_e = Vec3{std::sin(0.3), 0, std::cos(0.3)};  // 0.3 rad toward +x

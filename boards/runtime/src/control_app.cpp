@@ -7,6 +7,19 @@ namespace vf2::runtime {
 
 namespace {
 constexpr std::uint32_t bit(Request r) { return 1u << static_cast<unsigned>(r); }
+
+// The stream length's range: the configured one within the model's J7 limits; the nozzle exit to spot
+// offset from the end-effector frame (b13 = offset + q7).
+TeleopTargetParams teleop_params(const AppParams& p) {
+  const RobotModel& m = p.controller.model;
+  const JointSpec& j7 = m.joints[static_cast<std::size_t>(kJoints - 1)];
+  const FrameSpec& ee = m.frames[static_cast<std::size_t>(m.end_effector_frame - 1)];
+  TeleopTargetParams t;
+  t.stream_length_min = std::fmax(p.stream_length_min, j7.min);
+  t.stream_length_max = std::fmin(p.stream_length_max, j7.max);
+  t.stream_offset = ee.slot == JointSlot::B ? ee.b : 0.0;
+  return t;
+}
 }  // namespace
 
 ControlApp::ControlApp(const AppParams& params, hal::HapticDevice& haptic, hal::RobotLink& robot,
@@ -20,6 +33,7 @@ ControlApp::ControlApp(const AppParams& params, hal::HapticDevice& haptic, hal::
       supervisor_(params.supervisor),
       controller_(params.controller),
       haptic_loop_(params.haptic),
+      teleop_(teleop_params(params)),
       overrun_window_(params.overrun_budget) {
   (void)path_.set_speed(params.path_speed);
   const hal::SafetyIoStatus s = safety_.configure();  // opens the CAN channel; retried in tick() if it fails
@@ -176,13 +190,19 @@ void ControlApp::tick(hal::Nanoseconds now) {
   bool run_controller = false;
   bool haptic_valid = false;
   if (state == SafetyState::Teleop) {
+    // Entering Teleop the stream length held is where J7 is now.
+    if (prev_state_ != SafetyState::Teleop) teleop_.reset(controller_.robot().state().q[kJoints - 1]);
+    const bool stream_button = (sample_.buttons & p_.stream_button) != 0;
     haptic::DeviceSample ds;
     ds.position = sample_.position_m;
-    ds.grip_button = (sample_.buttons & p_.orientation_button) != 0;
+    ds.orientation = sample_.orientation.toRotationMatrix();  // read by the 6-DOF path only
+    // The stream-length button also locks the spot and hands the cursor the nozzle exit (4.8)–(4.10).
+    ds.grip_button = (sample_.buttons & p_.orientation_button) != 0 || stream_button;
+    haptic_loop_.set_stream_length(teleop_.exit_to_spot());  // l_s of (4.17)
     haptic_out_ = haptic_loop_.step(ds, robot_feedback(), p_.dt);
     if (haptic_out_.status == Status::Ok && haptic_out_.fault == haptic::ForceFault::None) {
-      step_in.targets.mode = p_.teleop_mode;
-      step_in.targets.point = haptic_out_.targets[0];
+      step_in.targets = teleop_.update(haptic_out_, stream_button,
+                                       end_effector_direction(p_.controller.model, controller_.frames()));
       run_controller = true;
       haptic_valid = true;
     }
@@ -205,6 +225,7 @@ void ControlApp::tick(hal::Nanoseconds now) {
     haptic_loop_.place_cursor(controller_.frames()[p_.controller.model.end_effector_frame].p);
   }
   if (run_controller) {
+    targets_ = step_in.targets;
     const StepOutput& o = controller_.step(step_in, map);
     if (o.status != Status::Ok) ++stats_.controller_refusals;
   }
@@ -289,6 +310,8 @@ void ControlApp::record(hal::Nanoseconds now, const SupervisorInputs& in, const 
     const PathTarget t = path_.current();
     for (int a = 0; a < 3; ++a) r.target[0][static_cast<std::size_t>(a)] = t.target.position[a];
     r.target_stream_length = t.target.stream_length;
+  } else if (gates_.state == SafetyState::Teleop) {
+    r.target_stream_length = teleop_.stream_length();
   }
   Vec3 f_att = Vec3::Zero(), f_rep = Vec3::Zero();
   for (int i = 0; i < o.force_count; ++i) {

@@ -18,6 +18,25 @@ runtime::AppParams default_app_params() {
   return p;
 }
 
+namespace {
+FrameSet measured_frames(const SimWorld& w) {
+  JointVec q = w.app->controller().robot().state().q;  // J7: the controller's stream length
+  const hal::ArmJoints& arm = w.board->denso_mock().q();
+  for (std::size_t j = 0; j < hal::kArmJoints; ++j) q[static_cast<int>(j)] = arm[j];
+  FrameSet fk{};
+  (void)forward_kinematics(w.params.controller.model, q, fk);
+  return fk;
+}
+}  // namespace
+
+Pose measured_end_effector(const SimWorld& w) {
+  return measured_frames(w)[w.params.controller.model.end_effector_frame];
+}
+
+Vec3 measured_nozzle_exit(const SimWorld& w) {
+  return measured_frames(w)[w.params.controller.model.end_effector_frame - 1].p;
+}
+
 SimWorld::SimWorld(const ScenarioOptions& o, std::vector<MapPoint> cloud, const runtime::AppParams& app_params,
                    const SimBoardParams* board_params)
     : opt(o), params(app_params) {

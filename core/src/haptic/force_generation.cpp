@@ -23,6 +23,8 @@ void ThreeDofForceGenerator::reset() {
   started_ = false;
   locked_target_.setZero();
   offset_.setZero();
+  force_carry_.setZero();
+  last_f_h_.setZero();
 }
 
 ThreeDofResult ThreeDofForceGenerator::update(const Vec3& cursor, const ThreeDofRobot& robot, bool grip_button,
@@ -32,7 +34,9 @@ ThreeDofResult ThreeDofForceGenerator::update(const Vec3& cursor, const ThreeDof
     orientation_ = grip_button;
     locked_target_ = robot.p_e1;
     offset_.setZero();
+    force_carry_.setZero();
   }
+  const bool switched = grip_button != orientation_;
   if (grip_button && !orientation_) {
     // Enter orientation control: lock the blast spot where it is (0_p_t) and let the cursor take the
     // second point from where that point is now.
@@ -47,9 +51,9 @@ ThreeDofResult ThreeDofForceGenerator::update(const Vec3& cursor, const ThreeDof
 
   ThreeDofResult r;
   r.orientation_mode = orientation_;
+  const double decay = p_.offset_decay_s > 0.0 ? std::exp(-dt / p_.offset_decay_s) : 0.0;
   if (!orientation_) {
-    if (p_.offset_decay_s > 0.0) offset_ *= std::exp(-dt / p_.offset_decay_s);
-    else offset_.setZero();
+    offset_ *= decay;
     r.target1 = cursor + offset_;
     r.f_att1 = attractive_force(robot.p_e1, r.target1, p_.attractive);  // (4.6, 4.7)
     r.f_h_world = p_.k_vir_N_per_m * (robot.p_e1 - r.target1);          // (4.5)
@@ -60,6 +64,11 @@ ThreeDofResult ThreeDofForceGenerator::update(const Vec3& cursor, const ThreeDof
     r.f_att2 = attractive_force(robot.p_e2, r.target2, p_.attractive);  // (4.9)
     r.f_h_world = p_.k_vir_N_per_m * (robot.p_e2 - r.target2);          // (4.10)
   }
+  // The switch's force step carried over and faded out (continuity of the felt force).
+  if (switched) force_carry_ = p_.offset_decay_s > 0.0 ? Vec3(last_f_h_ - r.f_h_world) : Vec3::Zero();
+  else force_carry_ *= decay;
+  r.f_h_world += force_carry_;
+  last_f_h_ = r.f_h_world;
   return r;
 }
 

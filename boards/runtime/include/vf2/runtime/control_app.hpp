@@ -23,6 +23,7 @@
 #include "vf2/rtos/executor.hpp"
 #include "vf2/rtos/telemetry.hpp"
 #include "vf2/runtime/overrun_window.hpp"
+#include "vf2/runtime/teleop_targets.hpp"
 
 namespace vf2::runtime {
 
@@ -33,13 +34,17 @@ struct AppParams {
   double dt = 1e-3;                       // s, the control period
   std::uint32_t enable_buttons = 0x1;     // dead-man: any of these grip buttons held = enable
   std::uint32_t orientation_button = 0x2; // 3-DOF orientation control (4.8–4.10) while held
+  std::uint32_t stream_button = 0x4;      // 3-DOF stream length (J7) set by the cursor while held (teleop_targets.hpp)
   hal::Nanoseconds haptic_stale_after = 20 * hal::kNsPerMs;  // no fresh sample this long = stale command
   std::uint32_t overrun_budget = 10;      // overruns within one second that stop the robot
   bool reseat_on_feedback = true;         // closed loop: re-seat the virtual robot on measured joints (§4.5.3.2)
   double at_rest_speed = 0.01;            // rad/s (and m/s on J7): below this on every joint = at rest
   double path_speed = 0.035;              // m/s, PathFollow's constant speed (§3.7.2.2)
   double path_stream_length = 0.25;       // m
-  TargetMode teleop_mode = TargetMode::Position;
+  // The stream length (q7 of J7) Teleop holds or the operator sets stays within these (m; Table 3.1's
+  // J7 range, narrowed further by the model's own J7 limits).
+  double stream_length_min = 0.1;
+  double stream_length_max = 0.5;
   // The result of validating the configuration these parameters came from (load_config(...).ok()).
   // false (the default: nothing validated) keeps the supervisor out of every powered state: Fault.
   bool config_valid = false;
@@ -120,6 +125,10 @@ class ControlApp final : public rtos::Task {
   [[nodiscard]] const StepOutput& step_output() const { return controller_.output(); }
   [[nodiscard]] const haptic::HapticLoopOutput& haptic_output() const { return haptic_out_; }
   [[nodiscard]] const haptic::HapticLoop& haptic_loop() const { return haptic_loop_; }
+  // Teleop's interaction mode and the stream length it holds (teleop_targets.hpp).
+  [[nodiscard]] const TeleopTargets& teleop() const { return teleop_; }
+  // The targets of the controller's last step (Teleop, PathFollow or the controlled stop).
+  [[nodiscard]] const Targets& last_targets() const { return targets_; }
   [[nodiscard]] const RunStats& stats() const { return stats_; }
   [[nodiscard]] const Controller& controller() const { return controller_; }
   [[nodiscard]] const PathFollower& path() const { return path_; }
@@ -144,6 +153,8 @@ class ControlApp final : public rtos::Task {
   Controller controller_;
   haptic::HapticLoop haptic_loop_;
   PathFollower path_;
+  TeleopTargets teleop_;
+  Targets targets_{};
   SupervisorOutputs gates_{};
   haptic::HapticLoopOutput haptic_out_{};
   hal::HapticSample sample_{};

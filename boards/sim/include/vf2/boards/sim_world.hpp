@@ -18,6 +18,14 @@ namespace vf2::boards {
 // The controller parameters the sim scenarios start from (the thesis robot, its capsules and fields).
 [[nodiscard]] runtime::AppParams default_app_params();
 
+// The end-effector as the robot has it, measured through the drivers: FK of the joints the mock robot
+// controller reports (its servo, what the $J commands made of it) with the stream length J7 of the
+// controller (the stream is not a robot joint). p = the spot, R.col(2) = the stream direction (3.26).
+class SimWorld;
+[[nodiscard]] Pose measured_end_effector(const SimWorld& w);
+// The nozzle exit (the stream axis's start, frame end_effector − 1) on the same measured joints.
+[[nodiscard]] Vec3 measured_nozzle_exit(const SimWorld& w);
+
 class SimWorld {
  public:
   // `board` defaults to default_sim_params(sim_firmware_dir(), opt.seed).

@@ -38,6 +38,9 @@ struct ThreeDofParams {
   double k_vir_N_per_m = 40.0;  // virtual spring, world metres → N
   // After a mode switch the cursor is re-seated on the point it now controls (no force step from the
   // distance between the two points); the offset then decays with this time constant, s (0 = at once).
+  // The spring force the operator felt before the switch is carried over and decays with the same
+  // time constant, so the force does not step either (a switch changes which spring of (4.5)/(4.10)
+  // is rendered).
   double offset_decay_s = 0.5;
 };
 
@@ -72,6 +75,8 @@ class ThreeDofForceGenerator {
   bool started_ = false;
   Vec3 locked_target_ = Vec3::Zero();  // 0_p_t of (4.8)
   Vec3 offset_ = Vec3::Zero();         // cursor re-seat offset, decays in position mode
+  Vec3 force_carry_ = Vec3::Zero();    // F_h before the last switch minus after it, decays
+  Vec3 last_f_h_ = Vec3::Zero();       // F_h of the last update
 };
 
 // ---------------------------------------------------------------- 6-DOF device (Phantom Omni) -----

@@ -69,6 +69,12 @@ class HapticLoop {
     limiter_.reseat();
   }
 
+  // l_s of (4.17), the 6-DOF path's nozzle exit to spot distance (m): the stream length the runtime
+  // holds or the operator sets. A non-finite or non-positive value is ignored (the last one is kept).
+  void set_stream_length(double l_s) {
+    if (l_s > 0.0 && l_s < 1e3) p_.six_dof.stream_length_m = l_s;
+  }
+
   [[nodiscard]] HapticLoopOutput step(const DeviceSample& sample, const RobotFeedback& robot, double dt);
 
   [[nodiscard]] const HapticLoopParams& params() const { return p_; }
