@@ -1,6 +1,7 @@
 #include "vf2/boards/scenario.hpp"
 
 #include <cinttypes>
+#include <cmath>
 #include <cstdio>
 #include <iterator>
 #include <utility>
@@ -18,6 +19,8 @@ ScenarioSummary run_fig_4_15_kf(const ScenarioOptions& opt);
 ScenarioSummary run_table_5_8_hfsc(const ScenarioOptions& opt);
 ScenarioSummary run_field_channel(const ScenarioOptions& opt);
 ScenarioSummary run_fig_4_12_mapping(const ScenarioOptions& opt);
+ScenarioSummary run_orientation_mode(const ScenarioOptions& opt);
+ScenarioSummary run_stream_length(const ScenarioOptions& opt);
 
 const std::vector<ScenarioInfo>& scenarios() {
   static const std::vector<ScenarioInfo> list = {
@@ -48,6 +51,12 @@ const std::vector<ScenarioInfo>& scenarios() {
       {"fig-4-12-mapping",
        "thesis Fig. 4.12/4.13 (4.3): rectangle on the I-beam web, workspace enlarging, drifting, back to its size",
        run_fig_4_12_mapping},
+      {"orientation-mode",
+       "thesis 4.2.1 / Fig. 4.6: button 2 held, the grip tilts the nozzle >= 30 deg about the locked spot; no jump at press/release",
+       run_orientation_mode},
+      {"stream-length",
+       "teleop: button 3 held, the grip along the stream sets J7 from 200 to 400 mm with the spot held; then held",
+       run_stream_length},
   };
   return list;
 }
@@ -116,6 +125,10 @@ bool write_summary_json(const ScenarioSummary& s, const std::string& path) {
     }
     if (w.robot_last_joint.measured()) std::fprintf(f, ",\n  \"estop_wire_last_joint_ms\": %.3f", w.robot_last_joint.ms());
   }
+  for (const auto& [key, value] : s.figures) {
+    if (std::isfinite(value)) std::fprintf(f, ",\n  \"%s\": %.4f", escape(key).c_str(), value);
+    else std::fprintf(f, ",\n  \"%s\": null", escape(key).c_str());
+  }
   std::fprintf(f, "\n}\n");
   return std::fclose(f) == 0;
 }
@@ -159,6 +172,12 @@ std::string format_summary(const ScenarioSummary& s) {
     out += "    drive enable off (RPDO)        " + format_wire_figure(w.drive_enable_off, hal::kNsPerMs) + "\n";
     out += "    robot hold ($H on the serial)  " + format_wire_figure(w.robot_hold, hal::kNsPerMs) + "\n";
     out += "    zero force (Falcon packet)     " + format_wire_figure(w.zero_force, hal::kNsPerMs) + "\n";
+  }
+  for (const auto& [key, value] : s.figures) {
+    char line[160];
+    if (std::isfinite(value)) std::snprintf(line, sizeof line, "  %-21s %.3f\n", key.c_str(), value);
+    else std::snprintf(line, sizeof line, "  %-21s n/a (not measured)\n", key.c_str());
+    out += line;
   }
   for (const auto& f : s.failures) out += "  FAILED: " + f + "\n";
   return out;

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "vf2/boards/wire_reaction.hpp"
@@ -48,6 +49,9 @@ struct ScenarioSummary {
   std::uint64_t telemetry_hash = 0;
   std::string final_state;
   std::string telemetry_csv, summary_json;
+  // A scenario's own figures (name → value), written to summary.json after the common keys and printed
+  // after them; NaN = not measured (null in the JSON, "n/a" in the print), never 0.
+  std::vector<std::pair<std::string, double>> figures;
 };
 
 using ScenarioFn = std::function<ScenarioSummary(const ScenarioOptions&)>;
