@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <utility>
 
@@ -50,7 +51,11 @@ ScenarioSummary run_ibeam_blast(const ScenarioOptions& opt) {
 
   Timeline tl;
   const Nanoseconds teleop_len = (opt.quick ? 5 : 20) * kS;
-  tl.estop_press = tl.teleop + teleop_len;
+  // The orientation phase opens Teleop (#17, (4.8)–(4.10)): 0.5 s at rest, grip button 2 held while the
+  // grip goes 4 mm sideways to the stream and back (1 s each way), released; then the raster.
+  const Nanoseconds orient_start = tl.teleop + 500 * kMs, orient_len = 2000 * kMs;
+  const Nanoseconds orient_end = orient_start + orient_len, raster_start = orient_end + 300 * kMs;
+  tl.estop_press = raster_start + teleop_len;
   tl.rearm = tl.estop_press + tl.estop_hold + 1000 * kMs;
   tl.path = tl.rearm + 500 * kMs;
 
@@ -81,6 +86,10 @@ ScenarioSummary run_ibeam_blast(const ScenarioOptions& opt) {
   Nanoseconds path_finished_at = 0;
   Nanoseconds estop_pressed_at = -1;
   bool measuring_press = false;
+  Pose orient_pose{};
+  Vec3 orient_side = Vec3::Zero();
+  double orient_turn = std::numeric_limits<double>::quiet_NaN(), orient_drift = orient_turn;
+  bool orient_seen = false;
 
   world.script = [&](Nanoseconds now) {
     mocks::MockFalcon& falcon = world.board->falcon_mock();
@@ -93,8 +102,25 @@ ScenarioSummary run_ibeam_blast(const ScenarioOptions& opt) {
     if (now == tl.arm) world.app->request(runtime::Request::Reset);
     if (now == tl.enable) enable = true;
     if (now == tl.teleop) world.app->request(runtime::Request::Teleop);
+    // The orientation phase: the spot locked, the nozzle tilted and back, measured on the mock robot.
+    if (now == orient_start) {
+      orient_pose = measured_end_effector(world);
+      Vec3 side = orient_pose.R.col(2).cross(Vec3::UnitZ());
+      if (side.norm() < 0.3) side = orient_pose.R.col(2).cross(Vec3::UnitY());
+      orient_side = world.app->haptic_loop().mapper().rotation().transpose() * side.normalized();
+      orient_turn = orient_drift = 0.0;
+    }
+    if (now >= orient_start && now < orient_end) {
+      const double f = static_cast<double>(now - orient_start) / static_cast<double>(orient_len);
+      falcon.set_grip_position(orient_side * (0.004 * (f < 0.5 ? 2.0 * f : 2.0 - 2.0 * f)));
+      const Pose e = measured_end_effector(world);
+      orient_turn = std::fmax(orient_turn, std::atan2(orient_pose.R.col(2).cross(e.R.col(2)).norm(),
+                                                      orient_pose.R.col(2).dot(e.R.col(2))) * 180.0 / kPi);
+      orient_drift = std::fmax(orient_drift, (e.p - orient_pose.p).norm() * 1e3);
+      if (world.app->teleop().mode() == runtime::TeleopMode::Orientation) orient_seen = true;
+    }
     // Teleop: the operator model follows the raster through the workspace mapping it sees.
-    if (now >= tl.teleop && now < tl.estop_press && world.app->state() == SafetyState::Teleop) {
+    if (now >= raster_start && now < tl.estop_press && world.app->state() == SafetyState::Teleop) {
       (void)world.operator_step(operator_model);
     }
     if (now == tl.estop_press) {
@@ -118,7 +144,8 @@ ScenarioSummary run_ibeam_blast(const ScenarioOptions& opt) {
     if (world.app->state() == SafetyState::PathFollow && world.app->path().current().finished && path_finished_at == 0)
       path_finished_at = now;
     if (path_finished_at != 0 && now > path_finished_at + 300 * kMs) enable = false;  // let go: Hold
-    falcon.set_buttons(enable ? 0x1 : 0x0);
+    const bool orient_held = now >= orient_start && now < orient_end;
+    falcon.set_buttons(static_cast<std::uint8_t>((enable ? 0x1 : 0x0) | (enable && orient_held ? 0x2 : 0x0)));
   };
 
   world.run(tl.limit, [&](Nanoseconds now) {
@@ -131,6 +158,14 @@ ScenarioSummary run_ibeam_blast(const ScenarioOptions& opt) {
 
   // Pass criteria of the main job.
   if (!teleop_done) sum.failures.push_back("teleop phase did not run to the e-stop");
+  sum.figures.emplace_back("orientation_turn_deg", orient_turn);
+  sum.figures.emplace_back("orientation_spot_drift_mm", orient_drift);
+  if (!orient_seen) sum.failures.push_back("the orientation phase did not reach orientation mode");
+  if (!(orient_turn >= 10.0)) {
+    char m[120];
+    std::snprintf(m, sizeof m, "the orientation phase turned the nozzle %.1f deg, at least 10 needed", orient_turn);
+    sum.failures.push_back(m);
+  }
   if (sum.estop_presses < 1) sum.failures.push_back("the e-stop press was not seen by the controller");
   if (sum.estop_reaction_ticks > 1) sum.failures.push_back("outputs not gated within one tick of the e-stop input");
   // On the wires (mock clock, from the press frame on the bus). Bounds from the configuration: the
