@@ -73,3 +73,18 @@ TEST_CASE("stream-length passes: 200 -> 400 mm by the operator, spot held, then 
   CHECK_FALSE(n.passed);
   CHECK(has_failure(n, "the operator set the stream length to 200.0 mm"));
 }
+
+TEST_CASE("six-dof passes through StylusDevice and MockStylus: the nozzle follows the stylus; with the pose dropped it fails",
+          "[sim][teleop][scenario][six-dof]") {
+  const ScenarioSummary s = run_six_dof_variant(options("six_dof"), {});
+  for (const auto& f : s.failures) UNSCOPED_INFO(f);
+  CHECK(s.passed);
+  CHECK(figure(s, "nozzle_turn_deg") >= 30.0);
+  CHECK(s.final_state == "Teleop");
+
+  TeleopModeVariant dropped;
+  dropped.use_pose = false;
+  const ScenarioSummary n = run_six_dof_variant(options("six_dof_dropped"), dropped);
+  CHECK_FALSE(n.passed);
+  CHECK(has_failure(n, "the nozzle turned"));
+}

@@ -21,6 +21,7 @@ ScenarioSummary run_field_channel(const ScenarioOptions& opt);
 ScenarioSummary run_fig_4_12_mapping(const ScenarioOptions& opt);
 ScenarioSummary run_orientation_mode(const ScenarioOptions& opt);
 ScenarioSummary run_stream_length(const ScenarioOptions& opt);
+ScenarioSummary run_six_dof(const ScenarioOptions& opt);
 
 const std::vector<ScenarioInfo>& scenarios() {
   static const std::vector<ScenarioInfo> list = {
@@ -57,6 +58,9 @@ const std::vector<ScenarioInfo>& scenarios() {
       {"stream-length",
        "teleop: button 3 held, the grip along the stream sets J7 from 200 to 400 mm with the spot held; then held",
        run_stream_length},
+      {"six-dof",
+       "thesis 4.2.2 / Fig. 4.8: a 6-DOF stylus (mock, documented protocol) turned 35 deg about its tip; the nozzle follows >= 30 deg",
+       run_six_dof},
   };
   return list;
 }

@@ -292,7 +292,95 @@ ScenarioSummary run_stream_length_variant(const ScenarioOptions& opt, const Tele
   return finish_scenario(std::move(sum), wall_start, md);
 }
 
+ScenarioSummary run_six_dof_variant(const ScenarioOptions& opt, const TeleopModeVariant& v) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  ScenarioSummary sum;
+  sum.name = "six-dof";
+  runtime::AppParams params = teleop_params(v, 0.25);
+  params.haptic.device = v.use_pose ? haptic::DeviceKind::SixDofForce3 : haptic::DeviceKind::ThreeDof;
+  SimBoardParams board = default_sim_params(sim_firmware_dir(), opt.seed);
+  board.six_dof_stylus = true;
+  SimWorld world(opt, scene::default_bridge_cloud(20'000, opt.seed), params, &board);
+
+  // The operator holds the stylus along the nozzle from the start (its pose as the robot's end-effector
+  // link, in the device frame), so Teleop starts without an orientation error.
+  const Mat3 R_c = world.app->haptic_loop().mapper().rotation();
+  const Mat3 R_e = world.app->controller().frames()[params.controller.model.end_effector_frame].R;
+  const Eigen::Quaterniond start(Mat3(R_c.transpose() * R_e));
+  mocks::MockStylus& stylus = world.board->stylus_mock();
+  stylus.set_pose(Vec3::Zero(), start);
+
+  const Nanoseconds tilt = 1600 * kMs, tilt_ms = 4000, end = tilt + tilt_ms * kMs + 1500 * kMs;
+  constexpr double kTiltDeg = 35.0;
+  Vec3 axis_dev = Vec3::UnitX();
+  Pose at_tilt{};
+  bool reached = false, left = false;
+  double drift_max = kNotMeasured, turn_max = kNotMeasured, stylus_turn = kNotMeasured;
+  world.script = [&](Nanoseconds now) {
+    if (now == 450 * kMs) world.app->request(runtime::Request::Reset);
+    if (now == 550 * kMs) world.app->request(runtime::Request::Teleop);
+    if (now > 600 * kMs && now < end) {
+      if (world.app->state() == SafetyState::Teleop) reached = true;
+      else if (reached) left = true;
+    }
+    if (now == tilt) {
+      at_tilt = measured_end_effector(world);
+      // Tilt about the tip, about an axis perpendicular to the stream (device frame).
+      axis_dev = R_c.transpose() * at_tilt.R.col(2).cross(R_c * sideways_device(world, at_tilt.R.col(2)));
+      axis_dev.normalize();
+      drift_max = turn_max = 0.0;
+    }
+    if (now >= tilt) {
+      const double f = std::fmin(1.0, static_cast<double>(now - tilt) / static_cast<double>(tilt_ms * kMs));
+      const Eigen::AngleAxisd turn(f * kTiltDeg * kPi / 180.0, axis_dev);
+      stylus.set_pose(Vec3::Zero(), Eigen::Quaterniond(turn) * start);
+      stylus_turn = f * kTiltDeg;
+      const Pose e = measured_end_effector(world);
+      drift_max = std::fmax(drift_max, (e.p - at_tilt.p).norm() * 1e3);
+      turn_max = std::fmax(turn_max, angle_deg(at_tilt.R.col(2), e.R.col(2)));
+    }
+    stylus.set_buttons(now >= 500 * kMs ? kEnable : 0);
+  };
+  world.run(end, nullptr);
+  world.finish(sum);
+  add_figure(sum, "stylus_turn_deg", stylus_turn);
+  add_figure(sum, "nozzle_turn_deg", turn_max);
+  const double final_drift = (measured_end_effector(world).p - at_tilt.p).norm() * 1e3;
+  add_figure(sum, "spot_drift_max_mm", drift_max);
+  add_figure(sum, "spot_final_drift_mm", final_drift);
+  add_figure(sum, "k_s_per_m", v.k_s);
+
+  char m[200];
+  if (!reached) sum.failures.push_back("Teleop was not reached with the stylus");
+  if (left) sum.failures.push_back("Teleop was left during the run (" + sum.final_state + ")");
+  if (!(turn_max >= 30.0)) {
+    std::snprintf(m, sizeof m, "the nozzle turned %.1f deg with the stylus's %.0f, at least 30 needed", turn_max, kTiltDeg);
+    sum.failures.push_back(m);
+  }
+  // The spot is held at the end (1.5 s after the turn), not during it: the two points that turn pull
+  // the arm with up to 2·K_att against the spot's K_att, and the spot lags by ~160 mm mid-turn
+  // (spot_drift_max_mm, reported). 20 mm: within fig-3-24-hole's 30 mm tracking bound; 12.6 mm measured.
+  if (!(final_drift <= 20.0)) {
+    std::snprintf(m, sizeof m, "the spot ended %.1f mm from where it was before the turn, at most 20 allowed", final_drift);
+    sum.failures.push_back(m);
+  }
+  std::FILE* md = open_report(opt, sum);
+  if (md != nullptr) {
+    std::fprintf(md,
+                 "# six-dof — the stylus pose drives the three points (thesis §4.2.2, Fig. 4.8, (4.17)–(4.19))\n\n"
+                 "StylusDevice ↔ MockStylus (hal/mocks/STYLUS_PROTOCOL.md) in place of the Falcon; haptic device kind "
+                 "%s. The stylus held along the nozzle, then turned %.0f° about its tip in 4 s from %.1f s. Measured "
+                 "on the mock robot's joints.\n\n| figure | value | pass |\n|---|---|---|\n"
+                 "| nozzle turn | %.1f° | ≥ 30° |\n| spot drift during the turn | %.1f mm | (reported) |\n"
+                 "| spot 1.5 s after the turn | %.1f mm | ≤ 20 mm |\n\nK_s %.0f /m. Result: **%s**.\n",
+                 v.use_pose ? "six-dof (pose used)" : "3-DOF (pose dropped: negative control)", kTiltDeg,
+                 static_cast<double>(tilt) * 1e-9, turn_max, drift_max, final_drift, v.k_s, sum.failures.empty() ? "PASSED" : "FAILED");
+  }
+  return finish_scenario(std::move(sum), wall_start, md);
+}
+
 ScenarioSummary run_orientation_mode(const ScenarioOptions& opt) { return run_orientation_mode_variant(opt, {}); }
+ScenarioSummary run_six_dof(const ScenarioOptions& opt) { return run_six_dof_variant(opt, {}); }
 ScenarioSummary run_stream_length(const ScenarioOptions& opt) { return run_stream_length_variant(opt, {}); }
 
 }  // namespace vf2::boards

@@ -52,9 +52,12 @@ SimBoard::SimBoard(const SimBoardParams& params)
       mock_denso_(pipe_.device(), params.mock_denso),
       denso_(pipe_.host(), params.robot_link),
       node_(bus_.endpoint(1), params.mock_node),
-      safety_(bus_.endpoint(0), params.safety) {
+      safety_(bus_.endpoint(0), params.safety),
+      mock_stylus_(stylus_pipe_.device(), params.mock_stylus),
+      stylus_(stylus_pipe_.host()) {
   // The devices' ends of the cables are "plugged in" from the start; the drivers open their own ends.
   (void)pipe_.device().open();
+  if (params.six_dof_stylus) (void)stylus_pipe_.device().open();
 }
 
 void SimBoard::power_on(hal::Nanoseconds now) {
@@ -66,6 +69,7 @@ void SimBoard::step_devices(hal::Nanoseconds now) {
   mock_falcon_.step(now);
   mock_denso_.step(now);
   node_.step(now);
+  if (params_.six_dof_stylus) mock_stylus_.step(now);
 }
 
 }  // namespace vf2::boards

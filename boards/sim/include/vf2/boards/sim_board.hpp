@@ -12,12 +12,14 @@
 #include "vf2/drivers/denso/denso_link.hpp"
 #include "vf2/drivers/estop_can/safety_io_node.hpp"
 #include "vf2/drivers/falcon/falcon_device.hpp"
+#include "vf2/drivers/stylus/stylus_device.hpp"
 #include "vf2/hal/byte_stream.hpp"
 #include "vf2/hal/ftdi_link.hpp"
 #include "vf2/mocks/memory_can_bus.hpp"
 #include "vf2/mocks/mock_denso.hpp"
 #include "vf2/mocks/mock_falcon.hpp"
 #include "vf2/mocks/mock_safety_node.hpp"
+#include "vf2/mocks/mock_stylus.hpp"
 
 namespace vf2::boards {
 
@@ -28,6 +30,10 @@ struct SimBoardParams {
   mocks::MockFalconConfig mock_falcon{};
   mocks::MockDensoConfig mock_denso{};
   mocks::MockSafetyNodeConfig mock_node{};
+  // true: the haptic device is the 6-DOF stylus (StylusDevice ↔ MockStylus over a MemoryBytePipe)
+  // instead of the Falcon; the runtime's haptic.device must then be a 6-DOF kind.
+  bool six_dof_stylus = false;
+  mocks::MockStylusConfig mock_stylus{};
 };
 
 // Defaults for the simulation: the mock Falcon powers up in its bootloader and the driver uploads a
@@ -46,12 +52,16 @@ class SimBoard {
   SimBoard(const SimBoard&) = delete;
   SimBoard& operator=(const SimBoard&) = delete;
 
-  [[nodiscard]] hal::HapticDevice& haptic() { return falcon_; }
+  [[nodiscard]] hal::HapticDevice& haptic() {
+    if (params_.six_dof_stylus) return stylus_;
+    return falcon_;
+  }
   [[nodiscard]] hal::RobotLink& robot() { return denso_; }
   [[nodiscard]] hal::SafetyIo& safety() { return safety_; }
 
   [[nodiscard]] mocks::MockFalcon& falcon_mock() { return mock_falcon_; }
   [[nodiscard]] mocks::MockDenso& denso_mock() { return mock_denso_; }
+  [[nodiscard]] mocks::MockStylus& stylus_mock() { return mock_stylus_; }
   [[nodiscard]] mocks::MockSafetyNode& safety_node() { return node_; }
   [[nodiscard]] hal::FtdiWire& falcon_wire() { return wire_; }
   [[nodiscard]] hal::MemoryBytePipe& robot_cable() { return pipe_; }
@@ -74,6 +84,9 @@ class SimBoard {
   mocks::MemoryCanBus bus_;
   mocks::MockSafetyNode node_;
   drivers::estop_can::SafetyIoNode safety_;
+  hal::MemoryBytePipe stylus_pipe_;
+  mocks::MockStylus mock_stylus_;
+  drivers::stylus::StylusDevice stylus_;
 };
 
 }  // namespace vf2::boards
