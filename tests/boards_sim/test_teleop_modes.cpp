@@ -118,12 +118,18 @@ TEST_CASE("Teleop stream length: button 3 and the grip along the stream set J7, 
   CHECK(m.r.w->app->controller().robot().state().q[6] == Approx(l1).margin(0.01));  // J7 follows
   CHECK((m.robot().p - before.p).norm() < 0.005);                                     // spot held
 
-  // Released: the length holds while the grip moves along the axis in position mode.
+  // Released: the operator's length holds (position mode moves the spot alone, (3.30)) and is applied
+  // again at the next press: J7 back on it while the spot is locked.
   m.buttons = kEnable;
   m.r.run_ms(300);
   CHECK(m.r.w->app->teleop().mode() == runtime::TeleopMode::Position);
   m.move(back * 0.004, 1000, 500);
   CHECK(m.r.w->app->teleop().stream_length() == l1);
+  m.buttons = kEnable | kOrientation;
+  m.r.run_ms(1500);
+  CHECK(m.r.w->app->controller().robot().state().q[6] == Approx(l1).margin(0.01));
+  m.buttons = kEnable;
+  m.r.run_ms(300);
 
   // Held again and far back: clamped at 500 mm.
   m.buttons = kEnable | kStream;

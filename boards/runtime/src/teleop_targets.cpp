@@ -64,9 +64,10 @@ Targets TeleopTargets::update(const haptic::HapticLoopOutput& h, bool stream_but
     t.mode = TargetMode::Stream;
     t.direction = axis_or(h.targets[0] - h.targets[1], n_now);
   } else {
-    // (3.30) with the stream axis held as it is (n_t = n_e) at the held l_s.
+    // (3.30): the spot alone. (Holding J7 here with a second point on the current axis doubles the pull
+    // toward a cursor behind an obstacle beyond what (4.36) sizes K_f for: fig-4-15-kf broke through.)
     mode_ = TeleopMode::Position;
-    t.mode = TargetMode::Stream;
+    t.mode = TargetMode::Position;
     t.direction = n_now;
   }
   t.stream_length = l_s_;

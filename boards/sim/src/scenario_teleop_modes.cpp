@@ -8,8 +8,8 @@
 //   (spot_drift_max_mm), no target step > 5 mm and no spring-force step > 0.5 N at the press or the
 //   release (jump_max_mm, force_step_max_n), Teleop throughout, no intrusion.
 // stream-length: the same bring-up with J7 at 200 mm; button 3 pressed, the grip moved 8 mm back along
-//   the stream (200 mm of cursor) in 4 s, held 1 s, released; then the grip 4 mm toward the surface in
-//   position mode. Pass: the operator's stream length 200 → 400 mm (± 10), J7 there (± 10 mm), the spot
+//   the stream (200 mm of cursor) in 4 s, held 1 s, released; then the grip 4 mm across the stream in
+//   position mode. Pass: the operator's stream length 200 → 400 mm (± 10), J7 there at the release (± 10 mm), the spot
 //   within 5 mm of its place at the press, the length unchanged (< 0.5 mm) after the release.
 // Negative control of both (tests/boards_sim/test_teleop_scenarios.cpp): the same grip motion with the
 // button never pressed fails them.
@@ -222,7 +222,7 @@ ScenarioSummary run_stream_length_variant(const ScenarioOptions& opt, const Tele
   op.end = op.release + 1700 * kMs;
   Pose at_press{};
   bool pressed = false;
-  double drift_max = kNotMeasured, l_start = kNotMeasured, l_set = kNotMeasured;
+  double drift_max = kNotMeasured, l_start = kNotMeasured, l_set = kNotMeasured, q7_set = kNotMeasured;
 
   world.script = [&](Nanoseconds now) {
     if (now == op.press) {
@@ -230,14 +230,18 @@ ScenarioSummary run_stream_length_variant(const ScenarioOptions& opt, const Tele
       const Vec3 back = -(world.app->haptic_loop().mapper().rotation().transpose() * at_press.R.col(2));
       op.from = op.grip;
       op.delta = back * 0.008;
-      op.after = -back * 0.004;
+      // After the release the grip moves across the stream (along it, (3.30) moves J7 in position mode).
+      op.after = sideways_device(world, at_press.R.col(2)) * 0.004;
       pressed = world.app->state() == SafetyState::Teleop;
       l_start = world.app->teleop().stream_length() * 1e3;
       drift_max = 0.0;
     }
     if (pressed && now > op.press && now <= op.release)
       drift_max = std::fmax(drift_max, (measured_end_effector(world).p - at_press.p).norm() * 1e3);
-    if (now == op.release) l_set = world.app->teleop().stream_length() * 1e3;
+    if (now == op.release) {
+      l_set = world.app->teleop().stream_length() * 1e3;
+      q7_set = world.app->controller().robot().state().q[6] * 1e3;
+    }
     op.tick(world, now);
   };
   world.run(op.end, nullptr);
@@ -247,7 +251,8 @@ ScenarioSummary run_stream_length_variant(const ScenarioOptions& opt, const Tele
   add_figure(sum, "stream_length_start_mm", l_start);
   add_figure(sum, "stream_length_set_mm", l_set);
   add_figure(sum, "stream_length_end_mm", l_end);
-  add_figure(sum, "j7_end_mm", q7_end);
+  add_figure(sum, "j7_at_release_mm", q7_set);
+  add_figure(sum, "j7_end_mm", q7_end);  // reported: position mode's (3.30) moves J7 with the spot
   add_figure(sum, "spot_drift_max_mm", drift_max);
   add_figure(sum, "k_s_per_m", v.k_s);
 
@@ -266,8 +271,8 @@ ScenarioSummary run_stream_length_variant(const ScenarioOptions& opt, const Tele
     std::snprintf(m, sizeof m, "the stream length did not hold after the release: %.1f -> %.1f mm", l_set, l_end);
     sum.failures.push_back(m);
   }
-  if (!(std::fabs(q7_end - l_set) <= 10.0)) {
-    std::snprintf(m, sizeof m, "J7 ended at %.1f mm, the set %.1f mm +/- 10 expected", q7_end, l_set);
+  if (!(std::fabs(q7_set - l_set) <= 10.0)) {
+    std::snprintf(m, sizeof m, "J7 was at %.1f mm at the release, the set %.1f mm +/- 10 expected", q7_set, l_set);
     sum.failures.push_back(m);
   }
   if (!(drift_max <= 5.0)) {
@@ -280,13 +285,13 @@ ScenarioSummary run_stream_length_variant(const ScenarioOptions& opt, const Tele
     std::fprintf(md,
                  "# stream-length — J7 set by the operator in Teleop\n\n"
                  "Button 3 %s at %.1f s, the grip 8 mm back along the stream in 4 s, released at %.1f s, then the grip "
-                 "4 mm toward the surface in position mode. Through the real drivers and the mocks.\n\n"
+                 "4 mm across the stream in position mode. Through the real drivers and the mocks.\n\n"
                  "| figure | value | pass |\n|---|---|---|\n"
                  "| stream length at the press | %.1f mm | 200 ± 5 |\n| set by the operator | %.1f mm | 400 ± 10 |\n"
-                 "| at the end (held) | %.1f mm | = set ± 0.5 |\n| J7 at the end | %.1f mm | = set ± 10 |\n"
+                 "| at the end (held) | %.1f mm | = set ± 0.5 |\n| J7 at the release | %.1f mm | = set ± 10 |\n"
                  "| spot drift while setting | %.1f mm | ≤ 5 |\n\nK_s %.0f /m. Result: **%s**.\n",
                  v.press_button ? "held" : "NOT held (negative control)", static_cast<double>(op.press) * 1e-9,
-                 static_cast<double>(op.release) * 1e-9, l_start, l_set, l_end, q7_end, drift_max, v.k_s,
+                 static_cast<double>(op.release) * 1e-9, l_start, l_set, l_end, q7_set, drift_max, v.k_s,
                  sum.failures.empty() ? "PASSED" : "FAILED");
   }
   return finish_scenario(std::move(sum), wall_start, md);

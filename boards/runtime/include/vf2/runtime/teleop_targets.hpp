@@ -2,9 +2,10 @@
 // What the operator's device drives in Teleop: the haptic loop's target set turned into the
 // controller's Targets, one interaction mode per tick (thesis §4.2, Figs. 4.6 and 4.8):
 //
-//   Position      (3-DOF, no button)  the spot follows the cursor (3.30); the nozzle exit is pulled to
-//                 the current stream axis at the held l_s (3.31)–(3.33) with n_t = n_e, so no
-//                 orientation is imposed and the stream length (J7) holds its value.
+//   Position      (3-DOF, no button)  the spot follows the cursor (3.30), one point: J7 moves with the
+//                 spot as (3.30) makes it (a second point holding it would double the pull toward a
+//                 cursor behind an obstacle, beyond what (4.36) sizes K_f for); the operator's l_s is
+//                 kept and applied again by the modes that control the stream axis.
 //   Orientation   (3-DOF, button 2)   (4.8)–(4.10): the spot stays locked where it was at the press,
 //                 the cursor drives the nozzle exit p_e2: n_t = unit(p_t − p_a2), the stream axis
 //                 through the locked spot and the cursor's point, l_s held.
