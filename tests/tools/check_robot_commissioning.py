@@ -5,6 +5,7 @@ line (the mock's own count of frames, printed when it stops).
 
 usage: check_robot_commissioning.py VF2CTL VF2HIL WORKDIR
 """
+import atexit
 import json
 import os
 import signal
@@ -26,8 +27,10 @@ def check(cond, what):
 class Mock:
     def __init__(self, name, *args):
         self.link = os.path.join(WORK, name)
-        self.p = subprocess.Popen([VF2HIL, "mock-robot", "--link", self.link, "--baud", "115200", *args],
+        # --seconds: a mock never outlives the test, even when the test itself dies half-way.
+        self.p = subprocess.Popen([VF2HIL, "mock-robot", "--link", self.link, "--baud", "115200", "--seconds", "300", *args],
                                   stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        atexit.register(lambda p=self.p: p.poll() is None and p.kill())
         for _ in range(100):
             if os.path.islink(self.link):
                 break
