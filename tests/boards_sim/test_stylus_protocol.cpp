@@ -8,7 +8,7 @@
 using namespace vf2;
 namespace st = vf2::hal::stylus;
 
-TEST_CASE("stylus protocol: a state frame round-trips to the wire resolution; a flipped byte is refused", "[stylus]") {
+TEST_CASE("stylus protocol: a state frame round-trips to the wire resolution, a flipped byte is refused", "[stylus]") {
   st::StylusState s;
   s.seq = 7;
   s.buttons = 0x5;

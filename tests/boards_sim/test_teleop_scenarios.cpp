@@ -59,7 +59,7 @@ TEST_CASE("orientation-mode negative controls: no button, or the default K_s, fa
   CHECK(has_failure(b, "the spot drifted"));
 }
 
-TEST_CASE("stream-length passes: 200 -> 400 mm by the operator, spot held, then held; without button 3 it fails",
+TEST_CASE("stream-length passes: 200 -> 400 mm by the operator, spot held, then held, without button 3 it fails",
           "[sim][teleop][scenario]") {
   const ScenarioSummary s = run_stream_length_variant(options("stream"), {});
   for (const auto& f : s.failures) UNSCOPED_INFO(f);
@@ -74,7 +74,7 @@ TEST_CASE("stream-length passes: 200 -> 400 mm by the operator, spot held, then 
   CHECK(has_failure(n, "the operator set the stream length to 200.0 mm"));
 }
 
-TEST_CASE("six-dof passes through StylusDevice and MockStylus: the nozzle follows the stylus; with the pose dropped it fails",
+TEST_CASE("six-dof passes through StylusDevice and MockStylus: the nozzle follows the stylus, with the pose dropped it fails",
           "[sim][teleop][scenario][six-dof]") {
   const ScenarioSummary s = run_six_dof_variant(options("six_dof"), {});
   for (const auto& f : s.failures) UNSCOPED_INFO(f);

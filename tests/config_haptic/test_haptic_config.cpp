@@ -200,7 +200,7 @@ TEST_CASE("every key is documented with its unit and default for the reference d
   CHECK(find("workspace.edge_fraction")->default_value == "0.9");
 }
 
-TEST_CASE("(3.28)/(4.7): one parameter set; the retired [haptic] keys are refused naming the replacement",
+TEST_CASE("(3.28)/(4.7): one parameter set, the retired [haptic] keys are refused naming the replacement",
           "[config][haptic][issue17]") {
   // issue #17: haptic.k_att_N / k_s_per_m / eps0 (20 N, 400 /m) were a second set for the same equation that drove
   // nothing in the runtime. Each is refused, with the [vf2] key that replaces it.

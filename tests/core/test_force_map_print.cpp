@@ -64,7 +64,7 @@ double uniform(std::uint64_t& s, double lo, double hi) {
 }
 }  // namespace
 
-TEST_CASE("(3.16)-(3.22) as printed differ from Jᵀ; corrected per joint they are Jᵀ", "[kinematics][force_map]") {
+TEST_CASE("(3.16)-(3.22) as printed differ from Jᵀ, corrected per joint they are Jᵀ", "[kinematics][force_map]") {
   const RobotModel m = thesis_vm6083_model();
   std::uint64_t seed = 17;
   int printed_differs = 0, revolute_checked = 0;

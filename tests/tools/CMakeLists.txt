@@ -2,6 +2,10 @@
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 set(VF2CTL $<TARGET_FILE:vf2ctl>)
 
+# Catch2 names with ';' are split by catch_discover_tests into two failing CTests: none allowed.
+add_test(NAME "tests: no Catch2 test name contains ';'"
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_test_names.py ${CMAKE_SOURCE_DIR}/tests)
+
 # tools/common itself: parse_command_line's exit codes, whole_number, the JSON number helpers.
 vf2_add_catch_test(NAME vf2_tools_common_tests SOURCES test_tools_common.cpp LIBS vf2_tools_common)
 # vf2ctl robot check-model's analysis: a planted wrong frame height / joint zero / sign is found.

@@ -78,6 +78,7 @@ int run_adversarial(std::uint64_t runs, std::uint64_t seed, const std::string& o
   std::array<KindFigures, kAttackers> kinds{};
   KindFigures all;
   std::vector<std::string> violations;
+  std::vector<std::string> findings;
   AdversaryOptions opt;
   opt.ticks = ticks;
   opt.map_points = points;
@@ -143,6 +144,7 @@ int run_adversarial(std::uint64_t runs, std::uint64_t seed, const std::string& o
       }
     }
     for (const auto& v : r.violations) violations.push_back("seed " + std::to_string(s) + " (" + to_string(a) + "): " + v);
+    for (const auto& f : r.findings) findings.push_back("seed " + std::to_string(s) + " (" + to_string(a) + "): " + f);
     csv << s << "," << to_string(a) << "," << (r.reached_teleop ? 1 : 0) << "," << (r.min_clearance < 1e8 ? mm(r.min_clearance) : "")
         << "," << r.intrusion_ticks << "," << r.violations.size() << "," << r.teleop_ticks << "," << r.orientation_ticks << ","
         << (world_space(a) ? mm(r.cursor_to_target_p50) : "") << "," << (world_space(a) ? mm(r.cursor_to_target_min) : "") << ","
@@ -192,6 +194,9 @@ int run_adversarial(std::uint64_t runs, std::uint64_t seed, const std::string& o
   rep << "intrusions into D_min (ticks): " << all.intrusion_ticks << "\n";
   for (std::size_t i = 0; i < violations.size() && i < 50; ++i) rep << "VIOLATION " << violations[i] << "\n";
   rep << "violations: " << violations.size() << "\n";
+  for (std::size_t i = 0; i < findings.size() && i < 50; ++i) rep << "FINDING (not a violation) " << findings[i] << "\n";
+  rep << "findings: " << findings.size()
+      << " (oscillation while the attacker moves the grip: the monitor cannot yet tell it from a field's chatter)\n";
   std::printf("%s", rep.str().c_str());
   std::ofstream(std::filesystem::path(out) / "adversarial-report.txt") << rep.str();
   return violations.empty() && all.intrusion_ticks == 0 ? 0 : 1;

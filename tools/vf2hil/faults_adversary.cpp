@@ -256,6 +256,9 @@ AdversaryResult run_adversary(std::uint64_t seed, Attacker attacker, const Adver
   res.attacker = attacker;
   Sim sim((std::filesystem::path(opt.out_dir) / "run").string(), seed, opt.map_points, opt.params);
   InvariantChecker check(sim);
+  // The attackers shake, jerk and sweep the grip on purpose; the oscillation monitor cannot tell that from a
+  // field's chatter yet (tools/vf2hil/RELIABILITY.md), so here an oscillation is reported as a finding.
+  check.oscillation_is_violation = false;
   res.reached_teleop = sim.to_teleop([&] { check.check(true, true); });
   if (!res.reached_teleop) check.violations.push_back("did not reach Teleop");
   Adversary adv(seed, attacker, opt.map_points);
@@ -299,6 +302,7 @@ AdversaryResult run_adversary(std::uint64_t seed, Attacker attacker, const Adver
   res.intrusion_ticks = sim.w->app->stats().intrusion_ticks;
   res.min_clearance = check.min_clearance;
   res.violations = std::move(check.violations);
+  res.findings = std::move(check.findings);
   res.telemetry_dropped = s.telemetry_dropped;
   if (s.telemetry_dropped != 0) res.violations.push_back(std::to_string(s.telemetry_dropped) + " telemetry records dropped");
   if (!to_target.v.empty()) {

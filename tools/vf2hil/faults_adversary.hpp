@@ -49,6 +49,7 @@ struct AdversaryOptions {
 };
 
 struct AdversaryResult {
+  std::vector<std::string> findings;  // reported, not violations (oscillation while the attacker shakes)
   std::uint64_t seed = 0;
   Attacker attacker = Attacker::EdgeHold;
   bool reached_teleop = false;

@@ -152,7 +152,10 @@ void InvariantChecker::check(bool reset_requested, bool resume_requested) {
   // 3b. No sustained oscillation in a field (boards/oscillation.hpp): reported once, when it first fires.
   const bool was = oscillation.oscillating();
   oscillation.step(s_.ticks(), o.qd, o.force_count > 0 && g.send_robot_command);
-  if (!was && oscillation.oscillating()) fail(vf2::boards::oscillation_text(oscillation));
+  if (!was && oscillation.oscillating()) {
+    if (oscillation_is_violation) fail(vf2::boards::oscillation_text(oscillation));
+    else findings.push_back("tick " + std::to_string(s_.ticks()) + ": " + vf2::boards::oscillation_text(oscillation));
+  }
 
   // 4. The haptic force: finite and inside the device's per-axis capacity; zero at the device once gated off.
   const Vec3 cap = s_.w->params.haptic.limits.capacity_N;

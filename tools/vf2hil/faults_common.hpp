@@ -52,7 +52,11 @@ class InvariantChecker {
   void check(bool reset_requested, bool resume_requested);
   std::vector<std::string> violations;  // in words, with the tick
   double min_clearance = 1e9;           // m, over every tick and capsule that found an obstacle
-  vf2::boards::OscillationMonitor oscillation;  // sustained oscillation in a field is a violation
+  vf2::boards::OscillationMonitor oscillation;  // sustained oscillation in a field is a violation …
+  // … unless the operator model itself shakes the grip (the adversarial campaign's attackers): the monitor
+  // cannot yet tell a commanded oscillation from a field's chatter, so there it is a finding, not a violation.
+  bool oscillation_is_violation = true;
+  std::vector<std::string> findings;  // reported, not violations
   double min_self_clearance = 1e9, min_platform_clearance = 1e9;  // m; 1e9: nothing measured
   std::uint64_t self_intrusion_ticks = 0, platform_intrusion_ticks = 0;  // reported, not (yet) violations
   std::uint64_t commands_checked = 0;
