@@ -328,6 +328,8 @@ std::string render_haptic(const runtime::ViewSnapshot& s) {
       .dump();
 }
 
+}  // namespace
+
 std::string base64(const std::uint8_t* p, std::size_t n) {
   static constexpr char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
   std::string out;
@@ -341,8 +343,6 @@ std::string base64(const std::uint8_t* p, std::size_t n) {
   }
   return out;
 }
-
-}  // namespace
 
 const std::vector<ChannelInfo>& channels() {
   static const std::vector<ChannelInfo> kChannels = {

@@ -53,4 +53,7 @@ class LogFromSnapshots {
 // from 0.3 m; grey when no obstacle is in range.
 [[nodiscard]] std::array<double, 3> clearance_colour(bool found, double clearance_m);
 
+// Standard base64 (RFC 4648, with padding): the PointCloud channel's data and the WebSocket accept key.
+[[nodiscard]] std::string base64(const std::uint8_t* p, std::size_t n);
+
 }  // namespace vf2::viewer
