@@ -5,5 +5,6 @@ find_package(ZLIB REQUIRED)  # CRC-32 of the MCAP records (zlib1g-dev)
 # A library (tools/ installs as "runtime" by default): its archive and headers belong to vf2-dev; the page to vf2.
 set(CMAKE_INSTALL_DEFAULT_COMPONENT_NAME dev)
 vf2_glob_library(NAME vf2_viewer EXPORT_NAME viewer PUBLIC vf2::runtime PRIVATE nlohmann_json::nlohmann_json ZLIB::ZLIB)
-target_compile_definitions(vf2_viewer PRIVATE VF2_VIEWER_WEB_DIR="${CMAKE_CURRENT_SOURCE_DIR}/web")
+target_compile_definitions(vf2_viewer PRIVATE VF2_VIEWER_WEB_DIR="${CMAKE_CURRENT_SOURCE_DIR}/web"
+                                              VF2_VIEWER_INSTALLED_WEB_DIR="${CMAKE_INSTALL_FULL_DATADIR}/vf2/web")
 install(DIRECTORY web/ DESTINATION ${CMAKE_INSTALL_DATADIR}/vf2/web COMPONENT runtime)

@@ -17,6 +17,7 @@
 #include <chrono>
 #include <cstring>
 #include <deque>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <map>
@@ -529,7 +530,9 @@ struct ViewServer::Impl {
 
 ViewServer::ViewServer(runtime::ViewPublisher& view, ViewServerConfig config)
     : impl_(std::make_unique<Impl>(view, std::move(config))) {
-  if (impl_->cfg.web_dir.empty()) impl_->cfg.web_dir = VF2_VIEWER_WEB_DIR;
+  // The source tree's page when it is there (a build), else the installed one (the .deb: /usr/share/vf2/web).
+  if (impl_->cfg.web_dir.empty())
+    impl_->cfg.web_dir = std::filesystem::is_directory(VF2_VIEWER_WEB_DIR) ? VF2_VIEWER_WEB_DIR : VF2_VIEWER_INSTALLED_WEB_DIR;
 }
 
 ViewServer::~ViewServer() { stop(); }
