@@ -29,23 +29,6 @@ std::string two_decimals(double v) {
 std::string mm(double m) { return two_decimals(m * 1e3); }
 }  // namespace
 
-double shortest_axis_length(const RobotModel& model, const CapsuleSpec& c, const JointVec& q) {
-  double shortest = std::numeric_limits<double>::infinity();
-  for (int end = 0; end < 2; ++end) {
-    JointVec qq = q;
-    for (int j = 0; j < kJoints; ++j) {
-      const JointSpec& js = model.joints[static_cast<std::size_t>(j)];
-      if (js.type == JointType::Prismatic) qq[j] = end == 0 ? js.min : js.max;
-    }
-    FrameSet fk{};
-    if (forward_kinematics(model, qq, fk) != Status::Ok) continue;
-    const Vec3 a = fk[c.frame_a].apply(c.local_a);
-    const Vec3 b = fk[c.frame_b].apply(c.local_b);
-    shortest = std::min(shortest, (b - a).norm());
-  }
-  return shortest;
-}
-
 Controller::Controller(const ControllerConfig& config) : cfg_(config) {
   int offender = 0;
   if (check_model(cfg_.model, &offender) != Status::Ok)

@@ -33,6 +33,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(VF2_FUZZ_SODIUM REQUIRED IMPORTED_TARGET libsodium)
 
 vf2_fuzz_objects(NAME vf2_fuzz_core SOURCES "${R}/core/src/robot_model.cpp" "${R}/core/src/field/field_params.cpp"
+  "${R}/core/src/kinematics.cpp" "${R}/core/src/field/capsule_length.cpp"
   "${R}/core/src/haptic/force_limits.cpp" "${R}/core/src/haptic/operator_model.cpp"
   "${R}/core/src/haptic/human_factors.cpp")
 vf2_fuzz_objects(NAME vf2_fuzz_hal SOURCES
