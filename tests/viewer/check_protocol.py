@@ -21,22 +21,9 @@ import urllib.request
 
 import websockets
 
+from viewer_checks import check, failed, free_port  # noqa: E402 (beside this script)
+
 VF2D, WORK = sys.argv[1], sys.argv[2]
-failed = []
-
-
-def check(ok, what):
-    print(("ok   " if ok else "FAIL ") + what, flush=True)
-    if not ok:
-        failed.append(what)
-
-
-def free_port():
-    s = socket.socket()
-    s.bind(("127.0.0.1", 0))
-    port = s.getsockname()[1]
-    s.close()
-    return port
 
 
 def start(port, *extra, realtime=True):
