@@ -3,7 +3,7 @@
 # (no /dev/ttyNOPE, no CAN kernel support, no Falcon), and the site telemetry writer on a simulated disk;
 # the device keeper and the overrun-burst stop under the real-time runner (the sim board's devices).
 file(GLOB VF2_BRIDGE_PC_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp")
-vf2_add_catch_test(NAME vf2_boards_bridge_pc_tests SOURCES ${VF2_BRIDGE_PC_TEST_SOURCES} LIBS vf2::boards_bridge_pc vf2::boards_sim)
+vf2_add_catch_test(NAME vf2_boards_bridge_pc_tests SOURCES ${VF2_BRIDGE_PC_TEST_SOURCES} LIBS vf2::boards_bridge_pc vf2::hil)
 target_include_directories(vf2_boards_bridge_pc_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/../board_common")
 
 # The daemon's command line on this machine (no devices): refusals, --check naming each device.
@@ -16,7 +16,7 @@ endif()
 # telemetry writer (one segment gzip-compressed afterwards), plotted per session and per telemetry folder.
 find_package(ZLIB REQUIRED)
 add_executable(vf2_site_recording site_recording.cpp)
-target_link_libraries(vf2_site_recording PRIVATE vf2::boards_sim ZLIB::ZLIB vf2_warnings)
+target_link_libraries(vf2_site_recording PRIVATE vf2::hil ZLIB::ZLIB vf2_warnings)
 if(TARGET vf2hil AND NOT CMAKE_CROSSCOMPILING)
   add_test(NAME "vf2hil plot: a site recording (sessions, rotated and compressed segments) gets the HIL plots"
            COMMAND ${CMAKE_COMMAND} -DRECORD=$<TARGET_FILE:vf2_site_recording> -DVF2HIL=$<TARGET_FILE:vf2hil>

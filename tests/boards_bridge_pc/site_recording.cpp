@@ -17,7 +17,7 @@
 #include "vf2/board/file_system.hpp"
 #include "vf2/board/telemetry_files.hpp"
 #include "vf2/boards/sim_board.hpp"
-#include "vf2/boards/sim_world.hpp"
+#include "vf2/hil/sim_world.hpp"
 #include "vf2/core/scene/bridge_scene.hpp"
 #include "vf2/rtos/executor.hpp"
 #include "vf2/rtos/telemetry.hpp"
@@ -66,7 +66,7 @@ std::uint64_t record_session(const fs::path& dir, int n, double seconds) {
   rtos::TelemetryRecorder telemetry(1 << 14);
   telemetry.open(files);
   Session task;
-  task.app = std::make_unique<runtime::ControlApp>(boards::default_app_params(), task.board.haptic(), task.board.robot(),
+  task.app = std::make_unique<runtime::ControlApp>(hil::default_app_params(), task.board.haptic(), task.board.robot(),
                                                    task.board.safety(), task.maps, &telemetry);
   hal::ManualClock clock(0);
   rtos::LockstepRunner runner(task, clock);

@@ -18,7 +18,7 @@
 #include <thread>
 
 #include "vf2/boards/sim_board.hpp"
-#include "vf2/boards/sim_world.hpp"
+#include "vf2/hil/sim_world.hpp"
 #include "vf2/core/scene/bridge_scene.hpp"
 #include "vf2/rtos/executor.hpp"
 #include "vf2/runtime/control_app.hpp"
@@ -30,7 +30,7 @@ namespace {
 constexpr std::uint32_t kBudget = 200;
 
 runtime::AppParams params() {
-  runtime::AppParams p = boards::default_app_params();
+  runtime::AppParams p = hil::default_app_params();
   p.overrun_budget = kBudget;
   return p;
 }

@@ -7,7 +7,7 @@
 #include <memory>
 #include <string>
 
-#include "vf2/boards/sim_world.hpp"
+#include "vf2/hil/sim_world.hpp"
 #include "vf2/core/scene/bridge_scene.hpp"
 
 namespace sim_test {

@@ -8,12 +8,12 @@
 #include <set>
 #include <string>
 
-#include "vf2/boards/scenario.hpp"
+#include "vf2/hil/scenario.hpp"
 
 TEST_CASE("fig-4-15-kf (quick): passes, merges its three runs into one CSV and is bit-reproducible", "[sim][figs]") {
-  const vf2::boards::ScenarioInfo* info = vf2::boards::find_scenario("fig-4-15-kf");
+  const vf2::hil::ScenarioInfo* info = vf2::hil::find_scenario("fig-4-15-kf");
   REQUIRE(info != nullptr);
-  vf2::boards::ScenarioOptions opt;
+  vf2::hil::ScenarioOptions opt;
   opt.quick = true;
   opt.live_status = false;
   opt.out_dir = (std::filesystem::temp_directory_path() / "vf2_fig_4_15_a").string();
@@ -53,9 +53,9 @@ TEST_CASE("fig-4-15-kf (quick): passes, merges its three runs into one CSV and i
 }
 
 TEST_CASE("fig-3-24-hole (quick): PathFollow in legs reaches every target and is bit-reproducible", "[sim][figs]") {
-  const vf2::boards::ScenarioInfo* info = vf2::boards::find_scenario("fig-3-24-hole");
+  const vf2::hil::ScenarioInfo* info = vf2::hil::find_scenario("fig-3-24-hole");
   REQUIRE(info != nullptr);
-  vf2::boards::ScenarioOptions opt;
+  vf2::hil::ScenarioOptions opt;
   opt.quick = true;
   opt.live_status = false;
   opt.out_dir = (std::filesystem::temp_directory_path() / "vf2_fig_3_24_a").string();

@@ -4,12 +4,12 @@
 
 #include <filesystem>
 
-#include "vf2/boards/scenario.hpp"
+#include "vf2/hil/scenario.hpp"
 
 TEST_CASE("Main job: ibeam-blast (quick) passes and is bit-reproducible", "[sim][main-job]") {
-  const vf2::boards::ScenarioInfo* info = vf2::boards::find_scenario("ibeam-blast");
+  const vf2::hil::ScenarioInfo* info = vf2::hil::find_scenario("ibeam-blast");
   REQUIRE(info != nullptr);
-  vf2::boards::ScenarioOptions opt;
+  vf2::hil::ScenarioOptions opt;
   opt.quick = true;
   opt.live_status = false;
   opt.out_dir = (std::filesystem::temp_directory_path() / "vf2_main_job_a").string();
@@ -31,15 +31,15 @@ TEST_CASE("Main job: ibeam-blast (quick) passes and is bit-reproducible", "[sim]
 // tick, the RPDO answering the press crosses it after the press), and the stop's outputs (drive enable,
 // `$H`) come only after the category-1 deceleration.
 TEST_CASE("Main job: the e-stop reaction is measured on the wires, from the press frame", "[sim][main-job][wire]") {
-  const vf2::boards::ScenarioInfo* info = vf2::boards::find_scenario("ibeam-blast");
+  const vf2::hil::ScenarioInfo* info = vf2::hil::find_scenario("ibeam-blast");
   REQUIRE(info != nullptr);
-  vf2::boards::ScenarioOptions opt;
+  vf2::hil::ScenarioOptions opt;
   opt.quick = true;
   opt.live_status = false;
   opt.out_dir = (std::filesystem::temp_directory_path() / "vf2_main_job_wire").string();
   const auto s = info->run(opt);
-  INFO(vf2::boards::format_summary(s));
-  const vf2::boards::WireReaction& w = s.estop_wire;
+  INFO(vf2::hil::format_summary(s));
+  const vf2::hil::WireReaction& w = s.estop_wire;
   REQUIRE(w.reference > 0);
   REQUIRE(w.blast_valve_off.measured());
   REQUIRE(w.drive_enable_off.measured());

@@ -1,14 +1,14 @@
-// The oscillation invariant (vf2/boards/oscillation.hpp) as a specification: sustained swings above the
+// The oscillation invariant (vf2/hil/oscillation.hpp) as a specification: sustained swings above the
 // threshold in a field fire it; slow strokes, small chatter, swings outside a field and J7 do not. The
 // negative control on the real controller is fig-4-15-kf's thesis-Er run (test_fig_scenarios.cpp).
 #include <catch2/catch.hpp>
 
 #include <cmath>
 
-#include "vf2/boards/oscillation.hpp"
+#include "vf2/hil/oscillation.hpp"
 
 using vf2::JointVec;
-using vf2::boards::OscillationMonitor;
+using vf2::hil::OscillationMonitor;
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
@@ -55,7 +55,7 @@ TEST_CASE("oscillation: what must not fire it") {
 
 TEST_CASE("oscillation: its failure names the joint, the count and the threshold") {
   const OscillationMonitor m = run(1, 100 * kDeg, 4.0, 2000);
-  CHECK(vf2::boards::oscillation_text(m) ==
+  CHECK(vf2::hil::oscillation_text(m) ==
         "sustained oscillation in a field: J2 reversed its speed 15 times within 2.0 s (each swing above 40 °/s; "
         "allowed fewer than 12), last at tick 1876");
 }

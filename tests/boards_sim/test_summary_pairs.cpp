@@ -6,12 +6,12 @@
 #include <sstream>
 #include <string>
 
-#include "vf2/boards/scenario.hpp"
+#include "vf2/hil/scenario.hpp"
 
 namespace {
-std::string json_of(const vf2::boards::ScenarioSummary& s) {
+std::string json_of(const vf2::hil::ScenarioSummary& s) {
   const std::string path = (std::filesystem::temp_directory_path() / "vf2_summary_pairs.json").string();
-  REQUIRE(vf2::boards::write_summary_json(s, path));
+  REQUIRE(vf2::hil::write_summary_json(s, path));
   std::ifstream in(path);
   std::stringstream ss;
   ss << in.rdbuf();
@@ -20,7 +20,7 @@ std::string json_of(const vf2::boards::ScenarioSummary& s) {
 }  // namespace
 
 TEST_CASE("summary.json: clearance per pair, null where no pair / platform / obstacle was in range") {
-  vf2::boards::ScenarioSummary s;
+  vf2::hil::ScenarioSummary s;
   s.name = "pairs";
   s.self_clearance_measured = true;
   s.self_clearance_m = 0.0123;
@@ -33,7 +33,7 @@ TEST_CASE("summary.json: clearance per pair, null where no pair / platform / obs
 }
 
 TEST_CASE("summary.json: the oscillation figure names the joint once the arm was in a field") {
-  vf2::boards::ScenarioSummary s;
+  vf2::hil::ScenarioSummary s;
   s.name = "osc";
   s.oscillation_field_ticks = 500;
   s.oscillation_reversals = 14;

@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <string>
 
-#include "vf2/boards/teleop_scenarios.hpp"
+#include "vf2/hil/teleop_scenarios.hpp"
 
 namespace {
 using namespace vf2::boards;

@@ -10,8 +10,8 @@
 #include <memory>
 
 #include "vf2/boards/sim_board.hpp"
-#include "vf2/boards/sim_world.hpp"
-#include "vf2/boards/wire_reaction.hpp"
+#include "vf2/hil/sim_world.hpp"
+#include "vf2/hil/wire_reaction.hpp"
 #include "vf2/core/scene/bridge_scene.hpp"
 #include "vf2/runtime/control_app.hpp"
 
@@ -65,7 +65,7 @@ struct Variant {
 };
 
 struct Outcome {
-  boards::WireReaction wire;
+  hil::WireReaction wire;
   std::uint64_t internal_ticks = 0;  // ControlApp's own e-stop figure
 };
 
@@ -76,7 +76,7 @@ Outcome press_estop(const std::string& name, const Variant& v) {
   bp.robot_link.baud = v.baud;
   bp.mock_denso.baud = v.baud;
   boards::SimBoard board(bp);
-  runtime::AppParams p = boards::default_app_params();
+  runtime::AppParams p = hil::default_app_params();
   p.supervisor.stop_timeout_s = v.stop_timeout_s;
   p.at_rest_speed = v.at_rest_speed;
   field::MapExchange maps;
@@ -118,7 +118,7 @@ Outcome press_estop(const std::string& name, const Variant& v) {
   safety.stall_polls(v.stalled_polls_at_press);
   for (int i = 0; i < 1500; ++i) tick();
   Outcome o;
-  o.wire = boards::measure_wire_reaction(board, boards::estop_press_frame(board, pressed));
+  o.wire = hil::measure_wire_reaction(board, hil::estop_press_frame(board, pressed));
   o.internal_ticks = app.stats().estop_reaction_ticks_max;
   return o;
 }
@@ -127,10 +127,10 @@ Outcome press_estop(const std::string& name, const Variant& v) {
 
 TEST_CASE("Wire reaction: from the press frame on the bus to each output off on its wire", "[sim][wire]") {
   const Outcome o = press_estop("base", {});
-  INFO("blast " << boards::format_wire_figure(o.wire.blast_valve_off, kMs) << ", drive "
-                << boards::format_wire_figure(o.wire.drive_enable_off, kMs) << ", hold "
-                << boards::format_wire_figure(o.wire.robot_hold, kMs) << ", force "
-                << boards::format_wire_figure(o.wire.zero_force, kMs));
+  INFO("blast " << hil::format_wire_figure(o.wire.blast_valve_off, kMs) << ", drive "
+                << hil::format_wire_figure(o.wire.drive_enable_off, kMs) << ", hold "
+                << hil::format_wire_figure(o.wire.robot_hold, kMs) << ", force "
+                << hil::format_wire_figure(o.wire.zero_force, kMs));
   REQUIRE(o.wire.reference > 0);
   REQUIRE(o.wire.blast_valve_off.measured());
   REQUIRE(o.wire.zero_force.measured());
@@ -147,8 +147,8 @@ TEST_CASE("Wire reaction, negative control: a delayed RPDO path makes the drive 
   Variant slow;
   slow.rpdo_delay_ticks = 7;
   const Outcome d = press_estop("rpdo7", slow);
-  INFO("blast " << boards::format_wire_figure(d.wire.blast_valve_off, kMs) << ", drive "
-                << boards::format_wire_figure(d.wire.drive_enable_off, kMs));
+  INFO("blast " << hil::format_wire_figure(d.wire.blast_valve_off, kMs) << ", drive "
+                << hil::format_wire_figure(d.wire.drive_enable_off, kMs));
   REQUIRE(d.wire.blast_valve_off.measured());
   REQUIRE(d.wire.drive_enable_off.measured());
   CHECK(d.wire.drive_enable_off.ns == base.wire.drive_enable_off.ns + 7 * kMs);

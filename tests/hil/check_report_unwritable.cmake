@@ -1,7 +1,7 @@
 # cmake -DVF2HIL=prog -DNAME=scenario -DOUT=dir -P check_report_unwritable.cmake
 # OUT/NAME/report.md is a link to /dev/full: opening it works, writing it does not (ENOSPC when the
 # report is flushed on closing). `vf2hil run NAME --quick` must fail (exit 1) with that failure in
-# summary.json (finish_scenario, boards/sim/src/scenario_common.cpp) rather than pass on a lost report.
+# summary.json (finish_scenario, hil/src/scenario_common.cpp) rather than pass on a lost report.
 if(NOT EXISTS /dev/full)
   message(STATUS "no /dev/full: skipped")
   return()

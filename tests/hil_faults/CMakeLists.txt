@@ -1,14 +1,8 @@
 # The reliability campaign's tests: regression replays of the seeds `vf2hil faults` / `adversarial` found
-# violations with (Catch2, compiled against the campaign's own sources), and the campaign commands
+# violations with (Catch2, against the campaigns of vf2::hil), and the campaign commands
 # themselves as CTests (quick variants; the soak for 60 s in real time).
-set(VF2HIL_DIR ${PROJECT_SOURCE_DIR}/tools/vf2hil)
-vf2_add_catch_test(NAME vf2_hil_faults_tests
-  SOURCES test_fault_replays.cpp test_adversarial.cpp ${VF2HIL_DIR}/faults_campaign.cpp ${VF2HIL_DIR}/faults_common.cpp
-          ${VF2HIL_DIR}/faults_adversary.cpp ${VF2HIL_DIR}/faults_config.cpp
-  LIBS vf2::boards_sim)
-target_include_directories(vf2_hil_faults_tests PRIVATE ${VF2HIL_DIR})
-target_compile_definitions(vf2_hil_faults_tests PRIVATE VF2_TEST_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
-                           VF2HIL_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config" VF2HIL_INSTALLED_CONFIG_DIR="/nonexistent")
+vf2_add_catch_test(NAME vf2_hil_faults_tests SOURCES test_fault_replays.cpp test_adversarial.cpp LIBS vf2::hil)
+target_compile_definitions(vf2_hil_faults_tests PRIVATE VF2_TEST_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 
 add_test(NAME vf2hil_faults_quick COMMAND vf2hil faults --quick --out ${CMAKE_CURRENT_BINARY_DIR}/faults-quick)
 set_tests_properties(vf2hil_faults_quick PROPERTIES TIMEOUT 900)

@@ -6,10 +6,10 @@
 
 #include <filesystem>
 
-#include "faults_adversary.hpp"
-#include "faults_config.hpp"
+#include "vf2/hil/faults_adversary.hpp"
+#include "vf2/hil/faults_config.hpp"
 
-using namespace vf2hil::faults;
+using namespace vf2::hil::faults;
 
 namespace {
 AdversaryOptions options(const std::string& name, std::uint64_t ticks) {
@@ -80,7 +80,7 @@ TEST_CASE("Adversarial: config/sim.toml passes the campaign's validation", "[hil
   REQUIRE(cfg.params.dt > 0.0);
   // The sim scenarios and the fault campaign (default_app_params) run the shipped field depth, not the core's
   // thesis default (3.54): a change of config/sim.toml's er_mode fails here until they follow it.
-  REQUIRE(cfg.params.controller.vf2.er.mode == vf2::boards::default_app_params().controller.vf2.er.mode);
+  REQUIRE(cfg.params.controller.vf2.er.mode == vf2::hil::default_app_params().controller.vf2.er.mode);
   REQUIRE(cfg.params.controller.vf2.er.mode == vf2::field::ErMode::ApproachSpeed);
 }
 

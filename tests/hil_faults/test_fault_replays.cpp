@@ -5,9 +5,9 @@
 
 #include <filesystem>
 
-#include "faults_campaign.hpp"
+#include "vf2/hil/faults_campaign.hpp"
 
-using namespace vf2hil::faults;
+using namespace vf2::hil::faults;
 
 namespace {
 CampaignOptions options(const std::string& name, std::uint64_t ticks = 1500) {

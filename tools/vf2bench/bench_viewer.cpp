@@ -27,7 +27,7 @@
 
 #include "bench_registry.hpp"
 #include "bench_stats.hpp"
-#include "vf2/boards/sim_world.hpp"
+#include "vf2/hil/sim_world.hpp"
 #include "vf2/core/scene/bridge_scene.hpp"
 #include "vf2/rtos/executor.hpp"
 #include "vf2/rtos/histogram.hpp"
@@ -96,7 +96,7 @@ class Client {
 // The sim board's tick on the real-time thread: the world's lockstep step (its ManualClock advances one
 // period per call), the same work as vf2d's tick.
 struct WorldTask final : vf2::rtos::Task {
-  vf2::boards::SimWorld* world = nullptr;
+  vf2::hil::SimWorld* world = nullptr;
   void tick(Nanoseconds) override { world->step_once(); }
 };
 
@@ -127,11 +127,11 @@ int run_viewer_bench(int argc, char** argv) {
   if (const auto code = vf2::tools::parse_command_line(app, argc, argv)) return *code;
 
   vf2::runtime::ViewPublisher view;
-  vf2::boards::ScenarioOptions opt;
+  vf2::hil::ScenarioOptions opt;
   opt.out_dir = "/tmp/vf2bench-viewer-" + std::to_string(getpid());
   opt.live_status = false;
   opt.view = &view;
-  vf2::boards::SimWorld world(opt, vf2::scene::default_bridge_cloud(vf2::scene::kThesisCloudPoints, 1));
+  vf2::hil::SimWorld world(opt, vf2::scene::default_bridge_cloud(vf2::scene::kThesisCloudPoints, 1));
   // The operator arms and holds the dead-man; the controller steps with the map every tick (Ready → Teleop).
   world.script = [&world](Nanoseconds now) {
     if (now == 800 * kMs) world.app->request(vf2::runtime::Request::Reset);

@@ -25,7 +25,7 @@
 
 #include "vf2/board/file_system.hpp"
 #include "vf2/boards/bridge_pc.hpp"
-#include "vf2/boards/scenario.hpp"
+#include "vf2/hil/scenario.hpp"
 #include "vf2/boards/site_config.hpp"
 #include "vf2/config/config.hpp"
 #include "vf2/rtos/monotonic_clock.hpp"
@@ -131,14 +131,14 @@ int run_sim(const std::string& scenario, std::string out, bool quick, std::uint6
             View& view, bool realtime) {
   // By default a run gets its own folder under ./runs (git-ignored), never the current folder itself.
   if (out.empty()) out = (std::filesystem::path("runs") / (scenario + "-" + vf2::rtos::utc_time_text(vf2::rtos::kUtcCompact))).string();
-  const vf2::boards::ScenarioInfo* info = vf2::boards::find_scenario(scenario);
+  const vf2::hil::ScenarioInfo* info = vf2::hil::find_scenario(scenario);
   if (info == nullptr) {
     std::fprintf(stderr, "vf2d: unknown scenario '%s'; known:", scenario.c_str());
-    for (const auto& s : vf2::boards::scenarios()) std::fprintf(stderr, " %s", s.name.c_str());
+    for (const auto& s : vf2::hil::scenarios()) std::fprintf(stderr, " %s", s.name.c_str());
     std::fprintf(stderr, "\n");
     return 2;
   }
-  vf2::boards::ScenarioOptions opt;
+  vf2::hil::ScenarioOptions opt;
   opt.out_dir = out;
   opt.quick = quick;
   opt.seed = seed;
@@ -149,7 +149,7 @@ int run_sim(const std::string& scenario, std::string out, bool quick, std::uint6
     if (!view.start()) return 1;
     opt.view = &view.publisher;
   }
-  vf2::boards::ScenarioSummary sum;
+  vf2::hil::ScenarioSummary sum;
   try {
     sum = info->run(opt);
   } catch (const std::exception& e) {
@@ -168,11 +168,11 @@ int run_sim(const std::string& scenario, std::string out, bool quick, std::uint6
       std::fprintf(stderr, "vf2d: %s: the plain CSV is kept\n", error.c_str());
     }
   }
-  if (!vf2::boards::write_summary_json(sum, sum.summary_json)) {
+  if (!vf2::hil::write_summary_json(sum, sum.summary_json)) {
     std::fprintf(stderr, "vf2d: cannot write %s\n", sum.summary_json.c_str());
     sum.passed = false;
   }
-  std::printf("%s", vf2::boards::format_summary(sum).c_str());
+  std::printf("%s", vf2::hil::format_summary(sum).c_str());
   std::printf("  telemetry CSV         %s%s\n  JSON summary          %s\n", sum.telemetry_csv.c_str(), csv_note.c_str(),
               sum.summary_json.c_str());
   const bool view_ok = view.finish();
@@ -232,7 +232,7 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   if (list) {
-    for (const auto& s : vf2::boards::scenarios()) std::printf("%-16s %s\n", s.name.c_str(), s.description.c_str());
+    for (const auto& s : vf2::hil::scenarios()) std::printf("%-16s %s\n", s.name.c_str(), s.description.c_str());
     return 0;
   }
   if (board == "sim") return run_sim(scenario, out, quick, seed, !no_status, keep_csv, view, realtime);

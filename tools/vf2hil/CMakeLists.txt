@@ -1,12 +1,10 @@
-# vf2hil — hardware-in-the-loop scenario runner (sim board, lockstep) with reports and plots.
+# vf2hil — the hardware-in-the-loop runner: the command line over hil/ (scenarios, campaigns), reports and plots.
 # Each cmd_*.cpp adds sub-commands through hil_commands.hpp.
 file(GLOB VF2HIL_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
 add_executable(vf2hil ${VF2HIL_SOURCES})
-target_link_libraries(vf2hil PRIVATE vf2::boards_sim vf2_drivers_serial vf2::viewer CLI11::CLI11 vf2_tools_common vf2_warnings)
+target_link_libraries(vf2hil PRIVATE vf2::hil vf2_drivers_serial vf2::viewer CLI11::CLI11 vf2_tools_common vf2_warnings)
 target_compile_definitions(vf2hil PRIVATE VF2HIL_PLOT_DIR="${CMAKE_CURRENT_SOURCE_DIR}/plots"
-                                          VF2HIL_INSTALLED_PLOT_DIR="${CMAKE_INSTALL_FULL_DATADIR}/vf2/plots"
-                                          VF2HIL_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
-                                          VF2HIL_INSTALLED_CONFIG_DIR="${CMAKE_INSTALL_FULL_DATADIR}/vf2/config")
+                                          VF2HIL_INSTALLED_PLOT_DIR="${CMAKE_INSTALL_FULL_DATADIR}/vf2/plots")
 install(TARGETS vf2hil)
 if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/plots")
   install(DIRECTORY plots/ DESTINATION ${CMAKE_INSTALL_DATADIR}/vf2/plots)

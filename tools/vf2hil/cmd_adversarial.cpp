@@ -16,14 +16,14 @@
 #include <sstream>
 #include <thread>
 
-#include "faults_adversary.hpp"
-#include "faults_config.hpp"
+#include "vf2/hil/faults_adversary.hpp"
+#include "vf2/hil/faults_config.hpp"
 #include "hil_commands.hpp"
 
 namespace vf2hil {
 namespace {
 
-using namespace faults;
+using namespace vf2::hil::faults;
 
 // Per-run minimum clearance histogram, mm: (−∞,0) is an intrusion.
 constexpr std::array<double, 8> kBinEdgesMm{0, 10, 25, 50, 75, 100, 150, 200};

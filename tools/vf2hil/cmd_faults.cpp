@@ -9,13 +9,13 @@
 #include <sstream>
 #include <string>
 
-#include "faults_campaign.hpp"
+#include "vf2/hil/faults_campaign.hpp"
 #include "hil_commands.hpp"
 
 namespace vf2hil {
 namespace {
 
-using namespace faults;
+using namespace vf2::hil::faults;
 
 int run_faults(std::uint64_t runs, std::uint64_t seed, const std::string& out, std::uint64_t ticks) {
   CampaignOptions opt;

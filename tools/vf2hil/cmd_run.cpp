@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "hil_commands.hpp"
-#include "vf2/boards/scenario.hpp"
+#include "vf2/hil/scenario.hpp"
 #include "vf2/runtime/view_snapshot.hpp"
 #include "vf2/viewer/mcap_recorder.hpp"
 
@@ -70,9 +70,9 @@ namespace {
 
 // Runs one scenario into OUT/NAME/ and prints its summary; its directory is added to `to_plot` when it
 // wrote a telemetry.csv. Returns 0 when it passed.
-int run_one(const vf2::boards::ScenarioInfo& info, const std::string& out, std::uint64_t seed, bool quick,
+int run_one(const vf2::hil::ScenarioInfo& info, const std::string& out, std::uint64_t seed, bool quick,
             std::vector<std::string>& to_plot) {
-  vf2::boards::ScenarioOptions opt;
+  vf2::hil::ScenarioOptions opt;
   opt.out_dir = (std::filesystem::path(out) / info.name).string();
   opt.seed = seed;
   opt.quick = quick;
@@ -89,7 +89,7 @@ int run_one(const vf2::boards::ScenarioInfo& info, const std::string& out, std::
   } else {
     std::fprintf(stderr, "vf2hil: %s: no MCAP recording: %s\n", info.name.c_str(), mcap_error.c_str());
   }
-  vf2::boards::ScenarioSummary s;
+  vf2::hil::ScenarioSummary s;
   try {
     s = info.run(opt);
   } catch (const std::exception& e) {
@@ -105,11 +105,11 @@ int run_one(const vf2::boards::ScenarioInfo& info, const std::string& out, std::
       s.failures.push_back("view.mcap incomplete: " + (r.error.empty() ? std::to_string(r.dropped) + " snapshot(s) dropped" : r.error));
     s.passed = s.passed && r.error.empty() && r.dropped == 0;
   }
-  if (!vf2::boards::write_summary_json(s, s.summary_json)) {
+  if (!vf2::hil::write_summary_json(s, s.summary_json)) {
     s.failures.push_back("summary.json could not be written to " + s.summary_json);
     s.passed = false;
   }
-  std::printf("%s", vf2::boards::format_summary(s).c_str());
+  std::printf("%s", vf2::hil::format_summary(s).c_str());
   if (opt.view != nullptr)  // a loss is named among the failures above
     std::printf("  MCAP recording        %s\n", snapshots > 0 ? mcap.c_str() : "none (this scenario runs no control task)");
   if (!s.telemetry_csv.empty()) to_plot.push_back(opt.out_dir);
@@ -119,7 +119,7 @@ int run_one(const vf2::boards::ScenarioInfo& info, const std::string& out, std::
 const Registrar run_registrar([](CLI::App& app, int& exit_code) {
   CLI::App* list = app.add_subcommand("list", "the scenarios and what each reproduces");
   list->callback([&exit_code] {
-    for (const auto& s : vf2::boards::scenarios()) std::printf("%-22s %s\n", s.name.c_str(), s.description.c_str());
+    for (const auto& s : vf2::hil::scenarios()) std::printf("%-22s %s\n", s.name.c_str(), s.description.c_str());
     exit_code = 0;
   });
   CLI::App* run = app.add_subcommand("run", "run one scenario (NAME) or all of them (--all)");
@@ -141,7 +141,7 @@ const Registrar run_registrar([](CLI::App& app, int& exit_code) {
     }
     int failed = 0;
     std::vector<std::string> to_plot;
-    for (const auto& s : vf2::boards::scenarios()) {
+    for (const auto& s : vf2::hil::scenarios()) {
       if (!*all && s.name != *name) continue;
       failed += run_one(s, *out, *seed, *quick, to_plot) != 0;
       if (!*all) {

@@ -17,14 +17,14 @@
 #include <sstream>
 #include <thread>
 
-#include "faults_common.hpp"
+#include "vf2/hil/faults_common.hpp"
 #include "hil_commands.hpp"
 #include "vf2/rtos/executor.hpp"
 
 namespace vf2hil {
 namespace {
 
-using namespace faults;
+using namespace vf2::hil::faults;
 using namespace vf2;
 
 // Resident set size in bytes (/proc/self/statm field 2, in pages); 0 if unreadable.
@@ -39,7 +39,7 @@ std::uint64_t rss_bytes() {
 // drivers and mocks were powered on at simulated time 0, so real CLOCK_MONOTONIC times are shifted to
 // start there (one period after power-on).
 struct SoakTask final : rtos::Task {
-  boards::SimWorld* w = nullptr;
+  hil::SimWorld* w = nullptr;
   Nanoseconds offset = -1;
   std::atomic<std::uint64_t> ticks{0};
   std::atomic<bool> homing{true};
@@ -64,10 +64,10 @@ struct SoakTask final : rtos::Task {
 
 int run_soak(double seconds, const std::string& out, bool budget_advisory) {
   std::filesystem::create_directories(out);
-  boards::ScenarioOptions opt;
+  hil::ScenarioOptions opt;
   opt.out_dir = (std::filesystem::path(out) / "run").string();
   opt.live_status = false;
-  boards::SimWorld w(opt, bridge_cloud(5000));
+  hil::SimWorld w(opt, bridge_cloud(5000));
   w.telemetry->start_writer();
   SoakTask task;
   task.w = &w;
@@ -142,7 +142,7 @@ int run_soak(double seconds, const std::string& out, bool budget_advisory) {
   }
   runner.stop();
   const rtos::ExecutorStats es = runner.stats();
-  boards::ScenarioSummary sum;
+  hil::ScenarioSummary sum;
   w.finish(sum);
   const auto& st = w.app->stats();
   const auto& lc = w.board->robot().counters();

@@ -7,7 +7,6 @@ set(VF2_MUTATED_SOURCES
     ${PROJECT_SOURCE_DIR}/drivers/denso/src/denso_link.cpp
     ${PROJECT_SOURCE_DIR}/drivers/falcon/src/falcon_device.cpp)
 add_executable(vf2hil_mutants mutants.cpp ${VF2_MUTATED_SOURCES}
-               ${CMAKE_CURRENT_SOURCE_DIR}/../faults_campaign.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../faults_common.cpp)
+               ${PROJECT_SOURCE_DIR}/hil/src/faults_campaign.cpp ${PROJECT_SOURCE_DIR}/hil/src/faults_common.cpp)
 target_compile_definitions(vf2hil_mutants PRIVATE VF2_MUTANTS=1)
-target_include_directories(vf2hil_mutants PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(vf2hil_mutants PRIVATE vf2::boards_sim vf2_warnings)
+target_link_libraries(vf2hil_mutants PRIVATE vf2::hil vf2_warnings)

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "faults_campaign.hpp"
+#include "vf2/hil/faults_campaign.hpp"
 
 namespace vf2 {
 int g_active_mutant = 0;
@@ -75,15 +75,15 @@ struct Outcome {
 
 Outcome run_mutant(int id, std::uint64_t seeds, const std::string& out) {
   vf2::g_active_mutant = id;
-  vf2hil::faults::CampaignOptions opt;
+  vf2::hil::faults::CampaignOptions opt;
   opt.ticks = 3000;
   opt.out_dir = out;
   Outcome o;
   for (std::uint64_t s = 1; s <= seeds && !o.killed; ++s) {
     ++o.runs;
-    vf2hil::faults::RunResult r;
+    vf2::hil::faults::RunResult r;
     try {
-      r = vf2hil::faults::run_campaign(s, opt);
+      r = vf2::hil::faults::run_campaign(s, opt);
     } catch (const std::exception& e) {
       r.violations.push_back(std::string("the run threw: ") + e.what());
     }
