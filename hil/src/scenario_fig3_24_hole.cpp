@@ -86,6 +86,9 @@ ScenarioSummary run_fig_3_24_hole(const ScenarioOptions& opt) {
       sum.failures.push_back(who + ": the spot ended " + std::to_string(r.error_m * 1e3) + " mm from it (limit 30 mm)");
     if (k > 0 && !(r.spot_x > kPlateX)) sum.failures.push_back(who + ": the spot is not beyond the plate");
   }
+  for (std::size_t k = 0; k < targets.size(); ++k)  // the figures in summary.json (the README is written from them)
+    sum.figures.emplace_back("target_" + std::to_string(k + 1) + ".spot_error_mm",
+                             reached[k].measured ? reached[k].error_m * 1e3 : std::nan(""));
   if (!(sum.min_clearance_m > 0.0)) sum.failures.push_back("a link touched its D_min (minimum clearance ≤ 0)");
   if (sum.overruns > 0) sum.failures.push_back(std::to_string(sum.overruns) + " overrun(s)");
 

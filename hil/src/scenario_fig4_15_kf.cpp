@@ -180,6 +180,14 @@ ScenarioSummary run_fig_4_15_kf(const ScenarioOptions& opt) {
   if (!(held.max_cursor_x > kWallX + 0.4))
     sum.failures.push_back("the cursor was not pulled behind the wall (max x " + std::to_string(held.max_cursor_x) + " m)");
   if (sum.overruns > 0) sum.failures.push_back(std::to_string(sum.overruns) + " overrun(s)");
+  // Each run's figures in summary.json (the README is written from them).
+  for (const WallRun* r : {&held, &broke, &settled}) {
+    sum.figures.emplace_back(r->run.name + ".k_f_n", r->k_f);
+    sum.figures.emplace_back(r->run.name + ".min_clearance_mm", r->min_clearance_m * 1e3);
+    sum.figures.emplace_back(r->run.name + ".hold_max_joint_speed_deg_s", r->hold_max_joint_speed / kDegToRad);
+    sum.figures.emplace_back(r->run.name + ".settled_max_joint_speed_deg_s", r->settled_max_joint_speed / kDegToRad);
+    sum.figures.emplace_back(r->run.name + ".oscillation_reversals", static_cast<double>(r->run.summary.oscillation_reversals));
+  }
 
   constexpr double kKgf = 9.80665;
   std::FILE* md = open_report(opt, sum);

@@ -313,6 +313,14 @@ void combine_tracking_runs(const ScenarioOptions& opt, const std::vector<Trackin
   for (const TrackingRun& r : runs) {
     if (!r.finished) sum.failures.push_back(r.run.name + ": the " + path_word + " was not followed to its end");
     if (r.samples == 0) sum.failures.push_back(r.run.name + ": nothing measured (the run never moved past 1 s)");
+    // Each run's figures in summary.json (the README is written from them); NaN where nothing was measured.
+    const double none = std::nan("");
+    const bool measured = r.samples > 0;
+    sum.figures.emplace_back(r.run.name + ".mean_speed_mm_s", measured ? r.mean_speed * 1e3 : none);
+    sum.figures.emplace_back(r.run.name + ".mean_speed_error_mm_s", measured ? r.mean_speed_error * 1e3 : none);
+    sum.figures.emplace_back(r.run.name + ".mean_angle_error_deg", measured ? r.mean_angle_error / kDegToRad : none);
+    sum.figures.emplace_back(r.run.name + ".max_angle_error_deg", measured ? r.max_angle_error / kDegToRad : none);
+    sum.figures.emplace_back(r.run.name + ".max_position_error_mm", measured ? r.max_position_error * 1e3 : none);
   }
 }
 

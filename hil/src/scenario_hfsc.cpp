@@ -225,6 +225,17 @@ ScenarioSummary run_table_5_8_hfsc(const ScenarioOptions& opt) {
           force[b][w][h] += r.force_mean_N / seeds;
         }
   if (std::fclose(csv) != 0) sum.failures.push_back("telemetry.csv could not be written");
+  // The tables' figures in summary.json (the README is written from them).
+  for (std::size_t b = 0; b < 3; ++b)
+    for (std::size_t w = 0; w < 4; ++w) {
+      const std::string key = "beta" + std::to_string(b + 1) + ".phi" + std::to_string(static_cast<int>(std::lround(kWidths[w] * 1e3))) + "mm.";
+      sum.figures.emplace_back(key + "sigma_off_mm", sigma[b][w][0] * 1e3);
+      sum.figures.emplace_back(key + "sigma_on_mm", sigma[b][w][1] * 1e3);
+      sum.figures.emplace_back(key + "ip_off", ip[b][w][0]);
+      sum.figures.emplace_back(key + "ip_on", ip[b][w][1]);
+      sum.figures.emplace_back(key + "thesis_sigma_off_mm", kThesisSigmaOff[b][w]);
+      sum.figures.emplace_back(key + "thesis_sigma_on_mm", kThesisSigmaOn[b][w]);
+    }
 
   for (std::size_t b = 0; b < 2; ++b)
     for (std::size_t w = 0; w < 4; ++w)

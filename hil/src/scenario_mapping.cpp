@@ -161,6 +161,14 @@ ScenarioSummary run_fig_4_12_mapping(const ScenarioOptions& opt) {
   const double k_sc_end = world.app->haptic_loop().mapper().state().k_sc;
   const bool ws_ok = std::fclose(ws_csv) == 0;
   world.finish(sum);
+  // The figures in summary.json (the README is written from them).
+  sum.figures.emplace_back("k_sc_initial", k_sc_initial);
+  sum.figures.emplace_back("k_sc_max", max_k_sc);
+  sum.figures.emplace_back("k_sc_min", min_k_sc);
+  sum.figures.emplace_back("k_sc_end", k_sc_end);
+  sum.figures.emplace_back("max_cursor_step_mm", max_step * 1e3);
+  sum.figures.emplace_back("max_cursor_step_bound_mm", max_step_bound * 1e3);
+  sum.figures.emplace_back("max_origin_drift_mm", max_origin_shift * 1e3);
 
   char buf[256];
   if (!ws_ok) sum.failures.push_back("workspace.csv could not be written");

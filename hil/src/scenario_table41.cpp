@@ -318,6 +318,13 @@ ScenarioSummary run_table_4_1(const ScenarioOptions& opt) {
       if (!(r.queued_at_point[5] > r.queued_at_point[1]))
         sum.failures.push_back(label + ": the robot's command buffer did not grow");
     }
+    // The figures of the report's tables in summary.json (the README is written from them).
+    sum.figures.emplace_back(label + ".cycle_mean_ms", r.cycles > 0 ? r.mean_ms : std::nan(""));
+    sum.figures.emplace_back(label + ".cycle_limit_ms", r.expected_ms);
+    for (std::size_t k = 1; k < 6; ++k)
+      sum.figures.emplace_back(label + ".delay_p" + std::to_string(k + 1) + "_s", r.delay_s[k] < 0 ? std::nan("") : r.delay_s[k]);
+    sum.figures.emplace_back(label + ".buffer_p2", static_cast<double>(r.queued_at_point[1]));
+    sum.figures.emplace_back(label + ".buffer_p6", static_cast<double>(r.queued_at_point[5]));
   }
 
   // report.md: ours beside Table 4.1 and §4.5.3.
