@@ -352,7 +352,8 @@ def target_row(section, t, where):
     else:
         factor = value / limit if t["comparison"] == "<=" else (limit / value if value else math.inf)
         verdict = f"**missed** ({num(factor, 2)}× off)"
-    return f"| {section} | {t['name']} | {num(value, 2)} {unit} | {t['comparison']} {num(limit, 2)} {unit} | {verdict} |"
+    cmp = {"<=": "≤", ">=": "≥"}.get(t["comparison"], t["comparison"])
+    return f"| {section} | {t['name']} | {num(value, 2)} {unit} | {cmp} {num(limit, 2)} {unit} | {verdict} |"
 
 
 @block("benchmarks")
@@ -378,7 +379,7 @@ def benchmarks(r):
         out.append(target_row("step", t, step_rel))
     kin = need(doc, "benchmarks", all_rel).get("kin")
     if kin:
-        parts = [f"{g['name']} {num(need(g, 'median_cpu_ns', all_rel), 0, 'ns')}"
+        parts = [f"{g['name']} {num(need(g, 'cpu_ns_median', all_rel), 0, 'ns')}"
                  for g in need(kin["results"], "google_benchmark", all_rel)]
         out += ["", "Kinematics (median CPU time per call, no target): " + "; ".join(parts) + "."]
     return "\n".join(out) + "\n"
