@@ -28,19 +28,27 @@ const std::vector<ScenarioInfo>& scenarios() {
   static const std::vector<ScenarioInfo> list = {
       {"ibeam-blast",
        "the main job: home, arm, teleop blasting of the I-beam web, e-stop press and reset, PathFollow raster",
-       run_ibeam_blast},
+       run_ibeam_blast,
+       {{"stop-too-long", "the controller's category-1 stop lasts 1.5 s and never sees the arm at rest; bounds from the 1 s specification",
+         "e-stop: drive enable off"}}},
       {"table-4-1",
        "thesis Table 4.1 / 4.5.3: link cycle and time delay, open and closed loop, 25 and 50 %, 115200 and 38400 baud",
-       run_table_4_1},
+       run_table_4_1,
+       {{"slow-robot-controller", "the mock robot controller answers in 3 x 2.7 ms while the link expects 2.7 ms",
+         "not within 10 %"}}},
       {"field-channel",
        "thesis 4.5.4: teleop raster in the channel section; haptic force range, mean EE speed; no intrusion/overrun",
-       run_field_channel},
+       run_field_channel,
+       {{"no-environment-field", "K_f = 0 (the environment's repulsive field off), the same operator", "inside D_min"},
+        {"no-environment-field-into-web", "K_f = 0 and the operator's raster 250 mm into the channel web", "inside D_min"}}},
       {"fig-3-24-hole",
        "thesis 3.7.2.1 / Fig. 3.24: through the hole of a plate to targets 2-4; within 30 mm, beyond the plate, no intrusion",
-       run_fig_3_24_hole},
+       run_fig_3_24_hole,
+       {{"targets-behind-plate", "targets 2-4 moved 450 mm sideways, behind the plate's solid part", "target 2"}}},
       {"fig-3-27-speed",
        "thesis 3.7.2.2 / Fig. 3.27: PathFollow raster on the I-beam at 15/35/75 mm/s; speed error grows with speed",
-       run_fig_3_27_speed},
+       run_fig_3_27_speed,
+       {{"speed-not-raised", "every run at 15 mm/s", "the speed error did not grow"}}},
       {"fig-3-28-orientation",
        "thesis 3.7.2.3 / Fig. 3.28: 500 mm line at 15/35/75/115 mm/s; orientation error grows with speed",
        run_fig_3_28_orientation},
@@ -49,10 +57,13 @@ const std::vector<ScenarioInfo>& scenarios() {
        run_fig_4_15_kf},
       {"table-5-8-hfsc",
        "thesis Tables 5.7/5.8 (5.4.2): circular track, 4 widths x 3 damping levels, with/without HFSC; sigma and IP",
-       run_table_5_8_hfsc},
+       run_table_5_8_hfsc,
+       {{"flat-scatter", "an operator whose scatter does not fall with speed (same speed law)", "not 10 % below"}}},
       {"fig-4-12-mapping",
        "thesis Fig. 4.12/4.13 (4.3): rectangle on the I-beam web, workspace enlarging, drifting, back to its size",
-       run_fig_4_12_mapping},
+       run_fig_4_12_mapping,
+       {{"k_sn-too-small", "the controller contracts at k_sn / 10 (-2 /s) while the criterion keeps -20 /s",
+         "not at k_sn"}}},
       {"orientation-mode",
        "thesis 4.2.1 / Fig. 4.6: button 2 held, the grip tilts the nozzle >= 30 deg about the locked spot; no jump at press/release",
        run_orientation_mode},
@@ -93,21 +104,41 @@ bool write_summary_json(const ScenarioSummary& s, const std::string& path) {
   std::fprintf(f, "{\n  \"scenario\": \"%s\",\n  \"passed\": %s,\n  \"failures\": [", escape(s.name).c_str(),
                s.passed ? "true" : "false");
   for (std::size_t i = 0; i < s.failures.size(); ++i) std::fprintf(f, "%s\"%s\"", i ? ", " : "", escape(s.failures[i]).c_str());
+  // The controller's figures are null when no control task ran (table-4-1, table-5-8-hfsc): not measured, not 0.
+  const bool c = s.control_task_ran;
+  const auto fixed = [](bool measured, const char* fmt, double v) {
+    if (!measured) return std::string("null");
+    char b[40];
+    std::snprintf(b, sizeof b, fmt, v);
+    return std::string(b);
+  };
+  const auto count = [](bool measured, std::uint64_t v) { return measured ? std::to_string(v) : std::string("null"); };
+  char hash[24] = "null";
+  if (s.telemetry_hashed) std::snprintf(hash, sizeof hash, "\"%016" PRIx64 "\"", s.telemetry_hash);
+  const bool force_measured = c && s.haptic_force_max_n > 0.0;
+  const bool step_measured = c && s.step_max_us > 0.0;
   std::fprintf(f,
-               "],\n  \"ticks\": %" PRIu64 ",\n  \"simulated_s\": %.3f,\n  \"wall_s\": %.3f,\n  \"overruns\": %" PRIu64
-               ",\n  \"min_clearance_m\": %s,\n  \"intrusions\": %" PRIu64
-               ",\n  \"haptic_force_min_n\": %.4f,\n  \"haptic_force_max_n\": %.4f,\n  \"estop_presses\": %" PRIu64
-               ",\n  \"estop_reaction_ticks\": %" PRIu64 ",\n  \"estop_press_to_gate_ticks\": %" PRIu64
-               ",\n  \"step_p50_us\": %.2f,\n  \"step_p99_us\": %.2f,\n  \"step_max_us\": %.2f,\n  \"mean_ee_speed_mps\": %.4f"
-               ",\n  \"blast_s\": %.3f,\n  \"path_completed_m\": %.4f,\n  \"path_length_m\": %.4f"
+               "],\n  \"ticks\": %" PRIu64 ",\n  \"tick_s\": %.6f,\n  \"runs\": %u,\n  \"simulated_s\": %.3f,\n  \"wall_s\": %.3f"
+               ",\n  \"overruns\": %" PRIu64 ",\n  \"min_clearance_m\": %s,\n  \"intrusions\": %" PRIu64
+               ",\n  \"haptic_force_min_n\": %s,\n  \"haptic_force_max_n\": %s,\n  \"estop_presses\": %s"
+               ",\n  \"estop_reaction_ticks\": %s,\n  \"estop_press_to_gate_ticks\": %s"
+               ",\n  \"step_p50_us\": %s,\n  \"step_p99_us\": %s,\n  \"step_max_us\": %s,\n  \"mean_ee_speed_mps\": %s"
+               ",\n  \"blast_s\": %s,\n  \"path_completed_m\": %s,\n  \"path_length_m\": %s"
                ",\n  \"telemetry_records\": %" PRIu64 ",\n  \"telemetry_dropped\": %" PRIu64
-               ",\n  \"telemetry_hash\": \"%016" PRIx64 "\",\n  \"final_state\": \"%s\",\n  \"telemetry_csv\": \"%s\"",
-               s.ticks, s.simulated_s, s.wall_s, s.overruns, clearance.c_str(), s.intrusions, s.haptic_force_min_n,
-               s.haptic_force_max_n, s.estop_presses, s.estop_reaction_ticks, s.estop_press_to_gate_ticks, s.step_p50_us,
-               s.step_p99_us, s.step_max_us, s.mean_ee_speed_mps, s.blast_s, s.path_completed_m, s.path_length_m,
-               s.telemetry_records, s.telemetry_dropped, s.telemetry_hash, escape(s.final_state).c_str(),
-               escape(s.telemetry_csv).c_str());
+               ",\n  \"telemetry_hash\": %s,\n  \"final_state\": \"%s\",\n  \"telemetry_csv\": \"%s\"",
+               s.ticks, s.tick_s, s.runs, s.simulated_s, s.wall_s, s.overruns, clearance.c_str(), s.intrusions,
+               fixed(force_measured, "%.4f", s.haptic_force_min_n).c_str(),
+               fixed(force_measured, "%.4f", s.haptic_force_max_n).c_str(), count(c, s.estop_presses).c_str(),
+               count(c, s.estop_reaction_ticks).c_str(), count(c, s.estop_press_to_gate_ticks).c_str(),
+               fixed(step_measured, "%.2f", s.step_p50_us).c_str(), fixed(step_measured, "%.2f", s.step_p99_us).c_str(),
+               fixed(step_measured, "%.2f", s.step_max_us).c_str(), fixed(c, "%.4f", s.mean_ee_speed_mps).c_str(),
+               fixed(c, "%.3f", s.blast_s).c_str(), fixed(c, "%.4f", s.path_completed_m).c_str(),
+               fixed(c, "%.4f", s.path_length_m).c_str(), s.telemetry_records, s.telemetry_dropped, hash,
+               escape(s.final_state).c_str(), escape(s.telemetry_csv).c_str());
   std::fprintf(f, ",\n  \"min_clearance_status\": \"%s\"", s.clearance_measured ? "measured" : "no obstacle in range");
+  // A negative control's run (ScenarioInfo::negative_controls): its criteria were meant to fail.
+  if (s.negative_control.empty()) std::fprintf(f, ",\n  \"negative_control\": null");
+  else std::fprintf(f, ",\n  \"negative_control\": \"%s\"", escape(s.negative_control).c_str());
   // Clearance per pair: null where nothing was in range (no pair configured, platform off, no obstacle point).
   const auto pair = [&f](const char* name, bool measured, double m, std::uint64_t intrusions, bool last) {
     if (measured) std::fprintf(f, "\"%s\": {\"min_m\": %.6f, \"intrusion_ticks\": %" PRIu64 "}%s", name, m, intrusions, last ? "" : ", ");
@@ -161,32 +192,54 @@ std::string format_summary(const ScenarioSummary& s) {
   char clearance[64];
   if (s.clearance_measured) std::snprintf(clearance, sizeof clearance, "%.1f mm (to D_min)", s.min_clearance_m * 1e3);
   else std::snprintf(clearance, sizeof clearance, "n/a (no obstacle point in range of any field)");
-  char hash[24];
-  if (s.telemetry_records > 0) std::snprintf(hash, sizeof hash, "%016" PRIx64, s.telemetry_hash);
-  else std::snprintf(hash, sizeof hash, "n/a (no record)");
+  char hash[40];
+  if (s.telemetry_hashed && s.telemetry_records > 0) std::snprintf(hash, sizeof hash, "%016" PRIx64, s.telemetry_hash);
+  else std::snprintf(hash, sizeof hash, "n/a (%s)", s.telemetry_records > 0 ? "not hashed" : "no record");
+  // Nothing measured is printed as such, never as 0: without a control task (table-4-1: the robot link
+  // alone; table-5-8-hfsc: the haptic loop alone) the controller's figures below were not measured.
+  const char* no_task = "n/a (no control task in this scenario)";
+  const bool c = s.control_task_ran;
   char stepbuf[96];
   std::snprintf(stepbuf, sizeof stepbuf, "p50 %.1f us, p99 %.1f us, max %.1f us (host CPU)", s.step_p50_us, s.step_p99_us,
                 s.step_max_us);
-  const std::string step = s.step_max_us > 0.0 ? std::string(stepbuf) : std::string("n/a (no control-task step timed)");
+  const std::string step = !c ? no_task : s.step_max_us > 0.0 ? std::string(stepbuf) : std::string("n/a (no control-task step timed)");
+  char forcebuf[96];
+  std::snprintf(forcebuf, sizeof forcebuf, "%.2f .. %.2f N (%.3f .. %.3f kgf)", s.haptic_force_min_n, s.haptic_force_max_n,
+                s.haptic_force_min_n / 9.80665, s.haptic_force_max_n / 9.80665);
+  const std::string force = !c ? no_task : s.haptic_force_max_n > 0.0 ? std::string(forcebuf) : std::string("n/a (no force rendered)");
+  char estopbuf[160];
+  std::snprintf(estopbuf, sizeof estopbuf,
+                "%" PRIu64 " press(es); controller-internal: gates off %" PRIu64 " tick(s) after its input, %" PRIu64
+                " ms after the button",
+                s.estop_presses, s.estop_reaction_ticks, s.estop_press_to_gate_ticks);
+  const std::string estop = !c ? no_task : s.estop_presses > 0 ? std::string(estopbuf) : std::string("no press in this scenario");
+  char motionbuf[160];
+  std::snprintf(motionbuf, sizeof motionbuf, "mean end-effector speed %.3f m/s; blasting %.1f s; path %.2f of %.2f m",
+                s.mean_ee_speed_mps, s.blast_s, s.path_completed_m, s.path_length_m);
+  const std::string motion = c ? std::string(motionbuf) : std::string(no_task);
+  char tickbuf[48];
+  if (s.tick_s >= 1e-3) std::snprintf(tickbuf, sizeof tickbuf, "%.0f ms", s.tick_s * 1e3);
+  else std::snprintf(tickbuf, sizeof tickbuf, "%.0f us", s.tick_s * 1e6);
+  char runsbuf[48] = "";
+  if (s.runs > 1) std::snprintf(runsbuf, sizeof runsbuf, ", summed over its %u runs", s.runs);
+  const std::string negative =
+      s.negative_control.empty() ? std::string() : " (negative control " + s.negative_control + ": its criteria must fail)";
   char buf[2048];
   std::snprintf(buf, sizeof buf,
-                "%s: %s\n"
-                "  ticks                 %" PRIu64 " (%.1f s simulated, in %.1f s of wall time)\n"
+                "%s%s: %s\n"
+                "  ticks                 %" PRIu64 " lockstep steps of %s = %.1f s simulated%s, in %.1f s of wall time\n"
                 "  overruns              %" PRIu64 "\n"
                 "  minimum clearance     %s\n"
                 "  intrusions into D_min %" PRIu64 " ticks\n"
-                "  haptic force          %.2f .. %.2f N\n"
-                "  e-stop                %" PRIu64 " press(es); controller-internal: gates off %" PRIu64
-                " tick(s) after its input, %" PRIu64 " ms after the button\n"
+                "  haptic force          %s\n"
+                "  e-stop                %s\n"
                 "  step time             %s\n"
-                "  mean end-effector speed %.3f m/s; blasting %.1f s; path %.2f of %.2f m\n"
+                "  motion                %s\n"
                 "  telemetry             %" PRIu64 " records, %" PRIu64 " lost, hash %s\n"
                 "  final state           %s\n",
-                s.name.c_str(), s.passed ? "PASSED" : "FAILED", s.ticks, s.simulated_s, s.wall_s, s.overruns,
-                clearance, s.intrusions, s.haptic_force_min_n, s.haptic_force_max_n, s.estop_presses,
-                s.estop_reaction_ticks, s.estop_press_to_gate_ticks, step.c_str(),
-                s.mean_ee_speed_mps, s.blast_s, s.path_completed_m, s.path_length_m, s.telemetry_records,
-                s.telemetry_dropped, hash, s.final_state.c_str());
+                s.name.c_str(), negative.c_str(), s.passed ? "PASSED" : "FAILED", s.ticks, tickbuf, s.simulated_s,
+                runsbuf, s.wall_s, s.overruns, clearance, s.intrusions, force.c_str(), estop.c_str(), step.c_str(),
+                motion.c_str(), s.telemetry_records, s.telemetry_dropped, hash, s.final_state.c_str());
   std::string out = buf;
   {
     char pairs[256];

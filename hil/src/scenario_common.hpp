@@ -3,10 +3,16 @@
 // summary's last fields (the wall time, the verdict). Private to boards/sim (src/).
 #include <chrono>
 #include <cstdio>
+#include <string>
 
 #include "vf2/hil/scenario.hpp"
 
 namespace vf2::hil {
+
+// The negative control this run makes (ScenarioOptions::negative_control): "" for the real run, else one of
+// the controls scenarios() lists for `sum.name`, which is also recorded in `sum` (summary.json, the print).
+// Any other name throws std::invalid_argument naming the scenario and the controls it has.
+[[nodiscard]] std::string negative_control(const ScenarioOptions& opt, ScenarioSummary& sum);
 
 // OUT/report.md opened for writing; on failure a failure is recorded in `sum` and null returned.
 [[nodiscard]] std::FILE* open_report(const ScenarioOptions& opt, ScenarioSummary& sum);

@@ -10,6 +10,9 @@
 // Pass (as the core test "scenario 1"): at the end of each rest the spot is within 30 mm of its target;
 // for targets 2–4 the spot is beyond the plate (x > 1.13 m); no intrusion into any D_min; no overrun.
 // Full: glides at 0.1 m/s, 3 s rests. Quick (CI): glides at 0.4 m/s, 1 s rests.
+// Negative control (issue 16) "targets-behind-plate": targets 2–4 moved 450 mm sideways (+y), behind the
+// plate's solid part, 150 mm or more from the hole's rim: the arm cannot pass, so "within 30 mm" /
+// "beyond the plate" must fail (tests/boards_sim/test_negative_controls.cpp).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -38,8 +41,10 @@ ScenarioSummary run_fig_3_24_hole(const ScenarioOptions& opt) {
   const Nanoseconds rest = opt.quick ? 1000 * kMs : 3000 * kMs;
   SimWorld world(opt, cloud, params);
 
-  const std::vector<Vec3> targets{Vec3(0.98, 0.0, 0.80), Vec3(1.33, 0.0, 0.84), Vec3(1.33, 0.08, 0.90),
-                                  Vec3(1.33, -0.08, 0.78)};
+  std::vector<Vec3> targets{Vec3(0.98, 0.0, 0.80), Vec3(1.33, 0.0, 0.84), Vec3(1.33, 0.08, 0.90),
+                            Vec3(1.33, -0.08, 0.78)};
+  if (negative_control(opt, sum) == "targets-behind-plate")
+    for (std::size_t k = 1; k < targets.size(); ++k) targets[k].y() += 0.45;
   const Vec3 direction = Vec3(1, 0, 0.15).normalized();
   const double stream = params.path_stream_length;
   std::vector<PathLeg> legs;

@@ -212,6 +212,9 @@ void combine_runs(const ScenarioOptions& opt, const std::vector<RunResult>& runs
   sum.haptic_force_min_n = sum.haptic_force_max_n > 0.0 ? force_min : 0.0;
   sum.mean_ee_speed_mps = runs.empty() ? 0.0 : speed_sum / static_cast<double>(runs.size());
   sum.telemetry_hash = hash.value();
+  sum.telemetry_hashed = true;
+  sum.control_task_ran = !runs.empty();
+  sum.runs = static_cast<std::uint32_t>(runs.size());
   sum.summary_json = (std::filesystem::path(opt.out_dir) / "summary.json").string();
 
   const std::string merged = (std::filesystem::path(opt.out_dir) / "telemetry.csv").string();

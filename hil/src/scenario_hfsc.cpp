@@ -13,7 +13,21 @@
 // (The full VF² controller is not in this loop: no obstacles near a wall track, and it keeps the
 // 120 runs cheap enough for CI.)
 // σ is (5.12) of the end-effector distance r_a about r_b; IP is (5.4) with the mean end-effector speed.
-// Pass: the mean σ over the seeds with HFSC is below the mean σ without it at β1 and β2, every width.
+//
+// What the simulated operator builds in (so what this scenario can and cannot show; issue 16): its scatter
+// σ_op = b·v/(G_x·Z_ac) + k_pw·F·v + σ0 GROWS WITH ITS SPEED by construction (the steering law (5.22) solved
+// for σ, plus (5.19)), and ANY force against its motion slows it (v = v_pref·F_push/(F_push + F_opp)); the
+// plant is a first-order stand-in. HFSC's resistance therefore lowers σ here largely because the model
+// says slower is more accurate — the thesis's finding is an input, not a discovery. What the scenario does
+// test: that the real HFSC force (5.24)–(5.26), through the real driver and the mock Falcon's wire, acts
+// against the motion above the XHM speed strongly enough to slow this operator by the margin that matters.
+// Negative control "flat-scatter": an operator whose scatter does NOT fall with speed (σ_op fixed at the
+// scatter it has at its free speed; the same speeds and the same slowing by force): the scenario must then
+// NOT claim an improvement (test_negative_controls.cpp).
+//
+// Pass ("HFSC improves σ"): the mean σ over the seeds with HFSC is at least 10 % below the mean σ without it
+// in every width at β1, β2 and β3 (a bare "below" would be claimed by chance in about half the cells of an
+// operator where HFSC does nothing: the 10 % margin is what the flat-scatter control must not reach).
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -40,6 +54,7 @@ constexpr std::array<double, 4> kWidths = {0.020, 0.040, 0.060, 0.080};
 // DESIGN.md §5 / thesis §5.4.2.1: β1 / β2 / β3 of joints 1–3, N·m·s/rad.
 constexpr std::array<std::array<double, 3>, 3> kBeta = {{{0.2, 0.35, 0.35}, {0.4, 0.7, 0.7}, {0.8, 1.4, 1.4}}};
 constexpr double kLeverJ1 = 1.2, kLeverJ23 = 1.0;  // m
+constexpr double kImprovement = 0.9;  // σ_with / σ_without at most this in every cell: "HFSC improves σ"
 // Table 5.8 (σ, mm) and Table 5.7 (IP averages), [level][width]: without / with HFSC.
 constexpr double kThesisSigmaOff[3][4] = {{19.1, 16.3, 21.4, 24.2}, {11.3, 12.8, 16.3, 16.2}, {9.5, 11.8, 14.5, 19.0}};
 constexpr double kThesisSigmaOn[3][4] = {{8.5, 10.0, 14.3, 13.7}, {6.5, 5.4, 8.9, 9.7}, {6.2, 6.3, 10.1, 8.0}};
@@ -68,10 +83,26 @@ haptic::HapticLoopParams loop_params(bool hfsc, double width) {
   return hp;
 }
 
+// The flat-scatter operator (the negative control): σ_op fixed at what the model's operator has at its free
+// speed without force, σ_free = b·v_free/(G_x·Z_ac) + σ0, and the same speed law: b and speed_factor are both
+// scaled by ε (v_pref = speed_factor·G_x·φ/b unchanged), k_pw = 0, σ0 = σ_free — the speed term is then
+// ε·b·v/(G_x·Z_ac), ~1e-9 m.
+void make_scatter_flat(haptic::OperatorModelParams& op) {
+  constexpr double kEps = 1e-6;
+  const haptic::OperatorModel reference(op);
+  const double v_free = reference.preferred_speed();
+  const double sigma_free = op.xhm.b_s * v_free / (op.xhm.G_x * op.xhm.Z_ac) + op.xhm.sigma0_m;
+  op.xhm.b_s *= kEps;
+  op.speed_factor *= kEps;
+  op.xhm.k_pw_s_per_N = 0.0;
+  op.xhm.sigma0_m = sigma_free;
+}
+
 // One 3-minute-or-less experiment: bring the Falcon up (firmware, homing), then the operator drives
 // the end-effector round the track for `seconds`. Rows of the cursor scatter go to `csv` (every 20 ms).
+// `flat_scatter`: the negative control's operator (make_scatter_flat).
 CaseResult run_case(const std::array<double, 3>& beta, bool hfsc, double width, std::uint64_t seed, double seconds,
-                    double settle, const std::string& fw_dir, std::FILE* csv, const std::string& tag) {
+                    double settle, const std::string& fw_dir, std::FILE* csv, const std::string& tag, bool flat_scatter) {
   CaseResult r;
   SimBoard board(default_sim_params(fw_dir, seed));
   board.power_on(0);
@@ -124,6 +155,7 @@ CaseResult run_case(const std::array<double, 3>& beta, bool hfsc, double width, 
   op.path.kind = haptic::TaskPathKind::CircularTrack;
   op.path.width_m = width;
   op.xhm.G_x = 1.75;
+  if (flat_scatter) make_scatter_flat(op);
   haptic::OperatorModel operator_model(op);
   const Vec3 start = operator_model.path_point(0.0);
   loop.place_cursor(start);
@@ -190,6 +222,7 @@ ScenarioSummary run_table_5_8_hfsc(const ScenarioOptions& opt) {
   const auto wall_start = std::chrono::steady_clock::now();
   ScenarioSummary sum;
   sum.name = "table-5-8-hfsc";
+  const bool flat_scatter = negative_control(opt, sum) == "flat-scatter";
   std::filesystem::create_directories(opt.out_dir);
   sum.telemetry_csv = (std::filesystem::path(opt.out_dir) / "telemetry.csv").string();
   sum.summary_json = (std::filesystem::path(opt.out_dir) / "summary.json").string();
@@ -214,7 +247,8 @@ ScenarioSummary run_table_5_8_hfsc(const ScenarioOptions& opt) {
           // Only the β2, φ = 40 mm cases go to the scatter CSV in full (Fig. 5.34 style); the rest are
           // summarised, to keep the file small.
           std::FILE* rows = (b == 1 && w == 1 && s == 0) ? csv : nullptr;
-          const CaseResult r = run_case(kBeta[b], h == 1, kWidths[w], seed, seconds, settle, sim_firmware_dir(), rows, tag);
+          const CaseResult r =
+              run_case(kBeta[b], h == 1, kWidths[w], seed, seconds, settle, sim_firmware_dir(), rows, tag, flat_scatter);
           if (!r.device_ok) sum.failures.push_back(std::string(tag) + ": the mock Falcon did not come up / was lost");
           sum.ticks += static_cast<std::uint64_t>(seconds * 1000);
           sum.simulated_s += seconds;
@@ -226,14 +260,37 @@ ScenarioSummary run_table_5_8_hfsc(const ScenarioOptions& opt) {
         }
   if (std::fclose(csv) != 0) sum.failures.push_back("telemetry.csv could not be written");
 
-  for (std::size_t b = 0; b < 2; ++b)
-    for (std::size_t w = 0; w < 4; ++w)
-      if (!(sigma[b][w][1] < sigma[b][w][0])) {
-        char buf[160];
-        std::snprintf(buf, sizeof buf, "beta%zu phi %.0f mm: sigma with HFSC %.2f mm not below without %.2f mm", b + 1,
-                      kWidths[w] * 1e3, sigma[b][w][1] * 1e3, sigma[b][w][0] * 1e3);
-        sum.failures.push_back(buf);
+  sum.tick_s = kDt;
+  sum.runs = static_cast<std::uint32_t>(3 * 4 * 2 * seeds);
+  int improved = 0;
+  for (std::size_t b = 0; b < 3; ++b)
+    for (std::size_t w = 0; w < 4; ++w) {
+      const double ratio = sigma[b][w][1] / sigma[b][w][0];
+      // The table in summary.json (results files are made from it): σ (mm), IP (1/s), mean speed (m/s), without / with.
+      const auto figure = [&](const char* what, double value) {
+        char key[64];
+        std::snprintf(key, sizeof key, "%s_beta%zu_phi%.0f", what, b + 1, kWidths[w] * 1e3);
+        sum.figures.emplace_back(key, value);
+      };
+      figure("sigma_off_mm", sigma[b][w][0] * 1e3);
+      figure("sigma_on_mm", sigma[b][w][1] * 1e3);
+      figure("sigma_ratio", ratio);
+      figure("ip_off", ip[b][w][0]);
+      figure("ip_on", ip[b][w][1]);
+      figure("speed_off_mps", speed[b][w][0]);
+      figure("speed_on_mps", speed[b][w][1]);
+      figure("hfsc_active", active[b][w][1]);
+      if (ratio <= kImprovement) {
+        ++improved;
+        continue;
       }
+      char buf[200];
+      std::snprintf(buf, sizeof buf,
+                    "beta%zu phi %.0f mm: sigma with HFSC %.2f mm not 10 %% below without %.2f mm (ratio %.3f, needed <= %.2f)",
+                    b + 1, kWidths[w] * 1e3, sigma[b][w][1] * 1e3, sigma[b][w][0] * 1e3, ratio, kImprovement);
+      sum.failures.push_back(buf);
+    }
+  sum.figures.emplace_back("cells_improved_of_12", improved);
 
   std::FILE* md = open_report(opt, sum);
   if (md != nullptr) {
@@ -261,10 +318,16 @@ ScenarioSummary run_table_5_8_hfsc(const ScenarioOptions& opt) {
                      kWidths[w] * 1e3, ip[b][w][0], ip[b][w][1], kThesisIpOff[b][w], kThesisIpOn[b][w],
                      speed[b][w][0], speed[b][w][1], force[b][w][0], force[b][w][1]);
     std::fprintf(md,
-                 "\nPass: σ with HFSC < σ without at β1 and β2 for every width. Result: **%s**.\n\n"
+                 "\nPass: σ with HFSC at least 10 %% below σ without (ratio ≤ 0.9) at β1, β2 and β3 for every width. "
+                 "Result: **%s**%s.\n\n"
+                 "What the simulated operator builds in: its scatter grows with its speed (the steering law (5.22) "
+                 "solved for σ, plus (5.19)), any force against its motion slows it, and the plant is a first-order "
+                 "stand-in for the damped joints — so HFSC lowering σ here largely follows from the model; the "
+                 "negative control `flat-scatter` (scatter independent of speed) must not reach the criterion.\n\n"
                  "Plots (β2, φ = 40 mm, first seed): cursor_scatter.png (Fig. 5.34 right: r_a round the track), "
                  "force_speed.png (Fig. 5.34 left: haptic force vs end-effector speed), ee_speed.png.\n",
-                 sum.failures.empty() ? "PASSED" : "FAILED");
+                 sum.failures.empty() ? "PASSED" : "FAILED",
+                 flat_scatter ? " (negative control flat-scatter: the operator's scatter does not fall with speed)" : "");
   }
   for (std::size_t b = 0; b < 3; ++b) {
     std::printf("  beta%zu sigma mm (off/on):", b + 1);

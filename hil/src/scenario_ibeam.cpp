@@ -46,8 +46,18 @@ ScenarioSummary run_ibeam_blast(const ScenarioOptions& opt) {
 
   // The bridge scene (the thesis's 92,841-point density) and the controller.
   const scene::BridgeLayout layout{};
-  SimWorld world(opt, scene::default_bridge_cloud(scene::kThesisCloudPoints, opt.seed));
-  runtime::AppParams& params = world.params;
+  // Negative control (issue 16) "stop-too-long": the controller is given a category-1 stop that never
+  // sees the arm at rest and lasts 1.5 s, while the wire bounds below stay those of the specification
+  // (default_app_params: 1 s) — "drive enable off … allowed (0, 1002] ms" must fail
+  // (tests/boards_sim/test_negative_controls.cpp).
+  const runtime::AppParams spec = default_app_params();
+  runtime::AppParams given = spec;
+  if (negative_control(opt, sum) == "stop-too-long") {
+    given.at_rest_speed = 0.0;
+    given.supervisor.stop_timeout_s = 1.5;
+  }
+  SimWorld world(opt, scene::default_bridge_cloud(scene::kThesisCloudPoints, opt.seed), given);
+  const runtime::AppParams& params = spec;  // what the run is judged by
 
   Timeline tl;
   const Nanoseconds teleop_len = (opt.quick ? 5 : 20) * kS;

@@ -15,7 +15,14 @@
 //    the broken versions jumped 319 mm (operator teleport) and 129 mm (scatter jump) in one tick;
 //  * the operator finishes the rectangle; the workspace enlarged (k_sc > 1.05·k_sc_initial) and
 //    drifted (origin moved > 10 mm);
-//  * k_sc is back at k_sc_initial (within 0.1 %) once the hand is slow, and never below it;
+//  * k_sc is back at k_sc_initial (within 0.1 %) once the hand is slow;
+//  * k_sc contracts at the specified rate k_sn (4.27) while the hand is slow: over every Teleop tick in the
+//    slow branch whose k_sc is still more than |k_sn|·dt above the original (the clamp cannot act there),
+//    the measured mean dk_sc/dt is within 5 % of the configured k_sn, over at least 100 such ticks. (This
+//    replaces "k_sc never falls below its start", which could not fail: the mapper clamps the contraction at
+//    k_sc_initial, so no run could break it. A decrease above the clamp is made by (4.27) alone.)
+//    Negative control "k_sn-too-small": the controller is given k_sn/10 while the criterion keeps the
+//    specified k_sn — the rate check (and "back at its size") must fail (test_negative_controls.cpp);
 //  * SimWorld's checks (no intrusion, no lost telemetry, no refused controller step).
 // workspace.csv: the mapping per tick (cursor, origin, k_sc, hand speed, branch) for plot_run.py's
 // workspace plots (cursor path, k_sc and cursor speed over time, Fig. 4.12/4.13 style).
@@ -45,8 +52,10 @@ ScenarioSummary run_fig_4_12_mapping(const ScenarioOptions& opt) {
   sum.name = "fig-4-12-mapping";
 
   const scene::BridgeLayout layout{};
-  SimWorld world(opt, scene::default_bridge_cloud(scene::kThesisCloudPoints, opt.seed));
-  const runtime::AppParams& params = world.params;
+  const runtime::AppParams params = default_app_params();  // the specification the run is judged by
+  runtime::AppParams given = params;
+  if (negative_control(opt, sum) == "k_sn-too-small") given.haptic.workspace.k_sn_per_s /= 10.0;
+  SimWorld world(opt, scene::default_bridge_cloud(scene::kThesisCloudPoints, opt.seed), given);
   const haptic::WorkspaceParams& wp = params.haptic.workspace;
   const double k_sc_initial = wp.k_sc_initial;
   const double dt = params.dt;
@@ -93,6 +102,9 @@ ScenarioSummary run_fig_4_12_mapping(const ScenarioOptions& opt) {
   double max_origin_shift = 0.0, max_hand_speed = 0.0;
   Nanoseconds max_step_at = 0;
   Vec3 last_cursor = Vec3::Zero(), origin0 = Vec3::Zero();
+  // The contraction (4.27) measured where the clamp at k_sc_initial cannot act (see the file comment).
+  double last_k_sc = k_sc_initial, contraction_sum = 0.0;
+  std::uint64_t contraction_ticks = 0;
   std::uint64_t fast_ticks = 0, edge_ticks = 0, teleop_exits = 0;
   SafetyState last_state = SafetyState::Boot;
   bool origin_set = false;
@@ -139,12 +151,17 @@ ScenarioSummary run_fig_4_12_mapping(const ScenarioOptions& opt) {
         k_max_at = now;
       }
       min_k_sc = std::min(min_k_sc, ws.k_sc);
+      if (wp.scaling_enabled && !ws.fast && last_k_sc > k_sc_initial + std::abs(wp.k_sn_per_s) * dt) {
+        contraction_sum += ws.k_sc - last_k_sc;
+        ++contraction_ticks;
+      }
       max_origin_shift = std::max(max_origin_shift, (ws.origin_world - origin0).norm());
       max_hand_speed = std::max(max_hand_speed, ws.hand_velocity.norm());
       if (ws.fast && fast_ticks == 0) fast_first_at = now;
       fast_ticks += ws.fast ? 1u : 0u;
       edge_ticks += ws.edge_active ? 1u : 0u;
     }
+    last_k_sc = ws.k_sc;  // (after the contraction above compared against it)
     const Vec3 g = world.board->falcon_mock().grip_position() * 1e3;
     const Vec3 ee = world.app->controller().frames()[params.controller.model.end_effector_frame].p;
     const double cursor_speed = (ws.cursor_velocity_world * (ws.fast && wp.drifting_enabled ? 1.0 + wp.k_dp : 1.0)).norm();
@@ -181,8 +198,17 @@ ScenarioSummary run_fig_4_12_mapping(const ScenarioOptions& opt) {
     std::snprintf(buf, sizeof buf, "k_sc %.4f not back at %.4f when slow", k_sc_end, k_sc_initial);
     sum.failures.push_back(buf);
   }
-  if (min_k_sc < k_sc_initial - 1e-9) {
-    std::snprintf(buf, sizeof buf, "k_sc fell to %.4f, below the original %.4f", min_k_sc, k_sc_initial);
+  const double contraction_rate =
+      contraction_ticks > 0 ? contraction_sum / (static_cast<double>(contraction_ticks) * dt) : std::nan("");
+  sum.figures.emplace_back("k_sc_contraction_rate_per_s", contraction_rate);
+  sum.figures.emplace_back("k_sc_contraction_ticks", static_cast<double>(contraction_ticks));
+  if (contraction_ticks < 100) {
+    std::snprintf(buf, sizeof buf, "k_sc contracted above its original size on only %llu slow tick(s), 100 needed",
+                  static_cast<unsigned long long>(contraction_ticks));
+    sum.failures.push_back(buf);
+  } else if (std::abs(contraction_rate - wp.k_sn_per_s) > 0.05 * std::abs(wp.k_sn_per_s)) {
+    std::snprintf(buf, sizeof buf, "k_sc contracted at %.3f /s while slow, not at k_sn = %.3f /s (4.27, within 5 %%)",
+                  contraction_rate, wp.k_sn_per_s);
     sum.failures.push_back(buf);
   }
 
@@ -200,6 +226,8 @@ ScenarioSummary run_fig_4_12_mapping(const ScenarioOptions& opt) {
                  "| largest hand speed (filtered) | %.3f m/s | v_ht = %.3f m/s |\n"
                  "| k_sc: initial → largest (at) → smallest → end | %.3f → %.3f (%.3f s) → %.3f → %.3f | enlarges when "
                  "fast, back to the original size when slow (Fig. 4.12 b, 4.13) |\n"
+                 "| k_sc contraction while slow, above the original (4.27) | %.3f /s over %llu ticks | k_sn = %.3f /s "
+                 "± 5 %%, ≥ 100 ticks |\n"
                  "| first fast tick | %.3f s | Fig. 4.13 a |\n"
                  "| largest origin drift | %.1f mm | > 10 mm |\n"
                  "| ticks in the fast branch / at the edge (4.29) | %llu / %llu | — |\n"
@@ -212,14 +240,16 @@ ScenarioSummary run_fig_4_12_mapping(const ScenarioOptions& opt) {
                  wp.k_sc_max, wp.k_sp_per_m, wp.k_sn_per_s, wp.v_ht_m_per_s, wp.k_dp, wp.k_em_m_per_s, max_step * 1e3,
                  static_cast<double>(max_step_at) * 1e-9, max_step_ratio * 100, max_step_bound * 1e3, max_hand_speed,
                  wp.v_ht_m_per_s, k_sc_initial, max_k_sc, static_cast<double>(k_max_at) * 1e-9, min_k_sc, k_sc_end,
+                 contraction_rate, static_cast<unsigned long long>(contraction_ticks), wp.k_sn_per_s,
                  static_cast<double>(fast_first_at) * 1e-9, max_origin_shift * 1e3,
                  static_cast<unsigned long long>(fast_ticks), static_cast<unsigned long long>(edge_ticks),
                  finished_at != 0 ? "yes" : "no", static_cast<unsigned long long>(sum.intrusions),
                  sum.failures.empty() ? "PASSED" : "FAILED");
   }
-  std::printf("  k_sc %.2f -> max %.3f (%.3f s) -> end %.4f (min %.4f); max cursor step %.3f mm (bound %.1f mm); hand "
+  std::printf("  k_sc %.2f -> max %.3f (%.3f s) -> end %.4f (min %.4f); contraction %.3f /s over %llu slow ticks (k_sn %.3f); max cursor step %.3f mm (bound %.1f mm); hand "
               "max %.3f m/s; origin drift %.1f mm; fast ticks %llu; finished at %.3f s\n",
-              k_sc_initial, max_k_sc, static_cast<double>(k_max_at) * 1e-9, k_sc_end, min_k_sc, max_step * 1e3,
+              k_sc_initial, max_k_sc, static_cast<double>(k_max_at) * 1e-9, k_sc_end, min_k_sc, contraction_rate,
+              static_cast<unsigned long long>(contraction_ticks), wp.k_sn_per_s, max_step * 1e3,
               max_step_bound * 1e3, max_hand_speed, max_origin_shift * 1e3, static_cast<unsigned long long>(fast_ticks),
               static_cast<double>(finished_at) * 1e-9);
   return finish_scenario(std::move(sum), wall_start, md);

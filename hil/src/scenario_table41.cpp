@@ -142,6 +142,7 @@ struct RunResult {
   std::uint64_t send_overruns = 0, reply_timeouts = 0, parse_errors = 0, overwrites = 0;
   double simulated_s = 0;
   std::uint64_t steps = 0;
+  std::uint64_t csv_rows = 0;  // rows this run wrote to telemetry.csv
 };
 
 const char* mode_name(config::RobotLinkMode m) { return m == config::RobotLinkMode::OpenLoop ? "open" : "closed"; }
@@ -150,7 +151,9 @@ std::string run_label(const RunSpec& s) {
          "pct-" + std::to_string(s.baud);
 }
 
-RunResult run_one(const RunSpec& spec, std::FILE* csv) {
+// `robot_response`: the mock robot controller's response time; the link expects the configured 2.7 ms
+// (RobotLinkConfig::response_time_s) whatever the mock does — the negative control makes the mock slower.
+RunResult run_one(const RunSpec& spec, std::FILE* csv, hal::Nanoseconds robot_response) {
   RunResult r;
   r.spec = spec;
   r.virt_reach_s.fill(-1);
@@ -161,6 +164,7 @@ RunResult run_one(const RunSpec& spec, std::FILE* csv) {
   // closed loop: each $J replaces the one being executed (the robot program moves to the newest target).
   mc.buffer_depth = spec.mode == config::RobotLinkMode::OpenLoop ? 8192 : 1;
   mc.initial_q = plan_point(0);
+  mc.response_time = robot_response;
   config::RobotLinkConfig lc;
   lc.port = "memory";
   lc.baud = spec.baud;
@@ -240,6 +244,7 @@ RunResult run_one(const RunSpec& spec, std::FILE* csv) {
       for (double v : virt) std::fprintf(csv, ",%.6f", v / kDegRad);
       for (double v : robot.q()) std::fprintf(csv, ",%.6f", v / kDegRad);
       std::fprintf(csv, ",%zu\n", robot.queued_targets());
+      ++r.csv_rows;
     }
     if (real_pass.next == 6 && t > real_pass.reach_s[5] + 0.3) break;
   }
@@ -278,6 +283,10 @@ ScenarioSummary run_table_4_1(const ScenarioOptions& opt) {
   const auto wall_start = std::chrono::steady_clock::now();
   ScenarioSummary sum;
   sum.name = "table-4-1";
+  // Negative control: the mock robot controller answers in 3 × 2.7 ms while the link (and so the
+  // criterion's limit) still expects 2.7 ms — the closed-loop cycles must then miss their 10 % band.
+  const bool slow_robot = negative_control(opt, sum) == "slow-robot-controller";
+  const hal::Nanoseconds robot_response = mocks::MockDensoConfig{}.response_time * (slow_robot ? 3 : 1);
   std::filesystem::create_directories(opt.out_dir);
   sum.telemetry_csv = (std::filesystem::path(opt.out_dir) / "telemetry.csv").string();
   sum.summary_json = (std::filesystem::path(opt.out_dir) / "summary.json").string();
@@ -291,15 +300,17 @@ ScenarioSummary run_table_4_1(const ScenarioOptions& opt) {
   std::vector<RunResult> results;
   for (std::uint32_t baud : {115'200u, 38'400u})
     for (auto mode : {config::RobotLinkMode::OpenLoop, config::RobotLinkMode::ClosedLoop})
-      for (double ov : {0.25, 0.50}) results.push_back(run_one({mode, ov, baud}, csv));
+      for (double ov : {0.25, 0.50}) results.push_back(run_one({mode, ov, baud}, csv, robot_response));
   const bool csv_ok = std::fclose(csv) == 0;
   if (!csv_ok) sum.failures.push_back("telemetry.csv could not be written");
 
+  sum.tick_s = static_cast<double>(kStep) * 1e-9;  // the link's lockstep: 20 µs, not the 1 ms control period
+  sum.runs = static_cast<std::uint32_t>(results.size());
   for (const auto& r : results) {
     const std::string label = run_label(r.spec);
     sum.ticks += r.steps;
     sum.simulated_s += r.simulated_s;
-    sum.telemetry_records += static_cast<std::uint64_t>(r.simulated_s * 100);
+    sum.telemetry_records += r.csv_rows;
     if (r.cycles < 10) sum.failures.push_back(label + ": fewer than 10 cycles measured");
     if (std::abs(r.mean_ms - r.expected_ms) > 0.10 * r.expected_ms)
       sum.failures.push_back(label + ": mean cycle " + std::to_string(r.mean_ms) + " ms not within 10 % of " +

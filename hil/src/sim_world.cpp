@@ -174,6 +174,8 @@ void SimWorld::finish(ScenarioSummary& s) {
   const auto host = runner_->host_compute();
   const rtos::TelemetrySummary ts = telemetry->finish();
   s.ticks = st.ticks;
+  s.tick_s = params.dt;
+  s.control_task_ran = true;
   s.simulated_s = static_cast<double>(clock.now()) * 1e-9;
   s.overruns = es.counters.overruns;
   s.clearance_measured = st.min_clearance < 1e8;
@@ -191,6 +193,7 @@ void SimWorld::finish(ScenarioSummary& s) {
   s.telemetry_records = ts.written;
   s.telemetry_dropped = ts.dropped + ts.write_errors;
   s.telemetry_hash = ts.produced_hash;
+  s.telemetry_hashed = true;
   s.final_state = to_string(app->state());
   s.telemetry_csv = ts.path;
   s.summary_json = (std::filesystem::path(opt.out_dir) / "summary.json").string();

@@ -9,7 +9,8 @@ add_library(vf2_test_allocation_counter OBJECT src/allocation_counter.cpp)
 target_include_directories(vf2_test_allocation_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(vf2_test_allocation_counter PRIVATE vf2::warnings)
 
-# vf2_test_support: header-only helpers (vf2/testing/read_file.hpp: a fixture file as one string).
+# vf2_test_support: header-only helpers (vf2/testing/read_file.hpp: a fixture file as one string;
+# vf2/testing/scratch_path.hpp: a per-process scratch file name, removed at exit).
 add_library(vf2_test_support INTERFACE)
 target_include_directories(vf2_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 

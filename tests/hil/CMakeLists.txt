@@ -16,7 +16,9 @@ if(TARGET vf2hil)
   add_test(NAME "vf2hil: fig-3-28-orientation writes telemetry, report and the end-effector plots"
            COMMAND ${CMAKE_COMMAND} -DVF2HIL=$<TARGET_FILE:vf2hil> -DNAME=fig-3-28-orientation
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/fig-outputs "-DFILES=telemetry.csv;summary.json;report.md"
-                   "-DPLOTS=ee_speed.png;ee_trajectory.png;ee_orientation.png;clearance.png"
+                   "-DPLOTS=ee_speed.png;ee_trajectory.png;ee_orientation.png"
+                   # no obstacle is in range of a field on its line: no flat clearance plot, the report says why
+                   "-DNOT_WRITTEN=clearance.png"
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_scenario_outputs.cmake)
   set_tests_properties("vf2hil: fig-3-28-orientation writes telemetry, report and the end-effector plots"
                        PROPERTIES TIMEOUT 300 LABELS hil)

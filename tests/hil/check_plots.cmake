@@ -2,6 +2,8 @@
 #   cmake -DMODE=several_dirs -DPLOT_RUN=plot_run.py -DOUT=dir -P check_plots.cmake
 #     plot_run.py given three run directories in one process: the two with a readable telemetry.csv get
 #     their PNGs, the one without is named on stderr, exit 1; no directory at all is a usage error (2).
+#     A fourth directory whose force is 0 throughout (and an old haptic_force.png in it) gets no flat
+#     plot: the old PNG is removed and its report.md says why ("## Plots not written").
 #     Needs /usr/bin/python3 with matplotlib (else it says so: the test is marked skipped).
 #   cmake -DMODE=no_matplotlib -DVF2HIL=prog -DNAME=scenario -DOUT=dir -P check_plots.cmake
 #     `vf2hil run NAME --quick` with matplotlib hidden (PYTHONPATH shadows it with a package that fails
@@ -20,7 +22,12 @@ if(MODE STREQUAL "several_dirs")
   file(WRITE "${OUT}/sim/telemetry.csv" "run,time_ns,ee_speed\nv15mm_s,0,0.0\nv15mm_s,1000000,0.014\nv15mm_s,2000000,0.016\n")
   file(WRITE "${OUT}/haptic/telemetry.csv"
        "time_ns,force_haptic_x,force_haptic_y,force_haptic_z\n0,0,0,0\n1000000,1,2,2\n2000000,3,0,4\n")
-  execute_process(COMMAND /usr/bin/python3 ${PLOT_RUN} ${OUT}/sim ${OUT}/no_csv ${OUT}/haptic
+  file(MAKE_DIRECTORY "${OUT}/flat")
+  file(WRITE "${OUT}/flat/telemetry.csv"
+       "time_ns,force_haptic_x,force_haptic_y,force_haptic_z\n0,0,0,0\n1000000,0,0,0\n2000000,0,0,0\n")
+  file(WRITE "${OUT}/flat/report.md" "# flat\n")
+  file(WRITE "${OUT}/flat/haptic_force.png" "an older run's plot")
+  execute_process(COMMAND /usr/bin/python3 ${PLOT_RUN} ${OUT}/sim ${OUT}/no_csv ${OUT}/haptic ${OUT}/flat
                   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
   if(NOT rc EQUAL 1)
     message(FATAL_ERROR "plot_run.py with an unreadable directory: expected exit 1, got ${rc}\nstdout: ${out}\nstderr: ${err}")
@@ -33,11 +40,16 @@ if(MODE STREQUAL "several_dirs")
       message(FATAL_ERROR "${f} was not written\nstdout: ${out}\nstderr: ${err}")
     endif()
   endforeach()
+  file(READ "${OUT}/flat/report.md" flat_report)
+  if(EXISTS "${OUT}/flat/haptic_force.png" OR NOT flat_report MATCHES "## Plots not written\n\n- haptic_force.png: no haptic force"
+     OR NOT out MATCHES "flat/haptic_force.png: not written")
+    message(FATAL_ERROR "a flat force was plotted, or its absence not explained\nreport.md: ${flat_report}\nstdout: ${out}")
+  endif()
   execute_process(COMMAND /usr/bin/python3 ${PLOT_RUN} RESULT_VARIABLE rc OUTPUT_QUIET ERROR_QUIET)
   if(NOT rc EQUAL 2)
     message(FATAL_ERROR "plot_run.py without a directory: expected exit 2 (usage), got ${rc}")
   endif()
-  message(STATUS "two directories plotted in one process, the third named; usage error without one")
+  message(STATUS "two directories plotted in one process, the third named, the fourth's flat plot left out and explained; usage error without one")
 elseif(MODE STREQUAL "no_matplotlib")
   file(WRITE "${OUT}/shadow/matplotlib/__init__.py" "raise ImportError('matplotlib hidden by tests/hil/check_plots.cmake')\n")
   execute_process(COMMAND ${CMAKE_COMMAND} -E env "PYTHONPATH=${OUT}/shadow" ${VF2HIL} run ${NAME} --quick --out ${OUT}/runs

@@ -1,6 +1,8 @@
-# cmake -DVF2HIL=prog -DNAME=scenario -DOUT=dir -DFILES="a;b" -DPLOTS="x.png;y.png" -P check_scenario_outputs.cmake
+# cmake -DVF2HIL=prog -DNAME=scenario -DOUT=dir -DFILES="a;b" -DPLOTS="x.png;y.png" [-DNOT_WRITTEN="z.png"]
+#       -P check_scenario_outputs.cmake
 # Runs `vf2hil run NAME --quick --out OUT`, requires exit 0 and OUT/NAME/<each of FILES>; the PLOTS too
-# when /usr/bin/python3 can import matplotlib (else vf2hil skips the plots, by design).
+# when /usr/bin/python3 can import matplotlib (else vf2hil skips the plots, by design). NOT_WRITTEN: plots
+# that must be absent (empty or flat: plot_run.py leaves them out) with report.md saying why ("- z.png: …").
 file(REMOVE_RECURSE "${OUT}/${NAME}")
 execute_process(COMMAND ${VF2HIL} run ${NAME} --quick --out ${OUT} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
@@ -18,4 +20,16 @@ foreach(f IN LISTS required)
     message(FATAL_ERROR "${NAME}: ${f} was not written to ${OUT}/${NAME}\nstdout: ${out}\nstderr: ${err}")
   endif()
 endforeach()
-message(STATUS "${NAME}: ${required} written")
+if(no_matplotlib EQUAL 0)
+  file(READ "${OUT}/${NAME}/report.md" report)
+  foreach(f IN LISTS NOT_WRITTEN)
+    if(EXISTS "${OUT}/${NAME}/${f}")
+      message(FATAL_ERROR "${NAME}: ${f} was written, but it can only be empty or flat here")
+    endif()
+    string(FIND "${report}" "- ${f}: " at)
+    if(at LESS 0)
+      message(FATAL_ERROR "${NAME}: report.md does not say why ${f} was not written\n${report}")
+    endif()
+  endforeach()
+endif()
+message(STATUS "${NAME}: ${required} written; not written, with the reason in report.md: ${NOT_WRITTEN}")

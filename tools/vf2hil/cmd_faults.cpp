@@ -84,12 +84,14 @@ int run_faults(std::uint64_t runs, std::uint64_t seed, const std::string& out, s
     all += t.injected;
     Distribution d;
     d.v = t.reaction;
+    // No gated fault of this kind: no reaction measured — "n/a", never 0 ticks.
+    char reaction[64] = "                n/a";
+    if (!d.v.empty()) std::snprintf(reaction, sizeof reaction, "%19.0f %5.0f %5.0f", d.pct(50), d.pct(99), d.pct(100));
     char line[256];
-    std::snprintf(line, sizeof line, "%-22s %8llu  %9llu  %5llu  %8llu  %5llu  %19.0f %5.0f %5.0f\n",
+    std::snprintf(line, sizeof line, "%-22s %8llu  %9llu  %5llu  %8llu  %5llu  %s\n",
                   to_string(static_cast<FaultKind>(k)), static_cast<unsigned long long>(t.injected),
                   static_cast<unsigned long long>(t.must_gate), static_cast<unsigned long long>(t.gated),
-                  static_cast<unsigned long long>(t.detected), static_cast<unsigned long long>(t.bound_ticks),
-                  d.pct(50), d.pct(99), d.pct(100));
+                  static_cast<unsigned long long>(t.detected), static_cast<unsigned long long>(t.bound_ticks), reaction);
     rep << line;
   }
   rep << "(reaction ticks: injection → the supervisor's gate, inside the controller; the bound is the fixed\n"
@@ -135,9 +137,11 @@ int run_faults(std::uint64_t runs, std::uint64_t seed, const std::string& out, s
     for (std::size_t e = 0; e < edges.size(); ++e)
       if (r <= edges[e].first) { ++counts[e]; break; }
   for (std::size_t e = 0; e < edges.size(); ++e) rep << "  " << edges[e].second << ": " << counts[e] << "\n";
-  rep << "  max: " << all_r.pct(100) << "\n\n";
-  rep << "minimum clearance per run (m): min " << clearance.pct(0) << ", p1 " << clearance.pct(1) << ", p50 "
-      << clearance.pct(50) << "\n";
+  if (all_r.v.empty()) rep << "  max: n/a (no must-gate fault was gated)\n\n";
+  else rep << "  max: " << all_r.pct(100) << "\n\n";
+  if (clearance.v.empty()) rep << "minimum clearance per run (m): n/a (no obstacle point in range in any run)\n";
+  else rep << "minimum clearance per run (m): min " << clearance.pct(0) << ", p1 " << clearance.pct(1) << ", p50 "
+           << clearance.pct(50) << " (" << clearance.v.size() << " of " << runs << " runs had an obstacle in range)\n";
   // Self and platform: reported, not (yet) violations (faults_common.cpp); "n/a" when nothing was measured.
   const auto mm = [](double m) { return m < 1e8 ? std::to_string(m * 1e3) + " mm" : std::string("n/a (nothing measured)"); };
   rep << "self-collision pairs: minimum clearance " << mm(self_min) << ", " << self_ticks << " tick(s) inside D_min"

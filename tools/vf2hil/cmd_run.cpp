@@ -70,9 +70,17 @@ namespace {
 
 // Runs one scenario into OUT/NAME/ and prints its summary; its directory is added to `to_plot` when it
 // wrote a telemetry.csv. Returns 0 when it passed.
+// With a negative control (`control`, one of info.negative_controls) the run must FAIL, with a failure
+// naming the criterion the control breaks: then it returns 0 (the criterion can fail), else 1.
 int run_one(const vf2::hil::ScenarioInfo& info, const std::string& out, std::uint64_t seed, bool quick,
-            std::vector<std::string>& to_plot) {
+            std::vector<std::string>& to_plot, const vf2::hil::NegativeControl* control = nullptr) {
+  // The scenario's own lines (its figures, printed while it runs) stand under its own header.
+  std::printf("=== %s%s%s ===\n", info.name.c_str(), control ? " — negative control " : "",
+              control ? control->name.c_str() : "");
+  if (control != nullptr) std::printf("  wrong input: %s; must fail: \"%s\"\n", control->wrong_input.c_str(), control->must_fail.c_str());
+  std::fflush(stdout);
   vf2::hil::ScenarioOptions opt;
+  if (control != nullptr) opt.negative_control = control->name;
   opt.out_dir = (std::filesystem::path(out) / info.name).string();
   opt.seed = seed;
   opt.quick = quick;
@@ -113,13 +121,25 @@ int run_one(const vf2::hil::ScenarioInfo& info, const std::string& out, std::uin
   if (opt.view != nullptr)  // a loss is named among the failures above
     std::printf("  MCAP recording        %s\n", snapshots > 0 ? mcap.c_str() : "none (this scenario runs no control task)");
   if (!s.telemetry_csv.empty()) to_plot.push_back(opt.out_dir);
+  if (control != nullptr) {
+    bool named = false;
+    for (const std::string& f : s.failures) named = named || f.find(control->must_fail) != std::string::npos;
+    std::printf("  negative control      %s\n", named ? "the criterion failed, as it must (it can fail)"
+                                                      : s.passed ? "THE RUN PASSED: the criterion did not fail"
+                                                                 : "the run failed, but not with the criterion named above");
+    return named ? 0 : 1;
+  }
   return s.passed ? 0 : 1;
 }
 
 const Registrar run_registrar([](CLI::App& app, int& exit_code) {
   CLI::App* list = app.add_subcommand("list", "the scenarios and what each reproduces");
   list->callback([&exit_code] {
-    for (const auto& s : vf2::hil::scenarios()) std::printf("%-22s %s\n", s.name.c_str(), s.description.c_str());
+    for (const auto& s : vf2::hil::scenarios()) {
+      std::printf("%-22s %s\n", s.name.c_str(), s.description.c_str());
+      for (const auto& c : s.negative_controls)
+        std::printf("%-22s   negative control %s: %s\n", "", c.name.c_str(), c.wrong_input.c_str());
+    }
     exit_code = 0;
   });
   CLI::App* run = app.add_subcommand("run", "run one scenario (NAME) or all of them (--all)");
@@ -128,7 +148,11 @@ const Registrar run_registrar([](CLI::App& app, int& exit_code) {
   auto seed = std::make_shared<std::uint64_t>(1);
   auto all = std::make_shared<bool>(false);
   auto quick = std::make_shared<bool>(false);
+  auto control = std::make_shared<std::string>();
   run->add_option("name", *name, "scenario name (see `vf2hil list`)");
+  run->add_option("--negative-control", *control,
+                  "run NAME with one of its deliberately wrong inputs (`vf2hil list` names them): exit 0 only if the "
+                  "criterion it targets FAILS");
   run->add_option("--out", *out, "output directory (one sub-folder per scenario)");
   run->add_option("--seed", *seed, "seed of the simulated operator and scene");
   run->add_flag("--all", *all, "run every scenario");
@@ -141,9 +165,27 @@ const Registrar run_registrar([](CLI::App& app, int& exit_code) {
     }
     int failed = 0;
     std::vector<std::string> to_plot;
+    if (*all && !control->empty()) {
+      std::fprintf(stderr, "vf2hil run: --negative-control needs one scenario NAME, not --all\n");
+      exit_code = 2;
+      return;
+    }
     for (const auto& s : vf2::hil::scenarios()) {
       if (!*all && s.name != *name) continue;
-      failed += run_one(s, *out, *seed, *quick, to_plot) != 0;
+      const vf2::hil::NegativeControl* nc = nullptr;
+      if (!control->empty()) {
+        for (const auto& c : s.negative_controls)
+          if (c.name == *control) nc = &c;
+        if (nc == nullptr) {
+          std::string known;
+          for (const auto& c : s.negative_controls) known += (known.empty() ? "" : ", ") + c.name;
+          std::fprintf(stderr, "vf2hil run: %s has no negative control '%s' (%s)\n", s.name.c_str(), control->c_str(),
+                       known.empty() ? "it has none" : ("it has: " + known).c_str());
+          exit_code = 2;
+          return;
+        }
+      }
+      failed += run_one(s, *out, *seed, *quick, to_plot, nc) != 0;
       if (!*all) {
         make_plots(to_plot);
         exit_code = failed ? 1 : 0;

@@ -10,7 +10,8 @@ Which plots a run gets depends on the columns its CSV has:
   * q_command_<j>[_deg] and q_<j>[_deg]  -> joints_<run>.png: virtual (dashed) vs actual (solid), Fig. 4.22/4.25/4.28
   * the same, with a `run` column        -> also delay_<run>.png: time delay of J1, Fig. 4.23/4.26
                                             (not for SimWorld CSVs with a `run` column: runs folded into one)
-  * force_haptic_x/y/z                   -> haptic_force.png: |F_h| over time in kgf, Fig. 4.24/4.34
+  * force_haptic_x/y/z                   -> haptic_force.png: |F_h| over time in N (the unit vf2hil prints;
+                                            the thesis's kgf on the right axis), Fig. 4.24/4.34
   * ee_speed_mps                         -> ee_speed.png, Fig. 3.27/4.35
   * ee_speed (SimWorld telemetry)        -> ee_speed.png, every run on one axis (desired speed dashed when
                                             the run is named vNNmm_s), Fig. 3.27/4.35
@@ -21,9 +22,12 @@ Which plots a run gets depends on the columns its CSV has:
   * clearance_link_* with a `run` column -> clearance.png: smallest link-to-obstacle distance to D_min per
                                             run, Fig. 4.15
   * cursor_u_mm / cursor_v_mm (+ track)  -> cursor_scatter.png around the track, Fig. 5.34
-  * haptic_force_n + ee_speed_mps (+ case) -> force_speed.png: haptic force vs end-effector speed, Fig. 5.34 left
+  * haptic_force_n + ee_speed_mps (+ case) -> force_speed.png: haptic force (N) vs end-effector speed, Fig. 5.34 left
   * RUN_DIR/workspace.csv (fig-4-12-mapping: cursor/origin/ee, k_sc, cursor_speed_mps, fast)
                                          -> workspace_path.png (Fig. 4.12 style) and workspace_k_sc.png (Fig. 4.13)
+No empty or flat plot is written: a plot whose quantity never varies (no force rendered, no obstacle in
+range, an arm that did not move) is left out — an older PNG of that name is removed — and the reason is
+printed and written to RUN_DIR/report.md under "Plots not written".
 Headless (Agg). Needs only python3 + matplotlib (Debian: python3-matplotlib). Exit 0 when every plot
 that the columns allow was written; 1 when some RUN_DIR's CSV was unreadable (the other directories are
 still plotted); 2 without a RUN_DIR.
@@ -39,6 +43,32 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 KGF = 9.80665
+
+# Plots left out of the run directory being plotted, with the reason: (file name, why). plot_run_dir()
+# resets it, reports it and writes it into report.md.
+SKIPPED = []
+
+
+def varies(values, tol=1e-12):
+    """True when the finite values exist and are not all the same (a plot of them shows something)."""
+    finite = [v for v in values if math.isfinite(v)]
+    return bool(finite) and max(finite) - min(finite) > tol
+
+
+def skip(out_dir, filename, why):
+    """Records that out_dir/filename is not written, and why; removes an older file of that name. None."""
+    SKIPPED.append((filename, why))
+    try:
+        os.remove(os.path.join(out_dir, filename))
+    except FileNotFoundError:
+        pass
+    return None
+
+
+def force_axes(ax):
+    """The thesis's unit beside ours: a right-hand axis in kgf on a force axis in N."""
+    sec = ax.secondary_yaxis("right", functions=(lambda n: n / KGF, lambda k: k * KGF))
+    sec.set_ylabel("(kgf, as in the thesis)")
 
 # Fixed margins for the single-axis time plots of SimWorld's telemetry (ee_speed, ee_orientation,
 # clearance): tight_layout would lay each figure out by drawing it once more.
@@ -178,6 +208,8 @@ def plot_sim_ee_speed(out_dir, t_all, cols):
     """SimWorld's ee_speed (NaN while the controller does not step), every run on one axis, each run's
     desired speed dashed in its colour when the run is named like v35mm_s."""
     speed = floats(cols["ee_speed"])
+    if not varies(speed):
+        return skip(out_dir, "ee_speed.png", "the end-effector speed never varied (the arm did not move)")
     fig, ax = plt.subplots(figsize=(8, 4))
     top = 0.0
     for run, idx in split_runs(cols, len(speed)):
@@ -256,6 +288,8 @@ def plot_clearance(out_dir, t_all, cols):
     links = [floats(cols[c]) for c in cols if c.startswith("clearance_link_")]
     n = len(links[0])
     c = [min(l[k] for l in links) for k in range(n)]
+    if not varies([v if abs(v) < 10 else float("nan") for v in c]):
+        return skip(out_dir, "clearance.png", "no obstacle point was in range of any link's field (nothing measured)")
     fig, ax = plt.subplots(figsize=(8, 4))
     for run, idx in split_runs(cols, n):
         idx = thin(idx, 3000)
@@ -277,13 +311,16 @@ def time_axis(cols):
 def plot_force_speed(out_dir, cols):
     """Fig. 5.34 left: the haptic force against the end-effector speed, one colour per case."""
     groups = cols.get("case", ["all"] * len(cols["ee_speed_mps"]))
+    if not varies(floats(cols["haptic_force_n"])):
+        return skip(out_dir, "force_speed.png", "the haptic force never varied (no force rendered)")
     fig, ax = plt.subplots(figsize=(6, 5))
     for g in in_order_of_appearance(groups)[:8]:
         idx = [i for i, x in enumerate(groups) if x == g]
-        ax.plot([float(cols["ee_speed_mps"][i]) for i in idx], [float(cols["haptic_force_n"][i]) / KGF for i in idx],
+        ax.plot([float(cols["ee_speed_mps"][i]) for i in idx], [float(cols["haptic_force_n"][i]) for i in idx],
                 ".", ms=1.5, label=g)
-    label_axes(ax, "end-effector speed (m/s)", "haptic force (kgf)", "Haptic force vs end-effector speed",
+    label_axes(ax, "end-effector speed (m/s)", "haptic force (N)", "Haptic force vs end-effector speed",
                legend=dict(fontsize=6, markerscale=6))
+    force_axes(ax)
     return save_figure(fig, out_dir, "force_speed.png")
 
 
@@ -338,17 +375,22 @@ def plot_workspace(out_dir):
 
 
 def plot_haptic_force(out_dir, t_all, cols):
-    """|F_h| (force_haptic_x/y/z) over time in kgf, Fig. 4.24/4.34."""
+    """|F_h| (force_haptic_x/y/z) over time in N (kgf on the right axis), Fig. 4.24/4.34."""
     fx, fy, fz = (floats(cols[f"force_haptic_{a}"]) for a in "xyz")
-    mag = [math.sqrt(x * x + y * y + z * z) / KGF for x, y, z in zip(fx, fy, fz)]
+    mag = [math.sqrt(x * x + y * y + z * z) for x, y, z in zip(fx, fy, fz)]
+    if not varies(mag):
+        return skip(out_dir, "haptic_force.png", "no haptic force was rendered (|F_h| constant throughout)")
     fig, ax = plt.subplots(figsize=(8, 4))
     ax.plot(t_all, mag, lw=0.8)
-    label_axes(ax, "time (s)", "|F_h| (kgf)", "Haptic force over time")
+    label_axes(ax, "time (s)", "|F_h| (N)", "Haptic force over time")
+    force_axes(ax)
     return save_figure(fig, out_dir, "haptic_force.png")
 
 
 def plot_ee_speed_mps(out_dir, t_all, cols):
     """The link tests' ee_speed_mps over time (m/s), Fig. 3.27/4.35."""
+    if not varies(floats(cols["ee_speed_mps"])):
+        return skip(out_dir, "ee_speed.png", "the end-effector speed never varied (the arm did not move)")
     fig, ax = plt.subplots(figsize=(8, 4))
     ax.plot(t_all, floats(cols["ee_speed_mps"]), lw=0.8)
     label_axes(ax, "time (s)", "end-effector speed (m/s)", "End-effector speed")
@@ -386,6 +428,7 @@ def plot_run_dir(out_dir):
     except ValueError as e:
         print(f"plot_run.py: {path}: {e}", file=sys.stderr)
         return None
+    SKIPPED.clear()
     written = []
     jc = joint_columns(header)
     if jc and "run" in cols and "ee_position_x" in cols:
@@ -420,7 +463,30 @@ def plot_run_dir(out_dir):
         written.extend(plot_workspace(out_dir))
     except (OSError, ValueError) as e:
         print(f"plot_run.py: workspace.csv: {e}", file=sys.stderr)
-    return written
+    note_skipped(out_dir)
+    return [w for w in written if w]
+
+
+REPORT_SECTION = "## Plots not written"
+
+
+def note_skipped(out_dir):
+    """Prints the plots left out and why, and writes them into out_dir/report.md (replacing an earlier
+    section of this script), so the report says why a plot it may name is absent."""
+    for name, why in SKIPPED:
+        print(f"  plot {os.path.join(out_dir, name)}: not written: {why}")
+    report = os.path.join(out_dir, "report.md")
+    if not os.path.exists(report):
+        return
+    with open(report, encoding="utf-8") as f:
+        text = f.read()
+    cut = text.find(REPORT_SECTION)
+    if cut >= 0:
+        text = text[:cut].rstrip("\n") + "\n"
+    if SKIPPED:
+        text += f"\n{REPORT_SECTION}\n\n" + "".join(f"- {name}: {why}\n" for name, why in SKIPPED)
+    with open(report, "w", encoding="utf-8") as f:
+        f.write(text)
 
 
 def main(argv):

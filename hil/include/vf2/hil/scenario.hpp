@@ -29,15 +29,30 @@ struct ScenarioOptions {
   // Pace the lockstep simulation at the control period of wall time (1 kHz) so a person can watch it;
   // false (the default): as fast as the host runs, bit-identical either way.
   bool realtime = false;
+  // A negative control (issue 16): "" = the real run; else the name of one of the scenario's
+  // ScenarioInfo::negative_controls — a deliberately wrong input under which its pass criterion MUST fail
+  // (a run that then passes shows a criterion that cannot fail). An unknown name: std::invalid_argument.
+  std::string negative_control;
 };
 
 struct ScenarioSummary {
   std::string name;
+  std::string negative_control;  // the deliberately wrong input this run made ("" = the real run)
   bool passed = false;
   std::vector<std::string> failures;  // each violated criterion, in words
+  // `ticks` lockstep steps of `tick_s` each (1 ms: the control period; table-4-1 steps its link at 20 µs),
+  // summed over the scenario's `runs` (a multi-run scenario folds several worlds into one summary), so
+  // ticks·tick_s = simulated_s, the simulated time of all its runs together.
   std::uint64_t ticks = 0;
+  double tick_s = 1e-3;
+  std::uint32_t runs = 1;
   double simulated_s = 0.0;
   double wall_s = 0.0;
+  // A control task (ControlApp) ran: set by SimWorld::finish. When false (table-4-1: the robot link alone;
+  // table-5-8-hfsc: the haptic loop alone) the controller's figures — haptic force, e-stop, step time,
+  // end-effector speed, blasting, path — were not measured: "n/a" in the print, null in summary.json.
+  bool control_task_ran = false;
+  bool telemetry_hashed = false;  // telemetry_hash is a hash of the records (else "n/a", null)
   std::uint64_t overruns = 0;
   double min_clearance_m = 0.0;             // meaningful only when clearance_measured
   bool clearance_measured = false;          // some capsule found an obstacle point in range (else: none in range)
@@ -77,10 +92,20 @@ struct ScenarioSummary {
 
 using ScenarioFn = std::function<ScenarioSummary(const ScenarioOptions&)>;
 
+// A deliberately wrong input of a scenario and the criterion it must break (issue 16: "a figure must be
+// able to fail"). tests/boards_sim/test_negative_controls.cpp runs each and requires the run to FAIL
+// with a failure containing `must_fail`; `vf2hil run NAME --negative-control CONTROL` runs one by hand.
+struct NegativeControl {
+  std::string name;        // e.g. "no-environment-field"
+  std::string wrong_input; // what is changed, in words
+  std::string must_fail;   // a piece of the failure text the criterion writes
+};
+
 struct ScenarioInfo {
   std::string name;
   std::string description;
   ScenarioFn run;
+  std::vector<NegativeControl> negative_controls{};  // empty: see the scenario's file for where its control is
 };
 
 [[nodiscard]] const std::vector<ScenarioInfo>& scenarios();
