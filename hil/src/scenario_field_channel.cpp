@@ -4,9 +4,12 @@
 // mocks in lockstep (1 kHz), with the full VF² controller keeping the nozzle out of every D_min.
 // Reported beside the thesis: the haptic-force range (thesis 0.2–0.8 kgf) and the mean end-effector
 // speed (thesis ≈ 0.27 m/s). Pass: no intrusion into any D_min, no overrun (and SimWorld's checks).
-// Negative controls (issue 16): "no-environment-field" (K_f = 0, the operator as in the real run) and
-// "no-environment-field-into-web" (K_f = 0 and the raster 250 mm into the web, a hand that leans through
-// the surface): the no-intrusion criterion must fail — tests/boards_sim/test_negative_controls.cpp.
+// Negative control (issue 16) "no-environment-field": K_f = 0, the operator as in the real run. It does NOT
+// fail the no-intrusion criterion (measured: minimum clearance 110.9 mm to D_min without the field, 111.7 mm
+// with it; with the raster also moved 250 mm into the web: 185 mm): this operator never brings a link near
+// the channel, so the criterion cannot fail here and the field is not exercised by this scenario — open
+// (tools/vf2hil/README.md, "Negative controls"). `vf2hil run field-channel --negative-control
+// no-environment-field` exits 1 until the scenario's operator works close enough to the steel to need it.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -31,7 +34,6 @@ ScenarioSummary run_field_channel(const ScenarioOptions& opt) {
   const std::string control = negative_control(opt, sum);
   runtime::AppParams params = default_app_params();
   if (!control.empty()) params.controller.vf2.k_f = 0.0;  // the environment's repulsive field off (bypassing the validator)
-  const double into_web = control == "no-environment-field-into-web" ? 0.25 : 0.0;  // m behind the web's face
   SimWorld world(opt, scene::default_bridge_cloud(scene::kThesisCloudPoints, opt.seed), params);
 
   const Nanoseconds homing_end = 600 * kMs, arm = 800 * kMs, enable_at = 1000 * kMs, teleop = 1200 * kMs;
@@ -44,7 +46,7 @@ ScenarioSummary run_field_channel(const ScenarioOptions& opt) {
   haptic::OperatorModelParams op;
   op.seed = opt.seed;
   op.path.kind = haptic::TaskPathKind::IBeamRaster;
-  op.path.centre_m = Vec3(-0.3, layout.channel_y - into_web, web_bottom + 0.20);
+  op.path.centre_m = Vec3(-0.3, layout.channel_y, web_bottom + 0.20);
   op.path.axis_u = Vec3::UnitX();
   op.path.axis_v = -Vec3::UnitZ();
   op.path.raster_width_m = 0.6;

@@ -8,11 +8,14 @@
 // the blast stream reaches through the hole while the nozzle and wrist stay clear of its rim.
 //
 // Pass (as the core test "scenario 1"): at the end of each rest the spot is within 30 mm of its target;
-// for targets 2–4 the spot is beyond the plate (x > 1.13 m); no intrusion into any D_min; no overrun.
+// for targets 2–4 the spot is beyond the plate (x > 1.13 m) and the blast stream (nozzle tip → spot) crosses
+// the plate's plane inside the hole (the stream is not in any field: without this check a spot behind the
+// solid plate "passed" — found by the negative control below); no intrusion into any D_min; no overrun.
 // Full: glides at 0.1 m/s, 3 s rests. Quick (CI): glides at 0.4 m/s, 1 s rests.
 // Negative control (issue 16) "targets-behind-plate": targets 2–4 moved 450 mm sideways (+y), behind the
-// plate's solid part, 150 mm or more from the hole's rim: the arm cannot pass, so "within 30 mm" /
-// "beyond the plate" must fail (tests/boards_sim/test_negative_controls.cpp).
+// plate's solid part, 150 mm or more from the hole's rim: the fields keep the arm in front, the free stream
+// length still reaches the spot — through steel — so "through the hole" must fail
+// (tests/boards_sim/test_negative_controls.cpp).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -56,6 +59,7 @@ ScenarioSummary run_fig_3_24_hole(const ScenarioOptions& opt) {
   PathLegs seq(world, legs);
   struct Reached {
     double error_m = 0.0, spot_x = 0.0, tip_x = 0.0;
+    double crossing_from_hole_m = -1.0;  // where the stream crosses x = plate: distance from the hole's centre (-1: no crossing)
     bool measured = false;
   };
   std::vector<Reached> reached(targets.size());
@@ -67,6 +71,11 @@ ScenarioSummary run_fig_3_24_hole(const ScenarioOptions& opt) {
     Vec3 tip_a, tip_b;
     c.capsule_axis(c.config().capsules.count - 1, tip_a, tip_b);  // the nozzle tip capsule
     r.tip_x = tip_b.x();
+    const Vec3 spot = c.output().end_effector.p;
+    if (tip_b.x() < kPlateX && spot.x() > kPlateX) {  // the stream crosses the plate's plane
+      const Vec3 at = tip_b + (spot - tip_b) * ((kPlateX - tip_b.x()) / (spot.x() - tip_b.x()));
+      r.crossing_from_hole_m = (at - hole_centre).norm();
+    }
     r.measured = true;
   };
   world.script = [&seq](Nanoseconds now) { seq.tick(now); };
@@ -90,6 +99,9 @@ ScenarioSummary run_fig_3_24_hole(const ScenarioOptions& opt) {
     if (!(r.error_m < kTolerance))
       sum.failures.push_back(who + ": the spot ended " + std::to_string(r.error_m * 1e3) + " mm from it (limit 30 mm)");
     if (k > 0 && !(r.spot_x > kPlateX)) sum.failures.push_back(who + ": the spot is not beyond the plate");
+    if (k > 0 && r.crossing_from_hole_m > kHoleRadius)
+      sum.failures.push_back(who + ": the blast stream crosses the plate " + std::to_string(r.crossing_from_hole_m * 1e3) +
+                             " mm from the hole's centre, outside the hole (radius 220 mm): through steel");
   }
   if (!(sum.min_clearance_m > 0.0)) sum.failures.push_back("a link touched its D_min (minimum clearance ≤ 0)");
   if (sum.overruns > 0) sum.failures.push_back(std::to_string(sum.overruns) + " overrun(s)");
@@ -101,13 +113,15 @@ ScenarioSummary run_fig_3_24_hole(const ScenarioOptions& opt) {
                  "Plate 1.2 × 1.0 m at x = %.2f m with a hole of radius %.0f mm centred on (%.2f, %.2f, %.2f) m (%zu points). "
                  "PathFollow glides the target between the four points at %.0f mm/s and rests it %.1f s on each; "
                  "stream direction (1, 0, 0.15), free stream length; lockstep 1 kHz through the real drivers and "
-                 "the mocks.\n\n| target | position (m) | spot error after the rest | spot x | nozzle tip x |\n"
-                 "|---|---|---|---|---|\n",
+                 "the mocks.\n\n| target | position (m) | spot error after the rest | spot x | nozzle tip x | stream "
+                 "crosses the plate, from the hole's centre |\n|---|---|---|---|---|---|\n",
                  kPlateX, 1e3 * kHoleRadius, hole_centre.x(), hole_centre.y(), hole_centre.z(), kPoints,
                  params.path_speed * 1e3, static_cast<double>(rest) * 1e-9);
     for (std::size_t k = 0; k < targets.size(); ++k)
-      std::fprintf(md, "| %zu | (%.2f, %.2f, %.2f) | %.1f mm | %.3f m | %.3f m |\n", k + 1, targets[k].x(),
-                   targets[k].y(), targets[k].z(), reached[k].error_m * 1e3, reached[k].spot_x, reached[k].tip_x);
+      std::fprintf(md, "| %zu | (%.2f, %.2f, %.2f) | %.1f mm | %.3f m | %.3f m | %s |\n", k + 1, targets[k].x(),
+                   targets[k].y(), targets[k].z(), reached[k].error_m * 1e3, reached[k].spot_x, reached[k].tip_x,
+                   reached[k].crossing_from_hole_m < 0 ? "— (no crossing)"
+                                                       : (std::to_string(static_cast<int>(reached[k].crossing_from_hole_m * 1e3 + 0.5)) + " mm").c_str());
     std::fprintf(md,
                  "\nThe spot is the end of the blast stream, whose length (J7) is free here: the stream reaches "
                  "through the hole while the nozzle and the wrist stay in front of the plate, clear of its rim "
@@ -117,8 +131,9 @@ ScenarioSummary run_fig_3_24_hole(const ScenarioOptions& opt) {
                  "| targets reached beyond the plate | %d of 3 | 3 of 3 (Fig. 3.24) |\n"
                  "| minimum clearance to D_min | %.1f mm | no collision (Fig. 3.24) |\n"
                  "| intrusions into D_min | %llu ticks | — |\n| overruns | %llu | — |\n\n"
-                 "Pass: every spot within 30 mm of its target after the rest, targets 2–4 beyond the plate, no "
-                 "intrusion, no overrun. Result: **%s**.\n\n"
+                 "Pass: every spot within 30 mm of its target after the rest, targets 2–4 beyond the plate with the "
+                 "stream through the hole (≤ 220 mm from its centre where it crosses the plate), no intrusion, no "
+                 "overrun. Result: **%s**.\n\n"
                  "Plots: ee_trajectory.png (Fig. 3.24 style), joints_run.png (Fig. 3.25 style), ee_speed.png.\n",
                  static_cast<int>(std::count_if(reached.begin() + 1, reached.end(),
                                                 [&](const Reached& r) { return r.measured && r.error_m < kTolerance && r.spot_x > kPlateX; })),

@@ -11,8 +11,9 @@
 // Full: the thesis's 600 × 300 mm area, 4 rows 100 mm apart (the core test's raster, 2.7 m: 180 s at
 // 15 mm/s). Quick (CI): the raster scaled in time, 1.2 s along the first row, 0.4 s down, 0.6 s back
 // along the second, at every speed, so each run has the same two corners in its measured window.
-// Negative control (issue 16) "speed-not-raised": every run at 15 mm/s (the speed the criterion thinks it
-// raised is not): "the speed error did not grow" must fail (tests/boards_sim/test_negative_controls.cpp).
+// Negative control (issue 16) "speed-lowered": the runs at 75, 35, 15 mm/s — the speed falls from run to
+// run while the criterion expects it to rise: "the speed error did not grow" must fail
+// (tests/boards_sim/test_negative_controls.cpp).
 #include <chrono>
 #include <cmath>
 #include <utility>
@@ -46,8 +47,8 @@ ScenarioSummary run_fig_3_27_speed(const ScenarioOptions& opt) {
     return w;
   };
 
-  const bool not_raised = negative_control(opt, sum) == "speed-not-raised";
-  const std::vector<double> speeds = not_raised ? std::vector<double>{0.015, 0.015, 0.015} : std::vector<double>{0.015, 0.035, 0.075};
+  const bool lowered = negative_control(opt, sum) == "speed-lowered";
+  const std::vector<double> speeds = lowered ? std::vector<double>{0.075, 0.035, 0.015} : std::vector<double>{0.015, 0.035, 0.075};
   std::vector<TrackingRun> runs;
   JointVec parked = JointVec::Zero();
   for (std::size_t k = 0; k < speeds.size(); ++k) {

@@ -2,4 +2,5 @@
 # mocks, the supervisor, the haptic loop and VF², with faults injected at the devices.
 vf2_add_catch_test(NAME vf2_boards_sim_tests SOURCES test_sim_faults.cpp test_main_job.cpp test_sim_telemetry.cpp test_fig_scenarios.cpp
   test_wire_reaction.cpp test_overrun_budget.cpp test_config_valid.cpp test_enable_switch.cpp test_oscillation.cpp test_summary_pairs.cpp
-  test_teleop_modes.cpp test_teleop_scenarios.cpp test_stylus_protocol.cpp LIBS vf2::hil)
+  test_teleop_modes.cpp test_teleop_scenarios.cpp test_stylus_protocol.cpp
+  test_negative_controls.cpp LIBS vf2::hil vf2_test_support)

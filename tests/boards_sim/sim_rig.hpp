@@ -7,6 +7,7 @@
 #include <memory>
 #include <string>
 
+#include "vf2/testing/scratch_path.hpp"
 #include "vf2/hil/sim_world.hpp"
 #include "vf2/core/scene/bridge_scene.hpp"
 
@@ -14,13 +15,14 @@ namespace sim_test {
 
 using namespace vf2;
 using namespace vf2::boards;
+using namespace vf2::hil;  // SimWorld, ScenarioOptions, default_app_params (hil/, since the one-library move)
 using hal::Nanoseconds;
 inline constexpr Nanoseconds kMs = hal::kNsPerMs;
 
 struct Rig {
   explicit Rig(const std::string& name, std::size_t points = 20'000,
                const runtime::AppParams& params = default_app_params()) {
-    opt.out_dir = (std::filesystem::temp_directory_path() / ("vf2_sim_test_" + name)).string();
+    opt.out_dir = vf2::testing::scratch_path("vf2_sim_test_" + name);
     opt.live_status = false;
     w = std::make_unique<SimWorld>(opt, scene::default_bridge_cloud(points, 3), params);
     w->script = [this](Nanoseconds now) {

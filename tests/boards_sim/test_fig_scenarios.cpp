@@ -8,6 +8,7 @@
 #include <set>
 #include <string>
 
+#include "vf2/testing/scratch_path.hpp"
 #include "vf2/hil/scenario.hpp"
 
 TEST_CASE("fig-4-15-kf (quick): passes, merges its three runs into one CSV and is bit-reproducible", "[sim][figs]") {
@@ -16,9 +17,9 @@ TEST_CASE("fig-4-15-kf (quick): passes, merges its three runs into one CSV and i
   vf2::hil::ScenarioOptions opt;
   opt.quick = true;
   opt.live_status = false;
-  opt.out_dir = (std::filesystem::temp_directory_path() / "vf2_fig_4_15_a").string();
+  opt.out_dir = vf2::testing::scratch_path("vf2_fig_4_15_a");
   const auto a = info->run(opt);
-  opt.out_dir = (std::filesystem::temp_directory_path() / "vf2_fig_4_15_b").string();
+  opt.out_dir = vf2::testing::scratch_path("vf2_fig_4_15_b");
   const auto b = info->run(opt);
   for (const auto& f : a.failures) UNSCOPED_INFO(f);
   REQUIRE(a.passed);
@@ -58,9 +59,9 @@ TEST_CASE("fig-3-24-hole (quick): PathFollow in legs reaches every target and is
   vf2::hil::ScenarioOptions opt;
   opt.quick = true;
   opt.live_status = false;
-  opt.out_dir = (std::filesystem::temp_directory_path() / "vf2_fig_3_24_a").string();
+  opt.out_dir = vf2::testing::scratch_path("vf2_fig_3_24_a");
   const auto a = info->run(opt);
-  opt.out_dir = (std::filesystem::temp_directory_path() / "vf2_fig_3_24_b").string();
+  opt.out_dir = vf2::testing::scratch_path("vf2_fig_3_24_b");
   const auto b = info->run(opt);
   for (const auto& f : a.failures) UNSCOPED_INFO(f);
   REQUIRE(a.passed);

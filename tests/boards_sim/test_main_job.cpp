@@ -4,6 +4,7 @@
 
 #include <filesystem>
 
+#include "vf2/testing/scratch_path.hpp"
 #include "vf2/hil/scenario.hpp"
 
 TEST_CASE("Main job: ibeam-blast (quick) passes and is bit-reproducible", "[sim][main-job]") {
@@ -12,9 +13,9 @@ TEST_CASE("Main job: ibeam-blast (quick) passes and is bit-reproducible", "[sim]
   vf2::hil::ScenarioOptions opt;
   opt.quick = true;
   opt.live_status = false;
-  opt.out_dir = (std::filesystem::temp_directory_path() / "vf2_main_job_a").string();
+  opt.out_dir = vf2::testing::scratch_path("vf2_main_job_a");
   const auto a = info->run(opt);
-  opt.out_dir = (std::filesystem::temp_directory_path() / "vf2_main_job_b").string();
+  opt.out_dir = vf2::testing::scratch_path("vf2_main_job_b");
   const auto b = info->run(opt);
   for (const auto& f : a.failures) UNSCOPED_INFO(f);
   REQUIRE(a.passed);
@@ -36,7 +37,7 @@ TEST_CASE("Main job: the e-stop reaction is measured on the wires, from the pres
   vf2::hil::ScenarioOptions opt;
   opt.quick = true;
   opt.live_status = false;
-  opt.out_dir = (std::filesystem::temp_directory_path() / "vf2_main_job_wire").string();
+  opt.out_dir = vf2::testing::scratch_path("vf2_main_job_wire");
   const auto s = info->run(opt);
   INFO(vf2::hil::format_summary(s));
   const vf2::hil::WireReaction& w = s.estop_wire;

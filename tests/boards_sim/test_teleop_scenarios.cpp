@@ -10,7 +10,7 @@
 #include "vf2/hil/teleop_scenarios.hpp"
 
 namespace {
-using namespace vf2::boards;
+using namespace vf2::hil;  // ScenarioOptions, ScenarioSummary (hil/, since the one-library move)
 
 ScenarioOptions options(const std::string& name) {
   ScenarioOptions opt;

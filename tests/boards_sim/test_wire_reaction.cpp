@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <memory>
 
+#include "vf2/testing/scratch_path.hpp"
 #include "vf2/boards/sim_board.hpp"
 #include "vf2/hil/sim_world.hpp"
 #include "vf2/hil/wire_reaction.hpp"
@@ -71,7 +72,7 @@ struct Outcome {
 
 // A sim board and the control task, Teleop with the grip held, the e-stop pressed, 1.5 s of stop.
 Outcome press_estop(const std::string& name, const Variant& v) {
-  const std::string dir = (std::filesystem::temp_directory_path() / ("vf2_wire_" + name)).string();
+  const std::string dir = vf2::testing::scratch_path("vf2_wire_" + name);
   boards::SimBoardParams bp = boards::default_sim_params(dir, 1);
   bp.robot_link.baud = v.baud;
   bp.mock_denso.baud = v.baud;

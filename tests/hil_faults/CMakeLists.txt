@@ -1,7 +1,7 @@
 # The reliability campaign's tests: regression replays of the seeds `vf2hil faults` / `adversarial` found
 # violations with (Catch2, against the campaigns of vf2::hil), and the campaign commands
 # themselves as CTests (quick variants; the soak for 60 s in real time).
-vf2_add_catch_test(NAME vf2_hil_faults_tests SOURCES test_fault_replays.cpp test_adversarial.cpp LIBS vf2::hil)
+vf2_add_catch_test(NAME vf2_hil_faults_tests SOURCES test_fault_replays.cpp test_adversarial.cpp LIBS vf2::hil vf2_test_support)
 target_compile_definitions(vf2_hil_faults_tests PRIVATE VF2_TEST_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 
 add_test(NAME vf2hil_faults_quick COMMAND vf2hil faults --quick --out ${CMAKE_CURRENT_BINARY_DIR}/faults-quick)

@@ -6,6 +6,7 @@
 
 #include <filesystem>
 
+#include "vf2/testing/scratch_path.hpp"
 #include "vf2/hil/faults_adversary.hpp"
 #include "vf2/hil/faults_config.hpp"
 
@@ -15,7 +16,7 @@ namespace {
 AdversaryOptions options(const std::string& name, std::uint64_t ticks) {
   AdversaryOptions o;
   o.ticks = ticks;
-  o.out_dir = (std::filesystem::temp_directory_path() / ("vf2_hil_adversarial_" + name)).string();
+  o.out_dir = vf2::testing::scratch_path("vf2_hil_adversarial_" + name);
   return o;
 }
 void require_clean(const AdversaryResult& r) {

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 
+#include "vf2/testing/scratch_path.hpp"
 #include "vf2/hil/faults_campaign.hpp"
 
 using namespace vf2::hil::faults;
@@ -13,7 +14,7 @@ namespace {
 CampaignOptions options(const std::string& name, std::uint64_t ticks = 1500) {
   CampaignOptions o;
   o.ticks = ticks;
-  o.out_dir = (std::filesystem::temp_directory_path() / ("vf2_hil_faults_" + name)).string();
+  o.out_dir = vf2::testing::scratch_path("vf2_hil_faults_" + name);
   return o;
 }
 void require_clean(const RunResult& r) {
