@@ -259,17 +259,6 @@ ScenarioSummary run_table_5_8_hfsc(const ScenarioOptions& opt) {
           force[b][w][h] += r.force_mean_N / seeds;
         }
   if (std::fclose(csv) != 0) sum.failures.push_back("telemetry.csv could not be written");
-  // The tables' figures in summary.json (the README is written from them).
-  for (std::size_t b = 0; b < 3; ++b)
-    for (std::size_t w = 0; w < 4; ++w) {
-      const std::string key = "beta" + std::to_string(b + 1) + ".phi" + std::to_string(static_cast<int>(std::lround(kWidths[w] * 1e3))) + "mm.";
-      sum.figures.emplace_back(key + "sigma_off_mm", sigma[b][w][0] * 1e3);
-      sum.figures.emplace_back(key + "sigma_on_mm", sigma[b][w][1] * 1e3);
-      sum.figures.emplace_back(key + "ip_off", ip[b][w][0]);
-      sum.figures.emplace_back(key + "ip_on", ip[b][w][1]);
-      sum.figures.emplace_back(key + "thesis_sigma_off_mm", kThesisSigmaOff[b][w]);
-      sum.figures.emplace_back(key + "thesis_sigma_on_mm", kThesisSigmaOn[b][w]);
-    }
 
   sum.tick_s = kDt;
   sum.runs = static_cast<std::uint32_t>(3 * 4 * 2 * seeds);
@@ -291,6 +280,8 @@ ScenarioSummary run_table_5_8_hfsc(const ScenarioOptions& opt) {
       figure("speed_off_mps", speed[b][w][0]);
       figure("speed_on_mps", speed[b][w][1]);
       figure("hfsc_active", active[b][w][1]);
+      figure("thesis_sigma_off_mm", kThesisSigmaOff[b][w]);  // Table 5.8, quoted beside ours
+      figure("thesis_sigma_on_mm", kThesisSigmaOn[b][w]);
       if (ratio <= kImprovement) {
         ++improved;
         continue;
