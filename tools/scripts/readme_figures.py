@@ -277,6 +277,142 @@ def hfsc(r):
     return "\n".join(out) + "\n"
 
 
+class Text:
+    """A text report a command wrote (vf2hil faults / adversarial / soak, the fuzz summary): figures by pattern."""
+
+    def __init__(self, r, rel):
+        path = ROOT / rel
+        if not path.is_file():
+            raise SystemExit(f"readme_figures: {rel}: missing (the results file this block is written from)")
+        r.used.append(rel)
+        self.rel, self.text = rel, path.read_text()
+
+    def find(self, pattern, group=1):
+        m = re.search(pattern, self.text, re.M)
+        if not m:
+            raise SystemExit(f"readme_figures: {self.rel}: no line matches /{pattern}/ (has the report's format changed?)")
+        return m.group(group)
+
+    def all(self, pattern):
+        return re.findall(pattern, self.text, re.M)
+
+
+def to_int(text):
+    return int(text.replace(",", ""))
+
+
+@block("reliability")
+def reliability(r):
+    out = ["**Reliability** (tools/vf2hil/RELIABILITY.md says how each campaign works and what each finding was):", "",
+           "| campaign | results | figures |", "|---|---|---|"]
+    # The fault campaign, possibly in several processes (one report each): summed.
+    folder = "tools/vf2hil/results/faults-1000"
+    prov = r.provenance(folder)
+    reports = [Text(r, f"{folder}/{name}") for name in need(prov, "files", f"{folder}/provenance.json")]
+    runs = sum(to_int(t.find(r"^vf2hil faults: (\d+) runs")) for t in reports)
+    injected = sum(to_int(t.find(r"^total injected: (\d+)")) for t in reports)
+    violations = sum(to_int(t.find(r"^violations: (\d+)")) for t in reports)
+    must = gated = 0
+    for t in reports:
+        rows = t.all(r"^[a-z-]+\s+(\d+)\s+(\d+)\s+(\d+)\s+\d+\s+\d+(?:\s+(?:\d+|n/a)){3}$")
+        # The per-kind rows must add up to the report's own total, or a row was not read.
+        if sum(int(row[0]) for row in rows) != to_int(t.find(r"^total injected: (\d+)")):
+            raise SystemExit(f"readme_figures: {t.rel}: the per-kind rows do not add up to 'total injected'")
+        for row in rows:
+            must += int(row[1])
+            gated += int(row[2])
+    seeds = sorted({int(x) for t in reports for x in t.all(r"^VIOLATION seed (\d+):")})
+    clear_min = min(float(t.find(r"^minimum clearance per run \(m\): min ([0-9.e-]+)")) for t in reports)
+    out.append(f"| fault injection (`{prov['command']}`) | `{folder}/` (`{prov['commit'][:10]}`, {prov['date']}) | "
+               f"{runs:,} runs, {injected:,} faults injected, {must:,} of them must gate, {gated:,} gated (per-kind "
+               f"reaction times and bounds in the reports), **violations: {violations}**" + (f" (seeds {', '.join(map(str, seeds))})" if seeds else "")
+               + f"; smallest minimum clearance of a run {num(clear_min * 1e3, 1, 'mm')} |")
+    # Adversarial operators.
+    folder = "tools/vf2hil/results/adversarial-1000"
+    prov = r.provenance(folder)
+    t = Text(r, f"{folder}/adversarial-report.txt")
+    row = t.find(r"^\| all \| (.*)$").split(" | ")
+    out.append(f"| adversarial operators (`{prov['command']}`) | `{folder}/` (`{prov['commit'][:10]}`, {prov['date']}) | "
+               f"{to_int(row[0]):,} runs of 10 attacker kinds: {row[1]} intrusion ticks, {row[2]} other violations; "
+               f"minimum clearance per run: min {row[4]} mm, p1 {row[5]}, p5 {row[6]}, p50 {row[7]} mm; Teleop "
+               f"{row[9]} % of the time |")
+    # Soak (real time: depends on the machine and its load).
+    folder = "tools/vf2hil/results"
+    prov = r.provenance(f"{folder}/soak")
+    t = Text(r, f"{folder}/soak/{need(prov, 'files', folder + '/soak/provenance.json')[0]}")
+    soak = {
+        "seconds": t.find(r"^vf2hil soak: ([0-9.]+) s"),
+        "overruns": t.find(r"overruns (\d+) \("),
+        "overrun_pct": t.find(r"overruns \d+ \(([0-9.]+) %"),
+        "windows": t.find(r"windows over the budget (\d+ of \d+)"),
+        "rss": t.find(r"growth after init (\d+) KiB"),
+        "wake_max": t.find(r"wake latency.*max (\d+)"),
+        "intrusions": t.find(r"intrusions (\d+)"),
+        "dropped": t.find(r"written, (\d+) dropped"),
+        "verdict": t.find(r"^soak: (\w+)"),
+    }
+    out.append(f"| soak, real time (`{prov['command']}`) | `{t.rel}` (`{prov['commit'][:10]}`, {prov['date']}) | "
+               f"{soak['seconds']} s; overruns {soak['overruns']} ({soak['overrun_pct']} %), one-second windows over "
+               f"the overrun budget {soak['windows']}; RSS growth after init {soak['rss']} KiB; wake-up latency max "
+               f"{soak['wake_max']} µs; intrusions {soak['intrusions']}, telemetry records dropped {soak['dropped']}; "
+               f"verdict: {soak['verdict']} (the budget needs the bridge PC: RELIABILITY.md) |")
+    # Fuzzing.
+    prov = r.provenance(f"{folder}/fuzz")
+    t = Text(r, f"{folder}/fuzz/{need(prov, 'files', folder + '/fuzz/provenance.json')[0]}")
+    rows = t.all(r"^(\w+)\s+(\d+)\s+\d+\s+\d+\s+\d+\s+\d+ (\w+)$")
+    execs = [int(x[1]) for x in rows]
+    findings = [x[0] for x in rows if x[2] != "ok"]
+    out.append(f"| fuzzing, libFuzzer + ASan/UBSan (`{prov['command']}`) | `{t.rel}` (`{prov['commit'][:10]}`, "
+               f"{prov['date']}) | {len(rows)} targets, {min(execs):,}–{max(execs):,} executions each, "
+               + (f"findings in {', '.join(findings)}" if findings else "no finding") + " |")
+    return "\n".join(out) + "\n"
+
+
+def target_row(section, t, where):
+    for key in ("name", "value", "limit", "unit", "comparison", "met"):
+        need(t, key, where)
+    unit = {"us": "µs", "x": "×"}.get(t["unit"], t["unit"])
+    value, limit = t["value"], t["limit"]
+    if value is None:
+        verdict = "not measured"
+    elif t["met"]:
+        verdict = "met"
+    else:
+        factor = value / limit if t["comparison"] == "<=" else (limit / value if value else math.inf)
+        verdict = f"**missed** ({num(factor, 2)}× off)"
+    cmp = {"<=": "≤", ">=": "≥"}.get(t["comparison"], t["comparison"])
+    return f"| {section} | {t['name']} | {num(value, 2)} {unit} | {cmp} {num(limit, 2)} {unit} | {verdict} |"
+
+
+@block("benchmarks")
+def benchmarks(r):
+    out = []
+    step_rel = "tools/vf2bench/results/step.json"
+    step = r.json(step_rel)
+    all_rel = "tools/vf2bench/results/bench-all.json"
+    doc = r.json(all_rel)
+    prov_all = r.provenance("tools/vf2bench/results")
+    out.append("**Benchmarks** (`vf2bench`, side by side in one process per file; tools/vf2bench/README.md has the "
+               f"method and the JSON schema): `{all_rel}` (`{prov_all['command']}`, `{prov_all['commit'][:10]}`, "
+               f"{prov_all['date']}, {need(doc, 'machine', all_rel)}) and `{step_rel}` (`{need(step, 'command', step_rel)}`, "
+               f"`{need(step, 'commit', step_rel)[:10]}`, {need(step, 'machine', step_rel)}).")
+    out += ["", "| benchmark | target | measured | limit | verdict |", "|---|---|---|---|---|"]
+    for name, b in need(doc, "benchmarks", all_rel).items():
+        if "error" in b:
+            out.append(f"| {name} | — | error: {b['error']} | — | not measured |")
+            continue
+        for t in b.get("targets", []):
+            out.append(target_row(name, t, all_rel))
+    for t in need(step, "targets", step_rel):
+        out.append(target_row("step", t, step_rel))
+    kin = need(doc, "benchmarks", all_rel).get("kin")
+    if kin:
+        parts = [f"{g['name']} {num(need(g, 'cpu_ns_median', all_rel), 0, 'ns')}"
+                 for g in need(kin["results"], "google_benchmark", all_rel)]
+        out += ["", "Kinematics (median CPU time per call, no target): " + "; ".join(parts) + "."]
+    return "\n".join(out) + "\n"
+
+
 def render(name, r=None):
     r = r or Results()
     return BLOCKS[name](r), r.used
