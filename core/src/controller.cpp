@@ -27,6 +27,42 @@ std::string two_decimals(double v) {
   return std::to_string(c / 100) + (frac < 10 ? ".0" : ".") + std::to_string(frac);
 }
 std::string mm(double m) { return two_decimals(m * 1e3); }
+// Box (world) holding the point `local` of frame k at every joint position within the limits. In frame 1
+// coordinates the point is v = t_2 + R_2 (t_3 + … + R_k local), so ‖v‖ ≤ ρ = Σ_{j=2..k} max‖t_j‖ + ‖local‖
+// (each translation (3.3) has length √(a² + b²), b over its prismatic travel). Frame 1 = T_1·v: with the
+// first joint turning about the base z axis (slot Theta), the z row of Rz(θ)Rx(α) is (0, sin α, cos α)
+// whatever θ, so z ∈ b_1 ± ρ and the horizontal distance is ≤ |a_1| + ρ; otherwise ‖p‖ ≤ max‖t_1‖ + ρ.
+void point_reach_box(const RobotModel& m, int k, const Vec3& local, Vec3& lo, Vec3& hi) {
+  auto t_max = [&m](int frame) {  // largest ‖t‖ of frame `frame` (1-based) over its joint's range
+    const FrameSpec& f = m.frames[static_cast<std::size_t>(frame - 1)];
+    double b = std::abs(f.b);
+    if (f.slot == JointSlot::B && f.joint >= 0) {
+      const JointSpec& js = m.joints[static_cast<std::size_t>(f.joint)];
+      b += std::max(std::abs(js.min), std::abs(js.max));
+    }
+    return std::hypot(f.a, b);
+  };
+  Vec3 c = Vec3::Zero(), e = Vec3::Zero();  // centre and half-extents in base (frame 0) coordinates
+  if (k <= 0) {
+    c = local;
+  } else {
+    double rho = local.norm();
+    for (int j = 2; j <= k; ++j) rho += t_max(j);
+    const FrameSpec& f1 = m.frames[0];
+    const double r1 = t_max(1) + rho;
+    e = Vec3(r1, r1, r1);
+    if (f1.slot == JointSlot::Theta) {
+      const double horizontal = std::min(r1, std::abs(f1.a) + rho);
+      c.z() = f1.b;
+      e = Vec3(horizontal, horizontal, std::min(r1, rho));
+    }
+  }
+  const Vec3 wc = m.base.apply(c);
+  const Vec3 we = m.base.R.cwiseAbs() * e;  // the world box of a rotated box
+  lo = wc - we;
+  hi = wc + we;
+}
+
 }  // namespace
 
 Controller::Controller(const ControllerConfig& config) : cfg_(config) {
@@ -102,6 +138,11 @@ Controller::Controller(const ControllerConfig& config) : cfg_(config) {
         len += js.max - js.min;
     }
     max_length_[static_cast<std::size_t>(i)] = len;
+    Vec3 la, ha, lb, hb;
+    point_reach_box(cfg_.model, c.frame_a, c.local_a, la, ha);
+    point_reach_box(cfg_.model, c.frame_b, c.local_b, lb, hb);
+    reach_lo_[static_cast<std::size_t>(i)] = la.cwiseMin(lb);  // every axis point is between a and b
+    reach_hi_[static_cast<std::size_t>(i)] = ha.cwiseMax(hb);
   }
   out_.q = robot_.state().q;
   out_.end_effector = fk_[ee];
@@ -145,14 +186,30 @@ double Controller::max_query_extent() const {
   return e;
 }
 
+void Controller::reach_box(int i, Vec3& lo, Vec3& hi) const {
+  lo = reach_lo_[static_cast<std::size_t>(i)];
+  hi = reach_hi_[static_cast<std::size_t>(i)];
+}
+
+std::size_t Controller::max_points_per_query(const field::OccupancyMap& map, int i) const {
+  const auto ii = static_cast<std::size_t>(i);
+  if (!cfg_.capsules.capsules[ii].environment) return 0;
+  // The query's box (the axis' box grown by the influence reach) lies in the reach box grown by the same
+  // reach, half of (query_extent − L) — the windows elsewhere cannot hold a query of this capsule.
+  const double E = query_extent(i);
+  const double reach = 0.5 * (E - max_length_[ii]);
+  const Vec3 g = Vec3::Constant(reach);
+  return map.max_points_in_window(E, reach_lo_[ii] - g, reach_hi_[ii] + g);
+}
+
 std::size_t Controller::max_points_per_tick(const field::OccupancyMap& map) const {
   // Per environment capsule: the map's window bound for that capsule's own extent (axis length + 2 ×
-  // its largest influence radius), +1 for the warm-start hint. A capsule whose extent exceeds the map's
-  // configured one gets the whole cloud (max_points_in_window says so).
+  // its largest influence radius) among the windows its reach box meets, +1 for the warm-start hint. A
+  // capsule whose extent exceeds the map's configured one gets the whole cloud (max_points_in_window says so).
   std::size_t n = 0;
   for (int i = 0; i < cfg_.capsules.count; ++i) {
     const auto ii = static_cast<std::size_t>(i);
-    if (cfg_.capsules.capsules[ii].environment) n += map.max_points_in_window(query_extent(i)) + 1;
+    if (cfg_.capsules.capsules[ii].environment) n += max_points_per_query(map, i) + 1;
   }
   return n;
 }

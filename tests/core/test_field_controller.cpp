@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <random>
 #include <vector>
 
 #include "vf2/core/controller.hpp"
@@ -173,14 +174,23 @@ TEST_CASE("controller: the tick's visit bound is the sum of each capsule's own w
   ControllerConfig cfg;
   const Controller c(cfg);
   std::size_t sum = 0;
-  int env = 0;
+  int env = 0, tighter = 0;
   for (int i = 0; i < cfg.capsules.count; ++i) {
     if (!cfg.capsules.capsules[static_cast<std::size_t>(i)].environment) continue;
     ++env;
     CHECK(c.query_extent(i) <= c.max_query_extent());
-    sum += map.max_points_in_window(c.query_extent(i)) + 1;
+    // The windows of the capsule's reach box (grown by at least its reach, E/2), never more than the
+    // whole grid's.
+    Vec3 lo, hi;
+    c.reach_box(i, lo, hi);
+    const Vec3 g = Vec3::Constant(0.5 * c.query_extent(i));
+    CHECK(c.max_points_per_query(map, i) <= map.max_points_in_window(c.query_extent(i)));
+    CHECK(c.max_points_per_query(map, i) <= map.max_points_in_window(c.query_extent(i), lo - g, hi + g));
+    if (c.max_points_per_query(map, i) < map.max_points_in_window(c.query_extent(i))) ++tighter;
+    sum += c.max_points_per_query(map, i) + 1;
   }
   CHECK(c.max_points_per_tick(map) == sum);
+  CHECK(tighter > 0);  // the reach boxes matter on the bridge scene (the turret cannot reach the deck)
   // Tighter than every capsule at the map's full extent (the bound before issue #21).
   CHECK(c.max_points_per_tick(map) < static_cast<std::size_t>(env) * (map.max_points_per_query() + 1));
   // A map configured for smaller queries than the robot's: the capsules beyond it count the whole cloud.
@@ -193,6 +203,62 @@ TEST_CASE("controller: the tick's visit bound is the sum of each capsule's own w
       expect += (c.query_extent(i) > 0.5 ? small.size() : small.max_points_in_window(c.query_extent(i))) + 1;
   CHECK(c.max_points_per_tick(small) == expect);
   CHECK(expect > small.size());
+}
+
+TEST_CASE("controller: every capsule axis stays in its reach box at any joint position, and queries keep its bound") {
+  const auto cloud = scene::default_bridge_cloud(30'000, 8);
+  OccupancyMap map(scene_map_config(30'000));
+  REQUIRE(map.load(cloud).status == Status::Ok);
+  ControllerConfig cfg;
+  Controller c(cfg);
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double er_max = cfg.vf2.er.er_max;
+  std::array<Vec3, field::kMaxCapsules> seen_lo, seen_hi;
+  seen_lo.fill(Vec3::Constant(1e9));
+  seen_hi.fill(Vec3::Constant(-1e9));
+  int found = 0;
+  for (int k = 0; k < 4000; ++k) {
+    JointVec q;
+    for (int j = 0; j < kJoints; ++j) {
+      const auto& js = cfg.model.joints[static_cast<std::size_t>(j)];
+      // The limits themselves are drawn too (the box must hold them).
+      const double t = k % 10 == 0 ? 0.0 : (k % 10 == 1 ? 1.0 : u(rng));
+      q[j] = js.min + (js.max - js.min) * t;
+    }
+    REQUIRE(c.reset(q) == Status::Ok);
+    for (int i = 0; i < cfg.capsules.count; ++i) {
+      const auto ii = static_cast<std::size_t>(i);
+      Vec3 a, b, lo, hi;
+      c.capsule_axis(i, a, b);
+      c.reach_box(i, lo, hi);
+      for (const Vec3& p : {a, b}) {
+        REQUIRE((p.array() >= lo.array() - 1e-12).all());
+        REQUIRE((p.array() <= hi.array() + 1e-12).all());
+        seen_lo[ii] = seen_lo[ii].cwiseMin(p);
+        seen_hi[ii] = seen_hi[ii].cwiseMax(p);
+      }
+      const auto& cs = cfg.capsules.capsules[ii];
+      if (!cs.environment || cs.shape != field::FieldShape::SweptSphere) continue;
+      const auto r = map.nearest(a, b, cs.radius + er_max);
+      CHECK(r.visited <= c.max_points_per_query(map, i));
+      if (r.found) ++found;
+    }
+  }
+  CHECK(found > 100);
+  // Not vacuous: each box is within 1 m of the positions actually reached on every side (the triangle
+  // inequality is loose, but not unbounded); the turret's box is small.
+  for (int i = 0; i < cfg.capsules.count; ++i) {
+    const auto ii = static_cast<std::size_t>(i);
+    Vec3 lo, hi;
+    c.reach_box(i, lo, hi);
+    INFO("capsule " << i << " slack below " << (seen_lo[ii] - lo).transpose() << ", above " << (hi - seen_hi[ii]).transpose());
+    CHECK((seen_lo[ii] - lo).maxCoeff() < 1.0);
+    CHECK((hi - seen_hi[ii]).maxCoeff() < 1.0);
+  }
+  Vec3 lo0, hi0;
+  c.reach_box(0, lo0, hi0);
+  CHECK((hi0 - lo0).maxCoeff() < 1.5);
 }
 
 TEST_CASE("controller: a tick is deterministic (bit-identical over 3000 ticks of two instances)") {

@@ -153,6 +153,57 @@ TEST_CASE("field map: the window bound for a query extent, from the prefix sums 
   CHECK(map.max_points_in_window(1.0) == 0);
 }
 
+TEST_CASE("field map: the window bound restricted to the windows that meet a region") {
+  OccupancyMap map(small_config(100));
+  auto at = [](int i) { return MapPoint(static_cast<float>(-2.0 + (i + 0.5) * 0.1), 0.05f, 0.05f); };
+  std::vector<MapPoint> pts;
+  for (int k = 0; k < 5; ++k) pts.push_back(at(20));
+  for (int k = 0; k < 3; ++k) pts.push_back(at(22));
+  for (int k = 0; k < 7; ++k) pts.push_back(at(30));
+  REQUIRE(map.load(pts).status == vf2::Status::Ok);
+  const auto& mc = map.config();
+  // The whole grid as the region: the unrestricted bound.
+  CHECK(map.max_points_in_window(0.15, mc.bounds_min, mc.bounds_max) == map.max_points_in_window(0.15));
+  CHECK(map.max_points_in_window(1.0, mc.bounds_min, mc.bounds_max) == 15);
+  // w = 3 voxels. A region around voxel 20 (x ∈ [0.02, 0.08]): windows meeting voxels 19..21 (one voxel of
+  // margin) reach up to voxel 23, so 20..22 together: 8. The region of voxel 30 alone: 7.
+  const Vec3 lo20(-2.0 + 2.02, 0.0, 0.0), hi20(-2.0 + 2.08, 0.1, 0.1);
+  CHECK(map.max_points_in_window(0.15, lo20, hi20) == 8);
+  const Vec3 lo30(-2.0 + 3.02, 0.0, 0.0), hi30(-2.0 + 3.08, 0.1, 0.1);
+  CHECK(map.max_points_in_window(0.15, lo30, hi30) == 7);
+  // Far from every point (voxels 40..45, windows up to voxel 47): nothing; outside the grid: nothing.
+  CHECK(map.max_points_in_window(0.15, Vec3(-2.0 + 4.02, 0.0, 0.0), Vec3(-2.0 + 4.55, 0.1, 0.1)) == 0);
+  CHECK(map.max_points_in_window(0.15, Vec3(50, 50, 50), Vec3(51, 51, 51)) == 0);
+  // An empty-looking region next to voxel 30 still counts it: a window that meets voxel 32 holds voxel 30.
+  CHECK(map.max_points_in_window(0.15, Vec3(-2.0 + 3.22, 0.0, 0.0), Vec3(-2.0 + 3.28, 0.1, 0.1)) == 7);
+  // Not finite, or beyond max_query_extent: the whole cloud.
+  CHECK(map.max_points_in_window(0.15, Vec3(std::nan(""), 0, 0), hi30) == 15);
+  CHECK(map.max_points_in_window(1.7, lo30, hi30) == 15);
+}
+
+TEST_CASE("field map: every query inside a region visits at most that region's window bound") {
+  std::mt19937_64 rng(78);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  OccupancyMap map(small_config(60'000));
+  REQUIRE(map.load(vf2::scene::default_bridge_cloud(60'000, 4)).status == vf2::Status::Ok);
+  const Vec3 lo(0.6, -0.6, 0.4), hi(1.5, 0.6, 1.5);  // around the I-beam web (x = 1.23)
+  const double L = 0.3, r = 0.3, extent = L + 2.0 * r;
+  const std::size_t bound = map.max_points_in_window(extent, lo, hi);
+  CHECK(bound <= map.max_points_in_window(extent));
+  int near_bound = 0;
+  for (int k = 0; k < 3000; ++k) {
+    // Segments of length L whose box grown by r stays inside [lo, hi].
+    const Vec3 dir = Vec3(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5).normalized();
+    const Vec3 half = 0.5 * L * dir.cwiseAbs() + Vec3::Constant(r);
+    const Vec3 m = (lo + half).array() + (hi - lo - 2.0 * half).array() * Vec3(u(rng), u(rng), u(rng)).array();
+    const auto ours = map.nearest(m - 0.5 * L * dir, m + 0.5 * L * dir, r);
+    CHECK(ours.visited <= bound);
+    // Negative control: the bound of the region's one-voxel windows is exceeded, so the check can fail.
+    if (ours.visited > map.max_points_in_window(0.0, lo, hi)) ++near_bound;
+  }
+  CHECK(near_bound > 0);
+}
+
 TEST_CASE("field map: a query whose grown box holds no point answers without any traversal") {
   OccupancyMap map(small_config(100));
   // The hierarchy's root box spans x ∈ [0, 1.5], so it contains the segment at x = 1: without the

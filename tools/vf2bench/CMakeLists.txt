@@ -26,4 +26,10 @@ if(VF2_BUILD_TESTS)
   # Alone: the loop and real-time link parts measure scheduling, other tests running beside them would
   # only make the numbers worse (never the result: no timing is checked).
   set_tests_properties(vf2bench_all_quick PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE LABELS bench)
+  # The figures of core/README-field.md are rendered from the committed results file (never typed): the
+  # block must equal a fresh rendering, and the file must be consistent (0 mismatches, 0 allocations, no
+  # work above the bound). No timing is checked.
+  add_test(NAME vf2bench_step_results_in_readme
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/render_step_results.py --check
+                   ${CMAKE_CURRENT_SOURCE_DIR}/results/step.json ${CMAKE_SOURCE_DIR}/core/README-field.md)
 endif()

@@ -423,6 +423,53 @@ std::vector<TickQueries> random_poses(const vf2::ControllerConfig& cfg, int n, s
   return out;
 }
 
+// A search for the costliest query of one capsule (an observation, not a proof): from the `seeds`
+// random-pose queries of that capsule that visited the most points, climb — move the axis' midpoint by up
+// to `step` and turn it by up to step/L radians, keep the change when ours (no hint) visits more points,
+// halve the step after 40 rejections in a row. The axis keeps its length and radius and stays in the
+// capsule's reach box (Controller::reach_box), the region its load-time bound covers. Random poses seldom
+// put an axis parallel to a surface at the distance where a query costs most; this does.
+std::uint32_t search_worst(const OccupancyMap& map, const std::vector<Query>& from, const Vec3& reach_lo,
+                           const Vec3& reach_hi, int seeds, int iterations, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::vector<std::pair<std::uint32_t, std::size_t>> order;
+  for (std::size_t i = 0; i < from.size(); ++i)
+    order.emplace_back(map.nearest(from[i].a, from[i].b, from[i].radius).visited, i);
+  std::sort(order.begin(), order.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
+  std::uint32_t worst = order.empty() ? 0 : order.front().first;
+  auto inside = [&](const Vec3& p) {
+    return (p.array() >= reach_lo.array()).all() && (p.array() <= reach_hi.array()).all();
+  };
+  for (int s = 0; s < seeds && static_cast<std::size_t>(s) < order.size(); ++s) {
+    const Query& q0 = from[order[static_cast<std::size_t>(s)].second];
+    Vec3 mid = 0.5 * (q0.a + q0.b);
+    const double L = (q0.b - q0.a).norm();
+    Vec3 dir = L > 0.0 ? Vec3((q0.b - q0.a) / L) : Vec3::UnitX();
+    std::uint32_t cost = order[static_cast<std::size_t>(s)].first;
+    double step = 0.05;
+    int rejected = 0;
+    for (int it = 0; it < iterations && step > 1e-3; ++it) {
+      const Vec3 m2 = mid + step * Vec3(g(rng), g(rng), g(rng));
+      const Vec3 d2 = (dir + (L > 0.0 ? step / L : 0.0) * Vec3(g(rng), g(rng), g(rng))).normalized();
+      const Vec3 a = m2 - 0.5 * L * d2, b = m2 + 0.5 * L * d2;
+      if (!inside(a) || !inside(b)) continue;
+      const std::uint32_t v = map.nearest(a, b, q0.radius).visited;
+      if (v > cost) {
+        cost = v;
+        mid = m2;
+        dir = d2;
+        rejected = 0;
+      } else if (++rejected >= 40) {
+        step *= 0.5;
+        rejected = 0;
+      }
+    }
+    worst = std::max(worst, cost);
+  }
+  return worst;
+}
+
 // The load-time bound against the worst observed, per capsule and per tick.
 struct BoundRow {
   std::size_t points = 0;
@@ -430,8 +477,14 @@ struct BoundRow {
   std::vector<std::size_t> bound;            // map.max_points_in_window(query_extent) per capsule query
   std::vector<std::uint32_t> random_max;     // worst points visited over the random poses (no hint)
   std::vector<std::uint32_t> replay_max;     // worst over the raster trajectory (with hints)
+  std::vector<std::uint32_t> search_max;     // worst found by search_worst (no hint)
+  std::vector<std::size_t> window_bound;     // the bound before the reach boxes: max_points_in_window(E) over the whole grid
   std::size_t tick_bound = 0;                // Controller::max_points_per_tick (Σ bound + 1 per query)
   std::uint32_t random_tick_max = 0, replay_tick_max = 0;
+  std::size_t search_tick_sum = 0;           // Σ over the capsules of search_max (+1 each, as the bound)
+  [[nodiscard]] double search_ratio() const {
+    return search_tick_sum > 0 ? static_cast<double>(tick_bound) / static_cast<double>(search_tick_sum) : 0;
+  }
   double ns_per_point = 0;                   // brute force: query time per point evaluated (p50)
   double floor_p50 = 0, floor_p999 = 0;      // the step with an empty map
   [[nodiscard]] double ratio() const { return random_tick_max > 0 ? static_cast<double>(tick_bound) / random_tick_max : 0; }
@@ -538,7 +591,15 @@ std::string measure(const StepOptions& o, Measurement& m) {
     for (int j = 0; j < nq; ++j) {
       const int ci = random.front().q[static_cast<std::size_t>(j)].capsule;
       br.capsule.emplace_back(base.capsules.capsules[static_cast<std::size_t>(ci)].name.data());
-      br.bound.push_back(map->max_points_in_window(ctl.query_extent(ci)));
+      br.bound.push_back(ctl.max_points_per_query(*map, ci));
+      br.window_bound.push_back(map->max_points_in_window(ctl.query_extent(ci)));
+      std::vector<Query> mine;
+      for (const TickQueries& t : random) mine.push_back(t.q[static_cast<std::size_t>(j)]);
+      Vec3 rlo, rhi;
+      ctl.reach_box(ci, rlo, rhi);
+      br.search_max.push_back(search_worst(*map, mine, rlo, rhi, o.quick ? 2 : 8, o.quick ? 100 : 400,
+                                           1000 + static_cast<std::uint64_t>(j)));
+      br.search_tick_sum += br.search_max.back() + 1;
       std::uint32_t rmax = 0, tmax = 0;
       for (std::size_t k = 0; k < ours_random.size() / vf2::field::kMaxCapsules; ++k)
         rmax = std::max(rmax, ours_random[k * vf2::field::kMaxCapsules + static_cast<std::size_t>(j)].visited);
@@ -599,6 +660,8 @@ vf2bench::Json bounds_json(const std::vector<BoundRow>& bounds) {
     for (std::size_t i = 0; i < b.capsule.size(); ++i)
       caps.push_back({{"capsule", b.capsule[i]},
                       {"bound", b.bound[i]},
+                      {"window_bound_whole_grid", b.window_bound[i]},
+                      {"search_max_visited", b.search_max[i]},
                       {"random_max_visited", b.random_max[i]},
                       {"replay_max_visited", b.replay_max[i]}});
     out.push_back({{"points", b.points},
@@ -606,6 +669,8 @@ vf2bench::Json bounds_json(const std::vector<BoundRow>& bounds) {
                    {"random_tick_max_visited", b.random_tick_max},
                    {"replay_tick_max_visited", b.replay_tick_max},
                    {"bound_over_random_worst", b.ratio()},
+                   {"search_tick_sum_visited", b.search_tick_sum},
+                   {"bound_over_search_worst", b.search_ratio()},
                    {"ns_per_point", b.ns_per_point},
                    {"implied_worst_tick_us", b.implied_tick_us()},
                    {"capsules", caps}});
@@ -629,8 +694,12 @@ std::vector<vf2bench::Target> targets(const Measurement& m) {
   if (const Result* s = find(m.step, "step", "ours", thesis)) t.push_back({"whole tick, ours p99.9 at 92,841 points", s->p999, 20.0, "us", true});
   for (const BoundRow& b : m.bounds)
     if (b.points == thesis || b.points == 10'000'000)
+    {
       t.push_back({vf2bench::format("visit bound / worst observed (random poses) at %zu points", b.points), b.ratio(),
                    2.0, "x", true});
+      t.push_back({vf2bench::format("visit bound / worst found by the search (sum over capsules) at %zu points", b.points),
+                   b.search_ratio(), 2.0, "x", true});
+    }
   for (std::size_t n : {thesis, std::size_t{10'000'000}}) {
     const Result* ours = find(m.queries, "replay", "ours", n);
     if (ours == nullptr) continue;
@@ -670,11 +739,13 @@ std::vector<std::string> summary_lines(const Measurement& m) {
   for (const BoundRow& b : m.bounds) {
     std::string line = vf2bench::format(
         "bound at %zu points: %zu per tick vs worst observed %u (random poses) / %u (raster): %.1fx; "
-        "implied worst tick %.1f us (floor p99.9 %.2f us + %.2f ns/point); per capsule bound/random/raster:",
-        b.points, b.tick_bound, b.random_tick_max, b.replay_tick_max, b.ratio(), b.implied_tick_us(), b.floor_p999,
-        b.ns_per_point);
+        "search sum %zu (%.1fx); implied worst tick %.1f us (floor p99.9 %.2f us + %.2f ns/point); per capsule "
+        "whole-grid window/bound/search/random/raster:",
+        b.points, b.tick_bound, b.random_tick_max, b.replay_tick_max, b.ratio(), b.search_tick_sum, b.search_ratio(),
+        b.implied_tick_us(), b.floor_p999, b.ns_per_point);
     for (std::size_t i = 0; i < b.capsule.size(); ++i)
-      line += vf2bench::format(" %s %zu/%u/%u", b.capsule[i].c_str(), b.bound[i], b.random_max[i], b.replay_max[i]);
+      line += vf2bench::format(" %s %zu/%zu/%u/%u/%u", b.capsule[i].c_str(), b.window_bound[i], b.bound[i],
+                               b.search_max[i], b.random_max[i], b.replay_max[i]);
     s.push_back(line);
   }
   for (const auto& target : targets(m)) s.push_back(target.describe());

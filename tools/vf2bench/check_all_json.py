@@ -95,6 +95,13 @@ def main():
     for b in sres["bounds"]:
         if b["random_tick_max_visited"] > b["tick_bound"] or b["replay_tick_max_visited"] > b["tick_bound"]:
             fail(f"step: points visited beyond the visit bound: {b}")
+        if b["search_tick_sum_visited"] > b["tick_bound"]:
+            fail(f"step: the worst-case search found a tick beyond the visit bound: {b}")
+        for c in b["capsules"]:
+            if max(c["search_max_visited"], c["random_max_visited"], c["replay_max_visited"]) > c["bound"] + 1:
+                fail(f"step: capsule {c['capsule']} visited beyond its bound: {c}")
+            if c["bound"] > c["window_bound_whole_grid"]:
+                fail(f"step: capsule {c['capsule']} bound above the whole grid's window bound: {c}")
     if not benches["step"]["targets"]:
         fail("step: no targets evaluated at 92,841 points")
     loop = benches["loop"]["results"]

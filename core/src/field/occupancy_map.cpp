@@ -293,8 +293,13 @@ LoadReport OccupancyMap::load(std::span<const MapPoint> cloud) {
 }
 
 std::size_t OccupancyMap::max_points_in_window(double extent) const {
+  return max_points_in_window(extent, config_.bounds_min, config_.bounds_max);
+}
+
+std::size_t OccupancyMap::max_points_in_window(double extent, const Vec3& lo, const Vec3& hi) const {
   if (!prefix_valid_ || size_ == 0) return 0;
   if (!(extent <= config_.max_query_extent)) return size_;  // beyond the configured extent (or NaN)
+  if (!lo.allFinite() || !hi.allFinite()) return size_;
   const auto w = static_cast<std::int64_t>(std::ceil(std::max(extent, 0.0) / config_.voxel_size)) + 1;
   const std::int64_t px = nx_ + 1, py = ny_ + 1;
   const std::uint32_t* prefix = scratch_.get();
@@ -302,10 +307,29 @@ std::size_t OccupancyMap::max_points_in_window(double extent) const {
     return prefix[static_cast<std::size_t>(x + px * (y + py * z))];
   };
   const std::int64_t wx = std::min(w, nx_), wy = std::min(w, ny_), wz = std::min(w, nz_);
+  // A query inside [lo, hi] touches only voxels of the index range [r0, r1] of that box (one voxel wider
+  // on each side: rounding in the division never leaves one out). The windows below are named by their
+  // upper corner e (exclusive voxel index, window = [e − w, e)); one of them holds the query's voxels: the
+  // one starting at the query's lowest voxel b0 ∈ [r0, r1], moved down to fit in the grid. Its e lies in
+  // [r0 + 1, r1 + w], clamped to [w, n] — only those are counted.
+  std::int64_t e0[3], e1[3];
+  const std::int64_t n[3] = {nx_, ny_, nz_};
+  const std::int64_t wk[3] = {wx, wy, wz};
+  for (int k = 0; k < 3; ++k) {
+    const double h = config_.voxel_size;
+    const double r0 = std::floor((lo[k] - config_.bounds_min[k]) / h) - 1.0;
+    const double r1 = std::floor((hi[k] - config_.bounds_min[k]) / h) + 1.0;
+    const auto nk = static_cast<double>(n[k]);
+    if (!(r0 <= nk - 1.0) || !(r1 >= 0.0) || !(r0 <= r1)) return 0;  // no stored point can be there
+    const auto i0 = static_cast<std::int64_t>(std::max(r0, 0.0));
+    const auto i1 = static_cast<std::int64_t>(std::min(r1, nk - 1.0));
+    e0[k] = std::clamp<std::int64_t>(i0 + 1, wk[k], n[k]);
+    e1[k] = std::clamp<std::int64_t>(i1 + wk[k], wk[k], n[k]);
+  }
   std::uint32_t best = 0;
-  for (std::int64_t z = wz; z <= nz_; ++z)
-    for (std::int64_t y = wy; y <= ny_; ++y)
-      for (std::int64_t x = wx; x <= nx_; ++x) {
+  for (std::int64_t z = e0[2]; z <= e1[2]; ++z)
+    for (std::int64_t y = e0[1]; y <= e1[1]; ++y)
+      for (std::int64_t x = e0[0]; x <= e1[0]; ++x) {
         const std::uint32_t s = S(x, y, z) - S(x - wx, y, z) - S(x, y - wy, z) - S(x, y, z - wz) +
                                 S(x - wx, y - wy, z) + S(x - wx, y, z - wz) + S(x, y - wy, z - wz) -
                                 S(x - wx, y - wy, z - wz);

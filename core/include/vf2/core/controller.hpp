@@ -127,6 +127,14 @@ class Controller {
   // warm start; README-field.md); the whole cloud for a capsule whose extent exceeds the map's
   // max_query_extent.
   [[nodiscard]] std::size_t max_points_per_tick(const field::OccupancyMap& map) const;
+  // The same bound for capsule i alone (without the +1 of the warm start): the largest point count of a
+  // window of its query_extent among the windows that meet the box its axis can reach (reach_box), grown
+  // by its influence radius. 0 for a capsule that does not query the map.
+  [[nodiscard]] std::size_t max_points_per_query(const field::OccupancyMap& map, int capsule) const;
+  // Box (world) that holds capsule i's axis at every joint position within the limits: the triangle
+  // inequality along the kinematic chain, the first joint's rotation about the base z axis kept exact in
+  // z (init time; README-field.md "The visit bound").
+  void reach_box(int capsule, Vec3& lo, Vec3& hi) const;
   // Extent of capsule i's query (its longest axis + 2 × its largest influence radius), and the largest of
   // all capsules: the map's max_query_extent must be at least this for the bound to hold.
   [[nodiscard]] double query_extent(int capsule) const;
@@ -146,6 +154,7 @@ class Controller {
   StepOutput out_{};
   double stream_offset_ = 0.0;  // b offset of the prismatic frame: l_s = offset + stream length
   std::array<double, field::kMaxCapsules> max_length_{};
+  std::array<Vec3, field::kMaxCapsules> reach_lo_{}, reach_hi_{};  // reach_box, computed at construction
   // Last tick's nearest point per capsule: a warm start for the exact search (never changes its answer).
   std::array<std::uint32_t, field::kMaxCapsules> hint_{};
 };

@@ -105,6 +105,10 @@ class OccupancyMap {
   // its influence radius): the largest point count of any w×w×w voxel window, w = ⌈E/d_vx⌉ + 1, from the
   // prefix sums kept since the last load. Init-time use (O(voxels)); E > max_query_extent gives size().
   [[nodiscard]] std::size_t max_points_in_window(double extent) const;
+  // The same, over only the windows that meet the box [lo, hi] (world): the bound of a query whose
+  // segment's bounding box grown by its radius lies inside [lo, hi] (e.g. the region a capsule can reach).
+  // A box outside the grid gives 0 (no point is stored there); non-finite corners give size().
+  [[nodiscard]] std::size_t max_points_in_window(double extent, const Vec3& lo, const Vec3& hi) const;
   [[nodiscard]] std::size_t max_points_per_voxel() const { return max_points_per_voxel_; }
   // Voxel index g of (4.38)/(4.39) for a point (floor((p − bounds_min)/d_vx)); false outside the grid.
   [[nodiscard]] bool voxel_of(const Vec3& p, std::array<std::int64_t, 3>& g) const;
