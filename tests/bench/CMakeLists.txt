@@ -60,6 +60,9 @@ add_test(NAME "vf2bench: link lockstep cycles equal wire + response time (hand-w
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_link_lockstep.py ${VF2BENCH})
 add_test(NAME "vf2bench: mapload bookkeeping on 2,000 points (formats, file sizes, every point in the grid)"
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_mapload_small.py ${VF2BENCH})
+add_test(NAME "vf2bench: the README results check fails on a changed figure, a mismatch, an allocation, work above the bound"
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_render_step_results.py
+                 ${VF2BENCH_DIR}/render_step_results.py ${VF2BENCH_DIR}/results/step.json)
 add_test(NAME "vf2bench: loop --json is one document of the documented shape (1 s, no cyclictest)"
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_loop_json.py ${VF2BENCH})
 add_test(NAME "vf2bench: kin passes the other arguments to Google Benchmark (format, filter)"

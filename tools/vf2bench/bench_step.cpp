@@ -474,7 +474,7 @@ std::uint32_t search_worst(const OccupancyMap& map, const std::vector<Query>& fr
 struct BoundRow {
   std::size_t points = 0;
   std::vector<std::string> capsule;
-  std::vector<std::size_t> bound;            // map.max_points_in_window(query_extent) per capsule query
+  std::vector<std::size_t> bound;            // Controller::max_points_per_query per capsule query (its reach box)
   std::vector<std::uint32_t> random_max;     // worst points visited over the random poses (no hint)
   std::vector<std::uint32_t> replay_max;     // worst over the raster trajectory (with hints)
   std::vector<std::uint32_t> search_max;     // worst found by search_worst (no hint)

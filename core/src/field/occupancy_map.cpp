@@ -34,8 +34,35 @@ struct SegmentMetric {
   Vec3 a, b, ab;
   double len_sq;
   Vec3 inv_ab;  // 1/ab[k] per axis, computed once per query (the slab test used to divide per node)
-  SegmentMetric(const Vec3& a_, const Vec3& b_) : a(a_), b(b_), ab(b_ - a_), len_sq(ab.squaredNorm()) {
+  Vec3 smin, smax;      // the segment's bounding box, for the gap part of the lower bound
+  double inv_len_sq;    // 1/‖ab‖² (0 for a point), for the sphere part
+  SegmentMetric(const Vec3& a_, const Vec3& b_)
+      : a(a_), b(b_), ab(b_ - a_), len_sq(ab.squaredNorm()), smin(a_.cwiseMin(b_)), smax(a_.cwiseMax(b_)),
+        inv_len_sq(len_sq > 0.0 ? 1.0 / len_sq : 0.0) {
     for (int k = 0; k < 3; ++k) inv_ab[k] = ab[k] != 0.0 ? 1.0 / ab[k] : 0.0;
+  }
+  // segment_aabb_lower_bound (geometry.hpp) inline, with the per-query parts computed once: the larger of
+  // the gap between the node box and the segment's box, and the distance from the box centre to the
+  // segment minus the half diagonal, each ≤ the true distance. Multiplying by 1/‖ab‖² instead of dividing
+  // moves the projection by rounding only (~1e-16 m at these sizes), far below the 1e-9 m margin the
+  // caller subtracts; the bound only prunes and orders, the answer is still brute force's.
+  [[nodiscard]] double lower_bound(const OccupancyMap::Node& n) const {
+    double gap_sq = 0.0, diag_sq = 0.0, dist_sq = 0.0;
+    Vec3 ap;
+    for (int k = 0; k < 3; ++k) {
+      const double lo = static_cast<double>(n.lo[k]), hi = static_cast<double>(n.hi[k]);
+      const double g = std::max(std::max(lo - smax[k], smin[k] - hi), 0.0);
+      gap_sq += g * g;
+      diag_sq += (hi - lo) * (hi - lo);
+      ap[k] = 0.5 * (lo + hi) - a[k];
+    }
+    double u = ap.dot(ab) * inv_len_sq;
+    u = u < 0.0 ? 0.0 : (u > 1.0 ? 1.0 : u);
+    for (int k = 0; k < 3; ++k) {
+      const double d = ap[k] - u * ab[k];
+      dist_sq += d * d;
+    }
+    return std::max(std::sqrt(gap_sq), std::sqrt(dist_sq) - 0.5 * std::sqrt(diag_sq));
   }
   [[nodiscard]] double value(const Vec3& p) const { return point_segment_distance_sq(p, a, ab, len_sq); }
   [[nodiscard]] double distance(double v) const { return std::sqrt(v); }
@@ -69,7 +96,7 @@ struct SegmentMetric {
     // Euclidean lower bound (segment_aabb_lower_bound: the larger of the gap to the segment's bounding
     // box and the sphere around the node box), lowered by the margin: tighter than the slab test for
     // segments passing a box corner. It also orders the children (nearer first).
-    key = segment_aabb_lower_bound(a, b, ab, len_sq, node_lo(n), node_hi(n)) - kBoundMargin;
+    key = lower_bound(n) - kBoundMargin;
     return key <= cached_root;
   }
   [[nodiscard]] bool leaf_may_contain(const OccupancyMap::Node&, double) const { return true; }
