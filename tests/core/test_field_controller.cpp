@@ -217,6 +217,8 @@ TEST_CASE("controller: every capsule axis stays in its reach box at any joint po
   std::array<Vec3, field::kMaxCapsules> seen_lo, seen_hi;
   seen_lo.fill(Vec3::Constant(1e9));
   seen_hi.fill(Vec3::Constant(-1e9));
+  std::array<std::size_t, field::kMaxCapsules> bound{};
+  for (int i = 0; i < cfg.capsules.count; ++i) bound[static_cast<std::size_t>(i)] = c.max_points_per_query(map, i);
   int found = 0;
   for (int k = 0; k < 4000; ++k) {
     JointVec q;
@@ -241,20 +243,21 @@ TEST_CASE("controller: every capsule axis stays in its reach box at any joint po
       const auto& cs = cfg.capsules.capsules[ii];
       if (!cs.environment || cs.shape != field::FieldShape::SweptSphere) continue;
       const auto r = map.nearest(a, b, cs.radius + er_max);
-      CHECK(r.visited <= c.max_points_per_query(map, i));
+      CHECK(r.visited <= bound[ii]);
       if (r.found) ++found;
     }
   }
   CHECK(found > 100);
-  // Not vacuous: each box is within 1 m of the positions actually reached on every side (the triangle
-  // inequality is loose, but not unbounded); the turret's box is small.
+  // Not vacuous: each box is within 1.6 m of the positions actually reached on every side (the triangle
+  // inequality is loose — most below the reached positions, where the joint limits keep the arm up, which
+  // the box does not use — but not unbounded); the turret's box is small.
   for (int i = 0; i < cfg.capsules.count; ++i) {
     const auto ii = static_cast<std::size_t>(i);
     Vec3 lo, hi;
     c.reach_box(i, lo, hi);
     INFO("capsule " << i << " slack below " << (seen_lo[ii] - lo).transpose() << ", above " << (hi - seen_hi[ii]).transpose());
-    CHECK((seen_lo[ii] - lo).maxCoeff() < 1.0);
-    CHECK((hi - seen_hi[ii]).maxCoeff() < 1.0);
+    CHECK((seen_lo[ii] - lo).maxCoeff() < 1.6);
+    CHECK((hi - seen_hi[ii]).maxCoeff() < 1.6);
   }
   Vec3 lo0, hi0;
   c.reach_box(0, lo0, hi0);
