@@ -165,17 +165,20 @@ TEST_CASE("field map: the window bound restricted to the windows that meet a reg
   // The whole grid as the region: the unrestricted bound.
   CHECK(map.max_points_in_window(0.15, mc.bounds_min, mc.bounds_max) == map.max_points_in_window(0.15));
   CHECK(map.max_points_in_window(1.0, mc.bounds_min, mc.bounds_max) == 15);
-  // w = 3 voxels. A region around voxel 20 (x ∈ [0.02, 0.08]): windows meeting voxels 19..21 (one voxel of
-  // margin) reach up to voxel 23, so 20..22 together: 8. The region of voxel 30 alone: 7.
+  // w = 3 voxels. A region around voxel 20 (x ∈ [0.02, 0.08]): its range is voxels 19..21 (one voxel of
+  // margin), and only a window's voxels in that range count: voxel 22 is outside, so 5 (the whole grid's
+  // windows give 8, voxels 20..22). The region of voxel 30 alone: 7.
   const Vec3 lo20(-2.0 + 2.02, 0.0, 0.0), hi20(-2.0 + 2.08, 0.1, 0.1);
-  CHECK(map.max_points_in_window(0.15, lo20, hi20) == 8);
+  CHECK(map.max_points_in_window(0.15, lo20, hi20) == 5);
+  CHECK(map.max_points_in_window(0.15, lo20, Vec3(-2.0 + 2.18, 0.1, 0.1)) == 8);  // up to voxel 22 (21 + 1)
   const Vec3 lo30(-2.0 + 3.02, 0.0, 0.0), hi30(-2.0 + 3.08, 0.1, 0.1);
   CHECK(map.max_points_in_window(0.15, lo30, hi30) == 7);
   // Far from every point (voxels 40..45, windows up to voxel 47): nothing; outside the grid: nothing.
   CHECK(map.max_points_in_window(0.15, Vec3(-2.0 + 4.02, 0.0, 0.0), Vec3(-2.0 + 4.55, 0.1, 0.1)) == 0);
   CHECK(map.max_points_in_window(0.15, Vec3(50, 50, 50), Vec3(51, 51, 51)) == 0);
-  // An empty-looking region next to voxel 30 still counts it: a window that meets voxel 32 holds voxel 30.
-  CHECK(map.max_points_in_window(0.15, Vec3(-2.0 + 3.22, 0.0, 0.0), Vec3(-2.0 + 3.28, 0.1, 0.1)) == 7);
+  // The region of voxel 32 (range 31..33): voxel 30 lies outside, nothing; voxel 31's region reaches it.
+  CHECK(map.max_points_in_window(0.15, Vec3(-2.0 + 3.22, 0.0, 0.0), Vec3(-2.0 + 3.28, 0.1, 0.1)) == 0);
+  CHECK(map.max_points_in_window(0.15, Vec3(-2.0 + 3.12, 0.0, 0.0), Vec3(-2.0 + 3.18, 0.1, 0.1)) == 7);
   // Not finite, or beyond max_query_extent: the whole cloud.
   CHECK(map.max_points_in_window(0.15, Vec3(std::nan(""), 0, 0), hi30) == 15);
   CHECK(map.max_points_in_window(1.7, lo30, hi30) == 15);

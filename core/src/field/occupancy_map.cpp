@@ -338,8 +338,8 @@ std::size_t OccupancyMap::max_points_in_window(double extent, const Vec3& lo, co
   // on each side: rounding in the division never leaves one out). The windows below are named by their
   // upper corner e (exclusive voxel index, window = [e − w, e)); one of them holds the query's voxels: the
   // one starting at the query's lowest voxel b0 ∈ [r0, r1], moved down to fit in the grid. Its e lies in
-  // [r0 + 1, r1 + w], clamped to [w, n] — only those are counted.
-  std::int64_t e0[3], e1[3];
+  // [r0 + 1, r1 + w], clamped to [w, n] — only those are counted, and of each only its voxels in [r0, r1].
+  std::int64_t e0[3], e1[3], c0[3], c1[3];  // window upper corners; the region's voxel range [c0, c1)
   const std::int64_t n[3] = {nx_, ny_, nz_};
   const std::int64_t wk[3] = {wx, wy, wz};
   for (int k = 0; k < 3; ++k) {
@@ -350,16 +350,21 @@ std::size_t OccupancyMap::max_points_in_window(double extent, const Vec3& lo, co
     if (!(r0 <= nk - 1.0) || !(r1 >= 0.0) || !(r0 <= r1)) return 0;  // no stored point can be there
     const auto i0 = static_cast<std::int64_t>(std::max(r0, 0.0));
     const auto i1 = static_cast<std::int64_t>(std::min(r1, nk - 1.0));
+    c0[k] = i0;
+    c1[k] = i1 + 1;
     e0[k] = std::clamp<std::int64_t>(i0 + 1, wk[k], n[k]);
     e1[k] = std::clamp<std::int64_t>(i1 + wk[k], wk[k], n[k]);
   }
+  // Only the window's voxels inside the region's range count: the query's voxels are all there.
   std::uint32_t best = 0;
   for (std::int64_t z = e0[2]; z <= e1[2]; ++z)
     for (std::int64_t y = e0[1]; y <= e1[1]; ++y)
       for (std::int64_t x = e0[0]; x <= e1[0]; ++x) {
-        const std::uint32_t s = S(x, y, z) - S(x - wx, y, z) - S(x, y - wy, z) - S(x, y, z - wz) +
-                                S(x - wx, y - wy, z) + S(x - wx, y, z - wz) + S(x, y - wy, z - wz) -
-                                S(x - wx, y - wy, z - wz);
+        const std::int64_t x0 = std::max(x - wx, c0[0]), y0 = std::max(y - wy, c0[1]), z0 = std::max(z - wz, c0[2]);
+        const std::int64_t x1 = std::min(x, c1[0]), y1 = std::min(y, c1[1]), z1 = std::min(z, c1[2]);
+        if (x0 >= x1 || y0 >= y1 || z0 >= z1) continue;
+        const std::uint32_t s = S(x1, y1, z1) - S(x0, y1, z1) - S(x1, y0, z1) - S(x1, y1, z0) + S(x0, y0, z1) +
+                                S(x0, y1, z0) + S(x1, y0, z0) - S(x0, y0, z0);
         best = std::max(best, s);
       }
   return best;
