@@ -34,8 +34,35 @@ struct SegmentMetric {
   Vec3 a, b, ab;
   double len_sq;
   Vec3 inv_ab;  // 1/ab[k] per axis, computed once per query (the slab test used to divide per node)
-  SegmentMetric(const Vec3& a_, const Vec3& b_) : a(a_), b(b_), ab(b_ - a_), len_sq(ab.squaredNorm()) {
+  Vec3 smin, smax;      // the segment's bounding box, for the gap part of the lower bound
+  double inv_len_sq;    // 1/‖ab‖² (0 for a point), for the sphere part
+  SegmentMetric(const Vec3& a_, const Vec3& b_)
+      : a(a_), b(b_), ab(b_ - a_), len_sq(ab.squaredNorm()), smin(a_.cwiseMin(b_)), smax(a_.cwiseMax(b_)),
+        inv_len_sq(len_sq > 0.0 ? 1.0 / len_sq : 0.0) {
     for (int k = 0; k < 3; ++k) inv_ab[k] = ab[k] != 0.0 ? 1.0 / ab[k] : 0.0;
+  }
+  // segment_aabb_lower_bound (geometry.hpp) inline, with the per-query parts computed once: the larger of
+  // the gap between the node box and the segment's box, and the distance from the box centre to the
+  // segment minus the half diagonal, each ≤ the true distance. Multiplying by 1/‖ab‖² instead of dividing
+  // moves the projection by rounding only (~1e-16 m at these sizes), far below the 1e-9 m margin the
+  // caller subtracts; the bound only prunes and orders, the answer is still brute force's.
+  [[nodiscard]] double lower_bound(const OccupancyMap::Node& n) const {
+    double gap_sq = 0.0, diag_sq = 0.0, dist_sq = 0.0;
+    Vec3 ap;
+    for (int k = 0; k < 3; ++k) {
+      const double lo = static_cast<double>(n.lo[k]), hi = static_cast<double>(n.hi[k]);
+      const double g = std::max(std::max(lo - smax[k], smin[k] - hi), 0.0);
+      gap_sq += g * g;
+      diag_sq += (hi - lo) * (hi - lo);
+      ap[k] = 0.5 * (lo + hi) - a[k];
+    }
+    double u = ap.dot(ab) * inv_len_sq;
+    u = u < 0.0 ? 0.0 : (u > 1.0 ? 1.0 : u);
+    for (int k = 0; k < 3; ++k) {
+      const double d = ap[k] - u * ab[k];
+      dist_sq += d * d;
+    }
+    return std::max(std::sqrt(gap_sq), std::sqrt(dist_sq) - 0.5 * std::sqrt(diag_sq));
   }
   [[nodiscard]] double value(const Vec3& p) const { return point_segment_distance_sq(p, a, ab, len_sq); }
   [[nodiscard]] double distance(double v) const { return std::sqrt(v); }
@@ -69,7 +96,7 @@ struct SegmentMetric {
     // Euclidean lower bound (segment_aabb_lower_bound: the larger of the gap to the segment's bounding
     // box and the sphere around the node box), lowered by the margin: tighter than the slab test for
     // segments passing a box corner. It also orders the children (nearer first).
-    key = segment_aabb_lower_bound(a, b, ab, len_sq, node_lo(n), node_hi(n)) - kBoundMargin;
+    key = lower_bound(n) - kBoundMargin;
     return key <= cached_root;
   }
   [[nodiscard]] bool leaf_may_contain(const OccupancyMap::Node&, double) const { return true; }
@@ -293,8 +320,13 @@ LoadReport OccupancyMap::load(std::span<const MapPoint> cloud) {
 }
 
 std::size_t OccupancyMap::max_points_in_window(double extent) const {
+  return max_points_in_window(extent, config_.bounds_min, config_.bounds_max);
+}
+
+std::size_t OccupancyMap::max_points_in_window(double extent, const Vec3& lo, const Vec3& hi) const {
   if (!prefix_valid_ || size_ == 0) return 0;
   if (!(extent <= config_.max_query_extent)) return size_;  // beyond the configured extent (or NaN)
+  if (!lo.allFinite() || !hi.allFinite()) return size_;
   const auto w = static_cast<std::int64_t>(std::ceil(std::max(extent, 0.0) / config_.voxel_size)) + 1;
   const std::int64_t px = nx_ + 1, py = ny_ + 1;
   const std::uint32_t* prefix = scratch_.get();
@@ -302,13 +334,37 @@ std::size_t OccupancyMap::max_points_in_window(double extent) const {
     return prefix[static_cast<std::size_t>(x + px * (y + py * z))];
   };
   const std::int64_t wx = std::min(w, nx_), wy = std::min(w, ny_), wz = std::min(w, nz_);
+  // A query inside [lo, hi] touches only voxels of the index range [r0, r1] of that box (one voxel wider
+  // on each side: rounding in the division never leaves one out). The windows below are named by their
+  // upper corner e (exclusive voxel index, window = [e − w, e)); one of them holds the query's voxels: the
+  // one starting at the query's lowest voxel b0 ∈ [r0, r1], moved down to fit in the grid. Its e lies in
+  // [r0 + 1, r1 + w], clamped to [w, n] — only those are counted, and of each only its voxels in [r0, r1].
+  std::int64_t e0[3], e1[3], c0[3], c1[3];  // window upper corners; the region's voxel range [c0, c1)
+  const std::int64_t n[3] = {nx_, ny_, nz_};
+  const std::int64_t wk[3] = {wx, wy, wz};
+  for (int k = 0; k < 3; ++k) {
+    const double h = config_.voxel_size;
+    const double r0 = std::floor((lo[k] - config_.bounds_min[k]) / h) - 1.0;
+    const double r1 = std::floor((hi[k] - config_.bounds_min[k]) / h) + 1.0;
+    const auto nk = static_cast<double>(n[k]);
+    if (!(r0 <= nk - 1.0) || !(r1 >= 0.0) || !(r0 <= r1)) return 0;  // no stored point can be there
+    const auto i0 = static_cast<std::int64_t>(std::max(r0, 0.0));
+    const auto i1 = static_cast<std::int64_t>(std::min(r1, nk - 1.0));
+    c0[k] = i0;
+    c1[k] = i1 + 1;
+    e0[k] = std::clamp<std::int64_t>(i0 + 1, wk[k], n[k]);
+    e1[k] = std::clamp<std::int64_t>(i1 + wk[k], wk[k], n[k]);
+  }
+  // Only the window's voxels inside the region's range count: the query's voxels are all there.
   std::uint32_t best = 0;
-  for (std::int64_t z = wz; z <= nz_; ++z)
-    for (std::int64_t y = wy; y <= ny_; ++y)
-      for (std::int64_t x = wx; x <= nx_; ++x) {
-        const std::uint32_t s = S(x, y, z) - S(x - wx, y, z) - S(x, y - wy, z) - S(x, y, z - wz) +
-                                S(x - wx, y - wy, z) + S(x - wx, y, z - wz) + S(x, y - wy, z - wz) -
-                                S(x - wx, y - wy, z - wz);
+  for (std::int64_t z = e0[2]; z <= e1[2]; ++z)
+    for (std::int64_t y = e0[1]; y <= e1[1]; ++y)
+      for (std::int64_t x = e0[0]; x <= e1[0]; ++x) {
+        const std::int64_t x0 = std::max(x - wx, c0[0]), y0 = std::max(y - wy, c0[1]), z0 = std::max(z - wz, c0[2]);
+        const std::int64_t x1 = std::min(x, c1[0]), y1 = std::min(y, c1[1]), z1 = std::min(z, c1[2]);
+        if (x0 >= x1 || y0 >= y1 || z0 >= z1) continue;
+        const std::uint32_t s = S(x1, y1, z1) - S(x0, y1, z1) - S(x1, y0, z1) - S(x1, y1, z0) + S(x0, y0, z1) +
+                                S(x0, y1, z0) + S(x1, y0, z0) - S(x0, y0, z0);
         best = std::max(best, s);
       }
   return best;
