@@ -78,6 +78,13 @@ Controller::Controller(const ControllerConfig& config) : cfg_(config) {
     throw std::invalid_argument("controller: self_er and platform_er must be > 0");
   if (!(cfg_.vf2.attractive.epsilon0 > 0.0))
     throw std::invalid_argument("controller: epsilon0 must be > 0");
+  const field::StreamFieldParams& sf = cfg_.vf2.stream;
+  if (!(sf.d_min >= 0.0) || !(sf.d_max > sf.d_min) || !std::isfinite(sf.d_max) || !(sf.k_f >= 0.0) || !std::isfinite(sf.k_f))
+    throw std::invalid_argument("controller: the stream field needs 0 ≤ d_min < d_max (finite) and K_f ≥ 0: d_min " +
+                                mm(std::fabs(sf.d_min)) + " mm, d_max " + mm(std::fabs(sf.d_max)) + " mm");
+  if (!(cfg_.restricted_watch_radius >= 0.0) || !std::isfinite(cfg_.restricted_watch_radius) ||
+      !(cfg_.restricted_watch_reach >= 0.0) || !std::isfinite(cfg_.restricted_watch_reach))
+    throw std::invalid_argument("controller: restricted_watch_radius and restricted_watch_reach must be finite and ≥ 0");
   for (int f : cfg_.af_frames)
     if (f < 1 || f > nf) throw std::invalid_argument("controller: af_frames entry " + std::to_string(f) + " outside 1.." + std::to_string(nf));
   if (cfg_.nearest == NearestMethod::External && cfg_.external == nullptr)
@@ -191,7 +198,16 @@ double Controller::force_depth(int link, const Vec3& point, const Vec3& obstacle
   return std::min(er, field::er_from_speed(std::max(0.0, approach), cfg_.vf2.er));
 }
 
-const StepOutput& Controller::step(const StepInput& in, const field::OccupancyMap* map) {
+void Controller::stream_segment(Vec3& exit, Vec3& spot) const {
+  const int ee = cfg_.model.end_effector_frame;
+  spot = fk_[ee].p;
+  const Vec3 dir = unit_or(fk_[ee].p - fk_[ee - 1].p, fk_[ee].R.col(2));  // n_e of (3.26)
+  exit = spot - robot_.state().q[kJoints - 1] * dir;
+}
+
+const StepOutput& Controller::step(const StepInput& in, const field::OccupancyMap* map, const field::OccupancyMap* restricted) {
+  out_.restricted_present = restricted != nullptr;
+  out_.restricted_checked = false;
   const Targets& t = in.targets;
   if (!t.point.allFinite() || !t.direction.allFinite() || !std::isfinite(t.stream_length) ||
       !t.roll_reference.allFinite() || !std::isfinite(in.dt)) {
@@ -371,6 +387,33 @@ const StepOutput& Controller::step(const StepInput& in, const field::OccupancyMa
     }
   }
 
+  // 5b. The blast stream against restricted surfaces: (3.53) on the segment nozzle exit → spot.
+  const field::StreamFieldParams& sf = k.stream;
+  if (restricted != nullptr && sf.enabled) {
+    Vec3 exit, spot;
+    stream_segment(exit, spot);
+    const field::NearestResult nr = restricted->nearest(exit, spot, sf.d_max, stream_hint_);
+    out_.points_visited += nr.visited;
+    out_.nodes_visited += nr.nodes;
+    if (nr.found) {
+      const field::PointSegment ps = field::closest_point_segment(nr.point, exit, spot);
+      const double d0 = ps.distance - sf.d_min;
+      const Vec3 f = field::repulsive_force(ps.point, nr.point, d0, sf.d_max - sf.d_min, sf.k_f,
+                                            unit_or(exit - spot, Vec3::UnitZ()));  // on the axis: back along the stream
+      if (f.squaredNorm() > 0.0) {
+        ForceRecord r;
+        r.kind = ForceKind::Stream;
+        r.link = static_cast<std::int8_t>(ee);
+        r.point = ps.point;
+        r.wrench.tail<3>() = f;
+        r.source = nr.point;
+        r.clearance = d0;
+        apply_field(r, sf.k_f, s0.qd, torque);
+        add_record(r);
+      }
+    }
+  }
+
   // 6. Attractive forces (3.27)–(3.35), each at its own point through its own H_i.
   {
     const auto& af = cfg_.af_frames;
@@ -416,6 +459,22 @@ const StepOutput& Controller::step(const StepInput& in, const field::OccupancyMa
     out_.end_effector = fk_[ee];
     out_.end_effector_velocity = point_jacobian(model, fk_, ee, fk_[ee].p).bottomRows<3>() * out_.qd;
     out_.end_effector_speed = out_.end_effector_velocity.norm();
+    // 8. The stream's distance to restricted points at the new pose (what the valve interlock judges).
+    if (restricted != nullptr && ds == Status::Ok) {
+      Vec3 exit, spot;
+      stream_segment(exit, spot);
+      const double q7 = robot_.state().q[kJoints - 1];
+      if (cfg_.restricted_watch_reach > q7 && q7 > 1e-9) spot = exit + (cfg_.restricted_watch_reach / q7) * (spot - exit);
+      const double watch = std::max(sf.d_max, cfg_.restricted_watch_radius);
+      const field::NearestResult nr = restricted->nearest(exit, spot, watch, stream_hint_);
+      out_.points_visited += nr.visited;
+      out_.nodes_visited += nr.nodes;
+      stream_hint_ = nr.found ? nr.index : field::kNoHint;
+      out_.stream_exit = exit;
+      out_.stream_restricted_distance = nr.found ? nr.distance : std::numeric_limits<double>::infinity();
+      out_.stream_restricted_point = nr.point;
+      out_.restricted_checked = true;
+    }
   }
   return out_;
 }

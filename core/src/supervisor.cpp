@@ -40,6 +40,7 @@ const char* to_string(SafetyReason r) {
     case SafetyReason::StopTimeout: return "stop timeout";
     case SafetyReason::Reset: return "reset";
     case SafetyReason::StopRequest: return "stop requested";
+    case SafetyReason::RestrictedSurface: return "blast stream near a restricted surface";
   }
   return "?";
 }

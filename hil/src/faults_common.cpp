@@ -180,6 +180,21 @@ void InvariantChecker::check(bool reset_requested, bool resume_requested) {
     m << "force gated off for " << force_off_ticks_ << " ticks but " << felt.norm() << " N at the grip";
     fail(m.str());
   }
+  // 5. Restricted surfaces (issue 20): never a tick with the blast valve enabled on its wire (the RPDO bit
+  //    the safety node last received) and the arm's stream (as the mock robot reports it) within the
+  //    restricted clearance. Only when the world has restricted points (SimWorld::load_restricted).
+  if (!s_.w->restricted_cloud.empty()) {
+    const mocks::WireSignal& valve = s_.w->board->safety_node().wire_blast_valve();
+    if (valve.seen() && valve.level()) {
+      const double d = measured_stream_restricted_distance(*s_.w);
+      if (d < s_.w->params.interlock.clearance) {
+        std::ostringstream m;
+        m << "blast valve enabled on the wire with the stream " << d * 1e3 << " mm from a restricted point (clearance "
+          << s_.w->params.interlock.clearance * 1e3 << " mm)";
+        fail(m.str());
+      }
+    }
+  }
   prev_ = cur;
 }
 

@@ -23,6 +23,7 @@ ScenarioSummary run_fig_4_12_mapping(const ScenarioOptions& opt);
 ScenarioSummary run_orientation_mode(const ScenarioOptions& opt);
 ScenarioSummary run_stream_length(const ScenarioOptions& opt);
 ScenarioSummary run_six_dof(const ScenarioOptions& opt);
+ScenarioSummary run_restricted_panel(const ScenarioOptions& opt);
 
 const std::vector<ScenarioInfo>& scenarios() {
   static const std::vector<ScenarioInfo> list = {
@@ -32,6 +33,9 @@ const std::vector<ScenarioInfo>& scenarios() {
       {"table-4-1",
        "thesis Table 4.1 / 4.5.3: link cycle and time delay, open and closed loop, 25 and 50 %, 115200 and 38400 baud",
        run_table_4_1},
+      {"restricted-panel",
+       "issue 20: the operator blasts the web beside a plywood panel, then aims at it; 0 ticks with the valve open within the restricted clearance (on the wires)",
+       run_restricted_panel},
       {"field-channel",
        "thesis 4.5.4: teleop raster in the channel section; haptic force range, mean EE speed; no intrusion/overrun",
        run_field_channel},

@@ -1,6 +1,8 @@
 #include "vf2/hil/sim_world.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
@@ -9,6 +11,7 @@
 #include <chrono>
 #include <thread>
 
+#include "vf2/core/field/geometry.hpp"
 #include "vf2/core/supervisor.hpp"
 #include "vf2/runtime/view_snapshot.hpp"
 
@@ -57,6 +60,21 @@ Vec3 measured_nozzle_exit(const SimWorld& w) {
   return measured_frames(w)[w.params.controller.model.end_effector_frame - 1].p;
 }
 
+double measured_stream_restricted_distance(const SimWorld& w) {
+  double best = std::numeric_limits<double>::infinity();
+  if (w.restricted_cloud.empty()) return best;
+  const FrameSet fk = measured_frames(w);
+  const int ee = w.params.controller.model.end_effector_frame;
+  const Vec3 spot = fk[ee].p;
+  const Vec3 dir = (spot - fk[ee - 1].p).normalized();
+  const double q7 = w.app->controller().robot().state().q[kJoints - 1];
+  const Vec3 exit = spot - q7 * dir;
+  const Vec3 end = exit + std::max(q7, w.params.interlock.stream_reach) * dir;
+  for (const MapPoint& p : w.restricted_cloud)
+    best = std::min(best, field::closest_point_segment(p.cast<double>(), exit, end).distance);
+  return best;
+}
+
 SimWorld::SimWorld(const ScenarioOptions& o, std::vector<MapPoint> cloud, const runtime::AppParams& app_params,
                    const SimBoardParams* board_params)
     : opt(o), params(app_params) {
@@ -87,6 +105,19 @@ SimWorld::SimWorld(const ScenarioOptions& o, std::vector<MapPoint> cloud, const 
   sc.period = static_cast<hal::Nanoseconds>(params.dt * 1e9);
   runner_ = std::make_unique<rtos::LockstepRunner>(task_, clock, sc);
   board->power_on(clock.now());
+}
+
+void SimWorld::load_restricted(const std::vector<MapPoint>& points, std::size_t capacity) {
+  field::MapConfig mc;  // the main map's grid (the constructor's), a capacity of its own
+  mc.max_points = capacity;
+  auto map = std::make_unique<field::OccupancyMap>(mc);
+  const field::LoadReport report = map->load(points);
+  if (report.status != Status::Ok) throw std::runtime_error("restricted points refused by the restricted map: " + report.message);
+  restricted_points = report.accepted;
+  restricted_cloud = points;
+  std::unique_ptr<field::OccupancyMap> first = std::move(map);
+  if (!restricted_maps.publish(first)) throw std::runtime_error("restricted map: an earlier map is still in use");
+  app->set_restricted_maps(&restricted_maps);
 }
 
 void SimWorld::SimTask::tick(hal::Nanoseconds now) {

@@ -36,9 +36,9 @@ std::string error_of(const std::string& bytes) {
 
 TEST_CASE("map file byte layout matches the documented table") {
   const std::string b = encode_map(sample(), MapParams{0.05f, 0.1f});
-  REQUIRE(b.size() == 96 + 3 * 12);
+  REQUIRE(b.size() == 96 + 3 * 12 + 3);  // version 2: a class byte per point after the points
   CHECK(b.substr(0, 8) == std::string("VF2MAP\x1a\n", 8));
-  CHECK(b.substr(8, 4) == std::string("\x01\0\0\0", 4));           // version 1, little-endian
+  CHECK(b.substr(8, 4) == std::string("\x02\0\0\0", 4));           // version 2, little-endian
   CHECK(b.substr(12, 4) == std::string("\x0d\x0c\x0b\x0a", 4));    // endianness marker 0x0A0B0C0D
   CHECK(b.substr(16, 4) == std::string("\x60\0\0\0", 4));           // header size 96
   CHECK(b.substr(20, 4) == std::string(4, '\0'));                   // flags
@@ -97,8 +97,8 @@ TEST_CASE("map file malformations get the byte offset and what was expected") {
   }
   SECTION("wrong version") {
     std::string b = good;
-    set_u32(b, 8, 2);
-    CHECK(error_of(b) == "m.vf2map: byte 8: unsupported version 2: this build reads version 1");
+    set_u32(b, 8, 3);
+    CHECK(error_of(b) == "m.vf2map: byte 8: unsupported version 3: this build reads versions 1 and 2");
   }
   SECTION("big-endian writer") {
     std::string b = good;
@@ -113,17 +113,19 @@ TEST_CASE("map file malformations get the byte offset and what was expected") {
     CHECK(error_of(b) == "m.vf2map: byte 16: header size 128, expected 96");
     b = good;
     set_u32(b, 20, 1);
-    CHECK(error_of(b) == "m.vf2map: byte 20: flags 0x1: no flags are defined in version 1, expected 0");
+    CHECK(error_of(b) == "m.vf2map: byte 20: flags 0x1: no flags are defined in version 2, expected 0");
   }
   SECTION("count vs size") {
     CHECK(error_of(good.substr(0, good.size() - 1)) ==
-          "m.vf2map: byte 24: point count 3 needs 36 bytes of points, the file has 35 after the header (truncated?)");
+          "m.vf2map: byte 24: point count 3 needs 39 bytes of points and classes (13 per point), the file has 38 after the "
+          "header (truncated?)");
     CHECK(error_of(good + "xyz") ==
-          "m.vf2map: byte 24: point count 3 needs 36 bytes of points, the file has 39 after the header (trailing bytes?)");
+          "m.vf2map: byte 24: point count 3 needs 39 bytes of points and classes (13 per point), the file has 42 after the "
+          "header (trailing bytes?)");
     std::string b = good;
     for (std::size_t i = 24; i < 32; ++i) b[i] = '\xff';  // hostile count: 2^64 − 1
-    CHECK(error_of(b) == "m.vf2map: byte 24: point count 18446744073709551615 needs more than 2^64 bytes of points, the "
-                         "file has 36 after the header (truncated?)");
+    CHECK(error_of(b) == "m.vf2map: byte 24: point count 18446744073709551615 needs more than 2^64 bytes of points and "
+                         "classes (13 per point), the file has 39 after the header (truncated?)");
   }
   SECTION("hash mismatch") {
     std::string b = good;
@@ -223,4 +225,57 @@ TEST_CASE("map file decode: the bulk copy names the first bad value in file orde
   set_f32(b, 96 + 12 * 300 + 8, -5.0f);
   rehash(b);
   CHECK_THAT(error_of(b), Catch::StartsWith("m.vf2map: byte 3704: point 300 z = -5 lies outside the header bounds [0, "));
+}
+
+namespace {
+using vf2::field::MaterialClass;
+// A version-1 file as vf2 wrote it before classes existed: the version-2 bytes without the class bytes.
+std::string as_version_1(std::string v2, std::size_t points) {
+  v2.resize(96 + 12 * points);
+  set_u32(v2, 8, 1);
+  rehash(v2);
+  return v2;
+}
+}  // namespace
+
+TEST_CASE("map file classes: round trip, hashed, version 1 read as unknown, bad class bytes named") {
+  const std::vector<MaterialClass> cls{MaterialClass::Blast, MaterialClass::Restricted, MaterialClass::Structure};
+  const std::string b = encode_map(sample(), cls, MapParams{});
+  REQUIRE(b.size() == 96 + 3 * 13);
+  CHECK(static_cast<int>(b[96 + 36]) == 1);
+  CHECK(static_cast<int>(b[96 + 37]) == 3);
+  CHECK(static_cast<int>(b[96 + 38]) == 2);
+  const MapFile m = decode_map(b, "m");
+  CHECK(m.version == 2);
+  CHECK(m.classes == cls);
+  CHECK(points_of_class(m, MaterialClass::Restricted) == std::vector<MapPoint>{sample()[1]});
+  CHECK(class_counts(m.classes) == std::array<std::size_t, 4>{0, 1, 1, 1});
+  // The hash covers the classes: the same points with another class hash differently.
+  std::vector<MaterialClass> other = cls;
+  other[1] = MaterialClass::Blast;
+  CHECK(decode_map(encode_map(sample(), other, MapParams{}), "m").hash != m.hash);
+  // Without classes: every point unknown.
+  CHECK(decode_map(encode_map(sample(), MapParams{}), "m").classes == std::vector<MaterialClass>(3, MaterialClass::Unknown));
+
+  SECTION("a version-1 file is read, every point unknown") {
+    const MapFile v1 = decode_map(as_version_1(b, 3), "old.vf2map");
+    CHECK(v1.version == 1);
+    CHECK(v1.points == sample());
+    CHECK(v1.classes == std::vector<MaterialClass>(3, MaterialClass::Unknown));
+    CHECK(error_of(as_version_1(b, 3) + "x") ==
+          "m.vf2map: byte 24: point count 3 needs 36 bytes of points, the file has 37 after the header (trailing bytes?)");
+  }
+  SECTION("a class byte outside 0..3 is refused with its byte and point") {
+    std::string bad = b;
+    bad[96 + 36 + 2] = 7;
+    rehash(bad);
+    CHECK(error_of(bad) == "m.vf2map: byte 134: point 2 has class byte 7, expected 0 unknown, 1 blast, 2 structure or 3 restricted");
+  }
+  SECTION("truncated class data") {
+    CHECK_THAT(error_of(b.substr(0, b.size() - 2)), Catch::Contains("the file has 37 after the header (truncated?)"));
+  }
+  SECTION("the writer refuses a class list of the wrong length") {
+    CHECK_THROWS_WITH(encode_map(sample(), std::vector<MaterialClass>(2), MapParams{}),
+                      "map classes: 2 classes for 3 points (one per point needed)");
+  }
 }

@@ -3,3 +3,5 @@
 vf2_add_catch_test(NAME vf2_boards_sim_tests SOURCES test_sim_faults.cpp test_main_job.cpp test_sim_telemetry.cpp test_fig_scenarios.cpp
   test_wire_reaction.cpp test_overrun_budget.cpp test_config_valid.cpp test_enable_switch.cpp test_oscillation.cpp test_summary_pairs.cpp
   test_teleop_modes.cpp test_teleop_scenarios.cpp test_stylus_protocol.cpp LIBS vf2::hil)
+# restricted-panel (issue 20) and its negative controls: an executable of its own.
+vf2_add_catch_test(NAME vf2_restricted_panel_tests SOURCES test_restricted_panel.cpp LIBS vf2::hil)

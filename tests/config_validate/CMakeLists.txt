@@ -33,3 +33,8 @@ add_test(NAME "vf2ctl: clearance at the thesis pose against the bridge scene, va
 add_test(NAME "walkthrough: core/config/README.md from a fresh PC to an active signed configuration"
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/walkthrough.sh ${VF2CTL} ${VF2MAP} ${VF2_SOURCE_CONFIG_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/walkthrough)
+
+add_test(NAME "vf2map: material classes (gen with a restricted panel, classify, labelled PCD import, bad label)"
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/classes.sh ${VF2MAP} ${CMAKE_CURRENT_BINARY_DIR}/classes)
+set_tests_properties("vf2map: material classes (gen with a restricted panel, classify, labelled PCD import, bad label)"
+                     PROPERTIES PASS_REGULAR_EXPRESSION "^ok")

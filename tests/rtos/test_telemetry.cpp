@@ -137,8 +137,8 @@ TEST_CASE("Telemetry hash is FNV-1a over each deterministic field's bytes in col
   put(r.ee_speed);
   for (double v : r.target_direction) put(v);
   for (double v : r.clearance_link) put(v);
-  put(r.clearance_self); put(r.clearance_platform); put(r.clearance_min);
-  CHECK(bytes.size() == 2 * 8 + 1 + 1 + 2 + 4 + (4 * 7 + 9 + 1 + 15 + 10 + 16 + 3) * 8);
+  put(r.clearance_self); put(r.clearance_platform); put(r.clearance_min); put(r.clearance_restricted);
+  CHECK(bytes.size() == 2 * 8 + 1 + 1 + 2 + 4 + (4 * 7 + 9 + 1 + 15 + 10 + 16 + 4) * 8);
   Fnv1a64 reference;
   reference.update(bytes.data(), bytes.size());
   Fnv1a64 ours;

@@ -184,6 +184,8 @@ int run_bridge_pc(const BridgePcOptions& opt) {
     return 1;
   }
   field::MapExchange maps;
+  field::MapExchange restricted_maps;  // the map's restricted points (issue 20): the stream field and the valve interlock
+  std::size_t restricted_count = 0;
   std::string map_id;
   try {
     const board::MapFile mf = load_site_map(opt.site, loaded.config, map_path);
@@ -200,6 +202,19 @@ int run_bridge_pc(const BridgePcOptions& opt) {
     }
     std::unique_ptr<field::OccupancyMap> first = std::move(map);
     (void)maps.publish(first);
+    // The restricted points in a second, statically sized map on the same grid ([restricted] max_points).
+    const std::vector<MapPoint> restricted = board::points_of_class(mf, field::MaterialClass::Restricted);
+    if (!restricted.empty()) {
+      field::MapConfig rc = loaded.config.map;
+      rc.max_points = loaded.config.restricted.max_points;
+      auto rmap = std::make_unique<field::OccupancyMap>(rc);
+      const field::LoadReport rr = rmap->load(restricted);
+      if (rr.status != Status::Ok)
+        throw std::runtime_error("its restricted points: " + rr.message + " ([restricted] max_points)");
+      restricted_count = rr.accepted;
+      std::unique_ptr<field::OccupancyMap> rfirst = std::move(rmap);
+      (void)restricted_maps.publish(rfirst);
+    }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "vf2d: map %s: %s: refusing to arm\n", map_path.c_str(), e.what());
     return 1;
@@ -225,7 +240,7 @@ int run_bridge_pc(const BridgePcOptions& opt) {
   };
   say(version_line("vf2d"));
   say("configuration " + opt.site.config_name + (dev ? " [DEVELOPMENT OVERRIDE: unsigned, blast valve disabled]" : " [signed]"));
-  say("map " + map_path + " " + map_id);
+  say("map " + map_path + " " + map_id + ", " + std::to_string(restricted_count) + " restricted points");
   // Every device once at start, with the OS's own reason: the technician sees at once what is missing.
   for (const DeviceCheck& d : check_devices(loaded.config)) say(format_device_check(d));
 
@@ -268,6 +283,7 @@ int run_bridge_pc(const BridgePcOptions& opt) {
   keeper.start();
   runtime::ControlApp app(params, board->haptic(), board->robot(), board->safety(), maps, &telemetry);
   app.set_view(opt.view);
+  if (restricted_count > 0) app.set_restricted_maps(&restricted_maps);
   if (!opt.path_file.empty()) {
     std::ifstream in(opt.path_file, std::ios::binary);
     std::stringstream text;
@@ -364,6 +380,15 @@ int run_bridge_pc(const BridgePcOptions& opt) {
                  static_cast<unsigned long long>(st.ticks), static_cast<unsigned long long>(es.counters.overruns));
     if (st.min_clearance < 1e8) std::fprintf(f, "  \"min_clearance_m\": %.6f,\n", st.min_clearance);
     else std::fprintf(f, "  \"min_clearance_m\": null,\n");
+    std::fprintf(f, "  \"restricted_points\": %llu,\n  \"valve_interlock_ticks\": %llu,\n  \"valve_interlock_trips\": %llu,\n"
+                 "  \"valve_open_near_restricted_ticks\": %llu,\n",
+                 static_cast<unsigned long long>(restricted_count), static_cast<unsigned long long>(st.valve_interlock_ticks),
+                 static_cast<unsigned long long>(st.valve_interlock_trips),
+                 static_cast<unsigned long long>(st.valve_open_near_restricted_ticks));
+    if (st.restricted_measured_ticks > 0 && st.min_restricted_distance < 1e8)
+      std::fprintf(f, "  \"min_restricted_distance_m\": %.6f,\n", st.min_restricted_distance);
+    else
+      std::fprintf(f, "  \"min_restricted_distance_m\": null,\n");
     std::fprintf(f, "  \"intrusion_ticks\": %llu,\n  \"telemetry_csv\": %s,\n  \"telemetry_records\": %llu,\n  \"telemetry_lost\": %llu,\n",
                  static_cast<unsigned long long>(st.intrusion_ticks), json_string(csv).c_str(),
                  static_cast<unsigned long long>(ts.written - files->lost_rows()), static_cast<unsigned long long>(lost));

@@ -38,6 +38,44 @@ std::size_t crop_to_reach(std::vector<MapPoint>& points, const Vec3& centre, dou
 }
 
 namespace {
+// Removes the entries whose point `drop` says, keeping points and classes parallel (order preserved).
+template <typename Drop>
+std::size_t erase_parallel(std::vector<MapPoint>& points, std::vector<field::MaterialClass>& classes, Drop drop) {
+  if (classes.empty()) {
+    const std::size_t before = points.size();
+    std::erase_if(points, drop);
+    return before - points.size();
+  }
+  if (classes.size() != points.size())
+    throw std::invalid_argument(std::to_string(classes.size()) + " classes for " + std::to_string(points.size()) + " points");
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (drop(points[i])) continue;
+    points[kept] = points[i];
+    classes[kept] = classes[i];
+    ++kept;
+  }
+  const std::size_t removed = points.size() - kept;
+  points.resize(kept);
+  classes.resize(kept);
+  return removed;
+}
+}  // namespace
+
+std::size_t crop_to_box(std::vector<MapPoint>& points, std::vector<field::MaterialClass>& classes, const CropBox& box) {
+  return erase_parallel(points, classes, [&](const MapPoint& q) {
+    const Vec3 p = q.cast<double>();
+    return (p.array() < box.min.array()).any() || (p.array() > box.max.array()).any();
+  });
+}
+
+std::size_t crop_to_reach(std::vector<MapPoint>& points, std::vector<field::MaterialClass>& classes, const Vec3& centre,
+                          double radius_m) {
+  const double r2 = radius_m * radius_m;
+  return erase_parallel(points, classes, [&](const MapPoint& q) { return (q.cast<double>() - centre).squaredNorm() > r2; });
+}
+
+namespace {
 
 using VoxelKey = std::array<std::int64_t, 3>;
 
@@ -90,6 +128,34 @@ std::vector<MapPoint> voxel_downsample(const std::vector<MapPoint>& points, doub
     }
     out.push_back((sum / static_cast<double>(n)).cast<float>());
   }
+  return out;
+}
+
+std::vector<MapPoint> voxel_downsample(const std::vector<MapPoint>& points, std::vector<field::MaterialClass>& classes,
+                                       double edge_m) {
+  if (classes.size() != points.size())
+    throw std::invalid_argument(std::to_string(classes.size()) + " classes for " + std::to_string(points.size()) + " points");
+  std::vector<VoxelKey> keys;
+  const auto order = voxel_order(points, edge_m, keys);
+  std::vector<MapPoint> out;
+  std::vector<field::MaterialClass> out_classes;
+  std::size_t i = 0;
+  while (i < order.size()) {
+    Vec3 sum = Vec3::Zero();
+    std::size_t n = 0;
+    field::MaterialClass cls = field::MaterialClass::Unknown;
+    const VoxelKey& k = keys[order[i]];
+    while (i < order.size() && keys[order[i]] == k) {
+      sum += points[order[i]].cast<double>();
+      const field::MaterialClass c = classes[order[i]];
+      if (field::material_priority(c) > field::material_priority(cls)) cls = c;
+      ++n;
+      ++i;
+    }
+    out.push_back((sum / static_cast<double>(n)).cast<float>());
+    out_classes.push_back(cls);
+  }
+  classes = std::move(out_classes);
   return out;
 }
 

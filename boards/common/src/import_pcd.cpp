@@ -38,13 +38,14 @@ struct PcdHeader {
 
 class PcdReader {
  public:
-  PcdReader(std::string_view bytes, const std::string& source, double scale)
-      : bytes_(bytes), source_(source), scale_(scale) {}
+  PcdReader(std::string_view bytes, const std::string& source, double scale, const std::string& attribute)
+      : bytes_(bytes), source_(source), scale_(scale), attribute_(attribute) {}
 
   ImportedCloud run() {
     parse_header();
     ImportedCloud cloud;
     cloud.encoding = "PCD " + h_.data;
+    cloud.attribute_name = attribute_;
     if (h_.data == "ascii") read_ascii(cloud);
     else if (h_.data == "binary") read_binary(cloud);
     else read_compressed(cloud);
@@ -157,23 +158,44 @@ class PcdReader {
                                     ", COUNT " + std::to_string(f.count) + ")");
       h_.xyz[a] = found;
     }
+    if (!attribute_.empty()) {
+      attr_ = h_.fields.size();
+      std::string names;
+      for (std::size_t i = 0; i < h_.fields.size(); ++i) {
+        names += (i ? " " : "") + h_.fields[i].name;
+        if (h_.fields[i].name == attribute_) attr_ = i;
+      }
+      if (attr_ == h_.fields.size())
+        line_error(fields_line, "FIELDS has no " + attribute_ + " (the fields are: " + names + ")");
+      if (h_.fields[attr_].count != 1)
+        line_error(fields_line, "field " + attribute_ + " has COUNT " + std::to_string(h_.fields[attr_].count) +
+                                    ", expected 1 (one value per point)");
+    }
     if (h_.height == 0 || h_.width > UINT64_MAX / h_.height || h_.width * h_.height != h_.points)
       line_error(h_.data_line, "POINTS " + std::to_string(h_.points) + " is not WIDTH × HEIGHT = " + std::to_string(h_.width) +
                                    " × " + std::to_string(h_.height));
   }
 
-  void add(ImportedCloud& cloud, double x, double y, double z) const {
+  void add(ImportedCloud& cloud, double x, double y, double z, double attr = 0.0, std::uint64_t index = 0) const {
     const MapPoint p(static_cast<float>(x * scale_), static_cast<float>(y * scale_), static_cast<float>(z * scale_));
-    if (p.allFinite()) cloud.points.push_back(p);
-    else ++cloud.dropped_non_finite;
+    if (p.allFinite()) {
+      cloud.points.push_back(p);
+      if (has_attr()) {
+        cloud.attribute.push_back(attr);
+        cloud.file_index.push_back(index);
+      }
+    } else {
+      ++cloud.dropped_non_finite;
+    }
   }
+  bool has_attr() const { return !attribute_.empty(); }
 
   const PcdField& field(std::size_t axis) const { return h_.fields[h_.xyz[axis]]; }
 
   // x, y, z are float32 and the scale is 1: `add`'s float → double → × 1 → float is then the identity for
   // every finite value, so the values can be stored as read, without the per-value conversions and
   // push_back (the fast path of binary PCD; the result is the same bit for bit).
-  bool float32_as_read() const { return scale_ == 1.0 && field(0).size == 4 && field(1).size == 4 && field(2).size == 4; }
+  bool float32_as_read() const { return !has_attr() && scale_ == 1.0 && field(0).size == 4 && field(1).size == 4 && field(2).size == 4; }
 
   // Stores point i = (x[i·stride], y[i·stride], z[i·stride]) (little-endian float32, as PCD) for every
   // point that is finite, in file order, and counts the others — what `add` does.
@@ -218,7 +240,15 @@ class PcdReader {
         if (!d) line_error(ln, "field " + h_.fields[h_.xyz[a]].name + ": " + quote(tok[value_index[a]]) + " is not a number");
         v[a] = *d;
       }
-      add(cloud, v[0], v[1], v[2]);
+      double attr = 0.0;
+      if (has_attr()) {
+        std::size_t vi = 0;
+        for (std::size_t i = 0; i < attr_; ++i) vi += h_.fields[i].count;
+        const auto d = detail::parse_double(tok[vi]);
+        if (!d) line_error(ln, "field " + attribute_ + ": " + quote(tok[vi]) + " is not a number");
+        attr = *d;
+      }
+      add(cloud, v[0], v[1], v[2], attr, n);
       ++n;
     }
     if (n != h_.points)
@@ -263,7 +293,10 @@ class PcdReader {
         const PcdField& f = h_.fields[h_.xyz[a]];
         v[a] = detail::read_scalar_le(rec + f.offset, 'F', f.size);
       }
-      add(cloud, v[0], v[1], v[2]);
+      const double attr = has_attr() ? detail::read_scalar_le(rec + h_.fields[attr_].offset, h_.fields[attr_].type,
+                                                              h_.fields[attr_].size)
+                                     : 0.0;
+      add(cloud, v[0], v[1], v[2], attr, i);
     }
   }
 
@@ -297,20 +330,27 @@ class PcdReader {
         const PcdField& f = h_.fields[h_.xyz[a]];
         v[a] = detail::read_scalar_le(raw.data() + h_.points * f.offset + i * f.size, 'F', f.size);
       }
-      add(cloud, v[0], v[1], v[2]);
+      double attr = 0.0;
+      if (has_attr()) {
+        const PcdField& f = h_.fields[attr_];
+        attr = detail::read_scalar_le(raw.data() + h_.points * f.offset + i * f.size, f.type, f.size);
+      }
+      add(cloud, v[0], v[1], v[2], attr, i);
     }
   }
 
   std::string_view bytes_;
   const std::string& source_;
   double scale_;
+  std::string attribute_;
+  std::size_t attr_ = 0;  // field index of the attribute (when asked for)
   PcdHeader h_;
 };
 
 }  // namespace
 
-ImportedCloud import_pcd(std::string_view bytes, const std::string& source, double scale) {
-  return PcdReader(bytes, source, scale).run();
+ImportedCloud import_pcd(std::string_view bytes, const std::string& source, double scale, const std::string& attribute) {
+  return PcdReader(bytes, source, scale, attribute).run();
 }
 
 }  // namespace vf2::board

@@ -44,12 +44,14 @@ struct PlyElement {
 
 class PlyReader {
  public:
-  PlyReader(std::string_view bytes, const std::string& source, double scale) : bytes_(bytes), source_(source), scale_(scale) {}
+  PlyReader(std::string_view bytes, const std::string& source, double scale, const std::string& attribute)
+      : bytes_(bytes), source_(source), scale_(scale), attribute_(attribute) {}
 
   ImportedCloud run() {
     parse_header();
     ImportedCloud cloud;
     cloud.encoding = binary_ ? "PLY binary_little_endian" : "PLY ascii";
+    cloud.attribute_name = attribute_;
     if (binary_) read_binary(cloud);
     else read_ascii(cloud);
     return cloud;
@@ -129,12 +131,30 @@ class PlyReader {
         line_error(v.line, std::string("the vertex element has no property ") + kAxes[a] + ": a map needs x, y and z");
       if (v.props[xyz_[a]].is_list) line_error(v.line, std::string("vertex property ") + kAxes[a] + " is a list, expected a scalar");
     }
+    if (!attribute_.empty()) {
+      attr_ = v.props.size();
+      std::string names;
+      for (std::size_t i = 0; i < v.props.size(); ++i) {
+        names += (i ? " " : "") + v.props[i].name;
+        if (v.props[i].name == attribute_) attr_ = i;
+      }
+      if (attr_ == v.props.size())
+        line_error(v.line, "the vertex element has no property " + attribute_ + " (its properties are: " + names + ")");
+      if (v.props[attr_].is_list) line_error(v.line, "vertex property " + attribute_ + " is a list, expected a scalar");
+    }
   }
 
-  void add(ImportedCloud& cloud, const double (&v)[3]) const {
+  void add(ImportedCloud& cloud, const double (&v)[3], double attr, std::uint64_t index) const {
     const MapPoint p(static_cast<float>(v[0] * scale_), static_cast<float>(v[1] * scale_), static_cast<float>(v[2] * scale_));
-    if (p.allFinite()) cloud.points.push_back(p);
-    else ++cloud.dropped_non_finite;
+    if (p.allFinite()) {
+      cloud.points.push_back(p);
+      if (!attribute_.empty()) {
+        cloud.attribute.push_back(attr);
+        cloud.file_index.push_back(index);
+      }
+    } else {
+      ++cloud.dropped_non_finite;
+    }
   }
 
   void read_ascii(ImportedCloud& cloud) {
@@ -154,6 +174,7 @@ class PlyReader {
         const auto tok = detail::split_ws(*raw);
         std::size_t t = 0;
         double v[3] = {0, 0, 0};
+        double attr = 0.0;
         for (std::size_t pi = 0; pi < el.props.size(); ++pi) {
           const PlyProperty& p = el.props[pi];
           if (t >= tok.size())
@@ -171,12 +192,17 @@ class PlyReader {
               if (!d) line_error(ln, "vertex " + std::to_string(item) + " property " + p.name + ": " + quote(tok[t]) + " is not a number");
               v[a] = *d;
             }
+          if (!attribute_.empty() && pi == attr_) {
+            const auto d = detail::parse_double(tok[t]);
+            if (!d) line_error(ln, "vertex " + std::to_string(item) + " property " + p.name + ": " + quote(tok[t]) + " is not a number");
+            attr = *d;
+          }
           ++t;
         }
         if (t != tok.size())
           line_error(ln, "vertex " + std::to_string(item) + ": expected " + std::to_string(t) + " values, found " +
                              std::to_string(tok.size()));
-        add(cloud, v);
+        add(cloud, v, attr, item);
       }
     }
   }
@@ -187,6 +213,7 @@ class PlyReader {
       const PlyElement& el = elements_[e];
       for (std::uint64_t item = 0; item < el.count; ++item) {
         double v[3] = {0, 0, 0};
+        double attr = 0.0;
         for (std::size_t pi = 0; pi < el.props.size(); ++pi) {
           const PlyProperty& p = el.props[pi];
           auto need = [&](std::size_t n, const std::string& what) {
@@ -208,9 +235,11 @@ class PlyReader {
           need(p.type.size, "property " + p.name);
           for (std::size_t a = 0; a < 3; ++a)
             if (e == vertex_ && pi == xyz_[a]) v[a] = detail::read_scalar_le(bytes_.data() + at, p.type.kind, p.type.size);
+          if (e == vertex_ && !attribute_.empty() && pi == attr_)
+            attr = detail::read_scalar_le(bytes_.data() + at, p.type.kind, p.type.size);
           at += p.type.size;
         }
-        if (e == vertex_) add(cloud, v);
+        if (e == vertex_) add(cloud, v, attr, item);
       }
     }
   }
@@ -218,6 +247,8 @@ class PlyReader {
   std::string_view bytes_;
   const std::string& source_;
   double scale_;
+  std::string attribute_;
+  std::size_t attr_ = 0;  // vertex property index of the attribute (when asked for)
   bool binary_ = false;
   std::vector<PlyElement> elements_;
   std::size_t vertex_ = 0;
@@ -228,8 +259,8 @@ class PlyReader {
 
 }  // namespace
 
-ImportedCloud import_ply(std::string_view bytes, const std::string& source, double scale) {
-  return PlyReader(bytes, source, scale).run();
+ImportedCloud import_ply(std::string_view bytes, const std::string& source, double scale, const std::string& attribute) {
+  return PlyReader(bytes, source, scale, attribute).run();
 }
 
 }  // namespace vf2::board

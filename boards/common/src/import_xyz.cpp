@@ -112,11 +112,16 @@ std::optional<CloudFormat> format_from_path(const std::string& path) {
   return std::nullopt;
 }
 
-ImportedCloud import_cloud(std::string_view bytes, CloudFormat format, const std::string& source, double scale) {
+ImportedCloud import_cloud(std::string_view bytes, CloudFormat format, const std::string& source, double scale,
+                           const std::string& attribute) {
   switch (format) {
-    case CloudFormat::Pcd: return import_pcd(bytes, source, scale);
-    case CloudFormat::Ply: return import_ply(bytes, source, scale);
-    case CloudFormat::Xyz: return import_xyz(bytes, source, scale);
+    case CloudFormat::Pcd: return import_pcd(bytes, source, scale, attribute);
+    case CloudFormat::Ply: return import_ply(bytes, source, scale, attribute);
+    case CloudFormat::Xyz:
+      if (!attribute.empty())
+        throw ImportError(source + ": XYZ/CSV has no named fields, so no per-point " + attribute +
+                          " can be read: use PCD or PLY for labels or intensity");
+      return import_xyz(bytes, source, scale);
   }
   throw ImportError(source + ": unknown format");
 }

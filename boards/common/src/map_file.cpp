@@ -73,7 +73,19 @@ ContentHash compute_map_hash(std::string_view file_bytes) {
 }
 
 std::string encode_map(const std::vector<MapPoint>& points, const MapParams& params) {
+  return encode_map(points, std::vector<field::MaterialClass>(points.size(), field::MaterialClass::Unknown), params);
+}
+
+std::string encode_map(const std::vector<MapPoint>& points, const std::vector<field::MaterialClass>& classes,
+                       const MapParams& params) {
   check_params(params);
+  if (classes.size() != points.size())
+    throw std::invalid_argument("map classes: " + std::to_string(classes.size()) + " classes for " +
+                                std::to_string(points.size()) + " points (one per point needed)");
+  for (std::size_t i = 0; i < classes.size(); ++i)
+    if (!field::material_class_from_byte(static_cast<std::uint8_t>(classes[i])))
+      throw std::invalid_argument("map point " + std::to_string(i) + " has class byte " +
+                                  std::to_string(static_cast<unsigned>(classes[i])) + ", expected 0..3");
   MapPoint lo = MapPoint::Zero();
   MapPoint hi = MapPoint::Zero();
   for (std::size_t i = 0; i < points.size(); ++i) {
@@ -88,7 +100,7 @@ std::string encode_map(const std::vector<MapPoint>& points, const MapParams& par
     }
   }
   std::string out;
-  out.reserve(kMapHeaderBytes + kMapPointBytes * points.size());
+  out.reserve(kMapHeaderBytes + (kMapPointBytes + kMapClassBytes) * points.size());
   out.append(kMapMagic, sizeof kMapMagic);
   put_u32(out, kMapVersion);
   put_u32(out, kMapEndianMarker);
@@ -102,6 +114,7 @@ std::string encode_map(const std::vector<MapPoint>& points, const MapParams& par
   out.append(kHashBytes, '\0');  // hash placeholder, filled below
   for (const MapPoint& p : points)
     for (int a = 0; a < 3; ++a) put_f32(out, p[a]);
+  for (const field::MaterialClass c : classes) out.push_back(static_cast<char>(c));
   const ContentHash h = compute_map_hash(out);
   std::memcpy(out.data() + kMapHashedHeaderBytes, h.data(), h.size());
   return out;
@@ -116,9 +129,10 @@ MapFile decode_map(std::string_view b, const std::string& source) {
     throw fail(0, "bad magic: expected 56 46 32 4d 41 50 1a 0a (\"VF2MAP\\x1a\\n\"), found " + show_bytes(b.substr(0, 8)) +
                       " — not a vf2 map file");
   const std::uint32_t version = get_u32(b, 8);
-  if (version != kMapVersion)
-    throw fail(8, "unsupported version " + std::to_string(version) + ": this build reads version " +
-                      std::to_string(kMapVersion));
+  if (version != kMapVersion && version != kMapVersionNoClasses)
+    throw fail(8, "unsupported version " + std::to_string(version) + ": this build reads versions " +
+                      std::to_string(kMapVersionNoClasses) + " and " + std::to_string(kMapVersion));
+  const std::size_t per_point = kMapPointBytes + (version >= 2 ? kMapClassBytes : 0);
   const std::uint32_t marker = get_u32(b, 12);
   if (marker != kMapEndianMarker) {
     if (marker == 0x0D0C0B0Au) throw fail(12, "endianness marker is byte-swapped: the file was written big-endian");
@@ -128,18 +142,19 @@ MapFile decode_map(std::string_view b, const std::string& source) {
   if (header_size != kMapHeaderBytes)
     throw fail(16, "header size " + std::to_string(header_size) + ", expected " + std::to_string(kMapHeaderBytes));
   const std::uint32_t flags = get_u32(b, 20);
-  if (flags != 0) throw fail(20, "flags " + hex32(flags) + ": no flags are defined in version 1, expected 0");
+  if (flags != 0)
+    throw fail(20, "flags " + hex32(flags) + ": no flags are defined in version " + std::to_string(version) + ", expected 0");
   const std::uint64_t count = get_u64(b, 24);
   const std::uint64_t payload = b.size() - kMapHeaderBytes;
-  if (count > payload / kMapPointBytes || payload != count * kMapPointBytes) {
+  if (count > payload / per_point || payload != count * per_point) {
     // Compare without multiplying a hostile count (it could overflow).
-    const bool too_many = count > payload / kMapPointBytes;
+    const bool too_many = count > payload / per_point;
     throw fail(24, "point count " + std::to_string(count) + " needs " +
-                       (too_many && count > std::numeric_limits<std::uint64_t>::max() / kMapPointBytes
+                       (too_many && count > std::numeric_limits<std::uint64_t>::max() / per_point
                             ? std::string("more than 2^64")
-                            : std::to_string(count * kMapPointBytes)) +
-                       " bytes of points, the file has " + std::to_string(payload) + " after the header" +
-                       (too_many ? " (truncated?)" : " (trailing bytes?)"));
+                            : std::to_string(count * per_point)) +
+                       " bytes of points" + (version >= 2 ? " and classes (13 per point)" : "") + ", the file has " +
+                       std::to_string(payload) + " after the header" + (too_many ? " (truncated?)" : " (trailing bytes?)"));
   }
   MapFile m;
   for (int a = 0; a < 3; ++a) {
@@ -217,8 +232,37 @@ MapFile decode_map(std::string_view b, const std::string& source) {
     throw fail(32, "header bounds are not the points' bounds: points span [" + show_float(lo.x()) + ", " +
                        show_float(lo.y()) + ", " + show_float(lo.z()) + "]…[" + show_float(hi.x()) + ", " +
                        show_float(hi.y()) + ", " + show_float(hi.z()) + "]");
+  m.version = version;
+  m.classes.assign(points.size(), field::MaterialClass::Unknown);
+  if (version >= 2) {
+    const std::size_t first = kMapHeaderBytes + kMapPointBytes * points.size();
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const auto byte = static_cast<std::uint8_t>(b[first + i]);
+      const auto c = field::material_class_from_byte(byte);
+      if (!c)
+        throw fail(first + i, "point " + std::to_string(i) + " has class byte " + std::to_string(byte) +
+                                  ", expected 0 unknown, 1 blast, 2 structure or 3 restricted");
+      m.classes[i] = *c;
+    }
+  }
   m.points = std::move(points);
   return m;
+}
+
+std::vector<MapPoint> points_of_class(const MapFile& map, field::MaterialClass c) {
+  std::vector<MapPoint> out;
+  for (std::size_t i = 0; i < map.points.size() && i < map.classes.size(); ++i)
+    if (map.classes[i] == c) out.push_back(map.points[i]);
+  return out;
+}
+
+std::array<std::size_t, field::kMaterialClassCount> class_counts(const std::vector<field::MaterialClass>& classes) {
+  std::array<std::size_t, field::kMaterialClassCount> n{};
+  for (const field::MaterialClass c : classes) {
+    const auto i = static_cast<std::size_t>(c);
+    if (i < n.size()) ++n[i];
+  }
+  return n;
 }
 
 MapFile read_map_file(const std::string& path) {
@@ -231,6 +275,12 @@ MapFile read_map_file(const std::string& path) {
 void write_map_file(const std::string& path, const std::vector<MapPoint>& points, const MapParams& params) {
   PosixFileSystem fs;
   write_file_atomically(fs, path, encode_map(points, params));
+}
+
+void write_map_file(const std::string& path, const std::vector<MapPoint>& points,
+                    const std::vector<field::MaterialClass>& classes, const MapParams& params) {
+  PosixFileSystem fs;
+  write_file_atomically(fs, path, encode_map(points, classes, params));
 }
 
 }  // namespace vf2::board

@@ -22,6 +22,13 @@ TeleopTargetParams teleop_params(const AppParams& p) {
   t.stream_offset = ee.slot == JointSlot::B ? ee.b : 0.0;
   return t;
 }
+// The controller watches the stream's distance to restricted points as far as the interlock needs it.
+ControllerConfig controller_config(const AppParams& p) {
+  ControllerConfig c = p.controller;
+  c.restricted_watch_radius = std::fmax(c.restricted_watch_radius, p.interlock.clearance + p.interlock.hysteresis);
+  c.restricted_watch_reach = std::fmax(c.restricted_watch_reach, p.interlock.stream_reach);
+  return c;
+}
 }  // namespace
 
 ControlApp::ControlApp(const AppParams& params, hal::HapticDevice& haptic, hal::RobotLink& robot,
@@ -33,7 +40,8 @@ ControlApp::ControlApp(const AppParams& params, hal::HapticDevice& haptic, hal::
       maps_(maps),
       telemetry_(telemetry),
       supervisor_(params.supervisor),
-      controller_(params.controller),
+      interlock_(params.interlock),
+      controller_(controller_config(params)),
       haptic_loop_(params.haptic),
       teleop_(teleop_params(params)),
       overrun_window_(params.overrun_budget) {
@@ -181,12 +189,20 @@ void ControlApp::tick(hal::Nanoseconds now) {
     if (p_.reseat_on_feedback && (state == SafetyState::Ready || state == SafetyState::Hold)) {
       JointVec q = controller_.robot().state().q;
       for (std::size_t j = 0; j < hal::kArmJoints; ++j) q[static_cast<int>(j)] = fb.q[j];
-      if (controller_.robot().reseat(q, true) == Status::Ok) ++stats_.reseats;
+      if (controller_.robot().reseat(q, true) == Status::Ok) {
+        ++stats_.reseats;
+        restricted_stale_ = true;  // the stream moved with the re-seat: measured again at the next step
+      }
     }
   }
 
   // 4. Motion: the operator's cursor (Teleop), the planned path (PathFollow) or a controlled stop.
   const field::OccupancyMap* map = current_map;
+  const field::OccupancyMap* restricted = restricted_maps_ != nullptr ? restricted_maps_->begin_tick() : nullptr;
+  if (restricted != restricted_seen_) {
+    restricted_seen_ = restricted;
+    restricted_stale_ = true;
+  }
   StepInput step_in;
   step_in.dt = p_.dt;
   bool run_controller = false;
@@ -228,10 +244,29 @@ void ControlApp::tick(hal::Nanoseconds now) {
   }
   if (run_controller) {
     targets_ = step_in.targets;
-    const StepOutput& o = controller_.step(step_in, map);
+    const StepOutput& o = controller_.step(step_in, map, restricted);
     if (o.status != Status::Ok) ++stats_.controller_refusals;
+    restricted_stale_ = !o.restricted_checked;
   }
   maps_.end_tick();
+
+  // 4b. The blast-valve interlock: the stream at the pose just commanded, against the restricted points.
+  // It can only take the valve away, in this tick (the output below is written after it).
+  const bool restricted_loaded = restricted != nullptr && restricted->size() > 0;
+  if (restricted_maps_ != nullptr) restricted_maps_->end_tick();
+  const StepOutput& so = controller_.output();
+  BlastInterlockInput bi;
+  bi.restricted_present = restricted_loaded;
+  bi.measured = !restricted_stale_;
+  bi.distance = so.stream_restricted_distance;
+  const bool valve_requested = gates_.blast_valve;
+  if (!interlock_.step(bi, valve_requested) && valve_requested) {
+    gates_.blast_valve = false;
+    gates_.valve_interlocked = true;
+    gates_.valve_reason = SafetyReason::RestrictedSurface;
+  }
+  stats_.valve_interlock_ticks = interlock_.blocked_ticks();
+  stats_.valve_interlock_trips = interlock_.trips();
 
   // 5. Outputs, each gated by the supervisor.
   if (gates_.send_robot_command) {
@@ -272,6 +307,11 @@ void ControlApp::tick(hal::Nanoseconds now) {
     ++stats_.ee_speed_samples;
   }
   if (blast) stats_.blast_seconds += p_.dt;  // the valve actually opened (not under the development override)
+  if (restricted_loaded && bi.measured) {
+    ++stats_.restricted_measured_ticks;
+    stats_.min_restricted_distance = std::fmin(stats_.min_restricted_distance, so.stream_restricted_distance);
+    if (blast && so.stream_restricted_distance < p_.interlock.clearance) ++stats_.valve_open_near_restricted_ticks;
+  }
   const bool estop = !in.estop_ok;
   if (estop && !estop_prev_) {
     ++stats_.estop_events;
@@ -298,7 +338,8 @@ void ControlApp::record(hal::Nanoseconds now, const SupervisorInputs& in, const 
   r.mode = static_cast<std::uint8_t>(gates_.reason);
   r.flags = static_cast<std::uint16_t>((gates_.drive_enable ? 1u : 0u) | (gates_.blast_valve ? 2u : 0u) |
                                        (gates_.haptic_force ? 4u : 0u) | (gates_.send_robot_command ? 8u : 0u) |
-                                       (in.estop_ok ? 0u : 16u) | (in.enable_held ? 32u : 0u));
+                                       (in.estop_ok ? 0u : 16u) | (in.enable_held ? 32u : 0u) |
+                                       (gates_.valve_interlocked ? 64u : 0u));
   r.overruns = static_cast<std::uint32_t>(overrun_window_.total());
   const JointState& js = controller_.robot().state();
   for (std::size_t j = 0; j < 7; ++j) {
@@ -350,6 +391,8 @@ void ControlApp::record(hal::Nanoseconds now, const SupervisorInputs& in, const 
   r.clearance_self = o.min_self_clearance;
   r.clearance_platform = o.min_platform_clearance;
   r.clearance_min = std::fmin(min_c, std::fmin(o.min_self_clearance, o.min_platform_clearance));
+  r.clearance_restricted = restricted_seen_ != nullptr && !restricted_stale_ ? o.stream_restricted_distance
+                                                                             : std::numeric_limits<double>::quiet_NaN();
   (void)telemetry_->record(r);
 }
 
@@ -381,6 +424,7 @@ AppParams app_params_from(const config::Config& c) {
   p.haptic.hfsc = c.hfsc.params;
   p.dt = c.haptic.period_s;
   p.supervisor = c.safety.supervisor;
+  p.interlock = c.restricted.interlock;
   p.overrun_budget = static_cast<std::uint32_t>(c.safety.overrun_budget_per_s);
   p.enable_switch_used = c.safety_io.enable_switch_wired;
   return p;

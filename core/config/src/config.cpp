@@ -33,6 +33,11 @@ void read_sections(const toml::table* root, const std::string& file, Diagnostics
     out.map = read_map(s);                 // capacities; finishes the table
   }
   {
+    Section s = top.sub({"restricted", "", "restricted surfaces: the blast stream's field and the blast-valve interlock (issue 20)"});
+    out.restricted = read_restricted(s);
+    out.vf2.params.stream = out.restricted.stream;  // the controller reads it from its VF² parameters
+  }
+  {
     Section s = top.sub({"haptic", "", "haptic force generation and limits (chapter 4, (4.1)-(4.15))"});
     out.haptic = read_haptic(s, out.vf2.params.attractive);  // (4.7) = (3.28) with [vf2]'s gains
   }

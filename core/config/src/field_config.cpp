@@ -154,6 +154,35 @@ Vf2Config read_vf2(Section& s) {
   return c;
 }
 
+RestrictedConfig read_restricted(Section& s) {
+  const RestrictedConfig d{};
+  RestrictedConfig c;
+  c.stream.enabled = s.boolean({"stream_field", "", "the blast stream (nozzle exit → spot) is repelled by restricted points"}, d.stream.enabled);
+  c.stream.d_min = s.number({"stream_d_min_mm", "mm", "D_min of the stream field: (3.53)'s d0 = distance − D_min"},
+                            d.stream.d_min / kMm, Range{0.0, 2000.0}) * kMm;
+  c.stream.d_max = s.number({"stream_d_max_mm", "mm", "D_max of the stream field: no force beyond (Er = D_max − D_min)"},
+                            d.stream.d_max / kMm, Range{0.0, 2000.0, true, false}) * kMm;
+  if (!(c.stream.d_max > c.stream.d_min))
+    s.error("stream_d_max_mm", "must exceed stream_d_min_mm (" + format_number(c.stream.d_min / kMm) + ")",
+            format_number(c.stream.d_max / kMm));
+  c.stream.k_f = s.number({"stream_k_f_n", "N", "K_f of the stream field (3.53)"}, d.stream.k_f, Range{0.0, 1e5});
+  c.interlock.enabled = s.boolean({"interlock", "", "the blast-valve interlock: the valve shuts while the stream is "
+                                                    "within clearance_mm of a restricted point"},
+                                  d.interlock.enabled);
+  c.interlock.clearance = s.number({"clearance_mm", "mm", "restricted_clearance: the stream never this close with the valve open"},
+                                   d.interlock.clearance / kMm, Range{0.0, 2000.0}) * kMm;
+  c.interlock.hysteresis = s.number({"hysteresis_mm", "mm", "the valve opens again only at clearance_mm + this"},
+                                    d.interlock.hysteresis / kMm, Range{0.0, 2000.0}) * kMm;
+  c.interlock.stream_reach = s.number({"stream_reach_mm", "mm", "how far the jet is judged from the nozzle exit (at least "
+                                                                "the stream length): a spot held in the air does not stop the sand"},
+                                      d.interlock.stream_reach / kMm, Range{0.0, 5000.0}) * kMm;
+  c.max_points = static_cast<std::size_t>(
+      s.integer({"max_points", "", "capacity of the restricted map (fixed at init; a map with more restricted points is refused)"},
+                static_cast<std::int64_t>(d.max_points), Range{1, 100'000'000}));
+  s.finish();
+  return c;
+}
+
 field::MapConfig read_map(Section& s) {
   const field::MapConfig d{};
   field::MapConfig m;

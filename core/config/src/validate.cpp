@@ -123,6 +123,26 @@ void no_penetration(const Config& c, Rules& r) {
   }
 }
 
+// (4.36) for the blast stream's field against restricted surfaces ([restricted]): the attractive force pulls
+// the spot toward a target the operator may put on a restricted panel, so the stream field's potential
+// energy must exceed the attractive spring's over its own depth Er = D_max − D_min, as for the links.
+void stream_no_penetration(const Config& c, Rules& r) {
+  const auto& p = c.vf2.params;
+  const auto& sf = c.restricted.stream;
+  if (!sf.enabled || !(sf.d_max > sf.d_min)) return;
+  const double er = sf.d_max - sf.d_min;
+  const double need = no_penetration_min_k_f(p.attractive.k_att1, p.attractive.k_s, er);
+  if (sf.k_f >= need) return;
+  const std::string need_s = format_number(std::round(need * 1e3) / 1e3);
+  r.error_at("restricted.stream_k_f_n", "restricted.stream_d_max_mm", r.value_of("restricted.stream_k_f_n", format_number(sf.k_f)),
+             "violates the no-penetration constraint (4.36) K_f ≥ K_s·K_att·‖p_e − p_t‖²/(13.8·Er) = " + need_s +
+                 " N at Er = stream_d_max_mm − stream_d_min_mm = " + format_number(er / kMm) +
+                 " mm with K_att = vf2.k_att1_n = " + format_number(p.attractive.k_att1) + " N, K_s = vf2.k_s_per_m = " +
+                 format_number(p.attractive.k_s) + " 1/m; allowed: stream_k_f_n ≥ " + need_s +
+                 " (or a deeper stream field). Why: else the attractive force pulls the blasting spot through the "
+                 "stream field onto a restricted surface");
+}
+
 void link_timing(const Config& c, Rules& r) {
   const auto& l = c.robot_link;
   if (l.mode != RobotLinkMode::ClosedLoop) return;  // open loop: the reader checks T($J) ≤ period
@@ -444,6 +464,7 @@ void validate_config(const Config& c, const toml::table* root, const std::string
                      const std::optional<MapSummary>& map) {
   Rules r(root, file, diag);
   no_penetration(c, r);
+  stream_no_penetration(c, r);
   (void)check_haptic_passivity(c.haptic, c.workspace, diag, file);  // a warning, never blocking
   if (!diag.warnings.empty() && diag.warnings.back().key == "haptic.k_vir_N_per_m")
     diag.warnings.back().line = line_of_key(root, "haptic.k_vir_N_per_m");

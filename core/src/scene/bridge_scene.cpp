@@ -92,6 +92,12 @@ Scene& Scene::pipe(const std::string& name, const Vec3& start, const Vec3& axis_
   return add(s);
 }
 
+Scene& Scene::set_material(const std::string& prefix, field::MaterialClass c) {
+  for (Surface& s : surfaces_)
+    if (s.name.compare(0, prefix.size(), prefix) == 0) s.material = c;
+  return *this;
+}
+
 double Scene::area() const {
   double a = 0.0;
   for (const auto& s : surfaces_) a += s.area();
@@ -99,8 +105,15 @@ double Scene::area() const {
 }
 
 std::vector<MapPoint> Scene::sample(std::size_t count, std::uint64_t seed) const {
+  std::vector<field::MaterialClass> classes;
+  return sample(count, seed, classes);
+}
+
+std::vector<MapPoint> Scene::sample(std::size_t count, std::uint64_t seed, std::vector<field::MaterialClass>& classes) const {
   std::vector<MapPoint> out;
   out.reserve(count);
+  classes.clear();
+  classes.reserve(count);
   const double total = area();
   if (surfaces_.empty() || !(total > 0.0)) return out;
   SplitMix64 rng{seed};
@@ -134,6 +147,7 @@ std::vector<MapPoint> Scene::sample(std::size_t count, std::uint64_t seed) const
         p += kRangeNoise * (2.0 * rng.uniform() - 1.0) * normal;
       }
       out.push_back(p.cast<float>());
+      classes.push_back(s.material);
     }
   }
   return out;
@@ -159,7 +173,17 @@ Scene default_bridge_scene(const BridgeLayout& l) {
   const Vec3 o = l.plate_center - Vec3(0.0, 0.6, 0.5);
   s.plate_with_hole("plate_with_hole", o, Vec3(0.0, 1.2, 0.0), Vec3(0.0, 0.0, 1.0), l.plate_center,
                     l.plate_hole_radius);
+  s.set_material("i_beam.web.front", field::MaterialClass::Blast);
   return s;
+}
+
+Scene& add_restricted_panel(Scene& scene, const RestrictedPanel& p, const BridgeLayout& l) {
+  if (!(p.y_max > p.y_min) || !(p.z_max > p.z_min) || !(p.thickness > 0.0))
+    throw std::invalid_argument("restricted panel: expected y_max > y_min, z_max > z_min and a thickness > 0");
+  // Centre plane half a thickness + 1 mm in front of the web face (toward the robot, −x).
+  const Vec3 origin(l.beam_web_x - 0.001 - 0.5 * p.thickness, p.y_min, p.z_min);
+  scene.plate("restricted_panel", origin, Vec3(0.0, p.y_max - p.y_min, 0.0), Vec3(0.0, 0.0, p.z_max - p.z_min), p.thickness);
+  return scene.set_material("restricted_panel", field::MaterialClass::Restricted);
 }
 
 std::vector<MapPoint> default_bridge_cloud(std::size_t count, std::uint64_t seed) {

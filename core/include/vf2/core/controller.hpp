@@ -10,6 +10,7 @@
 // throws and has loops bounded by those capacities and by the map's visit bound.
 #include <array>
 #include <cstdint>
+#include <limits>
 
 #include "vf2/core/dynamics.hpp"
 #include "vf2/core/field/field_params.hpp"
@@ -39,6 +40,14 @@ struct ControllerConfig {
   // the stream axis (12), p_e3 = off-axis point above the bend (11). See README-field.md.
   std::array<int, 3> af_frames{13, 12, 11};
   JointVec q_initial = (JointVec() << 0, 0, 0, 0, 0, 0, 0.2).finished();
+  // The radius of the stream's distance check to restricted points after each step (the blast-valve
+  // interlock's view, StepOutput::stream_restricted_distance): at least the stream field's d_max; the
+  // control task sets it to the interlock's clearance + hysteresis.
+  double restricted_watch_radius = 0.0;
+  // How far along the stream direction from the nozzle exit that check looks (m): the jet does not stop at
+  // the modelled spot when the spot hangs in the air (pushed back by the stream field, or aimed at a
+  // recess), so the interlock judges the ray exit → exit + max(q7, reach)·n_e. 0 = the spot itself.
+  double restricted_watch_reach = 0.0;
 };
 
 enum class TargetMode : std::uint8_t {
@@ -61,7 +70,7 @@ struct StepInput {
   double dt = 0.001;  // s
 };
 
-enum class ForceKind : std::uint8_t { Attractive, Repulsive, Self, Platform };
+enum class ForceKind : std::uint8_t { Attractive, Repulsive, Self, Platform, Stream };  // Stream: restricted surfaces
 
 struct ForceRecord {
   ForceKind kind = ForceKind::Attractive;
@@ -74,7 +83,7 @@ struct ForceRecord {
   double clearance = 0.0;      // d0 (m) for field forces; distance to target for attractive ones
 };
 
-inline constexpr int kMaxForceRecords = 3 + 2 * field::kMaxCapsules + field::kMaxSelfPairs;
+inline constexpr int kMaxForceRecords = 4 + 2 * field::kMaxCapsules + field::kMaxSelfPairs;
 
 struct StepOutput {
   Status status = Status::Ok;
@@ -97,6 +106,16 @@ struct StepOutput {
   std::uint32_t points_visited = 0;     // by the nearest-point queries this tick
   std::uint32_t nodes_visited = 0;      // hierarchy nodes visited by them (ours; 0 for the other methods)
   bool map_present = false;
+  // The blast stream against restricted surfaces (a second map of restricted points only). After the step,
+  // at the new pose: the nozzle exit, the smallest distance of the stream ray (exit → exit + max(q7,
+  // restricted_watch_reach)·n_e) to a restricted point within the watch radius (+infinity when none is that
+  // close) and that point. `restricted_checked`:
+  // the distance was computed at this step's pose (a restricted map was given and the step succeeded).
+  bool restricted_present = false;
+  bool restricted_checked = false;
+  Vec3 stream_exit = Vec3::Zero();
+  double stream_restricted_distance = std::numeric_limits<double>::infinity();
+  Vec3 stream_restricted_point = Vec3::Zero();
 };
 
 // Length of capsule `c`'s axis at pose `q` with every prismatic joint at the end of its range that makes
@@ -113,7 +132,11 @@ class Controller {
   [[nodiscard]] Status reset(const JointVec& q);
   // One tick. `map` may be null (no environment forces). On a refused input the state is held and
   // output().status says why.
-  const StepOutput& step(const StepInput& in, const field::OccupancyMap* map);
+  // `restricted` (optional): the restricted points only — the stream field and the stream's distance check.
+  const StepOutput& step(const StepInput& in, const field::OccupancyMap* map, const field::OccupancyMap* restricted = nullptr);
+  // The stream segment at the current pose: the nozzle exit (the spot moved back by the stream length q7
+  // along the stream direction) and the spot.
+  void stream_segment(Vec3& exit, Vec3& spot) const;
 
   [[nodiscard]] const StepOutput& output() const { return out_; }
   [[nodiscard]] const VirtualRobot& robot() const { return robot_; }
@@ -148,6 +171,7 @@ class Controller {
   std::array<double, field::kMaxCapsules> max_length_{};
   // Last tick's nearest point per capsule: a warm start for the exact search (never changes its answer).
   std::array<std::uint32_t, field::kMaxCapsules> hint_{};
+  std::uint32_t stream_hint_ = field::kNoHint;
 };
 
 }  // namespace vf2

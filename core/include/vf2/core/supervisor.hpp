@@ -48,6 +48,7 @@ enum class SafetyReason : std::uint8_t {
   StopTimeout,
   Reset,
   StopRequest,
+  RestrictedSurface,  // the blast-valve interlock holds the valve shut (blast_interlock.hpp); no state change
 };
 [[nodiscard]] const char* to_string(SafetyReason r);
 
@@ -83,6 +84,10 @@ struct SupervisorOutputs {
   bool blast_valve = false;           // only in Teleop/PathFollow with the enable held
   bool drive_enable = false;          // drive power (off in EStopLatched, Fault, Boot)
   SafetyReason reason = SafetyReason::None;
+  // The blast-valve interlock (a gate after this state machine, blast_interlock.hpp) held back a valve
+  // this state allowed: blast_valve is then false and valve_reason RestrictedSurface.
+  bool valve_interlocked = false;
+  SafetyReason valve_reason = SafetyReason::None;
 };
 
 struct SupervisorConfig {

@@ -27,6 +27,12 @@ class SimWorld;
 // The nozzle exit (the stream axis's start, frame end_effector − 1) on the same measured joints.
 [[nodiscard]] Vec3 measured_nozzle_exit(const SimWorld& w);
 
+// The blast stream of the arm as the mock robot reports it (measured_end_effector, J7 the controller's
+// stream length) against the world's restricted points (SimWorld::load_restricted), by brute force over
+// them — independent of the controller's map query: the distance of the ray the interlock judges (nozzle
+// exit → max(q7, stream_reach) along the stream) to the nearest restricted point; +inf with none loaded.
+[[nodiscard]] double measured_stream_restricted_distance(const SimWorld& w);
+
 class SimWorld {
  public:
   // `board` defaults to default_sim_params(sim_firmware_dir(), opt.seed).
@@ -39,6 +45,10 @@ class SimWorld {
   // The simulated operator's tick: it sees the workspace mapping and feels the mock Falcon's force,
   // and its hand moves the grip. Returns what the operator model did.
   haptic::OperatorOutput operator_step(haptic::OperatorModel& op);
+  // The restricted surfaces (issue 20): a second map of these points on the same grid, handed to the
+  // control task (the stream field and the blast-valve interlock). Before run(); throws when the map
+  // refuses them (capacity, with the numbers).
+  void load_restricted(const std::vector<MapPoint>& points, std::size_t capacity);
   // One tick (script, mocks, control task) without the telemetry drain: what the allocation test counts.
   void step_once();
   [[nodiscard]] const rtos::LockstepRunner& runner() const { return *runner_; }
@@ -49,6 +59,9 @@ class SimWorld {
   runtime::AppParams params;
   std::unique_ptr<SimBoard> board;
   field::MapExchange maps;
+  field::MapExchange restricted_maps;
+  std::size_t restricted_points = 0;
+  std::vector<MapPoint> restricted_cloud;  // a copy, for the measurements outside the controller
   std::unique_ptr<rtos::TelemetryRecorder> telemetry;
   std::unique_ptr<runtime::ControlApp> app;
   hal::ManualClock clock;

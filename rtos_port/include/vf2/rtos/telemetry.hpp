@@ -60,6 +60,9 @@ struct TelemetryRecord {
   double clearance_self = 0.0;      // minimum link ↔ link distance (m)
   double clearance_platform = 0.0;  // minimum link ↔ mobile platform distance (m)
   double clearance_min = 0.0;       // minimum of all the above (m)
+  // Blast stream (nozzle exit → spot) ↔ nearest restricted point (m), the valve interlock's input; +inf
+  // when none is within its watch radius, NaN when not measured (no restricted map, no step yet).
+  double clearance_restricted = 0.0;
 };
 
 // Whether a field is part of the controller's deterministic output (hashed) or a measurement of the
@@ -113,6 +116,7 @@ void for_each_telemetry_field(const TelemetryRecord& r, F&& f) {
   f("clearance_self", "", r.clearance_self, kDet);
   f("clearance_platform", "", r.clearance_platform, kDet);
   f("clearance_min", "", r.clearance_min, kDet);
+  f("clearance_restricted", "", r.clearance_restricted, kDet);
 }
 
 // FNV-1a over the bytes of the kDeterministic fields in visiting order (padding and host timing are

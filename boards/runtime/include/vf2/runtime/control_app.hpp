@@ -12,6 +12,7 @@
 #include <atomic>
 #include <cstdint>
 
+#include "vf2/core/blast_interlock.hpp"
 #include "vf2/core/controller.hpp"
 #include "vf2/core/field/map_exchange.hpp"
 #include "vf2/core/haptic/haptic_loop.hpp"
@@ -33,6 +34,9 @@ struct AppParams {
   ControllerConfig controller{};
   haptic::HapticLoopParams haptic{};
   SupervisorConfig supervisor{};
+  // The blast-valve interlock against restricted surfaces ([restricted]; blast_interlock.hpp). It acts
+  // only when the control task is given a restricted map (ControlApp::set_restricted_maps).
+  BlastInterlockConfig interlock{};
   double dt = 1e-3;                       // s, the control period
   std::uint32_t enable_buttons = 0x1;     // dead-man: any of these grip buttons held = enable
   std::uint32_t orientation_button = 0x2; // 3-DOF orientation control (4.8–4.10) while held
@@ -97,6 +101,12 @@ struct RunStats {
   double ee_speed_sum = 0.0;           // for the mean end-effector speed in Teleop/PathFollow
   std::uint64_t ee_speed_samples = 0;
   double blast_seconds = 0.0;
+  // Restricted surfaces (issue 20), as the control task sees them (its commanded pose):
+  std::uint64_t valve_interlock_ticks = 0;   // ticks the interlock held shut a valve the supervisor allowed
+  std::uint64_t valve_interlock_trips = 0;   // times it closed
+  std::uint64_t valve_open_near_restricted_ticks = 0;  // valve output on with the stream inside the clearance (must stay 0)
+  std::uint64_t restricted_measured_ticks = 0;         // ticks with the stream distance measured
+  double min_restricted_distance = 1e9;      // m, smallest stream ↔ restricted distance measured (1e9: none in reach)
 };
 
 class ControlApp final : public rtos::Task {
@@ -139,6 +149,10 @@ class ControlApp final : public rtos::Task {
   // The operator's view (tools/viewer): when set (init, before the runner starts), every tick ends with
   // a lock-free snapshot into it (ViewPublisher::publish). nullptr = no view.
   void set_view(ViewPublisher* view) { view_ = view; }
+  // The restricted points (a second map, on the same grid): the blast stream's field and the valve
+  // interlock. Init, before the runner starts; nullptr = none (no stream field, the interlock open).
+  void set_restricted_maps(field::MapExchange* restricted) { restricted_maps_ = restricted; }
+  [[nodiscard]] const BlastInterlock& interlock() const { return interlock_; }
 
  private:
   void service_haptic(hal::Nanoseconds now, bool& ok, bool& fresh);
@@ -152,10 +166,12 @@ class ControlApp final : public rtos::Task {
   hal::RobotLink& robot_;
   hal::SafetyIo& safety_;
   field::MapExchange& maps_;
+  field::MapExchange* restricted_maps_ = nullptr;
   rtos::TelemetryRecorder* telemetry_;
   ViewPublisher* view_ = nullptr;
 
   Supervisor supervisor_;
+  BlastInterlock interlock_;
   Controller controller_;
   haptic::HapticLoop haptic_loop_;
   PathFollower path_;
@@ -172,6 +188,8 @@ class ControlApp final : public rtos::Task {
   OverrunWindow overrun_window_;
   std::atomic<std::uint8_t> state_{0};
   const field::OccupancyMap* checked_map_ = nullptr;
+  const field::OccupancyMap* restricted_seen_ = nullptr;
+  bool restricted_stale_ = true;  // the stream distance is not of the current pose (reseat, new map, no step yet)
   bool map_ok_ = true;
   const char* config_problem_ = "";
   DeviceStatus devices_;

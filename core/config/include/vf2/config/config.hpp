@@ -22,6 +22,7 @@ struct Config {
   Vf2Config vf2{};
   field::MapConfig map{};
   MapFileConfig map_file{};
+  RestrictedConfig restricted{};
   HapticConfig haptic{};
   WorkspaceConfig workspace{};
   HfscConfig hfsc{};

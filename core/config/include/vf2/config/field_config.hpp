@@ -9,10 +9,14 @@
 //   [platform]                 enabled, min_mm, max_mm, radius_mm
 //   [vf2]                      gains, Er mode and limits, nearest-point method
 //   [map]                      bounds_min_mm, bounds_max_mm, voxel_mm, max_points, max_voxels, ...
+//   [restricted]               the blast stream against restricted surfaces (issue 20): the stream field
+//                              (stream_d_min_mm, stream_d_max_mm, stream_k_f_n), the blast-valve interlock
+//                              (interlock, clearance_mm, hysteresis_mm) and the restricted map's capacity
 //
 // An absent section (or an absent [[capsules.link]] array) gives the thesis defaults
 // (field::thesis_capsules(), thesis_platform(), Vf2Params{}, MapConfig{}).
 #include "vf2/config/reader.hpp"
+#include "vf2/core/blast_interlock.hpp"
 #include "vf2/core/controller.hpp"
 #include "vf2/core/field/field_params.hpp"
 #include "vf2/core/field/occupancy_map.hpp"
@@ -27,5 +31,12 @@ struct Vf2Config {
 };
 [[nodiscard]] Vf2Config read_vf2(Section& s);
 [[nodiscard]] field::MapConfig read_map(Section& s);
+
+struct RestrictedConfig {
+  field::StreamFieldParams stream{};
+  BlastInterlockConfig interlock{};
+  std::size_t max_points = 20'000;  // capacity of the restricted map (a second OccupancyMap on [map]'s grid)
+};
+[[nodiscard]] RestrictedConfig read_restricted(Section& s);
 
 }  // namespace vf2::config

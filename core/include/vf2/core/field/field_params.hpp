@@ -65,6 +65,19 @@ struct PlatformSpec {
 // A 1.2 × 1.0 m platform deck 0.5 m deep whose top is the robot's base plane z = 0.
 [[nodiscard]] PlatformSpec thesis_platform();
 
+// The blast stream's field against restricted surfaces (issue 20; the thesis names surfaces the stream
+// must avoid (§3.2) but gives them no field): the segment from the nozzle exit to the spot (the prismatic
+// J7) is repelled by the restricted points only, with (3.53)'s sigmoid: d0 = distance − d_min,
+// Er = d_max − d_min. The force acts on the end-effector link at the stream's closest point, so J7 (a
+// shorter stream) and the arm both take it. A stream segment of zero radius: d_min is the keep-out
+// distance itself.
+struct StreamFieldParams {
+  bool enabled = true;
+  double d_min = 0.06;  // m, D_min of the stream (the force is K_f/2 at the middle of the field, K_f at d_min)
+  double d_max = 0.16;  // m, D_max: no force beyond
+  double k_f = 30.0;    // N
+};
+
 struct Vf2Params {
   AttractiveParams attractive{};
   double k_f = 30.0;           // N, environment (3.53)
@@ -76,6 +89,7 @@ struct Vf2Params {
   // N·s/m: damping of the approach speed inside a field, scaled by |f|/K_f (ours; 0 = the thesis's
   // undamped fields). See README-field.md "Field damping".
   double field_damping = 20.0;
+  StreamFieldParams stream{};  // [stream_field]
 };
 
 }  // namespace vf2::field

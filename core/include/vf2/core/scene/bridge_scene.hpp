@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "vf2/core/field/material.hpp"
 #include "vf2/core/types.hpp"
 
 namespace vf2::scene {
@@ -31,6 +32,7 @@ struct Surface {
   double hole_radius = 0.0;   // rectangle: 0 = no hole
   Vec3 hole_center = Vec3::Zero();  // world position of the hole's centre (in the plane)
   std::string name;
+  field::MaterialClass material = field::MaterialClass::Structure;  // what a classifier would call it
   [[nodiscard]] double area() const;
 };
 
@@ -50,11 +52,16 @@ class Scene {
   Scene& channel(const std::string& name, const Vec3& start, const Vec3& axis, const Vec3& up, const Vec3& open,
                  double length, double height, double flange_width, double thickness);
   Scene& pipe(const std::string& name, const Vec3& start, const Vec3& axis_vector, double radius);
+  // Sets the material of every surface whose name starts with `prefix` (e.g. "i_beam.web.front").
+  Scene& set_material(const std::string& prefix, field::MaterialClass c);
 
   [[nodiscard]] double area() const;
   [[nodiscard]] const std::vector<Surface>& surfaces() const { return surfaces_; }
   // Exactly `count` points, split over the surfaces by area; same (scene, count, seed) → same points.
   [[nodiscard]] std::vector<MapPoint> sample(std::size_t count, std::uint64_t seed) const;
+  // The same points, and each point's surface material in `classes` (one per point).
+  [[nodiscard]] std::vector<MapPoint> sample(std::size_t count, std::uint64_t seed,
+                                            std::vector<field::MaterialClass>& classes) const;
 
  private:
   std::vector<Surface> surfaces_;
@@ -79,7 +86,20 @@ struct BridgeLayout {
   Vec3 plate_center = Vec3(-1.08, 0.0, 0.62);  // plate with a 300 mm hole behind the robot
   double plate_hole_radius = 0.15;
 };
+// Materials: the I-beam web's face toward the robot is `blast` (the work, Fig. 3.27's area), every other
+// surface `structure`.
 [[nodiscard]] Scene default_bridge_scene(const BridgeLayout& layout = {});
+
+// A plywood panel fixed on the I-beam web (§3.2: a surface the stream must never hit), `restricted`: a
+// plate of `thickness` whose back face lies 1 mm in front of the web face (x = beam_web_x), spanning
+// y ∈ [y_min, y_max], z ∈ [z_min, z_max]. The default sits 100 mm to the +y side of the 600 × 300 mm
+// blasting area (which spans y ∈ [−0.3, 0.3]).
+struct RestrictedPanel {
+  double y_min = 0.40, y_max = 0.80;
+  double z_min = 0.72, z_max = 1.12;
+  double thickness = 0.018;  // m, 18 mm plywood
+};
+Scene& add_restricted_panel(Scene& scene, const RestrictedPanel& panel, const BridgeLayout& layout = {});
 [[nodiscard]] std::vector<MapPoint> default_bridge_cloud(std::size_t count = kThesisCloudPoints,
                                                          std::uint64_t seed = 1);
 

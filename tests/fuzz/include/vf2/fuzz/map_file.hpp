@@ -29,10 +29,13 @@ inline void fuzz_map_file(const std::uint8_t* data, std::size_t size) {
     VF2_FUZZ_CHECK(e.offset() <= file.size());
     return;
   }
-  VF2_FUZZ_CHECK(file.size() == b::kMapHeaderBytes + b::kMapPointBytes * map.points.size());
-  const std::string again = b::encode_map(map.points, map.params);
+  VF2_FUZZ_CHECK(file.size() == b::kMapHeaderBytes + (b::kMapPointBytes + (map.version >= 2 ? b::kMapClassBytes : 0)) *
+                                                         map.points.size());
+  VF2_FUZZ_CHECK(map.classes.size() == map.points.size());
+  const std::string again = b::encode_map(map.points, map.classes, map.params);
   const b::MapFile back = b::decode_map(again, "re-encoded");
   VF2_FUZZ_CHECK(back.points == map.points);
+  VF2_FUZZ_CHECK(back.classes == map.classes);
   VF2_FUZZ_CHECK(back.bounds_min == map.bounds_min && back.bounds_max == map.bounds_max);
   VF2_FUZZ_CHECK(back.params.downsample_voxel_m == map.params.downsample_voxel_m &&
                  back.params.index_voxel_m == map.params.index_voxel_m);
