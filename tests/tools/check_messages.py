@@ -119,10 +119,11 @@ rc, out, err = run(vf2map, "info", "scene.vf2map", expect=0)
 body = out.splitlines()[1:]
 labels = [l[:22] for l in body]
 assert all(l.startswith("  ") and l[22] != " " and l[21] == " " for l in body), out  # one value column
-assert [l.strip() for l in labels] == ["points", "bounds [m]", "extent [m]", "density", "stats voxel [m]",
+assert [l.strip() for l in labels] == ["points", "classes", "bounds [m]", "extent [m]", "density", "stats voxel [m]",
                                       "occupied voxels", "downsampled at [m]", "index voxel [m]", "hash"], labels
-assert body[4][22:] == "0.1" and body[7][22:] == "0.1", out
-assert re.fullmatch(r"\d+, \d+(\.\d+)? points each on average, at most \d+", body[5][22:]), body[5]
+assert re.fullmatch(r"\d+ unknown, \d+ blast, \d+ structure, \d+ restricted", body[1][22:]), body[1]
+assert body[5][22:] == "0.1" and body[8][22:] == "0.1", out
+assert re.fullmatch(r"\d+, \d+(\.\d+)? points each on average, at most \d+", body[6][22:]), body[6]
 for number in re.findall(r"(?<![\w.:])-?\d+\.\d+", out):
     assert len(number.lstrip("-").replace(".", "").lstrip("0")) <= 7, (number, out)
 
