@@ -56,7 +56,8 @@ for c in d["changes"]:
 # vf2map gen / info: the path round-trips, the hash agrees, float32 parameters print as their decimals.
 scene = os.path.join(nasty, "scene.vf2map")
 g = run(vf2map, "gen", "--points", "500", "--seed", "3", "--out", scene, "--json")
-assert list(g) == ["out", "points", "seed", "hash"] and g["out"] == scene and g["points"] == 500 and g["seed"] == 3, g
+assert list(g) == ["out", "points", "classes", "seed", "hash"] and g["out"] == scene and g["points"] == 500 and g["seed"] == 3, g
+assert sum(g["classes"].values()) == 500 and g["classes"]["restricted"] == 0, g  # no panel asked for
 info_text = subprocess.run([vf2map, "info", scene, "--json"], capture_output=True, text=True, check=True).stdout
 info = json.loads(info_text)
 assert info["file"] == scene and info["points"] == 500 and info["hash"] == g["hash"], info
