@@ -91,7 +91,7 @@ TEST_CASE("Telemetry CSV header: one column per field, in record order", "[rtos]
   const auto columns = split(telemetry_csv_header());
   // 8 scalars, 4 joint arrays of 7, 3 targets of 3, stream length, 5 vectors of 3, end effector (position,
   // direction, speed) and the target direction, 7 link clearances, 3.
-  CHECK(columns.size() == 8 + 4 * 7 + 3 * 3 + 1 + 5 * 3 + (3 + 3 + 1 + 3) + 16 + 3);  // 16: a clearance per capsule
+  CHECK(columns.size() == 8 + 4 * 7 + 3 * 3 + 1 + 5 * 3 + (3 + 3 + 1 + 3) + 16 + 3 + 1);  // 16: a clearance per capsule; + clearance_restricted
   CHECK(columns[0] == "time_ns");
   CHECK(columns[1] == "tick");
   CHECK(columns[8] == "q_1");
@@ -107,7 +107,8 @@ TEST_CASE("Telemetry CSV header: one column per field, in record order", "[rtos]
   CHECK(columns[68] == "target_direction_x");
   CHECK(columns[71] == "clearance_link_1");
   CHECK(columns[86] == "clearance_link_16");
-  CHECK(columns.back() == "clearance_min");
+  CHECK(columns[columns.size() - 2] == "clearance_min");
+  CHECK(columns.back() == "clearance_restricted");
 }
 
 TEST_CASE("Telemetry hash is FNV-1a over each deterministic field's bytes in column order",
