@@ -2,7 +2,7 @@
 file(GLOB VF2CTL_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
 add_executable(vf2ctl ${VF2CTL_SOURCES})
 target_link_libraries(vf2ctl PRIVATE vf2::core vf2::config CLI11::CLI11 vf2_tools_common vf2_warnings)
-foreach(lib vf2_hal vf2_board_common vf2_drivers_serial vf2_drivers_estop_can vf2_boards_sim)
+foreach(lib vf2_hal vf2_rtos vf2_mocks vf2_drivers_falcon vf2_board_common vf2_drivers_serial vf2_drivers_estop_can vf2_boards_sim)
   if(TARGET ${lib})
     target_link_libraries(vf2ctl PRIVATE ${lib})
   endif()

@@ -25,6 +25,7 @@
 
 #include "command_registry.hpp"
 #include "config_file.hpp"
+#include "falcon_session.hpp"
 #include "model_check.hpp"
 #include "vf2/drivers/serial/serial_factory.hpp"
 #include "vf2/hal/line_protocol.hpp"
@@ -57,6 +58,9 @@ struct Options {
   double tolerance_deg = 0.2;
   int flange_frame = 10;
   double timeout_ms = 0.0;  // reply timeout; 0 = derived from the baud
+  std::string deadman = "key";      // key | falcon
+  std::string falcon_device = "usb";
+  int falcon_button = 1;
 };
 
 // One request, its reply: the line protocol over a blocking stream.
@@ -190,26 +194,37 @@ std::string hex8(std::uint32_t code) {
   return b;
 }
 
-// The terminal as a dead-man: raw input while a command runs, restored afterwards.
+// The dead-man: the motion continues only while it is held.
 class DeadMan {
  public:
-  explicit DeadMan(int timeout_ms) : timeout_ns_(static_cast<Nanoseconds>(timeout_ms) * 1'000'000) {
+  virtual ~DeadMan() = default;
+  // Waits at most `wait_ns` for it to be held; true while it is.
+  virtual bool held(Nanoseconds wait_ns) = 0;
+  // Why it is not held (asked after held() returned false).
+  [[nodiscard]] virtual std::string released_why() const = 0;
+};
+
+// The terminal as a dead-man: raw input while a command runs, restored afterwards.
+class TerminalDeadMan final : public DeadMan {
+ public:
+  explicit TerminalDeadMan(int timeout_ms) : timeout_ns_(static_cast<Nanoseconds>(timeout_ms) * 1'000'000) {
     if (::isatty(STDIN_FILENO) && ::tcgetattr(STDIN_FILENO, &saved_) == 0) {
       termios raw = saved_;
-      raw.c_lflag &= static_cast<tcflag_t>(~(ICANON | ECHO));
+      raw.c_lflag &= static_cast<tcflag_t>(~(ICANON | ECHO));  // ISIG stays: Ctrl-C still interrupts (then $H)
       raw.c_cc[VMIN] = 0;
       raw.c_cc[VTIME] = 0;
       restore_ = ::tcsetattr(STDIN_FILENO, TCSANOW, &raw) == 0;
     }
   }
-  ~DeadMan() {
+  ~TerminalDeadMan() override {
     if (restore_) (void)::tcsetattr(STDIN_FILENO, TCSANOW, &saved_);
   }
-  DeadMan(const DeadMan&) = delete;
-  DeadMan& operator=(const DeadMan&) = delete;
+  TerminalDeadMan(const TerminalDeadMan&) = delete;
+  TerminalDeadMan& operator=(const TerminalDeadMan&) = delete;
 
   // Reads what is waiting (at most `wait_ns`); true while a byte arrived within the timeout.
-  bool held(Nanoseconds wait_ns) {
+  bool held(Nanoseconds wait_ns) override {
+    if (g_falcon_interrupted.load()) return false;
     pollfd p{STDIN_FILENO, POLLIN, 0};
     const int ready = ::poll(&p, 1, static_cast<int>(wait_ns / 1'000'000));
     if (ready > 0 && (p.revents & (POLLIN | POLLHUP))) {
@@ -218,9 +233,11 @@ class DeadMan {
       if (n > 0) last_ = steady_ns();
       else if (n == 0) eof_ = true;  // input closed: nobody holds a key any more
     }
-    return !eof_ && last_ != 0 && steady_ns() - last_ <= timeout_ns_;
+    return !g_falcon_interrupted.load() && !eof_ && last_ != 0 && steady_ns() - last_ <= timeout_ns_;
   }
-  [[nodiscard]] bool ended() const { return eof_; }
+  [[nodiscard]] std::string released_why() const override {
+    return g_falcon_interrupted.load() ? "interrupted (Ctrl-C)" : eof_ ? "dead-man input ended" : "dead-man released";
+  }
 
  private:
   Nanoseconds timeout_ns_;
@@ -229,6 +246,64 @@ class DeadMan {
   termios saved_{};
   bool restore_ = false;
 };
+
+// A Falcon grip button as the dead-man: the Falcon runs on its own 1 kHz service thread (zero force, the
+// driver's idle packets), and the button is read from the snapshot it publishes. A lost Falcon is a release.
+class FalconDeadMan final : public DeadMan {
+ public:
+  FalconDeadMan(const DeviceSpec& spec, const vf2::config::FalconConfig& cfg, int button)
+      : backend_(spec, cfg), pump_(backend_), mask_(1U << (button - 1)), button_(button) {
+    error_ = pump_.bring_up();
+    if (error_.empty()) pump_.start(FalconPump::Mode::Idle);
+  }
+  ~FalconDeadMan() override { pump_.stop(); }
+  FalconDeadMan(const FalconDeadMan&) = delete;
+  FalconDeadMan& operator=(const FalconDeadMan&) = delete;
+  [[nodiscard]] const std::string& error() const { return error_; }
+  [[nodiscard]] std::string name() const { return backend_.name(); }
+
+  bool held(Nanoseconds wait_ns) override {
+    const Nanoseconds end = steady_ns() + wait_ns;
+    while (true) {
+      if (!error_.empty() || pump_.failed() || g_falcon_interrupted.load()) return false;
+      const auto s = pump_.snapshot();
+      if (s.ticks > 0 && (s.buttons & mask_) != 0) return true;
+      if (steady_ns() >= end) return false;
+      ::usleep(2'000);
+    }
+  }
+  [[nodiscard]] std::string released_why() const override {
+    if (g_falcon_interrupted.load()) return "interrupted (Ctrl-C)";
+    if (!error_.empty()) return "Falcon dead-man unavailable: " + error_;
+    if (pump_.failed()) return "Falcon dead-man lost: " + pump_.failure();
+    return "dead-man released (Falcon button " + std::to_string(button_) + ")";
+  }
+ private:
+  FalconBackend backend_;
+  FalconPump pump_;
+  std::uint32_t mask_;
+  int button_;
+  std::string error_;
+};
+
+// The dead-man the options ask for: the terminal (default) or a Falcon button. nullptr (and why, printed)
+// when the Falcon cannot be brought up.
+std::unique_ptr<DeadMan> make_deadman(const Options& opt, const vf2::config::Config& cfg) {
+  install_interrupt_handler();  // Ctrl-C releases the dead-man (then $H), instead of killing the tool mid-motion
+  if (opt.deadman == "key") return std::make_unique<TerminalDeadMan>(opt.deadman_ms);
+  DeviceSpec spec;
+  if (const std::string err = parse_device_spec(opt.falcon_device, spec); !err.empty()) {
+    std::fprintf(stderr, "vf2ctl robot: --falcon-device: %s\n", err.c_str());
+    return nullptr;
+  }
+  auto f = std::make_unique<FalconDeadMan>(spec, cfg.falcon, opt.falcon_button);
+  if (!f->error().empty()) {
+    std::fprintf(stderr, "vf2ctl robot: the Falcon dead-man cannot be used: %s\n", f->error().c_str());
+    return nullptr;
+  }
+  std::fprintf(stderr, "dead-man: button %d of %s\n", opt.falcon_button, f->name().c_str());
+  return f;
+}
 
 struct Session {
   Options opt;
@@ -304,7 +379,7 @@ std::string move_to(Session& s, DeadMan& deadman, const std::array<double, 6>& t
   while (true) {
     // The first byte may take a moment (the technician reaches for the key): wait up to 5 s for it.
     if (!deadman.held(first ? std::max<Nanoseconds>(5'000'000'000, static_cast<Nanoseconds>(s.opt.deadman_ms) * 1'000'000) : 0)) {
-      stop_reason = deadman.ended() ? "dead-man input ended" : "dead-man released";
+      stop_reason = deadman.released_why();
       break;
     }
     first = false;
@@ -453,10 +528,12 @@ int run_jog(const Options& opt) {
   }
   auto target = st->q_controller;
   target[j] = vf2::config::controller_joint(link, j, to_model);
-  std::fprintf(stderr, "hold a key to move J%d by %s deg at %d %% (release to stop)\n", opt.joint,
+  const auto deadman = make_deadman(opt, s->cfg);
+  if (!deadman) return kExitFailed;
+  std::fprintf(stderr, "hold %s to move J%d by %s deg at %d %% (release to stop)\n",
+               opt.deadman == "key" ? "a key" : ("Falcon button " + std::to_string(opt.falcon_button)).c_str(), opt.joint,
                vf2::config::echo_number(opt.step_deg).c_str(), opt.percent);
-  DeadMan deadman(opt.deadman_ms);
-  const std::string stopped = move_to(*s, deadman, target, std::abs(opt.step_deg) * kDeg);
+  const std::string stopped = move_to(*s, *deadman, target, std::abs(opt.step_deg) * kDeg);
   if (!stopped.empty()) {
     std::printf("J%d not jogged: %s\n", opt.joint, stopped.c_str());
     return kExitFailed;
@@ -587,7 +664,8 @@ int run_check_model(const Options& opt) {
   auto s = open_session(opt);
   if (!s) return kExitFailed;
   const auto& link = s->cfg.robot_link;
-  DeadMan deadman(opt.deadman_ms);
+  const auto deadman = make_deadman(opt, s->cfg);
+  if (!deadman) return kExitFailed;
   std::vector<ModelCheckPose> samples;
   std::string why;
   for (std::size_t i = 0; i < poses_deg->size(); ++i) {
@@ -609,8 +687,8 @@ int run_check_model(const Options& opt) {
       target[j] = vf2::config::controller_joint(link, j, q);
       travel = std::max(travel, std::abs(target[j] - st->q_controller[j]));
     }
-    std::fprintf(stderr, "pose %zu of %zu: hold a key to move there at %d %%\n", i + 1, poses_deg->size(), opt.percent);
-    const std::string stopped = move_to(*s, deadman, target, travel);
+    std::fprintf(stderr, "pose %zu of %zu: hold the dead-man to move there at %d %%\n", i + 1, poses_deg->size(), opt.percent);
+    const std::string stopped = move_to(*s, *deadman, target, travel);
     if (!stopped.empty()) {
       std::printf("check-model stopped at pose %zu: %s\n", i + 1, stopped.c_str());
       return kExitFailed;
@@ -721,6 +799,10 @@ const Registrar reg([](CLI::App& app, int& exit_code) {
         ->check(CLI::Range(1, 25));
     c->add_option("--deadman-ms", opt->deadman_ms, "the key counts as released after this long without a byte")
         ->check(CLI::Range(100, 5000));
+    c->add_option("--deadman", opt->deadman, "key (a key held in the terminal, default) or falcon (a Falcon grip button)")
+        ->check(CLI::IsMember({"key", "falcon"}));
+    c->add_option("--falcon-device", opt->falcon_device, "the Falcon for --deadman falcon: usb, usb:SERIAL or mock[:OPTIONS]");
+    c->add_option("--falcon-button", opt->falcon_button, "its grip button 1..4 (default 1)")->check(CLI::Range(1, 4));
   };
   CLI::App* jog = robot->add_subcommand("jog", "move one joint by a small step while a key is held");
   jog->add_option("--joint", opt->joint, "joint 1..6")->required();

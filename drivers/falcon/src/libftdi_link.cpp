@@ -19,6 +19,40 @@ std::string hex4(unsigned v) {
 }
 }  // namespace
 
+std::vector<FalconUsbDevice> find_falcons(std::string& error, std::uint16_t vendor_id, std::uint16_t product_id) {
+  std::vector<FalconUsbDevice> found;
+  error.clear();
+  ftdi_context* ctx = ftdi_new();
+  if (ctx == nullptr) {
+    error = "libftdi1: ftdi_new failed (out of memory or libusb init failed)";
+    return found;
+  }
+  ftdi_device_list* list = nullptr;
+  const int n = ftdi_usb_find_all(ctx, &list, vendor_id, product_id);
+  if (n < 0) {
+    error = std::string("libftdi1: USB enumeration failed: ") + ftdi_get_error_string(ctx);
+  } else {
+    for (ftdi_device_list* d = list; d != nullptr; d = d->next) {
+      FalconUsbDevice dev;
+      dev.bus = libusb_get_bus_number(d->dev);
+      dev.address = libusb_get_device_address(d->dev);
+      char manufacturer[128] = {}, description[128] = {}, serial[128] = {};
+      if (ftdi_usb_get_strings(ctx, d->dev, manufacturer, sizeof manufacturer, description, sizeof description, serial,
+                               sizeof serial) < 0) {
+        dev.error = std::string("cannot read its strings: ") + ftdi_get_error_string(ctx) +
+                    " (permissions: the udev rule for 0403:cb48 and the plugdev group)";
+      }
+      dev.serial_number = serial;
+      dev.description = description;
+      dev.manufacturer = manufacturer;
+      found.push_back(dev);
+    }
+  }
+  if (list != nullptr) ftdi_list_free(&list);
+  ftdi_free(ctx);
+  return found;
+}
+
 LibFtdiLink::LibFtdiLink(LibFtdiOptions options) : options_(std::move(options)) {}
 
 LibFtdiLink::~LibFtdiLink() { close(); }

@@ -2,6 +2,7 @@
 // hal::FtdiLink on a real FTDI chip through libftdi1 (the Falcon's USB interface).
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "vf2/hal/ftdi_link.hpp"
 
@@ -20,6 +21,19 @@ struct LibFtdiOptions {
   int usb_read_timeout_ms = 1; // bounds one read() (the chip answers within its latency timer)
   int usb_write_timeout_ms = 10;
 };
+
+// One Falcon on the USB bus, as libftdi1's enumeration sees it (commissioning: `vf2ctl falcon list`).
+struct FalconUsbDevice {
+  std::string serial_number;  // "" when the string descriptor could not be read (permissions)
+  std::string description;
+  std::string manufacturer;
+  int bus = 0, address = 0;
+  std::string error;          // why the strings could not be read ("" = read)
+};
+// Every device with the given VID/PID. Init-time only (allocates, talks to libusb). On failure of the
+// enumeration itself, returns nothing and sets `error`.
+[[nodiscard]] std::vector<FalconUsbDevice> find_falcons(std::string& error, std::uint16_t vendor_id = kFalconUsbVendorId,
+                                                        std::uint16_t product_id = kFalconUsbProductId);
 
 class LibFtdiLink final : public hal::FtdiLink {
  public:
