@@ -1,5 +1,6 @@
 #include "vf2/hil/scenario.hpp"
 #include "vf2/hil/oscillation.hpp"
+#include "vf2/version.hpp"
 
 #include <cinttypes>
 #include <cmath>
@@ -90,7 +91,11 @@ bool write_summary_json(const ScenarioSummary& s, const std::string& path) {
   char num[32];
   std::snprintf(num, sizeof num, "%.6f", s.min_clearance_m);
   const std::string clearance = s.clearance_measured ? std::string(num) : std::string("null");
-  std::fprintf(f, "{\n  \"scenario\": \"%s\",\n  \"passed\": %s,\n  \"failures\": [", escape(s.name).c_str(),
+  // The build first, as the site's summary.json has it: which vf2 produced this run.
+  const BuildInfo& build = build_info();
+  std::fprintf(f, "{\n  \"vf2_version\": \"%s\",\n  \"commit\": \"%s\",\n  \"build_type\": \"%s\",\n  \"board\": \"sim\",",
+               escape(build.version).c_str(), escape(build.commit).c_str(), escape(build.build_type).c_str());
+  std::fprintf(f, "\n  \"scenario\": \"%s\",\n  \"passed\": %s,\n  \"failures\": [", escape(s.name).c_str(),
                s.passed ? "true" : "false");
   for (std::size_t i = 0; i < s.failures.size(); ++i) std::fprintf(f, "%s\"%s\"", i ? ", " : "", escape(s.failures[i]).c_str());
   std::fprintf(f,

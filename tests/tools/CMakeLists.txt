@@ -19,6 +19,21 @@ if(TARGET vf2hil)
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_robot_commissioning.py ${VF2CTL}
                    $<TARGET_FILE:vf2hil> ${CMAKE_CURRENT_BINARY_DIR}/robot_commissioning)
   set_tests_properties("vf2ctl robot: commissioning against the mock controller on a pty" PROPERTIES TIMEOUT 600)
+  # vf2ctl falcon against MockFalcon through FtdiMemoryLink (--device mock:…), and a Falcon button as the
+  # dead-man of vf2ctl robot jog against vf2hil mock-robot on a pty.
+  add_test(NAME "vf2ctl falcon: list, firmware, home, live, led, buttons, force and the jog dead-man against the mock Falcon"
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_falcon_commissioning.py ${VF2CTL}
+                   $<TARGET_FILE:vf2hil> ${CMAKE_CURRENT_BINARY_DIR}/falcon_commissioning)
+  set_tests_properties("vf2ctl falcon: list, firmware, home, live, led, buttons, force and the jog dead-man against the mock Falcon"
+                       PROPERTIES TIMEOUT 600)
+  # docs/commissioning.md command by command against the mocks (the guide's own substitution table).
+  if(TARGET vf2d)
+    add_test(NAME "docs: commissioning.md walked command by command against the mocks"
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_commissioning_guide.py ${VF2CTL}
+                     $<TARGET_FILE:vf2hil> $<TARGET_FILE:vf2d> ${CMAKE_SOURCE_DIR}/docs/commissioning.md
+                     ${VF2_SOURCE_CONFIG_DIR} ${CMAKE_CURRENT_BINARY_DIR}/commissioning_guide ${PROJECT_VERSION})
+    set_tests_properties("docs: commissioning.md walked command by command against the mocks" PROPERTIES TIMEOUT 900)
+  endif()
   # vf2ctl estop watch/press-test against vf2hil mock-safety-node over a socketpair (no SocketCAN here).
   add_test(NAME "vf2ctl estop: watch and press-test against the mock safety node"
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_estop_commissioning.py ${VF2CTL} $<TARGET_FILE:vf2hil>)

@@ -30,6 +30,19 @@ install_npm_checkers() {
 }
 trap install_npm_checkers EXIT
 
+# --cross-arm64: also what tools/scripts/cross-aarch64.sh needs (the aarch64 cross build of the daemon and the
+# tools, tested under qemu-user). Not by default: it adds the arm64 architecture to dpkg. libftdi1-dev:arm64 is
+# deliberately NOT installed: it is not Multi-Arch: same in Debian 12 and would remove the host's libftdi1-dev;
+# the runtime library libftdi1-2:arm64 with the host's header is enough (the script writes the .pc file).
+if [ "${1:-}" = "--cross-arm64" ]; then
+  if ! dpkg --print-foreign-architectures | grep -qx arm64; then
+    echo "install-deps: dpkg --add-architecture arm64"
+    ${SUDO_CMD:-$( [ "$(id -u)" -ne 0 ] && echo sudo )} dpkg --add-architecture arm64
+  fi
+  PACKAGES+=(crossbuild-essential-arm64 qemu-user-static file libserialport-dev:arm64 libsodium-dev:arm64
+             libtomlplusplus-dev:arm64 libbenchmark-dev:arm64 zlib1g-dev:arm64 libftdi1-2:arm64 libusb-1.0-0-dev:arm64)
+fi
+
 missing=()
 for p in "${PACKAGES[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then

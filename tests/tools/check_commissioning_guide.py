@@ -1,0 +1,175 @@
+#!/usr/bin/env python3
+"""Walks docs/commissioning.md: every `$ ` line of its console blocks, in order, against the mocks; each must
+exit 0 and print every expected line shown under it (`…` matches anything). The substitutions (site device →
+mock) are the guide's own table "How this guide is tested"; a command this script has no rule for FAILS, so the
+guide cannot gain an unchecked step.
+
+usage: check_commissioning_guide.py VF2CTL VF2HIL VF2D GUIDE CONFIG_DIR WORKDIR VERSION
+"""
+import atexit
+import os
+import re
+import shlex
+import signal
+import subprocess
+import sys
+import time
+
+VF2CTL, VF2HIL, VF2D, GUIDE, CONFIG_DIR, WORK, VERSION = sys.argv[1:8]
+os.makedirs(WORK, exist_ok=True)
+failures = []
+
+
+def check(cond, what):
+    print(("ok   " if cond else "FAIL ") + what)
+    if not cond:
+        failures.append(what)
+
+
+# --- the guide's commands and expected lines -------------------------------------------------------------
+steps = []  # (command, [expected lines])
+in_block = False
+for line in open(GUIDE, encoding="utf-8"):
+    line = line.rstrip("\n")
+    if line.startswith("```"):
+        in_block = line.strip() == "```console"
+        continue
+    if not in_block:
+        continue
+    if line.startswith("$ "):
+        steps.append((line[2:], []))
+    elif line.strip() and steps:
+        steps[-1][1].append(line)
+check(len(steps) >= 20, "the guide has %d commands" % len(steps))
+
+# --- the mocks ------------------------------------------------------------------------------------------
+image = os.path.join(WORK, "falcon_firmware.bin")
+with open(image, "wb") as f:
+    f.write(bytes((i * 131 + 7) & 0xFF for i in range(2048)))
+pty = os.path.join(WORK, "ttyRC5")
+if os.path.islink(pty):
+    os.unlink(pty)
+robot = subprocess.Popen([VF2HIL, "mock-robot", "--link", pty, "--baud", "115200", "--seconds", "900", "--max-speed-deg-s", "720"],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+atexit.register(lambda: robot.poll() is None and robot.kill())
+for _ in range(200):
+    if os.path.islink(pty):
+        break
+    time.sleep(0.05)
+site = os.path.join(WORK, "site.toml")
+with open(os.path.join(CONFIG_DIR, "bridge_pc.toml"), encoding="utf-8") as f:
+    text = f.read()
+text = re.sub(r'(?m)^port = "/dev/ttyUSB0".*$', 'port = "%s"' % pty, text)
+text = re.sub(r'(?m)^baud = 38400.*$', "baud = 115200", text)
+text = re.sub(r'(?m)^firmware_path = "".*$', 'firmware_path = "%s"' % image, text)
+with open(site, "w", encoding="utf-8") as f:
+    f.write(text)
+
+# The mock Falcon a technician's hands would make for each step (tools/README.md, --device mock:…).
+FALCON_MOCK = {
+    "list": "mock",
+    "firmware": "mock",  # powered up: the firmware is not running yet
+    "home": "mock:running,home-at=1.0",
+    "live": "mock:running,home-at=0.5,circle=15,press=1@2-3",
+    "led": "mock:running",
+    "buttons": "mock:running,press=1@0.5-0.8,press=2@1.0-1.3,press=4@1.5-1.8,press=8@2.0-2.3",
+    "force": "mock:running,home-at=0.5,x=20,z=-25",
+}
+HELD = b"k" * 4_000_000  # a key held for as long as the command reads
+
+
+def subst(cmd):
+    return cmd.replace("/etc/vf2/site.toml", site)
+
+
+def run(argv, stdin=None, timeout=300, cwd=None):
+    r = subprocess.run(argv, input=stdin, capture_output=True, timeout=timeout, cwd=cwd)
+    return r.returncode, r.stdout.decode(errors="replace") + r.stderr.decode(errors="replace")
+
+
+def expect_lines(cmd, out, expected):
+    lines = [l.strip() for l in out.splitlines()]
+    for e in expected:
+        pattern = ".*".join(re.escape(part) for part in e.strip().split("…"))
+        check(any(re.fullmatch(pattern, l) for l in lines), "%s: prints '%s'" % (cmd, e.strip()))
+
+
+not_run = []
+for cmd, expected in steps:
+    argv = shlex.split(subst(cmd))
+    if argv[:3] == ["sudo", "apt", "install"]:
+        check(argv[3] == "./vf2_%s_amd64.deb" % VERSION, "%s: the package name is this build's (vf2_%s_amd64.deb)" % (cmd, VERSION))
+        not_run.append(cmd)
+        continue
+    if argv[0] in ("sudo", "journalctl"):
+        not_run.append(cmd)
+        continue
+    stdin, want_rc, cwd = None, 0, None
+    tool = {"vf2ctl": VF2CTL, "vf2d": VF2D}.get(argv[0])
+    if tool is None:
+        check(False, "%s: no rule to run this command against the mocks" % cmd)
+        continue
+    argv[0] = tool
+    if argv[1:2] == ["falcon"]:
+        sub = next((a for a in argv[2:] if a in FALCON_MOCK), None)
+        if sub is None or "--device" not in argv:
+            check(False, "%s: a Falcon command without --device or of an unknown kind" % cmd)
+            continue
+        argv[argv.index("--device") + 1] = FALCON_MOCK[sub]
+    elif argv[1:2] in (["robot"], ["link-test"]):
+        if "--port" not in argv or argv[argv.index("--port") + 1] != "/dev/ttyUSB0":
+            check(False, "%s: a robot command not on /dev/ttyUSB0" % cmd)
+            continue
+        i = argv.index("--port") + 1
+        argv[i] = pty
+        argv[i + 1:i + 1] = ["--timeout-ms", "1000"]  # this machine is loaded; the derived timeout is for a real line
+        if "--falcon-device" in argv:
+            argv[argv.index("--falcon-device") + 1] = "mock:running,press=1@0.3-120"
+        if "jog" in argv or "check-model" in argv:
+            stdin = HELD
+    elif argv[1:2] == ["estop"]:
+        i = argv.index("--interface") + 1
+        if argv[i] != "can0":
+            check(False, "%s: an e-stop command not on can0" % cmd)
+            continue
+        argv[i] = "fd:3"
+        mock = [VF2HIL, "mock-safety-node", "--with-controller"] + (["--press-at", "1"] if "press-test" in argv else [])
+        argv = mock + argv
+    elif argv[0] == VF2D and "--check" in argv:
+        # Only the robot link has a mock another process can open (module docstring, the guide's last section).
+        i = argv.index("--store")
+        argv[i:i + 2] = ["--config", site]
+        j = argv.index("--pubkey")
+        del argv[j:j + 2]
+        want_rc = 1
+    elif argv[0] == VF2D and "--board" in argv and argv[argv.index("--board") + 1] == "sim":
+        cwd = WORK
+    rc, out = run(argv, stdin=stdin, cwd=cwd)
+    ok = rc == want_rc
+    if not ok:
+        print("---- %s (exit %d)\n%s\n----" % (" ".join(argv), rc, out[-1500:]))
+    check(ok, "%s: exit %d%s" % (cmd, rc, "" if want_rc == 0 else " (expected %d here: see below)" % want_rc))
+    expect_lines(cmd, out, expected)
+    if argv[0] == VF2D and "--check" in argv:
+        check(re.search(r"(?m)^Falcon .*: FAILED: ", out) is not None, "%s: the Falcon line names it (no USB Falcon here)" % cmd)
+        check(re.search(r"(?m)^safety node 16 on CAN interface can0: FAILED: ", out) is not None,
+              "%s: the safety-node line names can0 (no SocketCAN here)" % cmd)
+
+    if cwd == WORK and "--scenario" in argv:
+        # The rehearsal's summary.json names the build, as the site's does: the same commit as `vf2d --version`.
+        import glob
+        import json
+        runs = sorted(glob.glob(os.path.join(WORK, "runs", "*", "summary.json")), key=os.path.getmtime)
+        summary = json.load(open(runs[-1])) if runs else {}
+        _, version = run([VF2D, "--version"])
+        check(summary.get("board") == "sim" and summary.get("vf2_version") == VERSION and summary.get("commit")
+              and "(commit %s, %s)" % (summary["commit"], summary.get("build_type")) in version,
+              "the sim run's summary.json names the build (%s %s %s; vf2d --version: %s)"
+              % (summary.get("vf2_version"), summary.get("commit"), summary.get("build_type"), version.strip()))
+
+robot.send_signal(signal.SIGTERM)
+robot.communicate(timeout=10)
+for cmd in not_run:
+    print("not run here: %s (see the guide's last section)" % cmd)
+print("%d failure(s)" % len(failures))
+sys.exit(1 if failures else 0)
