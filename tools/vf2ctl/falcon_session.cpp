@@ -248,6 +248,9 @@ std::vector<std::uint8_t> mock_image(const MockFalconOptions& o, const std::stri
 }  // namespace
 
 FalconBackend::FalconBackend(const DeviceSpec& spec, vf2::config::FalconConfig cfg) : spec_(spec), cfg_(std::move(cfg)) {
+  // The tool's 1 kHz thread is not a real-time thread: a scheduling delay of a few ms must not read as a lost
+  // device (the daemon's 2 ms stands for its SCHED_FIFO loop). An unplug is still seen at once (USB error).
+  cfg_.io.lost_timeout_s = std::max(cfg_.io.lost_timeout_s, kToolLostTimeoutS);
   if (spec.kind == DeviceSpec::Kind::Mock) {
     auto m = std::make_unique<MockFalconLink>(spec.mock, mock_image(spec.mock, cfg_.firmware_path));
     mock_ = m.get();

@@ -63,6 +63,9 @@ struct DeviceSpec {
 
 class MockFalconLink;
 
+// The lost-device timeout of the tool's service thread (the largest [falcon.io] lost_timeout_ms allows).
+inline constexpr double kToolLostTimeoutS = 0.100;
+
 // One opened device: the link (USB or mock) and the driver on it.
 class FalconBackend {
  public:
