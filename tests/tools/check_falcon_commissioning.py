@@ -99,25 +99,25 @@ check(rc == 1 and d["missing"] == [4], "buttons: button 4 never pressed -> missi
 
 # 7. force: spring + wall felt at the mock's grip as the law asks, within the configured limits.
 rc, d, _ = falcon("mock:running,home-at=0.1,x=30,z=-30", "force", "--seconds", "1.2", "--spring-n-per-mm", "0.1")
-felt = d.get("mock", {}).get("max_felt_force_n", [0, 0, 0])
-# At (30, 0, -30) mm: spring (-3, 0, +3) N, wall 10 mm deep at 1 N/mm: +10 N on z.
-check(rc == 0 and abs(felt[0] - 3.0) < 0.1 and abs(felt[2] - 13.0) < 0.2,
-      "force: the grip feels |Fx| %.3f N (3), |Fz| %.3f N (3 + 10 from the wall)" % (felt[0], felt[2]))
+felt = d.get("mock", {}).get("last_felt_force_n", [0, 0, 0])
+# At rest at (30, 0, -30) mm: spring (-3, 0, +3) N, wall 10 mm deep at 1 N/mm: +10 N on z.
+check(rc == 0 and abs(felt[0] + 3.0) < 0.1 and abs(felt[1]) < 0.1 and abs(felt[2] - 13.0) < 0.2,
+      "force: the resting grip feels (%.3f, %.3f, %.3f) N = (-3, 0, 3 + 10 from the wall)" % tuple(felt))
 check(d.get("zero_force_sent") and d["mock"]["last_packet_zero_force"], "force: the last packet the mock received is zero force")
 rc, d, _ = falcon("mock:running,home-at=0.1,x=30,z=-30", "force", "--seconds", "1.2", "--no-wall")
-felt = d.get("mock", {}).get("max_felt_force_n", [0, 0, 0])
-check(rc == 0 and abs(felt[2] - 3.5) < 0.2, "force --no-wall: |Fz| %.3f N (the spring only; 3.5 at the 35 mm homing pull)" % felt[2])
+felt = d.get("mock", {}).get("last_felt_force_n", [0, 0, 0])
+check(rc == 0 and abs(felt[2] - 3.0) < 0.1, "force --no-wall: Fz %.3f N (the spring only: 3)" % felt[2])
 # A spring too stiff for the device: the law asks 60 N, the grip feels the configured clamp.
 rc, d, _ = falcon("mock:running,home-at=0.1,x=30", "force", "--seconds", "1", "--spring-n-per-mm", "2", "--no-wall")
-felt = d.get("mock", {}).get("max_felt_force_n", [0, 0, 0])
-check(rc == 0 and d["law_max_n"][0] >= 59 and abs(felt[0] - 0.7 * KGF) < 0.05 and d["saturated_writes"] == 0,
-      "force: law asks %.1f N, the grip feels %.3f N = the 0.7 kgf limit" % (d.get("law_max_n", [0])[0], felt[0]))
+felt = d.get("mock", {}).get("last_felt_force_n", [0, 0, 0])
+check(rc == 0 and d["law_max_n"][0] >= 59 and abs(abs(felt[0]) - 0.7 * KGF) < 0.05 and d["saturated_writes"] == 0,
+      "force: law asks %.1f N, the resting grip feels %.3f N = the 0.7 kgf limit" % (d.get("law_max_n", [0])[0], felt[0]))
 cfg = os.path.join(WORK, "low_force.toml")
 with open(cfg, "w") as f:
     f.write("[falcon.force]\nmax_xy_kgf = 0.3\nmax_z_kgf = 0.5\n")
 rc, d, _ = falcon("mock:running,home-at=0.1,x=30", "force", "--seconds", "1", "--spring-n-per-mm", "2", "--no-wall", config=cfg)
-felt = d.get("mock", {}).get("max_felt_force_n", [0, 0, 0])
-check(rc == 0 and abs(felt[0] - 0.3 * KGF) < 0.05 and d["limits_n"][0] == round(0.3 * KGF, 3),
+felt = d.get("mock", {}).get("last_felt_force_n", [0, 0, 0])
+check(rc == 0 and abs(abs(felt[0]) - 0.3 * KGF) < 0.05 and d["limits_n"][0] == round(0.3 * KGF, 3),
       "force with [falcon.force] max_xy_kgf = 0.3: the grip feels %.3f N (the configured limit, not a fixed one)" % felt[0])
 # Not homed: no force at all.
 rc, d, _ = falcon("mock:running,x=30", "force", "--seconds", "1", "--home-timeout-s", "0.5")

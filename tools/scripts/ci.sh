@@ -15,6 +15,9 @@
 #   4. tsan     — the lock-free structures and the real-time executor's threads (vf2_rtos_tests) under
 #                 ThreadSanitizer (the soak's threads under TSan: tools/vf2hil/RELIABILITY.md, by hand);
 #   5. fuzz     — every libFuzzer target for VF2_CI_FUZZ_SECONDS (default 10) seconds (tests/fuzz/run_quick.sh).
+#   6. aarch64  — optional (not in the default list: VF2_CI_STAGES="… aarch64"): the cross build of the daemon, the
+#                 tools and the core/config/driver tests for aarch64 with Debian's multiarch arm64 libraries, the
+#                 tests, `vf2d --version` and the quick main job under qemu-user (tools/scripts/cross-aarch64.sh).
 # VF2_CI_STAGES picks stages (default "default release asan tsan fuzz"), e.g. VF2_CI_STAGES=default for a quick check.
 # CI's time is bounded (90 min on 2 cores): a release/sanitizer/fuzz stage starts only if its expected duration still
 # fits in VF2_CI_BUDGET_S (default 4800 s = 80 min) after the stages before it; a stage that does not fit is
@@ -34,7 +37,12 @@ skipped=()
 # driver tests: measured cold (no ccache hit, niced, beside four other engineers' builds) 1,868 s to configure and
 # build the four executables with their libraries — of which ~1,000 s the 48 test sources, the libraries being
 # the ones the tools build anyway — and 59 s to run them; a warm ccache makes the build a few seconds.
-declare -A expected=([default]=0 [release]=2800 [asan]=1800 [tsan]=240 [fuzz]=420)
+# aarch64: NOT measured to the end yet. The only measurement (session 6, cold: no ccache entry for the cross
+# compiler; -j1 niced beside five other engineers' builds, load 14-20): configure 8 s, then 37 of 220 build steps
+# in 33 min (the core, then core/config) before it was stopped to free the machine. At that pace the cold build is
+# hours, so the stage is expected NOT to fit: 5400 s here makes it print SKIPPED at the default budget; raise
+# VF2_CI_BUDGET_S to run it, and replace 5400 with the time this stage prints.
+declare -A expected=([default]=0 [release]=2800 [asan]=1800 [tsan]=240 [fuzz]=420 [aarch64]=5400)
 run_stage() {
   local name=$1; shift
   if (( SECONDS + ${expected[$name]:-0} > budget )); then
@@ -67,6 +75,11 @@ release_stage() {
   echo "ci: release core and driver tests passed"
 }
 
+aarch64_stage() {
+  bash tools/scripts/install-deps.sh --cross-arm64
+  bash tools/scripts/cross-aarch64.sh "$PWD/build/aarch64-full"
+}
+
 fuzz_stage() {
   FUZZ_SECONDS=${VF2_CI_FUZZ_SECONDS:-10} BUILD_DIR="$PWD/build/fuzz" bash tests/fuzz/run_quick.sh
 }
@@ -78,7 +91,8 @@ for stage in $stages; do
     asan) run_stage asan cmake --workflow --preset asan-ci ;;
     tsan) run_stage tsan cmake --workflow --preset tsan-ci ;;
     fuzz) run_stage fuzz fuzz_stage ;;
-    *) echo "ci: unknown stage '$stage' (default, release, asan, tsan, fuzz)" >&2; exit 2 ;;
+    aarch64) run_stage aarch64 aarch64_stage ;;
+    *) echo "ci: unknown stage '$stage' (default, release, asan, tsan, fuzz, aarch64)" >&2; exit 2 ;;
   esac
 done
 echo "=== ci: passed: ${timings[*]}; total ${SECONDS} s ==="

@@ -223,9 +223,11 @@ int run_firmware(const Options& opt) {
   });
   const double seconds = static_cast<double>(steady_ns() - t0) * 1e-9;
   const auto& loader = b.device().loader();
+  if (err.empty() && pump.firmware_uploaded())
+    std::fprintf(stderr, "firmware: %zu of %zu bytes (100 %%), the firmware answers\n", loader.bytes_uploaded(), total);
   doc["result"] = !err.empty() ? "failed" : pump.firmware_uploaded() ? "loaded" : "already running";
   doc["bytes_uploaded"] = loader.bytes_uploaded();
-  doc["attempts"] = loader.attempts();
+  doc["failed_attempts"] = loader.attempts();  // the loader counts the attempts that failed
   doc["handshake_tries"] = loader.handshake_tries();
   doc["seconds"] = rounded(seconds, 3);
   doc["error"] = err;
@@ -233,8 +235,8 @@ int run_firmware(const Options& opt) {
   if (!opt.json) {
     if (!err.empty()) std::printf("firmware: FAILED: %s\n", err.c_str());
     else if (pump.firmware_uploaded())
-      std::printf("firmware: %zu bytes loaded into %s in %.2f s (%d attempt(s)); it answers runtime packets\n",
-                  loader.bytes_uploaded(), b.name().c_str(), seconds, loader.attempts());
+      std::printf("firmware: %zu bytes loaded into %s in %.2f s (attempt %d); it answers runtime packets\n",
+                  loader.bytes_uploaded(), b.name().c_str(), seconds, loader.attempts() + 1);
     else
       std::printf("firmware: already running on %s; nothing loaded (it is lost at every power cycle)\n", b.name().c_str());
   }

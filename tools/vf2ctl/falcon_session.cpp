@@ -114,22 +114,6 @@ class MockFalconLink final : public vf2::hal::FtdiLink {
  public:
   MockFalconLink(const MockFalconOptions& o, std::vector<std::uint8_t> image)
       : opt_(o), mock_(wire_, make_config(o, std::move(image))), host_(wire_), t0_(steady_ns()) {
-    if (o.circle_mm > 0.0 || o.home_at_s >= 0.0) {
-      mock_.set_script([o](Nanoseconds now) {
-        const double t = static_cast<double>(now) * 1e-9;
-        Vec3 p = o.grip_mm * 1e-3;
-        if (o.circle_mm > 0.0) {
-          p.x() += o.circle_mm * 1e-3 * std::cos(vf2::kPi * t);
-          p.y() += o.circle_mm * 1e-3 * std::sin(vf2::kPi * t);
-        }
-        // Homing: pulled straight out to (0, 0, 35) mm, past the index marks at z = 30 mm, and back, 0.2 s each way.
-        if (o.home_at_s >= 0.0 && t >= o.home_at_s && t <= o.home_at_s + 0.4) {
-          const double frac = 1.0 - std::abs(t - o.home_at_s - 0.2) / 0.2;
-          p = (1.0 - frac) * p + frac * Vec3(0.0, 0.0, 0.035);
-        }
-        return p;
-      });
-    }
   }
 
   vf2::hal::LinkStatus open() override {
@@ -169,6 +153,9 @@ class MockFalconLink final : public vf2::hal::FtdiLink {
     j["last_motor_command"] = {m[0], m[1], m[2]};
     j["last_packet_zero_force"] = m[0] == 0 && m[1] == 0 && m[2] == 0;
     j["max_felt_force_n"] = {rounded(felt_max_[0], 3), rounded(felt_max_[1], 3), rounded(felt_max_[2], 3)};
+    // The force of the last non-zero command where the grip was then (a resting grip: the steady state; during a
+    // motion the driver's position lags the grip's by a packet, so the felt direction differs a little).
+    j["last_felt_force_n"] = {rounded(last_felt_.x(), 3), rounded(last_felt_.y(), 3), rounded(last_felt_.z(), 3)};
     j["homed_mask"] = mock_.homed_mask();
     j["leds_seen"] = Json::array();
     for (const auto l : leds_seen_) j["leds_seen"].push_back(led_names(l));
@@ -216,15 +203,40 @@ class MockFalconLink final : public vf2::hal::FtdiLink {
     for (const auto& p : opt_.presses)
       if (t >= p.from_s && t <= p.to_s) bits = static_cast<std::uint8_t>(bits | p.bits);
     mock_.set_buttons(bits);
+    (void)mock_.set_grip_position(grip_at(t));
     mock_.step(now);
     const Vec3 f = mock_.cartesian_force();
+    if (f.squaredNorm() > 0.0) last_felt_ = f;
     for (int i = 0; i < 3; ++i) felt_max_[static_cast<std::size_t>(i)] = std::max(felt_max_[static_cast<std::size_t>(i)], std::abs(f[i]));
     if (mock_.phase() == vf2::mocks::MockFalcon::Phase::Running && mock_.host_packets() > 0 &&
         (leds_seen_.empty() || leds_seen_.back() != mock_.leds()) && leds_seen_.size() < 256)
       leds_seen_.push_back(mock_.leds());
   }
 
+  // The grip: where the options put it, on its circle, and the technician's homing motion — from home-at, pulled
+  // straight out to (0, 0, 35) mm (past the index marks at z = 30 mm) in 0.2 s, held there until the firmware reports
+  // every motor homed (the LED turns green), then pushed back in 0.2 s. Held rather than timed, so a stalled
+  // process (a loaded machine) cannot miss the index marks.
+  Vec3 grip_at(double t) {
+    Vec3 p = opt_.grip_mm * 1e-3;
+    if (opt_.circle_mm > 0.0) {
+      p.x() += opt_.circle_mm * 1e-3 * std::cos(vf2::kPi * t);
+      p.y() += opt_.circle_mm * 1e-3 * std::sin(vf2::kPi * t);
+    }
+    if (opt_.home_at_s < 0.0 || t < opt_.home_at_s) return p;
+    const Vec3 out(0.0, 0.0, 0.035);
+    if (home_back_at_ < 0.0) {
+      if (mock_.homed_mask() == vf2::hal::falcon::kAllMotorsHomed && t >= opt_.home_at_s + 0.2) home_back_at_ = t;
+      const double frac = std::min(1.0, (t - opt_.home_at_s) / 0.2);
+      return (1.0 - frac) * p + frac * out;
+    }
+    const double frac = std::max(0.0, 1.0 - (t - home_back_at_) / 0.2);
+    return (1.0 - frac) * p + frac * out;
+  }
+
   MockFalconOptions opt_;
+  double home_back_at_ = -1.0;
+  Vec3 last_felt_ = Vec3::Zero();
   vf2::hal::FtdiWire wire_;
   vf2::mocks::MockFalcon mock_;
   vf2::hal::FtdiMemoryLink host_;
@@ -325,6 +337,13 @@ void FalconPump::run() {
   Nanoseconds next = t0;
   FalconSnapshot s;
   vf2::hal::HapticSample sample;
+  // The Falcon answers only what it receives: one idle packet first, so the first read has a reply to find
+  // however long this thread took to start.
+  if (dev.write(t0, vf2::hal::HapticCommand{}) != vf2::hal::HapticResult::Ok) {
+    failure_ = dev.last_error();
+    ended_.store(true, std::memory_order_release);
+    return;
+  }
   while (!stop_.load(std::memory_order_acquire)) {
     const Nanoseconds now = steady_ns();
     auto r = dev.read(now, sample);
