@@ -15,7 +15,8 @@ import subprocess
 import sys
 import time
 
-VF2CTL, VF2HIL, VF2D, GUIDE, CONFIG_DIR, WORK, VERSION = sys.argv[1:8]
+VF2CTL, VF2HIL, VF2D, GUIDE, CONFIG_DIR, WORK = (os.path.abspath(a) for a in sys.argv[1:7])
+VERSION = sys.argv[7]
 os.makedirs(WORK, exist_ok=True)
 failures = []
 
@@ -61,6 +62,8 @@ with open(os.path.join(CONFIG_DIR, "bridge_pc.toml"), encoding="utf-8") as f:
     text = f.read()
 text = re.sub(r'(?m)^port = "/dev/ttyUSB0".*$', 'port = "%s"' % pty, text)
 text = re.sub(r'(?m)^baud = 38400.*$', "baud = 115200", text)
+# This machine is loaded: the reply timeout derived from the baud is for a real line (as --timeout-ms 1000 below).
+text = re.sub(r'(?m)^reply_timeout_ms = 0 .*$', "reply_timeout_ms = 200", text)  # below silence_timeout_ms (250)
 text = re.sub(r'(?m)^firmware_path = "".*$', 'firmware_path = "%s"' % image, text)
 with open(site, "w", encoding="utf-8") as f:
     f.write(text)
