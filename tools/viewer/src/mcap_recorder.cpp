@@ -1,6 +1,9 @@
 #include "vf2/viewer/mcap_recorder.hpp"
 
 #include <chrono>
+#include <cstdio>
+
+#include "vf2/viewer/view_server.hpp"
 
 namespace vf2::viewer {
 
@@ -39,9 +42,11 @@ std::size_t McapRecorder::drain() {
   return n;
 }
 
-void McapRecorder::start() {
+void McapRecorder::start(int cpu) {
   stop_.store(false);
-  thread_ = std::thread([this] {
+  thread_ = std::thread([this, cpu] {
+    std::string pin_error;
+    if (!pin_current_thread(cpu, pin_error)) std::fprintf(stderr, "vf2 recorder: %s (the recorder runs unpinned)\n", pin_error.c_str());
     while (!stop_.load(std::memory_order_relaxed)) {
       (void)drain();
       std::this_thread::sleep_for(std::chrono::milliseconds(20));

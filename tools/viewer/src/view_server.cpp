@@ -15,6 +15,7 @@
 #include <array>
 #include <cerrno>
 #include <chrono>
+#include <cstdio>
 #include <cstring>
 #include <deque>
 #include <filesystem>
@@ -24,6 +25,7 @@
 #include <mutex>
 #include <sstream>
 
+#include "vf2/rtos/realtime.hpp"
 #include "vf2/viewer/channels.hpp"
 
 namespace vf2::viewer {
@@ -575,8 +577,19 @@ bool ViewServer::start(std::string& error) {
   m.listen_fd = fd;
   m.port = port_;
   m.stop.store(false);
-  m.thread = std::thread([&m] { m.loop(); });
+  m.thread = std::thread([&m] {
+    std::string pin_error;
+    if (!pin_current_thread(m.cfg.cpu, pin_error)) std::fprintf(stderr, "vf2 viewer: %s (the server runs unpinned)\n", pin_error.c_str());
+    m.loop();
+  });
   return true;
+}
+
+bool pin_current_thread(int cpu, std::string& error) {
+  if (cpu < 0) return true;
+  const int rc = rtos::posix_rt_system().set_affinity(cpu);  // the same call the real-time threads use
+  if (rc != 0) error = "cannot pin the thread to cpu " + std::to_string(cpu) + ": " + std::strerror(rc);
+  return rc == 0;
 }
 
 void ViewServer::stop() {

@@ -26,8 +26,9 @@ class McapRecorder {
   ~McapRecorder();
   // Creates the file with every schema and channel. false with `error` naming the path and the reason.
   bool open(const std::string& path, std::string& error, const McapOptions& options = {});
-  // A thread that drains the ring every 20 ms (the sim's --realtime and the bridge PC).
-  void start();
+  // A thread that drains the ring every 20 ms (the sim's --realtime and the bridge PC), pinned to `cpu`
+  // unless it is -1 (keep it off the control thread's CPU, like the server's).
+  void start(int cpu = -1);
   // Synchronous: writes every pending snapshot now (not while the thread runs). Returns how many.
   std::size_t drain();
   // Stops the thread, writes what is left, closes the file (summary, footer). Idempotent.

@@ -38,6 +38,9 @@ struct ViewServerConfig {
   std::size_t max_clients = 16;
   std::string web_dir;                 // the page (index.html, app.js, style.css); "" = the built-in default
   std::string three_dir = "/usr/share/javascript/three";  // Debian libjs-three (r111): build/ and examples/jsm/
+  // Pin the server thread to this CPU, away from the control thread's (as on the bridge PC: the control
+  // thread on its own core, the viewer and the recorder on another); -1 = no affinity request.
+  int cpu = -1;
 };
 
 struct ViewServerStats {
@@ -71,6 +74,9 @@ class ViewServer {
   std::unique_ptr<Impl> impl_;
   std::uint16_t port_ = 0;
 };
+
+// Pins the calling thread to `cpu` (-1: nothing asked, true). false with `error` naming the CPU and why.
+bool pin_current_thread(int cpu, std::string& error);
 
 // True for 127.0.0.0/8, ::1 and "localhost".
 [[nodiscard]] bool is_loopback_address(const std::string& address);
