@@ -56,6 +56,6 @@ set(CPACK_COMPONENT_DEV_DESCRIPTION
 set(CPACK_COMPONENT_DEV_DEPENDS runtime)  # vf2-dev depends on vf2 of the same version
 set(CPACK_DEBIAN_ENABLE_COMPONENT_DEPENDS ON)
 set(CPACK_DEBIAN_DEV_PACKAGE_DEPENDS
-    "libeigen3-dev (>= 3.4), libtomlplusplus-dev, libsodium-dev, libftdi1-dev, libserialport-dev, pkg-config")
+    "libeigen3-dev (>= 3.4), libtomlplusplus-dev, libsodium-dev, libftdi1-dev, libserialport-dev, libzstd-dev, pkg-config")
 set(CPACK_DEBIAN_DEV_PACKAGE_SHLIBDEPS OFF)  # static libraries only
 include(CPack)

@@ -1,15 +1,15 @@
 #!/usr/bin/env bash
 # The MCAP writer against @mcap/core (tests/viewer/node, installed by tools/scripts/install-deps.sh).
-#   check_mcap.sh SAMPLE_EXE WORKDIR full|truncated|corrupt
+#   check_mcap.sh SAMPLE_EXE WORKDIR full|truncated|corrupt [zstd|none]
 set -euo pipefail
-exe=$1 dir=$2 what=$3
+exe=$1 dir=$2 what=$3 compression=${4:-zstd}
 here=$(cd "$(dirname "$0")" && pwd)
-if [ ! -d "$here/node/node_modules/@mcap/core" ]; then
-  echo "FAIL: @mcap/core is not installed in $here/node (run tools/scripts/install-deps.sh)"
+if [ ! -d "$here/node/node_modules/@mcap/core" ] || [ ! -d "$here/node/node_modules/@foxglove/wasm-zstd" ]; then
+  echo "FAIL: @mcap/core or @foxglove/wasm-zstd is not installed in $here/node (run tools/scripts/install-deps.sh)"
   exit 1
 fi
 mkdir -p "$dir"
-"$exe" "$dir"
+"$exe" "$dir" "$compression"
 case "$what" in
   full) node "$here/node/check_mcap.mjs" full "$dir/sample.mcap" "$dir/sample.expected.json" ;;
   truncated) node "$here/node/check_mcap.mjs" truncated "$dir/cut.mcap" "$dir/sample.expected.json" "$(cat "$dir/cut.min")" ;;

@@ -1,8 +1,10 @@
 // Writes MCAP files for the independent reader's check (check_mcap.mjs, @mcap/core):
+//   vf2_mcap_sample DIR [zstd|none]     (chunk compression; default zstd, as vf2d and vf2hil record)
 //   DIR/sample.mcap          700 messages on 3 channels in small chunks, and sample.expected.json (what was written)
 //   DIR/cut.mcap             sample.mcap cut in the middle of its fourth chunk (a power cut), and cut.min
 //                            (messages a reader must recover: those of the three chunks before the cut)
-//   DIR/corrupt.mcap         sample.mcap with one byte of a message changed (the negative control)
+//   DIR/corrupt.mcap         sample.mcap with one byte of a message changed (the negative control; with
+//                            zstd, one byte of the fourth chunk's compressed records)
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
@@ -13,8 +15,8 @@
 #include "vf2/viewer/mcap_writer.hpp"
 
 int main(int argc, char** argv) {
-  if (argc != 2) {
-    std::fprintf(stderr, "usage: vf2_mcap_sample DIR\n");
+  if (argc != 2 && argc != 3) {
+    std::fprintf(stderr, "usage: vf2_mcap_sample DIR [zstd|none]\n");
     return 2;
   }
   const std::string dir = argv[1];
@@ -22,6 +24,10 @@ int main(int argc, char** argv) {
   vf2::viewer::McapOptions opt;
   opt.chunk_bytes = 4096;
   std::string error;
+  if (!vf2::viewer::parse_mcap_compression(argc == 3 ? argv[2] : "zstd", opt.compression, error)) {
+    std::fprintf(stderr, "vf2_mcap_sample: %s\n", error.c_str());
+    return 2;
+  }
   if (!w.open(dir + "/sample.mcap", opt, error)) {
     std::fprintf(stderr, "%s\n", error.c_str());
     return 1;
@@ -49,6 +55,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   expected["chunks"] = w.stats().chunks;
+  expected["compression"] = opt.compression;
   expected["per_topic"] = {{"/a", per[0]}, {"/b", per[1]}, {"/c", per[2]}};
   std::ofstream(dir + "/sample.expected.json") << expected.dump(1) << "\n";
 
@@ -63,12 +70,21 @@ int main(int argc, char** argv) {
   std::ofstream(dir + "/cut.mcap", std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(cut));
   std::ofstream(dir + "/cut.min") << ends[2].messages << "\n";
   std::string corrupt = bytes;
-  const std::size_t at = corrupt.find("\"k\":350");
-  if (at == std::string::npos) return 1;
-  corrupt[at + 5] = '9';  // "k":390: the chunk's CRC no longer matches
+  if (opt.compression.empty()) {
+    const std::size_t at = corrupt.find("\"k\":350");
+    if (at == std::string::npos) return 1;
+    corrupt[at + 5] = '9';  // "k":390: the chunk's CRC no longer matches
+  } else {
+    // The fourth chunk starts where the third one's indexes end; its Chunk record has 53 bytes before the
+    // records (opcode, length, start, end, size, CRC, "zstd", records length): a byte well inside them.
+    const std::size_t at = static_cast<std::size_t>(ends[2].offset) + 53 + 40;
+    corrupt[at] = static_cast<char>(corrupt[at] ^ 0x20);
+  }
   std::ofstream(dir + "/corrupt.mcap", std::ios::binary).write(corrupt.data(), static_cast<std::streamsize>(corrupt.size()));
-  std::printf("sample.mcap: %llu messages in %u chunks, %zu bytes; cut at %llu bytes (%llu messages before it)\n",
-              static_cast<unsigned long long>(w.stats().messages), w.stats().chunks, bytes.size(),
+  std::printf("sample.mcap (%s): %llu messages in %u chunks, %zu bytes (records %llu → %llu bytes); cut at %llu bytes (%llu messages before it)\n",
+              opt.compression.empty() ? "uncompressed" : opt.compression.c_str(), static_cast<unsigned long long>(w.stats().messages),
+              w.stats().chunks, bytes.size(), static_cast<unsigned long long>(w.stats().chunk_bytes_uncompressed),
+              static_cast<unsigned long long>(w.stats().chunk_bytes_stored),
               static_cast<unsigned long long>(cut), static_cast<unsigned long long>(ends[2].messages));
   return 0;
 }

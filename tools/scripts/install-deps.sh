@@ -8,24 +8,26 @@ PACKAGES=(
   g++ clang lld libclang-rt-14-dev
   libeigen3-dev catch2 libtomlplusplus-dev libcli11-dev libbenchmark-dev
   libserialport-dev libftdi1-dev libsodium-dev libnanoflann-dev nlohmann-json3-dev zlib1g-dev
+  libzstd-dev  # zstd-compressed MCAP chunks (tools/viewer)
   g++-aarch64-linux-gnu
   rt-tests socat ccache
   dpkg-dev  # dpkg-shlibdeps: the Depends of the .deb packages (cpack, cmake/Vf2Package.cmake)
   python3 python3-matplotlib
   nodejs chromium chromium-driver libjs-three python3-selenium python3-websockets
 )
-# The operator station's tests (tests/viewer): an MCAP reader we did not write, @mcap/core from npm, pinned
+# The operator station's tests (tests/viewer): an MCAP reader we did not write, @mcap/core from npm, and
+# Foxglove's zstd decompressor @foxglove/wasm-zstd for the compressed chunks, pinned
 # by tests/viewer/node/package-lock.json and installed there (test time only; nothing of it is shipped).
 install_npm_checkers() {
   local here node_dir
   here=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
   node_dir="$here/tests/viewer/node"
-  [ -d "$node_dir/node_modules/@mcap/core" ] && return 0
+  [ -d "$node_dir/node_modules/@mcap/core" ] && [ -d "$node_dir/node_modules/@foxglove/wasm-zstd" ] && return 0
   if ! command -v npm >/dev/null; then
     echo "install-deps: npm missing; installing Debian's npm"
     ${SUDO:-} apt-get install -y -qq --no-install-recommends npm
   fi
-  echo "install-deps: npm ci in $node_dir (@mcap/core, pinned)"
+  echo "install-deps: npm ci in $node_dir (@mcap/core, @foxglove/wasm-zstd, pinned)"
   (cd "$node_dir" && npm ci --no-audit --no-fund)
 }
 trap install_npm_checkers EXIT

@@ -74,6 +74,7 @@ bool gzip_file(const std::string& from, const std::string& to, std::string& erro
 // (--view-port) and the MCAP recording (--record). Lives for the whole run.
 struct View {
   std::string record;  // "" = no recording
+  std::string record_compression = "zstd";  // --record-compression / [viewer] record_compression: zstd | none
   bool wait_for_viewer = false;
   vf2::viewer::ViewServerConfig server;
   vf2::runtime::ViewPublisher publisher{33'333'333};  // a recorded snapshot every 33 ms of the tick clock (30 Hz)
@@ -85,11 +86,12 @@ struct View {
     std::string error;
     if (!record.empty()) {
       recorder = std::make_unique<vf2::viewer::McapRecorder>(publisher);
-      if (!recorder->open(record, error)) {
+      vf2::viewer::McapOptions mcap;
+      if (!vf2::viewer::parse_mcap_compression(record_compression, mcap.compression, error) || !recorder->open(record, error, mcap)) {
         std::fprintf(stderr, "vf2d: %s\n", error.c_str());
         return false;
       }
-      recorder->start();
+      recorder->start(server.cpu);  // the recorder stands with the viewer, off the control thread's CPU
     }
     if (server.port != 0) {
       live = std::make_unique<vf2::viewer::ViewServer>(publisher, server);
@@ -224,6 +226,13 @@ int main(int argc, char** argv) {
   app.add_option("--view-queue-kib", queue_kib, "per-client send queue (KiB); a frame that does not fit is dropped, a client full for 5 s is disconnected")
       ->check(CLI::Range(std::size_t{64}, std::size_t{1} << 20));
   app.add_option("--record", view.record, "write the view's channels to this MCAP file (Foxglove, Lichtblick, @mcap/core)");
+  auto* record_compression = app.add_option("--record-compression", view.record_compression,
+                                            "compression of the MCAP file's chunks: zstd (default) or none ([viewer] record_compression)")
+                                 ->check(CLI::IsMember({"zstd", "none"}));
+  auto* view_cpu = app.add_option("--view-cpu", view.server.cpu,
+                                  "pin the viewer's and the recorder's threads to this CPU, away from the control thread's (-1 = not pinned; "
+                                  "[viewer] cpu)")
+                       ->check(CLI::Range(-1, 1023));
   app.add_flag("--view-wait", view.wait_for_viewer, "start the run once a viewer is connected (at most 60 s)");
   bool realtime = false;
   app.add_flag("--realtime", realtime, "sim: pace the simulation at 1 kHz of wall time (watchable); default lockstep, as fast as it runs");
@@ -261,6 +270,8 @@ int main(int argc, char** argv) {
     if (view_bind->count() == 0) view.server.bind = vc.bind;
     if (view_token->count() == 0) view.server.token = vc.token;
     if (view_rate->count() == 0) view.server.rate_hz = vc.rate_hz;
+    if (view_cpu->count() == 0) view.server.cpu = static_cast<int>(vc.cpu);
+    if (record_compression->count() == 0) view.record_compression = vc.record_compression;
   }
   vf2::boards::BridgePcOptions opt;
   opt.site = *site;

@@ -71,7 +71,7 @@ namespace {
 // Runs one scenario into OUT/NAME/ and prints its summary; its directory is added to `to_plot` when it
 // wrote a telemetry.csv. Returns 0 when it passed.
 int run_one(const vf2::hil::ScenarioInfo& info, const std::string& out, std::uint64_t seed, bool quick,
-            std::vector<std::string>& to_plot) {
+            const std::string& compression, std::vector<std::string>& to_plot) {
   vf2::hil::ScenarioOptions opt;
   opt.out_dir = (std::filesystem::path(out) / info.name).string();
   opt.seed = seed;
@@ -83,7 +83,9 @@ int run_one(const vf2::hil::ScenarioInfo& info, const std::string& out, std::uin
   std::filesystem::create_directories(opt.out_dir);
   const std::string mcap = (std::filesystem::path(opt.out_dir) / "view.mcap").string();
   std::string mcap_error;
-  if (recorder.open(mcap, mcap_error)) {
+  vf2::viewer::McapOptions mcap_options;
+  mcap_options.compression = compression;
+  if (recorder.open(mcap, mcap_error, mcap_options)) {
     recorder.start();
     opt.view = &view;
   } else {
@@ -96,10 +98,11 @@ int run_one(const vf2::hil::ScenarioInfo& info, const std::string& out, std::uin
     std::fprintf(stderr, "vf2hil: %s could not run: %s\n", info.name.c_str(), e.what());
     return 1;
   }
-  std::uint64_t snapshots = 0;
+  std::uint64_t snapshots = 0, messages = 0;
   if (opt.view != nullptr) {
     const vf2::viewer::McapRecordSummary r = recorder.finish();
     snapshots = r.snapshots;
+    messages = r.messages;
     if (r.snapshots == 0) std::filesystem::remove(mcap);  // no control task ran (e.g. table-4-1: the link alone)
     if (!r.error.empty() || r.dropped > 0)
       s.failures.push_back("view.mcap incomplete: " + (r.error.empty() ? std::to_string(r.dropped) + " snapshot(s) dropped" : r.error));
@@ -111,7 +114,10 @@ int run_one(const vf2::hil::ScenarioInfo& info, const std::string& out, std::uin
   }
   std::printf("%s", vf2::hil::format_summary(s).c_str());
   if (opt.view != nullptr)  // a loss is named among the failures above
-    std::printf("  MCAP recording        %s\n", snapshots > 0 ? mcap.c_str() : "none (this scenario runs no control task)");
+    std::printf("  MCAP recording        %s\n",
+                snapshots > 0 ? (mcap + " (" + std::to_string(messages) + " messages, " + std::to_string(snapshots) + " snapshots, " +
+                                 (compression.empty() ? "uncompressed" : compression) + " chunks)").c_str()
+                              : "none (this scenario runs no control task)");
   if (!s.telemetry_csv.empty()) to_plot.push_back(opt.out_dir);
   return s.passed ? 0 : 1;
 }
@@ -128,11 +134,14 @@ const Registrar run_registrar([](CLI::App& app, int& exit_code) {
   auto seed = std::make_shared<std::uint64_t>(1);
   auto all = std::make_shared<bool>(false);
   auto quick = std::make_shared<bool>(false);
+  auto record_compression = std::make_shared<std::string>("zstd");
   run->add_option("name", *name, "scenario name (see `vf2hil list`)");
   run->add_option("--out", *out, "output directory (one sub-folder per scenario)");
   run->add_option("--seed", *seed, "seed of the simulated operator and scene");
   run->add_flag("--all", *all, "run every scenario");
   run->add_flag("--quick", *quick, "the CI-sized variants");
+  run->add_option("--record-compression", *record_compression, "compression of view.mcap's chunks: zstd (default) or none")
+      ->check(CLI::IsMember({"zstd", "none"}));
   run->callback([=, &exit_code] {
     if (*all == !name->empty()) {
       std::fprintf(stderr, "vf2hil run: give a scenario NAME or --all\n");
@@ -143,7 +152,7 @@ const Registrar run_registrar([](CLI::App& app, int& exit_code) {
     std::vector<std::string> to_plot;
     for (const auto& s : vf2::hil::scenarios()) {
       if (!*all && s.name != *name) continue;
-      failed += run_one(s, *out, *seed, *quick, to_plot) != 0;
+      failed += run_one(s, *out, *seed, *quick, *record_compression == "none" ? "" : *record_compression, to_plot) != 0;
       if (!*all) {
         make_plots(to_plot);
         exit_code = failed ? 1 : 0;

@@ -59,6 +59,11 @@ ViewerConfig read_viewer(Section& s) {
   c.token = s.string({"token", "", "token a viewer must present (?token= in the URL or Authorization: Bearer); \"\" = none"}, c.token);
   c.rate_hz = s.number({"rate_hz", "Hz", "viewer messages per second per client (the map is sent on subscription and swap)"},
                        c.rate_hz, Range{1.0, 1000.0});
+  c.cpu = s.integer({"cpu", "", "CPU the viewer's and the MCAP recorder's threads are pinned to, away from the control thread's (-1 = not pinned)"},
+                    c.cpu, Range{-1, 1023});
+  static const std::vector<std::string_view> kCompressions{"zstd", "none"};
+  c.record_compression = std::string(kCompressions[s.choice({"record_compression", "", "compression of the MCAP recording's chunks (vf2d --record)"},
+                                                            kCompressions, std::size_t{0})]);
   const bool loopback = c.bind == "127.0.0.1" || c.bind == "::1" || c.bind == "localhost" || c.bind.rfind("127.", 0) == 0;
   if (!loopback && c.token.empty())
     s.error("bind", "a viewer beyond loopback needs [viewer] token (it is read-only, but shows the site)", "\"" + c.bind + "\"");

@@ -4,9 +4,22 @@
 //                                  log time and bytes; then the streaming reader to the footer (CRCs on)
 //   truncated FILE EXPECTED.json MIN   a cut file: the indexed reader must refuse it; the streaming reader
 //                                  must recover an exact prefix of the messages, at least MIN of them
-//   recording FILE COUNT           a vf2 recording: COUNT messages, all JSON, on the vf2 channels
+//   recording FILE COUNT [LOG]     a vf2 recording: COUNT messages, all JSON, on the vf2 channels, zstd chunks
+//   swap FILE A B                  a recording with a map swap: /vf2/map twice, A then B points, and the
+//                                  log line of the swap
+//   run FILE SUMMARY.json POINTS   a `vf2hil run` view.mcap: per channel the message count against the run's
+//                                  ticks (summary.json; a snapshot every 34 ticks of 1 ms), and contents
+//                                  spot-checked (13 frames, 8 capsules, the map's POINTS, time order)
+// Every mode also checks the chunks' compression against EXPECTED.json's "compression" (full, truncated)
+// or against zstd (recording, run): vf2 records compressed by default.
 import { McapIndexedReader, McapStreamReader } from "@mcap/core";
+import zstd from "@foxglove/wasm-zstd";
 import { readFileSync } from "node:fs";
+
+// zstd chunks are decompressed by Foxglove's own decompressor (libzstd compiled to WebAssembly), the one
+// Foxglove Studio uses; the reader refuses a chunk whose compression has no handler.
+await zstd.isLoaded;
+const decompressHandlers = { zstd: (buffer, size) => zstd.decompress(buffer, Number(size)) };
 
 const [mode, file, arg3, arg4] = process.argv.slice(2);
 if (!mode || !file) {
@@ -26,7 +39,7 @@ function check(ok, what) {
 }
 
 function streamAll(validateCrcs) {
-  const reader = new McapStreamReader({ validateCrcs });
+  const reader = new McapStreamReader({ validateCrcs, decompressHandlers });
   reader.append(bytes);
   const channels = new Map();
   const messages = [];
@@ -40,7 +53,7 @@ function streamAll(validateCrcs) {
 }
 
 async function indexed() {
-  const reader = await McapIndexedReader.Initialize({ readable });
+  const reader = await McapIndexedReader.Initialize({ readable, decompressHandlers });
   const topics = new Map([...reader.channelsById].map(([id, c]) => [id, c.topic]));
   const messages = [];
   for await (const m of reader.readMessages({ validateCrcs: true }))
@@ -60,6 +73,12 @@ try {
     check(reader.statistics && Number(reader.statistics.messageCount) === expected.messages.length,
           `statistics: ${reader.statistics?.messageCount} messages, expected ${expected.messages.length}`);
     check(reader.chunkIndexes.length === expected.chunks, `${reader.chunkIndexes.length} chunk indexes, expected ${expected.chunks}`);
+    const codecs = [...new Set(reader.chunkIndexes.map((c) => c.compression))];
+    check(codecs.length === 1 && codecs[0] === expected.compression, `chunk compression ${JSON.stringify(codecs)}, expected "${expected.compression}"`);
+    if (expected.compression !== "") {
+      const stored = reader.chunkIndexes.reduce((a, c) => a + c.compressedSize, 0n), raw = reader.chunkIndexes.reduce((a, c) => a + c.uncompressedSize, 0n);
+      check(stored < raw, `compressed chunks are smaller: ${stored} of ${raw} bytes`);
+    }
     for (const [topic, n] of Object.entries(expected.per_topic)) {
       const id = [...topics].find(([, t]) => t === topic)?.[0];
       const counted = id === undefined ? undefined : Number(reader.statistics?.channelMessageCounts.get(id));
@@ -76,7 +95,7 @@ try {
     const min = Number(arg4);
     let refused = "";
     try {
-      await McapIndexedReader.Initialize({ readable });
+      await McapIndexedReader.Initialize({ readable, decompressHandlers });
     } catch (e) {
       refused = String(e.message ?? e);
     }
@@ -95,6 +114,8 @@ try {
   } else if (mode === "recording") {
     const count = Number(arg3);
     const { reader, messages } = await indexed();
+    check(reader.chunkIndexes.length > 0 && reader.chunkIndexes.every((c) => c.compression === "zstd"),
+          `${reader.chunkIndexes.length} chunks, all zstd (${reader.chunkIndexes.reduce((a, c) => a + c.compressedSize, 0n)} of ${reader.chunkIndexes.reduce((a, c) => a + c.uncompressedSize, 0n)} bytes)`);
     check(Number(reader.statistics?.messageCount) === count, `statistics: ${reader.statistics?.messageCount} messages, the recorder wrote ${count}`);
     check(messages.length === count, `indexed reader read ${messages.length} messages`);
     const want = ["/vf2/tf", "/vf2/scene", "/vf2/map", "/vf2/state", "/vf2/timing", "/vf2/haptic", "/vf2/log"];
@@ -109,6 +130,51 @@ try {
       const logs = messages.filter((m) => m.topic === "/vf2/log").map((m) => JSON.parse(m.data).message);
       check(logs.some((l) => l.includes(arg4)), `a log message contains "${arg4}"`);
     }
+  } else if (mode === "swap") {
+    const { reader, messages } = await indexed();
+    check(reader.chunkIndexes.every((c) => c.compression === "zstd"), "zstd chunks");
+    const maps = messages.filter((m) => m.topic === "/vf2/map").map((m) => JSON.parse(m.data)).map((c) => Buffer.from(c.data, "base64").length / c.point_stride);
+    check(JSON.stringify(maps) === JSON.stringify([Number(arg3), Number(arg4)]), `maps recorded: ${JSON.stringify(maps)} points, expected [${arg3}, ${arg4}]`);
+    const logs = messages.filter((m) => m.topic === "/vf2/log").map((m) => JSON.parse(m.data).message);
+    check(logs.some((l) => l.includes("map swapped (generation 2)")), "the log records the swap");
+  } else if (mode === "run") {
+    // A `vf2hil run` view.mcap against the run's own summary.json (ticks of 1 ms).
+    const ticks = Number(JSON.parse(readFileSync(arg3, "utf8")).ticks);
+    check(ticks > 0, `summary.json: ${ticks} ticks`);
+    const { reader, messages } = await indexed();
+    check(reader.chunkIndexes.length > 0 && reader.chunkIndexes.every((c) => c.compression === "zstd"), `${reader.chunkIndexes.length} zstd chunks`);
+    const per = new Map();
+    for (const m of messages) per.set(m.topic, (per.get(m.topic) ?? 0) + 1);
+    // The publisher queues a snapshot at the first tick and then at the first tick ≥ 33.333 ms after the
+    // last one: every 34 ticks of 1 ms. Its clock starts at 0 or 1 ms: ±1.
+    let expected = 0;
+    for (let k = 0, next = 0; k < ticks; ++k) if (k >= next) { ++expected; next = k + 33.333333; }
+    const snap = per.get("/vf2/state") ?? 0;
+    check(Math.abs(snap - expected) <= 1, `/vf2/state: ${snap} messages for ${ticks} ticks (expected ${expected} ± 1: one per 34 ticks)`);
+    for (const t of ["/vf2/tf", "/vf2/scene", "/vf2/timing", "/vf2/haptic"])
+      check(per.get(t) === snap, `${t}: ${per.get(t)} messages, one per snapshot (${snap})`);
+    check(per.get("/vf2/map") === 1, `/vf2/map: ${per.get("/vf2/map")} message(s) (the map once, no swap in this run)`);
+    check((per.get("/vf2/log") ?? 0) >= 1, `/vf2/log: ${per.get("/vf2/log")} line(s)`);
+    check(Number(reader.statistics?.messageCount) === messages.length, `statistics: ${reader.statistics?.messageCount} messages = ${messages.length} read`);
+    const ordered = ["/vf2/state", "/vf2/tf"].every((t) => {
+      const times = messages.filter((m) => m.topic === t).map((m) => m.logTime);
+      return times.every((x, i) => i === 0 || x > times[i - 1]);
+    });
+    check(ordered, "log times strictly increasing per channel");
+    const last = messages.filter((m) => m.topic === "/vf2/state").at(-1);
+    check(last !== undefined && Math.abs(Number(last.logTime) / 1e6 - ticks) <= 35, `the last snapshot at ${last ? Number(last.logTime) / 1e6 : "?"} ms of ${ticks} ms`);
+    const tf = JSON.parse(messages.find((m) => m.topic === "/vf2/tf").data);
+    check(tf.transforms?.length === 13 && tf.transforms.every((x) => x.parent_frame_id !== undefined && x.translation && x.rotation),
+          `/vf2/tf: ${tf.transforms?.length} frame transforms (13 frames, (3.4)) with translation and rotation`);
+    const qnorm = tf.transforms.every((x) => Math.abs(Math.hypot(x.rotation.x, x.rotation.y, x.rotation.z, x.rotation.w) - 1) < 1e-6);
+    check(qnorm, "every rotation a unit quaternion");
+    const scene = JSON.parse(messages.filter((m) => m.topic === "/vf2/scene").at(-1).data);
+    check(Array.isArray(scene.entities) && scene.entities.length > 0, `/vf2/scene: ${scene.entities?.length} entities`);
+    const state = JSON.parse(last.data);
+    check(Array.isArray(state.clearance_m) && state.clearance_m.length === 8, `/vf2/state: clearance of ${state.clearance_m?.length} capsules (8)`);
+    const cloud = JSON.parse(messages.find((m) => m.topic === "/vf2/map").data);
+    const n = Buffer.from(cloud.data, "base64").length / cloud.point_stride;
+    check(n === Number(arg4), `/vf2/map: ${n} points (expected ${arg4})`);
   } else {
     console.error(`unknown mode ${mode}`);
     process.exit(2);

@@ -1,6 +1,7 @@
 #include "vf2/viewer/mcap_writer.hpp"
 
 #include <zlib.h>
+#include <zstd.h>
 
 #include <cerrno>
 #include <cstring>
@@ -55,6 +56,19 @@ std::uint32_t crc(std::uint32_t c, const std::string& bytes) {
 
 }  // namespace
 
+bool parse_mcap_compression(const std::string& name, std::string& compression, std::string& error) {
+  if (name == "zstd") {
+    compression = "zstd";
+    return true;
+  }
+  if (name == "none") {
+    compression.clear();
+    return true;
+  }
+  error = "MCAP chunk compression \"" + name + "\" is not one of zstd, none";
+  return false;
+}
+
 McapWriter::~McapWriter() {
   std::string ignored;
   (void)close(ignored);
@@ -63,6 +77,10 @@ McapWriter::~McapWriter() {
 bool McapWriter::open(const std::string& path, const McapOptions& options, std::string& error) {
   if (file_ != nullptr) {
     error = "MCAP writer: " + path_ + " is still open";
+    return false;
+  }
+  if (!options.compression.empty() && options.compression != "zstd") {
+    error = "MCAP writer: chunk compression \"" + options.compression + "\" is not one of zstd, \"\" (none)";
     return false;
   }
   file_ = std::fopen(path.c_str(), "wb");
@@ -167,17 +185,31 @@ bool McapWriter::flush_chunk() {
   ci.start_ns = chunk_start_ns_;
   ci.end_ns = chunk_end_ns_;
   ci.offset = offset_;
+  std::string stored;
+  if (opt_.compression == "zstd") {
+    stored.resize(ZSTD_compressBound(chunk_.size()));
+    const std::size_t n = ZSTD_compress(stored.data(), stored.size(), chunk_.data(), chunk_.size(), opt_.zstd_level);
+    if (ZSTD_isError(n) != 0) {
+      if (error_.empty()) error_ = "compressing an MCAP chunk of " + path_ + " (zstd) failed: " + ZSTD_getErrorName(n);
+      return false;
+    }
+    stored.resize(n);
+  }
+  const std::string& records = opt_.compression.empty() ? chunk_ : stored;
   std::string c;
   u64(c, chunk_start_ns_);
   u64(c, chunk_end_ns_);
   u64(c, chunk_.size());                     // uncompressed size
-  u32(c, crc(0, chunk_));                    // uncompressed CRC-32
-  str(c, "");                                // compression: none
-  u64(c, chunk_.size());                     // records: u64 length + bytes
-  c += chunk_;
+  u32(c, crc(0, chunk_));                    // CRC-32 of the uncompressed records
+  str(c, opt_.compression);                  // "" (none) or "zstd"
+  u64(c, records.size());                    // records: u64 length + bytes (as stored)
+  c += records;
   const std::string rec = record(kChunk, c);
   ci.length = rec.size();
   ci.size = chunk_.size();
+  ci.stored_size = records.size();
+  stats_.chunk_bytes_uncompressed += chunk_.size();
+  stats_.chunk_bytes_stored += records.size();
   emit(rec);
   const std::uint64_t index_start = offset_;
   for (const auto& [ch, entries] : chunk_index_) {
@@ -266,9 +298,9 @@ bool McapWriter::close(std::string& error) {
     }
     str(c, offs);
     u64(c, ci.index_length);
-    str(c, "");      // compression
-    u64(c, ci.size);  // compressed size (= uncompressed)
-    u64(c, ci.size);
+    str(c, opt_.compression);
+    u64(c, ci.stored_size);  // compressed size
+    u64(c, ci.size);         // uncompressed size
     cis.push_back(record(kChunkIndex, c));
   }
   group(kChunkIndex, cis);

@@ -36,12 +36,15 @@ struct TelemetryConfig {
 };
 
 // [viewer]: the operator station (tools/viewer): the page and the Foxglove WebSocket protocol on one port.
-// vf2d's --view-port / --view-bind / --view-token / --view-rate override these.
+// vf2d's --view-port / --view-bind / --view-token / --view-rate / --view-cpu / --record-compression
+// override these.
 struct ViewerConfig {
   std::int64_t port = 0;             // TCP port; 0 = no viewer
   std::string bind = "127.0.0.1";    // any address other than loopback needs a token
   std::string token;                 // "" = none (loopback only)
   double rate_hz = 30.0;             // messages per second per client
+  std::int64_t cpu = -1;             // the viewer's and the recorder's threads on this CPU; -1 = not pinned
+  std::string record_compression = "zstd";  // MCAP chunks: "zstd" or "none"
 };
 
 // [map] file and hash: which map the configuration was validated against (the field reader

@@ -6,9 +6,11 @@
 //   magic · Header · [Schema · Channel]… · Chunk · MessageIndex… · … · DataEnd ·
 //   Summary: Schema… Channel… Statistics ChunkIndex… · SummaryOffset… · Footer · magic
 //
-// Chunks are uncompressed (compression ""): zstd/lz4 would need a second npm package for the test's
-// independent reader, and a chunk is closed at `chunk_bytes` so a power cut loses at most the open one
-// (every closed chunk is already in the file — a streaming reader recovers the file up to the cut).
+// Chunks are compressed with zstd (Debian's libzstd; the scene JSON shrinks ~10×) or stored as they are
+// (compression ""), and a chunk is closed at `chunk_bytes` of uncompressed records so a power cut loses at
+// most the open one (every closed chunk is already in the file — a streaming reader recovers the file up
+// to the cut). lz4 is not offered: one codec is enough for a recording, and zstd is the one both the MCAP
+// tools and Foxglove default to.
 // Not real-time: it allocates and writes files; run it on a non-real-time thread.
 #include <cstdint>
 #include <cstdio>
@@ -25,7 +27,13 @@ struct McapOptions {
   std::size_t chunk_bytes = 256 * 1024;  // a chunk closes once its records reach this size
   bool chunked = true;                   // false: messages straight in the data section (no indexes)
   bool flush_each_chunk = true;          // fflush after every chunk (a power cut loses at most one chunk)
+  std::string compression = "zstd";      // "zstd" or "" (none); see parse_mcap_compression
+  int zstd_level = 3;                    // libzstd's default: fast enough for 30 snapshots/s on one core
 };
+
+// The command line's and the configuration's name of a chunk compression: "zstd" → "zstd", "none" → "".
+// false with `error` naming the value and the choices.
+bool parse_mcap_compression(const std::string& name, std::string& compression, std::string& error);
 
 struct McapStats {
   std::uint64_t messages = 0;
@@ -33,6 +41,7 @@ struct McapStats {
   std::uint16_t schemas = 0;
   std::uint32_t channels = 0;
   std::uint64_t start_ns = 0, end_ns = 0;  // log times of the first and last message
+  std::uint64_t chunk_bytes_uncompressed = 0, chunk_bytes_stored = 0;  // the chunks' records before/after compression
   std::map<std::uint16_t, std::uint64_t> per_channel;
 };
 
@@ -72,7 +81,7 @@ class McapWriter {
     std::uint64_t start_ns, end_ns, offset, length;
     std::vector<std::pair<std::uint16_t, std::uint64_t>> index_offsets;  // channel → MessageIndex offset
     std::uint64_t index_length;
-    std::uint64_t size;
+    std::uint64_t size, stored_size;  // uncompressed and as stored
   };
   void emit(const std::string& bytes);  // into the file, counting offsets and the data CRC
   bool flush_chunk();
