@@ -127,8 +127,16 @@ struct SliceHistograms {
 
 // The two conditions' ticks are two functions, so that callgrind counts each one's instructions apart (and
 // a third for the settling second, counted in neither).
-__attribute__((noinline)) void tick_settling(vf2::hil::SimWorld& world) { world.step_once(); }
-__attribute__((noinline)) void tick_without_clients(vf2::hil::SimWorld& world) { world.step_once(); }
+// (The empty asm after the call keeps the compiler from turning it into a tail jump, which callgrind would
+// not count as inside the function.)
+__attribute__((noinline)) void tick_settling(vf2::hil::SimWorld& world) {
+  world.step_once();
+  asm volatile("" ::: "memory");
+}
+__attribute__((noinline)) void tick_without_clients(vf2::hil::SimWorld& world) {
+  world.step_once();
+  asm volatile("" ::: "memory");
+}
 __attribute__((noinline)) void tick_with_clients(vf2::hil::SimWorld& world, Nanoseconds burn_ns) {
   world.step_once();
   if (burn_ns > 0) {  // the negative control: a viewer that cost the tick burn_ns of CPU
