@@ -28,8 +28,6 @@ int main(int argc, char** argv) {
     return 2;
   }
   const std::string dir = argv[1];
-  using vf2::hal::Nanoseconds;
-  constexpr Nanoseconds kMs = vf2::hal::kNsPerMs;
   vf2::runtime::ViewPublisher view(33'333'333);
   vf2::viewer::McapRecorder recorder(view);
   std::string error;
