@@ -127,17 +127,17 @@ struct SliceHistograms {
 
 // The two conditions' ticks are two functions, so that callgrind counts each one's instructions apart (and
 // a third for the settling second, counted in neither).
-// (The empty asm after the call keeps the compiler from turning it into a tail jump, which callgrind would
-// not count as inside the function.)
-__attribute__((noinline)) void tick_settling(vf2::hil::SimWorld& world) {
+// noipa, not just noinline: GCC would otherwise fold the identical bodies into one symbol (IPA-ICF) and
+// callgrind would find no tick_without_clients; the empty asm keeps the call from becoming a tail jump.
+__attribute__((noipa)) void tick_settling(vf2::hil::SimWorld& world) {
   world.step_once();
   asm volatile("" ::: "memory");
 }
-__attribute__((noinline)) void tick_without_clients(vf2::hil::SimWorld& world) {
+__attribute__((noipa)) void tick_without_clients(vf2::hil::SimWorld& world) {
   world.step_once();
   asm volatile("" ::: "memory");
 }
-__attribute__((noinline)) void tick_with_clients(vf2::hil::SimWorld& world, Nanoseconds burn_ns) {
+__attribute__((noipa)) void tick_with_clients(vf2::hil::SimWorld& world, Nanoseconds burn_ns) {
   world.step_once();
   if (burn_ns > 0) {  // the negative control: a viewer that cost the tick burn_ns of CPU
     const Nanoseconds until = clock_ns(CLOCK_THREAD_CPUTIME_ID) + burn_ns;
