@@ -390,18 +390,33 @@ const StepOutput& Controller::step(const StepInput& in, const field::OccupancyMa
       pt[2] = field::roll_target(pt[1], n_t, pe[1], pe[2], unit_or(pe[0] - pe[1], n_e), t.roll_reference);  // (3.35)
       n_points = 3;
     }
+    field::AttractiveParams held = k.attractive;
+    held.k_s = k.attractive.k_s_held;
+    field::AttractiveParams axis_points = k.attractive;
+    axis_points.k_att1 *= k.attractive.axis_point_weight;
+    const int j7 = kJoints - 1;
+    const bool hold_j7 = t.mode == TargetMode::Position && t.hold_stream_length &&
+                         model.joints[static_cast<std::size_t>(j7)].type == JointType::Prismatic;
+    const double tau7_before = torque[j7];
     for (int n = 0; n < n_points; ++n) {
       const auto nn = static_cast<std::size_t>(n);
+      const field::AttractiveParams& ka = n == 0 ? (t.spot_held ? held : k.attractive) : axis_points;
       ForceRecord r;
       r.kind = ForceKind::Attractive;
       r.capsule = static_cast<std::int8_t>(n);
       r.link = static_cast<std::int8_t>(af[nn]);
       r.point = pe[nn];
-      r.wrench = field::attractive_wrench(pe[nn], pt[nn], n_e, n_t, orientation && n == 0, k.attractive);
+      r.wrench = field::attractive_wrench(pe[nn], pt[nn], n_e, n_t, orientation && n == 0, ka);
       r.source = pt[nn];
       r.clearance = (pt[nn] - pe[nn]).norm();
       apply(r.link, r.point, r.wrench, torque);
       add_record(r);
+    }
+    if (hold_j7) {
+      // J7 held at the operator's stream length: (3.28) on q7's error in place of the spot's share.
+      const double e7 = t.stream_length - s0.q[j7];
+      const double f7 = e7 == 0.0 ? 0.0 : field::attractive_magnitude(std::fabs(e7), held.k_att1, held.k_s, held.epsilon0);
+      torque[j7] = tau7_before + std::copysign(f7, e7);
     }
   }
 

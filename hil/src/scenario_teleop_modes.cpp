@@ -8,17 +8,19 @@
 //   (spot_drift_max_mm), no target step > 5 mm and no spring-force step > 0.5 N at the press or the
 //   release (jump_max_mm, force_step_max_n), Teleop throughout, no intrusion.
 // stream-length: the same bring-up with J7 at 200 mm; button 3 pressed, the grip moved 8 mm back along
-//   the stream (200 mm of cursor) in 4 s, held 1 s, released; then the grip 4 mm across the stream in
-//   position mode. Pass: the operator's stream length 200 → 400 mm (± 10), J7 there at the release (± 10 mm), the spot
-//   within 5 mm of its place at the press, the length unchanged (< 0.5 mm) after the release.
-// Negative control of both (tests/boards_sim/test_teleop_scenarios.cpp): the same grip motion with the
-// button never pressed fails them.
+//   the stream (200 mm of cursor) in 4 s, held 1 s, released; then the grip 4 mm across and 3 mm back along
+//   the stream in position mode. Pass: the operator's stream length 200 → 400 mm (± 10), J7 there at the
+//   release and at the end (± 10 mm: position mode holds J7), the spot within 5 mm of its place at the
+//   press, the length unchanged (< 0.5 mm) after the release.
+// Negative controls (tests/boards_sim/test_teleop_scenarios.cpp): the same grip motion with the button
+// never pressed fails them; orientation-mode with the held slope set to k_s_per_m's 200 /m fails its drift;
+// stream-length with J7 free in position mode (the thesis's (3.30)) fails the hold.
 //
-// The controller's attraction here has K_s = 2000 /m (TeleopModeVariant::k_s): the sigmoid (3.28) is
-// flat (< 1 % of K_att) below ln(1/(99 ε0))/K_s — 23 mm at the default 200 /m, 2.3 mm here — and the
-// locked spot drifts within that (measured in these runs, spot_drift_max_mm through the mock robot's
-// lag: 24 mm at 200 /m (the ControlApp test's motion), 7.3 mm at 1000 /m, 4.2 mm at 2000 /m). Quick and
-// full are the same run (≈ 8 s simulated).
+// Both run the shipped configuration (default_app_params, which a test keeps equal to config/sim.toml's and
+// bridge_pc.toml's attraction). The held spot's attraction has its own slope vf2.k_s_held_per_m = 2000 /m:
+// (3.28) is flat (< 1 % of K_att) below ln(1/(99 ε0))/K_s — 23 mm at k_s_per_m's 200 /m, 2.3 mm at
+// 2000 /m — and the locked spot drifts within that (24 mm measured at 200 /m in session 5).
+// Quick and full are the same run (≈ 8 s simulated).
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -106,12 +108,16 @@ struct SwitchSteps {
   }
 };
 
+// The shipped parameters (default_app_params = config/sim.toml's attraction, a test checks), with the
+// variant's held slope for the negative control.
 runtime::AppParams teleop_params(const TeleopModeVariant& v, double q7) {
   runtime::AppParams p = default_app_params();
-  p.controller.vf2.attractive.k_s = v.k_s;
+  if (v.k_s_held > 0.0) p.controller.vf2.attractive.k_s_held = v.k_s_held;
+  p.hold_stream_length = v.hold_stream_length;
   p.controller.q_initial[6] = q7;
   return p;
 }
+double held_slope(const SimWorld& w) { return w.app->controller().config().vf2.attractive.k_s_held; }
 
 // A device-frame unit vector that moves the cursor perpendicular to the stream direction n (world).
 Vec3 sideways_device(const SimWorld& w, const Vec3& n) {
@@ -165,7 +171,7 @@ ScenarioSummary run_orientation_mode_variant(const ScenarioOptions& opt, const T
   add_figure(sum, "nozzle_turn_deg", turn_max);
   add_figure(sum, "jump_max_mm", jump_mm);
   add_figure(sum, "force_step_max_n", force_step);
-  add_figure(sum, "k_s_per_m", v.k_s);
+  add_figure(sum, "k_s_held_per_m", held_slope(world));
 
   char m[200];
   if (!pressed) sum.failures.push_back("Teleop was not reached before the press");
@@ -200,10 +206,10 @@ ScenarioSummary run_orientation_mode_variant(const ScenarioOptions& opt, const T
                  "| figure | value | pass |\n|---|---|---|\n"
                  "| nozzle turn | %.1f° | ≥ 30° |\n| spot drift from its lock | %.1f mm | ≤ 5 mm |\n"
                  "| spot target step at press/release | %.2f mm | ≤ 5 mm |\n| spring force step at press/release | %.3f N | ≤ 0.5 N |\n\n"
-                 "K_s of the attraction (3.28): %.0f /m (the default 200 /m leaves a 23 mm dead zone; see the "
-                 "scenario's source for the drift measured per K_s).\n\nResult: **%s**.\n",
+                 "The held spot's slope of (3.28), vf2.k_s_held_per_m: %.0f /m (the shipped configuration; "
+                 "k_s_per_m's 200 /m leaves a 23 mm dead zone, the negative control).\n\nResult: **%s**.\n",
                  v.press_button ? "pressed" : "NOT pressed (negative control)", static_cast<double>(op.press) * 1e-9,
-                 static_cast<double>(op.release) * 1e-9, turn_max, drift_max, jump_mm, force_step, v.k_s,
+                 static_cast<double>(op.release) * 1e-9, turn_max, drift_max, jump_mm, force_step, held_slope(world),
                  sum.failures.empty() ? "PASSED" : "FAILED");
   }
   return finish_scenario(std::move(sum), wall_start, md);
@@ -230,8 +236,9 @@ ScenarioSummary run_stream_length_variant(const ScenarioOptions& opt, const Tele
       const Vec3 back = -(world.app->haptic_loop().mapper().rotation().transpose() * at_press.R.col(2));
       op.from = op.grip;
       op.delta = back * 0.008;
-      // After the release the grip moves across the stream (along it, (3.30) moves J7 in position mode).
-      op.after = sideways_device(world, at_press.R.col(2)) * 0.004;
+      // After the release the grip moves across the stream and back along it in position mode: J7 must
+      // hold the set length (the thesis's (3.30) would move it with the spot, the negative control).
+      op.after = sideways_device(world, at_press.R.col(2)) * 0.004 + back * 0.003;
       pressed = world.app->state() == SafetyState::Teleop;
       l_start = world.app->teleop().stream_length() * 1e3;
       drift_max = 0.0;
@@ -252,9 +259,9 @@ ScenarioSummary run_stream_length_variant(const ScenarioOptions& opt, const Tele
   add_figure(sum, "stream_length_set_mm", l_set);
   add_figure(sum, "stream_length_end_mm", l_end);
   add_figure(sum, "j7_at_release_mm", q7_set);
-  add_figure(sum, "j7_end_mm", q7_end);  // reported: position mode's (3.30) moves J7 with the spot
+  add_figure(sum, "j7_end_mm", q7_end);  // position mode holds J7 at the set length
   add_figure(sum, "spot_drift_max_mm", drift_max);
-  add_figure(sum, "k_s_per_m", v.k_s);
+  add_figure(sum, "k_s_held_per_m", held_slope(world));
 
   char m[200];
   if (!pressed) sum.failures.push_back("Teleop was not reached before the press");
@@ -275,6 +282,11 @@ ScenarioSummary run_stream_length_variant(const ScenarioOptions& opt, const Tele
     std::snprintf(m, sizeof m, "J7 was at %.1f mm at the release, the set %.1f mm +/- 10 expected", q7_set, l_set);
     sum.failures.push_back(m);
   }
+  if (!(std::fabs(q7_end - l_set) <= 10.0)) {
+    std::snprintf(m, sizeof m, "J7 was not held in position mode: %.1f mm at the end, the set %.1f mm +/- 10 expected",
+                  q7_end, l_set);
+    sum.failures.push_back(m);
+  }
   if (!(drift_max <= 5.0)) {
     std::snprintf(m, sizeof m, "the spot drifted %.1f mm while the length changed, at most 5 allowed", drift_max);
     sum.failures.push_back(m);
@@ -285,13 +297,15 @@ ScenarioSummary run_stream_length_variant(const ScenarioOptions& opt, const Tele
     std::fprintf(md,
                  "# stream-length — J7 set by the operator in Teleop\n\n"
                  "Button 3 %s at %.1f s, the grip 8 mm back along the stream in 4 s, released at %.1f s, then the grip "
-                 "4 mm across the stream in position mode. Through the real drivers and the mocks.\n\n"
+                 "4 mm across and 3 mm back along the stream in position mode. Through the real drivers and the mocks.\n\n"
                  "| figure | value | pass |\n|---|---|---|\n"
                  "| stream length at the press | %.1f mm | 200 ± 5 |\n| set by the operator | %.1f mm | 400 ± 10 |\n"
                  "| at the end (held) | %.1f mm | = set ± 0.5 |\n| J7 at the release | %.1f mm | = set ± 10 |\n"
-                 "| spot drift while setting | %.1f mm | ≤ 5 |\n\nK_s %.0f /m. Result: **%s**.\n",
+                 "| J7 at the end (position mode, %s) | %.1f mm | = set ± 10 |\n"
+                 "| spot drift while setting | %.1f mm | ≤ 5 |\n\nk_s_held_per_m %.0f /m. Result: **%s**.\n",
                  v.press_button ? "held" : "NOT held (negative control)", static_cast<double>(op.press) * 1e-9,
-                 static_cast<double>(op.release) * 1e-9, l_start, l_set, l_end, q7_set, drift_max, v.k_s,
+                 static_cast<double>(op.release) * 1e-9, l_start, l_set, l_end, q7_set,
+                 v.hold_stream_length ? "J7 held" : "J7 free: negative control", q7_end, drift_max, held_slope(world),
                  sum.failures.empty() ? "PASSED" : "FAILED");
   }
   return finish_scenario(std::move(sum), wall_start, md);
@@ -353,7 +367,7 @@ ScenarioSummary run_six_dof_variant(const ScenarioOptions& opt, const TeleopMode
   const double final_drift = (measured_end_effector(world).p - at_tilt.p).norm() * 1e3;
   add_figure(sum, "spot_drift_max_mm", drift_max);
   add_figure(sum, "spot_final_drift_mm", final_drift);
-  add_figure(sum, "k_s_per_m", v.k_s);
+  add_figure(sum, "k_s_held_per_m", held_slope(world));
 
   char m[200];
   if (!reached) sum.failures.push_back("Teleop was not reached with the stylus");
@@ -377,9 +391,9 @@ ScenarioSummary run_six_dof_variant(const ScenarioOptions& opt, const TeleopMode
                  "%s. The stylus held along the nozzle, then turned %.0f° about its tip in 4 s from %.1f s. Measured "
                  "on the mock robot's joints.\n\n| figure | value | pass |\n|---|---|---|\n"
                  "| nozzle turn | %.1f° | ≥ 30° |\n| spot drift during the turn | %.1f mm | (reported) |\n"
-                 "| spot 1.5 s after the turn | %.1f mm | ≤ 20 mm |\n\nK_s %.0f /m. Result: **%s**.\n",
+                 "| spot 1.5 s after the turn | %.1f mm | ≤ 20 mm |\n\nk_s_held_per_m %.0f /m. Result: **%s**.\n",
                  v.use_pose ? "six-dof (pose used)" : "3-DOF (pose dropped: negative control)", kTiltDeg,
-                 static_cast<double>(tilt) * 1e-9, turn_max, drift_max, final_drift, v.k_s, sum.failures.empty() ? "PASSED" : "FAILED");
+                 static_cast<double>(tilt) * 1e-9, turn_max, drift_max, final_drift, held_slope(world), sum.failures.empty() ? "PASSED" : "FAILED");
   }
   return finish_scenario(std::move(sum), wall_start, md);
 }

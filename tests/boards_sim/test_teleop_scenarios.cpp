@@ -1,13 +1,18 @@
-// The teleop-mode scenarios (#17) pass, and their negative controls fail them: the same grip motion
-// with the mode's button never held, and (orientation-mode) the default attraction slope K_s = 200 /m
-// whose dead zone lets the locked spot drift.
+// The teleop-mode scenarios (#17) pass with the shipped configuration, and their negative controls fail
+// them: the same grip motion with the mode's button never held; (orientation-mode) the held spot at the
+// position slope k_s_per_m = 200 /m, whose dead zone lets it drift; (stream-length) J7 free in position mode.
 #include <catch2/catch.hpp>
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 
+#include "vf2/config/config.hpp"
+#include "vf2/hil/sim_world.hpp"
 #include "vf2/hil/teleop_scenarios.hpp"
+#include "vf2/runtime/control_app.hpp"
 
 namespace {
 using namespace vf2::boards;
@@ -52,11 +57,34 @@ TEST_CASE("orientation-mode negative controls: no button, or the default K_s, fa
   CHECK(has_failure(a, "press and release not both seen"));
   CHECK(std::isnan(figure(a, "jump_max_mm")));  // no switch: not measured, never 0
 
+  // The held spot at the position slope k_s_per_m (200 /m): (3.28)'s dead zone lets the spot slide.
   TeleopModeVariant soft;
-  soft.k_s = 200.0;
+  soft.k_s_held = vf2::hil::default_app_params().controller.vf2.attractive.k_s;
+  REQUIRE(soft.k_s_held == 200.0);
   const ScenarioSummary b = run_orientation_mode_variant(options("orientation_ks200"), soft);
   CHECK_FALSE(b.passed);
   CHECK(has_failure(b, "the spot drifted"));
+}
+
+TEST_CASE("The teleop scenarios run the shipped attraction: config/sim.toml and bridge_pc.toml equal default_app_params",
+          "[sim][teleop][scenario][config]") {
+  const vf2::field::AttractiveParams want = vf2::hil::default_app_params().controller.vf2.attractive;
+  CHECK(want.k_s_held == 2000.0);
+  for (const char* name : {"sim.toml", "bridge_pc.toml"}) {
+    std::ifstream in(std::string(VF2_SOURCE_DIR) + "/config/" + name);
+    std::stringstream text;
+    text << in.rdbuf();
+    const vf2::config::LoadResult r = vf2::config::load_config(text.str(), name);
+    INFO(name << "\n" << r.diagnostics.to_string());
+    REQUIRE(r.ok());
+    const vf2::runtime::AppParams p = vf2::runtime::app_params_from(r);
+    const vf2::field::AttractiveParams& a = p.controller.vf2.attractive;
+    CHECK(a.k_att1 == want.k_att1);
+    CHECK(a.k_s == want.k_s);
+    CHECK(a.k_s_held == want.k_s_held);
+    CHECK(a.epsilon0 == want.epsilon0);
+    CHECK(p.hold_stream_length == vf2::hil::default_app_params().hold_stream_length);
+  }
 }
 
 TEST_CASE("stream-length passes: 200 -> 400 mm by the operator, spot held, then held, without button 3 it fails",
@@ -67,11 +95,20 @@ TEST_CASE("stream-length passes: 200 -> 400 mm by the operator, spot held, then 
   CHECK(figure(s, "stream_length_set_mm") == Approx(400.0).margin(10.0));
   CHECK(figure(s, "stream_length_end_mm") == figure(s, "stream_length_set_mm"));
 
+  CHECK(figure(s, "j7_end_mm") == Approx(figure(s, "stream_length_set_mm")).margin(10.0));
+
   TeleopModeVariant no_button;
   no_button.press_button = false;
   const ScenarioSummary n = run_stream_length_variant(options("stream_nobutton"), no_button);
   CHECK_FALSE(n.passed);
   CHECK(has_failure(n, "the operator set the stream length to 200.0 mm"));
+
+  // The thesis's (3.30) in position mode: J7 moves with the spot and the set length is lost.
+  TeleopModeVariant free_j7;
+  free_j7.hold_stream_length = false;
+  const ScenarioSummary f = run_stream_length_variant(options("stream_free_j7"), free_j7);
+  CHECK_FALSE(f.passed);
+  CHECK(has_failure(f, "J7 was not held in position mode"));
 }
 
 TEST_CASE("six-dof passes through StylusDevice and MockStylus: the nozzle follows the stylus, with the pose dropped it fails",

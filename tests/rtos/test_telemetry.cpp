@@ -71,6 +71,7 @@ TelemetryRecord make_record(std::uint64_t k) {
   r.clearance_self = 0.4;
   r.clearance_platform = std::nan("");
   r.clearance_min = 0.25;
+  r.teleop_mode = 2;
   return r;
 }
 }  // namespace
@@ -90,8 +91,8 @@ TEST_CASE("FNV-1a 64 matches the published test vectors", "[rtos][telemetry][has
 TEST_CASE("Telemetry CSV header: one column per field, in record order", "[rtos][telemetry]") {
   const auto columns = split(telemetry_csv_header());
   // 8 scalars, 4 joint arrays of 7, 3 targets of 3, stream length, 5 vectors of 3, end effector (position,
-  // direction, speed) and the target direction, 7 link clearances, 3.
-  CHECK(columns.size() == 8 + 4 * 7 + 3 * 3 + 1 + 5 * 3 + (3 + 3 + 1 + 3) + 16 + 3);  // 16: a clearance per capsule
+  // direction, speed) and the target direction, 16 link clearances, 3, the teleop mode.
+  CHECK(columns.size() == 8 + 4 * 7 + 3 * 3 + 1 + 5 * 3 + (3 + 3 + 1 + 3) + 16 + 3 + 1);  // 16: a clearance per capsule
   CHECK(columns[0] == "time_ns");
   CHECK(columns[1] == "tick");
   CHECK(columns[8] == "q_1");
@@ -107,7 +108,8 @@ TEST_CASE("Telemetry CSV header: one column per field, in record order", "[rtos]
   CHECK(columns[68] == "target_direction_x");
   CHECK(columns[71] == "clearance_link_1");
   CHECK(columns[86] == "clearance_link_16");
-  CHECK(columns.back() == "clearance_min");
+  CHECK(columns[columns.size() - 2] == "clearance_min");
+  CHECK(columns.back() == "teleop_mode");
 }
 
 TEST_CASE("Telemetry hash is FNV-1a over each deterministic field's bytes in column order",
@@ -137,7 +139,7 @@ TEST_CASE("Telemetry hash is FNV-1a over each deterministic field's bytes in col
   put(r.ee_speed);
   for (double v : r.target_direction) put(v);
   for (double v : r.clearance_link) put(v);
-  put(r.clearance_self); put(r.clearance_platform); put(r.clearance_min);
+  put(r.clearance_self); put(r.clearance_platform); put(r.clearance_min); put(r.teleop_mode);
   CHECK(bytes.size() == 2 * 8 + 1 + 1 + 2 + 4 + (4 * 7 + 9 + 1 + 15 + 10 + 16 + 3) * 8);
   Fnv1a64 reference;
   reference.update(bytes.data(), bytes.size());

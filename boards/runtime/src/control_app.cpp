@@ -20,6 +20,7 @@ TeleopTargetParams teleop_params(const AppParams& p) {
   t.stream_length_min = std::fmax(p.stream_length_min, j7.min);
   t.stream_length_max = std::fmin(p.stream_length_max, j7.max);
   t.stream_offset = ee.slot == JointSlot::B ? ee.b : 0.0;
+  t.hold_stream_length = p.hold_stream_length;
   return t;
 }
 }  // namespace
@@ -315,6 +316,7 @@ void ControlApp::record(hal::Nanoseconds now, const SupervisorInputs& in, const 
     r.target_stream_length = t.target.stream_length;
   } else if (gates_.state == SafetyState::Teleop) {
     r.target_stream_length = teleop_.stream_length();
+    r.teleop_mode = telemetry_code(teleop_.mode());
   }
   Vec3 f_att = Vec3::Zero(), f_rep = Vec3::Zero();
   for (int i = 0; i < o.force_count; ++i) {
@@ -380,6 +382,10 @@ AppParams app_params_from(const config::Config& c) {
   p.haptic.workspace = c.workspace.params;
   p.haptic.hfsc = c.hfsc.params;
   p.dt = c.haptic.period_s;
+  // The grip buttons' roles ([haptic], numbers from 1; the reader checked them distinct and on the device).
+  p.enable_buttons = 1u << static_cast<unsigned>(c.haptic.deadman_button - 1);
+  p.orientation_button = 1u << static_cast<unsigned>(c.haptic.orientation_button - 1);
+  p.stream_button = 1u << static_cast<unsigned>(c.haptic.stream_button - 1);
   p.supervisor = c.safety.supervisor;
   p.overrun_budget = static_cast<std::uint32_t>(c.safety.overrun_budget_per_s);
   p.enable_switch_used = c.safety_io.enable_switch_wired;

@@ -58,17 +58,21 @@ Targets TeleopTargets::update(const haptic::HapticLoopOutput& h, bool stream_but
     mode_ = TeleopMode::StreamLength;
     l_s_ = clamp_length(base_length_ + axis.dot(locked_direction_) - base_projection_);
     t.direction = locked_direction_;
+    t.spot_held = true;
   } else if (h.orientation_mode) {
     // (4.8)–(4.10): the locked spot and the direction toward it from the cursor's point.
     mode_ = TeleopMode::Orientation;
     t.mode = TargetMode::Stream;
     t.direction = axis_or(h.targets[0] - h.targets[1], n_now);
+    t.spot_held = true;  // the held slope k_s_held: the spot stays within a few mm while the nozzle turns
   } else {
-    // (3.30): the spot alone. (Holding J7 here with a second point on the current axis doubles the pull
-    // toward a cursor behind an obstacle beyond what (4.36) sizes K_f for: fig-4-15-kf broke through.)
+    // (3.30): the spot alone, with J7 held at the operator's l_s in joint space (Targets::hold_stream_length;
+    // a second point on the axis instead doubled the pull toward a cursor behind an obstacle beyond what
+    // (4.36) sizes K_f for: fig-4-15-kf broke through).
     mode_ = TeleopMode::Position;
     t.mode = TargetMode::Position;
     t.direction = n_now;
+    t.hold_stream_length = p_.hold_stream_length;
   }
   t.stream_length = l_s_;
   return t;

@@ -117,6 +117,9 @@ void ViewPublisher::publish(hal::Nanoseconds now, const ControlApp& app, const S
   const Vec3 n = o.end_effector.R.col(2);
   put(s.ee_direction, n);
   s.stream_length = o.q[6];
+  const bool teleop = g.state == SafetyState::Teleop;
+  s.teleop_mode = teleop ? telemetry_code(app.teleop().mode()) : 0;
+  s.teleop_stream_length = teleop ? app.teleop().stream_length() : 0.0;
   put(s.nozzle, o.end_effector.p - o.q[6] * n);
   s.map_generation = map_generation_.load(std::memory_order_relaxed);
 

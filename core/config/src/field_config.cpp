@@ -115,6 +115,10 @@ Vf2Config read_vf2(Section& s) {
                       Range{0.0, 1e4});
   a.k_s = s.number({"k_s_per_m", "1/m", "K_s: slope of the attractive force's sigmoid (3.28), also the haptic loop's (4.7)"}, d.attractive.k_s,
                    Range{0.0, 1e5, true, false});
+  a.k_s_held = s.number({"k_s_held_per_m", "1/m",
+                         "K_s of (3.28) for the spot while Teleop holds it (orientation and stream-length modes, "
+                         "(4.8)-(4.10)): steeper than k_s_per_m so the spot stays within a few mm while the nozzle turns"},
+                        d.attractive.k_s_held, Range{0.0, 1e5, true, false});
   a.k_s_orient = s.number({"k_s_orient_per_rad", "1/rad", "K_s of the attractive moment's sigmoid (3.29)"},
                           d.attractive.k_s_orient, Range{0.0, 1e5, true, false});
   a.epsilon0 = s.number({"epsilon0", "", "ε0 of (3.28)/(3.29) and the haptic loop's (4.7)"}, d.attractive.epsilon0, Range{0.0, 1.0, true, true});

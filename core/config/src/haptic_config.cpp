@@ -33,6 +33,44 @@ haptic::XhmParams read_xhm(Section& s) {
   x.Z_ac = s.number({"Z_ac", "", "accuracy coefficient: the path must hold Z_ac·σ (4 → 95.4 %)"}, 4.0, positive(10.0));
   return x;
 }
+// The grip buttons' roles: numbers from 1, each within the configured device's buttons (the Falcon's
+// grip has 4, the stylus 8: the drivers' button_count), no two roles on one button.
+void read_buttons(Section& s, HapticConfig& c) {
+  const int count = c.device == haptic::DeviceKind::ThreeDof ? 4 : 8;
+  const char* device = c.device == haptic::DeviceKind::ThreeDof ? "falcon" : "the 6-DOF stylus";
+  struct Role {
+    const char* key;
+    const char* what;
+    int def;
+    int* out;
+  };
+  const Role roles[] = {
+      {"deadman_button", "grip button (from 1) of the dead-man: held = enable", 1, &c.deadman_button},
+      {"orientation_button", "grip button (from 1) held for orientation mode: the spot locked, the cursor turns "
+                             "the nozzle (4.8)-(4.10)", 2, &c.orientation_button},
+      {"stream_button", "grip button (from 1) held for stream-length mode: the cursor along the stream sets J7", 3,
+       &c.stream_button},
+  };
+  for (const Role& r : roles) {
+    const std::int64_t b = s.integer({r.key, "", r.what}, r.def, Range{1, 8});
+    *r.out = static_cast<int>(b);
+    if (b > count) {
+      s.error(r.key, "button " + std::to_string(b) + " does not exist: device = " + std::string(device) + " has buttons 1.." +
+                         std::to_string(count),
+              std::to_string(b));
+      *r.out = r.def;
+    }
+  }
+  // Two roles on one button: the error names the later key written in the file (else the earlier one).
+  for (std::size_t i = 0; i < std::size(roles); ++i)
+    for (std::size_t j = 0; j < i; ++j) {
+      if (*roles[i].out != *roles[j].out) continue;
+      const Role& at = s.has(roles[i].key) ? roles[i] : roles[j];
+      const Role& other = &at == &roles[i] ? roles[j] : roles[i];
+      s.error(at.key, "button " + std::to_string(*at.out) + " is also haptic." + other.key +
+                          ": each role needs its own button",
+              std::to_string(*at.out));
+    }
 }  // namespace
 
 HapticConfig read_haptic(Section& s) { return read_haptic(s, field::AttractiveParams{}); }
@@ -88,6 +126,7 @@ HapticConfig read_haptic(Section& s, const field::AttractiveParams& attractive) 
   c.device_damping_Ns_per_m = s.number({"device_damping_Ns_per_m", "N·s/m", "physical damping b of the device for "
                                                                           "the passivity bound b > K·T/2"},
                                        1.0, non_negative(1e4));
+  read_buttons(s, c);
   s.finish();
   return c;
 }

@@ -105,9 +105,14 @@ void no_penetration(const Config& c, Rules& r) {
       {"k_f_platform_n", p.k_f_platform, "platform_er_mm", p.platform_er,
        " (the fixed depth toward the platform, (3.71))", "the platform"},
   };
-  const double d_sat = 13.8 / p.attractive.k_s;
+  // The spot's attraction has two slopes (k_s_per_m, and k_s_held_per_m while Teleop holds the spot); the
+  // smaller one needs the larger K_f (13.8·K_att/(K_s·Er)), so that one is checked and named.
+  const bool held_binds = p.attractive.k_s_held < p.attractive.k_s;
+  const double k_s = held_binds ? p.attractive.k_s_held : p.attractive.k_s;
+  const char* k_s_key = held_binds ? "k_s_held_per_m" : "k_s_per_m";
+  const double d_sat = 13.8 / k_s;
   for (const FieldDepth& f : fields) {
-    const double need = no_penetration_min_k_f(p.attractive.k_att1, p.attractive.k_s, f.er);
+    const double need = no_penetration_min_k_f(p.attractive.k_att1, k_s, f.er);
     if (f.k_f >= need) continue;
     const std::string key = std::string("vf2.") + f.k_f_key;
     const std::string need_s = format_number(std::round(need * 1e3) / 1e3);
@@ -116,8 +121,8 @@ void no_penetration(const Config& c, Rules& r) {
                    " N, evaluated at Er = " + f.er_key + " = " + format_number(f.er / kMm) + " mm" + f.er_note +
                    " and ‖p_e − p_t‖ = 13.8/K_s = " + format_number(std::round(d_sat / kMm * 10.0) / 10.0) +
                    " mm (where the linear estimate E_af·d of (4.30) reaches K_att; beyond it the sigmoid (3.28) is saturated) with K_att = k_att1_n = " +
-                   format_number(p.attractive.k_att1) + " N, K_s = k_s_per_m = " + format_number(p.attractive.k_s) +
-                   " 1/m; allowed: " + f.k_f_key + " ≥ " + need_s + " (or lower k_att1_n, raise k_s_per_m or " +
+                   format_number(p.attractive.k_att1) + " N, K_s = " + k_s_key + " = " + format_number(k_s) +
+                   " 1/m; allowed: " + f.k_f_key + " ≥ " + need_s + " (or lower k_att1_n, raise " + k_s_key + " or " +
                    f.er_key + "). Why: the field's potential energy must exceed the attractive spring's, else the "
                    "attractive force pushes a link through " + f.through + " (thesis §4.4.1, Fig. 4.15 (b))");
   }

@@ -9,6 +9,7 @@
 #include "vf2/core/supervisor.hpp"
 #include "vf2/hal/haptic_device.hpp"
 #include "vf2/hal/robot_link.hpp"
+#include "vf2/runtime/teleop_targets.hpp"
 
 namespace vf2::viewer {
 
@@ -125,7 +126,9 @@ std::string state_schema() {
                                      {"blast_valve", boolean()},
                                      {"clearance_m", array_of(object({{"name", text()}, {"found", boolean()},
                                                                       {"clearance", {{"type", {"number", "null"}}}}}))},
-                                     {"intrusion_ticks", integer()}}));
+                                     {"intrusion_ticks", integer()},
+                                     {"teleop", object({{"mode", {{"type", {"string", "null"}}}},
+                                                        {"stream_length_m", {{"type", {"number", "null"}}}}})}}));
 }
 
 std::string timing_schema() {
@@ -280,6 +283,13 @@ ordered_json maybe_us(bool known, std::int64_t ns) {
   return known ? ordered_json(static_cast<double>(ns) * 1e-3) : ordered_json(nullptr);  // nothing measured: null, not 0
 }
 
+// Teleop's interaction mode and the operator's stream length; null outside Teleop (no mode in force).
+ordered_json teleop_state(const runtime::ViewSnapshot& s) {
+  if (s.teleop_mode == 0) return {{"mode", nullptr}, {"stream_length_m", nullptr}};
+  const auto mode = static_cast<runtime::TeleopMode>(s.teleop_mode - 1);
+  return {{"mode", runtime::to_string(mode)}, {"stream_length_m", s.teleop_stream_length}};
+}
+
 std::string render_state(const runtime::ViewSnapshot& s) {
   ordered_json caps = ordered_json::array();
   for (int i = 0; i < s.capsule_count; ++i) {
@@ -301,7 +311,8 @@ std::string render_state(const runtime::ViewSnapshot& s) {
                       {"drive_enable", s.drive_enable},
                       {"blast_valve", s.blast_valve},
                       {"clearance_m", caps},
-                      {"intrusion_ticks", s.intrusion_ticks}}
+                      {"intrusion_ticks", s.intrusion_ticks},
+                      {"teleop", teleop_state(s)}}
       .dump();
 }
 

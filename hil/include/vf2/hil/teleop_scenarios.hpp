@@ -7,7 +7,10 @@ namespace vf2::hil {
 
 struct TeleopModeVariant {
   bool press_button = true;  // false: the negative control (the grip moves, the mode's button is not held)
-  double k_s = 2000.0;       // 1/m, the controller's attraction slope (3.28) in this scenario (see its report)
+  // 1/m, the held spot's slope vf2.k_s_held_per_m (3.28); 0 = the shipped configuration's (default_app_params,
+  // equal to config/sim.toml's and bridge_pc.toml's, a test checks). The negative control sets k_s_per_m's 200.
+  double k_s_held = 0.0;
+  bool hold_stream_length = true;  // stream-length: false = the thesis's (3.30) in position mode, J7 free
   bool use_pose = true;      // six-dof: false = the negative control, the runtime's haptic loop set to the
                              // 3-DOF kind (the stylus's orientation dropped, as before #17)
 };

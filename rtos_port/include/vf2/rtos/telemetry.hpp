@@ -60,6 +60,9 @@ struct TelemetryRecord {
   double clearance_self = 0.0;      // minimum link ↔ link distance (m)
   double clearance_platform = 0.0;  // minimum link ↔ mobile platform distance (m)
   double clearance_min = 0.0;       // minimum of all the above (m)
+  // Teleop's interaction mode (boards/runtime teleop_targets.hpp): 0 = not in Teleop, 1 position,
+  // 2 orientation, 3 stream-length, 4 six-dof.
+  std::uint8_t teleop_mode = 0;
 };
 
 // Whether a field is part of the controller's deterministic output (hashed) or a measurement of the
@@ -113,6 +116,7 @@ void for_each_telemetry_field(const TelemetryRecord& r, F&& f) {
   f("clearance_self", "", r.clearance_self, kDet);
   f("clearance_platform", "", r.clearance_platform, kDet);
   f("clearance_min", "", r.clearance_min, kDet);
+  f("teleop_mode", "", r.teleop_mode, kDet);
 }
 
 // FNV-1a over the bytes of the kDeterministic fields in visiting order (padding and host timing are

@@ -47,6 +47,9 @@ struct AppParams {
   // J7 range, narrowed further by the model's own J7 limits).
   double stream_length_min = 0.1;
   double stream_length_max = 0.5;
+  // Teleop's position mode holds J7 at the operator's stream length (teleop_targets.hpp; boards/README.md);
+  // false: the thesis's (3.30), J7 moves with the spot.
+  bool hold_stream_length = true;
   // The result of validating the configuration these parameters came from (load_config(...).ok()).
   // false (the default: nothing validated) keeps the supervisor out of every powered state: Fault.
   bool config_valid = false;

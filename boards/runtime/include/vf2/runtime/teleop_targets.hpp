@@ -2,13 +2,14 @@
 // What the operator's device drives in Teleop: the haptic loop's target set turned into the
 // controller's Targets, one interaction mode per tick (thesis §4.2, Figs. 4.6 and 4.8):
 //
-//   Position      (3-DOF, no button)  the spot follows the cursor (3.30), one point: J7 moves with the
-//                 spot as (3.30) makes it (a second point holding it would double the pull toward a
-//                 cursor behind an obstacle, beyond what (4.36) sizes K_f for); the operator's l_s is
-//                 kept and applied again by the modes that control the stream axis.
-//   Orientation   (3-DOF, button 2)   (4.8)–(4.10): the spot stays locked where it was at the press,
-//                 the cursor drives the nozzle exit p_e2: n_t = unit(p_t − p_a2), the stream axis
-//                 through the locked spot and the cursor's point, l_s held.
+//   Position      (3-DOF, no button)  the spot follows the cursor (3.30), one point, and J7 holds the
+//                 operator's l_s (decision, boards/README.md): the spot's attraction acts on J1–J6 and
+//                 J7 is pulled to l_s in joint space (Targets::hold_stream_length), so the generalized
+//                 pull stays that of one point ((4.36)); the thesis's (3.30) lets J7 move with the spot.
+//   Orientation   (3-DOF, button 2)   (4.8)–(4.10): the spot stays locked where it was at the press
+//                 (held with the steeper slope vf2.k_s_held_per_m, Targets::spot_held), the cursor drives
+//                 the nozzle exit p_e2: n_t = unit(p_t − p_a2), the stream axis through the locked spot
+//                 and the cursor's point, l_s held.
 //   StreamLength  (3-DOF, button 3)   the spot and the stream direction stay locked, the cursor drives
 //                 the nozzle exit along the locked axis: l_s changes by the cursor's motion along it
 //                 (moving the grip away from the surface lengthens the stream), clamped to the J7 range.
@@ -28,11 +29,14 @@ namespace vf2::runtime {
 
 enum class TeleopMode : std::uint8_t { Position, Orientation, StreamLength, SixDof };
 [[nodiscard]] const char* to_string(TeleopMode m);
+// The telemetry column teleop_mode and the viewer's state field: 1 position … 4 six-dof (0 = not in Teleop).
+[[nodiscard]] constexpr std::uint8_t telemetry_code(TeleopMode m) { return static_cast<std::uint8_t>(static_cast<unsigned>(m) + 1u); }
 
 struct TeleopTargetParams {
   double stream_length_min = 0.1;  // m: the stream length (q7 of J7) is kept within [min, max]
   double stream_length_max = 0.5;  //    (Table 3.1's J7 range, 100–500 mm)
   double stream_offset = 0.097;    // m: nozzle exit (frame 12) to spot = stream_offset + q7 (b13, Table 3.1)
+  bool hold_stream_length = true;  // position mode holds J7 at l_s; false = the thesis's (3.30), J7 free
 };
 
 class TeleopTargets {

@@ -60,6 +60,9 @@ struct ViewSnapshot {
   std::array<double, 3> cursor_world{}, target{}, ee_position{}, ee_direction{};
   std::array<double, 3> nozzle{};  // where the stream leaves the nozzle: ⁰p_e − q7·⁰n_e
   double stream_length = 0.0;      // q7 (m)
+  // Teleop's interaction mode, telemetry_code(TeleopMode) of teleop_targets.hpp: 0 = not in Teleop.
+  std::uint8_t teleop_mode = 0;
+  double teleop_stream_length = 0.0;  // the operator's l_s (q7 held or set) in Teleop (m)
   std::array<double, 3> force_attractive{}, force_repulsive{};  // Σ, base frame (N)
   std::array<double, 3> force_haptic{};                          // F_h to the device, device frame (N)
   double force_haptic_norm = 0.0;

@@ -20,6 +20,11 @@ struct HapticConfig {
   haptic::ForceLimitParams limits{};
   double period_s = 1e-3;                 // haptic loop period T
   double device_damping_Ns_per_m = 1.0;   // b of the passivity bound
+  // The grip buttons' roles (numbers from 1, the device's bit i−1): distinct, within the device's buttons
+  // (the Falcon's 4, the stylus's 8). boards/README.md "Teleop's interaction modes".
+  int deadman_button = 1;      // the dead-man: held = enable
+  int orientation_button = 2;  // held: orientation mode (4.8)–(4.10)
+  int stream_button = 3;       // held: the stream length (J7) by the cursor
 };
 
 struct WorkspaceConfig {

@@ -6,6 +6,7 @@
 //   rule                         key                          thesis / reason
 //   no penetration (4.36)        vf2.k_f_n, k_f_self_n,       §4.4.1: K_f ≥ K_s·K_att·d_sat²/(13.8·Er) per field, with
 //                                k_f_platform_n               the Er in force (er_fixed or er_min; self_er; platform_er)
+//                                                             and the smaller of k_s_per_m, k_s_held_per_m
 //   haptic passivity (warning)   haptic.k_vir_N_per_m         b > K·T/2 at the loop period (check_haptic_passivity)
 //   robot-link timing            robot_link.period_ms         §4.5.2/§4.5.3: T(149)+t_r per closed-loop cycle
 //   map capacities               map.max_points, bounds       §4.4.3: P_ob and the voxel grid are fixed at init

@@ -18,6 +18,14 @@ struct AttractiveParams {
   double k_att2 = 1.0;       // N·m, amplitude limit of σ_att (3.29)
   double k_s = kDefaultKs;   // 1/m, slope of the position sigmoid (Fig. 3.6): half amplitude at 46 mm
   double k_s_orient = 40.0;  // 1/rad, slope of the orientation sigmoid (the K_s of (3.29)): half at 13°
+  // 1/m, the slope of (3.28) for the spot while it is held (Targets::spot_held: the operator turns the
+  // nozzle about it, (4.8)–(4.10), or sets the stream length). At k_s the sigmoid gives < 1 % of K_att
+  // below ln(1/(99 ε0))/K_s (23 mm at 200 /m): the spot would slide that far while the other points turn
+  // the nozzle. 2000 /m: 2.3 mm. Same K_att, so (4.36) holds a fortiori (README-field.md).
+  double k_s_held = 2000.0;
+  // The amplitude of the attraction on the axis points (frames 12 and 11: (3.33), (3.35), (4.17)–(4.19)) as a
+  // fraction of K_att. 1 = the thesis's equal pulls ("moved by the sum of the forces").
+  double axis_point_weight = 1.0;
   double epsilon0 = kDefaultEpsilon0;
 };
 
