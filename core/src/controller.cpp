@@ -398,9 +398,12 @@ const StepOutput& Controller::step(const StepInput& in, const field::OccupancyMa
     const bool hold_j7 = t.mode == TargetMode::Position && t.hold_stream_length &&
                          model.joints[static_cast<std::size_t>(j7)].type == JointType::Prismatic;
     const double tau7_before = torque[j7];
+    out_.stream_hold = 0.0;
+    out_.stream_hold_replaced = 0.0;
     for (int n = 0; n < n_points; ++n) {
       const auto nn = static_cast<std::size_t>(n);
-      const field::AttractiveParams& ka = n == 0 ? (t.spot_held ? held : k.attractive) : axis_points;
+      const field::AttractiveParams& ka =
+          n == 0 ? (t.spot_held ? held : k.attractive) : t.mode == TargetMode::Full ? axis_points : k.attractive;
       ForceRecord r;
       r.kind = ForceKind::Attractive;
       r.capsule = static_cast<std::int8_t>(n);
@@ -416,7 +419,9 @@ const StepOutput& Controller::step(const StepInput& in, const field::OccupancyMa
       // J7 held at the operator's stream length: (3.28) on q7's error in place of the spot's share.
       const double e7 = t.stream_length - s0.q[j7];
       const double f7 = e7 == 0.0 ? 0.0 : field::attractive_magnitude(std::fabs(e7), held.k_att1, held.k_s, held.epsilon0);
-      torque[j7] = tau7_before + std::copysign(f7, e7);
+      out_.stream_hold = std::copysign(f7, e7);
+      out_.stream_hold_replaced = torque[j7] - tau7_before;
+      torque[j7] = tau7_before + out_.stream_hold;
     }
   }
 

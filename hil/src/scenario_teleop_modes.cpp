@@ -23,7 +23,10 @@
 // Quick and full are the same run (≈ 8 s simulated).
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <limits>
+#include <string>
 #include <utility>
 
 #include "scenario_common.hpp"
@@ -113,6 +116,7 @@ struct SwitchSteps {
 runtime::AppParams teleop_params(const TeleopModeVariant& v, double q7) {
   runtime::AppParams p = default_app_params();
   if (v.k_s_held > 0.0) p.controller.vf2.attractive.k_s_held = v.k_s_held;
+  if (v.axis_point_weight > 0.0) p.controller.vf2.attractive.axis_point_weight = v.axis_point_weight;
   p.hold_stream_length = v.hold_stream_length;
   p.controller.q_initial[6] = q7;
   return p;
@@ -127,6 +131,51 @@ Vec3 sideways_device(const SimWorld& w, const Vec3& n) {
 }
 
 void add_figure(ScenarioSummary& s, const char* key, double value) { s.figures.emplace_back(key, value); }
+
+// DIR/teleop.csv: the robot as the mock controller moved it, every 5 ms (plot_run.py draws teleop_modes.png
+// from it, Fig. 3.28 style: the spot's path with the nozzle drawn along it, the turn and the drift over time).
+class TeleopTrace {
+ public:
+  explicit TeleopTrace(const ScenarioOptions& opt) {
+    std::error_code ec;
+    std::filesystem::create_directories(opt.out_dir, ec);
+    path_ = (std::filesystem::path(opt.out_dir) / "teleop.csv").string();
+    f_ = std::fopen(path_.c_str(), "w");
+    if (f_ != nullptr)
+      std::fprintf(f_, "time_ns,phase,teleop_mode,spot_x_m,spot_y_m,spot_z_m,nozzle_x,nozzle_y,nozzle_z,q7_m,stream_length_m,"
+                       "target_x_m,target_y_m,target_z_m\n");
+  }
+  ~TeleopTrace() {
+    if (f_ != nullptr) std::fclose(f_);
+  }
+  TeleopTrace(const TeleopTrace&) = delete;
+  TeleopTrace& operator=(const TeleopTrace&) = delete;
+  // `phase`: 0 before the operator's action (button press, stylus tilt), 1 during it, 2 after.
+  void tick(const SimWorld& w, Nanoseconds now, int phase) {
+    if (f_ == nullptr || now % (5 * kMs) != 0) return;
+    const bool teleop = w.app->state() == SafetyState::Teleop;
+    const Pose e = measured_end_effector(w);
+    const Vec3 n = e.R.col(2);
+    const Vec3 t = w.app->last_targets().point;
+    std::fprintf(f_, "%lld,%d,%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", static_cast<long long>(now), phase,
+                 teleop ? runtime::telemetry_code(w.app->teleop().mode()) : 0, e.p.x(), e.p.y(), e.p.z(), n.x(), n.y(),
+                 n.z(), w.app->controller().robot().state().q[6], teleop ? w.app->teleop().stream_length() : kNotMeasured,
+                 t.x(), t.y(), t.z());
+  }
+  // Closes the file; false when it could not be written (a failure of the scenario: its plot would be missing).
+  [[nodiscard]] bool close() {
+    if (f_ == nullptr) return false;
+    const bool written = std::ferror(f_) == 0;
+    const bool closed = std::fclose(f_) == 0;
+    f_ = nullptr;
+    return written && closed;
+  }
+  [[nodiscard]] const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  std::FILE* f_ = nullptr;
+};
 
 }  // namespace
 
@@ -145,9 +194,11 @@ ScenarioSummary run_orientation_mode_variant(const ScenarioOptions& opt, const T
   bool pressed = false;
   double drift_max = kNotMeasured, turn_max = kNotMeasured;
   SwitchSteps steps;
+  TeleopTrace trace(opt);
 
   world.script = [&](Nanoseconds now) {
     steps.tick(*world.app);
+    trace.tick(world, now, now < op.press ? 0 : now < op.release ? 1 : 2);
     if (now == op.press) {
       at_press = measured_end_effector(world);
       op.from = op.grip;
@@ -197,6 +248,7 @@ ScenarioSummary run_orientation_mode_variant(const ScenarioOptions& opt, const T
     }
   }
 
+  if (!trace.close()) sum.failures.push_back(trace.path() + " could not be written");
   std::FILE* md = open_report(opt, sum);
   if (md != nullptr) {
     std::fprintf(md,
@@ -207,7 +259,8 @@ ScenarioSummary run_orientation_mode_variant(const ScenarioOptions& opt, const T
                  "| nozzle turn | %.1f° | ≥ 30° |\n| spot drift from its lock | %.1f mm | ≤ 5 mm |\n"
                  "| spot target step at press/release | %.2f mm | ≤ 5 mm |\n| spring force step at press/release | %.3f N | ≤ 0.5 N |\n\n"
                  "The held spot's slope of (3.28), vf2.k_s_held_per_m: %.0f /m (the shipped configuration; "
-                 "k_s_per_m's 200 /m leaves a 23 mm dead zone, the negative control).\n\nResult: **%s**.\n",
+                 "k_s_per_m's 200 /m leaves a 23 mm dead zone, the negative control).\n\n"
+                 "Plots: teleop_modes.png (Fig. 3.28 style: the spot's path with the nozzle drawn along it, the nozzle turn and the spot's drift over time, the mode shaded), ee_trajectory.png, haptic_force.png. Data: teleop.csv (measured, every 5 ms), telemetry.csv.\n\nResult: **%s**.\n",
                  v.press_button ? "pressed" : "NOT pressed (negative control)", static_cast<double>(op.press) * 1e-9,
                  static_cast<double>(op.release) * 1e-9, turn_max, drift_max, jump_mm, force_step, held_slope(world),
                  sum.failures.empty() ? "PASSED" : "FAILED");
@@ -229,8 +282,10 @@ ScenarioSummary run_stream_length_variant(const ScenarioOptions& opt, const Tele
   Pose at_press{};
   bool pressed = false;
   double drift_max = kNotMeasured, l_start = kNotMeasured, l_set = kNotMeasured, q7_set = kNotMeasured;
+  TeleopTrace trace(opt);
 
   world.script = [&](Nanoseconds now) {
+    trace.tick(world, now, now < op.press ? 0 : now < op.release ? 1 : 2);
     if (now == op.press) {
       at_press = measured_end_effector(world);
       const Vec3 back = -(world.app->haptic_loop().mapper().rotation().transpose() * at_press.R.col(2));
@@ -292,6 +347,7 @@ ScenarioSummary run_stream_length_variant(const ScenarioOptions& opt, const Tele
     sum.failures.push_back(m);
   }
 
+  if (!trace.close()) sum.failures.push_back(trace.path() + " could not be written");
   std::FILE* md = open_report(opt, sum);
   if (md != nullptr) {
     std::fprintf(md,
@@ -302,7 +358,8 @@ ScenarioSummary run_stream_length_variant(const ScenarioOptions& opt, const Tele
                  "| stream length at the press | %.1f mm | 200 ± 5 |\n| set by the operator | %.1f mm | 400 ± 10 |\n"
                  "| at the end (held) | %.1f mm | = set ± 0.5 |\n| J7 at the release | %.1f mm | = set ± 10 |\n"
                  "| J7 at the end (position mode, %s) | %.1f mm | = set ± 10 |\n"
-                 "| spot drift while setting | %.1f mm | ≤ 5 |\n\nk_s_held_per_m %.0f /m. Result: **%s**.\n",
+                 "| spot drift while setting | %.1f mm | ≤ 5 |\n\nk_s_held_per_m %.0f /m.\n\n"
+                 "Plots: teleop_modes.png (Fig. 3.28 style: the spot's path with the nozzle drawn along it, the nozzle turn and the spot's drift over time, the mode shaded), ee_trajectory.png, haptic_force.png. Data: teleop.csv (measured, every 5 ms), telemetry.csv.\n\nResult: **%s**.\n",
                  v.press_button ? "held" : "NOT held (negative control)", static_cast<double>(op.press) * 1e-9,
                  static_cast<double>(op.release) * 1e-9, l_start, l_set, l_end, q7_set,
                  v.hold_stream_length ? "J7 held" : "J7 free: negative control", q7_end, drift_max, held_slope(world),
@@ -335,7 +392,29 @@ ScenarioSummary run_six_dof_variant(const ScenarioOptions& opt, const TeleopMode
   Pose at_tilt{};
   bool reached = false, left = false;
   double drift_max = kNotMeasured, turn_max = kNotMeasured, stylus_turn = kNotMeasured;
+  // Why the spot lags (item 3 of #17): how far the spot's own target (the stylus tip through the workspace
+  // mapping) moved during the turn, and whether the axis target of (4.17) sits where the controller's (3.33)
+  // puts it: ‖p_a1 − p_a2‖ = 97 mm + the held l_s, and the robot's ‖p_e1 − p_e2‖ = 97 mm + q7.
+  double target_drift_max = kNotMeasured, axis_mismatch_max = kNotMeasured, link_mismatch_max = kNotMeasured;
+  Vec3 target_at_tilt = Vec3::Zero();
+  TeleopTrace trace(opt);
   world.script = [&](Nanoseconds now) {
+    trace.tick(world, now, now < tilt ? 0 : now < tilt + tilt_ms * kMs ? 1 : 2);
+    if (world.app->state() == SafetyState::Teleop && world.app->teleop().mode() == runtime::TeleopMode::SixDof) {
+      const auto& h = world.app->haptic_output();
+      const double want = world.app->teleop().exit_to_spot();
+      const FrameSet& fk = world.app->controller().frames();
+      const int ee = params.controller.model.end_effector_frame;
+      const double link = (fk[ee].p - fk[ee - 1].p).norm() - (world.app->teleop().params().stream_offset +
+                                                              world.app->controller().robot().state().q[6]);
+      axis_mismatch_max = std::fmax(std::isnan(axis_mismatch_max) ? 0.0 : axis_mismatch_max,
+                                    std::fabs((h.targets[0] - h.targets[1]).norm() - want) * 1e3);
+      link_mismatch_max = std::fmax(std::isnan(link_mismatch_max) ? 0.0 : link_mismatch_max, std::fabs(link) * 1e3);
+    }
+    if (now == tilt) target_at_tilt = world.app->last_targets().point;
+    if (now >= tilt)
+      target_drift_max = std::fmax(std::isnan(target_drift_max) ? 0.0 : target_drift_max,
+                                   (world.app->last_targets().point - target_at_tilt).norm() * 1e3);
     if (now == 450 * kMs) world.app->request(runtime::Request::Reset);
     if (now == 550 * kMs) world.app->request(runtime::Request::Teleop);
     if (now > 600 * kMs && now < end) {
@@ -367,10 +446,20 @@ ScenarioSummary run_six_dof_variant(const ScenarioOptions& opt, const TeleopMode
   const double final_drift = (measured_end_effector(world).p - at_tilt.p).norm() * 1e3;
   add_figure(sum, "spot_drift_max_mm", drift_max);
   add_figure(sum, "spot_final_drift_mm", final_drift);
+  add_figure(sum, "spot_target_drift_max_mm", target_drift_max);
+  add_figure(sum, "axis_target_mismatch_max_mm", axis_mismatch_max);
+  add_figure(sum, "axis_link_mismatch_max_mm", link_mismatch_max);
   add_figure(sum, "k_s_held_per_m", held_slope(world));
+  add_figure(sum, "axis_point_weight", world.app->controller().config().vf2.attractive.axis_point_weight);
 
   char m[200];
   if (!reached) sum.failures.push_back("Teleop was not reached with the stylus");
+  // (4.17)'s l_s and the controller's (3.33) must name the same point: the haptic loop is given 97 mm + the
+  // held stream length (TeleopTargets::exit_to_spot), the controller adds the 97 mm to Targets::stream_length.
+  if (!(axis_mismatch_max <= 0.1)) {
+    std::snprintf(m, sizeof m, "the haptic loop's axis point is %.2f mm off the controller's (4.17) vs (3.33)", axis_mismatch_max);
+    sum.failures.push_back(m);
+  }
   if (left) sum.failures.push_back("Teleop was left during the run (" + sum.final_state + ")");
   if (!(turn_max >= 30.0)) {
     std::snprintf(m, sizeof m, "the nozzle turned %.1f deg with the stylus's %.0f, at least 30 needed", turn_max, kTiltDeg);
@@ -383,6 +472,7 @@ ScenarioSummary run_six_dof_variant(const ScenarioOptions& opt, const TeleopMode
     std::snprintf(m, sizeof m, "the spot ended %.1f mm from where it was before the turn, at most 20 allowed", final_drift);
     sum.failures.push_back(m);
   }
+  if (!trace.close()) sum.failures.push_back(trace.path() + " could not be written");
   std::FILE* md = open_report(opt, sum);
   if (md != nullptr) {
     std::fprintf(md,
@@ -391,7 +481,8 @@ ScenarioSummary run_six_dof_variant(const ScenarioOptions& opt, const TeleopMode
                  "%s. The stylus held along the nozzle, then turned %.0f° about its tip in 4 s from %.1f s. Measured "
                  "on the mock robot's joints.\n\n| figure | value | pass |\n|---|---|---|\n"
                  "| nozzle turn | %.1f° | ≥ 30° |\n| spot drift during the turn | %.1f mm | (reported) |\n"
-                 "| spot 1.5 s after the turn | %.1f mm | ≤ 20 mm |\n\nk_s_held_per_m %.0f /m. Result: **%s**.\n",
+                 "| spot 1.5 s after the turn | %.1f mm | ≤ 20 mm |\n\nk_s_held_per_m %.0f /m.\n\n"
+                 "Plots: teleop_modes.png (Fig. 3.28 style: the spot's path with the nozzle drawn along it, the nozzle turn and the spot's drift over time, the mode shaded), ee_trajectory.png, haptic_force.png. Data: teleop.csv (measured, every 5 ms), telemetry.csv.\n\nResult: **%s**.\n",
                  v.use_pose ? "six-dof (pose used)" : "3-DOF (pose dropped: negative control)", kTiltDeg,
                  static_cast<double>(tilt) * 1e-9, turn_max, drift_max, final_drift, held_slope(world), sum.failures.empty() ? "PASSED" : "FAILED");
   }

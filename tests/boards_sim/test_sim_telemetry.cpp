@@ -3,6 +3,7 @@
 // round-trips a double), NaN where the tick computed none.
 #include <catch2/catch.hpp>
 
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -82,10 +83,12 @@ TEST_CASE("Sim telemetry: the end effector's position, direction and speed as th
     CHECK(std::abs(n.norm() - 1.0) < 1e-9);  // a unit direction on every tick
     if (state == static_cast<int>(SafetyState::Ready)) {
       ++ready;  // the controller does not step: no speed, no desired direction
+      CHECK(csv.num(r, "teleop_mode") == 0.0);  // no teleop mode outside Teleop
       CHECK(std::isnan(csv.num(r, "ee_speed")));
       CHECK(std::isnan(csv.num(r, "target_direction_x")));
     } else if (state == static_cast<int>(SafetyState::Teleop)) {
       ++teleop;
+      CHECK(csv.num(r, "teleop_mode") == 1.0);  // position (no button held)
       const double v = csv.num(r, "ee_speed");
       if (std::isnan(v)) {
         ++teleop_not_stepped;  // the haptic loop refused this tick's sample: the controller did not step
@@ -127,4 +130,40 @@ TEST_CASE("Sim telemetry: PathFollow records the path's stream direction as the 
     CHECK(std::isfinite(csv.num(r, "ee_speed")));
   }
   CHECK(path_rows > 150);
+}
+
+TEST_CASE("Sim telemetry: the teleop_mode column follows the grip's buttons (0 none, 1 position, 2 orientation, 3 stream)",
+          "[sim][telemetry][teleop]") {
+  using namespace sim_test;
+  Rig rig("teleop_mode_telemetry");
+  rig.to_teleop();
+  std::uint8_t buttons = 0x1;
+  rig.w->script = [&](Nanoseconds) { rig.w->board->falcon_mock().set_buttons(buttons); };
+  rig.run_ms(200);
+  buttons = 0x1 | 0x2;  // orientation
+  rig.run_ms(200);
+  buttons = 0x1 | 0x4;  // stream length
+  rig.run_ms(200);
+  buttons = 0x1;
+  rig.run_ms(200);
+  ScenarioSummary s;
+  rig.w->finish(s);
+  REQUIRE(s.telemetry_dropped == 0);
+  const Csv csv = read_csv(s.telemetry_csv);
+  std::array<int, 5> seen{};  // rows per code
+  int last = -1, changes = 0;
+  for (std::size_t r = 0; r < csv.rows.size(); ++r) {
+    const int code = static_cast<int>(csv.num(r, "teleop_mode"));
+    REQUIRE(code >= 0);
+    REQUIRE(code <= 4);
+    ++seen[static_cast<std::size_t>(code)];
+    if (code != last) ++changes;
+    last = code;
+  }
+  CHECK(seen[0] > 0);    // before Teleop
+  CHECK(seen[1] > 300);  // position: before and after the buttons
+  CHECK(seen[2] > 190);  // orientation while button 2 was held
+  CHECK(seen[3] > 190);  // stream length while button 3 was held
+  CHECK(seen[4] == 0);   // no stylus on this board
+  CHECK(changes == 5);   // none → position → orientation → stream → position
 }

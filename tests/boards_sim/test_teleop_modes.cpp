@@ -13,14 +13,10 @@ constexpr std::uint8_t kEnable = 0x1, kOrientation = 0x2, kStream = 0x4;
 
 // A rig whose grip is where the test puts it (device frame) and whose buttons are the test's.
 struct ModeRig {
-  // K_s = 1000 /m: the attraction's dead zone (|f| < 1 % of K_att below ln(1/(99 ε0))/K_s) is 5 mm
-  // instead of the default 200 /m's 23 mm, so a lock "within a few mm" can hold (the default's drift:
-  // 24 mm in the same motion; the orientation-mode scenario says the same).
-  static runtime::AppParams params() {
-    runtime::AppParams p = default_app_params();
-    p.controller.vf2.attractive.k_s = 1000.0;
-    return p;
-  }
+  // The shipped parameters: the held spot's slope vf2.k_s_held_per_m = 2000 /m makes the attraction's dead
+  // zone (|f| < 1 % of K_att below ln(1/(99 ε0))/K_s) 2.3 mm instead of k_s_per_m's 23 mm, so a lock "within
+  // a few mm" holds (24 mm drift at 200 /m in the same motion).
+  static runtime::AppParams params() { return default_app_params(); }
   explicit ModeRig(const std::string& name) : r(name, 5'000, params()) {
     r.w->script = [this](Nanoseconds now) {
       mocks::MockFalcon& f = r.w->board->falcon_mock();
@@ -118,13 +114,17 @@ TEST_CASE("Teleop stream length: button 3 and the grip along the stream set J7, 
   CHECK(m.r.w->app->controller().robot().state().q[6] == Approx(l1).margin(0.01));  // J7 follows
   CHECK((m.robot().p - before.p).norm() < 0.005);                                     // spot held
 
-  // Released: the operator's length holds (position mode moves the spot alone, (3.30)) and is applied
-  // again at the next press: J7 back on it while the spot is locked.
+  // Released: the operator's length holds, and J7 with it: position mode moves the spot with J1-J6 while
+  // J7 is held at l_s (Targets::hold_stream_length; the thesis's (3.30) would retract it with the spot).
   m.buttons = kEnable;
   m.r.run_ms(300);
   CHECK(m.r.w->app->teleop().mode() == runtime::TeleopMode::Position);
+  CHECK(m.r.w->app->last_targets().hold_stream_length);
+  const Pose released = m.robot();
   m.move(back * 0.004, 1000, 500);
   CHECK(m.r.w->app->teleop().stream_length() == l1);
+  CHECK((m.robot().p - released.p).norm() > 0.05);  // the spot did move back (100 mm of cursor)
+  CHECK(m.r.w->app->controller().robot().state().q[6] == Approx(l1).margin(0.005));
   m.buttons = kEnable | kOrientation;
   m.r.run_ms(1500);
   CHECK(m.r.w->app->controller().robot().state().q[6] == Approx(l1).margin(0.01));

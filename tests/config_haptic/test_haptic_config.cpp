@@ -248,3 +248,40 @@ TEST_CASE("(3.28)/(4.7): the haptic loop's attractive gains are [vf2]'s", "[conf
   }
   CHECK(r.config.vf2.params.attractive.k_att1 == 6.0);
 }
+
+TEST_CASE("[haptic] button roles: defaults 1/2/3, distinct, within the device's buttons (issue #17)",
+          "[config][haptic][issue17][buttons]") {
+  const LoadResult d = load_config("", "d.toml");
+  REQUIRE(d.ok());
+  CHECK(d.config.haptic.deadman_button == 1);
+  CHECK(d.config.haptic.orientation_button == 2);
+  CHECK(d.config.haptic.stream_button == 3);
+
+  const LoadResult moved = load_config("[haptic]\ndeadman_button = 4\norientation_button = 1\n", "m.toml");
+  INFO(moved.diagnostics.to_string());
+  REQUIRE(moved.ok());
+  CHECK(moved.config.haptic.deadman_button == 4);
+  CHECK(moved.config.haptic.orientation_button == 1);
+
+  // The Falcon's grip has 4 buttons; the stylus 8.
+  const LoadResult five = load_config("[haptic]\nstream_button = 5\n", "f.toml");
+  REQUIRE(five.diagnostics.errors.size() == 1);
+  CHECK(format(five.diagnostics.errors[0]) ==
+        "f.toml:2: key 'haptic.stream_button' = 5: button 5 does not exist: device = falcon has buttons 1..4");
+  CHECK(load_config("[haptic]\ndevice = \"six_dof_force3\"\nstream_button = 5\n", "s.toml").ok());
+  const LoadResult nine = load_config("[haptic]\ndevice = \"six_dof_force3\"\nstream_button = 9\n", "s.toml");
+  REQUIRE_FALSE(nine.ok());
+  CHECK(nine.diagnostics.errors[0].key == "haptic.stream_button");
+
+  // Two roles on one button: named at the key the file wrote.
+  const LoadResult same = load_config("[haptic]\norientation_button = 1\n", "o.toml");
+  REQUIRE(same.diagnostics.errors.size() == 1);
+  CHECK(format(same.diagnostics.errors[0]) ==
+        "o.toml:2: key 'haptic.orientation_button' = 1: button 1 is also haptic.deadman_button: each role needs "
+        "its own button");
+  const LoadResult both = load_config("[haptic]\ndeadman_button = 3\n", "b.toml");
+  REQUIRE(both.diagnostics.errors.size() == 1);
+  CHECK(format(both.diagnostics.errors[0]) ==
+        "b.toml:2: key 'haptic.deadman_button' = 3: button 3 is also haptic.stream_button: each role needs its own "
+        "button");
+}

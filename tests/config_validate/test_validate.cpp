@@ -103,6 +103,26 @@ TEST_CASE("Rule (4.36) for the platform field at its fixed depth platform_er", "
   CHECK(load_config("[vf2]\nplatform_er_mm = 15.0\nk_f_platform_n = 23\n", "at_bound.toml").ok());
 }
 
+TEST_CASE("Rule (4.36) with the held spot's slope when it is the smaller one (issue #17)", "[validate][4.36]") {
+  // k_s_held_per_m = 100 1/m < k_s_per_m = 200: (4.36) needs 13.8·K_att/(K_s·Er) = 13.8·5/(100·0.05) = 13.8 N for
+  // the environment (K_f 12 N fails) and 13.8·5/(100·0.04) = 17.25 N between links (K_f_self 10 N fails).
+  const LoadResult r = load_config("[vf2]\nk_s_held_per_m = 100\nk_f_n = 12\n", "held.toml");
+  REQUIRE(r.diagnostics.errors.size() == 2);
+  const std::string env = format(r.diagnostics.errors[0]);
+  INFO(env);
+  CHECK(env.rfind("held.toml:3: key 'vf2.k_f_n' = 12: violates the no-penetration constraint (4.36) "
+                  "K_f ≥ K_s·K_att·‖p_e − p_t‖²/(13.8·Er) = 13.8 N, evaluated at Er = er_min_mm = 50 mm and "
+                  "‖p_e − p_t‖ = 13.8/K_s = 138 mm", 0) == 0);
+  CHECK(env.find("K_s = k_s_held_per_m = 100 1/m; allowed: k_f_n ≥ 13.8 (or lower k_att1_n, raise k_s_held_per_m or "
+                 "er_min_mm)") != std::string::npos);
+  CHECK(format(r.diagnostics.errors[1]).find("key 'vf2.k_f_self_n' = 10 (default): violates the no-penetration "
+                                             "constraint (4.36) K_f ≥ K_s·K_att·‖p_e − p_t‖²/(13.8·Er) = 17.25 N") !=
+        std::string::npos);
+  // The shipped held slope (2000 1/m) is steeper than k_s_per_m: (4.36) is then bound by k_s_per_m, 6.9 N.
+  CHECK(load_config("[vf2]\nk_s_held_per_m = 2000\nk_f_n = 6.9\n", "held.toml").ok());
+  CHECK_FALSE(load_config("[vf2]\nk_s_held_per_m = 2000\nk_f_n = 6.8\n", "held.toml").ok());
+}
+
 TEST_CASE("Rule (4.36): K_f exactly at the bound passes", "[validate][4.36]") {
   const LoadResult r = load_config("[vf2]\nk_f_n = 6.9\n", "at_bound.toml");
   INFO(r.diagnostics.to_string());

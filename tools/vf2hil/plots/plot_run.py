@@ -24,6 +24,9 @@ Which plots a run gets depends on the columns its CSV has:
   * haptic_force_n + ee_speed_mps (+ case) -> force_speed.png: haptic force vs end-effector speed, Fig. 5.34 left
   * RUN_DIR/workspace.csv (fig-4-12-mapping: cursor/origin/ee, k_sc, cursor_speed_mps, fast)
                                          -> workspace_path.png (Fig. 4.12 style) and workspace_k_sc.png (Fig. 4.13)
+  * RUN_DIR/teleop.csv (orientation-mode, stream-length, six-dof: the measured spot and nozzle, the mode)
+                                         -> teleop_modes.png (Fig. 3.28 style: nozzle along the spot's path,
+                                            turn and drift over time, the teleop mode shaded)
 Headless (Agg). Needs only python3 + matplotlib (Debian: python3-matplotlib). Exit 0 when every plot
 that the columns allow was written; 1 when some RUN_DIR's CSV was unreadable (the other directories are
 still plotted); 2 without a RUN_DIR.
@@ -337,6 +340,101 @@ def plot_workspace(out_dir):
     return written
 
 
+TELEOP_MODES = {0: "not in Teleop", 1: "position", 2: "orientation", 3: "stream-length", 4: "six-dof"}
+NOZZLE_EXIT_TO_BEND_M = 0.097  # the nozzle drawn from the spot back to its bend: 97 mm + the stream (q7)
+
+
+def plot_teleop(out_dir):
+    """RUN_DIR/teleop.csv (the teleop-mode scenarios: the robot as the mock controller moved it, every 5 ms)
+    -> teleop_modes.png in the style of Fig. 3.28: (a) the spot's path with the nozzle drawn along it, in the
+    plane of the turn, relative to where the spot was when the operator acted (phase 1 starts); (b) the
+    nozzle's turn from that moment; (c) the spot's drift from it; the teleop mode shaded over time.
+    Returns the paths written ([] without teleop.csv)."""
+    path = os.path.join(out_dir, "teleop.csv")
+    if not os.path.exists(path):
+        return []
+    _, c = read_csv(path)
+    t = [v * 1e-9 for v in floats(c["time_ns"])]
+    phase = [int(v) for v in c["phase"]]
+    mode = [int(v) for v in c["teleop_mode"]]
+    p = list(zip(*[floats(c[f"spot_{a}_m"]) for a in "xyz"]))
+    n = list(zip(*[floats(c[f"nozzle_{a}"]) for a in "xyz"]))
+    q7 = floats(c["q7_m"])
+    if 1 not in phase:
+        raise ValueError(f"{path}: no row with phase 1 (the operator's action)")
+    k0 = phase.index(1)
+    p0, n0 = p[k0], n[k0]
+
+    def sub(a, b):
+        return tuple(x - y for x, y in zip(a, b))
+
+    def dot(a, b):
+        return sum(x * y for x, y in zip(a, b))
+
+    def unit(a):
+        m = math.sqrt(dot(a, a))
+        return tuple(x / m for x in a) if m > 0 else None
+
+    # The plane of the turn: u along the nozzle at the action, v along the turn's largest perpendicular part.
+    u = unit(n0)
+    v = None
+    best = 0.0
+    for k in range(k0, len(n)):
+        w = sub(n[k], tuple(dot(n[k], u) * x for x in u))
+        m = math.sqrt(dot(w, w))
+        if m > best:
+            best, v = m, unit(w)
+    if v is None:  # no turn at all (a negative control): any direction perpendicular to u
+        v = unit((u[1], -u[0], 0.0)) or (1.0, 0.0, 0.0)
+    turn = [math.degrees(math.acos(max(-1.0, min(1.0, dot(n[k], n0))))) for k in range(len(n))]
+    drift = [math.sqrt(dot(sub(p[k], p0), sub(p[k], p0))) * 1e3 for k in range(len(p))]
+
+    fig = plt.figure(figsize=(13, 4.8))
+    ax_path = fig.add_subplot(1, 3, 1)
+    ax_turn = fig.add_subplot(1, 3, 2)
+    ax_drift = fig.add_subplot(1, 3, 3)
+    # (a) the nozzle every 0.25 s from the action on, from the spot back to the bend, coloured by time.
+    cmap = plt.get_cmap("viridis")
+    idx = [k for k in range(k0, len(p)) if (k - k0) % 50 == 0]
+    for k in idx:
+        rel = sub(p[k], p0)
+        su, sv = dot(rel, u) * 1e3, dot(rel, v) * 1e3
+        length = (NOZZLE_EXIT_TO_BEND_M + q7[k]) * 1e3
+        bu, bv = su - length * dot(n[k], u), sv - length * dot(n[k], v)
+        colour = cmap((k - k0) / max(1, len(p) - 1 - k0))
+        ax_path.plot([bv, sv], [bu, su], lw=0.9, color=colour)
+    ax_path.plot([dot(sub(p[k], p0), v) * 1e3 for k in range(k0, len(p))],
+                 [dot(sub(p[k], p0), u) * 1e3 for k in range(k0, len(p))], "r-", lw=1.2, label="spot")
+    ax_path.plot([0.0], [0.0], "ko", ms=4, label="spot at the action")
+    ax_path.set_aspect("equal", adjustable="datalim")
+    label_axes(ax_path, "across: turn direction (mm)", "along the stream at the action (mm)",
+               "(a) nozzle (bend → spot) every 0.25 s", legend=dict(fontsize=7), title_size=9)
+
+    def shade(ax):
+        colours = {1: None, 2: "tab:orange", 3: "tab:green", 4: "tab:purple", 0: "0.85"}
+        start = 0
+        for k in range(1, len(mode) + 1):
+            if k == len(mode) or mode[k] != mode[start]:
+                col = colours.get(mode[start])
+                if col is not None:
+                    ax.axvspan(t[start], t[k - 1], color=col, alpha=0.15, lw=0,
+                               label=TELEOP_MODES.get(mode[start], str(mode[start])))
+                start = k
+        handles, labels = ax.get_legend_handles_labels()
+        unique = dict(zip(labels, handles))
+        ax.legend(unique.values(), unique.keys(), fontsize=7)
+
+    ax_turn.plot(t, turn, lw=1.0)
+    ax_turn.axvline(t[k0], color="k", lw=0.6, ls=":")
+    label_axes(ax_turn, "time (s)", "nozzle turn from the action (deg)", "(b) stream direction", title_size=9)
+    shade(ax_turn)
+    ax_drift.plot(t, drift, lw=1.0, color="tab:red")
+    ax_drift.axvline(t[k0], color="k", lw=0.6, ls=":")
+    label_axes(ax_drift, "time (s)", "spot drift from the action (mm)", "(c) blasting spot", title_size=9)
+    shade(ax_drift)
+    return [save_figure(fig, out_dir, "teleop_modes.png", dict(left=0.06, right=0.98, bottom=0.12, top=0.9, wspace=0.3))]
+
+
 def plot_haptic_force(out_dir, t_all, cols):
     """|F_h| (force_haptic_x/y/z) over time in kgf, Fig. 4.24/4.34."""
     fx, fy, fz = (floats(cols[f"force_haptic_{a}"]) for a in "xyz")
@@ -420,6 +518,10 @@ def plot_run_dir(out_dir):
         written.extend(plot_workspace(out_dir))
     except (OSError, ValueError) as e:
         print(f"plot_run.py: workspace.csv: {e}", file=sys.stderr)
+    try:
+        written.extend(plot_teleop(out_dir))
+    except (OSError, ValueError, KeyError) as e:
+        print(f"plot_run.py: teleop.csv: {e}", file=sys.stderr)
     return written
 
 

@@ -87,7 +87,11 @@ struct StepOutput {
   Status status = Status::Ok;
   JointVec q = JointVec::Zero();
   JointVec qd = JointVec::Zero();
-  JointVec torque = JointVec::Zero();  // Γ applied this tick
+  JointVec torque = JointVec::Zero();  // Γ applied this tick: Σ H_i F over forces[], plus stream_hold on J7
+  // N on J7 from Targets::hold_stream_length ((3.28) of q7's error, joint space: not a Cartesian force, so
+  // not in forces[]); it replaces the spot attraction's share on J7, which is then left out of Γ too.
+  double stream_hold = 0.0;
+  double stream_hold_replaced = 0.0;  // N, the spot attraction's share on J7 that stream_hold replaced
   Pose end_effector{};                  // ⁰T_13 after the step
   Vec3 end_effector_velocity = Vec3::Zero();
   double end_effector_speed = 0.0;

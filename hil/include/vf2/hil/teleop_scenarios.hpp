@@ -11,6 +11,7 @@ struct TeleopModeVariant {
   // equal to config/sim.toml's and bridge_pc.toml's, a test checks). The negative control sets k_s_per_m's 200.
   double k_s_held = 0.0;
   bool hold_stream_length = true;  // stream-length: false = the thesis's (3.30) in position mode, J7 free
+  double axis_point_weight = 0.0;  // six-dof: K_att of the two axis points / K_att (0 = the shipped value)
   bool use_pose = true;      // six-dof: false = the negative control, the runtime's haptic loop set to the
                              // 3-DOF kind (the stylus's orientation dropped, as before #17)
 };

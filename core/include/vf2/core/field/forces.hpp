@@ -23,8 +23,8 @@ struct AttractiveParams {
   // below ln(1/(99 ε0))/K_s (23 mm at 200 /m): the spot would slide that far while the other points turn
   // the nozzle. 2000 /m: 2.3 mm. Same K_att, so (4.36) holds a fortiori (README-field.md).
   double k_s_held = 2000.0;
-  // The amplitude of the attraction on the axis points (frames 12 and 11: (3.33), (3.35), (4.17)–(4.19)) as a
-  // fraction of K_att. 1 = the thesis's equal pulls ("moved by the sum of the forces").
+  // Full (three-point) targets: the amplitude of the attraction on frames 12 and 11 ((3.35), (4.17)–(4.19))
+  // as a fraction of K_att. 1 = the thesis's equal pulls ("moved by the sum of the forces").
   double axis_point_weight = 1.0;
   double epsilon0 = kDefaultEpsilon0;
 };
