@@ -14,6 +14,7 @@ namespace sim_test {
 
 using namespace vf2;
 using namespace vf2::boards;
+using namespace vf2::hil;  // SimWorld, the scenarios (moved from boards/sim to hil/)
 using hal::Nanoseconds;
 inline constexpr Nanoseconds kMs = hal::kNsPerMs;
 

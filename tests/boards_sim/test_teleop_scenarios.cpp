@@ -16,6 +16,7 @@
 
 namespace {
 using namespace vf2::boards;
+using namespace vf2::hil;  // SimWorld, the scenarios (moved from boards/sim to hil/)
 
 ScenarioOptions options(const std::string& name) {
   ScenarioOptions opt;

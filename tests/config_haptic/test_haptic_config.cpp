@@ -267,7 +267,7 @@ TEST_CASE("[haptic] button roles: defaults 1/2/3, distinct, within the device's 
   const LoadResult five = load_config("[haptic]\nstream_button = 5\n", "f.toml");
   REQUIRE(five.diagnostics.errors.size() == 1);
   CHECK(format(five.diagnostics.errors[0]) ==
-        "f.toml:2: key 'haptic.stream_button' = 5: button 5 does not exist: device = falcon has buttons 1..4");
+        "f.toml:2: key 'haptic.stream_button' = 5: button 5 does not exist: haptic.device = \"falcon\" has buttons 1..4");
   CHECK(load_config("[haptic]\ndevice = \"six_dof_force3\"\nstream_button = 5\n", "s.toml").ok());
   const LoadResult nine = load_config("[haptic]\ndevice = \"six_dof_force3\"\nstream_button = 9\n", "s.toml");
   REQUIRE_FALSE(nine.ok());

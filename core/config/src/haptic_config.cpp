@@ -1,6 +1,8 @@
 #include "vf2/config/haptic_config.hpp"
 
 #include <cmath>
+#include <cstdint>
+#include <iterator>
 #include <limits>
 #include <string>
 
@@ -37,7 +39,9 @@ haptic::XhmParams read_xhm(Section& s) {
 // grip has 4, the stylus 8: the drivers' button_count), no two roles on one button.
 void read_buttons(Section& s, HapticConfig& c) {
   const int count = c.device == haptic::DeviceKind::ThreeDof ? 4 : 8;
-  const char* device = c.device == haptic::DeviceKind::ThreeDof ? "falcon" : "the 6-DOF stylus";
+  const char* device = c.device == haptic::DeviceKind::ThreeDof       ? "\"falcon\""
+                       : c.device == haptic::DeviceKind::SixDofForce3 ? "\"six_dof_force3\""
+                                                                      : "\"six_dof_force6\"";
   struct Role {
     const char* key;
     const char* what;
@@ -55,7 +59,7 @@ void read_buttons(Section& s, HapticConfig& c) {
     const std::int64_t b = s.integer({r.key, "", r.what}, r.def, Range{1, 8});
     *r.out = static_cast<int>(b);
     if (b > count) {
-      s.error(r.key, "button " + std::to_string(b) + " does not exist: device = " + std::string(device) + " has buttons 1.." +
+      s.error(r.key, "button " + std::to_string(b) + " does not exist: haptic.device = " + std::string(device) + " has buttons 1.." +
                          std::to_string(count),
               std::to_string(b));
       *r.out = r.def;
@@ -71,6 +75,7 @@ void read_buttons(Section& s, HapticConfig& c) {
                           ": each role needs its own button",
               std::to_string(*at.out));
     }
+}
 }  // namespace
 
 HapticConfig read_haptic(Section& s) { return read_haptic(s, field::AttractiveParams{}); }

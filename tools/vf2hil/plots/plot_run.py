@@ -408,7 +408,7 @@ def plot_teleop(out_dir):
     ax_path.plot([0.0], [0.0], "ko", ms=4, label="spot at the action")
     ax_path.set_aspect("equal", adjustable="datalim")
     label_axes(ax_path, "across: turn direction (mm)", "along the stream at the action (mm)",
-               "(a) nozzle (bend → spot) every 0.25 s", legend=dict(fontsize=7), title_size=9)
+               "(a) nozzle (bend → spot) every 0.25 s, dark → light", legend=dict(fontsize=7), title_size=9)
 
     def shade(ax):
         colours = {1: None, 2: "tab:orange", 3: "tab:green", 4: "tab:purple", 0: "0.85"}
