@@ -402,8 +402,12 @@ const StepOutput& Controller::step(const StepInput& in, const field::OccupancyMa
     out_.stream_hold_replaced = 0.0;
     for (int n = 0; n < n_points; ++n) {
       const auto nn = static_cast<std::size_t>(n);
-      const field::AttractiveParams& ka =
-          n == 0 ? (t.spot_held ? held : k.attractive) : t.mode == TargetMode::Full ? axis_points : k.attractive;
+      // Held: the spot (and, for Stream targets, the axis point that turns the nozzle or sets J7 about it)
+      // at the held slope; Full targets' axis points keep k_s, weighted (the lag of six-dof: boards/README.md).
+      const field::AttractiveParams& ka = n == 0                     ? (t.spot_held ? held : k.attractive)
+                                          : t.mode == TargetMode::Full ? axis_points
+                                          : t.spot_held                ? held
+                                                                       : k.attractive;
       ForceRecord r;
       r.kind = ForceKind::Attractive;
       r.capsule = static_cast<std::int8_t>(n);

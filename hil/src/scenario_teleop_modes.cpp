@@ -465,11 +465,16 @@ ScenarioSummary run_six_dof_variant(const ScenarioOptions& opt, const TeleopMode
     std::snprintf(m, sizeof m, "the nozzle turned %.1f deg with the stylus's %.0f, at least 30 needed", turn_max, kTiltDeg);
     sum.failures.push_back(m);
   }
-  // The spot is held at the end (1.5 s after the turn), not during it: the two points that turn pull
-  // the arm with up to 2·K_att against the spot's K_att, and the spot lags by ~160 mm mid-turn
-  // (spot_drift_max_mm, reported). 20 mm: within fig-3-24-hole's 30 mm tracking bound; 12.6 mm measured.
-  if (!(final_drift <= 20.0)) {
-    std::snprintf(m, sizeof m, "the spot ended %.1f mm from where it was before the turn, at most 20 allowed", final_drift);
+  // The spot during the turn and 1.5 s after it. The two axis points that turn the nozzle pull with
+  // axis_point_weight·K_att each against the spot's K_att: at the thesis's weight 1 the spot lagged 69.7 mm
+  // mid-turn (160 mm in session 5 with every slope at 2000 /m); at the shipped 0.5, 7.7 mm (and the spot at the
+  // held slope: 2.1 mm after the turn instead of 19.9 mm in (3.28)'s 23 mm dead zone).
+  if (!(drift_max <= 20.0)) {
+    std::snprintf(m, sizeof m, "the spot lagged %.1f mm from its place during the turn, at most 20 allowed", drift_max);
+    sum.failures.push_back(m);
+  }
+  if (!(final_drift <= 5.0)) {
+    std::snprintf(m, sizeof m, "the spot ended %.1f mm from where it was before the turn, at most 5 allowed", final_drift);
     sum.failures.push_back(m);
   }
   if (!trace.close()) sum.failures.push_back(trace.path() + " could not be written");
@@ -480,11 +485,12 @@ ScenarioSummary run_six_dof_variant(const ScenarioOptions& opt, const TeleopMode
                  "StylusDevice ↔ MockStylus (hal/mocks/STYLUS_PROTOCOL.md) in place of the Falcon; haptic device kind "
                  "%s. The stylus held along the nozzle, then turned %.0f° about its tip in 4 s from %.1f s. Measured "
                  "on the mock robot's joints.\n\n| figure | value | pass |\n|---|---|---|\n"
-                 "| nozzle turn | %.1f° | ≥ 30° |\n| spot drift during the turn | %.1f mm | (reported) |\n"
-                 "| spot 1.5 s after the turn | %.1f mm | ≤ 20 mm |\n\nk_s_held_per_m %.0f /m.\n\n"
+                 "| nozzle turn | %.1f° | ≥ 30° |\n| spot drift during the turn | %.1f mm | ≤ 20 mm |\n"
+                 "| spot 1.5 s after the turn | %.1f mm | ≤ 5 mm |\n\nk_s_held_per_m %.0f /m, axis_point_weight %.2f.\n\n"
                  "Plots: teleop_modes.png (Fig. 3.28 style: the spot's path with the nozzle drawn along it, the nozzle turn and the spot's drift over time, the mode shaded), ee_trajectory.png, haptic_force.png. Data: teleop.csv (measured, every 5 ms), telemetry.csv.\n\nResult: **%s**.\n",
                  v.use_pose ? "six-dof (pose used)" : "3-DOF (pose dropped: negative control)", kTiltDeg,
-                 static_cast<double>(tilt) * 1e-9, turn_max, drift_max, final_drift, held_slope(world), sum.failures.empty() ? "PASSED" : "FAILED");
+                 static_cast<double>(tilt) * 1e-9, turn_max, drift_max, final_drift, held_slope(world),
+                 world.app->controller().config().vf2.attractive.axis_point_weight, sum.failures.empty() ? "PASSED" : "FAILED");
   }
   return finish_scenario(std::move(sum), wall_start, md);
 }

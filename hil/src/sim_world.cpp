@@ -21,6 +21,9 @@ runtime::AppParams default_app_params() {
   // "approach_speed"; a test keeps them equal), not the core's thesis default (3.54), which oscillates in the
   // stiff wall of Fig. 4.15 (fig-4-15-kf runs it as the oscillation invariant's negative control).
   p.controller.vf2.er.mode = field::ErMode::ApproachSpeed;
+  // The 6-DOF axis points' weight of the shipped configurations (vf2.axis_point_weight = 0.5, the reader's
+  // default; a test keeps them equal), not the core's thesis default 1 (the spot lags 70 mm in six-dof).
+  p.controller.vf2.attractive.axis_point_weight = 0.5;
   // The built-in thesis defaults, not read from a file: the Controller, HapticLoop and map
   // constructors check them (they throw), so a sim world that constructs at all runs a valid one.
   p.config_valid = true;

@@ -71,6 +71,7 @@ TEST_CASE("The teleop scenarios run the shipped attraction: config/sim.toml and 
           "[sim][teleop][scenario][config]") {
   const vf2::field::AttractiveParams want = vf2::hil::default_app_params().controller.vf2.attractive;
   CHECK(want.k_s_held == 2000.0);
+  CHECK(want.axis_point_weight == 0.5);
   for (const char* name : {"sim.toml", "bridge_pc.toml"}) {
     std::ifstream in(std::string(VF2_SOURCE_DIR) + "/config/" + name);
     std::stringstream text;
@@ -84,6 +85,7 @@ TEST_CASE("The teleop scenarios run the shipped attraction: config/sim.toml and 
     CHECK(a.k_s == want.k_s);
     CHECK(a.k_s_held == want.k_s_held);
     CHECK(a.epsilon0 == want.epsilon0);
+    CHECK(a.axis_point_weight == want.axis_point_weight);
     CHECK(p.hold_stream_length == vf2::hil::default_app_params().hold_stream_length);
   }
 }
@@ -125,4 +127,29 @@ TEST_CASE("six-dof passes through StylusDevice and MockStylus: the nozzle follow
   const ScenarioSummary n = run_six_dof_variant(options("six_dof_dropped"), dropped);
   CHECK_FALSE(n.passed);
   CHECK(has_failure(n, "the nozzle turned"));
+}
+
+TEST_CASE("six-dof: why the spot lags during the tilt - the two axis points out-pull the spot, not a target or l_s error",
+          "[sim][teleop][scenario][six-dof][lag]") {
+  // The stylus tip stays put while it turns 35 deg about it. Measured on the mock robot: the spot's own target
+  // (the tip through the workspace mapping) moves little, the axis point of (4.17) is where the controller's
+  // (3.33) puts it, and the lag is the force balance of (4.19): two points on the nozzle pull the arm round with
+  // up to 2 K_att against the spot's K_att. With their weight halved (the shipped vf2.axis_point_weight) the spot
+  // lags much less: 69.7 -> 7.7 mm measured.
+  TeleopModeVariant thesis;
+  thesis.axis_point_weight = 1.0;  // the thesis's equal pulls
+  const ScenarioSummary full = run_six_dof_variant(options("six_dof_w1"), thesis);
+  CHECK_FALSE(full.passed);  // the lag criterion fails at the thesis's weights
+  CHECK(has_failure(full, "the spot lagged"));
+  const ScenarioSummary weak = run_six_dof_variant(options("six_dof_w05"), {});  // shipped: 0.5
+  CHECK(weak.passed);
+  const double lag_full = figure(full, "spot_drift_max_mm"), lag_half = figure(weak, "spot_drift_max_mm");
+  UNSCOPED_INFO("spot lag during the tilt: " << lag_full << " mm at weight 1, " << lag_half << " mm at 0.5; spot target moved "
+                << figure(full, "spot_target_drift_max_mm") << " mm; nozzle turn " << figure(full, "nozzle_turn_deg")
+                << " / " << figure(weak, "nozzle_turn_deg") << " deg; final " << figure(full, "spot_final_drift_mm") << " / "
+                << figure(weak, "spot_final_drift_mm") << " mm");
+  CHECK(figure(full, "axis_target_mismatch_max_mm") <= 0.1);  // (4.17)'s l_s = (3.33)'s: no mismatch
+  CHECK(figure(full, "axis_link_mismatch_max_mm") <= 0.1);    // and the robot's bend is 97 mm + q7 behind the spot
+  CHECK(figure(full, "spot_target_drift_max_mm") < 0.2 * lag_full);  // the target did not run away with the spot
+  CHECK(lag_half < 0.8 * lag_full);                                   // the pull balance sets the lag
 }

@@ -46,6 +46,7 @@ Targets TeleopTargets::update(const haptic::HapticLoopOutput& h, bool stream_but
     t.mode = TargetMode::Full;
     t.direction = axis_or(h.targets[0] - h.targets[1], n_now);
     t.roll_reference = h.targets[2] - h.targets[1];  // made perpendicular to n_t by (3.35)'s roll_target
+    t.spot_held = true;  // the tip is the spot: the held slope, no 23 mm dead zone while the nozzle turns
   } else if (h.orientation_mode && stream_button) {
     t.mode = TargetMode::Stream;
     const Vec3 axis = h.targets[0] - h.targets[1];

@@ -119,6 +119,13 @@ Vf2Config read_vf2(Section& s) {
                          "K_s of (3.28) for the spot while Teleop holds it (orientation and stream-length modes, "
                          "(4.8)-(4.10)): steeper than k_s_per_m so the spot stays within a few mm while the nozzle turns"},
                         d.attractive.k_s_held, Range{0.0, 1e5, true, false});
+  // Ours (issue #17): 0.5, not the core's thesis default 1. With two axis points pulling at K_att each
+  // against the spot's K_att the spot lagged 69.7 mm during a 35° stylus turn (six-dof); at 0.5, 7.7 mm.
+  a.axis_point_weight = s.number({"axis_point_weight", "",
+                                  "K_att of the two axis points of the 6-DOF three-point target (4.17)-(4.19) as a "
+                                  "fraction of k_att1_n (1 = the thesis's equal pulls; 0.5: the two together pull no "
+                                  "harder than the spot)"},
+                                 0.5, Range{0.0, 1.0, true, false});
   a.k_s_orient = s.number({"k_s_orient_per_rad", "1/rad", "K_s of the attractive moment's sigmoid (3.29)"},
                           d.attractive.k_s_orient, Range{0.0, 1e5, true, false});
   a.epsilon0 = s.number({"epsilon0", "", "ε0 of (3.28)/(3.29) and the haptic loop's (4.7)"}, d.attractive.epsilon0, Range{0.0, 1.0, true, true});
