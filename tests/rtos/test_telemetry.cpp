@@ -140,7 +140,7 @@ TEST_CASE("Telemetry hash is FNV-1a over each deterministic field's bytes in col
   for (double v : r.target_direction) put(v);
   for (double v : r.clearance_link) put(v);
   put(r.clearance_self); put(r.clearance_platform); put(r.clearance_min); put(r.teleop_mode);
-  CHECK(bytes.size() == 2 * 8 + 1 + 1 + 2 + 4 + (4 * 7 + 9 + 1 + 15 + 10 + 16 + 3) * 8);
+  CHECK(bytes.size() == 2 * 8 + 1 + 1 + 2 + 4 + (4 * 7 + 9 + 1 + 15 + 10 + 16 + 3) * 8 + 1);  // + teleop_mode
   Fnv1a64 reference;
   reference.update(bytes.data(), bytes.size());
   Fnv1a64 ours;
