@@ -161,6 +161,31 @@ THESIS_DELAY = {("open", 25): "grows with the buffer", ("open", 50): "≈ 0.95 s
                 ("closed", 50): "16 ms"}
 
 
+@block("viewer")
+def viewer(r):
+    """The operator view's figures: tools/viewer/results_table.py renders them (one renderer, also for the viewer's
+    own README) from what `vf2bench viewer` and viewer_instructions.sh wrote to tools/vf2bench/results/."""
+    import importlib.util
+    rel = "tools/viewer/results_table.py"
+    spec = importlib.util.spec_from_file_location("vf2_viewer_results_table", ROOT / rel)
+    if spec is None or not (ROOT / rel).is_file():
+        raise SystemExit(f"readme_figures: {rel}: missing (the viewer's figures are rendered by it)")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    results = ROOT / "tools/vf2bench/results"
+    for name in sorted(results.glob("viewer-*.json")):
+        r.used.append(str(name.relative_to(ROOT)))
+    lines = mod.block(str(results)).splitlines()
+    body = [ln for ln in lines if ln not in (mod.BEGIN, mod.END)]
+    while body and not body[0].strip():
+        body.pop(0)
+    while body and not body[-1].strip():
+        body.pop()
+    return ("**The operator view and the tick** (`vf2bench viewer`: the sim board's whole tick on a SCHED_FIFO "
+            "RealtimeRunner at 1 kHz with the viewer server beside it; tools/viewer/README.md has the method):\n\n"
+            + "\n".join(body) + "\n")
+
+
 @block("robot-link")
 def robot_link(r):
     s, w, prov = scenario(r, "table-4-1")

@@ -63,6 +63,13 @@ struct Targets {
   Vec3 direction = Vec3::UnitX();        // ⁰n_t, the desired stream direction (toward the surface)
   double stream_length = 0.2;            // m, the desired q7 (Stream/Full)
   Vec3 roll_reference = Vec3::Zero();    // Full: where the nozzle's bend should point (0 = keep current)
+  // The spot is held where it is while the other points turn the nozzle about it (Teleop's orientation
+  // and stream-length modes): its attraction (3.28) uses the held slope vf2.attractive.k_s_held.
+  bool spot_held = false;
+  // Position mode: J7 (a prismatic last joint) is held at stream_length. The spot's attraction keeps its
+  // share on J1–J6 only; on J7 it is replaced by (3.28) of q7's error at k_s_held, so the generalized
+  // force on J7 stays within K_att as in (3.30) and no second Cartesian pull is added ((4.36) unchanged).
+  bool hold_stream_length = false;
 };
 
 struct StepInput {
@@ -89,7 +96,11 @@ struct StepOutput {
   Status status = Status::Ok;
   JointVec q = JointVec::Zero();
   JointVec qd = JointVec::Zero();
-  JointVec torque = JointVec::Zero();  // Γ applied this tick
+  JointVec torque = JointVec::Zero();  // Γ applied this tick: Σ H_i F over forces[], plus stream_hold on J7
+  // N on J7 from Targets::hold_stream_length ((3.28) of q7's error, joint space: not a Cartesian force, so
+  // not in forces[]); it replaces the spot attraction's share on J7, which is then left out of Γ too.
+  double stream_hold = 0.0;
+  double stream_hold_replaced = 0.0;  // N, the spot attraction's share on J7 that stream_hold replaced
   Pose end_effector{};                  // ⁰T_13 after the step
   Vec3 end_effector_velocity = Vec3::Zero();
   double end_effector_speed = 0.0;

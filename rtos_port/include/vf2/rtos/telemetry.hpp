@@ -63,6 +63,9 @@ struct TelemetryRecord {
   // Blast stream (nozzle exit → spot) ↔ nearest restricted point (m), the valve interlock's input; +inf
   // when none is within its watch radius, NaN when not measured (no restricted map, no step yet).
   double clearance_restricted = 0.0;
+  // Teleop's interaction mode (boards/runtime teleop_targets.hpp): 0 = not in Teleop, 1 position,
+  // 2 orientation, 3 stream-length, 4 six-dof.
+  std::uint8_t teleop_mode = 0;
 };
 
 // Whether a field is part of the controller's deterministic output (hashed) or a measurement of the
@@ -117,6 +120,7 @@ void for_each_telemetry_field(const TelemetryRecord& r, F&& f) {
   f("clearance_platform", "", r.clearance_platform, kDet);
   f("clearance_min", "", r.clearance_min, kDet);
   f("clearance_restricted", "", r.clearance_restricted, kDet);
+  f("teleop_mode", "", r.teleop_mode, kDet);
 }
 
 // FNV-1a over the bytes of the kDeterministic fields in visiting order (padding and host timing are
