@@ -36,6 +36,8 @@ if scratch.exists():
 for rel in ("tools/vf2hil/results", "tools/vf2bench/results", "tools/viewer/results"):
     if (src / rel).is_dir():
         shutil.copytree(src / rel, scratch / rel)
+(scratch / "tools/viewer").mkdir(parents=True, exist_ok=True)
+shutil.copy(src / "tools/viewer/results_table.py", scratch / "tools/viewer/results_table.py")  # the viewer block's renderer
 text = (src / "README.md").read_text()
 (scratch / "README.md").write_text(text)
 check(scratch, scratch / "README.md", 0, None, "the unchanged copy passes")

@@ -139,4 +139,5 @@ def main():
     return 0
 
 
-sys.exit(main())
+if __name__ == "__main__":  # also imported by tools/scripts/readme_figures.py for the top-level README
+    sys.exit(main())
