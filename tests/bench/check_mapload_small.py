@@ -34,8 +34,9 @@ def main():
             problems.append(f"{name}: construction longer than build (it is part of build)")
         if r["grid_reserved_bytes"] < 12 * N:
             problems.append(f"{name}: grid reserves {r['grid_reserved_bytes']} bytes, less than the points")
-    if rows.get("vf2map", {}).get("file_bytes") != 96 + 12 * N:
-        problems.append(f"vf2map file {rows.get('vf2map', {}).get('file_bytes')} bytes, expected {96 + 12 * N}")
+    # The vf2 map file v2: a 96-byte header, 12 bytes of coordinates and 1 material-class byte per point.
+    if rows.get("vf2map", {}).get("file_bytes") != 96 + 13 * N:
+        problems.append(f"vf2map file {rows.get('vf2map', {}).get('file_bytes')} bytes, expected {96 + 13 * N}")
     pcd = rows.get("pcd_binary", {}).get("file_bytes", 0)
     if not (12 * N < pcd < 12 * N + 400):
         problems.append(f"binary PCD file {pcd} bytes, expected 12·N + a header of < 400 bytes")

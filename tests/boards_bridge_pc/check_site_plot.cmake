@@ -59,7 +59,8 @@ endif()
 message(STATUS "session-2: ${out}")
 
 execute_process(COMMAND ${VF2HIL} plot ${OUT}/rec --out ${OUT}/all RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-if(NOT rc EQUAL 0 OR NOT out MATCHES "20 segments\\): 4500 rows joined")
+# The segment count follows the record's size (every new telemetry column changes it): more than one, all rows joined.
+if(NOT rc EQUAL 0 OR NOT out MATCHES "\\(([0-9]+) segments\\): 4500 rows joined" OR CMAKE_MATCH_1 LESS 2)
   message(FATAL_ERROR "vf2hil plot TELEMETRY_DIR: exit ${rc}\n${out}\n${err}")
 endif()
 

@@ -5,4 +5,4 @@ vf2_add_catch_test(NAME vf2_boards_sim_tests SOURCES test_sim_faults.cpp test_ma
   test_teleop_modes.cpp test_teleop_scenarios.cpp test_stylus_protocol.cpp
   test_negative_controls.cpp LIBS vf2::hil vf2_test_support)
 # restricted-panel (issue 20) and its negative controls: an executable of its own.
-vf2_add_catch_test(NAME vf2_restricted_panel_tests SOURCES test_restricted_panel.cpp LIBS vf2::hil)
+vf2_add_catch_test(NAME vf2_restricted_panel_tests SOURCES test_restricted_panel.cpp LIBS vf2::hil vf2_test_support)

@@ -14,27 +14,14 @@
 #include "vf2/hil/teleop_scenarios.hpp"
 #include "vf2/runtime/control_app.hpp"
 
+#include "scenario_checks.hpp"
+
 namespace {
 using namespace vf2::hil;  // ScenarioOptions, ScenarioSummary (hil/, since the one-library move)
 
-ScenarioOptions options(const std::string& name) {
-  ScenarioOptions opt;
-  opt.quick = true;
-  opt.live_status = false;
-  opt.out_dir = (std::filesystem::temp_directory_path() / ("vf2_teleop_" + name)).string();
-  return opt;
-}
-double figure(const ScenarioSummary& s, const std::string& key) {
-  for (const auto& [k, v] : s.figures)
-    if (k == key) return v;
-  FAIL("no figure " << key);
-  return 0.0;
-}
-bool has_failure(const ScenarioSummary& s, const std::string& start) {
-  for (const auto& f : s.failures)
-    if (f.rfind(start, 0) == 0) return true;
-  return false;
-}
+ScenarioOptions options(const std::string& name) { return testing::quick_options("vf2_teleop_" + name); }
+using testing::figure;
+bool has_failure(const ScenarioSummary& s, const std::string& text) { return testing::has_failure_starting(s, text); }
 }  // namespace
 
 TEST_CASE("orientation-mode passes: the nozzle turns >= 30 deg about the locked spot, no jump", "[sim][teleop][scenario]") {
