@@ -63,8 +63,9 @@ struct Targets {
   Vec3 direction = Vec3::UnitX();        // ⁰n_t, the desired stream direction (toward the surface)
   double stream_length = 0.2;            // m, the desired q7 (Stream/Full)
   Vec3 roll_reference = Vec3::Zero();    // Full: where the nozzle's bend should point (0 = keep current)
-  // The spot is held where it is while the other points turn the nozzle about it (Teleop's orientation
-  // and stream-length modes): its attraction (3.28) uses the held slope vf2.attractive.k_s_held.
+  // The spot is held where it is while the other points turn the nozzle about it (Teleop's orientation,
+  // stream-length and six-dof modes): its attraction (3.28) uses the held slope vf2.attractive.k_s_held, and so
+  // does the axis point of the two-point (Stream/Full) targets (without it J7 stopped short of the set length).
   bool spot_held = false;
   // Position mode: J7 (a prismatic last joint) is held at stream_length. The spot's attraction keeps its
   // share on J1–J6 only; on J7 it is replaced by (3.28) of q7's error at k_s_held, so the generalized
