@@ -16,6 +16,8 @@ import subprocess
 import sys
 import time
 
+from mock_robot import MockRobot
+
 VF2CTL, VF2HIL, WORK = sys.argv[1], sys.argv[2], sys.argv[3]
 os.makedirs(WORK, exist_ok=True)
 failures = []
@@ -147,21 +149,8 @@ check(r.returncode == 1 and ("NOSUCH" in r.stderr or "libusb" in r.stderr), "fal
 
 
 # 10. A Falcon button as the dead-man of vf2ctl robot jog (the robot: vf2hil mock-robot on a pty).
-class Robot:
-    def __init__(self, name, *args):
-        self.link = os.path.join(WORK, name)
-        self.p = subprocess.Popen([VF2HIL, "mock-robot", "--link", self.link, "--baud", "115200", "--seconds", "300", *args],
-                                  stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        atexit.register(lambda p=self.p: p.poll() is None and p.kill())
-        for _ in range(100):
-            if os.path.islink(self.link):
-                break
-            time.sleep(0.05)
-
-    def stop(self):
-        self.p.send_signal(signal.SIGTERM)
-        out, _ = self.p.communicate(timeout=10)
-        return json.loads(out)
+def Robot(name, *args):
+    return MockRobot(VF2HIL, WORK, name, *args)
 
 
 def jog(robot, falcon_device, *args):

@@ -5,13 +5,13 @@ line (the mock's own count of frames, printed when it stops).
 
 usage: check_robot_commissioning.py VF2CTL VF2HIL WORKDIR
 """
-import atexit
 import json
 import os
-import signal
 import subprocess
 import sys
 import time
+
+from mock_robot import MockRobot
 
 VF2CTL, VF2HIL, WORK = sys.argv[1], sys.argv[2], sys.argv[3]
 os.makedirs(WORK, exist_ok=True)
@@ -24,22 +24,8 @@ def check(cond, what):
         failures.append(what)
 
 
-class Mock:
-    def __init__(self, name, *args):
-        self.link = os.path.join(WORK, name)
-        # --seconds: a mock never outlives the test, even when the test itself dies half-way.
-        self.p = subprocess.Popen([VF2HIL, "mock-robot", "--link", self.link, "--baud", "115200", "--seconds", "300", *args],
-                                  stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        atexit.register(lambda p=self.p: p.poll() is None and p.kill())
-        for _ in range(100):
-            if os.path.islink(self.link):
-                break
-            time.sleep(0.05)
-
-    def stop(self):
-        self.p.send_signal(signal.SIGTERM)
-        out, _ = self.p.communicate(timeout=10)
-        return json.loads(out)
+def Mock(name, *args):
+    return MockRobot(VF2HIL, WORK, name, *args)
 
 
 def ctl(mock, *args, stdin=None):
