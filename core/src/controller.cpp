@@ -255,11 +255,40 @@ double Controller::force_depth(int link, const Vec3& point, const Vec3& obstacle
   return std::min(er, field::er_from_speed(std::max(0.0, approach), cfg_.vf2.er));
 }
 
+namespace {
+// The stream segment of frames `fk` with stream length q7: the nozzle exit and the spot (n_e of (3.26)).
+void stream_of(const FrameSet& fk, int ee, double q7, Vec3& exit, Vec3& spot) {
+  spot = fk[ee].p;
+  const Vec3 dir = unit_or(fk[ee].p - fk[ee - 1].p, fk[ee].R.col(2));
+  exit = spot - q7 * dir;
+}
+}  // namespace
+
 void Controller::stream_segment(Vec3& exit, Vec3& spot) const {
-  const int ee = cfg_.model.end_effector_frame;
-  spot = fk_[ee].p;
-  const Vec3 dir = unit_or(fk_[ee].p - fk_[ee - 1].p, fk_[ee].R.col(2));  // n_e of (3.26)
-  exit = spot - robot_.state().q[kJoints - 1] * dir;
+  stream_of(fk_, cfg_.model.end_effector_frame, robot_.state().q[kJoints - 1], exit, spot);
+}
+
+void Controller::watch_ray(const FrameSet& fk, double q7, Vec3& exit, Vec3& end) const {
+  stream_of(fk, cfg_.model.end_effector_frame, q7, exit, end);
+  // The jet reaches on beyond a short stream: judged to restricted_watch_reach from the exit.
+  if (cfg_.restricted_watch_reach > q7 && q7 > 1e-9) end = exit + (cfg_.restricted_watch_reach / q7) * (end - exit);
+}
+
+double Controller::measured_stream_restricted_distance(const JointVec& q_arm, const field::OccupancyMap& restricted) {
+  constexpr double kNone = std::numeric_limits<double>::infinity();
+  const double q7 = robot_.state().q[kJoints - 1];
+  JointVec q = q_arm;
+  q[kJoints - 1] = q7;
+  if (!q.allFinite() || forward_kinematics(cfg_.model, q, fk_measured_) != Status::Ok)
+    return std::numeric_limits<double>::quiet_NaN();
+  Vec3 exit_cmd, end_cmd, exit_meas, end_meas;
+  watch_ray(fk_, q7, exit_cmd, end_cmd);  // fk_: the pose just commanded (after step 7)
+  watch_ray(fk_measured_, q7, exit_meas, end_meas);
+  const double lag = std::max((exit_cmd - exit_meas).norm(), (end_cmd - end_meas).norm());
+  const double watch = std::max(cfg_.vf2.stream.d_max, cfg_.restricted_watch_radius) + lag;
+  const field::NearestResult nr = restricted.nearest(exit_meas, end_meas, watch, measured_stream_hint_);
+  measured_stream_hint_ = nr.found ? nr.index : field::kNoHint;
+  return nr.found ? nr.distance - lag : kNone;
 }
 
 const StepOutput& Controller::step(const StepInput& in, const field::OccupancyMap* map, const field::OccupancyMap* restricted) {
@@ -542,15 +571,13 @@ const StepOutput& Controller::step(const StepInput& in, const field::OccupancyMa
     out_.end_effector_speed = out_.end_effector_velocity.norm();
     // 8. The stream's distance to restricted points at the new pose (what the valve interlock judges).
     if (restricted != nullptr && ds == Status::Ok) {
-      Vec3 exit, spot;
-      stream_segment(exit, spot);
-      const double q7 = robot_.state().q[kJoints - 1];
-      if (cfg_.restricted_watch_reach > q7 && q7 > 1e-9) spot = exit + (cfg_.restricted_watch_reach / q7) * (spot - exit);
+      Vec3 exit, end;
+      watch_ray(fk_, robot_.state().q[kJoints - 1], exit, end);
       const double watch = std::max(sf.d_max, cfg_.restricted_watch_radius);
-      const field::NearestResult nr = restricted->nearest(exit, spot, watch, stream_hint_);
+      const field::NearestResult nr = restricted->nearest(exit, end, watch, stream_hint_);
+      stream_hint_ = nr.found ? nr.index : field::kNoHint;
       out_.points_visited += nr.visited;
       out_.nodes_visited += nr.nodes;
-      stream_hint_ = nr.found ? nr.index : field::kNoHint;
       out_.stream_exit = exit;
       out_.stream_restricted_distance = nr.found ? nr.distance : std::numeric_limits<double>::infinity();
       out_.stream_restricted_point = nr.point;

@@ -29,14 +29,14 @@ TEST_CASE("restricted-panel passes: 0 ticks with the valve open near the panel, 
   CHECK(figure(s, "min_spot_restricted_mm") >= 20.0);
 }
 
-// KNOWN FAILING since the merge of #17's J7 hold (session 6): with the stream field off, the interlock alone let
-// the valve stay open for 161 ticks with the measured stream 11.7 mm from the panel (first at tick 10213). The
-// interlock judges the commanded (virtual robot's) stream, and the arm that lags it came closer than the
-// 20 mm hysteresis absorbs. [!shouldfail] keeps the finding visible without failing the suite: when the
-// interlock judges the measured pose (or a margin for the lag), this case starts to pass and Catch2 reports it,
-// and the tag must be removed. The field-on scenario above (the shipped configuration) passes.
+// With the stream field off, the interlock alone must keep the valve shut near the panel. It failed after #17's
+// J7 hold (session 6: 161 ticks with the valve open and the real stream 11.7 mm from the panel) while the
+// interlock judged only the commanded (virtual robot's) stream, which the arm lags by tens of millimetres at
+// speed; it now also judges a lower bound for the real arm on its way from its reported pose
+// (Controller::measured_stream_restricted_distance) — judging the reported pose alone still left 27 ticks
+// open at 28.6 mm (the reports come one robot cycle apart).
 TEST_CASE("restricted-panel: without the stream field the interlock alone never leaves the valve open near the panel",
-          "[sim][restricted][scenario][!shouldfail]") {
+          "[sim][restricted][scenario]") {
   RestrictedPanelVariant no_field;
   no_field.stream_field = false;
   const ScenarioSummary a = run_restricted_panel_variant(options("no_field"), no_field);

@@ -12,6 +12,7 @@
 #include "vf2/core/field/forces.hpp"
 #include "vf2/core/field/geometry.hpp"
 #include "vf2/core/field/material.hpp"
+#include "vf2/core/kinematics.hpp"
 
 using namespace vf2;
 using field::MapConfig;
@@ -129,6 +130,76 @@ TEST_CASE("stream check: the jet's reach beyond a spot held in the air") {
   cfg.restricted_watch_reach = 0.0;
   Controller c0(cfg);
   CHECK(c0.step(in, nullptr, &restricted).stream_restricted_distance == Approx(0.15).margin(2e-3));
+}
+
+namespace {
+// The stream (exit → spot) of frames computed by FK at q, by hand: (3.26)'s n_e from frame ee−1 to ee.
+void stream_at(const ControllerConfig& cfg, const JointVec& q, Vec3& exit, Vec3& spot) {
+  FrameSet fs{};
+  REQUIRE(forward_kinematics(cfg.model, q, fs) == Status::Ok);
+  const int ee = cfg.model.end_effector_frame;
+  spot = fs[ee].p;
+  exit = spot - q[kJoints - 1] * (fs[ee].p - fs[ee - 1].p).normalized();
+}
+}  // namespace
+
+TEST_CASE("stream check at the reported arm pose: its distance less the ray's way to the commanded pose") {
+  ControllerConfig cfg;
+  cfg.vf2.stream.enabled = false;
+  cfg.restricted_watch_radius = 0.3;
+  Controller c(cfg);
+  // The arm will be reported 0.1 rad behind the command on J1; half way, its spot passes 10 mm under a
+  // restricted point that both end poses' streams keep well away from.
+  const JointVec q0 = c.robot().state().q;
+  JointVec q_mid = q0;
+  q_mid[0] -= 0.05;
+  Vec3 e_mid, s_mid;
+  stream_at(cfg, q_mid, e_mid, s_mid);
+  const std::vector<MapPoint> pts{(s_mid + Vec3(0.0, 0.0, 0.01)).cast<float>()};
+  MapConfig mc;
+  mc.max_points = 4;
+  OccupancyMap restricted(mc);
+  REQUIRE(restricted.load(pts).status == Status::Ok);
+  StepInput in;
+  Vec3 exit, spot;
+  c.stream_segment(exit, spot);
+  in.targets.point = spot;
+  const StepOutput& o = c.step(in, nullptr, &restricted);
+  REQUIRE(o.restricted_checked);
+  const JointVec q_cmd = c.robot().state().q;
+  // The arm where it was commanded: no way left to go, the same distance as the commanded stream.
+  CHECK(c.measured_stream_restricted_distance(q_cmd, restricted) == Approx(o.stream_restricted_distance).epsilon(1e-9));
+  // Reported behind: the reported ray's distance less the larger of its ends' displacements to the commanded
+  // ray, by hand from FK.
+  JointVec q_rep = q_cmd;
+  q_rep[0] -= 0.1;
+  Vec3 e_cmd, s_cmd, e_rep, s_rep;
+  stream_at(cfg, q_cmd, e_cmd, s_cmd);
+  stream_at(cfg, q_rep, e_rep, s_rep);
+  const double lag = std::max((e_cmd - e_rep).norm(), (s_cmd - s_rep).norm());
+  REQUIRE(lag > 0.05);  // a real lag: tens of millimetres at the spot
+  const double bound = c.measured_stream_restricted_distance(q_rep, restricted);
+  CHECK(bound == Approx(brute(pts, e_rep, s_rep) - lag).epsilon(1e-9));
+  // It is a bound: every pose of J1 on the way keeps its stream at least that far …
+  double nearest_on_way = std::numeric_limits<double>::infinity();
+  for (int k = 0; k <= 20; ++k) {
+    JointVec q = q_rep;
+    q[0] += 0.005 * k;
+    Vec3 e, s;
+    stream_at(cfg, q, e, s);
+    nearest_on_way = std::min(nearest_on_way, brute(pts, e, s));
+  }
+  CHECK(nearest_on_way >= bound);
+  CHECK(nearest_on_way < 0.0105);
+  // … which the two end poses alone are not (the negative control: both streams far from the point).
+  CHECK(std::min(o.stream_restricted_distance, brute(pts, e_rep, s_rep)) > nearest_on_way + 0.02);
+  // Not a pose: NaN (the caller keeps the valve shut as "not measured"); nothing near: infinity.
+  JointVec bad = q_cmd;
+  bad[2] = std::numeric_limits<double>::quiet_NaN();
+  CHECK(std::isnan(c.measured_stream_restricted_distance(bad, restricted)));
+  const std::vector<MapPoint> far{(s_mid + Vec3(0.0, 0.0, 2.0)).cast<float>()};
+  REQUIRE(restricted.load(far).status == Status::Ok);
+  CHECK(std::isinf(c.measured_stream_restricted_distance(q_rep, restricted)));
 }
 
 TEST_CASE("stream field: bad parameters are refused at construction with the numbers") {

@@ -251,15 +251,30 @@ void ControlApp::tick(hal::Nanoseconds now) {
   }
   maps_.end_tick();
 
-  // 4b. The blast-valve interlock: the stream at the pose just commanded, against the restricted points.
+  // 4b. The blast-valve interlock: the stream against the restricted points — the smaller of its distance
+  // at the pose just commanded and a lower bound for the real arm on its way there from the pose it last
+  // reported (Controller::measured_stream_restricted_distance). The arm lags the virtual robot, so the
+  // commanded stream alone can be clear while the real nozzle is at the panel (issue 20).
   // It can only take the valve away, in this tick (the output below is written after it).
   const bool restricted_loaded = restricted != nullptr && restricted->size() > 0;
-  if (restricted_maps_ != nullptr) restricted_maps_->end_tick();
   const StepOutput& so = controller_.output();
+  interlock_distance_ = so.stream_restricted_distance;
+  if (restricted_loaded && !restricted_stale_) {
+    if (fb.count == 0) {
+      restricted_stale_ = true;  // no pose reported yet: the real stream is not known, the valve stays shut
+    } else {
+      JointVec q = controller_.robot().state().q;
+      for (std::size_t j = 0; j < hal::kArmJoints; ++j) q[static_cast<int>(j)] = fb.q[j];
+      const double real_arm = controller_.measured_stream_restricted_distance(q, *restricted);
+      if (std::isnan(real_arm)) restricted_stale_ = true;  // not a pose: unknown, shut
+      else interlock_distance_ = std::fmin(interlock_distance_, real_arm);
+    }
+  }
+  if (restricted_maps_ != nullptr) restricted_maps_->end_tick();
   BlastInterlockInput bi;
   bi.restricted_present = restricted_loaded;
   bi.measured = !restricted_stale_;
-  bi.distance = so.stream_restricted_distance;
+  bi.distance = interlock_distance_;
   const bool valve_requested = gates_.blast_valve;
   if (!interlock_.step(bi, valve_requested) && valve_requested) {
     gates_.blast_valve = false;
@@ -310,8 +325,8 @@ void ControlApp::tick(hal::Nanoseconds now) {
   if (blast) stats_.blast_seconds += p_.dt;  // the valve actually opened (not under the development override)
   if (restricted_loaded && bi.measured) {
     ++stats_.restricted_measured_ticks;
-    stats_.min_restricted_distance = std::fmin(stats_.min_restricted_distance, so.stream_restricted_distance);
-    if (blast && so.stream_restricted_distance < p_.interlock.clearance) ++stats_.valve_open_near_restricted_ticks;
+    stats_.min_restricted_distance = std::fmin(stats_.min_restricted_distance, interlock_distance_);
+    if (blast && interlock_distance_ < p_.interlock.clearance) ++stats_.valve_open_near_restricted_ticks;
   }
   const bool estop = !in.estop_ok;
   if (estop && !estop_prev_) {
@@ -393,7 +408,7 @@ void ControlApp::record(hal::Nanoseconds now, const SupervisorInputs& in, const 
   r.clearance_self = o.min_self_clearance;
   r.clearance_platform = o.min_platform_clearance;
   r.clearance_min = std::fmin(min_c, std::fmin(o.min_self_clearance, o.min_platform_clearance));
-  r.clearance_restricted = restricted_seen_ != nullptr && !restricted_stale_ ? o.stream_restricted_distance
+  r.clearance_restricted = restricted_seen_ != nullptr && !restricted_stale_ ? interlock_distance_
                                                                              : std::numeric_limits<double>::quiet_NaN();
   (void)telemetry_->record(r);
 }

@@ -149,6 +149,16 @@ class Controller {
   // The stream segment at the current pose: the nozzle exit (the spot moved back by the stream length q7
   // along the stream direction) and the spot.
   void stream_segment(Vec3& exit, Vec3& spot) const;
+  // The interlock's view of the real arm (issue 20): a lower bound on the stream's distance to restricted
+  // points while the arm moves from `q_arm` (J1–J6 as the robot last reported them; J7, not on the robot
+  // link, at the virtual robot's stream length) to the pose just commanded. The arm lags the virtual robot
+  // it follows — at speed by tens of millimetres, one report period behind — so neither pose alone bounds
+  // where the real nozzle is. Bound: the distance of the reported pose's stream ray (step 8's reach) less
+  // the largest displacement of the ray's ends between the two poses (every point of the ray lies on the
+  // segment between its ends, so no point of an in-between ray is farther from its reported place, as long as
+  // the arm moves toward the command without overshoot). +infinity when no restricted point is that close;
+  // NaN when the pose is not finite (the stream is then unknown: the valve stays shut). Pure, no allocation.
+  [[nodiscard]] double measured_stream_restricted_distance(const JointVec& q_arm, const field::OccupancyMap& restricted);
 
   [[nodiscard]] const StepOutput& output() const { return out_; }
   [[nodiscard]] const VirtualRobot& robot() const { return robot_; }
@@ -181,6 +191,9 @@ class Controller {
   void apply_field(ForceRecord& r, double k_max, const JointVec& qd, JointVec& torque) const;
   // Er for the force of an obstacle point found with reach `er`: `er` itself, or in the approach_speed
   // mode (3.54) of the speed at which `point` of `link` closes in on `obstacle`, at most `er`.
+  // The interlock's stream ray at frames `fk` with stream length q7 (step 8): nearest restricted point.
+  // The interlock's stream ray (exit → exit + max(q7, restricted_watch_reach)·n_e) at frames `fk`.
+  void watch_ray(const FrameSet& fk, double q7, Vec3& exit, Vec3& end) const;
   [[nodiscard]] double force_depth(int link, const Vec3& point, const Vec3& obstacle, double er, const JointVec& qd) const;
 
   ControllerConfig cfg_;
@@ -193,6 +206,8 @@ class Controller {
   // Last tick's nearest point per capsule: a warm start for the exact search (never changes its answer).
   std::array<std::uint32_t, field::kMaxCapsules> hint_{};
   std::uint32_t stream_hint_ = field::kNoHint;
+  std::uint32_t measured_stream_hint_ = field::kNoHint;
+  FrameSet fk_measured_{};  // scratch of measured_stream_restricted_distance
 };
 
 }  // namespace vf2

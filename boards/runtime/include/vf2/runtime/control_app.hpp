@@ -10,6 +10,7 @@
 // threads would add hand-offs without lowering latency on this 2-core PC (see boards/README.md).
 // Operator requests (reset, teleop, path, pause, resume) arrive from other threads through atomics.
 #include <atomic>
+#include <limits>
 #include <cstdint>
 
 #include "vf2/core/blast_interlock.hpp"
@@ -193,6 +194,8 @@ class ControlApp final : public rtos::Task {
   const field::OccupancyMap* checked_map_ = nullptr;
   const field::OccupancyMap* restricted_seen_ = nullptr;
   bool restricted_stale_ = true;  // the stream distance is not of the current pose (reseat, new map, no step yet)
+  // m, what the interlock judged this tick (4b: commanded pose, and the real arm's bound)
+  double interlock_distance_ = std::numeric_limits<double>::infinity();
   bool map_ok_ = true;
   const char* config_problem_ = "";
   DeviceStatus devices_;
