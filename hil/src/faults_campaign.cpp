@@ -9,6 +9,7 @@
 #include "vf2/board/bundle.hpp"
 #include "vf2/board/file_system.hpp"
 #include "vf2/board/flash_store.hpp"
+#include "vf2/core/scene/bridge_scene.hpp"
 #include "vf2/hil/wire_reaction.hpp"
 #include "vf2/hal/falcon_protocol.hpp"
 
@@ -153,6 +154,14 @@ Vec3 operator_grip(std::uint64_t tick, double phase) {
 
 }  // namespace
 
+std::vector<MapPoint> campaign_restricted_panel() {
+  const double z = scene::BridgeLayout{}.ceiling_z - 0.012;  // the panel's lower face
+  std::vector<MapPoint> pts;
+  for (int i = 0; i <= 20; ++i)
+    for (int j = 0; j <= 30; ++j) pts.emplace_back(MapPoint(static_cast<float>(0.80 + 0.02 * i), static_cast<float>(-0.30 + 0.02 * j), static_cast<float>(z)));
+  return pts;
+}
+
 RunResult run_campaign(std::uint64_t seed, const CampaignOptions& opt) {
   RunResult res;
   res.seed = seed;
@@ -160,7 +169,13 @@ RunResult run_campaign(std::uint64_t seed, const CampaignOptions& opt) {
   auto uni = [&rng](std::uint64_t lo, std::uint64_t hi) { return std::uniform_int_distribution<std::uint64_t>(lo, hi)(rng); };
   auto byte = [&rng] { return static_cast<std::uint8_t>(std::uniform_int_distribution<int>(0, 255)(rng)); };
 
-  Sim sim((std::filesystem::path(opt.out_dir) / "run").string(), seed, opt.map_points);
+  runtime::AppParams params = hil::default_app_params();
+  params.interlock.enabled = opt.interlock;
+  Sim sim((std::filesystem::path(opt.out_dir) / "run").string(), seed, opt.map_points, params);
+  if (opt.restricted_panel) {
+    const std::vector<MapPoint> panel = campaign_restricted_panel();
+    sim.w->load_restricted(panel, panel.size() + 16);
+  }
   InvariantChecker check(sim);
   bool reset_req = false, resume_req = false;
   const auto per_tick = [&] {
@@ -659,6 +674,7 @@ RunResult run_campaign(std::uint64_t seed, const CampaignOptions& opt) {
   res.min_platform_clearance = check.min_platform_clearance;
   res.self_intrusion_ticks = check.self_intrusion_ticks;
   res.platform_intrusion_ticks = check.platform_intrusion_ticks;
+  res.min_restricted_valve_open = check.min_restricted_valve_open;
   res.violations = std::move(check.violations);
   return res;
 }

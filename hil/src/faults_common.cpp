@@ -187,6 +187,7 @@ void InvariantChecker::check(bool reset_requested, bool resume_requested) {
     const mocks::WireSignal& valve = s_.w->board->safety_node().wire_blast_valve();
     if (valve.seen() && valve.level()) {
       const double d = measured_stream_restricted_distance(*s_.w);
+      min_restricted_valve_open = std::min(min_restricted_valve_open, d);
       if (d < s_.w->params.interlock.clearance) {
         std::ostringstream m;
         m << "blast valve enabled on the wire with the stream " << d * 1e3 << " mm from a restricted point (clearance "

@@ -26,3 +26,13 @@ set_tests_properties(vf2hil_soak_60s PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)  # 
 # documented equivalent mutant (tools/vf2hil/RELIABILITY.md, "Mutation testing"); exit 1 otherwise.
 add_test(NAME vf2hil_mutants_quick COMMAND vf2hil mutants --quick --json --out ${CMAKE_CURRENT_BINARY_DIR}/mutants-quick)
 set_tests_properties(vf2hil_mutants_quick PROPERTIES TIMEOUT 1800)
+# Invariant 5 exercised (issue 20): a restricted panel under the deck where the operator's stream goes; the
+# interlock keeps the valve shut near it (the run passes) — and with the interlock off the invariant fires.
+add_test(NAME vf2hil_faults_restricted_panel
+         COMMAND vf2hil faults --runs 10 --restricted-panel --out ${CMAKE_CURRENT_BINARY_DIR}/faults-restricted)
+set_tests_properties(vf2hil_faults_restricted_panel PROPERTIES TIMEOUT 300
+                     PASS_REGULAR_EXPRESSION "closest stream with the valve open on its wire [0-9.]+ mm.*violations: 0")
+add_test(NAME vf2hil_faults_restricted_panel_negative_control
+         COMMAND vf2hil faults --runs 2 --restricted-panel --no-interlock --out ${CMAKE_CURRENT_BINARY_DIR}/faults-restricted-nc)
+set_tests_properties(vf2hil_faults_restricted_panel_negative_control PROPERTIES TIMEOUT 300
+                     PASS_REGULAR_EXPRESSION "blast valve enabled on the wire with the stream [0-9.]+ mm from a restricted point")

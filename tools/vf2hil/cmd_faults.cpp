@@ -17,10 +17,14 @@ namespace {
 
 using namespace vf2::hil::faults;
 
-int run_faults(std::uint64_t runs, std::uint64_t seed, const std::string& out, std::uint64_t ticks) {
+int run_faults(std::uint64_t runs, std::uint64_t seed, const std::string& out, std::uint64_t ticks, bool restricted_panel,
+               bool interlock) {
   CampaignOptions opt;
   opt.ticks = ticks;
   opt.out_dir = out;
+  opt.restricted_panel = restricted_panel;
+  opt.interlock = interlock;
+  double restricted_min = 1e9;  // invariant 5: the closest stream with the valve open on its wire
   std::filesystem::create_directories(out);
   std::array<KindFigures, kFaultKinds> total{};
   std::vector<std::string> violations;
@@ -57,6 +61,7 @@ int run_faults(std::uint64_t runs, std::uint64_t seed, const std::string& out, s
     }
     for (const auto& v : r.violations) violations.push_back("seed " + std::to_string(s) + ": " + v);
     if (r.min_clearance < 1e8) clearance.add(r.min_clearance);
+    restricted_min = std::min(restricted_min, r.min_restricted_valve_open);
     self_min = std::min(self_min, r.min_self_clearance);
     platform_min = std::min(platform_min, r.min_platform_clearance);
     self_ticks += r.self_intrusion_ticks;
@@ -148,6 +153,10 @@ int run_faults(std::uint64_t runs, std::uint64_t seed, const std::string& out, s
       << (self_seeds.empty() ? "" : " (seeds" + self_seeds + ")") << " — reported, not a violation yet\n";
   rep << "platform: minimum clearance " << mm(platform_min) << ", " << platform_ticks << " tick(s) inside D_min"
       << (platform_seeds.empty() ? "" : " (seeds" + platform_seeds + ")") << " — reported, not a violation yet\n";
+  if (restricted_panel)
+    rep << "restricted panel under the deck (invariant 5" << (interlock ? "" : ", the interlock OFF: negative control")
+        << "): closest stream with the valve open on its wire "
+        << (restricted_min < 1e8 ? std::to_string(restricted_min * 1e3) + " mm" : std::string("n/a (the valve never opened)")) << "\n";
   rep << "overruns (clock stalls, counted by the runner): " << overruns << "\n";
   rep << "telemetry: " << records << " records for " << sim_ticks << " ticks, dropped " << dropped << "\n";
   rep << "configuration flash + rollback while idle: " << flashes << " runs\n";
@@ -169,7 +178,12 @@ const Registrar faults_registrar([](CLI::App& app, int& exit_code) {
   auto out = std::make_shared<std::string>("hil-out/faults");
   auto ticks = std::make_shared<std::uint64_t>(3000);
   auto quick = std::make_shared<bool>(false);
+  auto restricted = std::make_shared<bool>(false);
+  auto no_interlock = std::make_shared<bool>(false);
   cmd->add_option("--runs", *runs, "number of runs (seeds S, S+1, …)");
+  cmd->add_flag("--restricted-panel", *restricted,
+                "a plywood panel under the deck where the stream goes: invariant 5 exercised (issue 20)");
+  cmd->add_flag("--no-interlock", *no_interlock, "the blast-valve interlock off (invariant 5's negative control)");
   cmd->add_option("--seed", *seed, "first seed");
   cmd->add_option("--out", *out, "output directory (faults-report.txt, scratch run folder)");
   cmd->add_option("--ticks", *ticks, "fault-phase ticks per run (1 ms each), ≥ 600");
@@ -180,7 +194,7 @@ const Registrar faults_registrar([](CLI::App& app, int& exit_code) {
       exit_code = 2;
       return;
     }
-    exit_code = run_faults(*quick ? 50 : *runs, *seed, *out, *ticks);
+    exit_code = run_faults(*quick ? 50 : *runs, *seed, *out, *ticks, *restricted, !*no_interlock);
   });
 });
 

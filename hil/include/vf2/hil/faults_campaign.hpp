@@ -70,7 +70,17 @@ struct CampaignOptions {
   std::string out_dir = "faults-out";
   bool config_flash = false;      // flash + rollback of a configuration bundle while idle (FlashStore on DIR)
   std::vector<FaultKind> kinds;   // draw only these kinds (empty = all); for targeted tests
+  // Issue 20: a plywood panel under the deck where the operator's stream goes (campaign_restricted_panel),
+  // handed to the control task as its restricted map, so invariant 5 — never the valve open on its wire with
+  // the arm's stream within the restricted clearance — is exercised, not only present. `interlock` false is
+  // its negative control (the blast-valve interlock off: invariant 5 must fire).
+  bool restricted_panel = false;
+  bool interlock = true;
 };
+
+// The campaign's restricted panel: 12 mm plywood fixed under the deck (z = BridgeLayout::ceiling_z) over
+// x ∈ [0.80, 1.20], y ∈ [−0.30, 0.30] m, as points on a 20 mm grid on its lower face.
+[[nodiscard]] std::vector<MapPoint> campaign_restricted_panel();
 
 struct KindFigures {
   std::uint64_t injected = 0;
@@ -99,6 +109,9 @@ struct RunResult {
   std::string final_state;
   bool config_flash_ok = true;
   bool config_flash_done = false;
+  // m, the closest the arm's stream came to a restricted point while the valve was open on its wire
+  // (1e9: never open with a restricted map loaded)
+  double min_restricted_valve_open = 1e9;
 };
 
 // One run; deterministic in `seed`.

@@ -60,6 +60,7 @@ class InvariantChecker {
   double min_self_clearance = 1e9, min_platform_clearance = 1e9;  // m; 1e9: nothing measured
   std::uint64_t self_intrusion_ticks = 0, platform_intrusion_ticks = 0;  // reported, not (yet) violations
   std::uint64_t commands_checked = 0;
+  double min_restricted_valve_open = 1e9;  // m, invariant 5's closest stream with the valve open (1e9: never)
 
  private:
   void fail(const std::string& what);
