@@ -355,3 +355,111 @@ TEST_CASE("field map: exchange protocol, step by step (a tick in progress keeps 
   REQUIRE(ex.publish(third));
   CHECK_FALSE(ex.reclaim_pending());
 }
+
+// ---- the voxel gap field (issue #21) ----------------------------------------------------------------
+
+TEST_CASE("field map: the voxel gap field, by hand (one point, then two)") {
+  OccupancyMap map(small_config(10));
+  // bounds (-2, -2, -1), 0.1 m voxels: (0.05, 0.05, 0.55) lies in voxel (20, 20, 15).
+  REQUIRE(map.load(std::vector<MapPoint>{{0.05f, 0.05f, 0.55f}}).status == vf2::Status::Ok);
+  // E = 1.6 m: ⌈0.8 / 0.1⌉ + 2 = 10 voxels, cap 10² = 100.
+  REQUIRE(map.gap_cap_sq() == 100);
+  CHECK(map.gap_sq({20, 20, 15}) == 0);   // its own voxel
+  CHECK(map.gap_sq({21, 20, 15}) == 0);   // a face neighbour: the boxes touch
+  CHECK(map.gap_sq({21, 21, 16}) == 0);   // a corner neighbour touches too
+  CHECK(map.gap_sq({22, 20, 15}) == 1);   // one voxel between: (2 − 1)²
+  CHECK(map.gap_sq({22, 22, 15}) == 2);   // 1² + 1²
+  CHECK(map.gap_sq({23, 22, 15}) == 5);   // 2² + 1²
+  CHECK(map.gap_sq({17, 20, 20}) == 4 + 16);
+  CHECK(map.gap_sq({20, 20, 26}) == 100);  // 11 voxels up: 10² = the cap
+  CHECK(map.gap_sq({0, 0, 0}) == 100);     // far: the cap
+  CHECK(map.gap_sq({-1, 0, 0}) == 0);      // outside the grid: 0 (proves nothing)
+  // A second point in voxel (24, 20, 15): the minimum of the two.
+  REQUIRE(map.load(std::vector<MapPoint>{{0.05f, 0.05f, 0.55f}, {0.45f, 0.05f, 0.55f}}).status == vf2::Status::Ok);
+  CHECK(map.gap_sq({22, 20, 15}) == 1);
+  CHECK(map.gap_sq({23, 20, 15}) == 0);
+  CHECK(map.gap_sq({27, 20, 15}) == 4);
+  CHECK(map.gap_sq({17, 20, 15}) == 4);
+}
+
+TEST_CASE("field map: the voxel gap field equals a brute-force minimum over the occupied voxels") {
+  std::mt19937_64 rng(2101);
+  OccupancyMap map(small_config(400));
+  for (int round = 0; round < 3; ++round) {
+    std::vector<MapPoint> pts = random_cloud(rng, 60, round == 2 ? 1 : 0);
+    if (round == 2) pts.resize(200);
+    REQUIRE(map.load(pts).status == vf2::Status::Ok);
+    const auto d = map.dims();
+    std::vector<std::array<std::int64_t, 3>> occupied;
+    for (std::int64_t z = 0; z < d[2]; ++z)
+      for (std::int64_t y = 0; y < d[1]; ++y)
+        for (std::int64_t x = 0; x < d[0]; ++x)
+          if (!map.voxel_points({x, y, z}).empty()) occupied.push_back({x, y, z});
+    REQUIRE(occupied.size() == map.occupied_voxels());
+    const std::int64_t cap = map.gap_cap_sq();
+    long mismatches = 0, below_cap = 0;
+    for (std::int64_t z = 0; z < d[2]; ++z)
+      for (std::int64_t y = 0; y < d[1]; ++y)
+        for (std::int64_t x = 0; x < d[0]; ++x) {
+          std::int64_t best = cap;
+          for (const auto& u : occupied) {
+            std::int64_t s = 0;
+            for (int k = 0; k < 3; ++k) {
+              const std::int64_t g = std::max<std::int64_t>(std::abs((k == 0 ? x : k == 1 ? y : z) - u[static_cast<std::size_t>(k)]) - 1, 0);
+              s += g * g;
+            }
+            best = std::min(best, s);
+          }
+          below_cap += best < cap ? 1 : 0;
+          if (static_cast<std::int64_t>(map.gap_sq({x, y, z})) != best) ++mismatches;
+        }
+    CHECK(mismatches == 0);
+    CHECK(below_cap > 1000);  // the comparison is not only of capped voxels
+  }
+}
+
+TEST_CASE("field map: nothing_within is proven only when brute force finds nothing, and then nothing is traversed") {
+  std::mt19937_64 rng(2102);
+  OccupancyMap map(small_config(30'000));
+  REQUIRE(map.load(vf2::scene::default_bridge_cloud(30'000, 7)).status == vf2::Status::Ok);
+  std::uniform_real_distribution<double> pos(-1.5, 1.8), dir(-1.0, 1.0), len(0.0, 0.5), rad(0.02, 0.4);
+  long proven = 0, proven_near = 0, found = 0;
+  for (int i = 0; i < 4000; ++i) {
+    const Vec3 a(pos(rng), pos(rng), 0.3 + 0.4 * pos(rng));
+    Vec3 u(dir(rng), dir(rng), dir(rng));
+    if (u.norm() < 1e-3) u = Vec3::UnitX();
+    const Vec3 b = a + u.normalized() * len(rng);
+    const double r = rad(rng);
+    const auto ref = map.nearest_brute_force(a, b, r);
+    const auto ours = map.nearest(a, b, r);
+    REQUIRE(ours.found == ref.found);
+    if (ref.found) {
+      ++found;
+      CHECK(ours.index == ref.index);
+      CHECK(ours.distance == ref.distance);
+    }
+    if (map.nothing_within(a, b, r)) {
+      ++proven;
+      CHECK_FALSE(ref.found);
+      CHECK(ours.nodes == 0);
+      CHECK(ours.visited == 0);
+      // A surface within 0.25 m beyond the radius: the prefix-sum box test alone could not have said it.
+      if (map.nearest_brute_force(a, b, r + 0.25).found) ++proven_near;
+    }
+  }
+  CHECK(found > 300);
+  CHECK(proven > 300);
+  CHECK(proven_near > 100);
+  // Negative controls: a point 1 mm inside the radius is never "proven" absent, and a segment leaving
+  // the grid is not proven either.
+  OccupancyMap one(small_config(10));
+  REQUIRE(one.load(std::vector<MapPoint>{{0.0f, 0.0f, 0.5f}}).status == vf2::Status::Ok);
+  for (double r : {0.05, 0.12, 0.3, 0.6}) {
+    const Vec3 a(-0.2, r - 0.001, 0.5), b(0.2, r - 0.001, 0.5);
+    CHECK_FALSE(one.nothing_within(a, b, r));
+    CHECK(one.nearest(a, b, r).found);
+  }
+  // The same segment 0.599 m away with a radius of 0.25 m is proven (gap² 16 ≥ ((0.25 + 0.05)/0.1)² = 9).
+  CHECK(one.nothing_within(Vec3(-0.2, 0.599, 0.5), Vec3(0.2, 0.599, 0.5), 0.25));
+  CHECK_FALSE(one.nothing_within(Vec3(1.9, 1.0, 0.5), Vec3(2.3, 1.0, 0.5), 0.01));
+}

@@ -179,6 +179,13 @@ OccupancyMap::OccupancyMap(const MapConfig& config) : config_(config) {
   scratch_ = std::make_unique_for_overwrite<std::uint32_t[]>(std::max(cells_ + 1, prefix_cells));
   nodes_ = std::make_unique_for_overwrite<Node[]>(node_capacity_);
   std::fill_n(voxel_begin_.get(), cells_ + 1, 0u);
+  // The gap field needs to reach the largest influence radius (≤ E/2, E = L + 2R) plus the sampling's
+  // half spacing (≤ d_vx/2): ⌈E/(2 d_vx)⌉ + 2 voxels. Capped at 16 so that load stays O(voxels × 99);
+  // beyond the cap the field says only "at least the cap", which is still a true lower bound.
+  const double reach = std::ceil(0.5 * config.max_query_extent / config.voxel_size) + 2.0;
+  gap_cap_ = static_cast<std::uint32_t>(std::clamp(std::isfinite(reach) ? reach : 16.0, 1.0, 16.0));
+  gap_sq_ = std::make_unique_for_overwrite<std::uint16_t[]>(cells_);
+  gap_line_ = std::make_unique_for_overwrite<std::uint16_t[]>(static_cast<std::size_t>(std::max({nx_, ny_, nz_})));
 }
 
 OccupancyMap::~OccupancyMap() = default;
@@ -186,7 +193,77 @@ OccupancyMap::~OccupancyMap() = default;
 std::size_t OccupancyMap::reserved_bytes() const {
   const std::size_t prefix_cells = static_cast<std::size_t>((nx_ + 1) * (ny_ + 1) * (nz_ + 1));
   return config_.max_points * sizeof(MapPoint) + (cells_ + 1) * 4 + std::min(cells_, config_.max_points) * 4 +
-         std::max(cells_ + 1, prefix_cells) * 4 + node_capacity_ * sizeof(Node);
+         std::max(cells_ + 1, prefix_cells) * 4 + node_capacity_ * sizeof(Node) + cells_ * sizeof(std::uint16_t) +
+         static_cast<std::size_t>(std::max({nx_, ny_, nz_})) * sizeof(std::uint16_t);
+}
+
+void OccupancyMap::build_gap_field() {
+  // gap²(v) = min over occupied u of Σ_k f(|v_k − u_k|), f(d) = max(d − 1, 0)² (the squared distance
+  // between the two voxel boxes, in voxels). The sum is separable: a min-plus pass of f along x over the
+  // occupancy (0 where occupied, the cap elsewhere), then along y, then along z. An occupied u with
+  // some |Δ_k| > K has gap² ≥ K², so windows of |d| ≤ K and values capped at K² give min(gap², K²)
+  // exactly (capping a partial sum at K² cannot lower a result below K²).
+  const std::uint32_t K = gap_cap_, cap = K * K;
+  std::array<std::uint32_t, 17> f{};
+  for (std::uint32_t d = 0; d <= K; ++d) f[d] = d == 0 ? 0 : (d - 1) * (d - 1);
+  std::uint16_t* g = gap_sq_.get();
+  std::uint16_t* line = gap_line_.get();
+  const auto cap16 = static_cast<std::uint16_t>(cap);
+  for (std::size_t c = 0; c < cells_; ++c) g[c] = voxel_begin_[c + 1] > voxel_begin_[c] ? 0 : cap16;
+  auto pass = [&](std::int64_t n, std::int64_t stride, std::int64_t lines_a, std::int64_t step_a,
+                  std::int64_t lines_b, std::int64_t step_b) {
+    const auto k = static_cast<std::int64_t>(K);
+    for (std::int64_t j = 0; j < lines_b; ++j)
+      for (std::int64_t i = 0; i < lines_a; ++i) {
+        const std::int64_t base = i * step_a + j * step_b;
+        for (std::int64_t t = 0; t < n; ++t) line[t] = g[static_cast<std::size_t>(base + t * stride)];
+        for (std::int64_t t = 0; t < n; ++t) {
+          std::uint32_t best = cap;
+          const std::int64_t d0 = std::max(-k, -t), d1 = std::min(k, n - 1 - t);
+          for (std::int64_t d = d0; d <= d1; ++d)
+            best = std::min(best, line[t + d] + f[static_cast<std::size_t>(d < 0 ? -d : d)]);
+          g[static_cast<std::size_t>(base + t * stride)] = static_cast<std::uint16_t>(best);
+        }
+      }
+  };
+  pass(nx_, 1, ny_, nx_, nz_, nx_ * ny_);         // along x: lines over (y, z)
+  pass(ny_, nx_, nx_, 1, nz_, nx_ * ny_);         // along y: lines over (x, z)
+  pass(nz_, nx_ * ny_, nx_, 1, ny_, nx_);         // along z: lines over (x, y)
+}
+
+std::uint32_t OccupancyMap::gap_sq(const std::array<std::int64_t, 3>& g) const {
+  if (!prefix_valid_ || g[0] < 0 || g[1] < 0 || g[2] < 0 || g[0] >= nx_ || g[1] >= ny_ || g[2] >= nz_) return 0;
+  return gap_sq_[static_cast<std::size_t>(linear(g[0], g[1], g[2]))];
+}
+
+bool OccupancyMap::nothing_within(const Vec3& a, const Vec3& b, double radius) const {
+  if (size_ == 0) return true;
+  if (!prefix_valid_) return false;
+  const double h = config_.voxel_size;
+  const Vec3 ab = b - a;
+  const double len = ab.norm();
+  const double pieces = std::ceil(len / h);
+  if (!(pieces <= 64.0) || !a.allFinite() || !std::isfinite(radius)) return false;  // also NaN
+  const int n = std::max(1, static_cast<int>(pieces));
+  // Samples a + ab·j/n, j = 0..n: every point of the segment is within σ/2 = len/(2n) ≤ d_vx/2 of one.
+  // A sample in voxel v is ≥ d_vx·√gap²(v) from every stored point, so the segment is > radius from all
+  // of them when every sample has d_vx·√gap² > radius + σ/2 (+ the margin, for rounding).
+  const double thr = (radius + 0.5 * len / n + kBoundMargin) / h;
+  const double thr_sq = thr * thr;
+  if (!(thr_sq < static_cast<double>(gap_cap_ * gap_cap_))) return false;  // beyond what the field proves
+  const Vec3 ra = (a - config_.bounds_min) / h;
+  const Vec3 rd = ab / h;
+  for (int j = 0; j <= n; ++j) {
+    const Vec3 r = ra + rd * (static_cast<double>(j) / n);
+    if (!(r.x() >= 0.0 && r.y() >= 0.0 && r.z() >= 0.0 && r.x() < static_cast<double>(nx_) &&
+          r.y() < static_cast<double>(ny_) && r.z() < static_cast<double>(nz_)))
+      return false;  // a sample outside the grid: not proven (points outside the bounds are not stored,
+                     // but the segment may come back in)
+    const std::size_t c = static_cast<std::size_t>(
+        linear(static_cast<std::int64_t>(r.x()), static_cast<std::int64_t>(r.y()), static_cast<std::int64_t>(r.z())));
+    if (!(static_cast<double>(gap_sq_[c]) > thr_sq)) return false;
+  }
+  return true;
 }
 
 bool OccupancyMap::voxel_of(const Vec3& p, std::array<std::int64_t, 3>& g) const {
@@ -310,6 +387,7 @@ LoadReport OccupancyMap::load(std::span<const MapPoint> cloud) {
                      S(x - 1, y, z - 1) - S(x, y - 1, z - 1) + S(x - 1, y - 1, z - 1);
       }
   prefix_valid_ = true;
+  build_gap_field();
   max_points_per_query_ = max_points_in_window(config_.max_query_extent);
 
   rep.message = "map: " + std::to_string(size_) + " of " + std::to_string(cloud.size()) + " points loaded (" +
@@ -601,6 +679,10 @@ NearestResult OccupancyMap::nearest(const Vec3& a, const Vec3& b, double radius,
   // Every point within `radius` of the segment lies in its bounding box grown by `radius`: when the voxels
   // of that box hold no point (eight prefix-sum reads), there is nothing to find and nothing to traverse.
   if (box_is_empty(a.cwiseMin(b).array() - radius, a.cwiseMax(b).array() + radius)) return NearestResult{};
+  // Then the gap field (issue #21): a few voxel reads along the segment prove that nothing is within the
+  // radius for most of the queries whose box meets a surface (they used to descend the hierarchy to
+  // learn that). Both tests are conservative: they return early only when brute force finds nothing.
+  if (nothing_within(a, b, radius)) return NearestResult{};
   const SegmentMetric m(a, b);
   return branch_and_bound(nodes_.get(), size_ > 0 ? node_count_ : 0, points_.get(), size_, m, radius * radius, hint);
 }

@@ -110,6 +110,17 @@ class OccupancyMap {
   // A box outside the grid gives 0 (no point is stored there); non-finite corners give size().
   [[nodiscard]] std::size_t max_points_in_window(double extent, const Vec3& lo, const Vec3& hi) const;
   [[nodiscard]] std::size_t max_points_per_voxel() const { return max_points_per_voxel_; }
+  // The voxel gap field (issue #21): for voxel g, the smallest squared gap, in voxels, between g's box and
+  // the box of any occupied voxel, Σ_k max(|Δ_k| − 1, 0)², capped at gap_cap_sq() (a voxel farther from
+  // every point than the cap holds the cap). d_vx·√gap is a lower bound of the distance from any location
+  // in g to any stored point. Computed by load (three separable passes, O(voxels · cap)). Outside the grid: 0.
+  [[nodiscard]] std::uint32_t gap_sq(const std::array<std::int64_t, 3>& g) const;
+  [[nodiscard]] std::uint32_t gap_cap_sq() const { return gap_cap_ * gap_cap_; }
+  // True when the gap field proves that no stored point lies within `radius` of segment [a, b]: samples
+  // every ≤ d_vx along the segment, each at most half a spacing σ from any point of it, and every sample's
+  // voxel is farther than radius + σ/2 from every occupied voxel. `nearest` answers such a query without
+  // traversing; false means "not proven" (also for segments leaving the grid or longer than 64 voxels).
+  [[nodiscard]] bool nothing_within(const Vec3& a, const Vec3& b, double radius) const;
   // Voxel index g of (4.38)/(4.39) for a point (floor((p − bounds_min)/d_vx)); false outside the grid.
   [[nodiscard]] bool voxel_of(const Vec3& p, std::array<std::int64_t, 3>& g) const;
   [[nodiscard]] std::span<const MapPoint> voxel_points(const std::array<std::int64_t, 3>& g) const;
@@ -134,6 +145,8 @@ class OccupancyMap {
   // Linear voxel index of a finite point, or -1 outside the grid: voxel_of's arithmetic, without the
   // std::array round trip (load calls it twice per point).
   std::int64_t cell_of(const MapPoint& p) const;
+  // Fills gap_sq_ from the voxel counts (load).
+  void build_gap_field();
 
   MapConfig config_;
   std::int64_t nx_ = 0, ny_ = 0, nz_ = 0;
@@ -144,6 +157,9 @@ class OccupancyMap {
   std::unique_ptr<std::uint32_t[]> occupied_list_;   // occupied voxel ids (≤ cells_)
   std::unique_ptr<std::uint32_t[]> scratch_;         // cursors during load, then the window prefix sums
   std::unique_ptr<Node[]> nodes_;
+  std::unique_ptr<std::uint16_t[]> gap_sq_;         // cells_: the voxel gap field (gap_sq above)
+  std::unique_ptr<std::uint16_t[]> gap_line_;       // max(nx, ny, nz): one grid line, for the gap passes
+  std::uint32_t gap_cap_ = 0;                       // voxels; the field is exact below gap_cap_²
   std::size_t size_ = 0;
   std::uint64_t generation_ = 0;
   std::size_t occupied_ = 0;
