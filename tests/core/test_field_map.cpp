@@ -463,3 +463,18 @@ TEST_CASE("field map: nothing_within is proven only when brute force finds nothi
   CHECK(one.nothing_within(Vec3(-0.2, 0.599, 0.5), Vec3(0.2, 0.599, 0.5), 0.25));
   CHECK_FALSE(one.nothing_within(Vec3(1.9, 1.0, 0.5), Vec3(2.3, 1.0, 0.5), 0.01));
 }
+
+TEST_CASE("field map: nothing_within also uses the neighbours of a sample's voxel, by hand") {
+  OccupancyMap one(small_config(10));
+  // The point in voxel (20, 20, 15); the axis at y = 0.395 runs through voxels (19..21, 23, 15), 0.95 of the
+  // way across them in y, 0.345 m from the point. R = 0.2 m, 3 samples (σ/2 = 0.05 m): 2.5 voxels needed.
+  REQUIRE(one.load(std::vector<MapPoint>{{0.05f, 0.05f, 0.55f}}).status == vf2::Status::Ok);
+  const Vec3 a(-0.05, 0.395, 0.55), b(0.15, 0.395, 0.55);
+  REQUIRE(one.gap_sq({20, 23, 15}) == 4);  // the samples' own voxels: √4 = 2 < 2.5, not enough alone
+  REQUIRE(one.gap_sq({20, 24, 15}) == 9);  // the neighbour above: 3 − 0.05 (the sample's distance to it) > 2.5
+  CHECK(one.nothing_within(a, b, 0.2));
+  CHECK_FALSE(one.nearest_brute_force(a, b, 0.2).found);
+  // 0.3 m needs 3.5 voxels: neither the own voxels nor their neighbours give it (the point is 0.345 m away).
+  CHECK_FALSE(one.nothing_within(a, b, 0.3));
+  CHECK(one.nearest_brute_force(a, b, 0.35).found);
+}

@@ -259,9 +259,30 @@ bool OccupancyMap::nothing_within(const Vec3& a, const Vec3& b, double radius) c
           r.y() < static_cast<double>(ny_) && r.z() < static_cast<double>(nz_)))
       return false;  // a sample outside the grid: not proven (points outside the bounds are not stored,
                      // but the segment may come back in)
-    const std::size_t c = static_cast<std::size_t>(
-        linear(static_cast<std::int64_t>(r.x()), static_cast<std::int64_t>(r.y()), static_cast<std::int64_t>(r.z())));
-    if (!(static_cast<double>(gap_sq_[c]) > thr_sq)) return false;
+    const std::int64_t vx = static_cast<std::int64_t>(r.x()), vy = static_cast<std::int64_t>(r.y()),
+                       vz = static_cast<std::int64_t>(r.z());
+    if (static_cast<double>(gap_sq_[static_cast<std::size_t>(linear(vx, vy, vz))]) > thr_sq) continue;
+    // Not proven from the sample's own voxel v. A neighbour w proves it too: for any occupied u,
+    // |x − p| ≥ dist(y, box u) − |x − y| with y the point of box w nearest to x, so every stored point is
+    // ≥ d_vx·(√gap²(w) − δ_w) from x, δ_w = the distance from x to box w in voxels (a sample near the
+    // far side of its voxel gains up to a voxel this way).
+    const double fx = r.x() - static_cast<double>(vx), fy = r.y() - static_cast<double>(vy),
+                 fz = r.z() - static_cast<double>(vz);  // the sample's place inside v, in [0, 1)
+    const double need = thr - kBoundMargin / h;          // in voxels, still with the margin inside thr
+    bool proven = false;
+    for (int dz = -1; dz <= 1 && !proven; ++dz)
+      for (int dy = -1; dy <= 1 && !proven; ++dy)
+        for (int dx = -1; dx <= 1 && !proven; ++dx) {
+          const std::int64_t wx = vx + dx, wy = vy + dy, wz = vz + dz;
+          if ((dx | dy | dz) == 0 || wx < 0 || wy < 0 || wz < 0 || wx >= nx_ || wy >= ny_ || wz >= nz_) continue;
+          const double ex = dx < 0 ? fx : (dx > 0 ? 1.0 - fx : 0.0);
+          const double ey = dy < 0 ? fy : (dy > 0 ? 1.0 - fy : 0.0);
+          const double ez = dz < 0 ? fz : (dz > 0 ? 1.0 - fz : 0.0);
+          const double delta = std::sqrt(ex * ex + ey * ey + ez * ez);
+          const double g = static_cast<double>(gap_sq_[static_cast<std::size_t>(linear(wx, wy, wz))]);
+          proven = std::sqrt(g) - delta > need + kBoundMargin / h;
+        }
+    if (!proven) return false;
   }
   return true;
 }
