@@ -3,7 +3,7 @@
 #   the core, config and driver tests (Catch2 executables), `vf2d --version`, `vf2ctl --version`, and the main
 #   job's quick variant (`vf2d --board sim --scenario ibeam-blast --quick`).
 # Needs (Debian 12, as root; install-deps.sh --cross-arm64 installs them): dpkg --add-architecture arm64,
-# crossbuild-essential-arm64 qemu-user-static, and lib{serialport,sodium,tomlplusplus,benchmark}-dev:arm64,
+# crossbuild-essential-arm64 qemu-user-static, and lib{serialport,sodium,tomlplusplus,benchmark,zstd}-dev:arm64,
 # zlib1g-dev:arm64, libftdi1-2:arm64 + libusb-1.0-0-dev:arm64.
 # libftdi1-dev is NOT Multi-Arch: same in Debian 12 — installing libftdi1-dev:arm64 REMOVES the host's
 # libftdi1-dev and breaks the native build. So the host's -dev stays; its header (the same on both
@@ -15,7 +15,7 @@ build="${1:-$root/build/aarch64-full}"
 jobs="${VF2_JOBS:-2}"
 missing=()
 for p in crossbuild-essential-arm64 qemu-user-static libserialport-dev:arm64 libsodium-dev:arm64 libtomlplusplus-dev:arm64 \
-         libbenchmark-dev:arm64 zlib1g-dev:arm64 libftdi1-2:arm64 libusb-1.0-0-dev:arm64 libftdi1-dev; do
+         libbenchmark-dev:arm64 zlib1g-dev:arm64 libzstd-dev:arm64 libftdi1-2:arm64 libusb-1.0-0-dev:arm64 libftdi1-dev; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
 if (( ${#missing[@]} > 0 )); then

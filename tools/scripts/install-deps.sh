@@ -42,7 +42,7 @@ if [ "${1:-}" = "--cross-arm64" ]; then
     ${SUDO_CMD:-$( [ "$(id -u)" -ne 0 ] && echo sudo )} dpkg --add-architecture arm64
   fi
   PACKAGES+=(crossbuild-essential-arm64 qemu-user-static file libserialport-dev:arm64 libsodium-dev:arm64
-             libtomlplusplus-dev:arm64 libbenchmark-dev:arm64 zlib1g-dev:arm64 libftdi1-2:arm64 libusb-1.0-0-dev:arm64)
+             libtomlplusplus-dev:arm64 libbenchmark-dev:arm64 zlib1g-dev:arm64 libzstd-dev:arm64 libftdi1-2:arm64 libusb-1.0-0-dev:arm64)
 fi
 
 missing=()
