@@ -7,7 +7,7 @@
 #   rules and the limits file where `dpkg -L vf2` says, and every file dpkg -L lists present.
 # The packaged programs find their data under CMAKE_INSTALL_PREFIX, so the package comes from a build folder
 # configured with prefix /usr (default build/deb-usr: RelWithDebInfo like the default preset, so ccache serves
-# main's objects; only the files naming the install prefix compile again).
+# main's objects; only the files naming the install prefix compile again; no tests: they are not packaged).
 # Needs root (debootstrap, chroot, mount), debootstrap, dpkg-dev, the network (the Debian mirror of
 # /etc/apt/sources.list.d/debian.sources). Never touches the host's packages or users.
 # usage: check-deb-install.sh [BUILD_DIR]   env: VF2_DEB_ROOT (default: a folder beside the repository)
@@ -26,9 +26,10 @@ say() { echo "check-deb-install: $*" | tee -a "$log"; }
 command -v debootstrap >/dev/null || { echo "check-deb-install: debootstrap missing (apt-get install debootstrap)" >&2; exit 2; }
 
 # 1. The package, from a /usr-prefixed build folder.
+mkdir -p "$(dirname "$build")"
 if [ ! -f "$build/CMakeCache.txt" ]; then
   cmake -S "$root" -B "$build" -G Ninja -DCMAKE_TOOLCHAIN_FILE="$root/toolchain/x86_64-linux-gnu.cmake" \
-    -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_INSTALL_PREFIX=/usr >"$build.configure.log" 2>&1 ||
+    -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_INSTALL_PREFIX=/usr -DVF2_BUILD_TESTS=OFF >"$build.configure.log" 2>&1 ||
     { tail -30 "$build.configure.log"; exit 1; }
 fi
 grep -q '^CMAKE_INSTALL_PREFIX:PATH=/usr$' "$build/CMakeCache.txt" ||
