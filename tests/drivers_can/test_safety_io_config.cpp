@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "vf2/config/descriptor_spec.hpp"
 #include "vf2/config/reader.hpp"
 #include "vf2/config/safety_io_config.hpp"
 
@@ -156,4 +157,25 @@ TEST_CASE("[safety_io] every key is documented with its unit for the reference d
     CHECK_FALSE(found->default_value.empty());  // nothing is required: the defaults are the CANopen ones
     if (path.size() > 3 && path.substr(path.size() - 3) == "_ms") CHECK(found->unit == "ms");
   }
+}
+
+TEST_CASE("[safety_io] interface = \"fd:N\": an inherited descriptor (3..1023), a bad N refused with the range",
+          "[config][safety-io]") {
+  const Loaded ok = load("[safety_io]\ninterface = \"fd:4\"\n", "fd.toml");
+  REQUIRE(ok.diag.ok());
+  CHECK(ok.config.interface == "fd:4");
+  CHECK(vf2::config::inherited_fd(ok.config.interface) == 4);
+  for (const char* bad : {"fd:", "fd:2", "fd:1024", "fd:4x", "fd:-3"}) {
+    INFO(bad);
+    const Loaded l = load(std::string("[safety_io]\ninterface = \"") + bad + "\"\n", "fd_bad.toml");
+    const Diagnostic* d = find(l.diag, "safety_io.interface");
+    REQUIRE(d);
+    CHECK(d->message.find("fd:N needs a descriptor number N from 3 to 1023") != std::string::npos);
+    CHECK(l.config.interface == "can0");  // the safe default kept
+  }
+  // Not a descriptor and not an interface name: the interface-name message, as before.
+  const Loaded l = load("[safety_io]\ninterface = \"can:0\"\n", "colon.toml");
+  const Diagnostic* d = find(l.diag, "safety_io.interface");
+  REQUIRE(d);
+  CHECK(d->message.find("not a Linux interface name") != std::string::npos);
 }

@@ -131,3 +131,17 @@ TEST_CASE("Falcon config: [falcon] schema documents every key with its unit", "[
   REQUIRE(find("falcon.io.lost_timeout_ms")->unit == "ms");
   REQUIRE(find("falcon.force.max_z_kgf")->unit == "kgf");
 }
+
+TEST_CASE("Falcon config: device = usb by default, fd:N an inherited descriptor, anything else refused",
+          "[falcon][config]") {
+  CHECK(read_text("", "empty.toml").cfg.device == "usb");
+  const Read fd = read_text("[falcon]\ndevice = \"fd:5\"\n", "fd.toml");
+  REQUIRE(fd.diag.ok());
+  CHECK(fd.cfg.device == "fd:5");
+  for (const char* bad : {"USB", "fd:1", "fd:99999", "mock", ""}) {
+    INFO(bad);
+    const Read r = read_text(std::string("[falcon]\ndevice = \"") + bad + "\"\n", "bad.toml");
+    CHECK(has_error(r.diag, "expected usb or fd:N with a descriptor number N from 3 to 1023"));
+    CHECK(r.cfg.device == "usb");
+  }
+}

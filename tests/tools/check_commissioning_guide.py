@@ -67,6 +67,14 @@ text = re.sub(r'(?m)^reply_timeout_ms = 0 .*$', "reply_timeout_ms = 200", text) 
 text = re.sub(r'(?m)^firmware_path = "".*$', 'firmware_path = "%s"' % image, text)
 with open(site, "w", encoding="utf-8") as f:
     f.write(text)
+# For `vf2d --check` and the daemon: the same site configuration with the Falcon and the safety bus on the
+# descriptors the mocks in other processes give vf2d (vf2hil mock-safety-node --fd 4, mock-falcon --fd 5).
+site_fd = os.path.join(WORK, "site-fd.toml")
+fd_text = re.sub(r'(?m)^interface = "can0".*$', 'interface = "fd:4"', text)
+fd_text = re.sub(r'(?m)^\[falcon\]$', '[falcon]\ndevice = "fd:5"', fd_text, count=1)
+check(fd_text.count('"fd:4"') == 1 and fd_text.count('device = "fd:5"') == 1, "the site copy names fd:4 and fd:5")
+with open(site_fd, "w", encoding="utf-8") as f:
+    f.write(fd_text)
 
 # The mock Falcon a technician's hands would make for each step (tools/README.md, --device mock:…).
 FALCON_MOCK = {
@@ -139,12 +147,14 @@ for cmd, expected in steps:
         mock = [VF2HIL, "mock-safety-node", "--with-controller"] + (["--press-at", "1"] if "press-test" in argv else [])
         argv = mock + argv
     elif argv[0] == VF2D and "--check" in argv:
-        # Only the robot link has a mock another process can open (module docstring, the guide's last section).
+        # Every device a mock in another process: the robot link a pty (vf2hil mock-robot, above), the safety node
+        # a socketpair as fd 4, the Falcon a socketpair as fd 5 carrying its FTDI stream.
         i = argv.index("--store")
-        argv[i:i + 2] = ["--config", site]
+        argv[i:i + 2] = ["--config", site_fd]
         j = argv.index("--pubkey")
         del argv[j:j + 2]
-        want_rc = 1
+        check_argv = list(argv)
+        argv = [VF2HIL, "mock-safety-node", "--fd", "4", VF2HIL, "mock-falcon", "--fd", "5", "--running"] + argv
     elif argv[0] == VF2D and "--board" in argv and argv[argv.index("--board") + 1] == "sim":
         cwd = WORK
     rc, out = run(argv, stdin=stdin, cwd=cwd)
@@ -153,10 +163,23 @@ for cmd, expected in steps:
         print("---- %s (exit %d)\n%s\n----" % (" ".join(argv), rc, out[-1500:]))
     check(ok, "%s: exit %d%s" % (cmd, rc, "" if want_rc == 0 else " (expected %d here: see below)" % want_rc))
     expect_lines(cmd, out, expected)
-    if argv[0] == VF2D and "--check" in argv:
-        check(re.search(r"(?m)^Falcon .*: FAILED: ", out) is not None, "%s: the Falcon line names it (no USB Falcon here)" % cmd)
-        check(re.search(r"(?m)^safety node 16 on CAN interface can0: FAILED: ", out) is not None,
-              "%s: the safety-node line names can0 (no SocketCAN here)" % cmd)
+    if "--check" in argv:
+        check(re.search(r"(?m)^Falcon \(fd:5, an inherited socketpair\): ready$", out) is not None, "%s: the Falcon (mock, fd 5) ready" % cmd)
+        check(re.search(r"(?m)^safety node 16 on fd:4 \(an inherited socketpair\): ready$", out) is not None,
+              "%s: the safety node (mock, fd 4) ready" % cmd)
+        # Negative controls: the same check with nothing on the descriptors, and with the site's own transports
+        # (no USB Falcon, no SocketCAN here) — each device line FAILED, naming the device and why; exit 1.
+        rc2, out2 = run(check_argv)
+        check(rc2 == 1 and "vf2d --check: NOT all devices ready" in out2, "--check without the mocks: exit %d (want 1)" % rc2)
+        check(re.search(r"(?m)^Falcon \(fd:5, an inherited socketpair\): FAILED: descriptor 5 is not open", out2) is not None,
+              "--check without the mocks: the Falcon line says fd 5 is not open")
+        check(re.search(r"(?m)^safety node 16 on fd:4 \(an inherited socketpair\): FAILED: descriptor 4 is not open", out2) is not None,
+              "--check without the mocks: the safety-node line says fd 4 is not open")
+        rc3, out3 = run(check_argv[:check_argv.index("--config") + 1] + [site] + check_argv[check_argv.index("--config") + 2:])
+        check(rc3 == 1 and re.search(r"(?m)^Falcon \(USB, first found\): FAILED: ", out3) is not None,
+              "--check on the site's transports: the Falcon line names the USB device (none here)")
+        check(re.search(r"(?m)^safety node 16 on CAN interface can0: FAILED: ", out3) is not None,
+              "--check on the site's transports: the safety-node line names can0 (no SocketCAN here)")
 
     if cwd == WORK and "--scenario" in argv:
         # The rehearsal's summary.json names the build, as the site's does: the same commit as `vf2d --version`.

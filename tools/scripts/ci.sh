@@ -18,6 +18,9 @@
 #   6. aarch64  — optional (not in the default list: VF2_CI_STAGES="… aarch64"): the cross build of the daemon, the
 #                 tools and the core/config/driver tests for aarch64 with Debian's multiarch arm64 libraries, the
 #                 tests, `vf2d --version` and the quick main job under qemu-user (tools/scripts/cross-aarch64.sh).
+#   7. deb-install — optional (VF2_CI_STAGES="… deb-install"; needs root and the network): `apt install
+#                 ./vf2_*.deb` in a fresh debootstrapped Debian 12 root, then vf2d --version, the quick main job, the
+#                 user, groups, unit, rules and every listed file in it (tools/scripts/check-deb-install.sh).
 # VF2_CI_STAGES picks stages (default "default release asan tsan fuzz"), e.g. VF2_CI_STAGES=default for a quick check.
 # CI's time is bounded (90 min on 2 cores): a release/sanitizer/fuzz stage starts only if its expected duration still
 # fits in VF2_CI_BUDGET_S (default 4800 s = 80 min) after the stages before it; a stage that does not fit is
@@ -75,6 +78,10 @@ release_stage() {
   echo "ci: release core and driver tests passed"
 }
 
+deb_install_stage() {
+  bash tools/scripts/check-deb-install.sh "$PWD/build/deb-usr"
+}
+
 aarch64_stage() {
   bash tools/scripts/install-deps.sh --cross-arm64
   bash tools/scripts/cross-aarch64.sh "$PWD/build/aarch64-full"
@@ -92,7 +99,8 @@ for stage in $stages; do
     tsan) run_stage tsan cmake --workflow --preset tsan-ci ;;
     fuzz) run_stage fuzz fuzz_stage ;;
     aarch64) run_stage aarch64 aarch64_stage ;;
-    *) echo "ci: unknown stage '$stage' (default, release, asan, tsan, fuzz, aarch64)" >&2; exit 2 ;;
+    deb-install) run_stage deb-install deb_install_stage ;;
+    *) echo "ci: unknown stage '$stage' (default, release, asan, tsan, fuzz, aarch64, deb-install)" >&2; exit 2 ;;
   esac
 done
 echo "=== ci: passed: ${timings[*]}; total ${SECONDS} s ==="

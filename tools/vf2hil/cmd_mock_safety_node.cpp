@@ -1,5 +1,5 @@
 // vf2hil mock-safety-node [options] CMD…: the mock CANopen safety-I/O node (MockSafetyNode) in real time, on a
-// socketpair whose other end CMD inherits as descriptor 3 — so `vf2ctl estop --interface fd:3` can be tried
+// socketpair whose other end CMD inherits as descriptor 3 (--fd N: as N) — so `vf2ctl estop --interface fd:3` can be tried
 // on a machine without SocketCAN, over the same frames (struct can_frame) a CAN_RAW socket carries.
 // With --with-controller a stand-in for vf2d's side of the bus runs too: NMT start, the controller's
 // heartbeat (0x701) every 10 ms and RPDO1 asking for drive + blast valve while the node's inputs are healthy,
@@ -17,6 +17,7 @@
 #include <thread>
 #include <vector>
 
+#include "exec_with_socketpair.hpp"
 #include "hil_commands.hpp"
 #include "vf2/tools/steady_ns.hpp"
 #include "vf2/drivers/estop_can/socketpair_can_channel.hpp"
@@ -39,39 +40,15 @@ struct Options {
   bool with_controller = false;
   double controller_delay_ms = 0.0;  // the stand-in reacts to a press this much later (a negative control)
   int node_id = 16;
+  int fd = 3;  // the command's descriptor for the bus
 };
 
 int run(const Options& opt) {
-  if (opt.exec.empty()) {
-    std::fprintf(stderr, "vf2hil mock-safety-node: --exec needs a command\n");
-    return 2;
-  }
-  int fds[2] = {-1, -1};
-  if (::socketpair(AF_UNIX, SOCK_SEQPACKET, 0, fds) != 0) {
-    std::perror("vf2hil mock-safety-node: socketpair");
-    return 1;
-  }
-  const pid_t child = ::fork();
-  if (child < 0) {
-    std::perror("vf2hil mock-safety-node: fork");
-    return 1;
-  }
-  if (child == 0) {
-    ::close(fds[0]);
-    if (fds[1] != 3) {
-      ::dup2(fds[1], 3);
-      ::close(fds[1]);
-    }
-    std::vector<char*> argv;
-    for (const auto& a : opt.exec) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    ::execvp(argv[0], argv.data());
-    std::perror("vf2hil mock-safety-node: exec");
-    ::_exit(127);
-  }
-  ::close(fds[1]);
+  const Spawned spawned = exec_with_socketpair(opt.exec, opt.fd, "vf2hil mock-safety-node");
+  if (spawned.pid < 0) return opt.exec.empty() ? 2 : 1;
+  const pid_t child = spawned.pid;
   vf2::drivers::estop_can::SocketpairCanChannel wire;
-  (void)wire.adopt(fds[0]);
+  (void)wire.adopt(spawned.mock_fd);
 
   // The node and the stand-in controller on one in-memory bus; a bridge endpoint forwards both ways.
   vf2::mocks::MemoryCanBus bus;
@@ -137,24 +114,26 @@ int run(const Options& opt) {
     while (wire.receive(f, 0) == vf2::hal::CanStatus::Ok) (void)bridge_ep.send(f);
     std::this_thread::sleep_for(std::chrono::microseconds(500));
   }
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 1;
+  return exit_code_of(status);
 }
 
 const Registrar reg([](CLI::App& app, int& exit_code) {
   auto opt = std::make_shared<Options>();
   CLI::App* c = app.add_subcommand("mock-safety-node",
-                                   "the mock CANopen safety node (real time) on a socketpair given to a command as fd 3");
+                                   "the mock CANopen safety node (real time) on a socketpair given to a command as fd 3 (--fd N)");
   c->add_option("--press-at", opt->press_at, "press the e-stop this many seconds after start");
   c->add_option("--release-at", opt->release_at, "release it");
   c->add_option("--controller-delay-ms", opt->controller_delay_ms,
                 "the stand-in controller turns its outputs off this much after the press (a slow controller)");
   c->add_option("--node-id", opt->node_id, "the node's CANopen id")->check(CLI::Range(1, 127));
+  c->add_option("--fd", opt->fd, "the command gets the bus as this descriptor (default 3; vf2d: [safety_io] interface = \"fd:N\")")
+      ->check(CLI::Range(3, 1023));
   c->add_flag("--with-controller", opt->with_controller,
               "also run a stand-in controller (NMT start, heartbeat, RPDO1 following the e-stop)");
   // Everything after the options is the command, unparsed: `vf2hil mock-safety-node --with-controller
   // vf2ctl estop --interface fd:3 watch`.
   c->prefix_command();
-  c->footer("The first argument that is not an option starts the command to run; it gets the bus as fd 3.");
+  c->footer("The first argument that is not an option starts the command to run; it gets the bus as fd 3 (--fd N).");
   c->callback([c, opt, &exit_code] {
     opt->exec = c->remaining();
     exit_code = run(*opt);

@@ -14,10 +14,13 @@
 #include "vf2/board/content_hash.hpp"
 #include "vf2/board/map_file.hpp"
 #include "vf2/board/telemetry_files.hpp"
+#include "vf2/config/descriptor_spec.hpp"
 #include "vf2/config/path_file.hpp"
 #include "vf2/drivers/denso/denso_link.hpp"
 #include "vf2/drivers/estop_can/safety_io_node.hpp"
 #include "vf2/drivers/estop_can/socketcan_channel.hpp"
+#include "vf2/drivers/estop_can/socketpair_can_channel.hpp"
+#include "vf2/drivers/falcon/fd_ftdi_link.hpp"
 #include "vf2/drivers/falcon/falcon_device.hpp"
 #include "vf2/drivers/falcon/libftdi_link.hpp"
 #include "vf2/drivers/serial/serial_factory.hpp"
@@ -30,18 +33,49 @@
 
 namespace vf2::boards {
 
-BridgePcBoard::BridgePcBoard(const config::Config& cfg) {
+namespace {
+
+// The transports, chosen by the configuration; everything above them is the same composition whichever
+// is used. The real ones (libftdi1, SocketCAN) are the defaults; "fd:N" is a descriptor inherited from a
+// host-side mock in another process (config/descriptor_spec.hpp). `fd` is the descriptor to take:
+// the configured one for the board, a duplicate for a check (its link closes it again).
+std::unique_ptr<hal::FtdiLink> make_falcon_link(const config::FalconConfig& fc, int fd) {
+  if (config::inherited_fd(fc.device) >= 0) return std::make_unique<drivers::falcon::FdFtdiLink>(fd);
   drivers::falcon::LibFtdiOptions fo;
-  fo.serial_number = cfg.falcon.serial_number;
-  fo.usb_read_timeout_ms = static_cast<int>(cfg.falcon.io.usb_read_timeout_ms);
-  ftdi_ = std::make_unique<drivers::falcon::LibFtdiLink>(fo);
+  fo.serial_number = fc.serial_number;
+  fo.usb_read_timeout_ms = static_cast<int>(fc.io.usb_read_timeout_ms);
+  return std::make_unique<drivers::falcon::LibFtdiLink>(fo);
+}
+
+std::unique_ptr<hal::CanChannel> make_safety_channel(const config::SafetyIoConfig& sc, int fd) {
+  if (config::inherited_fd(sc.interface) < 0) return std::make_unique<drivers::estop_can::SocketCanChannel>(sc.interface);
+  auto ch = std::make_unique<drivers::estop_can::SocketpairCanChannel>();
+  if (!ch->adopt_inherited(fd))
+    throw std::runtime_error("safety_io: interface " + sc.interface + ": " + ch->last_error() +
+                             " (start vf2d under `vf2hil mock-safety-node --fd " + sc.interface.substr(3) + " …`)");
+  return ch;
+}
+
+std::string falcon_name(const config::FalconConfig& fc) {
+  if (config::inherited_fd(fc.device) >= 0) return "Falcon (" + fc.device + ", an inherited socketpair)";
+  return "Falcon (USB" + (fc.serial_number.empty() ? std::string(", first found") : ", serial " + fc.serial_number) + ")";
+}
+
+std::string safety_bus_name(const config::SafetyIoConfig& sc) {
+  return config::inherited_fd(sc.interface) >= 0 ? sc.interface + " (an inherited socketpair)" : "CAN interface " + sc.interface;
+}
+
+}  // namespace
+
+BridgePcBoard::BridgePcBoard(const config::Config& cfg) {
+  ftdi_ = make_falcon_link(cfg.falcon, config::inherited_fd(cfg.falcon.device));
   kept_ftdi_ = std::make_unique<KeptFtdiLink>("Falcon", *ftdi_);
   haptic_ = std::make_unique<drivers::falcon::FalconDevice>(*kept_ftdi_, cfg.falcon);
   serial_ = drivers::serial::make_serial_stream(cfg.robot_link.port, cfg.robot_link.baud, cfg.robot_link.backend);
   if (!serial_) throw std::runtime_error("robot_link: no serial backend for port '" + cfg.robot_link.port + "'");
   kept_serial_ = std::make_unique<KeptByteStream>("robot link " + cfg.robot_link.port, *serial_);
   robot_ = std::make_unique<drivers::denso::DensoLink>(*kept_serial_, cfg.robot_link);
-  can_ = std::make_unique<drivers::estop_can::SocketCanChannel>(cfg.safety_io.interface);
+  can_ = make_safety_channel(cfg.safety_io, config::inherited_fd(cfg.safety_io.interface));
   kept_can_ = std::make_unique<KeptCanChannel>("safety node on " + cfg.safety_io.interface, *can_);
   safety_ = std::make_unique<drivers::estop_can::SafetyIoNode>(*kept_can_, cfg.safety_io);
 }
@@ -66,29 +100,37 @@ std::vector<DeviceCheck> check_devices(const config::Config& cfg) {
   }
   {
     DeviceCheck d;
-    d.device = "safety node " + std::to_string(cfg.safety_io.node_id) + " on CAN interface " + cfg.safety_io.interface;
-    drivers::estop_can::SocketCanChannel can(cfg.safety_io.interface);
-    const hal::CanStatus st = can.open();
-    if (st != hal::CanStatus::Ok) {
-      d.why = std::string(hal::to_string(st)) + ": " + can.last_error();
-    } else {
-      d.ready = true;
-      can.close();
+    d.device = "safety node " + std::to_string(cfg.safety_io.node_id) + " on " + safety_bus_name(cfg.safety_io);
+    // An inherited descriptor is checked on a duplicate: the check must not take the daemon's end.
+    const int fd = config::inherited_fd(cfg.safety_io.interface);
+    try {
+      if (fd >= 0 && !drivers::falcon::check_inherited_seqpacket(fd, d.why)) throw std::runtime_error(d.why);
+      const auto can = make_safety_channel(cfg.safety_io, fd >= 0 ? ::dup(fd) : -1);
+      const hal::CanStatus st = can->open();
+      if (st != hal::CanStatus::Ok) {
+        d.why = std::string(hal::to_string(st)) + ": " + can->last_error();
+      } else {
+        d.ready = true;
+        can->close();
+      }
+    } catch (const std::exception& e) {
+      d.why = e.what();
     }
     out.push_back(d);
   }
   {
     DeviceCheck d;
-    d.device = "Falcon (USB" + (cfg.falcon.serial_number.empty() ? std::string(", first found") : ", serial " + cfg.falcon.serial_number) + ")";
-    drivers::falcon::LibFtdiOptions fo;
-    fo.serial_number = cfg.falcon.serial_number;
-    drivers::falcon::LibFtdiLink link(fo);
-    if (link.open() != hal::LinkStatus::Ok) {
-      d.why = link.last_error();
+    d.device = falcon_name(cfg.falcon);
+    const int fd = config::inherited_fd(cfg.falcon.device);
+    const auto link = make_falcon_link(cfg.falcon, fd >= 0 ? ::dup(fd) : -1);
+    if (fd >= 0 && !drivers::falcon::check_inherited_seqpacket(fd, d.why)) {
+      // the descriptor itself named (not its failed duplicate)
+    } else if (link->open() != hal::LinkStatus::Ok) {
+      d.why = link->last_error();
       if (d.why.empty()) d.why = "open failed";
     } else {
       d.ready = true;
-      link.close();
+      link->close();
     }
     out.push_back(d);
   }

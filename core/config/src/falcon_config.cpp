@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "vf2/config/descriptor_spec.hpp"
 #include "vf2/config/reader.hpp"
 
 namespace vf2::config {
@@ -18,6 +19,15 @@ FalconConfig read_falcon(Section& s) {
                                                    "(VID 0x0403, PID 0xCB48)"}, "");
   c.firmware_path = s.string({"firmware_path", "", "path of the Falcon firmware image from Novint's driver/SDK "
                                                    "install (not shipped with vf2); loaded after power-up"}, "");
+  c.device = s.string({"device", "", "how the Falcon's FTDI byte stream is reached: usb (libftdi1, the real device) or "
+                                     "fd:N (an inherited socketpair end: a mock Falcon in another process, "
+                                     "`vf2hil mock-falcon --fd N`)"}, "usb");
+  if (c.device != "usb" && inherited_fd(c.device) < 0) {
+    s.error("device", "expected usb or fd:N with a descriptor number N from " + std::to_string(kMinInheritedFd) + " to " +
+                          std::to_string(kMaxInheritedFd),
+            "\"" + c.device + "\"");
+    c.device = "usb";
+  }
   if (c.serial_number.size() > 64) s.error("serial_number", "longer than 64 characters", c.serial_number);
 
   Section homing = s.sub({"homing", "", "homing of the three motors"});

@@ -1,5 +1,6 @@
 #include "vf2/config/safety_io_config.hpp"
 
+#include "vf2/config/descriptor_spec.hpp"
 #include "vf2/config/reader.hpp"
 
 namespace vf2::config {
@@ -24,9 +25,18 @@ SafetyIoConfig read_safety_io(Section& s) {
   const Range node_range{1, 127};
   const Range ms_range{1, 65535};  // CANopen heartbeat/event-timer objects are UNSIGNED16 ms
 
-  c.interface = s.string({"interface", "", "SocketCAN interface of the safety-I/O bus (e.g. can0, vcan0)"},
+  c.interface = s.string({"interface", "", "SocketCAN interface of the safety-I/O bus (e.g. can0, vcan0), or fd:N: "
+                                           "an inherited socketpair end carrying struct can_frame (a mock node in "
+                                           "another process, `vf2hil mock-safety-node --fd N`)"},
                          c.interface);
-  if (!valid_interface_name(c.interface)) {
+  if (looks_like_fd_spec(c.interface)) {
+    if (inherited_fd(c.interface) < 0) {
+      s.error("interface", "fd:N needs a descriptor number N from " + std::to_string(kMinInheritedFd) + " to " +
+                               std::to_string(kMaxInheritedFd),
+              "\"" + c.interface + "\"");
+      c.interface = SafetyIoConfig{}.interface;
+    }
+  } else if (!valid_interface_name(c.interface)) {
     s.error("interface", "not a Linux interface name: 1..15 printable characters without '/', ':' or spaces",
             "\"" + c.interface + "\"");
     c.interface = SafetyIoConfig{}.interface;

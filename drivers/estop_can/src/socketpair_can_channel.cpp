@@ -1,15 +1,21 @@
 #include "vf2/drivers/estop_can/socketpair_can_channel.hpp"
 
+#include <fcntl.h>
+#include <poll.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdio>
 
 namespace vf2::drivers::estop_can {
 
 using hal::CanStatus;
 
-SocketpairCanChannel::~SocketpairCanChannel() { close(); }
+SocketpairCanChannel::~SocketpairCanChannel() {
+  close();
+  if (inherited_fd_ >= 0) ::close(inherited_fd_);
+}
 
 CanStatus SocketpairCanChannel::create_pair(SocketpairCanChannel& a, SocketpairCanChannel& b) {
   a.close();
@@ -38,20 +44,42 @@ bool SocketpairCanChannel::adopt(int fd) {
     return false;
   }
   close();
+  if (inherited_fd_ >= 0 && inherited_fd_ != fd) ::close(inherited_fd_);
+  inherited_fd_ = -1;
   fd_ = fd;
   filter_.reset_bus_state();
   error_.set("no error");
   return true;
 }
 
+bool SocketpairCanChannel::adopt_inherited(int fd) {
+  if (!adopt(fd)) return false;
+  inherited_fd_ = fd;
+  (void)::fcntl(fd, F_SETFD, FD_CLOEXEC);  // not passed on to what the daemon might start
+  return true;
+}
+
 CanStatus SocketpairCanChannel::open() {
+  if (fd_ < 0 && inherited_fd_ >= 0) {
+    pollfd p{inherited_fd_, static_cast<short>(POLLRDHUP), 0};
+    if (::poll(&p, 1, 0) < 0 || (p.revents & (POLLHUP | POLLRDHUP | POLLERR | POLLNVAL)) != 0) {
+      char text[160];
+      std::snprintf(text, sizeof text, "the process on the other end of fd:%d (the safety node's socketpair) has closed it",
+                    inherited_fd_);
+      error_.set(text);
+      return CanStatus::Disconnected;
+    }
+    fd_ = inherited_fd_;
+    filter_.reset_bus_state();
+    error_.set("no error");
+  }
   if (fd_ >= 0) return CanStatus::Ok;
   error_.set("socketpair CAN end is not connected: call SocketpairCanChannel::create_pair() first");
   return CanStatus::NotOpen;
 }
 
 void SocketpairCanChannel::close() {
-  if (fd_ >= 0) ::close(fd_);
+  if (fd_ >= 0 && fd_ != inherited_fd_) ::close(fd_);
   fd_ = -1;
 }
 

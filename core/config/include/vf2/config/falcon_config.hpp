@@ -47,6 +47,7 @@ inline constexpr double kFalconPacketPeriodS = 1e-3;  // the plausibility bound 
 [[nodiscard]] std::int64_t falcon_min_counts_per_ms(double max_grip_speed_m_per_s);
 
 struct FalconConfig {
+  std::string device = "usb";  // "usb" (libftdi1) or "fd:N" (an inherited socketpair: descriptor_spec.hpp)
   std::string serial_number;  // "" = the first Falcon found
   std::string firmware_path;  // "" = none configured (only works if firmware already runs)
   FalconHomingConfig homing;

@@ -13,7 +13,7 @@ namespace vf2::config {
 class Section;
 
 struct SafetyIoConfig {
-  std::string interface = "can0";            // SocketCAN interface name (IFNAMSIZ - 1 = 15 chars max)
+  std::string interface = "can0";            // SocketCAN interface name (IFNAMSIZ - 1 = 15 chars max), or fd:N
   std::uint8_t node_id = 16;                 // the safety-I/O node, 1..127
   std::uint8_t controller_node_id = 1;       // our own heartbeat's node id, 1..127, != node_id
   std::int64_t node_heartbeat_period_ms = 10;    // the node's producer period (expected)

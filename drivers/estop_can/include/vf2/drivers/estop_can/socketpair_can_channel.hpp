@@ -21,8 +21,14 @@ class SocketpairCanChannel final : public hal::CanChannel {
   // Takes over one end created elsewhere (e.g. inherited across exec by a tool run under `vf2hil
   // mock-safety-node --exec`); true when `fd` is an AF_UNIX SOCK_SEQPACKET socket.
   bool adopt(int fd);
+  // Takes an end inherited from the process that started this one for the channel's lifetime
+  // (`[safety_io] interface = "fd:N"`, the bridge_pc board under `vf2hil mock-safety-node --fd N`):
+  // close() only stops using it and open() takes it up again while the peer is there, so the device
+  // keeper's close/reopen cycle after a loss works as with SocketCAN. The destructor closes it.
+  bool adopt_inherited(int fd);
 
-  hal::CanStatus open() override;  // Ok if this end is connected; it cannot reconnect by itself
+  // Ok if this end is connected (an inherited end: and its peer has not hung up); it cannot reconnect by itself.
+  hal::CanStatus open() override;
   void close() override;
   [[nodiscard]] bool is_open() const override { return fd_ >= 0; }
   hal::CanStatus send(const hal::CanFrame& frame) override;
@@ -36,6 +42,7 @@ class SocketpairCanChannel final : public hal::CanChannel {
 
  private:
   int fd_ = -1;
+  int inherited_fd_ = -1;  // adopt_inherited(): kept across close()
   hal::CanSoftwareFilter filter_;
   hal::CanChannelStats stats_;
   ErrorText error_;
