@@ -166,7 +166,10 @@ TEST_CASE("Negative control: without the baud-rate messages the upload fails, na
   Nanoseconds now = 0;
   CHECK(configure(dev, side, now) != HapticResult::Ok);
   CHECK_FALSE(dev.firmware_uploaded());
-  CHECK(side.mock.uploads_completed() == 0);
+  // The upload itself runs at the raw divisor (still replayed); the runtime rate after it is never set on the
+  // mock's chip, so the new firmware's answer is never heard: the stage is named.
+  INFO(dev.last_error());
+  CHECK_THAT(dev.last_error(), Catch::Contains("after the upload"));
 }
 
 TEST_CASE("fd link: the peer closing is Disconnected at once, open() says why; a non-socket is refused",
