@@ -40,12 +40,17 @@ skipped=()
 # driver tests: measured cold (no ccache hit, niced, beside four other engineers' builds) 1,868 s to configure and
 # build the four executables with their libraries — of which ~1,000 s the 48 test sources, the libraries being
 # the ones the tools build anyway — and 59 s to run them; a warm ccache makes the build a few seconds.
-# aarch64: NOT measured to the end yet. The only measurement (session 6, cold: no ccache entry for the cross
-# compiler; -j1 niced beside five other engineers' builds, load 14-20): configure 8 s, then 37 of 220 build steps
-# in 33 min (the core, then core/config) before it was stopped to free the machine. At that pace the cold build is
-# hours, so the stage is expected NOT to fit: 5400 s here makes it print SKIPPED at the default budget; raise
-# VF2_CI_BUDGET_S to run it, and replace 5400 with the time this stage prints.
-declare -A expected=([default]=0 [release]=2800 [asan]=1800 [tsan]=240 [fuzz]=420 [aarch64]=5400)
+# aarch64: NOT measured to the end yet. Session 6 (cold: no ccache entry for the cross compiler; -j1 niced beside
+# five other engineers' builds, load 14-20): configure 8 s, then 37 of 220 build steps in 33 min before it was
+# stopped. Session 7 (tools/scripts/results/aarch64-qemu.txt): Release (-O3, no -g), -j1 at nice 19 beside four
+# other engineers' builds (load 8-14): 90 of 225 steps in 64 min (23 of them ccache hits left by session 6), then
+# stopped at the session's end — the daemon, the tools and the tests were never linked, so nothing ran under qemu.
+# At the pace measured (~1.4 steps/min under that load) the whole cold build is ~160 min: 9600 s below is that
+# PROJECTION, not a measurement; the stage does not fit the default budget and prints SKIPPED. On an idle
+# 2-core machine with -j2 it is expected much shorter; replace 9600 with the time this stage prints.
+# deb-install: NOT measured to the end yet (900 s is a guess: debootstrap measured 120 s, the package build from a
+# warm ccache, the install and the main job); replace it with the time this stage prints.
+declare -A expected=([default]=0 [release]=2800 [asan]=1800 [tsan]=240 [fuzz]=420 [aarch64]=9600 [deb-install]=900)
 run_stage() {
   local name=$1; shift
   if (( SECONDS + ${expected[$name]:-0} > budget )); then
