@@ -11,6 +11,7 @@
 # Needs root (debootstrap, chroot, mount), debootstrap, dpkg-dev, the network (the Debian mirror of
 # /etc/apt/sources.list.d/debian.sources). Never touches the host's packages or users.
 # usage: check-deb-install.sh [BUILD_DIR]   env: VF2_DEB_ROOT (default: a folder beside the repository)
+#        VF2_DEB=FILE: check that package instead of building one (its build's prefix is not checked then)
 #        VF2_DEB_RESULT=FILE writes the transcript and the verdict there (the committed results file).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/../.." && pwd)"
@@ -25,7 +26,14 @@ say() { echo "check-deb-install: $*" | tee -a "$log"; }
 [ "$(id -u)" -eq 0 ] || { echo "check-deb-install: needs root (debootstrap, chroot, mount)" >&2; exit 2; }
 command -v debootstrap >/dev/null || { echo "check-deb-install: debootstrap missing (apt-get install debootstrap)" >&2; exit 2; }
 
-# 1. The package, from a /usr-prefixed build folder.
+# 1. The package, from a /usr-prefixed build folder (or VF2_DEB).
+t1=$SECONDS
+if [ -n "${VF2_DEB:-}" ]; then
+  deb="$VF2_DEB"
+  [ -f "$deb" ] || { echo "check-deb-install: VF2_DEB=$deb: no such file" >&2; exit 2; }
+  say "package $(basename "$deb") given (VF2_DEB=$deb): not built here, its install prefix not checked"
+  version_built=""
+else
 mkdir -p "$(dirname "$build")"
 if [ ! -f "$build/CMakeCache.txt" ]; then
   cmake -S "$root" -B "$build" -G Ninja -DCMAKE_TOOLCHAIN_FILE="$root/toolchain/x86_64-linux-gnu.cmake" \
@@ -34,7 +42,6 @@ if [ ! -f "$build/CMakeCache.txt" ]; then
 fi
 grep -q '^CMAKE_INSTALL_PREFIX:PATH=/usr$' "$build/CMakeCache.txt" ||
   { echo "check-deb-install: $build is not configured with CMAKE_INSTALL_PREFIX=/usr" >&2; exit 2; }
-t1=$SECONDS
 nice cmake --build "$build" -j"$jobs" >"$build/check-deb-build.log" 2>&1 || { tail -30 "$build/check-deb-build.log"; exit 1; }
 rm -rf "$build/deb"
 (cd "$build" && cpack -G DEB -B "$build/deb" --config "$build/CPackConfig.cmake" >"$build/check-deb-cpack.log" 2>&1) ||
@@ -43,6 +50,7 @@ deb=$(ls "$build"/deb/vf2_*.deb)
 say "package $(basename "$deb") ($(du -k "$deb" | cut -f1) KiB), built in $((SECONDS - t1)) s"
 version_built=$("$build/tools/vf2d/vf2d" --version)
 
+fi
 # 2. A fresh Debian 12: the pristine minimal root once, a copy of it for this run.
 t2=$SECONDS
 if [ ! -x "$pristine/usr/bin/apt-get" ]; then
@@ -86,7 +94,9 @@ say "apt-get install -y ./$(basename "$deb"): $(grep -c '^Setting up' "$base/apt
 fail=0
 verdict() { if [ "$1" = ok ]; then say "ok: $2"; else say "FAILED: $2"; fail=1; fi; }
 v=$(in_root vf2d --version); say "vf2d --version: $v"
-[ "$v" = "$version_built" ] && verdict ok "the installed vf2d is the built one ($version_built)" || verdict no "vf2d --version: '$v', built '$version_built'"
+if [ -z "$version_built" ]; then say "note: the package was given: its vf2d is not compared with a build here"
+elif [ "$v" = "$version_built" ]; then verdict ok "the installed vf2d is the built one ($version_built)"
+else verdict no "vf2d --version: '$v', built '$version_built'"; fi
 c=$(in_root vf2ctl --version); say "vf2ctl --version: $c"
 [[ "$c" == vf2ctl\ * ]] && verdict ok "vf2ctl runs" || verdict no "vf2ctl --version: '$c'"
 # The main job, as the vf2 user would run it (a clean working directory, outside any source tree).
@@ -124,7 +134,7 @@ if [ -n "${VF2_DEB_RESULT:-}" ]; then
   {
     echo "# apt install ./vf2_*.deb on a fresh Debian 12 (tools/scripts/check-deb-install.sh)"
     echo "# when: $(date -u +%Y-%m-%dT%H:%M:%SZ); host: $(uname -srm); commit: $(git -C "$root" rev-parse --short HEAD)$(git -C "$root" diff --quiet HEAD -- . ':!tools/scripts/results' || echo -dirty)"
-    echo "# package: $(basename "$deb"), from $build (prefix /usr); root: debootstrap --variant=minbase bookworm"
+    echo "# package: $(basename "$deb"), $([ -n "${VF2_DEB:-}" ] && echo "given: $VF2_DEB" || echo "built from $build (prefix /usr)"); sha256 $(sha256sum "$deb" | cut -c1-16)…; root: debootstrap --variant=minbase bookworm, the host's mirror and security suites"
     cat "$log"
   } >"$VF2_DEB_RESULT"
 fi

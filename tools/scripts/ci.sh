@@ -48,8 +48,10 @@ skipped=()
 # At the pace measured (~1.4 steps/min under that load) the whole cold build is ~160 min: 9600 s below is that
 # PROJECTION, not a measurement; the stage does not fit the default budget and prints SKIPPED. On an idle
 # 2-core machine with -j2 it is expected much shorter; replace 9600 with the time this stage prints.
-# deb-install: NOT measured to the end yet (900 s is a guess: debootstrap measured 120 s, the package build from a
-# warm ccache, the install and the main job); replace it with the time this stage prints.
+# deb-install: measured in parts (tools/scripts/results/deb-install-bookworm.txt): debootstrap 120 s (once; later runs
+# copy the pristine root, 2 s), apt install + the main job + the checks 25-30 s. The /usr-prefixed package build was
+# NOT measured to the end (141 of 177 steps in 55 min, ccache cold for much of it, beside four other builds); 900 s
+# assumes a warm ccache. Replace it with the time this stage prints.
 declare -A expected=([default]=0 [release]=2800 [asan]=1800 [tsan]=240 [fuzz]=420 [aarch64]=9600 [deb-install]=900)
 run_stage() {
   local name=$1; shift
