@@ -18,6 +18,9 @@
 #   6. aarch64  — optional (not in the default list: VF2_CI_STAGES="… aarch64"): the cross build of the daemon, the
 #                 tools and the core/config/driver tests for aarch64 with Debian's multiarch arm64 libraries, the
 #                 tests, `vf2d --version` and the quick main job under qemu-user (tools/scripts/cross-aarch64.sh).
+#   7. deb-install — optional (VF2_CI_STAGES="… deb-install"; needs root and the network): `apt install
+#                 ./vf2_*.deb` in a fresh debootstrapped Debian 12 root, then vf2d --version, the quick main job, the
+#                 user, groups, unit, rules and every listed file in it (tools/scripts/check-deb-install.sh).
 # VF2_CI_STAGES picks stages (default "default release asan tsan fuzz"), e.g. VF2_CI_STAGES=default for a quick check.
 # CI's time is bounded (90 min on 2 cores): a release/sanitizer/fuzz stage starts only if its expected duration still
 # fits in VF2_CI_BUDGET_S (default 4800 s = 80 min) after the stages before it; a stage that does not fit is
@@ -37,12 +40,19 @@ skipped=()
 # driver tests: measured cold (no ccache hit, niced, beside four other engineers' builds) 1,868 s to configure and
 # build the four executables with their libraries — of which ~1,000 s the 48 test sources, the libraries being
 # the ones the tools build anyway — and 59 s to run them; a warm ccache makes the build a few seconds.
-# aarch64: NOT measured to the end yet. The only measurement (session 6, cold: no ccache entry for the cross
-# compiler; -j1 niced beside five other engineers' builds, load 14-20): configure 8 s, then 37 of 220 build steps
-# in 33 min (the core, then core/config) before it was stopped to free the machine. At that pace the cold build is
-# hours, so the stage is expected NOT to fit: 5400 s here makes it print SKIPPED at the default budget; raise
-# VF2_CI_BUDGET_S to run it, and replace 5400 with the time this stage prints.
-declare -A expected=([default]=0 [release]=2800 [asan]=1800 [tsan]=240 [fuzz]=420 [aarch64]=5400)
+# aarch64: NOT measured to the end yet. Session 6 (cold: no ccache entry for the cross compiler; -j1 niced beside
+# five other engineers' builds, load 14-20): configure 8 s, then 37 of 220 build steps in 33 min before it was
+# stopped. Session 7 (tools/scripts/results/aarch64-qemu.txt): Release (-O3, no -g), -j1 at nice 19 beside four
+# other engineers' builds (load 8-14): 90 of 225 steps in 64 min (23 of them ccache hits left by session 6), then
+# stopped at the session's end — the daemon, the tools and the tests were never linked, so nothing ran under qemu.
+# At the pace measured (~1.4 steps/min under that load) the whole cold build is ~160 min: 9600 s below is that
+# PROJECTION, not a measurement; the stage does not fit the default budget and prints SKIPPED. On an idle
+# 2-core machine with -j2 it is expected much shorter; replace 9600 with the time this stage prints.
+# deb-install: measured in parts (tools/scripts/results/deb-install-bookworm.txt): debootstrap 120 s (once; later runs
+# copy the pristine root, 2 s), apt install + the main job + the checks 25-30 s. The /usr-prefixed package build was
+# NOT measured to the end (141 of 177 steps in 55 min, ccache cold for much of it, beside four other builds); 900 s
+# assumes a warm ccache. Replace it with the time this stage prints.
+declare -A expected=([default]=0 [release]=2800 [asan]=1800 [tsan]=240 [fuzz]=420 [aarch64]=9600 [deb-install]=900)
 run_stage() {
   local name=$1; shift
   if (( SECONDS + ${expected[$name]:-0} > budget )); then
@@ -75,6 +85,10 @@ release_stage() {
   echo "ci: release core and driver tests passed"
 }
 
+deb_install_stage() {
+  bash tools/scripts/check-deb-install.sh "$PWD/build/deb-usr"
+}
+
 aarch64_stage() {
   bash tools/scripts/install-deps.sh --cross-arm64
   bash tools/scripts/cross-aarch64.sh "$PWD/build/aarch64-full"
@@ -92,7 +106,8 @@ for stage in $stages; do
     tsan) run_stage tsan cmake --workflow --preset tsan-ci ;;
     fuzz) run_stage fuzz fuzz_stage ;;
     aarch64) run_stage aarch64 aarch64_stage ;;
-    *) echo "ci: unknown stage '$stage' (default, release, asan, tsan, fuzz, aarch64)" >&2; exit 2 ;;
+    deb-install) run_stage deb-install deb_install_stage ;;
+    *) echo "ci: unknown stage '$stage' (default, release, asan, tsan, fuzz, aarch64, deb-install)" >&2; exit 2 ;;
   esac
 done
 echo "=== ci: passed: ${timings[*]}; total ${SECONDS} s ==="
