@@ -84,4 +84,33 @@ std::size_t make_raster(const Vec3& corner, const Vec3& u, const Vec3& v, double
   return n;
 }
 
+double footprint_row_spacing(double stream_length, double spread, double overlap) {
+  if (!(stream_length > 0.0) || !(spread > 0.0 && spread < kPi) || !(overlap > -1.0 && overlap < 1.0)) return 0.0;
+  return 2.0 * stream_length * std::tan(0.5 * spread) * (1.0 - overlap);
+}
+
+std::size_t make_coverage_raster(const Vec3& corner, const Vec3& u, const Vec3& v, double width, double height, double spread,
+                                 double overlap, const Vec3& direction, double stream_length, Waypoint* out,
+                                 std::size_t capacity, double* spacing) {
+  const double max_spacing = footprint_row_spacing(stream_length, spread, overlap);
+  if (spacing != nullptr) *spacing = 0.0;
+  if (out == nullptr || !(max_spacing > 0.0) || !(width > 0.0) || !(height >= 0.0) || u.norm() < 1e-12 || v.norm() < 1e-12)
+    return 0;
+  // Rows on both edges and evenly between, no farther apart than the spacing; each row runs one footprint
+  // radius beyond the region at both ends so the region's ends get a whole footprint's chord too.
+  const double r = stream_length * std::tan(0.5 * spread);
+  const auto intervals = static_cast<std::size_t>(std::ceil(height / max_spacing - 1e-9));
+  const double step = intervals > 0 ? height / static_cast<double>(intervals) : 0.0;
+  const Vec3 du = u.normalized(), dv = v.normalized();
+  std::size_t n = 0;
+  for (std::size_t row = 0; row <= intervals && n + 2 <= capacity; ++row) {
+    const Vec3 start = corner + dv * (static_cast<double>(row) * step);
+    const bool forward = row % 2 == 0;
+    out[n++] = Waypoint{start + du * (forward ? -r : width + r), direction, stream_length};
+    out[n++] = Waypoint{start + du * (forward ? width + r : -r), direction, stream_length};
+  }
+  if (spacing != nullptr) *spacing = intervals > 0 ? step : max_spacing;
+  return n;
+}
+
 }  // namespace vf2

@@ -58,4 +58,16 @@ class PathFollower {
                                       double step, const Vec3& direction, double stream_length, Waypoint* out,
                                       std::size_t capacity);
 
+// Coverage rasters (issue 20): the row spacing the spot's footprint allows, 2·r·(1 − overlap) with the
+// footprint radius r = stream_length·tan(spread/2) (core/coverage.hpp); 0 on bad arguments (overlap in
+// (−1, 1): a negative overlap leaves gaps between rows, as a negative control does).
+[[nodiscard]] double footprint_row_spacing(double stream_length, double spread, double overlap);
+// A boustrophedon over the selected region (corner, `width` along u, `height` along v) with rows on both
+// edges and evenly between, at most footprint_row_spacing apart; each row runs r beyond the region at both
+// ends. Returns the waypoint count (0 on bad arguments), the rows' spacing in `spacing` (optional).
+[[nodiscard]] std::size_t make_coverage_raster(const Vec3& corner, const Vec3& u, const Vec3& v, double width,
+                                               double height, double spread, double overlap, const Vec3& direction,
+                                               double stream_length, Waypoint* out, std::size_t capacity,
+                                               double* spacing = nullptr);
+
 }  // namespace vf2
