@@ -25,6 +25,7 @@ ScenarioSummary run_orientation_mode(const ScenarioOptions& opt);
 ScenarioSummary run_stream_length(const ScenarioOptions& opt);
 ScenarioSummary run_six_dof(const ScenarioOptions& opt);
 ScenarioSummary run_restricted_panel(const ScenarioOptions& opt);
+ScenarioSummary run_coverage_raster(const ScenarioOptions& opt);
 
 const std::vector<ScenarioInfo>& scenarios() {
   static const std::vector<ScenarioInfo> list = {
@@ -41,6 +42,12 @@ const std::vector<ScenarioInfo>& scenarios() {
       {"restricted-panel",
        "issue 20: the operator blasts the web beside a plywood panel, then aims at it; 0 ticks with the valve open within the restricted clearance (on the wires)",
        run_restricted_panel},
+      {"coverage-raster",
+       "issue 20: PathFollow blasts a selected web region on a raster spaced from the spot's footprint; >= 95 % covered (on the wires)",
+       run_coverage_raster,
+       {{"spacing-wider", "rows 3 footprint radii apart (overlap -0.5): strips between the rows are never in the footprint",
+         "below 95 %"},
+        {"valve-gated", "the valve output never opens (blast_valve_allowed = false)", "below 95 %"}}},
       {"field-channel",
        "thesis 4.5.4: teleop raster in the channel section; haptic force range, mean EE speed; no intrusion/overrun",
        run_field_channel,

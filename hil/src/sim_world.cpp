@@ -123,6 +123,13 @@ void SimWorld::load_restricted(const std::vector<MapPoint>& points, std::size_t 
   app->set_restricted_maps(&restricted_maps);
 }
 
+void SimWorld::load_coverage(const std::vector<MapPoint>& blast_points) {
+  coverage = std::make_unique<CoverageMap>(params.coverage);
+  const CoverageLoadReport report = coverage->load(blast_points);
+  if (report.status != Status::Ok) throw std::runtime_error("blast points refused by the coverage map: " + report.message);
+  app->set_coverage(coverage.get());
+}
+
 void SimWorld::SimTask::tick(hal::Nanoseconds now) {
   if (w->script) w->script(now);
   w->board->step_devices(now);

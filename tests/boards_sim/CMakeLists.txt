@@ -6,3 +6,5 @@ vf2_add_catch_test(NAME vf2_boards_sim_tests SOURCES test_sim_faults.cpp test_ma
   test_negative_controls.cpp LIBS vf2::hil vf2_test_support)
 # restricted-panel (issue 20) and its negative controls: an executable of its own.
 vf2_add_catch_test(NAME vf2_restricted_panel_tests SOURCES test_restricted_panel.cpp LIBS vf2::hil vf2_test_support)
+# coverage-raster (issue 20) and its negative control: an executable of its own (two quick runs).
+vf2_add_catch_test(NAME vf2_coverage_raster_tests SOURCES test_coverage_raster.cpp LIBS vf2::hil vf2_test_support)

@@ -160,6 +160,7 @@ std::string first_error_of(const std::string& section, const std::string& body) 
   if (section == "platform") (void)read_platform(s);
   if (section == "vf2") (void)read_vf2(s);
   if (section == "map") (void)read_map(s);
+  if (section == "coverage") (void)read_coverage(s);
   REQUIRE_FALSE(d.diag.ok());
   return format(d.diag.errors.front());
 }
@@ -232,4 +233,37 @@ TEST_CASE("field config: bad values are reported with key, line and value") {
     const auto e = first_error_of("map", "bounds_min_mm = [0, 0, 0]\nbounds_max_mm = [1000, 0, 1000]\n");
     CHECK_THAT(e, Catch::Contains("bounds_max_mm"));
   }
+}
+
+TEST_CASE("field config: [coverage] in edge units, defaults, and bad values named (issue 20)") {
+  {
+    Doc d("");
+    auto s = d.section("coverage");
+    const CoverageConfig c = read_coverage(s);
+    REQUIRE(d.diag.ok());
+    CHECK(c.enabled);
+    CHECK(c.spread == Approx(20.0 * kDegToRad));
+    CHECK(c.target_dwell == 300.0);
+    CHECK(c.voxel == Approx(0.025));
+  }
+  {
+    Doc d("[coverage]\nspread_deg = 30\ntarget_dwell_s_per_m2 = 240\nvoxel_mm = 20\ndepth_mm = 40\nover_blast_factor = 2.5\nmax_voxels = 5000\nenabled = false\n");
+    auto s = d.section("coverage");
+    const CoverageConfig c = read_coverage(s);
+    INFO(d.errors());
+    REQUIRE(d.diag.ok());
+    CHECK_FALSE(c.enabled);
+    CHECK(c.spread == Approx(30.0 * kDegToRad));
+    CHECK(c.target_dwell == 240.0);
+    CHECK(c.voxel == Approx(0.020));
+    CHECK(c.depth == Approx(0.040));
+    CHECK(c.over_blast_factor == 2.5);
+    CHECK(c.max_voxels == 5000);
+  }
+  CHECK_THAT(first_error_of("coverage", "spread_deg = 0\n"), Catch::Contains("coverage.spread_deg") && Catch::Contains("0"));
+  CHECK_THAT(first_error_of("coverage", "spread_deg = 180\n"), Catch::Contains("coverage.spread_deg") && Catch::Contains("180"));
+  CHECK_THAT(first_error_of("coverage", "target_dwell_s_per_m2 = 0\n"), Catch::Contains("coverage.target_dwell_s_per_m2"));
+  CHECK_THAT(first_error_of("coverage", "over_blast_factor = 1\n"), Catch::Contains("coverage.over_blast_factor"));
+  CHECK_THAT(first_error_of("coverage", "voxel_mm = 1\n"), Catch::Contains("coverage.voxel_mm") && Catch::Contains("1"));
+  CHECK_THAT(first_error_of("coverage", "spread = 20\n"), Catch::Contains("coverage.spread"));  // misspelt key
 }

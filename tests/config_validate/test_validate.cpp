@@ -354,3 +354,13 @@ TEST_CASE("Rule: Falcon plausibility — a faster limiter refuses the default dr
         "to ≤ 3.74 m/s. Why: the driver drops a packet faster than its bound and two in a row are a lost device "
         "(Hold), so an operator moving fast but physically plausibly would lose Teleop");
 }
+
+TEST_CASE("Rule: the coverage footprint at the shortest stream spans a voxel (issue 20)", "[validate][coverage]") {
+  // J7's minimum 100 mm, spread 10°: diameter 2 · 100 · tan 5° = 17.50 mm < voxel 25 mm → refused; allowed ≤ 17.4.
+  const LoadResult r = load_config("[coverage]\nspread_deg = 10\n", "coverage.toml");
+  const std::string e = only_error(r);
+  CHECK_THAT(e, Catch::Contains("coverage.voxel_mm") && Catch::Contains("17.5 mm at q7 = 100 mm") &&
+                    Catch::Contains("allowed: voxel_mm ≤ 17.4"));
+  CHECK(load_config("[coverage]\nspread_deg = 10\nvoxel_mm = 17\n", "coverage.toml").ok());
+  CHECK(load_config("[coverage]\nspread_deg = 10\nenabled = false\n", "coverage.toml").ok());
+}

@@ -91,8 +91,9 @@ TEST_CASE("FNV-1a 64 matches the published test vectors", "[rtos][telemetry][has
 TEST_CASE("Telemetry CSV header: one column per field, in record order", "[rtos][telemetry]") {
   const auto columns = split(telemetry_csv_header());
   // 8 scalars, 4 joint arrays of 7, 3 targets of 3, stream length, 5 vectors of 3, end effector (position,
-  // direction, speed) and the target direction, 16 link clearances, 3, the restricted clearance, the teleop mode.
-  CHECK(columns.size() == 8 + 4 * 7 + 3 * 3 + 1 + 5 * 3 + (3 + 3 + 1 + 3) + 16 + 3 + 1 + 1);  // 16: a clearance per capsule; + clearance_restricted, teleop_mode
+  // direction, speed) and the target direction, 16 link clearances, 3, the restricted clearance, the teleop mode,
+  // the coverage.
+  CHECK(columns.size() == 8 + 4 * 7 + 3 * 3 + 1 + 5 * 3 + (3 + 3 + 1 + 3) + 16 + 3 + 1 + 1 + 1);  // 16: a clearance per capsule; + clearance_restricted, teleop_mode, coverage
   CHECK(columns[0] == "time_ns");
   CHECK(columns[1] == "tick");
   CHECK(columns[8] == "q_1");
@@ -108,9 +109,10 @@ TEST_CASE("Telemetry CSV header: one column per field, in record order", "[rtos]
   CHECK(columns[68] == "target_direction_x");
   CHECK(columns[71] == "clearance_link_1");
   CHECK(columns[86] == "clearance_link_16");
-  CHECK(columns[columns.size() - 3] == "clearance_min");
-  CHECK(columns[columns.size() - 2] == "clearance_restricted");
-  CHECK(columns.back() == "teleop_mode");
+  CHECK(columns[columns.size() - 4] == "clearance_min");
+  CHECK(columns[columns.size() - 3] == "clearance_restricted");
+  CHECK(columns[columns.size() - 2] == "teleop_mode");
+  CHECK(columns.back() == "coverage");
 }
 
 TEST_CASE("Telemetry hash is FNV-1a over each deterministic field's bytes in column order",
@@ -141,7 +143,8 @@ TEST_CASE("Telemetry hash is FNV-1a over each deterministic field's bytes in col
   for (double v : r.target_direction) put(v);
   for (double v : r.clearance_link) put(v);
   put(r.clearance_self); put(r.clearance_platform); put(r.clearance_min); put(r.clearance_restricted); put(r.teleop_mode);
-  CHECK(bytes.size() == 2 * 8 + 1 + 1 + 2 + 4 + (4 * 7 + 9 + 1 + 15 + 10 + 16 + 4) * 8 + 1);  // + teleop_mode
+  put(r.coverage);
+  CHECK(bytes.size() == 2 * 8 + 1 + 1 + 2 + 4 + (4 * 7 + 9 + 1 + 15 + 10 + 16 + 4) * 8 + 1 + 8);  // + teleop_mode, coverage
   Fnv1a64 reference;
   reference.update(bytes.data(), bytes.size());
   Fnv1a64 ours;

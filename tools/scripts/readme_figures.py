@@ -409,6 +409,29 @@ def target_row(section, t, where):
     return f"| {section} | {t['name']} | {num(value, 2)} {unit} | {cmp} {num(limit, 2)} {unit} | {verdict} |"
 
 
+@block("coverage")
+def coverage(r):
+    s, w, prov = scenario(r, "coverage-raster")
+    get = figures(s, w)
+    bench_rel = "tools/vf2bench/results/coverage.json"
+    b = r.json(bench_rel)
+    ratio = need(need(b, "results", bench_rel), "coverage_step_to_controller_step", bench_rel)
+    runs = {g["name"]: g for g in need(need(b, "results", bench_rel), "google_benchmark", bench_rel)}
+
+    def ns(name):
+        return num(need(runs, name, bench_rel)["cpu_ns_median"] / 1000.0, 2, "µs")
+    return (f"**Blasting coverage** (issue 20; `vf2hil run coverage-raster`, full run) {source_line(w, prov)}: PathFollow on "
+            f"a raster planned from the spot's footprint (rows {get('row_spacing_mm')} mm apart, footprint radius "
+            f"{get('planned_footprint_radius_mm')} mm, {get('path_speed_mm_s')} mm/s) blasted **{get('coverage_percent')} %** of "
+            f"the selected web region on the wires (pass ≥ 95 %; the control task's own figure "
+            f"{get('controller_coverage_percent')} %), largest unblasted patch {get('largest_unblasted_mm2', 0)} mm², "
+            f"{get('over_blast_percent')} % over-blasted (target {get('target_dwell_s_per_m2', 0)} s/m²); the report's "
+            f"`coverage.png` shows the unblasted areas. Cost in the tick (`{bench_rel}`, "
+            f"CPU medians side by side): coverage step {ns('BM_Coverage_Step_q7_200')} (q7 200 mm) / "
+            f"{ns('BM_Coverage_Step_q7_500')} (500 mm) against the controller step {ns('BM_Coverage_ControllerStep')}: "
+            f"ratio {num(ratio, 3)} (target ≤ 0.05), so it is updated in the tick.\n")
+
+
 @block("benchmarks")
 def benchmarks(r):
     out = []

@@ -6,13 +6,14 @@
 #
 #   tools/scripts/refresh-results.sh [NAME ...]     NAME: main-job, table-4-1, field-channel, fig-3-24-hole,
 #                                                    fig-3-27-speed, fig-3-28-orientation, fig-4-15-kf,
-#                                                    fig-4-12-mapping, table-5-8-hfsc (default: all of them)
+#                                                    fig-4-12-mapping, table-5-8-hfsc, coverage-raster
+#                                                    (default: all of them)
 # BUILD_DIR (default build/default) holds vf2d and vf2hil.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 build=${BUILD_DIR:-build/default}
 all=(main-job table-4-1 field-channel fig-3-24-hole fig-3-27-speed fig-3-28-orientation fig-4-15-kf fig-4-12-mapping
-     table-5-8-hfsc)
+     table-5-8-hfsc coverage-raster)
 names=("$@")
 (( ${#names[@]} )) || names=("${all[@]}")
 commit=$(git rev-parse HEAD)
@@ -42,6 +43,7 @@ s.pop("telemetry_csv", None)
 open(sys.argv[2], "w").write(json.dumps(s, indent=2) + "\n")
 EOF
   [[ -f $run/report.md ]] && cp "$run/report.md" "$dest/report.md"
+  [[ -f $run/coverage.png ]] && cp "$run/coverage.png" "$dest/coverage.png"  # coverage-raster's unblasted areas
   cat >"$dest/provenance.json" <<EOF
 {
   "commit": "$commit",

@@ -186,6 +186,7 @@ int run_bridge_pc(const BridgePcOptions& opt) {
   field::MapExchange maps;
   field::MapExchange restricted_maps;  // the map's restricted points (issue 20): the stream field and the valve interlock
   std::size_t restricted_count = 0;
+  std::unique_ptr<CoverageMap> coverage;  // the map's blast points' coverage (issue 20), read after the run
   std::string map_id;
   try {
     const board::MapFile mf = load_site_map(opt.site, loaded.config, map_path);
@@ -215,6 +216,13 @@ int run_bridge_pc(const BridgePcOptions& opt) {
       std::unique_ptr<field::OccupancyMap> rfirst = std::move(rmap);
       (void)restricted_maps.publish(rfirst);
     }
+    // The blast points' coverage voxels ([coverage]): the dwell of the spot's footprint while the valve is open.
+    const std::vector<MapPoint> blast = board::points_of_class(mf, field::MaterialClass::Blast);
+    if (loaded.config.coverage.enabled && !blast.empty()) {
+      coverage = std::make_unique<CoverageMap>(loaded.config.coverage);
+      const CoverageLoadReport cr = coverage->load(blast);
+      if (cr.status != Status::Ok) throw std::runtime_error("its blast points: " + cr.message + " ([coverage] max_voxels)");
+    }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "vf2d: map %s: %s: refusing to arm\n", map_path.c_str(), e.what());
     return 1;
@@ -240,7 +248,8 @@ int run_bridge_pc(const BridgePcOptions& opt) {
   };
   say(version_line("vf2d"));
   say("configuration " + opt.site.config_name + (dev ? " [DEVELOPMENT OVERRIDE: unsigned, blast valve disabled]" : " [signed]"));
-  say("map " + map_path + " " + map_id + ", " + std::to_string(restricted_count) + " restricted points");
+  say("map " + map_path + " " + map_id + ", " + std::to_string(restricted_count) + " restricted points, " +
+      (coverage ? std::to_string(coverage->size()) + " blast voxels for coverage" : std::string("no coverage (no blast points or [coverage] off)")));
   // Every device once at start, with the OS's own reason: the technician sees at once what is missing.
   for (const DeviceCheck& d : check_devices(loaded.config)) say(format_device_check(d));
 
@@ -284,6 +293,7 @@ int run_bridge_pc(const BridgePcOptions& opt) {
   runtime::ControlApp app(params, board->haptic(), board->robot(), board->safety(), maps, &telemetry);
   app.set_view(opt.view);
   if (restricted_count > 0) app.set_restricted_maps(&restricted_maps);
+  app.set_coverage(coverage.get());
   if (!opt.path_file.empty()) {
     std::ifstream in(opt.path_file, std::ios::binary);
     std::stringstream text;
@@ -389,6 +399,16 @@ int run_bridge_pc(const BridgePcOptions& opt) {
       std::fprintf(f, "  \"min_restricted_distance_m\": %.6f,\n", st.min_restricted_distance);
     else
       std::fprintf(f, "  \"min_restricted_distance_m\": null,\n");
+    // Coverage of the map's blast surface (issue 20): null when there is none (no blast points, [coverage] off).
+    if (coverage) {
+      const CoverageReport cr = coverage->report();  // the runner has stopped: nothing steps it now
+      std::fprintf(f, "  \"coverage_voxels\": %zu,\n  \"coverage_percent\": %.3f,\n  \"over_blast_percent\": %.3f,\n"
+                   "  \"largest_unblasted_m2\": %.6f,\n  \"coverage_blast_s\": %.3f,\n",
+                   cr.voxels, cr.coverage_percent(), cr.over_blast_percent(), cr.largest_unblasted_area(), coverage->blast_seconds());
+    } else {
+      std::fprintf(f, "  \"coverage_voxels\": 0,\n  \"coverage_percent\": null,\n  \"over_blast_percent\": null,\n"
+                   "  \"largest_unblasted_m2\": null,\n  \"coverage_blast_s\": null,\n");
+    }
     std::fprintf(f, "  \"intrusion_ticks\": %llu,\n  \"telemetry_csv\": %s,\n  \"telemetry_records\": %llu,\n  \"telemetry_lost\": %llu,\n",
                  static_cast<unsigned long long>(st.intrusion_ticks), json_string(csv).c_str(),
                  static_cast<unsigned long long>(ts.written - files->lost_rows()), static_cast<unsigned long long>(lost));

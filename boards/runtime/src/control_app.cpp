@@ -308,6 +308,15 @@ void ControlApp::tick(hal::Nanoseconds now) {
     ++stats_.ee_speed_samples;
   }
   if (blast) stats_.blast_seconds += p_.dt;  // the valve actually opened (not under the development override)
+  // Coverage: the footprint of the stream as commanded this tick, while the valve output is on (the value
+  // just written to the safety I/O). Bounded (≤ max_voxels_per_step voxels), no allocation.
+  if (coverage_ != nullptr && blast) {
+    const CoverageTick ct = coverage_->step(o.end_effector.p, o.end_effector.R.col(2),
+                                            controller_.robot().state().q[kJoints - 1], true, p_.dt);
+    if (ct.status != Status::Ok) ++stats_.coverage_refusals;
+    if (ct.blasting) ++stats_.coverage_ticks;
+    if (ct.visited > stats_.coverage_visited_max) stats_.coverage_visited_max = ct.visited;
+  }
   if (restricted_loaded && bi.measured) {
     ++stats_.restricted_measured_ticks;
     stats_.min_restricted_distance = std::fmin(stats_.min_restricted_distance, so.stream_restricted_distance);
@@ -395,6 +404,7 @@ void ControlApp::record(hal::Nanoseconds now, const SupervisorInputs& in, const 
   r.clearance_min = std::fmin(min_c, std::fmin(o.min_self_clearance, o.min_platform_clearance));
   r.clearance_restricted = restricted_seen_ != nullptr && !restricted_stale_ ? o.stream_restricted_distance
                                                                              : std::numeric_limits<double>::quiet_NaN();
+  r.coverage = coverage_ != nullptr ? coverage_->coverage_fraction() : std::numeric_limits<double>::quiet_NaN();
   (void)telemetry_->record(r);
 }
 
@@ -431,6 +441,7 @@ AppParams app_params_from(const config::Config& c) {
   p.stream_button = 1u << static_cast<unsigned>(c.haptic.stream_button - 1);
   p.supervisor = c.safety.supervisor;
   p.interlock = c.restricted.interlock;
+  p.coverage = c.coverage;
   p.overrun_budget = static_cast<std::uint32_t>(c.safety.overrun_budget_per_s);
   p.enable_switch_used = c.safety_io.enable_switch_wired;
   return p;

@@ -38,6 +38,13 @@ void read_sections(const toml::table* root, const std::string& file, Diagnostics
     out.vf2.params.stream = out.restricted.stream;  // the controller reads it from its VF² parameters
   }
   {
+    Section s = top.sub({"coverage", "", "blasting coverage of the blast surface: the jet's footprint, the target dwell (issue 20)"});
+    out.coverage = read_coverage(s);
+    // The coarse cells are sized for the longest stream the model allows (J7's maximum, Table 3.1).
+    const double j7_max = out.robot.joints[static_cast<std::size_t>(kJoints - 1)].max;
+    if (j7_max > 0.0 && j7_max <= 5.0) out.coverage.max_stream_length = j7_max;
+  }
+  {
     Section s = top.sub({"haptic", "", "haptic force generation and limits (chapter 4, (4.1)-(4.15))"});
     out.haptic = read_haptic(s, out.vf2.params.attractive);  // (4.7) = (3.28) with [vf2]'s gains
   }

@@ -194,6 +194,27 @@ RestrictedConfig read_restricted(Section& s) {
   return c;
 }
 
+CoverageConfig read_coverage(Section& s) {
+  const CoverageConfig d{};
+  CoverageConfig c;
+  c.enabled = s.boolean({"enabled", "", "accumulate the blast surface's dwell from the spot's footprint while the valve is open"},
+                        d.enabled);
+  c.spread = s.number({"spread_deg", "deg", "the jet's full cone angle: footprint radius = stream length × tan(spread/2)"},
+                      d.spread / kDegToRad, Range{0.0, 170.0, true, true}) * kDegToRad;
+  c.target_dwell = s.number({"target_dwell_s_per_m2", "s/m²", "blast time per square metre a voxel needs to count as blasted"},
+                            d.target_dwell, Range{0.0, 1e6, true, false});
+  c.voxel = s.number({"voxel_mm", "mm", "side of a coverage voxel (the blast points binned)"}, d.voxel / kMm, Range{2.0, 500.0}) * kMm;
+  c.depth = s.number({"depth_mm", "mm", "the footprint's band along the stream around the spot (steel farther from the spot is not blasted)"},
+                     d.depth / kMm, Range{0.0, 500.0, true, false}) * kMm;
+  c.over_blast_factor = s.number({"over_blast_factor", "", "dwell above this multiple of the target = over-blasted"},
+                                 d.over_blast_factor, Range{1.0, 1000.0, true, false});
+  c.max_voxels = static_cast<std::size_t>(
+      s.integer({"max_voxels", "", "capacity of the coverage voxels (a map whose blast points make more is refused)"},
+                static_cast<std::int64_t>(d.max_voxels), Range{1, 50'000'000}));
+  s.finish();
+  return c;
+}
+
 field::MapConfig read_map(Section& s) {
   const field::MapConfig d{};
   field::MapConfig m;

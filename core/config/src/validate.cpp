@@ -148,6 +148,22 @@ void stream_no_penetration(const Config& c, Rules& r) {
                  "stream field onto a restricted surface");
 }
 
+// Coverage (issue 20): the footprint at the shortest stream (J7's minimum) must span at least a voxel, or
+// a spot can fall between voxel centres and blast nothing it is counted for.
+void coverage_resolution(const Config& c, Rules& r) {
+  const CoverageConfig& cv = c.coverage;
+  if (!cv.enabled) return;
+  const double q7_min = std::fmax(c.robot.joints[static_cast<std::size_t>(kJoints - 1)].min, 1e-3);
+  const double radius = q7_min * std::tan(0.5 * cv.spread);
+  if (2.0 * radius >= cv.voxel) return;
+  r.error_at("coverage.voxel_mm", "coverage.spread_deg", r.value_of("coverage.voxel_mm", format_number(cv.voxel / kMm)),
+             "is wider than the footprint at the shortest stream: diameter 2·q7_min·tan(spread/2) = " +
+                 format_number(std::round(2e4 * radius) / 10.0) + " mm at q7 = " + format_number(q7_min / kMm) +
+                 " mm, spread_deg = " + format_number(cv.spread / kDegToRad) + "; allowed: voxel_mm ≤ " +
+                 format_number(std::floor(2e4 * radius) / 10.0) + " (or a wider spread). Why: else a footprint can "
+                 "miss every voxel centre and blasted steel is counted as unblasted");
+}
+
 void link_timing(const Config& c, Rules& r) {
   const auto& l = c.robot_link;
   if (l.mode != RobotLinkMode::ClosedLoop) return;  // open loop: the reader checks T($J) ≤ period
@@ -470,6 +486,7 @@ void validate_config(const Config& c, const toml::table* root, const std::string
   Rules r(root, file, diag);
   no_penetration(c, r);
   stream_no_penetration(c, r);
+  coverage_resolution(c, r);
   (void)check_haptic_passivity(c.haptic, c.workspace, diag, file);  // a warning, never blocking
   if (!diag.warnings.empty() && diag.warnings.back().key == "haptic.k_vir_N_per_m")
     diag.warnings.back().line = line_of_key(root, "haptic.k_vir_N_per_m");

@@ -28,6 +28,10 @@ Which plots a run gets depends on the columns its CSV has:
   * RUN_DIR/teleop.csv (orientation-mode, stream-length, six-dof: the measured spot and nozzle, the mode)
                                          -> teleop_modes.png (Fig. 3.28 style: nozzle along the spot's path,
                                             turn and drift over time, the teleop mode shaded)
+  * RUN_DIR/coverage.csv (coverage-raster: every blast voxel's centre, dwell, in_region, blasted; the target
+    dwell in its `#` footer)             -> coverage.png: the web as the robot sees it (y, z), unblasted voxels
+                                            red, blasted green, over-blasted purple, the
+                                            selected region outlined (issue 20)
 No empty or flat plot is written: a plot whose quantity never varies (no force rendered, no obstacle in
 range, an arm that did not move) is left out — an older PNG of that name is removed — and the reason is
 printed and written to RUN_DIR/report.md under "Plots not written".
@@ -377,6 +381,60 @@ def plot_workspace(out_dir):
     return written
 
 
+def plot_coverage(out_dir):
+    """coverage-raster's coverage.csv: the blast surface seen from the robot, the unblasted areas in red."""
+    path = os.path.join(out_dir, "coverage.csv")
+    if not os.path.exists(path):
+        return []
+    target, over = None, None
+    with open(path, encoding="utf-8") as f:
+        footer = [line for line in f if line.startswith("#")]
+    words = (footer[-1] if footer else "").replace(";", " ").split()
+    for i, w in enumerate(words):
+        if w == "target" and i + 1 < len(words):
+            target = float(words[i + 1])
+        if w == "above" and i + 1 < len(words):
+            over = float(words[i + 1])
+    header, cols = read_csv(path)
+    need = ["x", "y", "z", "dwell_s_per_m2", "in_region", "blasted"]
+    if any(c not in cols for c in need) or target is None or over is None:
+        return []
+    y, z = floats(cols["y"]), floats(cols["z"])
+    dwell = floats(cols["dwell_s_per_m2"])
+    region = [v == "1" for v in cols["in_region"]]
+    if not y:
+        skip(out_dir, "coverage.png", "coverage.csv has no voxel")
+        return []
+    # Only the part of the face around the region (the whole girder is metres long).
+    ry = [y[i] for i in range(len(y)) if region[i]]
+    rz = [z[i] for i in range(len(z)) if region[i]]
+    if not ry:
+        skip(out_dir, "coverage.png", "no voxel of coverage.csv lies in the selected region")
+        return []
+    margin = 0.12
+    lo_y, hi_y, lo_z, hi_z = min(ry) - margin, max(ry) + margin, min(rz) - margin, max(rz) + margin
+    near = [i for i in range(len(y)) if lo_y <= y[i] <= hi_y and lo_z <= z[i] <= hi_z]
+    fig, ax = plt.subplots(figsize=(8, 5))
+    groups = [("unblasted (dwell < target)", "tab:red", lambda d: d < target),
+              ("blasted", "tab:green", lambda d: target <= d <= over),
+              ("over-blasted (> %.0f s/m²)" % over, "tab:purple", lambda d: d > over)]
+    for label, colour, pick in groups:
+        idx = [i for i in near if pick(dwell[i])]
+        if idx:
+            ax.scatter([y[i] for i in idx], [z[i] for i in idx], s=9, marker="s", color=colour, label=f"{label}: {len(idx)}",
+                       linewidths=0)
+    ax.add_patch(plt.Rectangle((min(ry), min(rz)), max(ry) - min(ry), max(rz) - min(rz), fill=False, lw=1.2, ls="--",
+                               color="k", label="selected region"))
+    inside = [i for i in range(len(y)) if region[i]]
+    blasted = sum(1 for i in inside if dwell[i] >= target)
+    ax.set_aspect("equal", adjustable="datalim")
+    label_axes(ax, "y (m)", "z (m)",
+               "Blast coverage of the web (target %.0f s/m²): region %.1f %% blasted (%d of %d voxels)"
+               % (target, 100.0 * blasted / len(inside), blasted, len(inside)),
+               legend=dict(fontsize=7, loc="upper right"), title_size=9)
+    return [save_figure(fig, out_dir, "coverage.png")]
+
+
 TELEOP_MODES = {0: "not in Teleop", 1: "position", 2: "orientation", 3: "stream-length", 4: "six-dof"}
 NOZZLE_EXIT_TO_BEND_M = 0.097  # the nozzle drawn from the spot back to its bend: 97 mm + the stream (q7)
 
@@ -561,6 +619,10 @@ def plot_run_dir(out_dir):
         written.extend(plot_workspace(out_dir))
     except (OSError, ValueError) as e:
         print(f"plot_run.py: workspace.csv: {e}", file=sys.stderr)
+    try:
+        written.extend(plot_coverage(out_dir))
+    except (OSError, ValueError) as e:
+        print(f"plot_run.py: coverage.csv: {e}", file=sys.stderr)
     try:
         written.extend(plot_teleop(out_dir))
     except (OSError, ValueError, KeyError) as e:

@@ -31,7 +31,7 @@ namespace vf2 {
 struct CoverageConfig {
   bool enabled = true;
   double spread = 20.0 * kDegToRad;  // rad, the jet's full cone angle
-  double target_dwell = 150.0;       // s/m², the dwell a voxel needs to count as blasted
+  double target_dwell = 300.0;       // s/m², the dwell a voxel needs to count as blasted (≈ 12 m²/h)
   double voxel = 0.025;              // m, side of a coverage voxel
   double depth = 0.03;               // m, the footprint's band along the stream around the spot
   double over_blast_factor = 3.0;    // dwell > factor × target = over-blasted

@@ -49,6 +49,9 @@ class SimWorld {
   // control task (the stream field and the blast-valve interlock). Before run(); throws when the map
   // refuses them (capacity, with the numbers).
   void load_restricted(const std::vector<MapPoint>& points, std::size_t capacity);
+  // The blast surface's coverage (issue 20): a CoverageMap of these points with params.coverage, handed to
+  // the control task. Before run(); throws when the map refuses them (capacity, with the numbers).
+  void load_coverage(const std::vector<MapPoint>& blast_points);
   // One tick (script, mocks, control task) without the telemetry drain: what the allocation test counts.
   void step_once();
   [[nodiscard]] const rtos::LockstepRunner& runner() const { return *runner_; }
@@ -62,6 +65,7 @@ class SimWorld {
   field::MapExchange restricted_maps;
   std::size_t restricted_points = 0;
   std::vector<MapPoint> restricted_cloud;  // a copy, for the measurements outside the controller
+  std::unique_ptr<CoverageMap> coverage;   // the control task's (load_coverage), read after the run
   std::unique_ptr<rtos::TelemetryRecorder> telemetry;
   std::unique_ptr<runtime::ControlApp> app;
   hal::ManualClock clock;

@@ -66,6 +66,9 @@ struct TelemetryRecord {
   // Teleop's interaction mode (boards/runtime teleop_targets.hpp): 0 = not in Teleop, 1 position,
   // 2 orientation, 3 stream-length, 4 six-dof.
   std::uint8_t teleop_mode = 0;
+  // Blasted fraction (0..1) of the map's blast surface (issue 20, CoverageMap::coverage_fraction); NaN when
+  // the control task has no coverage map.
+  double coverage = 0.0;
 };
 
 // Whether a field is part of the controller's deterministic output (hashed) or a measurement of the
@@ -121,6 +124,7 @@ void for_each_telemetry_field(const TelemetryRecord& r, F&& f) {
   f("clearance_min", "", r.clearance_min, kDet);
   f("clearance_restricted", "", r.clearance_restricted, kDet);
   f("teleop_mode", "", r.teleop_mode, kDet);
+  f("coverage", "", r.coverage, kDet);
 }
 
 // FNV-1a over the bytes of the kDeterministic fields in visiting order (padding and host timing are

@@ -14,6 +14,7 @@
 
 #include "vf2/core/blast_interlock.hpp"
 #include "vf2/core/controller.hpp"
+#include "vf2/core/coverage.hpp"
 #include "vf2/core/field/map_exchange.hpp"
 #include "vf2/core/haptic/haptic_loop.hpp"
 #include "vf2/core/path.hpp"
@@ -37,6 +38,8 @@ struct AppParams {
   // The blast-valve interlock against restricted surfaces ([restricted]; blast_interlock.hpp). It acts
   // only when the control task is given a restricted map (ControlApp::set_restricted_maps).
   BlastInterlockConfig interlock{};
+  // [coverage] (issue 20): how the board builds the CoverageMap it hands over (ControlApp::set_coverage).
+  CoverageConfig coverage{};
   double dt = 1e-3;                       // s, the control period
   std::uint32_t enable_buttons = 0x1;     // dead-man: any of these grip buttons held = enable
   std::uint32_t orientation_button = 0x2; // 3-DOF orientation control (4.8–4.10) while held
@@ -110,6 +113,11 @@ struct RunStats {
   std::uint64_t valve_open_near_restricted_ticks = 0;  // valve output on with the stream inside the clearance (must stay 0)
   std::uint64_t restricted_measured_ticks = 0;         // ticks with the stream distance measured
   double min_restricted_distance = 1e9;      // m, smallest stream ↔ restricted distance measured (1e9: none in reach)
+  // Coverage (issue 20): ticks whose footprint was accumulated (valve open, coverage map set), and the most
+  // voxels one tick tested (against CoverageMap::max_voxels_per_step, the bound known at load).
+  std::uint64_t coverage_ticks = 0;
+  std::uint32_t coverage_visited_max = 0;
+  std::uint64_t coverage_refusals = 0;       // ticks whose footprint was refused (non-finite pose)
 };
 
 class ControlApp final : public rtos::Task {
@@ -156,6 +164,12 @@ class ControlApp final : public rtos::Task {
   // interlock. Init, before the runner starts; nullptr = none (no stream field, the interlock open).
   void set_restricted_maps(field::MapExchange* restricted) { restricted_maps_ = restricted; }
   [[nodiscard]] const BlastInterlock& interlock() const { return interlock_; }
+  // The blast surface's coverage (issue 20), built by the board from the map's `blast` points: every tick
+  // the valve output is on, the spot's footprint (the commanded pose this tick) adds its dwell, in the tick
+  // (vf2bench `coverage` measured it beside the controller step: tools/vf2bench/README.md). Init, before
+  // the runner starts; nullptr = no coverage. Read it (report()) only when the runner has stopped.
+  void set_coverage(CoverageMap* coverage) { coverage_ = coverage; }
+  [[nodiscard]] const CoverageMap* coverage() const { return coverage_; }
 
  private:
   void service_haptic(hal::Nanoseconds now, bool& ok, bool& fresh);
@@ -170,6 +184,7 @@ class ControlApp final : public rtos::Task {
   hal::SafetyIo& safety_;
   field::MapExchange& maps_;
   field::MapExchange* restricted_maps_ = nullptr;
+  CoverageMap* coverage_ = nullptr;
   rtos::TelemetryRecorder* telemetry_;
   ViewPublisher* view_ = nullptr;
 

@@ -23,6 +23,7 @@ struct Config {
   field::MapConfig map{};
   MapFileConfig map_file{};
   RestrictedConfig restricted{};
+  CoverageConfig coverage{};
   HapticConfig haptic{};
   WorkspaceConfig workspace{};
   HfscConfig hfsc{};

@@ -12,12 +12,15 @@
 //   [restricted]               the blast stream against restricted surfaces (issue 20): the stream field
 //                              (stream_d_min_mm, stream_d_max_mm, stream_k_f_n), the blast-valve interlock
 //                              (interlock, clearance_mm, hysteresis_mm) and the restricted map's capacity
+//   [coverage]                 blasting coverage of the `blast` surface (issue 20): enabled, spread_deg,
+//                              target_dwell_s_per_m2, voxel_mm, depth_mm, over_blast_factor, max_voxels
 //
 // An absent section (or an absent [[capsules.link]] array) gives the thesis defaults
 // (field::thesis_capsules(), thesis_platform(), Vf2Params{}, MapConfig{}).
 #include "vf2/config/reader.hpp"
 #include "vf2/core/blast_interlock.hpp"
 #include "vf2/core/controller.hpp"
+#include "vf2/core/coverage.hpp"
 #include "vf2/core/field/field_params.hpp"
 #include "vf2/core/field/occupancy_map.hpp"
 
@@ -38,5 +41,7 @@ struct RestrictedConfig {
   std::size_t max_points = 20'000;  // capacity of the restricted map (a second OccupancyMap on [map]'s grid)
 };
 [[nodiscard]] RestrictedConfig read_restricted(Section& s);
+// [coverage] → CoverageConfig (its max_stream_length is the model's J7 maximum, set by the caller).
+[[nodiscard]] CoverageConfig read_coverage(Section& s);
 
 }  // namespace vf2::config
