@@ -67,8 +67,10 @@ bool write_coverage_csv(const std::string& path, const CoverageMap& m, const Vec
                  m.dwell(v) >= m.config().target_dwell ? 1 : 0);
   }
   // The footer (as telemetry.csv's): what the columns are measured against.
-  std::fprintf(f, "# coverage-raster: every blast voxel (%.0f mm) of the wires' coverage map; target %.1f s/m2; over-blasted above %.1f\n",
-               m.config().voxel * 1e3, m.config().target_dwell, m.config().target_dwell * m.config().over_blast_factor);
+  std::fprintf(f, "# coverage-raster: every blast voxel (%.0f mm) of the wires' coverage map; target %.1f s/m2; over-blasted above %.1f; "
+               "region y %.4f %.4f z %.4f %.4f\n",
+               m.config().voxel * 1e3, m.config().target_dwell, m.config().target_dwell * m.config().over_blast_factor, lo.y(), hi.y(),
+               lo.z(), hi.z());
   return std::fclose(f) == 0;
 }
 }  // namespace

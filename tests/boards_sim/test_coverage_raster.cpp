@@ -33,8 +33,8 @@ TEST_CASE("coverage-raster passes: the raster reaches >= 95 % of the selected we
   CHECK(figure(s, "row_spacing_mm") <= 2.0 * r * 0.7 + 1e-6);
   CHECK(figure(s, "footprint_radius_min_mm") > 0.5 * r);  // J7 is not driven in PathFollow: it stays near
   CHECK(figure(s, "footprint_radius_max_mm") < 1.5 * r);
-  // Over-blasting is reported, not bounded: the spot slows in the raster's U-turns with the valve open
-  // (quick, seed 1: one voxel of 12 above 3 x target, 940 s/m2, next to a turn).
+  // Over-blasting is reported, not bounded (quick, seed 1: one voxel of 12 above 3 x target, 940 s/m2, inside
+  // the region between two rows, where the hand-worked two-pass dwell is ~680 s/m2: not analysed further).
   CHECK(figure(s, "over_blast_percent") >= 0.0);
   CHECK(figure(s, "max_dwell_s_per_m2") > figure(s, "target_dwell_s_per_m2"));
   CHECK(figure(s, "coverage_visited_max") <= figure(s, "coverage_voxels_per_step_bound"));

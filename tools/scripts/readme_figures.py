@@ -416,6 +416,10 @@ def coverage(r):
     bench_rel = "tools/vf2bench/results/coverage.json"
     b = r.json(bench_rel)
     ratio = need(need(b, "results", bench_rel), "coverage_step_to_controller_step", bench_rel)
+    target = need(b, "targets", bench_rel)[0]
+    limit = need(target, "limit", bench_rel)
+    verdict = ("met" if need(target, "met", bench_rel) else
+               f"**missed**, {num(ratio / limit, 1)}× the limit" if ratio is not None else "not measured")
     runs = {g["name"]: g for g in need(need(b, "results", bench_rel), "google_benchmark", bench_rel)}
 
     def ns(name):
@@ -429,7 +433,9 @@ def coverage(r):
             f"`coverage.png` shows the unblasted areas. Cost in the tick (`{bench_rel}`, "
             f"CPU medians side by side): coverage step {ns('BM_Coverage_Step_q7_200')} (q7 200 mm) / "
             f"{ns('BM_Coverage_Step_q7_500')} (500 mm) against the controller step {ns('BM_Coverage_ControllerStep')}: "
-            f"ratio {num(ratio, 3)} (target ≤ 0.05), so it is updated in the tick.\n")
+            f"ratio {num(ratio, 3)} (target ≤ {num(limit, 2)}: {verdict}). It is updated in the tick all the same "
+            "(a few µs of the 1 ms period; a reader of the telemetry ring would lose dwell whenever the ring drops a "
+            "record): core/README-field.md.\n")
 
 
 @block("benchmarks")

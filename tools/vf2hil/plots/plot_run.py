@@ -390,11 +390,14 @@ def plot_coverage(out_dir):
     with open(path, encoding="utf-8") as f:
         footer = [line for line in f if line.startswith("#")]
     words = (footer[-1] if footer else "").replace(";", " ").split()
+    box = None
     for i, w in enumerate(words):
         if w == "target" and i + 1 < len(words):
             target = float(words[i + 1])
         if w == "above" and i + 1 < len(words):
             over = float(words[i + 1])
+        if w == "region" and i + 6 < len(words):
+            box = (float(words[i + 2]), float(words[i + 3]), float(words[i + 5]), float(words[i + 6]))
     header, cols = read_csv(path)
     need = ["x", "y", "z", "dwell_s_per_m2", "in_region", "blasted"]
     if any(c not in cols for c in need) or target is None or over is None:
@@ -421,16 +424,16 @@ def plot_coverage(out_dir):
     for label, colour, pick in groups:
         idx = [i for i in near if pick(dwell[i])]
         if idx:
-            ax.scatter([y[i] for i in idx], [z[i] for i in idx], s=9, marker="s", color=colour, label=f"{label}: {len(idx)}",
+            ax.scatter([y[i] for i in idx], [z[i] for i in idx], s=30, marker="s", color=colour, label=f"{label}: {len(idx)}",
                        linewidths=0)
-    ax.add_patch(plt.Rectangle((min(ry), min(rz)), max(ry) - min(ry), max(rz) - min(rz), fill=False, lw=1.2, ls="--",
-                               color="k", label="selected region"))
+    y0, y1, z0, z1 = box if box else (min(ry), max(ry), min(rz), max(rz))
+    ax.add_patch(plt.Rectangle((y0, z0), y1 - y0, z1 - z0, fill=False, lw=1.2, ls="--", color="k", label="selected region"))
     inside = [i for i in range(len(y)) if region[i]]
     blasted = sum(1 for i in inside if dwell[i] >= target)
     ax.set_aspect("equal", adjustable="datalim")
     label_axes(ax, "y (m)", "z (m)",
-               "Blast coverage of the web (target %.0f s/m²): region %.1f %% blasted (%d of %d voxels)"
-               % (target, 100.0 * blasted / len(inside), blasted, len(inside)),
+               "Blast coverage of the web's blast voxels, seen from the robot (target %.0f s/m²):\n"
+               "selected region %.1f %% blasted (%d of %d voxels)" % (target, 100.0 * blasted / len(inside), blasted, len(inside)),
                legend=dict(fontsize=7, loc="upper right"), title_size=9)
     return [save_figure(fig, out_dir, "coverage.png")]
 
