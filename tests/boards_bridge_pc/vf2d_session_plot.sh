@@ -29,6 +29,11 @@ session=$(ls -d "$W"/tel/session-*)
 [ -f "$session/summary.json" ] || fail "no summary.json"
 grep -q '"vf2_version": "' "$session/summary.json" || fail "summary.json has no vf2_version"
 grep -q '"build_type": "' "$session/summary.json" || fail "summary.json has no build_type"
+# Coverage (issue 20): the generated map's web face is `blast`, so the site builds its coverage voxels; the
+# unsigned development session never opens the valve, so nothing is blasted (0 %, measured, not null).
+grep -q '"coverage_voxels": [1-9][0-9]*,' "$session/summary.json" || fail "summary.json: no coverage voxels from the map's blast points"
+grep -q '"coverage_percent": 0.000,' "$session/summary.json" || fail "summary.json: coverage_percent is not 0.000 without blasting"
+grep -q "blast voxels for coverage" "$session/vf2d.log" || fail "vf2d.log does not name the coverage voxels"
 seg=$(sed -n 's/.*"telemetry_segments": \["\([^"]*\)".*/\1/p' "$session/summary.json")
 [ -n "$seg" ] || fail "summary.json lists no telemetry segment"
 [ "$(head -1 "$W/tel/$seg")" = "# $version" ] || fail "segment $seg does not name the build: $(head -1 "$W/tel/$seg")"
