@@ -154,6 +154,7 @@ Controller::Controller(const ControllerConfig& config) : cfg_(config) {
   out_.q = robot_.state().q;
   out_.end_effector = fk_[ee];
   hint_.fill(field::kNoHint);
+  carried_er_.fill(-1.0);
 }
 
 Status Controller::reset(const JointVec& q) {
@@ -162,6 +163,7 @@ Status Controller::reset(const JointVec& q) {
   (void)forward_kinematics(cfg_.model, robot_.state().q, fk_);
   out_ = StepOutput{};
   hint_.fill(field::kNoHint);
+  carried_er_.fill(-1.0);
   out_.q = robot_.state().q;
   out_.end_effector = fk_[cfg_.model.end_effector_frame];
   return Status::Ok;
@@ -243,7 +245,8 @@ void Controller::apply_field(ForceRecord& r, double k_max, const JointVec& qd, J
   torque += j.transpose() * r.wrench;  // Γ += H_i(q, p_f) F, (3.14)
 }
 
-double Controller::force_depth(int link, const Vec3& point, const Vec3& obstacle, double er, const JointVec& qd) const {
+double Controller::force_depth(int capsule, int link, const Vec3& point, const Vec3& obstacle, double er,
+                               const JointVec& qd, double dt) {
   if (cfg_.vf2.er.mode != field::ErMode::ApproachSpeed) return er;
   // (3.54) with the approach speed of the link's closest point in place of ‖ṗ_e‖. With ‖ṗ_e‖ the field is
   // as deep while the link recedes as while it closes in, so a stiff field throws the arm back and keeps
@@ -252,7 +255,22 @@ double Controller::force_depth(int link, const Vec3& point, const Vec3& obstacle
   const Jacobian j = point_jacobian(cfg_.model, fk_, link, point);
   const Vec3 away = unit_or(point - obstacle, Vec3::UnitZ());
   const double approach = -(j.bottomRows<3>() * qd).dot(away);  // > 0 while closing in
-  return std::min(er, field::er_from_speed(std::max(0.0, approach), cfg_.vf2.er));
+  const double target = std::min(er, field::er_from_speed(std::max(0.0, approach), cfg_.vf2.er));
+  // The depth is carried and moves toward (3.54) at most er_rate·dt per tick. Recomputed afresh every tick,
+  // F = (3.53)(d0, Er(v)) is a force of the speed with a gain ∂F/∂v = ∂F/∂Er · k_Er/Ve_max (≈ 150 N·s/m per
+  // capsule at d0 = 100 mm, Er = 200 mm, K_f = 30 N) that the explicit integration of the virtual robot
+  // cannot carry: one tick's force reversed the approach, the next tick's depth fell to Er_min, the
+  // attraction pulled back — a one-tick kick every ≈ 19 ticks (fault campaign seed 60). er_rate = 0 keeps
+  // that per-tick depth (the negative control of the continuity test).
+  double& carried = carried_er_[static_cast<std::size_t>(capsule)];
+  const double rate = cfg_.vf2.er.er_rate;
+  if (!(rate > 0.0) || carried < 0.0) {
+    carried = target;  // first tick with an obstacle point: d0 ≈ the reach there, so (3.53) ≈ 0 either way
+  } else {
+    const double step = rate * dt;
+    carried = std::clamp(target, carried - step, carried + step);
+  }
+  return std::min(er, carried);
 }
 
 void Controller::stream_segment(Vec3& exit, Vec3& spot) const {
@@ -318,7 +336,10 @@ const StepOutput& Controller::step(const StepInput& in, const field::OccupancyMa
     out_.er[ii] = er;
     out_.clearance[ii] = er;
     out_.obstacle_found[ii] = false;
-    if (!c.environment || map == nullptr) continue;
+    if (!c.environment || map == nullptr) {
+      carried_er_[ii] = -1.0;
+      continue;
+    }
     const Vec3& a = axis_a[ii];
     const Vec3& b = axis_b[ii];
     if (c.shape == field::FieldShape::SweptSphere) {
@@ -333,12 +354,15 @@ const StepOutput& Controller::step(const StepInput& in, const field::OccupancyMa
       out_.points_visited += nr.visited;
       out_.nodes_visited += nr.nodes;
       hint_[ii] = nr.found ? nr.index : field::kNoHint;
-      if (!nr.found) continue;
+      if (!nr.found) {
+        carried_er_[ii] = -1.0;
+        continue;
+      }
       const field::PointSegment ps = field::closest_point_segment(nr.point, a, b);  // p_cl3 (3.47)–(3.49)
       const double d0 = ps.distance - c.radius;                                     // (3.51)
       out_.clearance[ii] = d0;
       out_.obstacle_found[ii] = true;
-      const double er_force = force_depth(c.link, ps.point, nr.point, er, s0.qd);
+      const double er_force = force_depth(i, c.link, ps.point, nr.point, er, s0.qd, in.dt);
       const Vec3 f = field::repulsive_force(ps.point, nr.point, d0, er_force, k.k_f, Vec3::UnitZ());  // (3.53)
       if (f.squaredNorm() == 0.0) continue;
       ForceRecord r;
@@ -361,10 +385,13 @@ const StepOutput& Controller::step(const StepInput& in, const field::OccupancyMa
       out_.points_visited += nr.visited;
       out_.nodes_visited += nr.nodes;
       hint_[ii] = nr.found ? nr.index : field::kNoHint;
-      if (!nr.found) continue;
+      if (!nr.found) {
+        carried_er_[ii] = -1.0;
+        continue;
+      }
       field::EllipsoidField ef = field::ellipsoid_field(nr.point, a, b, sh.k_p, sh.er, k.k_f);
       if (k.er.mode == field::ErMode::ApproachSpeed) {
-        const double er_force = force_depth(c.link, ef.p_cl3, nr.point, er, s0.qd);
+        const double er_force = force_depth(i, c.link, ef.p_cl3, nr.point, er, s0.qd, in.dt);
         const field::EllipsoidShape shf = field::ellipsoid_shape(len, c.k_p, c.radius, er_force);
         ef = field::ellipsoid_field(nr.point, a, b, shf.k_p, shf.er, k.k_f);
       }

@@ -88,6 +88,7 @@ TEST_CASE("controller: approach_speed Er is (3.54) of each point's own approach 
   REQUIRE(map.load(cloud).status == Status::Ok);
   ControllerConfig cfg;
   cfg.vf2.er.mode = field::ErMode::ApproachSpeed;
+  cfg.vf2.er.er_rate = 0.0;     // the depth afresh every tick: this test is the law; test_field_er_continuity.cpp the carry
   cfg.vf2.field_damping = 0.0;  // the force is then the sigmoid (3.53) alone
   Controller c(cfg);
   StepInput in;

@@ -179,9 +179,11 @@ class Controller {
   void add_record(const ForceRecord& r);
   void apply(int link, const Vec3& point, const Vec6& wrench, JointVec& torque) const;
   void apply_field(ForceRecord& r, double k_max, const JointVec& qd, JointVec& torque) const;
-  // Er for the force of an obstacle point found with reach `er`: `er` itself, or in the approach_speed
-  // mode (3.54) of the speed at which `point` of `link` closes in on `obstacle`, at most `er`.
-  [[nodiscard]] double force_depth(int link, const Vec3& point, const Vec3& obstacle, double er, const JointVec& qd) const;
+  // Er for the force of capsule `capsule`'s obstacle point found with reach `er`: `er` itself, or in the
+  // approach_speed mode (3.54) of the speed at which `point` of `link` closes in on `obstacle`, at most
+  // `er`, reached from the capsule's carried depth at no more than er_rate per second (README-field.md).
+  [[nodiscard]] double force_depth(int capsule, int link, const Vec3& point, const Vec3& obstacle, double er,
+                                   const JointVec& qd, double dt);
 
   ControllerConfig cfg_;
   VirtualRobot robot_;
@@ -192,6 +194,9 @@ class Controller {
   std::array<Vec3, field::kMaxCapsules> reach_lo_{}, reach_hi_{};  // reach_box, computed at construction
   // Last tick's nearest point per capsule: a warm start for the exact search (never changes its answer).
   std::array<std::uint32_t, field::kMaxCapsules> hint_{};
+  // approach_speed mode: each capsule's force depth carried from tick to tick (< 0: no obstacle point
+  // last tick — the next one starts at its own (3.54) depth).
+  std::array<double, field::kMaxCapsules> carried_er_{};
   std::uint32_t stream_hint_ = field::kNoHint;
 };
 

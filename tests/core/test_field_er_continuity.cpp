@@ -1,0 +1,82 @@
+// approach_speed Er carried and rate-bounded (README-field.md "Er"): the environment force is continuous in
+// time during a steady approach. Recomputed afresh every tick (er_rate = 0, the behaviour before issue 16's
+// fix) the depth follows the approach speed within one tick and the force kicks: that is the negative control.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "vf2/core/controller.hpp"
+#include "vf2/core/scene/bridge_scene.hpp"
+
+using namespace vf2;
+using vf2::field::MapConfig;
+using vf2::field::OccupancyMap;
+
+namespace {
+MapConfig scene_map_config(std::size_t n) {
+  MapConfig c;
+  c.bounds_min = Vec3(-2.5, -2.5, -1.0);
+  c.bounds_max = Vec3(2.5, 2.5, 2.5);
+  c.max_points = n;
+  return c;
+}
+
+struct Continuity {
+  // N, largest change of one capsule's environment force magnitude between two ticks. The magnitude: the
+  // direction also turns where the nearest point moves between the cloud's samples, as with a fixed Er.
+  double max_step = 0.0;
+  int force_ticks = 0;        // ticks with an environment force
+};
+
+// The arm pulled hard into the bridge's web from the start pose (the attraction saturated by a target
+// ≈ 1 m inside the steel, as the campaign's operator did in seed 60), the shipped field (approach_speed,
+// the field damping, K_f = 30 N); `rate` is er_rate. Forces of a capsule absent in a tick count as 0 N.
+Continuity steady_approach(double rate) {
+  const auto cloud = scene::default_bridge_cloud(20'000, 4);
+  OccupancyMap map(scene_map_config(20'000));
+  REQUIRE(map.load(cloud).status == Status::Ok);
+  ControllerConfig cfg;
+  cfg.vf2.er.mode = field::ErMode::ApproachSpeed;
+  cfg.vf2.er.er_rate = rate;
+  Controller c(cfg);
+  StepInput in;
+  in.targets.point = Vec3(2.3, 0.0, 1.1);  // beyond the web: every tick pulls the arm into the field
+  Continuity out;
+  std::array<double, field::kMaxCapsules> last{};
+  for (int k = 0; k < 1500; ++k) {
+    const auto& o = c.step(in, &map);
+    REQUIRE(o.status == Status::Ok);
+    std::array<Vec3, field::kMaxCapsules> now{};
+    now.fill(Vec3::Zero());  // summed per capsule (one record each today)
+    bool any = false;
+    for (int i = 0; i < o.force_count; ++i) {
+      const ForceRecord& r = o.forces[static_cast<std::size_t>(i)];
+      if (r.kind != ForceKind::Repulsive) continue;
+      now[static_cast<std::size_t>(r.capsule)] += r.wrench.tail<3>();
+      any = true;
+    }
+    for (std::size_t i = 0; i < now.size(); ++i) {
+      out.max_step = std::max(out.max_step, std::abs(now[i].norm() - last[i]));
+      last[i] = now[i].norm();
+    }
+    if (any) ++out.force_ticks;
+  }
+  return out;
+}
+}  // namespace
+
+TEST_CASE("approach_speed: the environment force is continuous in time in a steady approach (carried Er)") {
+  const Continuity shipped = steady_approach(field::ErParams{}.er_rate);
+  const Continuity afresh = steady_approach(0.0);  // negative control: the depth recomputed every tick
+  INFO("max step per tick: shipped " << shipped.max_step << " N, afresh " << afresh.max_step << " N; force ticks "
+                                     << shipped.force_ticks << " / " << afresh.force_ticks);
+  REQUIRE(shipped.force_ticks > 100);  // the field acted: not vacuous
+  REQUIRE(afresh.force_ticks > 100);
+  // The bound: K_f / 10 per tick (3 N at the default 30 N) — the field still rises from 0 to K_f within 10 ms.
+  // Measured (2026-12-21): carried 1.24 N; afresh 25.4 N (0.98 → 26.4 → 2.4 N in two ticks: seed 60's kick).
+  const double bound = 0.1 * ControllerConfig{}.vf2.k_f;
+  CHECK(shipped.max_step <= bound);
+  CHECK(afresh.max_step > bound);
+}
