@@ -114,6 +114,11 @@ struct Active {
   // whole-fault check covers the outputs; when that gate is released, this fault — if its cause still lasts —
   // must gate again within its own bound, counted from the release.
   bool pre_gated = false, handed_over = false;
+  // Its deadline passed while the supervisor was in a power-up state (Boot / Configured / Homing: every output
+  // off, nothing held for a cause): not a reaction. If it gates on leaving that state, the injection → gate
+  // time is the power-up's length, not the supervisor's reaction, and is kept out of the reaction figures.
+  bool parked = false, parked_violation = false;
+  std::uint64_t parked_from = 0;
 };
 
 // Lines the robot-link faults that may hide a robot error's $E (see BoundTable::robot_error_overlapped).
@@ -549,8 +554,17 @@ RunResult run_campaign(std::uint64_t seed, const CampaignOptions& opt) {
       if (!a.gated && a.gate != Gate::None && !power_up && gated(a.gate, sim.w->app->gates())) {
         a.gated = a.detected = true;
         a.gated_ns = now;
-        if (!a.handed_over)  // a re-gate after a hand-over is checked against its new deadline, not a reaction
+        // A re-gate after a hand-over is checked against its new deadline, and a gate on leaving a power-up
+        // state measures that state's length: neither is a reaction.
+        if (!a.handed_over && !a.parked)
           res.kinds[static_cast<std::size_t>(a.kind)].reaction.push_back(static_cast<double>(after - a.at - 1));
+        if (a.parked) {
+          std::ostringstream m;
+          m << to_string(a.kind) << " injected at tick " << a.at << ": parked in a power-up state from tick "
+            << a.parked_from << ", gated (" << to_string(a.gate) << ") on leaving it at tick " << after
+            << " (not counted as a reaction)";
+          res.excused.push_back(m.str());
+        }
       }
       if (!a.detected && anomalies != a.anomalies_at_start) a.detected = true;
       if (!a.ended && a.end_at != 0 && after >= a.end_at) {
@@ -615,7 +629,19 @@ RunResult run_campaign(std::uint64_t seed, const CampaignOptions& opt) {
       }
       // Past its deadline in a power-up state (outputs off, waiting for a healthy device or link): still off;
       // leaving it while the cause lasts is then late at once, leaving it after the cause ended closes the fault.
-      if (a.gate != Gate::None && !a.gated && !a.late && power_up && after - 1 >= a.deadline) continue;
+      if (a.gate != Gate::None && !a.gated && !a.late && power_up && after - 1 >= a.deadline) {
+        if (!a.parked) a.parked_from = after;
+        a.parked = true;
+        // Parked is an excuse only while the power-up state really keeps this fault's outputs off.
+        if (!gated(a.gate, sim.w->app->gates()) && !a.parked_violation) {
+          a.parked_violation = true;
+          std::ostringstream m;
+          m << "tick " << after << ": " << to_string(a.kind) << " injected at tick " << a.at << ": past its deadline in "
+            << vf2::to_string(sim.state()) << " with its outputs not gated (" << to_string(a.gate) << ")";
+          check.violations.push_back(m.str());
+        }
+        continue;
+      }
       if (a.gate != Gate::None && !a.gated && !a.late && !a.recovered && after - 1 >= a.deadline &&
           after - 1 > a.cause_until && power_up_state(before)) {
         a.recovered = true;  // parked with every output off from its deadline to the end of its cause
@@ -637,6 +663,20 @@ RunResult run_campaign(std::uint64_t seed, const CampaignOptions& opt) {
     if (a.gate != Gate::None) {
       ++f.must_gate;
       f.bound_ticks = std::max(f.bound_ticks, a.bound);
+    }
+    if (a.gate != Gate::None && !a.gated) {
+      // Why a must-gate fault is not counted as gated, said per fault (the report lists them): a fault that
+      // passed its deadline ungated outside a power-up state is a violation above, never excused here.
+      std::ostringstream m;
+      m << to_string(a.kind) << " injected at tick " << a.at << " (cause until tick " << a.cause_until << "): ";
+      if (a.late) m << "not gated within its bound (a violation, above)";
+      else if (a.parked) m << "parked in a power-up state (every output off) from tick " << a.parked_from
+                           << " past its deadline " << a.deadline << " to the end of its cause";
+      else if (a.deadline >= sim.ticks()) m << "the run ended at tick " << sim.ticks() << ", before its deadline " << a.deadline;
+      else m << "NOT EXPLAINED (deadline " << a.deadline << ", handed over " << a.handed_over << ", recovered " << a.recovered << ")";
+      res.excused.push_back(m.str());
+      if (!a.late && !a.parked && a.deadline < sim.ticks())
+        check.violations.push_back("tick " + std::to_string(sim.ticks()) + ": " + m.str());
     }
     if (a.detected) ++f.detected;
     if (a.gated && a.gate != Gate::None) ++f.gated;

@@ -23,7 +23,7 @@ int run_faults(std::uint64_t runs, std::uint64_t seed, const std::string& out, s
   opt.out_dir = out;
   std::filesystem::create_directories(out);
   std::array<KindFigures, kFaultKinds> total{};
-  std::vector<std::string> violations;
+  std::vector<std::string> violations, excused;
   Distribution clearance;
   double self_min = 1e9, platform_min = 1e9;
   std::uint64_t self_ticks = 0, platform_ticks = 0;
@@ -56,6 +56,7 @@ int run_faults(std::uint64_t runs, std::uint64_t seed, const std::string& out, s
       }
     }
     for (const auto& v : r.violations) violations.push_back("seed " + std::to_string(s) + ": " + v);
+    for (const auto& e : r.excused) excused.push_back("seed " + std::to_string(s) + ": " + e);
     if (r.min_clearance < 1e8) clearance.add(r.min_clearance);
     self_min = std::min(self_min, r.min_self_clearance);
     platform_min = std::min(platform_min, r.min_platform_clearance);
@@ -154,6 +155,11 @@ int run_faults(std::uint64_t runs, std::uint64_t seed, const std::string& out, s
   rep << "final states:";
   for (const auto& [st, c] : final_states) rep << " " << st << "=" << c;
   rep << "\n\n";
+  // Every must-gate fault not counted as gated, and every gate on leaving a power-up state, with its reason
+  // (faults_campaign.cpp): the difference between "must-gate" and "gated" above, accounted for.
+  rep << "must-gate faults not counted as gated, or gated only on leaving a power-up state: " << excused.size() << "\n";
+  for (const auto& e : excused) rep << "  " << e << "\n";
+  rep << "\n";
   for (std::size_t i = 0; i < violations.size() && i < 50; ++i) rep << "VIOLATION " << violations[i] << "\n";
   if (violations.size() > 50) rep << "… " << violations.size() - 50 << " more\n";
   rep << "violations: " << violations.size() << "\n";

@@ -91,6 +91,8 @@ struct RunResult {
   std::uint64_t ticks = 0;
   std::array<KindFigures, kFaultKinds> kinds{};
   std::vector<std::string> violations;
+  // Must-gate faults not counted as gated, and faults gated only on leaving a power-up state, each with why.
+  std::vector<std::string> excused;
   double min_clearance = 1e9;
   double min_self_clearance = 1e9, min_platform_clearance = 1e9;  // 1e9: nothing measured
   std::uint64_t self_intrusion_ticks = 0, platform_intrusion_ticks = 0;
