@@ -267,8 +267,7 @@ double Controller::force_depth(int capsule, int link, const Vec3& point, const V
   if (!(rate > 0.0) || carried < 0.0) {
     carried = target;  // first tick with an obstacle point: d0 ≈ the reach there, so (3.53) ≈ 0 either way
   } else {
-    const double step = rate * dt;
-    carried = std::clamp(target, carried - step, carried + step);
+    carried = std::min(target, carried + rate * dt);  // deepens at most er_rate·dt per tick, shallows at once
   }
   return std::min(er, carried);
 }
