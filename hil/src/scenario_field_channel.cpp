@@ -1,15 +1,12 @@
 // field-channel: the Sydney Harbour Bridge channel-section field test (thesis §4.5.4, Figs. 4.32–4.35)
 // in the generated bridge scene's channel section. The simulated operator homes the Falcon, arms, and
-// blasts a raster on the channel's web between its flanges in Teleop, through the real drivers and the
+// blasts a raster at the channel's top corner (into the deck and the top flange) in Teleop, through the real drivers and the
 // mocks in lockstep (1 kHz), with the full VF² controller keeping the nozzle out of every D_min.
 // Reported beside the thesis: the haptic-force range (thesis 0.2–0.8 kgf) and the mean end-effector
 // speed (thesis ≈ 0.27 m/s). Pass: no intrusion into any D_min, no overrun (and SimWorld's checks).
-// Negative control (issue 16) "no-environment-field": K_f = 0, the operator as in the real run. It does NOT
-// fail the no-intrusion criterion (measured: minimum clearance 110.9 mm to D_min without the field, 111.7 mm
-// with it; with the raster also moved 250 mm into the web: 185 mm): this operator never brings a link near
-// the channel, so the criterion cannot fail here and the field is not exercised by this scenario — open
-// (tools/vf2hil/README.md, "Negative controls"). `vf2hil run field-channel --negative-control
-// no-environment-field` exits 1 until the scenario's operator works close enough to the steel to need it.
+// Negative control (issue 16) "no-environment-field": K_f = 0, the same operator. It must fail the
+// no-intrusion criterion: the operator's raster reaches into the deck and the top flange (below), so without
+// the field the arm goes into the steel (tests/boards_sim/test_negative_controls.cpp).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -41,12 +38,16 @@ ScenarioSummary run_field_channel(const ScenarioOptions& opt) {
   const Nanoseconds limit = teleop_end + 500 * kMs;
 
   // The channel's web faces the robot (+y) at y = channel_y, 300 mm high under the deck, flanges
-  // 100 mm deep top and bottom: a 600 mm × 100 mm raster mid-web, top-left corner first.
+  // 100 mm deep top and bottom. The operator works the top corner: a 600 mm × 100 mm raster in the plane of
+  // the flanges' edges (channel_y + 100 mm), 300 mm above the web's mid-height — 200 mm up INTO the deck
+  // and the top flange: the cursor goes into the steel, and only the field keeps the arm out (issue 16: with
+  // the raster mid-web the arm never came within 110 mm of D_min, with or without the field). Measured
+  // (quick, 2026-12-21): minimum clearance 49.5 mm with the field; with K_f = 0 −28.8 mm, 871 ticks inside D_min.
   const double web_bottom = layout.ceiling_z - 0.30;
   haptic::OperatorModelParams op;
   op.seed = opt.seed;
   op.path.kind = haptic::TaskPathKind::IBeamRaster;
-  op.path.centre_m = Vec3(-0.3, layout.channel_y, web_bottom + 0.20);
+  op.path.centre_m = Vec3(-0.3, layout.channel_y + 0.10, web_bottom + 0.50);
   op.path.axis_u = Vec3::UnitX();
   op.path.axis_v = -Vec3::UnitZ();
   op.path.raster_width_m = 0.6;
@@ -85,7 +86,8 @@ ScenarioSummary run_field_channel(const ScenarioOptions& opt) {
   if (md != nullptr) {
     std::fprintf(md,
                  "# field-channel — channel-section field test (thesis §4.5.4, Figs. 4.32–4.35)\n\n"
-                 "Generated bridge scene (%zu points), raster 600 × 100 mm on the channel web between its flanges, "
+                 "Generated bridge scene (%zu points), raster 600 × 100 mm at the channel's top corner, reaching 200 mm "
+                 "into the deck and the top flange (the field keeps the arm out), "
                  "simulated operator through the mock Falcon, %.1f s of Teleop, lockstep 1 kHz.\n\n"
                  "| figure | ours | thesis |\n|---|---|---|\n"
                  "| haptic force range | %.2f – %.2f kgf | 0.2 – 0.8 kgf (Fig. 4.34) |\n"

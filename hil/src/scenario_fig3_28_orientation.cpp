@@ -8,6 +8,9 @@
 // no intrusion into any D_min, no overrun.
 //
 // Full: the whole 500 mm line at every speed. Quick (CI): the first 2 s of it at every speed.
+// Negative control (issue 16) "speed-lowered": the runs at 115, 75, 35, 15 mm/s — the speed falls from run
+// to run while the criterion expects the error to grow with it: "the orientation error did not grow" must
+// fail (tests/boards_sim/test_negative_controls.cpp).
 #include <chrono>
 #include <cmath>
 #include <utility>
@@ -37,7 +40,9 @@ ScenarioSummary run_fig_3_28_orientation(const ScenarioOptions& opt) {
   start.direction = normal;
   const JointVec parked = settled_pose(default_app_params(), cloud, start, 4000);
 
-  const std::vector<double> speeds = {0.015, 0.035, 0.075, 0.115};
+  const bool lowered = negative_control(opt, sum) == "speed-lowered";
+  const std::vector<double> speeds = lowered ? std::vector<double>{0.115, 0.075, 0.035, 0.015}
+                                             : std::vector<double>{0.015, 0.035, 0.075, 0.115};
   std::vector<TrackingRun> runs;
   for (const double v : speeds) {
     const double length = opt.quick ? std::min(0.5, 2.0 * v) : 0.5;

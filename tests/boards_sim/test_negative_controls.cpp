@@ -2,9 +2,7 @@
 // wrong input listed in scenarios() (ScenarioInfo::negative_controls) — is run in its quick variant and must
 // FAIL with the failure its control names. fig-4-15-kf carries its controls inside its own run (K_f below
 // (4.36) must break through, the thesis Er must be flagged as oscillating: its criteria fail otherwise);
-// the teleop-mode scenarios' controls are in test_teleop_scenarios.cpp (issue 17). field-channel's control
-// (K_f = 0) does NOT fail its criterion yet — its operator never brings a link near the channel (110.9 mm
-// from D_min without the field): an open finding (tools/vf2hil/README.md), so no case requires it here.
+// the teleop-mode scenarios' controls are in test_teleop_scenarios.cpp (issue 17).
 #include <catch2/catch.hpp>
 
 #include <set>
@@ -53,7 +51,7 @@ void require_control_fails(const std::string& scenario, const std::string& contr
 TEST_CASE("Negative controls: every scenario of the safety area lists one, and an unknown one is refused by name",
           "[sim][negative]") {
   for (const char* name : {"ibeam-blast", "table-4-1", "field-channel", "fig-3-24-hole", "fig-3-27-speed",
-                           "table-5-8-hfsc", "fig-4-12-mapping"}) {
+                           "fig-3-28-orientation", "table-5-8-hfsc", "fig-4-12-mapping"}) {
     const ScenarioInfo* info = vf2::hil::find_scenario(name);
     REQUIRE(info != nullptr);
     INFO(name);
@@ -105,4 +103,14 @@ TEST_CASE("Negative control table-5-8-hfsc: an operator whose scatter does not f
 TEST_CASE("Negative control fig-4-12-mapping: a contraction slower than k_sn fails the (4.27) rate criterion",
           "[sim][negative]") {
   require_control_fails("fig-4-12-mapping", "k_sn-too-small");
+}
+
+TEST_CASE("Negative control fig-3-28-orientation: speeds that fall instead of rising fail the growing-error criterion",
+          "[sim][negative]") {
+  require_control_fails("fig-3-28-orientation", "speed-lowered");
+}
+
+TEST_CASE("Negative control field-channel: without the environment's field the operator's raster drives the arm into the steel",
+          "[sim][negative]") {
+  require_control_fails("field-channel", "no-environment-field");
 }
