@@ -142,6 +142,28 @@ TEST_CASE("Regression seed 587: a power-up state with its outputs off does not c
   REQUIRE(s.reaction[0] == 255.0);  // the silence Fault of the supervisor, 256 ticks after the line went quiet
 }
 
+// Seed 3 (issue 16): a Falcon unplugged in Ready sends the supervisor to Configured (a power-up state: every output
+// off) until the device is back and homed again (tick 3,696). The campaign counted that wait (2,020 ticks) as the fault's
+// reaction (falcon-unplug "max 2,020 ticks against its bound 4" in the 1,000-run reports, without a violation). It
+// is not a reaction: the fault is "parked" (its outputs checked off every tick there), listed with its reason, and
+// kept out of the reaction figures, which stay within the bound.
+TEST_CASE("Regression seed 3: a fault parked in a power-up state is listed with its reason, not counted as a reaction",
+          "[hil][faults][regression]") {
+  const RunResult r = run_campaign(3, options("seed3", 3000));
+  std::string all;
+  for (const auto& v : r.violations) all += v + "\n";
+  for (const auto& e : r.excused) all += "excused: " + e + "\n";
+  INFO(all);
+  REQUIRE(r.violations.empty());
+  const KindFigures& u = r.kinds[static_cast<std::size_t>(FaultKind::FalconUnplug)];
+  REQUIRE(u.must_gate >= 1);
+  for (const double t : u.reaction) CHECK(t <= static_cast<double>(u.bound_ticks));
+  bool parked = false;
+  for (const auto& e : r.excused)
+    if (e.find("falcon-unplug") != std::string::npos && e.find("parked in a power-up state") != std::string::npos) parked = true;
+  CHECK(parked);
+}
+
 // The falcon-silent kind (issue 16): a device that stays plugged and enumerated but answers nothing is seen only
 // by the driver's lost-device timeout; in Teleop it must hold within lost_timeout + 2 ticks (the kind that kills
 // the mutant falcon-lost-timeout-x50).

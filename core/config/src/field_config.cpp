@@ -154,8 +154,8 @@ Vf2Config read_vf2(Section& s) {
     s.error("er_max_mm", "must be ≥ er_min_mm (" + format_number(p.er.er_min / kMm) + ")",
             format_number(p.er.er_max / kMm));
   p.er.er_rate = s.number({"er_rate_mm_s", "mm/s",
-                           "approach_speed only: the fastest a capsule's force depth follows its approach speed's (3.54) "
-                           "(0: afresh every tick, the force then steps with the speed)"},
+                           "approach_speed only: the fastest a capsule's force depth deepens toward its approach speed's "
+                           "(3.54); it shallows at once (0: afresh every tick, the force then steps with the speed)"},
                           d.er.er_rate / kMm, Range{0.0, 1e6}) * kMm;
   p.self_er = s.number({"self_er_mm", "mm", "field depth between links (3.66)"}, d.self_er / kMm,
                        Range{0.0, 5000.0, true, false}) * kMm;

@@ -181,7 +181,7 @@ class Controller {
   void apply_field(ForceRecord& r, double k_max, const JointVec& qd, JointVec& torque) const;
   // Er for the force of capsule `capsule`'s obstacle point found with reach `er`: `er` itself, or in the
   // approach_speed mode (3.54) of the speed at which `point` of `link` closes in on `obstacle`, at most
-  // `er`, reached from the capsule's carried depth at no more than er_rate per second (README-field.md).
+  // `er`, deepened from the capsule's carried depth by at most er_rate per second, shallowed at once (README-field.md).
   [[nodiscard]] double force_depth(int capsule, int link, const Vec3& point, const Vec3& obstacle, double er,
                                    const JointVec& qd, double dt);
 

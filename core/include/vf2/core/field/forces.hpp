@@ -126,8 +126,8 @@ struct ErParams {
   double ve_max = 0.25;    // m/s, Ve_max
   double er_min = 0.05;    // m, floor: (3.54) is 0 at rest and (3.53) divides by Er
   double er_max = 0.25;    // m, ceiling: bounds the search radius known at init
-  // m/s, approach_speed only: the fastest a capsule's carried force depth follows (3.54) of its approach
-  // speed (0: recomputed afresh every tick, the force then steps with the speed). README-field.md.
+  // m/s, approach_speed only: the fastest a capsule's carried depth deepens toward (3.54) of its approach
+  // speed; it shallows at once (0: afresh every tick, the force then steps with the speed). README-field.md.
   double er_rate = 2.0;
 };
 // (3.54), clamped to [er_min, er_max].
