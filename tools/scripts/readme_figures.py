@@ -339,7 +339,8 @@ def reliability(r):
     violations = sum(to_int(t.find(r"^violations: (\d+)")) for t in reports)
     must = gated = 0
     for t in reports:
-        rows = t.all(r"^[a-z-]+\s+(\d+)\s+(\d+)\s+(\d+)\s+\d+\s+\d+(?:\s+(?:\d+|n/a)){3}$")
+        # A kind with no gated fault prints one "n/a" for its three reaction figures (cmd_faults.cpp).
+        rows = t.all(r"^[a-z-]+\s+(\d+)\s+(\d+)\s+(\d+)\s+\d+\s+\d+(?:(?:\s+\d+){3}|\s+n/a)$")
         # The per-kind rows must add up to the report's own total, or a row was not read.
         if sum(int(row[0]) for row in rows) != to_int(t.find(r"^total injected: (\d+)")):
             raise SystemExit(f"readme_figures: {t.rel}: the per-kind rows do not add up to 'total injected'")
