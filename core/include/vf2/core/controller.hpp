@@ -189,12 +189,13 @@ class Controller {
   void add_record(const ForceRecord& r);
   void apply(int link, const Vec3& point, const Vec6& wrench, JointVec& torque) const;
   void apply_field(ForceRecord& r, double k_max, const JointVec& qd, JointVec& torque) const;
-  // Er for the force of an obstacle point found with reach `er`: `er` itself, or in the approach_speed
-  // mode (3.54) of the speed at which `point` of `link` closes in on `obstacle`, at most `er`.
-  // The interlock's stream ray at frames `fk` with stream length q7 (step 8): nearest restricted point.
   // The interlock's stream ray (exit → exit + max(q7, restricted_watch_reach)·n_e) at frames `fk`.
   void watch_ray(const FrameSet& fk, double q7, Vec3& exit, Vec3& end) const;
-  [[nodiscard]] double force_depth(int link, const Vec3& point, const Vec3& obstacle, double er, const JointVec& qd) const;
+  // Er for the force of capsule `capsule`'s obstacle point found with reach `er`: `er` itself, or in the
+  // approach_speed mode (3.54) of the speed at which `point` of `link` closes in on `obstacle`, at most
+  // `er`, deepened from the capsule's carried depth by at most er_rate per second, shallowed at once (README-field.md).
+  [[nodiscard]] double force_depth(int capsule, int link, const Vec3& point, const Vec3& obstacle, double er,
+                                   const JointVec& qd, double dt);
 
   ControllerConfig cfg_;
   VirtualRobot robot_;
@@ -205,6 +206,9 @@ class Controller {
   std::array<Vec3, field::kMaxCapsules> reach_lo_{}, reach_hi_{};  // reach_box, computed at construction
   // Last tick's nearest point per capsule: a warm start for the exact search (never changes its answer).
   std::array<std::uint32_t, field::kMaxCapsules> hint_{};
+  // approach_speed mode: each capsule's force depth carried from tick to tick (< 0: no obstacle point
+  // last tick — the next one starts at its own (3.54) depth).
+  std::array<double, field::kMaxCapsules> carried_er_{};
   std::uint32_t stream_hint_ = field::kNoHint;
   std::uint32_t measured_stream_hint_ = field::kNoHint;
   FrameSet fk_measured_{};  // scratch of measured_stream_restricted_distance
