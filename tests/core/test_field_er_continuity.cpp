@@ -10,19 +10,14 @@
 
 #include "vf2/core/controller.hpp"
 #include "vf2/core/scene/bridge_scene.hpp"
+#include "scene_map_config.hpp"
 
 using namespace vf2;
 using vf2::field::MapConfig;
 using vf2::field::OccupancyMap;
 
 namespace {
-MapConfig scene_map_config(std::size_t n) {
-  MapConfig c;
-  c.bounds_min = Vec3(-2.5, -2.5, -1.0);
-  c.bounds_max = Vec3(2.5, 2.5, 2.5);
-  c.max_points = n;
-  return c;
-}
+using vf2::testing::scene_map_config;
 
 struct Continuity {
   // N, largest rise of one capsule's environment force magnitude from one tick to the next (the kick), and
