@@ -172,7 +172,7 @@ TEST_CASE("Negative control: without the baud-rate messages the upload fails, na
   CHECK_THAT(dev.last_error(), Catch::Contains("after the upload"));
 }
 
-TEST_CASE("fd link: the peer closing is Disconnected at once, open() says why; a non-socket is refused",
+TEST_CASE("fd link: the peer closing is Disconnected at once, open() says why, a non-socket is refused",
           "[falcon][fdlink]") {
   Pair pair;
   FdFtdiLink link(pair.host);
