@@ -49,9 +49,9 @@ skipped=()
 # PROJECTION, not a measurement; the stage does not fit the default budget and prints SKIPPED. On an idle
 # 2-core machine with -j2 it is expected much shorter; replace 9600 with the time this stage prints.
 # deb-install: measured in parts (tools/scripts/results/deb-install-bookworm.txt): debootstrap 120 s (once; later runs
-# copy the pristine root, 2 s), apt install + the main job + the checks 25-30 s. The /usr-prefixed package build was
-# NOT measured to the end (141 of 177 steps in 55 min, ccache cold for much of it, beside four other builds); 900 s
-# assumes a warm ccache. Replace it with the time this stage prints.
+# copy the pristine root, 2 s), apt install + the main job + the checks 6-30 s. The /usr-prefixed package build: 1,565 s
+# at -j1 nice 10 beside the asan stage's build (session 7, ccache partly warm: the install prefix reaches many
+# objects); 900 s assumes an idle machine with a warm ccache. Replace it with the time this stage prints.
 declare -A expected=([default]=0 [release]=2800 [asan]=1800 [tsan]=240 [fuzz]=420 [aarch64]=9600 [deb-install]=900)
 run_stage() {
   local name=$1; shift
