@@ -291,17 +291,43 @@ void Controller::watch_ray(const FrameSet& fk, double q7, Vec3& exit, Vec3& end)
   if (cfg_.restricted_watch_reach > q7 && q7 > 1e-9) end = exit + (cfg_.restricted_watch_reach / q7) * (end - exit);
 }
 
-double Controller::measured_stream_restricted_distance(const JointVec& q_arm, const field::OccupancyMap& restricted) {
+namespace {
+// How far point p can move per unit motion of joint j (revolute: its distance to the axis' origin,
+// which bounds the perpendicular lever; prismatic: 1). The axis conventions of point_jacobian.
+double joint_lever(const RobotModel& m, const FrameSet& fk, int j, const Vec3& p) {
+  const int k = m.joint_frame[static_cast<std::size_t>(j)];
+  if (k < 1) return 0.0;
+  switch (m.frames[static_cast<std::size_t>(k - 1)].slot) {
+    case JointSlot::Theta: return (p - fk[k - 1].p).norm();
+    case JointSlot::Alpha: return (p - fk[k].p).norm();
+    case JointSlot::B: return 1.0;
+    case JointSlot::None: break;
+  }
+  return 0.0;
+}
+}  // namespace
+
+double Controller::measured_stream_restricted_distance(const JointVec& q_arm, const JointVec& excursion,
+                                                       const field::OccupancyMap& restricted) {
   constexpr double kNone = std::numeric_limits<double>::infinity();
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   const double q7 = robot_.state().q[kJoints - 1];
   JointVec q = q_arm;
   q[kJoints - 1] = q7;
-  if (!q.allFinite() || forward_kinematics(cfg_.model, q, fk_measured_) != Status::Ok)
-    return std::numeric_limits<double>::quiet_NaN();
-  Vec3 exit_cmd, end_cmd, exit_meas, end_meas;
-  watch_ray(fk_, q7, exit_cmd, end_cmd);  // fk_: the pose just commanded (after step 7)
+  if (!q.allFinite() || !excursion.allFinite() || forward_kinematics(cfg_.model, q, fk_measured_) != Status::Ok)
+    return kNaN;
+  Vec3 exit_meas, end_meas;
   watch_ray(fk_measured_, q7, exit_meas, end_meas);
-  const double lag = std::max((exit_cmd - exit_meas).norm(), (end_cmd - end_meas).norm());
+  double turn = 0.0, reach_exit = 0.0, reach_end = 0.0;  // Σ Δq_j (revolute), Σ Δq_j r_j for each ray end
+  for (int j = 0; j < kJoints - 1; ++j) {
+    const double dq = std::fabs(excursion[j]);
+    const int k = cfg_.model.joint_frame[static_cast<std::size_t>(j)];
+    if (k >= 1 && cfg_.model.frames[static_cast<std::size_t>(k - 1)].slot != JointSlot::B) turn += dq;
+    reach_exit += dq * joint_lever(cfg_.model, fk_measured_, j, exit_meas);
+    reach_end += dq * joint_lever(cfg_.model, fk_measured_, j, end_meas);
+  }
+  if (!(turn < 0.25)) return kNaN;  // beyond what the first-order bound can vouch for
+  const double lag = std::max(reach_exit, reach_end) / (1.0 - 2.0 * turn);
   const double watch = std::max(cfg_.vf2.stream.d_max, cfg_.restricted_watch_radius) + lag;
   const field::NearestResult nr = restricted.nearest(exit_meas, end_meas, watch, measured_stream_hint_);
   measured_stream_hint_ = nr.found ? nr.index : field::kNoHint;

@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <vector>
 
@@ -143,63 +144,98 @@ void stream_at(const ControllerConfig& cfg, const JointVec& q, Vec3& exit, Vec3&
 }
 }  // namespace
 
-TEST_CASE("stream check at the reported arm pose: its distance less the ray's way to the commanded pose") {
+namespace {
+// The interlock's watch ray at q (Controller::watch_ray): exit → spot, carried on to restricted_watch_reach.
+void watch_ray_at(const ControllerConfig& cfg, const JointVec& q, Vec3& exit, Vec3& end) {
+  stream_at(cfg, q, exit, end);
+  const double q7 = q[kJoints - 1];
+  if (cfg.restricted_watch_reach > q7) end = exit + (cfg.restricted_watch_reach / q7) * (end - exit);
+}
+}  // namespace
+
+TEST_CASE("stream check at the reported arm pose: its distance less how far the ray can move in the joints' excursion") {
   ControllerConfig cfg;
   cfg.vf2.stream.enabled = false;
   cfg.restricted_watch_radius = 0.3;
   Controller c(cfg);
-  // The arm will be reported 0.1 rad behind the command on J1; half way, its spot passes 10 mm under a
-  // restricted point that both end poses' streams keep well away from.
-  const JointVec q0 = c.robot().state().q;
-  JointVec q_mid = q0;
-  q_mid[0] -= 0.05;
-  Vec3 e_mid, s_mid;
-  stream_at(cfg, q_mid, e_mid, s_mid);
-  const std::vector<MapPoint> pts{(s_mid + Vec3(0.0, 0.0, 0.01)).cast<float>()};
-  MapConfig mc;
-  mc.max_points = 4;
-  OccupancyMap restricted(mc);
-  REQUIRE(restricted.load(pts).status == Status::Ok);
   StepInput in;
   Vec3 exit, spot;
   c.stream_segment(exit, spot);
   in.targets.point = spot;
-  const StepOutput& o = c.step(in, nullptr, &restricted);
-  REQUIRE(o.restricted_checked);
+  const std::vector<MapPoint> none{(spot + Vec3(0.0, 0.0, 5.0)).cast<float>()};
+  MapConfig mc;
+  mc.max_points = 4;
+  OccupancyMap restricted(mc);
+  REQUIRE(restricted.load(none).status == Status::Ok);
+  REQUIRE(c.step(in, nullptr, &restricted).restricted_checked);
   const JointVec q_cmd = c.robot().state().q;
-  // The arm where it was commanded: no way left to go, the same distance as the commanded stream.
-  CHECK(c.measured_stream_restricted_distance(q_cmd, restricted) == Approx(o.stream_restricted_distance).epsilon(1e-9));
-  // Reported behind: the reported ray's distance less the larger of its ends' displacements to the commanded
-  // ray, by hand from FK.
+  // Campaign seed 503's shape: the arm was reported at q_rep; the command is 0.02 rad on J1 one way, but the
+  // target that reached the robot before the reply came late is 0.1 rad the other way — the arm is on its way
+  // there. A restricted point lies 10 mm beside the stream half way to that target.
   JointVec q_rep = q_cmd;
-  q_rep[0] -= 0.1;
-  Vec3 e_cmd, s_cmd, e_rep, s_rep;
-  stream_at(cfg, q_cmd, e_cmd, s_cmd);
-  stream_at(cfg, q_rep, e_rep, s_rep);
-  const double lag = std::max((e_cmd - e_rep).norm(), (s_cmd - s_rep).norm());
-  REQUIRE(lag > 0.05);  // a real lag: tens of millimetres at the spot
-  const double bound = c.measured_stream_restricted_distance(q_rep, restricted);
-  CHECK(bound == Approx(brute(pts, e_rep, s_rep) - lag).epsilon(1e-9));
-  // It is a bound: every pose of J1 on the way keeps its stream at least that far …
+  q_rep[0] -= 0.02;
+  JointVec q_mid = q_rep;
+  q_mid[0] -= 0.05;
+  Vec3 e_mid, s_mid;
+  watch_ray_at(cfg, q_mid, e_mid, s_mid);
+  const std::vector<MapPoint> pts{(s_mid + Vec3(0.0, 0.0, 0.01)).cast<float>()};
+  REQUIRE(restricted.load(pts).status == Status::Ok);
   double nearest_on_way = std::numeric_limits<double>::infinity();
   for (int k = 0; k <= 20; ++k) {
     JointVec q = q_rep;
-    q[0] += 0.005 * k;
+    q[0] -= 0.005 * k;
     Vec3 e, s;
-    stream_at(cfg, q, e, s);
+    watch_ray_at(cfg, q, e, s);
     nearest_on_way = std::min(nearest_on_way, brute(pts, e, s));
   }
-  CHECK(nearest_on_way >= bound);
-  CHECK(nearest_on_way < 0.0105);
-  // … which the two end poses alone are not (the negative control: both streams far from the point).
-  CHECK(std::min(o.stream_restricted_distance, brute(pts, e_rep, s_rep)) > nearest_on_way + 0.02);
-  // Not a pose: NaN (the caller keeps the valve shut as "not measured"); nothing near: infinity.
+  REQUIRE(nearest_on_way < 0.0105);
+  // No excursion: exactly the reported ray's distance (the arm is where it said).
+  Vec3 e_rep, s_rep;
+  watch_ray_at(cfg, q_rep, e_rep, s_rep);
+  CHECK(c.measured_stream_restricted_distance(q_rep, JointVec::Zero(), restricted) ==
+        Approx(brute(pts, e_rep, s_rep)).epsilon(1e-9));
+  // The excursion up to the target on the wire (0.1 rad on J1): the reported distance less
+  // 0.1 · r / (1 − 2 · 0.1), r the larger distance of the ray's ends from J1's axis origin — by hand from FK.
+  JointVec excursion = JointVec::Zero();
+  excursion[0] = 0.1;
+  FrameSet fs{};
+  REQUIRE(forward_kinematics(cfg.model, q_rep, fs) == Status::Ok);
+  const int k1 = cfg.model.joint_frame[0];
+  REQUIRE(cfg.model.frames[static_cast<std::size_t>(k1 - 1)].slot == JointSlot::Theta);
+  const Vec3 o1 = fs[k1 - 1].p;
+  const double lag = 0.1 * std::max((e_rep - o1).norm(), (s_rep - o1).norm()) / (1.0 - 0.2);
+  const double bound = c.measured_stream_restricted_distance(q_rep, excursion, restricted);
+  CHECK(bound == Approx(brute(pts, e_rep, s_rep) - lag).epsilon(1e-9));
+  CHECK(bound <= nearest_on_way);  // a bound for every pose on the way to that target
+  // The negative control: the excursion to the command alone (0.02 rad, what judging "between the report and
+  // the command" allows) is not a bound for where the arm really goes.
+  JointVec to_command = JointVec::Zero();
+  to_command[0] = 0.02;
+  CHECK(c.measured_stream_restricted_distance(q_rep, to_command, restricted) > nearest_on_way + 0.01);
+  // Every joint moving: any pose inside the excursion box keeps its ray at least the bound away.
+  JointVec box = JointVec::Constant(0.02);
+  const double bound_box = c.measured_stream_restricted_distance(q_rep, box, restricted);
+  REQUIRE(std::isfinite(bound_box));
+  std::uint32_t lcg = 12345u;
+  const auto unit = [&lcg]() { lcg = lcg * 1664525u + 1013904223u; return static_cast<double>(lcg >> 8) / 16777216.0; };
+  double worst = std::numeric_limits<double>::infinity();
+  for (int n = 0; n < 2000; ++n) {
+    JointVec q = q_rep;
+    for (int jj = 0; jj < kJoints - 1; ++jj) q[jj] += (2.0 * unit() - 1.0) * box[jj];
+    Vec3 e, s;
+    watch_ray_at(cfg, q, e, s);
+    worst = std::min(worst, brute(pts, e, s));
+  }
+  CHECK(worst >= bound_box);
+  // Not a pose, or an excursion too large for the bound (Σ ≥ 0.25 rad): NaN (the valve stays shut as "not
+  // measured"); nothing near: infinity.
   JointVec bad = q_cmd;
   bad[2] = std::numeric_limits<double>::quiet_NaN();
-  CHECK(std::isnan(c.measured_stream_restricted_distance(bad, restricted)));
+  CHECK(std::isnan(c.measured_stream_restricted_distance(bad, excursion, restricted)));
+  CHECK(std::isnan(c.measured_stream_restricted_distance(q_rep, JointVec::Constant(0.05), restricted)));
   const std::vector<MapPoint> far{(s_mid + Vec3(0.0, 0.0, 2.0)).cast<float>()};
   REQUIRE(restricted.load(far).status == Status::Ok);
-  CHECK(std::isinf(c.measured_stream_restricted_distance(q_rep, restricted)));
+  CHECK(std::isinf(c.measured_stream_restricted_distance(q_rep, excursion, restricted)));
 }
 
 TEST_CASE("stream field: bad parameters are refused at construction with the numbers") {

@@ -24,14 +24,17 @@ if (( ${#missing[@]} > 0 )); then
   echo "cross-aarch64: missing Debian packages: ${missing[*]} (run tools/scripts/install-deps.sh --cross-arm64)" >&2
   exit 1
 fi
-mkdir -p "$build/pkgconfig"
+mkdir -p "$build/pkgconfig" "$build/pkgconfig/lib"
+# The link name libftdi1.so (which libftdi1-dev would own) as a symlink in the build folder, so the .pc says
+# -lftdi1: an absolute path in Libs lands among the link options, before the objects, and the linker drops it.
+ln -sfn /usr/lib/aarch64-linux-gnu/libftdi1.so.2 "$build/pkgconfig/lib/libftdi1.so"
 cat >"$build/pkgconfig/libftdi1.pc" <<PC
 # Written by tools/scripts/cross-aarch64.sh: the host's libftdi1 header with the arm64 runtime library.
 Name: libftdi1
 Description: libftdi1 for aarch64 (header of libftdi1-dev, library of libftdi1-2:arm64)
 Version: 1.5
 Requires: libusb-1.0
-Libs: /usr/lib/aarch64-linux-gnu/libftdi1.so.2
+Libs: -L$build/pkgconfig/lib -lftdi1
 Cflags: -I/usr/include/libftdi1
 PC
 export VF2_CROSS_PKG_CONFIG_EXTRA="$build/pkgconfig"
@@ -40,6 +43,7 @@ say() { echo "cross-aarch64: $*" | tee -a "$report"; }
 t0=$SECONDS
 targets=(vf2d vf2ctl vf2hil vf2_core_tests vf2_config_tests vf2_drivers_falcon_tests vf2_drivers_denso_tests vf2_drivers_can_tests)
 if [ -z "${VF2_CROSS_TESTS_ONLY:-}" ]; then
+[ -f "$build/CMakeCache.txt" ] && ! grep -q "^VF2_LIBFTDI1_LIBRARIES:INTERNAL=ftdi1" "$build/CMakeCache.txt" && rm -f "$build/CMakeCache.txt"
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_TOOLCHAIN_FILE="$root/toolchain/aarch64-linux-gnu.cmake" \
   -DCMAKE_BUILD_TYPE=Release -DVF2_WERROR=OFF -DCMAKE_CROSSCOMPILING_EMULATOR=qemu-aarch64-static >"$build/configure.log" 2>&1 ||
   { tail -30 "$build/configure.log"; exit 1; }

@@ -96,6 +96,26 @@ bool ControlApp::map_fits_grid(const field::OccupancyMap& m) const {
          std::fabs(have.voxel_size - want.voxel_size) <= kTol && m.size() <= want.max_points;
 }
 
+// The robot heads for the targets that reached it, not for the pose just commanded: after a late reply it can
+// still be on its way to an old one while the command turned back (fault campaign seeds 503 and 836, delayed
+// replies). So each joint's excursion is the span from the report to every target it can have been heading
+// for since it was sampled: the one in force when the previous report's request left the host (a report is
+// sampled after its own request arrived, so the target it was heading for then was sent no earlier), every one
+// sent since, and the pose just commanded (next on the wire).
+bool ControlApp::report_excursion(const hal::ArmJoints& reported, JointVec& excursion) const {
+  const JointVec& commanded = controller_.robot().state().q;
+  for (std::size_t j = 0; j < hal::kArmJoints; ++j)
+    excursion[static_cast<int>(j)] = std::fabs(commanded[static_cast<int>(j)] - reported[j]);
+  const std::uint64_t kept = std::min<std::uint64_t>(sent_count_, sent_.size());
+  for (std::uint64_t i = 0; i < kept; ++i) {
+    const SentTarget& t = sent_[(sent_count_ - 1 - i) % sent_.size()];
+    for (std::size_t j = 0; j < hal::kArmJoints; ++j)
+      excursion[static_cast<int>(j)] = std::fmax(excursion[static_cast<int>(j)], std::fabs(t.q[j] - reported[j]));
+    if (t.at < report_window_from_) return true;  // the target in force when the window opened: included
+  }
+  return sent_count_ <= sent_.size();  // every target since the start is on record
+}
+
 haptic::RobotFeedback ControlApp::robot_feedback() const {
   const FrameSet& fk = controller_.frames();
   haptic::RobotFeedback fb;
@@ -187,6 +207,8 @@ void ControlApp::tick(hal::Nanoseconds now) {
   // being driven by the operator; in motion the virtual robot leads and the arm follows.
   if (fb.count != last_feedback_count_) {
     last_feedback_count_ = fb.count;
+    report_window_from_ = report_request_at_;
+    report_request_at_ = fb.received_at - fb.cycle_time;
     if (p_.reseat_on_feedback && (state == SafetyState::Ready || state == SafetyState::Hold)) {
       JointVec q = controller_.robot().state().q;
       for (std::size_t j = 0; j < hal::kArmJoints; ++j) q[static_cast<int>(j)] = fb.q[j];
@@ -252,9 +274,10 @@ void ControlApp::tick(hal::Nanoseconds now) {
   maps_.end_tick();
 
   // 4b. The blast-valve interlock: the stream against the restricted points — the smaller of its distance
-  // at the pose just commanded and a lower bound for the real arm on its way there from the pose it last
-  // reported (Controller::measured_stream_restricted_distance). The arm lags the virtual robot, so the
-  // commanded stream alone can be clear while the real nozzle is at the panel (issue 20).
+  // at the pose just commanded and a lower bound for the real arm wherever it is since it last reported
+  // (Controller::measured_stream_restricted_distance, with the joints' excursion from report_excursion).
+  // The arm lags the virtual robot, so the commanded stream alone can be clear while the real nozzle is at
+  // the panel (issue 20).
   // It can only take the valve away, in this tick (the output below is written after it).
   const bool restricted_loaded = restricted != nullptr && restricted->size() > 0;
   const StepOutput& so = controller_.output();
@@ -265,7 +288,10 @@ void ControlApp::tick(hal::Nanoseconds now) {
     } else {
       JointVec q = controller_.robot().state().q;
       for (std::size_t j = 0; j < hal::kArmJoints; ++j) q[static_cast<int>(j)] = fb.q[j];
-      const double real_arm = controller_.measured_stream_restricted_distance(q, *restricted);
+      JointVec excursion = JointVec::Zero();
+      const double real_arm = report_excursion(fb.q, excursion)
+                                  ? controller_.measured_stream_restricted_distance(q, excursion, *restricted)
+                                  : std::numeric_limits<double>::quiet_NaN();
       if (std::isnan(real_arm)) restricted_stale_ = true;  // not a pose: unknown, shut
       else interlock_distance_ = std::fmin(interlock_distance_, real_arm);
     }
@@ -292,7 +318,11 @@ void ControlApp::tick(hal::Nanoseconds now) {
     }
     const JointVec& q = controller_.robot().state().q;
     for (std::size_t j = 0; j < hal::kArmJoints; ++j) last_command_[j] = q[static_cast<int>(j)];
-    if (robot_.set_target(last_command_) == hal::LinkResult::Ok) ++stats_.robot_commands;
+    if (robot_.set_target(last_command_) == hal::LinkResult::Ok) {
+      ++stats_.robot_commands;
+      sent_[sent_count_ % sent_.size()] = SentTarget{now, last_command_};
+      ++sent_count_;
+    }
   } else if (!robot_held_ && link_activated_) {
     robot_.hold(now);
     robot_held_ = true;

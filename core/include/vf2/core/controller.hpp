@@ -150,15 +150,19 @@ class Controller {
   // along the stream direction) and the spot.
   void stream_segment(Vec3& exit, Vec3& spot) const;
   // The interlock's view of the real arm (issue 20): a lower bound on the stream's distance to restricted
-  // points while the arm moves from `q_arm` (J1–J6 as the robot last reported them; J7, not on the robot
-  // link, at the virtual robot's stream length) to the pose just commanded. The arm lags the virtual robot
-  // it follows — at speed by tens of millimetres, one report period behind — so neither pose alone bounds
-  // where the real nozzle is. Bound: the distance of the reported pose's stream ray (step 8's reach) less
-  // the largest displacement of the ray's ends between the two poses (every point of the ray lies on the
-  // segment between its ends, so no point of an in-between ray is farther from its reported place, as long as
-  // the arm moves toward the command without overshoot). +infinity when no restricted point is that close;
-  // NaN when the pose is not finite (the stream is then unknown: the valve stays shut). Pure, no allocation.
-  [[nodiscard]] double measured_stream_restricted_distance(const JointVec& q_arm, const field::OccupancyMap& restricted);
+  // points wherever the arm is now, given `q_arm` (J1–J6 as the robot last reported them; J7, not on the
+  // robot link, at the virtual robot's stream length) and `excursion` (J1–J6: how far each joint can have
+  // moved since that report — the caller's bound, e.g. the span of the targets sent since; J7 ignored).
+  // The arm lags the virtual robot and follows the targets that reached it, which need not lie between the
+  // report and the command (delayed replies: the arm still heads for an old target while the command
+  // turned back), so neither pose bounds where the real nozzle is. Bound: the reported ray's distance less
+  // L, a bound on how far either ray end can have moved: with joint j moving at most Δq_j about an axis at
+  // distance r_j from the end (|ṗ| ≤ Σ q̇_j r_j, and r_j grows by at most 2L on the way),
+  // L ≤ Σ Δq_j r_j / (1 − 2 Σ Δq_j). +infinity when no restricted point is that close; NaN when the pose
+  // or the excursion is not finite or too large for the bound (Σ Δq_j ≥ 0.25 rad): the stream is then
+  // unknown and the valve stays shut. Pure, no allocation.
+  [[nodiscard]] double measured_stream_restricted_distance(const JointVec& q_arm, const JointVec& excursion,
+                                                           const field::OccupancyMap& restricted);
 
   [[nodiscard]] const StepOutput& output() const { return out_; }
   [[nodiscard]] const VirtualRobot& robot() const { return robot_; }

@@ -9,6 +9,7 @@
 // Every driver call is non-blocking, so one real-time thread polls all three devices; separate device
 // threads would add hand-offs without lowering latency on this 2-core PC (see boards/README.md).
 // Operator requests (reset, teleop, path, pause, resume) arrive from other threads through atomics.
+#include <array>
 #include <atomic>
 #include <limits>
 #include <cstdint>
@@ -178,6 +179,9 @@ class ControlApp final : public rtos::Task {
   void record(hal::Nanoseconds now, const SupervisorInputs& in, const Targets* stepped);
   haptic::RobotFeedback robot_feedback() const;
   [[nodiscard]] bool map_fits_grid(const field::OccupancyMap& m) const;
+  // 4b: how far each of J1–J6 can have moved since the robot sampled `reported` (the excursion of
+  // Controller::measured_stream_restricted_distance). False when the targets needed are no longer on record.
+  [[nodiscard]] bool report_excursion(const hal::ArmJoints& reported, JointVec& excursion) const;
 
   AppParams p_;
   hal::HapticDevice& haptic_;
@@ -200,6 +204,16 @@ class ControlApp final : public rtos::Task {
   haptic::HapticLoopOutput haptic_out_{};
   hal::HapticSample sample_{};
   hal::ArmJoints last_command_{};
+  // The targets handed to the robot link, newest at sent_count_ - 1 (4b's excursion bound for the real arm):
+  // 512 ticks. A report whose window reaches further back leaves the real stream unknown (valve shut).
+  struct SentTarget {
+    hal::Nanoseconds at = 0;
+    hal::ArmJoints q{};
+  };
+  std::array<SentTarget, 512> sent_{};
+  std::uint64_t sent_count_ = 0;
+  hal::Nanoseconds report_request_at_ = 0;   // when the request of the current report left the host
+  hal::Nanoseconds report_window_from_ = 0;  // …of the report before it: the robot's target since then is on record
 
   std::atomic<std::uint32_t> requests_{0};
   std::atomic<std::uint64_t> injected_overruns_{0};
