@@ -441,27 +441,73 @@ const StepOutput& Controller::step(const StepInput& in, const field::OccupancyMa
   }
 
   // 4. Self-collision between the configured pairs, on the distal link (3.60)–(3.66).
+  // A pair is skipped only when a conservative lower bound on its clearance, |m_h − m_l| − half_h − half_l −
+  // r_h − r_l (midpoints m, half-lengths: no point of a segment is farther than its half-length from its
+  // midpoint), is beyond both self_er (no force) and the smallest clearance already computed exactly (it
+  // cannot be the minimum). So the forces, their order and min_self_clearance are those of the full loop,
+  // bit for bit; the pair with the smallest bound is computed first so that the minimum is small early.
   out_.min_self_clearance = std::numeric_limits<double>::infinity();
-  for (int p = 0; p < cs.pair_count; ++p) {
-    const auto& pr = cs.pairs[static_cast<std::size_t>(p)];
-    const int hi = std::max(pr.a, pr.b), lo = std::min(pr.a, pr.b);
-    const auto ih = static_cast<std::size_t>(hi), il = static_cast<std::size_t>(lo);
-    const field::SegmentSegment ss = field::closest_segment_segment(axis_a[ih], axis_b[ih], axis_a[il], axis_b[il]);
-    const double d0 = ss.distance - cs.capsules[ih].radius - cs.capsules[il].radius;  // (3.63)
-    out_.min_self_clearance = std::min(out_.min_self_clearance, d0);
-    if (d0 >= k.self_er) continue;
-    const Vec3 dir = unit_or(ss.point1 - ss.point2, Vec3::UnitZ());
-    ForceRecord r;
-    r.kind = ForceKind::Self;
-    r.capsule = static_cast<std::int8_t>(hi);
-    r.other = static_cast<std::int8_t>(lo);
-    r.link = static_cast<std::int8_t>(cs.capsules[ih].link);
-    r.point = ss.point1;
-    r.wrench.tail<3>() = field::repulsive_magnitude(d0, k.self_er, k.k_f_self) * dir;  // (3.66)
-    r.source = ss.point2;
-    r.clearance = d0;
-    apply_field(r, k.k_f_self, s0.qd, torque);
-    add_record(r);
+  {
+    constexpr double kSelfSkipMargin = 1e-9;  // m: far above the rounding of either distance
+    std::array<Vec3, field::kMaxCapsules> mid{};
+    std::array<double, field::kMaxCapsules> half{};
+    for (int i = 0; i < cs.count; ++i) {
+      const auto ii = static_cast<std::size_t>(i);
+      mid[ii] = 0.5 * (axis_a[ii] + axis_b[ii]);
+      half[ii] = 0.5 * (axis_b[ii] - axis_a[ii]).norm();
+    }
+    // reach[p]: the centre distance² at and beyond which the pair's clearance is ≥ the threshold t is
+    // (half_h + half_l + r_h + r_l + t)²; computed below with t = max(self_er, minimum so far).
+    std::array<double, field::kMaxSelfPairs> centre_sq{}, extent{};
+    int first = -1;
+    double first_lb = std::numeric_limits<double>::infinity();
+    for (int p = 0; p < cs.pair_count; ++p) {
+      const auto& pr = cs.pairs[static_cast<std::size_t>(p)];
+      const auto ih = static_cast<std::size_t>(std::max(pr.a, pr.b)), il = static_cast<std::size_t>(std::min(pr.a, pr.b));
+      const auto pp = static_cast<std::size_t>(p);
+      centre_sq[pp] = (mid[ih] - mid[il]).squaredNorm();
+      extent[pp] = half[ih] + half[il] + cs.capsules[ih].radius + cs.capsules[il].radius + kSelfSkipMargin;
+      const double lb = std::sqrt(centre_sq[pp]) - extent[pp];
+      if (lb < first_lb) {
+        first_lb = lb;
+        first = p;
+      }
+    }
+    field::SegmentSegment first_ss{};
+    if (first >= 0) {
+      const auto& pr = cs.pairs[static_cast<std::size_t>(first)];
+      const auto ih = static_cast<std::size_t>(std::max(pr.a, pr.b)), il = static_cast<std::size_t>(std::min(pr.a, pr.b));
+      first_ss = field::closest_segment_segment(axis_a[ih], axis_b[ih], axis_a[il], axis_b[il]);
+      out_.min_self_clearance =  // (3.63); std::min as the loop below takes it
+          std::min(out_.min_self_clearance, first_ss.distance - cs.capsules[ih].radius - cs.capsules[il].radius);
+    }
+    for (int p = 0; p < cs.pair_count; ++p) {
+      const auto& pr = cs.pairs[static_cast<std::size_t>(p)];
+      const int hi = std::max(pr.a, pr.b), lo = std::min(pr.a, pr.b);
+      const auto ih = static_cast<std::size_t>(hi), il = static_cast<std::size_t>(lo);
+      const auto pp = static_cast<std::size_t>(p);
+      if (p != first) {
+        const double reach = extent[pp] + std::max(k.self_er, out_.min_self_clearance);
+        if (reach > 0.0 && centre_sq[pp] >= reach * reach) continue;  // clearance ≥ self_er and ≥ the minimum
+      }
+      const field::SegmentSegment ss =
+          p == first ? first_ss : field::closest_segment_segment(axis_a[ih], axis_b[ih], axis_a[il], axis_b[il]);
+      const double d0 = ss.distance - cs.capsules[ih].radius - cs.capsules[il].radius;  // (3.63)
+      out_.min_self_clearance = std::min(out_.min_self_clearance, d0);
+      if (d0 >= k.self_er) continue;
+      const Vec3 dir = unit_or(ss.point1 - ss.point2, Vec3::UnitZ());
+      ForceRecord r;
+      r.kind = ForceKind::Self;
+      r.capsule = static_cast<std::int8_t>(hi);
+      r.other = static_cast<std::int8_t>(lo);
+      r.link = static_cast<std::int8_t>(cs.capsules[ih].link);
+      r.point = ss.point1;
+      r.wrench.tail<3>() = field::repulsive_magnitude(d0, k.self_er, k.k_f_self) * dir;  // (3.66)
+      r.source = ss.point2;
+      r.clearance = d0;
+      apply_field(r, k.k_f_self, s0.qd, torque);
+      add_record(r);
+    }
   }
 
   // 5. Platform (3.67)–(3.71).

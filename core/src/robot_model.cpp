@@ -11,6 +11,18 @@ void index_joints(RobotModel& m) {
     if (f.slot != JointSlot::None && f.joint >= 0 && f.joint < kJoints)
       m.joint_frame[static_cast<std::size_t>(f.joint)] = i + 1;
   }
+  // The same std::cos/std::sin calls frame_transform makes, so the cached values have the same bits.
+  for (int i = 0; i < kMaxFrames; ++i) {
+    const FrameSpec& f = m.frames[static_cast<std::size_t>(i)];
+    FrameTrig& t = m.trig[static_cast<std::size_t>(i)];
+    t.theta = f.theta;
+    t.cos_theta = std::cos(f.theta);
+    t.sin_theta = std::sin(f.theta);
+    t.alpha = f.alpha;
+    t.cos_alpha = std::cos(f.alpha);
+    t.sin_alpha = std::sin(f.alpha);
+    t.valid = true;
+  }
 }
 
 Status check_model(const RobotModel& m, int* offender) {

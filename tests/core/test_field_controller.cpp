@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -408,4 +409,51 @@ TEST_CASE("controller: ellipsoid bounding per link is selectable and repels") {
       if (o.forces[static_cast<std::size_t>(i)].kind == ForceKind::Repulsive) ++rep;
   }
   CHECK(rep > 0);
+}
+
+TEST_CASE("controller: the self pairs skipped by the bound change nothing (min_self_clearance and forces, bit for bit)") {
+  // Reference: every configured pair computed exactly, in order, as (3.63) reads; the controller skips a pair
+  // only when |m_h − m_l| − half-lengths − radii proves it beyond self_er and beyond the minimum so far.
+  ControllerConfig cfg;
+  Controller c(cfg);
+  const auto& cs = cfg.capsules;
+  REQUIRE(cs.pair_count > 1);
+  std::mt19937_64 rng(2121);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int with_self_force = 0, checked = 0;
+  for (int n = 0; n < 3000; ++n) {
+    JointVec q;
+    for (int j = 0; j < kJoints; ++j) {
+      const auto& js = cfg.model.joints[static_cast<std::size_t>(j)];
+      q[j] = js.min + u(rng) * (js.max - js.min);
+    }
+    REQUIRE(c.reset(q) == Status::Ok);
+    std::array<Vec3, field::kMaxCapsules> a{}, b{};
+    for (int i = 0; i < cs.count; ++i) c.capsule_axis(i, a[static_cast<std::size_t>(i)], b[static_cast<std::size_t>(i)]);
+    double ref_min = std::numeric_limits<double>::infinity();
+    std::vector<double> ref_force_clearance;
+    for (int p = 0; p < cs.pair_count; ++p) {
+      const auto& pr = cs.pairs[static_cast<std::size_t>(p)];
+      const auto ih = static_cast<std::size_t>(std::max(pr.a, pr.b)), il = static_cast<std::size_t>(std::min(pr.a, pr.b));
+      const auto ss = field::closest_segment_segment(a[ih], b[ih], a[il], b[il]);
+      const double d0 = ss.distance - cs.capsules[ih].radius - cs.capsules[il].radius;
+      ref_min = std::min(ref_min, d0);
+      if (d0 < cfg.vf2.self_er) ref_force_clearance.push_back(d0);
+    }
+    StepInput in;
+    in.targets.point = c.output().end_effector.p;
+    const auto& o = c.step(in, nullptr);
+    REQUIRE(o.status == Status::Ok);
+    INFO("pose " << n);
+    REQUIRE(std::memcmp(&o.min_self_clearance, &ref_min, sizeof(double)) == 0);
+    std::vector<double> got;
+    for (int i = 0; i < o.force_count; ++i)
+      if (o.forces[static_cast<std::size_t>(i)].kind == ForceKind::Self) got.push_back(o.forces[static_cast<std::size_t>(i)].clearance);
+    REQUIRE(got.size() == ref_force_clearance.size());
+    for (std::size_t i = 0; i < got.size(); ++i) REQUIRE(std::memcmp(&got[i], &ref_force_clearance[i], sizeof(double)) == 0);
+    with_self_force += got.empty() ? 0 : 1;
+    ++checked;
+  }
+  CHECK(checked == 3000);
+  CHECK(with_self_force > 50);  // the force path is exercised, not only the skip
 }

@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <bit>
 #include <array>
 #include <cstdint>
 #include <cstdio>
@@ -372,4 +373,82 @@ TEST_CASE("Reach and workspace of the flange, the nozzle exit and the blasting s
   CHECK(flange.volume < 4.0 / 3.0 * 3.14159265 * std::pow(1.111098, 3));
   CHECK(flange.volume < exit.volume);
   CHECK(exit.volume < spot.volume);
+}
+
+namespace {
+// FK without the model's sin/cos cache: the product of frame_transform (every angle's std::cos/std::sin
+// taken afresh), as (3.4) reads.
+FrameSet fk_uncached(const RobotModel& m, const JointVec& q) {
+  FrameSet out;
+  out.frames[0] = m.base;
+  for (int i = 1; i <= m.frame_count; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    out.frames[k] = out.frames[k - 1] * frame_transform(m.frames[k - 1], q);
+  }
+  out.count = m.frame_count;
+  return out;
+}
+
+bool same_bits(const FrameSet& a, const FrameSet& b, int count) {
+  for (int k = 0; k <= count; ++k)
+    for (int r = 0; r < 3; ++r) {
+      if (std::bit_cast<std::uint64_t>(a[k].p[r]) != std::bit_cast<std::uint64_t>(b[k].p[r])) return false;
+      for (int c = 0; c < 3; ++c)
+        if (std::bit_cast<std::uint64_t>(a[k].R(r, c)) != std::bit_cast<std::uint64_t>(b[k].R(r, c))) return false;
+    }
+  return true;
+}
+}  // namespace
+
+TEST_CASE("FK with the constant angles' cached sin/cos has the bits of FK computed afresh", "[kinematics][3.4][cache]") {
+  const RobotModel m = thesis_vm6083_model();
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int checked = 0;
+  for (int n = 0; n < 2000; ++n) {
+    JointVec q;
+    for (int j = 0; j < kJoints; ++j) {
+      const auto& js = m.joints[static_cast<std::size_t>(j)];
+      q[j] = js.min + u(rng) * (js.max - js.min);
+    }
+    FrameSet fk;
+    REQUIRE(forward_kinematics(m, q, fk) == Status::Ok);
+    REQUIRE(same_bits(fk, fk_uncached(m, q), m.frame_count));
+    ++checked;
+  }
+  CHECK(checked == 2000);
+}
+
+TEST_CASE("FK's sin/cos cache is used, and a frame edited after index_joints is recomputed", "[kinematics][cache]") {
+  RobotModel m = thesis_vm6083_model();
+  const JointVec q = joints_deg(10, 20, 30, 40, 50, 60, 200);
+  FrameSet ref;
+  REQUIRE(forward_kinematics(m, q, ref) == Status::Ok);
+
+  SECTION("a wrong cached value changes FK: the cache is the path taken (negative control)") {
+    // Frame 3's α (180°) is constant: poison its cached cosine while its key still matches.
+    m.trig[2].cos_alpha = 0.5;
+    FrameSet fk;
+    REQUIRE(forward_kinematics(m, q, fk) == Status::Ok);
+    CHECK_FALSE(same_bits(fk, ref, m.frame_count));
+  }
+  SECTION("editing α without index_joints: the key no longer matches, so FK recomputes") {
+    m.frames[2].alpha = 170 * d;
+    FrameSet fk;
+    REQUIRE(forward_kinematics(m, q, fk) == Status::Ok);
+    CHECK(same_bits(fk, fk_uncached(m, q), m.frame_count));
+    CHECK_FALSE(same_bits(fk, ref, m.frame_count));
+  }
+  SECTION("+0 and −0 are told apart (their sines differ in sign)") {
+    m.frames[4].theta = -0.0;  // cached as +0 by index_joints
+    FrameSet fk;
+    REQUIRE(forward_kinematics(m, q, fk) == Status::Ok);
+    CHECK(same_bits(fk, fk_uncached(m, q), m.frame_count));
+  }
+  SECTION("a model never indexed (no cache) gives the same bits") {
+    for (auto& t : m.trig) t.valid = false;
+    FrameSet fk;
+    REQUIRE(forward_kinematics(m, q, fk) == Status::Ok);
+    CHECK(same_bits(fk, ref, m.frame_count));
+  }
 }

@@ -162,7 +162,22 @@ struct Result {
   long mismatches = -1;   // replay/random: answers differing from ours (index or distance bits); -1 = not compared
   long preempted = 0;     // replay/random: ticks left out of the times (the thread was switched out)
   std::string clock;      // replay/random: "wall" (ticks switched out left out) or "thread_cpu" (brute force)
+  // step/floor rows: the tails told apart (see TailWitness).
+  bool has_tail = false;
+  double wall_p50 = 0, wall_p99 = 0, wall_p999 = 0;  // the vDSO monotonic clock, read tight around the step
+  double cpu_p50 = 0, cpu_p99 = 0, cpu_p999 = 0;     // thread CPU clock, read around the wall readings, minus its cost
+  long switched_ticks = 0;  // ticks during which the thread was switched out (getrusage: nvcsw + nivcsw rose)
+  long lost_ticks = 0;      // ticks whose wall time exceeds the enclosing CPU time by > kLostUs (steal, interrupts)
+  double quiet_p999 = 0;    // p99.9 of the row's clock over the ticks neither switched nor lost
+  long tail_ticks = 0;      // ticks at or above the row's p99.9
+  long tail_machine = 0;    // of those: switched or lost (the machine's)
+  long tail_more_work = 0;  // of those: more work than the row's p99 of points visited or of nodes (algorithmic)
+  double tail_cpu_over_wall = 0;  // of those: median of cpu / wall (≈ 1: the thread ran the whole tick)
 };
+
+// A tick counts as "lost" when its wall time exceeds the CPU time the thread had around it by more than this:
+// the thread was off its CPU (the hypervisor's steal, an interrupt accounted elsewhere, a switch).
+constexpr double kLostUs = 1.0;
 
 void summarise(Result& r, std::vector<double> us, const std::vector<std::uint32_t>& visited,
                const std::vector<std::uint32_t>& nodes) {
@@ -191,6 +206,46 @@ void summarise(Result& r, std::vector<double> us, const std::vector<std::uint32_
     }
   r.slow_visited = k > 0 ? sv / k : 0;
   r.slow_nodes = k > 0 ? sn / k : 0;
+}
+
+// The step rows' tail witness: per tick, beside its time and work, the wall time (tight), the thread's CPU
+// time around it and the switches. A tail tick with the median's work that was switched out or lost wall
+// time is the machine's; one with more work than p99 is the algorithm's.
+struct TailWitness {
+  std::vector<double> wall, cpu;
+  std::vector<std::uint8_t> switched;
+};
+
+void summarise_tail(Result& r, const std::vector<double>& us, const TailWitness& w,
+                    const std::vector<std::uint32_t>& visited, const std::vector<std::uint32_t>& nodes) {
+  r.has_tail = true;
+  const vf2bench::Distribution dw = vf2bench::distribution(w.wall);
+  const vf2bench::Distribution dc = vf2bench::distribution(w.cpu);
+  r.wall_p50 = dw.p50;
+  r.wall_p99 = dw.p99;
+  r.wall_p999 = dw.p999;
+  r.cpu_p50 = dc.p50;
+  r.cpu_p99 = dc.p99;
+  r.cpu_p999 = dc.p999;
+  std::vector<double> v(visited.begin(), visited.end()), n(nodes.begin(), nodes.end());
+  const double v99 = vf2bench::distribution(v).p99, n99 = vf2bench::distribution(n).p99;
+  const double p999 = vf2bench::distribution(us).p999;
+  std::vector<double> quiet, ratio;
+  for (std::size_t i = 0; i < us.size(); ++i) {
+    const bool lost = w.wall[i] > w.cpu[i] + kLostUs;
+    const bool machine = w.switched[i] != 0 || lost;
+    r.switched_ticks += w.switched[i] != 0 ? 1 : 0;
+    r.lost_ticks += lost ? 1 : 0;
+    if (!machine) quiet.push_back(us[i]);
+    if (us[i] >= p999) {
+      ++r.tail_ticks;
+      r.tail_machine += machine ? 1 : 0;
+      r.tail_more_work += (visited[i] > v99 || nodes[i] > n99) ? 1 : 0;
+      if (w.wall[i] > 0) ratio.push_back(w.cpu[i] / w.wall[i]);
+    }
+  }
+  r.quiet_p999 = quiet.empty() ? 0 : vf2bench::distribution(quiet).p999;
+  r.tail_cpu_over_wall = ratio.empty() ? 0 : vf2bench::median(ratio);
 }
 
 // The target sweeps the 600 × 300 mm raster on the I-beam web (Fig. 3.26) with the stream normal to it.
@@ -232,6 +287,13 @@ double wall_us() {
   return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
+// Context switches of this thread so far, voluntary and involuntary (getrusage RUSAGE_THREAD).
+long all_switches() {
+  rusage u{};
+  getrusage(RUSAGE_THREAD, &u);
+  return u.ru_nivcsw + u.ru_nvcsw;
+}
+
 // Involuntary context switches of this thread so far (getrusage RUSAGE_THREAD).
 long involuntary_switches() {
   rusage u{};
@@ -248,6 +310,10 @@ double clock_overhead_us(double (*clock)()) {
   }
   return vf2bench::median(std::move(d));
 }
+
+// The cost of one thread-CPU-clock reading as it sits inside an interval (median of back-to-back pairs),
+// subtracted from the step rows' CPU times; measured once by measure().
+double g_cpu_clock_overhead_us = 0;
 
 // The nearest-point queries of one tick (SSB capsules of the environment), as the controller made them.
 struct Query {
@@ -267,6 +333,7 @@ Result run_step(const std::string& method, const OccupancyMap& map, vf2::Control
   for (int k = 0; k < 200; ++k) (void)c.step(target_at(k), &map);  // warm-up: reach the web
   std::vector<double> us(static_cast<std::size_t>(ticks));
   std::vector<std::uint32_t> visited(us.size()), nodes(us.size());
+  TailWitness witness{std::vector<double>(us.size()), std::vector<double>(us.size()), std::vector<std::uint8_t>(us.size())};
   Result r;
   r.kind = "step";
   r.method = method;
@@ -288,10 +355,20 @@ Result run_step(const std::string& method, const OccupancyMap& map, vf2::Control
         q.capsule = i;
       }
     }
-    const double t0 = now_us();
+    // The wall clock (vDSO, tens of ns) is read tight around the step; the thread CPU clock (a system call
+    // here, ~0.7 µs) and the switch count outside it, so their cost is not inside the wall time, and the CPU
+    // interval encloses the wall interval: cpu < wall means the thread was off its CPU during the tick.
+    const long sw0 = all_switches();
+    const double c0 = cpu_us();
+    const double w0 = wall_us();
     const auto& o = c.step(in, &map);
-    const double t1 = now_us();
-    us[kk] = t1 - t0;
+    const double w1 = wall_us();
+    const double c1 = cpu_us();
+    const long sw1 = all_switches();
+    witness.wall[kk] = w1 - w0;
+    witness.cpu[kk] = std::max(0.0, c1 - c0 - g_cpu_clock_overhead_us);
+    witness.switched[kk] = sw1 != sw0 ? 1 : 0;
+    us[kk] = g_cpu_time ? witness.cpu[kk] : witness.wall[kk];
     visited[kk] = o.points_visited;
     nodes[kk] = o.nodes_visited;
     if (record != nullptr)
@@ -301,6 +378,7 @@ Result run_step(const std::string& method, const OccupancyMap& map, vf2::Control
       }
   }
   r.allocs = g_allocs.load() - a0;
+  summarise_tail(r, us, witness, visited, nodes);
   summarise(r, std::move(us), visited, nodes);
   return r;
 }
@@ -515,7 +593,8 @@ std::string measure(const StepOptions& o, Measurement& m) {
     sizes = {10'000, vf2::scene::kThesisCloudPoints, 1'000'000, 10'000'000};
     if (o.quick) sizes.resize(2);
   }
-  m.clock_overhead_us = clock_overhead_us(&now_us);
+  g_cpu_clock_overhead_us = clock_overhead_us(&cpu_us);
+  m.clock_overhead_us = g_cpu_time ? g_cpu_clock_overhead_us : clock_overhead_us(&wall_us);
   m.wall_clock_overhead_us = clock_overhead_us(&wall_us);
   const int fast_ticks = o.quick ? 2'000 : 20'000;
   const int poses = o.quick ? std::min(o.random_poses, 2'000) : o.random_poses;
@@ -638,6 +717,20 @@ vf2bench::Json row_json(const Result& r) {
                    {"p999_nodes", r.p999_nodes},
                    {"slow_nodes", r.slow_nodes}};
   if (r.method == "ours") j["visit_bound"] = r.bound;
+  if (r.has_tail)
+    j["tail"] = vf2bench::Json{{"wall_p50_us", r.wall_p50},
+                               {"wall_p99_us", r.wall_p99},
+                               {"wall_p999_us", r.wall_p999},
+                               {"cpu_p50_us", r.cpu_p50},
+                               {"cpu_p99_us", r.cpu_p99},
+                               {"cpu_p999_us", r.cpu_p999},
+                               {"switched_ticks", r.switched_ticks},
+                               {"lost_ticks", r.lost_ticks},
+                               {"quiet_p999_us", r.quiet_p999},
+                               {"tail_ticks", r.tail_ticks},
+                               {"tail_machine", r.tail_machine},
+                               {"tail_more_work", r.tail_more_work},
+                               {"tail_cpu_over_wall", r.tail_cpu_over_wall}};
   if (r.kind != "step") j["kind"] = r.kind;
   if (r.mismatches >= 0) j["mismatches_vs_ours"] = r.mismatches;
   if (r.kind == "replay" || r.kind == "random") {
@@ -730,12 +823,24 @@ std::string table_row(const Result& r) {
 }
 std::vector<std::string> summary_lines(const Measurement& m) {
   std::vector<std::string> s;
-  s.push_back(vf2bench::format("clock overhead per reading: step/floor rows (%s) %.3f us, replay/random rows (wall) "
-                               "%.3f us, brute force there thread CPU (inside every time below)",
-                               g_cpu_time ? "thread CPU" : "wall", m.clock_overhead_us, m.wall_clock_overhead_us));
+  s.push_back(vf2bench::format("clock overhead per reading: step/floor rows (%s) %.3f us (%s), replay/random rows "
+                               "(wall) %.3f us, brute force there thread CPU (inside those times)",
+                               g_cpu_time ? "thread CPU" : "wall", m.clock_overhead_us,
+                               g_cpu_time ? "subtracted: the reading sits outside the wall readings, around the step"
+                                          : "inside every time",
+                               m.wall_clock_overhead_us));
   s.push_back(table_header());
   for (const auto* v : {&m.floor, &m.step, &m.queries})
     for (const Result& r : *v) s.push_back(table_row(r));
+  for (const auto* v : {&m.floor, &m.step})
+    for (const Result& r : *v)
+      if (r.has_tail)
+        s.push_back(vf2bench::format(
+            "tail of %s %s %zu: p99.9 %.2f us (wall %.2f, cpu %.2f); %ld of %d ticks switched out, %ld lost > %.0f us "
+            "wall; quiet ticks p99.9 %.2f us; the %ld ticks >= p99.9: %ld the machine's (switched or lost), %ld with "
+            "more work than p99, cpu/wall median %.2f",
+            r.kind.c_str(), r.method.c_str(), r.points, r.p999, r.wall_p999, r.cpu_p999, r.switched_ticks, r.ticks,
+            r.lost_ticks, kLostUs, r.quiet_p999, r.tail_ticks, r.tail_machine, r.tail_more_work, r.tail_cpu_over_wall));
   for (const BoundRow& b : m.bounds) {
     std::string line = vf2bench::format(
         "bound at %zu points: %zu per tick vs worst observed %u (random poses) / %u (raster): %.1fx; "
@@ -756,6 +861,7 @@ vf2bench::Json results_of(const Measurement& m) {
   vf2bench::Json r = vf2bench::Json::object();
   r["clock"] = g_cpu_time ? "thread_cpu" : "wall";
   r["clock_overhead_us"] = m.clock_overhead_us;
+  r["clock_overhead_subtracted"] = g_cpu_time;  // step/floor rows: the CPU clock's own cost taken out (see run_step)
   r["query_clock"] = "wall";
   r["query_clock_overhead_us"] = m.wall_clock_overhead_us;
   r["rows"] = rows_json(m.step);

@@ -29,6 +29,16 @@ struct FrameSpec {
   double sign = 1.0;       // ±1: direction of the joint variable
 };
 
+// cos/sin of a frame's constant angles, taken once by index_joints so that forward kinematics does not
+// recompute them every tick (20 of the 26 sin/cos of the thesis chain are of constant angles). Each value
+// carries the angle it was taken of: forward_kinematics uses it only while the frame's angle still has
+// exactly those bits, so a frame edited after index_joints is recomputed (correct, just not cached).
+struct FrameTrig {
+  bool valid = false;
+  double theta = 0.0, cos_theta = 1.0, sin_theta = 0.0;  // of FrameSpec::theta (unused when slot == Theta)
+  double alpha = 0.0, cos_alpha = 1.0, sin_alpha = 0.0;  // of FrameSpec::alpha (unused when slot == Alpha)
+};
+
 enum class JointType : std::uint8_t { Revolute, Prismatic };
 
 struct JointSpec {
@@ -49,6 +59,7 @@ struct RobotModel {
   std::array<int, kJoints> joint_frame{};
   Pose base{};  // world pose of frame 0: the platform on its rail (in front of the chain)
   int end_effector_frame = 0;  // the blasting spot, frame 13 in the thesis model (3.6)
+  std::array<FrameTrig, kMaxFrames> trig{};  // derived from frames by index_joints (see FrameTrig)
 };
 
 // Checks the chain's internal consistency (every joint driven by exactly one frame, slots match
@@ -56,7 +67,7 @@ struct RobotModel {
 // first offender (frame number, or 100 + joint index).
 [[nodiscard]] Status check_model(const RobotModel& m, int* frame_or_joint = nullptr);
 
-// Fills joint_frame from the frames (call after editing frames).
+// Fills joint_frame and trig from the frames (call after editing frames).
 void index_joints(RobotModel& m);
 
 // The thesis's extended DENSO VM-6083 (Table 3.1, 13 frames, 7 joints), as read in core/README.md.
