@@ -271,15 +271,6 @@ double cpu_us() {
   return static_cast<double>(ts.tv_sec) * 1e6 + static_cast<double>(ts.tv_nsec) * 1e-3;
 }
 
-double now_us() {
-  if (g_cpu_time) {
-    timespec ts{};
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-    return static_cast<double>(ts.tv_sec) * 1e6 + static_cast<double>(ts.tv_nsec) * 1e-3;
-  }
-  return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-
 // The queries alone take a few µs per tick, and reading the thread CPU clock costs ~1.4 µs on this VM
 // (a system call under the hypervisor), so they are timed with the monotonic wall clock (vDSO, tens of ns):
 // preemption then shows in their tails only, never in p50/p99 of thousands of ticks in a row.
@@ -784,7 +775,14 @@ const Result* find(const std::vector<Result>& results, const std::string& kind, 
 std::vector<vf2bench::Target> targets(const Measurement& m) {
   std::vector<vf2bench::Target> t;
   const std::size_t thesis = vf2::scene::kThesisCloudPoints;
-  if (const Result* s = find(m.step, "step", "ours", thesis)) t.push_back({"whole tick, ours p99.9 at 92,841 points", s->p999, 20.0, "us", true});
+  if (const Result* s = find(m.step, "step", "ours", thesis)) {
+    t.push_back({"whole tick, ours p99.9 at 92,841 points", s->p999, 20.0, "us", true});
+    // Beside it, not instead of it: the same ticks less those the machine took (switched out, or wall time
+    // lost off the CPU), which tells the machine's share of the tail from the algorithm's.
+    if (s->has_tail)
+      t.push_back({"whole tick, ours p99.9 at 92,841 points over the quiet ticks (not switched, no wall time lost)",
+                   s->quiet_p999, 20.0, "us", true});
+  }
   for (const BoundRow& b : m.bounds)
     if (b.points == thesis || b.points == 10'000'000)
     {

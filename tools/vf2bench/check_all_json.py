@@ -84,6 +84,16 @@ def main():
     if len(floor) != 1 or floor[0]["points"] != 0:
         fail(f"step: the floor row (empty map) is missing: {floor}")
     finite(floor[0]["p50_us"], "step floor p50_us")
+    for r in step + floor:  # the tails told apart: wall and CPU beside the row's clock, the tail's causes counted
+        t = r.get("tail")
+        if t is None:
+            fail(f"step: row {r['method']} {r['points']} has no tail witness")
+            continue
+        for key in ("wall_p999_us", "cpu_p999_us", "quiet_p999_us", "tail_cpu_over_wall"):
+            finite(t[key], f"step {r['method']} tail {key}")
+        if not (0 <= t["tail_machine"] <= t["tail_ticks"] and 0 <= t["tail_more_work"] <= t["tail_ticks"] and
+                t["tail_ticks"] >= 1 and t["switched_ticks"] <= r["ticks"] and t["lost_ticks"] <= r["ticks"]):
+            fail(f"step: row {r['method']} {r['points']}: inconsistent tail counts {t}")
     kinds = {(q["kind"], q["method"]) for q in sres["queries"]}
     want = {(k, m) for k in ("replay", "random") for m in ("ours", "nanoflann_kdtree", "brute_force")}
     if kinds != want:

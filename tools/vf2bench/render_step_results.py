@@ -51,7 +51,9 @@ def render(doc):
     out = []
     out.append(f"From `tools/vf2bench/results/step.json` (`{doc['command']}`, commit `{doc['commit'][:10]}`, "
                f"{doc['machine']}). Step and floor rows: {res['clock']} clock "
-               f"({num(res['clock_overhead_us'], 3)} µs per reading, inside every time); replay/random rows: "
+               f"({num(res['clock_overhead_us'], 3)} µs per reading, "
+               f"{'subtracted: read outside the tight wall readings' if res.get('clock_overhead_subtracted') else 'inside every time'}); "
+               "replay/random rows: "
                f"{res['query_clock']} clock, ticks during which the thread was switched out left out and counted; "
                "brute force there on the thread CPU clock.")
     out.append("")
@@ -64,6 +66,24 @@ def render(doc):
             out.append(f"| {k} | {r['method']} | {r['points']:,} | {ticks} | {num(r['p50_us'])} | {num(r['p99_us'])} | "
                        f"{num(r['p999_us'])} | {num(r['p50_visited'], 0)} / {r['max_visited']:,} / {num(r['slow_visited'], 0)} | "
                        f"{num(r['p50_nodes'], 0)} / {r['max_nodes']:,} | {r.get('mismatches_vs_ours', '')} |")
+    tails = [r for r in res["floor"] + res["rows"] if "tail" in r]
+    if tails:
+        out.append("")
+        out.append("The tails told apart (step and floor rows): per tick the wall clock (vDSO) read tight around the step, "
+                   "the thread's CPU time read around those readings, and its context switches (getrusage). A tick is "
+                   "the machine's when the thread was switched out or lost more than 1 µs of wall time off its CPU; "
+                   "\"quiet\" is p99.9 over the other ticks; \"more work\" counts tail ticks with more points or nodes "
+                   "than the row's p99.")
+        out.append("")
+        out.append("| kind | method | points | p99.9 µs | wall p50 / p99.9 µs | CPU p50 / p99.9 µs | switched / lost ticks | quiet p99.9 µs | tail ticks: machine's / more work | tail CPU ÷ wall |")
+        out.append("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|")
+        for r in tails:
+            t = r["tail"]
+            k = r.get("kind", "floor" if r in res["floor"] else "step")
+            out.append(f"| {k} | {r['method']} | {r['points']:,} | {num(r['p999_us'])} | {num(t['wall_p50_us'])} / "
+                       f"{num(t['wall_p999_us'])} | {num(t['cpu_p50_us'])} / {num(t['cpu_p999_us'])} | "
+                       f"{t['switched_ticks']:,} / {t['lost_ticks']:,} | {num(t['quiet_p999_us'])} | "
+                       f"{t['tail_ticks']:,}: {t['tail_machine']:,} / {t['tail_more_work']:,} | {num(t['tail_cpu_over_wall'])} |")
     out.append("")
     out.append("The load-time visit bound (points per tick) against the worst observed: random poses, the raster, and "
                "the worst-case search (per capsule, summed over the capsules +1 each like the bound); the worst-case "
