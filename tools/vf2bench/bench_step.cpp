@@ -173,6 +173,12 @@ struct Result {
   long tail_machine = 0;    // of those: switched or lost (the machine's)
   long tail_more_work = 0;  // of those: more work than the row's p99 of points visited or of nodes (algorithmic)
   double tail_cpu_over_wall = 0;  // of those: median of cpu / wall (≈ 1: the thread ran the whole tick)
+  // The same tick re-timed: a copy of the controller taken before the tick steps again with the same input
+  // right after (same work, bit-identical answer, warm caches).
+  long tail_retime_ordinary = 0;  // tail ticks whose re-time is below the row's p99: the first timing was transient
+  double tail_retime_p50 = 0;     // median re-time of the tail ticks (row's clock)
+  double retime_p50 = 0;          // median re-time of all ticks
+  long retime_mismatches = 0;     // ticks whose re-run gave other joint bits (0: the step is deterministic)
 };
 
 // A tick counts as "lost" when its wall time exceeds the CPU time the thread had around it by more than this:
@@ -214,6 +220,8 @@ void summarise(Result& r, std::vector<double> us, const std::vector<std::uint32_
 struct TailWitness {
   std::vector<double> wall, cpu;
   std::vector<std::uint8_t> switched;
+  std::vector<double> retime;  // the same tick stepped again from a copy, the row's clock
+  long retime_mismatches = 0;
 };
 
 void summarise_tail(Result& r, const std::vector<double>& us, const TailWitness& w,
@@ -230,7 +238,10 @@ void summarise_tail(Result& r, const std::vector<double>& us, const TailWitness&
   std::vector<double> v(visited.begin(), visited.end()), n(nodes.begin(), nodes.end());
   const double v99 = vf2bench::distribution(v).p99, n99 = vf2bench::distribution(n).p99;
   const double p999 = vf2bench::distribution(us).p999;
-  std::vector<double> quiet, ratio;
+  const double p99 = vf2bench::distribution(us).p99;
+  std::vector<double> quiet, ratio, tail_retime;
+  r.retime_p50 = vf2bench::median(w.retime);
+  r.retime_mismatches = w.retime_mismatches;
   for (std::size_t i = 0; i < us.size(); ++i) {
     const bool lost = w.wall[i] > w.cpu[i] + kLostUs;
     const bool machine = w.switched[i] != 0 || lost;
@@ -242,10 +253,13 @@ void summarise_tail(Result& r, const std::vector<double>& us, const TailWitness&
       r.tail_machine += machine ? 1 : 0;
       r.tail_more_work += (visited[i] > v99 || nodes[i] > n99) ? 1 : 0;
       if (w.wall[i] > 0) ratio.push_back(w.cpu[i] / w.wall[i]);
+      tail_retime.push_back(w.retime[i]);
+      r.tail_retime_ordinary += w.retime[i] < p99 ? 1 : 0;
     }
   }
   r.quiet_p999 = quiet.empty() ? 0 : vf2bench::distribution(quiet).p999;
   r.tail_cpu_over_wall = ratio.empty() ? 0 : vf2bench::median(ratio);
+  r.tail_retime_p50 = tail_retime.empty() ? 0 : vf2bench::median(tail_retime);
 }
 
 // The target sweeps the 600 × 300 mm raster on the I-beam web (Fig. 3.26) with the stream normal to it.
@@ -324,7 +338,9 @@ Result run_step(const std::string& method, const OccupancyMap& map, vf2::Control
   for (int k = 0; k < 200; ++k) (void)c.step(target_at(k), &map);  // warm-up: reach the web
   std::vector<double> us(static_cast<std::size_t>(ticks));
   std::vector<std::uint32_t> visited(us.size()), nodes(us.size());
-  TailWitness witness{std::vector<double>(us.size()), std::vector<double>(us.size()), std::vector<std::uint8_t>(us.size())};
+  TailWitness witness{std::vector<double>(us.size()), std::vector<double>(us.size()), std::vector<std::uint8_t>(us.size()),
+                      std::vector<double>(us.size()), 0};
+  vf2::Controller twin = c;  // Controller holds no heap: copying it allocates nothing
   Result r;
   r.kind = "step";
   r.method = method;
@@ -349,6 +365,7 @@ Result run_step(const std::string& method, const OccupancyMap& map, vf2::Control
     // The wall clock (vDSO, tens of ns) is read tight around the step; the thread CPU clock (a system call
     // here, ~0.7 µs) and the switch count outside it, so their cost is not inside the wall time, and the CPU
     // interval encloses the wall interval: cpu < wall means the thread was off its CPU during the tick.
+    twin = c;  // the state before this tick, for the re-time below
     const long sw0 = all_switches();
     const double c0 = cpu_us();
     const double w0 = wall_us();
@@ -360,6 +377,16 @@ Result run_step(const std::string& method, const OccupancyMap& map, vf2::Control
     witness.cpu[kk] = std::max(0.0, c1 - c0 - g_cpu_clock_overhead_us);
     witness.switched[kk] = sw1 != sw0 ? 1 : 0;
     us[kk] = g_cpu_time ? witness.cpu[kk] : witness.wall[kk];
+    {  // the same tick again: same state, same input, so the same work and the same answer
+      const double rc0 = cpu_us();
+      const double rw0 = wall_us();
+      const auto& o2 = twin.step(in, &map);
+      const double rw1 = wall_us();
+      const double rc1 = cpu_us();
+      witness.retime[kk] = g_cpu_time ? std::max(0.0, rc1 - rc0 - g_cpu_clock_overhead_us) : rw1 - rw0;
+      if (std::memcmp(o2.q.data(), o.q.data(), sizeof(double) * static_cast<std::size_t>(o.q.size())) != 0)
+        ++witness.retime_mismatches;
+    }
     visited[kk] = o.points_visited;
     nodes[kk] = o.nodes_visited;
     if (record != nullptr)
@@ -721,7 +748,11 @@ vf2bench::Json row_json(const Result& r) {
                                {"tail_ticks", r.tail_ticks},
                                {"tail_machine", r.tail_machine},
                                {"tail_more_work", r.tail_more_work},
-                               {"tail_cpu_over_wall", r.tail_cpu_over_wall}};
+                               {"tail_cpu_over_wall", r.tail_cpu_over_wall},
+                               {"retime_p50_us", r.retime_p50},
+                               {"tail_retime_p50_us", r.tail_retime_p50},
+                               {"tail_retime_ordinary", r.tail_retime_ordinary},
+                               {"retime_mismatches", r.retime_mismatches}};
   if (r.kind != "step") j["kind"] = r.kind;
   if (r.mismatches >= 0) j["mismatches_vs_ours"] = r.mismatches;
   if (r.kind == "replay" || r.kind == "random") {
@@ -836,9 +867,11 @@ std::vector<std::string> summary_lines(const Measurement& m) {
         s.push_back(vf2bench::format(
             "tail of %s %s %zu: p99.9 %.2f us (wall %.2f, cpu %.2f); %ld of %d ticks switched out, %ld lost > %.0f us "
             "wall; quiet ticks p99.9 %.2f us; the %ld ticks >= p99.9: %ld the machine's (switched or lost), %ld with "
-            "more work than p99, cpu/wall median %.2f",
+            "more work than p99, cpu/wall median %.2f; re-timed: %ld below p99 (median %.2f us; all ticks %.2f us), "
+            "%ld re-runs with other bits",
             r.kind.c_str(), r.method.c_str(), r.points, r.p999, r.wall_p999, r.cpu_p999, r.switched_ticks, r.ticks,
-            r.lost_ticks, kLostUs, r.quiet_p999, r.tail_ticks, r.tail_machine, r.tail_more_work, r.tail_cpu_over_wall));
+            r.lost_ticks, kLostUs, r.quiet_p999, r.tail_ticks, r.tail_machine, r.tail_more_work, r.tail_cpu_over_wall,
+            r.tail_retime_ordinary, r.tail_retime_p50, r.retime_p50, r.retime_mismatches));
   for (const BoundRow& b : m.bounds) {
     std::string line = vf2bench::format(
         "bound at %zu points: %zu per tick vs worst observed %u (random poses) / %u (raster): %.1fx; "

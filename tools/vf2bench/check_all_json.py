@@ -94,6 +94,8 @@ def main():
         if not (0 <= t["tail_machine"] <= t["tail_ticks"] and 0 <= t["tail_more_work"] <= t["tail_ticks"] and
                 t["tail_ticks"] >= 1 and t["switched_ticks"] <= r["ticks"] and t["lost_ticks"] <= r["ticks"]):
             fail(f"step: row {r['method']} {r['points']}: inconsistent tail counts {t}")
+        if t.get("retime_mismatches") != 0:
+            fail(f"step: row {r['method']} {r['points']}: the re-run tick gave other bits: {t}")
     kinds = {(q["kind"], q["method"]) for q in sres["queries"]}
     want = {(k, m) for k in ("replay", "random") for m in ("ours", "nanoflann_kdtree", "brute_force")}
     if kinds != want:

@@ -35,6 +35,10 @@ def consistency(doc):
             errors.append(f"{row.get('kind', 'step')} {row['method']} {row['points']}: {row['allocs']} allocations")
         if row.get("mismatches_vs_ours", 0) != 0:
             errors.append(f"{row['kind']} {row['method']} {row['points']}: {row['mismatches_vs_ours']} mismatches")
+    for row in res["rows"] + res["floor"]:
+        if row.get("tail", {}).get("retime_mismatches", 0) != 0:
+            errors.append(f"step {row['method']} {row['points']}: {row['tail']['retime_mismatches']} re-timed ticks "
+                          "with other bits (the step is not deterministic)")
     for b in res["bounds"]:
         worst = max(b["random_tick_max_visited"], b["replay_tick_max_visited"], b.get("search_tick_sum_visited", 0))
         if worst > b["tick_bound"]:
@@ -73,17 +77,20 @@ def render(doc):
                    "the thread's CPU time read around those readings, and its context switches (getrusage). A tick is "
                    "the machine's when the thread was switched out or lost more than 1 µs of wall time off its CPU; "
                    "\"quiet\" is p99.9 over the other ticks; \"more work\" counts tail ticks with more points or nodes "
-                   "than the row's p99.")
+                   "than the row's p99; \"re-timed\": a copy of the controller taken before the tick steps again with the same input "
+                   "right after (the same work and the same bits, warm caches), and the tail ticks whose re-time is below "
+                   "the row's p99 are counted (their first time was transient, not the work).")
         out.append("")
-        out.append("| kind | method | points | p99.9 µs | wall p50 / p99.9 µs | CPU p50 / p99.9 µs | switched / lost ticks | quiet p99.9 µs | tail ticks: machine's / more work | tail CPU ÷ wall |")
-        out.append("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|")
+        out.append("| kind | method | points | p99.9 µs | wall p50 / p99.9 µs | CPU p50 / p99.9 µs | switched / lost ticks | quiet p99.9 µs | tail ticks: machine's / more work / re-timed below p99 | tail re-time p50 µs | tail CPU ÷ wall |")
+        out.append("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
         for r in tails:
             t = r["tail"]
             k = r.get("kind", "floor" if r in res["floor"] else "step")
             out.append(f"| {k} | {r['method']} | {r['points']:,} | {num(r['p999_us'])} | {num(t['wall_p50_us'])} / "
                        f"{num(t['wall_p999_us'])} | {num(t['cpu_p50_us'])} / {num(t['cpu_p999_us'])} | "
                        f"{t['switched_ticks']:,} / {t['lost_ticks']:,} | {num(t['quiet_p999_us'])} | "
-                       f"{t['tail_ticks']:,}: {t['tail_machine']:,} / {t['tail_more_work']:,} | {num(t['tail_cpu_over_wall'])} |")
+                       f"{t['tail_ticks']:,}: {t['tail_machine']:,} / {t['tail_more_work']:,} / {t['tail_retime_ordinary']:,} | "
+                       f"{num(t['tail_retime_p50_us'])} | {num(t['tail_cpu_over_wall'])} |")
     out.append("")
     out.append("The load-time visit bound (points per tick) against the worst observed: random poses, the raster, and "
                "the worst-case search (per capsule, summed over the capsules +1 each like the bound); the worst-case "
