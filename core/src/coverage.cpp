@@ -109,6 +109,7 @@ CoverageLoadReport CoverageMap::load(std::span<const MapPoint> pts) {
   }
   centres_ = std::make_unique<Vec3[]>(voxels);
   dwell_ = std::make_unique<double[]>(voxels);
+  status_ = std::make_unique<std::atomic<std::uint8_t>[]>(voxels);  // value-initialised: Untouched
   ijk_ = std::make_unique<std::int32_t[]>(3 * voxels);
   cell_of_ = std::make_unique<std::uint64_t[]>(voxels);
   voxel_key_ = std::make_unique<std::uint64_t[]>(voxels);
@@ -121,6 +122,7 @@ CoverageLoadReport CoverageMap::load(std::span<const MapPoint> pts) {
     while (m < bins.size() && bins[m].key == bins[n].key) sum += pts[bins[m++].point].cast<double>();
     centres_[v] = sum / static_cast<double>(m - n);
     dwell_[v] = 0.0;
+    status_[v].store(0, std::memory_order_relaxed);
     ijk_[3 * v] = static_cast<std::int32_t>(bins[n].key >> (2 * kKeyBits));
     ijk_[3 * v + 1] = static_cast<std::int32_t>((bins[n].key >> kKeyBits) & kKeyMax);
     ijk_[3 * v + 2] = static_cast<std::int32_t>(bins[n].key & kKeyMax);
@@ -144,7 +146,11 @@ CoverageLoadReport CoverageMap::load(std::span<const MapPoint> pts) {
 }
 
 void CoverageMap::reset() {
-  for (std::size_t v = 0; v < size_; ++v) dwell_[v] = 0.0;
+  for (std::size_t v = 0; v < size_; ++v) {
+    dwell_[v] = 0.0;
+    status_[v].store(0, std::memory_order_relaxed);
+  }
+  status_changes_.store(status_changes_.load(std::memory_order_relaxed) + 1, std::memory_order_release);
   blasted_ = over_ = 0;
   blast_seconds_ = 0;
 }
@@ -182,6 +188,16 @@ void CoverageMap::add_dwell(std::size_t v, double amount) {
   dwell_[v] = after;
   if (before < target_ && after >= target_) ++blasted_;
   if (before <= over_level_ && after > over_level_) ++over_;
+  if (!publish_status_) return;
+  const auto cls = static_cast<std::uint8_t>(after > over_level_ ? CoverageStatus::OverBlasted
+                                              : after >= target_ ? CoverageStatus::Blasted
+                                              : after > 0.0      ? CoverageStatus::UnderTarget
+                                                                 : CoverageStatus::Untouched);
+  // Single writer (the stepping thread): a plain load, and a store only when the class rises.
+  if (status_[v].load(std::memory_order_relaxed) != cls) {
+    status_[v].store(cls, std::memory_order_relaxed);
+    status_changes_.store(status_changes_.load(std::memory_order_relaxed) + 1, std::memory_order_release);
+  }
 }
 
 CoverageTick CoverageMap::step(const Vec3& spot, const Vec3& direction, double stream_length, bool valve_open, double dt) {

@@ -121,6 +121,11 @@ void SimWorld::load_restricted(const std::vector<MapPoint>& points, std::size_t 
   std::unique_ptr<field::OccupancyMap> first = std::move(map);
   if (!restricted_maps.publish(first)) throw std::runtime_error("restricted map: an earlier map is still in use");
   app->set_restricted_maps(&restricted_maps);
+  if (opt.view != nullptr) {  // drawn in their own colour (/vf2/coverage)
+    std::vector<std::array<float, 3>> shown(points.size());
+    for (std::size_t i = 0; i < points.size(); ++i) shown[i] = {points[i].x(), points[i].y(), points[i].z()};
+    opt.view->set_restricted(shown);
+  }
 }
 
 void SimWorld::load_coverage(const std::vector<MapPoint>& blast_points) {
@@ -128,6 +133,7 @@ void SimWorld::load_coverage(const std::vector<MapPoint>& blast_points) {
   const CoverageLoadReport report = coverage->load(blast_points);
   if (report.status != Status::Ok) throw std::runtime_error("blast points refused by the coverage map: " + report.message);
   app->set_coverage(coverage.get());
+  if (opt.view != nullptr) opt.view->set_coverage(coverage.get());  // the live view reads its status bytes
 }
 
 void SimWorld::SimTask::tick(hal::Nanoseconds now) {

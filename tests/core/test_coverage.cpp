@@ -184,3 +184,52 @@ TEST_CASE("Coverage raster: rows spaced from the footprint, edge rows on the reg
   REQUIRE(make_coverage_raster(Vec3::Zero(), Vec3::UnitY(), -Vec3::UnitZ(), 0.6, 0.3, 20.0 * kDegToRad, 1.0,
                                Vec3::UnitX(), 0.3, pts.data(), pts.size(), &spacing) == 0);
 }
+
+namespace {
+std::size_t count_status(const CoverageMap& m, CoverageStatus s) {
+  std::size_t n = 0;
+  for (std::size_t v = 0; v < m.size(); ++v) n += m.status(v) == s ? 1u : 0u;
+  return n;
+}
+}  // namespace
+
+TEST_CASE("Coverage: the view's status bytes follow the dwell classes on the ticks worked by hand, changed only when a class rises", "[coverage]") {
+  CoverageMap m(config_10mm());
+  REQUIRE(m.load(plane(1.0)).status == Status::Ok);
+  REQUIRE(count_status(m, CoverageStatus::Untouched) == 1681);
+  REQUIRE(m.status_changes() == 0);
+  const Vec3 spot(1.0, 0.0, 0.0);
+  // The first open tick: the 89 footprint voxels leave Untouched (one change each), the rest stay.
+  (void)m.step(spot, Vec3::UnitX(), 0.3, true, 1e-3);
+  REQUIRE(count_status(m, CoverageStatus::UnderTarget) == 89);
+  REQUIRE(count_status(m, CoverageStatus::Untouched) == 1681 - 89);
+  REQUIRE(m.status_changes() == 89);
+  // Ticks 2..1318 raise the dwell but not the class: no change is counted (the bounded-work promise).
+  for (int i = 1; i < 1318; ++i) (void)m.step(spot, Vec3::UnitX(), 0.3, true, 1e-3);
+  REQUIRE(m.status_changes() == 89);
+  REQUIRE(count_status(m, CoverageStatus::Blasted) == 0);
+  (void)m.step(spot, Vec3::UnitX(), 0.3, true, 1e-3);  // tick 1319: blasted (as blasted())
+  REQUIRE(count_status(m, CoverageStatus::Blasted) == 89);
+  REQUIRE(m.status_changes() == 2 * 89);
+  for (int i = 1319; i < 3956; ++i) (void)m.step(spot, Vec3::UnitX(), 0.3, true, 1e-3);  // tick 3956: over-blasted
+  REQUIRE(count_status(m, CoverageStatus::OverBlasted) == 89);
+  REQUIRE(m.over_blasted() == 89);
+  REQUIRE(m.status_changes() == 3 * 89);
+  // Every status agrees with the dwell the report reads.
+  for (std::size_t v = 0; v < m.size(); ++v) {
+    const double d = m.dwell(v);
+    const CoverageStatus want = d > 450.0 ? CoverageStatus::OverBlasted : d >= 150.0 ? CoverageStatus::Blasted
+                                : d > 0.0 ? CoverageStatus::UnderTarget : CoverageStatus::Untouched;
+    REQUIRE(m.status(v) == want);
+  }
+  // reset: every byte back to Untouched, and the change is counted (a reader redraws).
+  m.reset();
+  REQUIRE(count_status(m, CoverageStatus::Untouched) == 1681);
+  REQUIRE(m.status_changes() == 3 * 89 + 1);
+  // Negative control: with the bytes switched off (the benchmark's "without") the dwell still counts, the bytes do not.
+  m.set_status_publishing(false);
+  for (int i = 0; i < 1319; ++i) (void)m.step(spot, Vec3::UnitX(), 0.3, true, 1e-3);
+  REQUIRE(m.blasted() == 89);
+  REQUIRE(count_status(m, CoverageStatus::Untouched) == 1681);
+  REQUIRE(m.status_changes() == 3 * 89 + 1);
+}

@@ -45,3 +45,12 @@ set_tests_properties("viewer: the Foxglove layout file (shape, panel types, topi
 add_test(NAME "viewer: the README's measured figures are those of the results files"
          COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/viewer/results_table.py ${CMAKE_SOURCE_DIR}/tools/vf2bench/results
                  ${CMAKE_SOURCE_DIR}/tools/viewer/README.md)
+# Issue 20: coverage and restricted surfaces in the recording (vf2hil coverage-raster and restricted-panel
+# --quick, about 15 s wall each here) and on the operator page in headless Chromium (the same two scenarios
+# at 1 kHz of wall time, stopped once the colours are seen: about 40 s).
+add_test(NAME "viewer: coverage and restricted points in view.mcap, read back by @mcap/core (pictures, classes, state)"
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_hil_coverage_mcap.sh ${CMAKE_CURRENT_BINARY_DIR}/hil-coverage-mcap $<TARGET_FILE:vf2hil>)
+set_tests_properties("viewer: coverage and restricted points in view.mcap, read back by @mcap/core (pictures, classes, state)" PROPERTIES TIMEOUT 300)
+add_test(NAME "viewer: the operator page in headless Chromium shows coverage colours changing and restricted points"
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_coverage_page.py $<TARGET_FILE:vf2d> ${CMAKE_CURRENT_BINARY_DIR}/coverage-page)
+set_tests_properties("viewer: the operator page in headless Chromium shows coverage colours changing and restricted points" PROPERTIES TIMEOUT 300)

@@ -76,7 +76,8 @@ async def protocol(port):
         keys_ok = all(set(c) == {"id", "topic", "encoding", "schemaName", "schema", "schemaEncoding"} for c in chans.values())
         check(keys_ok, "every channel has exactly id, topic, encoding, schemaName, schema, schemaEncoding")
         want = {"/vf2/tf": "foxglove.FrameTransforms", "/vf2/scene": "foxglove.SceneUpdate", "/vf2/map": "foxglove.PointCloud",
-                "/vf2/log": "foxglove.Log", "/vf2/state": "vf2.State", "/vf2/timing": "vf2.Timing", "/vf2/haptic": "vf2.HapticForce"}
+                "/vf2/log": "foxglove.Log", "/vf2/state": "vf2.State", "/vf2/timing": "vf2.Timing", "/vf2/haptic": "vf2.HapticForce",
+                "/vf2/coverage": "foxglove.PointCloud"}
         check({t: c["schemaName"] for t, c in chans.items()} == want, f"channels and schema names {sorted(chans)}")
         check(all(c["encoding"] == "json" and c["schemaEncoding"] == "jsonschema" and json.loads(c["schema"])["title"] == c["schemaName"]
                   for c in chans.values()), "json encoding with jsonschema schemas titled by their names")

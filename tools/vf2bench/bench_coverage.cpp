@@ -7,7 +7,10 @@
 //                                (the default stream; footprint radius 35 mm);
 //   BM_Coverage_Step_q7_500      the same at the longest stream (500 mm, radius 88 mm: the most voxels);
 //   BM_Coverage_Report           the off-line report (coverage %, over-blast, largest unblasted patch).
-// Target: the worst coverage step costs at most 5 % of the controller step (the ratio of the medians).
+//   BM_Coverage_Step_q7_*_NoStatus  the same steps with the live view's status bytes switched off
+//                                (CoverageMap::set_status_publishing(false)): the bytes' cost, side by side.
+// Targets: the worst coverage step costs at most 5 % of the controller step (the ratio of the medians); the
+// status bytes cost the coverage step at most 10 % (with / without, CPU medians, each stream length).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -51,8 +54,9 @@ Vec3 sweep(long tick) {
   return layout.raster_center + Vec3(-0.002, 0.3 * std::sin(2.0 * vf2::kPi * phase * 3.0), 0.15 * std::cos(2.0 * vf2::kPi * phase));
 }
 
-void coverage_step(benchmark::State& st, double q7) {
+void coverage_step(benchmark::State& st, double q7, bool status = true) {
   vf2::CoverageMap m(vf2::CoverageConfig{});
+  m.set_status_publishing(status);
   if (m.load(scene().blast).status != vf2::Status::Ok) {
     st.SkipWithError("the blast points were refused");
     return;
@@ -69,8 +73,12 @@ void coverage_step(benchmark::State& st, double q7) {
 }
 void BM_Coverage_Step_q7_200(benchmark::State& st) { coverage_step(st, 0.2); }
 void BM_Coverage_Step_q7_500(benchmark::State& st) { coverage_step(st, 0.5); }
+void BM_Coverage_Step_q7_200_NoStatus(benchmark::State& st) { coverage_step(st, 0.2, false); }
+void BM_Coverage_Step_q7_500_NoStatus(benchmark::State& st) { coverage_step(st, 0.5, false); }
 BENCHMARK(BM_Coverage_Step_q7_200);
+BENCHMARK(BM_Coverage_Step_q7_200_NoStatus);
 BENCHMARK(BM_Coverage_Step_q7_500);
+BENCHMARK(BM_Coverage_Step_q7_500_NoStatus);
 
 void BM_Coverage_ControllerStep(benchmark::State& st) {
   vf2::field::MapConfig mc;
@@ -113,9 +121,18 @@ vf2bench::Section measure(bool quick) {
   s.results["google_benchmark"] = vf2bench::to_json(runs);
   if (quick) s.quick_reduces = "min time 0.02 s instead of 0.2 s per repetition, 3 repetitions instead of 9";
   double controller = 0, worst = 0;
+  double with_status[2] = {0, 0}, without_status[2] = {0, 0};  // q7 = 200, 500 mm
   for (const auto& r : runs) {
+    const bool no_status = r.name.find("_NoStatus") != std::string::npos;
+    const int q = r.name.find("q7_500") != std::string::npos ? 1 : 0;
     if (r.name == "BM_Coverage_ControllerStep") controller = r.cpu_ns_median;
-    if (r.name.rfind("BM_Coverage_Step_", 0) == 0) worst = std::max(worst, r.cpu_ns_median);
+    if (r.name.rfind("BM_Coverage_Step_", 0) == 0) {
+      if (no_status) without_status[q] = r.cpu_ns_median;
+      else {
+        with_status[q] = r.cpu_ns_median;
+        worst = std::max(worst, r.cpu_ns_median);
+      }
+    }
     s.summary.push_back(vf2bench::format("%-28s %11.1f ns CPU (median of %zu)%s", r.name.c_str(), r.cpu_ns_median,
                                          r.cpu_ns.size(), r.error.empty() ? "" : (" ERROR " + r.error).c_str()));
   }
@@ -128,6 +145,18 @@ vf2bench::Section measure(bool quick) {
   t.unit = "x";
   s.targets.push_back(t);
   s.summary.push_back(t.describe());
+  const char* names[2] = {"200", "500"};
+  for (int q = 0; q < 2; ++q) {
+    const double r = without_status[q] > 0 ? with_status[q] / without_status[q] : std::nan("");
+    s.results[std::string("status_bytes_ratio_q7_") + names[q]] = r;
+    vf2bench::Target st;
+    st.name = std::string("coverage step with / without the view's status bytes, q7 = ") + names[q] + " mm (CPU medians, one run)";
+    st.value = r;
+    st.limit = 1.10;
+    st.unit = "x";
+    s.targets.push_back(st);
+    s.summary.push_back(st.describe());
+  }
   return s;
 }
 

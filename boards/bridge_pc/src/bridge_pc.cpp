@@ -255,6 +255,11 @@ int run_bridge_pc(const BridgePcOptions& opt) {
       if (rr.status != Status::Ok)
         throw std::runtime_error("its restricted points: " + rr.message + " ([restricted] max_points)");
       restricted_count = rr.accepted;
+      if (opt.view != nullptr) {  // drawn in their own colour (/vf2/coverage)
+        std::vector<std::array<float, 3>> shown(restricted.size());
+        for (std::size_t i = 0; i < shown.size(); ++i) shown[i] = {restricted[i].x(), restricted[i].y(), restricted[i].z()};
+        opt.view->set_restricted(shown);
+      }
       std::unique_ptr<field::OccupancyMap> rfirst = std::move(rmap);
       (void)restricted_maps.publish(rfirst);
     }
@@ -336,6 +341,7 @@ int run_bridge_pc(const BridgePcOptions& opt) {
   app.set_view(opt.view);
   if (restricted_count > 0) app.set_restricted_maps(&restricted_maps);
   app.set_coverage(coverage.get());
+  if (opt.view != nullptr) opt.view->set_coverage(coverage.get());  // the live view reads its status bytes
   if (!opt.path_file.empty()) {
     std::ifstream in(opt.path_file, std::ios::binary);
     std::stringstream text;

@@ -354,6 +354,10 @@ void ControlApp::tick(hal::Nanoseconds now) {
   prev_state_ = state;
 }
 
+double ControlApp::restricted_distance() const {
+  return restricted_seen_ != nullptr && !restricted_stale_ ? interlock_distance_ : std::numeric_limits<double>::quiet_NaN();
+}
+
 void ControlApp::record(hal::Nanoseconds now, const SupervisorInputs& in, const Targets* stepped) {
   rtos::TelemetryRecord r;
   const StepOutput& o = controller_.output();
@@ -417,8 +421,7 @@ void ControlApp::record(hal::Nanoseconds now, const SupervisorInputs& in, const 
   r.clearance_self = o.min_self_clearance;
   r.clearance_platform = o.min_platform_clearance;
   r.clearance_min = std::fmin(min_c, std::fmin(o.min_self_clearance, o.min_platform_clearance));
-  r.clearance_restricted = restricted_seen_ != nullptr && !restricted_stale_ ? interlock_distance_
-                                                                             : std::numeric_limits<double>::quiet_NaN();
+  r.clearance_restricted = restricted_distance();
   r.coverage = coverage_ != nullptr ? coverage_->coverage_fraction() : std::numeric_limits<double>::quiet_NaN();
   (void)telemetry_->record(r);
 }

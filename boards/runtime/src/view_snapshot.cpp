@@ -1,5 +1,7 @@
 #include "vf2/runtime/view_snapshot.hpp"
 
+#include <limits>
+
 #include <Eigen/Geometry>
 #include <cmath>
 
@@ -122,6 +124,19 @@ void ViewPublisher::publish(hal::Nanoseconds now, const ControlApp& app, const S
   s.teleop_stream_length = teleop ? app.teleop().stream_length() : 0.0;
   put(s.nozzle, o.end_effector.p - o.q[6] * n);
   s.map_generation = map_generation_.load(std::memory_order_relaxed);
+  s.valve_interlocked = g.valve_interlocked;
+  s.restricted_distance = app.restricted_distance();
+  s.interlock_trips = st.valve_interlock_trips;
+  if (const CoverageMap* cm = app.coverage(); cm != nullptr) {  // the control thread steps it: plain reads
+    s.coverage = cm->coverage_fraction();
+    s.coverage_voxels = cm->size();
+    s.coverage_blasted = cm->blasted();
+    s.coverage_over = cm->over_blasted();
+    s.coverage_changes = cm->status_changes();
+  } else {
+    s.coverage = std::numeric_limits<double>::quiet_NaN();
+    s.coverage_voxels = s.coverage_blasted = s.coverage_over = s.coverage_changes = 0;
+  }
 
   latest_.store(s);
   if (record_period_ > 0 && now >= next_record_) {
@@ -143,6 +158,45 @@ void ViewPublisher::set_map(const std::vector<std::array<float, 3>>& points) {
   map_.points = points;
   map_.generation = map_generation_.load(std::memory_order_relaxed) + 1;
   map_generation_.store(map_.generation, std::memory_order_release);
+}
+
+void ViewPublisher::set_coverage(const CoverageMap* coverage) {
+  std::lock_guard<std::mutex> lock(map_mutex_);
+  coverage_centres_.clear();
+  if (coverage != nullptr) {
+    coverage_centres_.reserve(coverage->size());
+    for (std::size_t i = 0; i < coverage->size(); ++i) {
+      const Vec3 c = coverage->voxel_centre(i);
+      coverage_centres_.push_back({static_cast<float>(c.x()), static_cast<float>(c.y()), static_cast<float>(c.z())});
+    }
+  }
+  coverage_map_.store(coverage, std::memory_order_release);
+}
+
+void ViewPublisher::set_restricted(const std::vector<std::array<float, 3>>& points) {
+  std::lock_guard<std::mutex> lock(map_mutex_);
+  restricted_points_ = points;
+}
+
+ViewCoverage ViewPublisher::coverage() const {
+  ViewCoverage v;
+  {
+    std::lock_guard<std::mutex> lock(map_mutex_);  // non-RT only: against set_coverage/set_restricted
+    v.centres = coverage_centres_;
+    v.restricted = restricted_points_;
+  }
+  const CoverageMap* cm = coverage_map_.load(std::memory_order_acquire);
+  if (cm == nullptr || cm->size() != v.centres.size()) return v;
+  v.have_coverage = true;
+  v.changes = cm->status_changes();  // acquire first: every change it counts is visible below
+  v.status.resize(v.centres.size());
+  for (std::size_t i = 0; i < v.status.size(); ++i) v.status[i] = static_cast<std::uint8_t>(cm->status(i));
+  return v;
+}
+
+std::uint64_t ViewPublisher::coverage_changes() const noexcept {
+  const CoverageMap* cm = coverage_map_.load(std::memory_order_acquire);
+  return cm != nullptr ? cm->status_changes() : 0;
 }
 
 ViewMap ViewPublisher::map() const {

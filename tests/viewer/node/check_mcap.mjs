@@ -10,6 +10,12 @@
 //   run FILE SUMMARY.json POINTS   a `vf2hil run` view.mcap: per channel the message count against the run's
 //                                  ticks (summary.json; a snapshot every 34 ticks of 1 ms), and contents
 //                                  spot-checked (13 frames, 8 capsules, the map's POINTS, time order)
+//   coverage FILE SUMMARY.json     a `vf2hil run coverage-raster` view.mcap (issue 20): /vf2/coverage pictures
+//                                  (foxglove.PointCloud, rgba uint8 fields) of summary.json's blast_voxels
+//                                  voxels, each voxel's class never falling between pictures, the first
+//                                  all "not blasted", the last agreeing with the last /vf2/state's counts
+//   restricted FILE                a `vf2hil run restricted-panel` view.mcap: the restricted points in their
+//                                  colour, no coverage voxels, the interlock's state in /vf2/state
 // Every mode also checks the chunks' compression against EXPECTED.json's "compression" (full, truncated)
 // or against zstd (recording, run): vf2 records compressed by default.
 import { McapIndexedReader, McapStreamReader } from "@mcap/core";
@@ -175,6 +181,55 @@ try {
     const cloud = JSON.parse(messages.find((m) => m.topic === "/vf2/map").data);
     const n = Buffer.from(cloud.data, "base64").length / cloud.point_stride;
     check(n === Number(arg4), `/vf2/map: ${n} points (expected ${arg4})`);
+  } else if (mode === "coverage" || mode === "restricted") {
+    // channels.cpp coverage_colour / kRestrictedColour: the class of each point from its colour.
+    const classOf = { "220,40,40": 0, "255,165,0": 1, "40,190,60": 2, "170,60,210": 3, "30,90,255": "restricted" };
+    const { reader, messages } = await indexed();
+    check(reader.chunkIndexes.every((c) => c.compression === "zstd"), "zstd chunks");
+    const schema = [...reader.channelsById.values()].find((c) => c.topic === "/vf2/coverage");
+    check(schema !== undefined && reader.schemasById.get(schema.schemaId)?.name === "foxglove.PointCloud", "/vf2/coverage is a foxglove.PointCloud channel");
+    const pictures = messages.filter((m) => m.topic === "/vf2/coverage").map((m) => {
+      const pc = JSON.parse(m.data);
+      const raw = Buffer.from(pc.data, "base64");
+      const off = Object.fromEntries(pc.fields.map((f) => [f.name, f]));
+      const fieldsOk = ["red", "green", "blue", "alpha"].every((k) => off[k]?.type === 1) && ["x", "y", "z"].every((k) => off[k]?.type === 7);
+      const cls = [];
+      for (let b = 0; b + pc.point_stride <= raw.length; b += pc.point_stride)
+        cls.push(classOf[[raw[b + off.red.offset], raw[b + off.green.offset], raw[b + off.blue.offset]].join(",")]);
+      return { logTime: m.logTime, stride: pc.point_stride, fieldsOk, cls };
+    });
+    check(pictures.length >= 2, `/vf2/coverage: ${pictures.length} pictures`);
+    check(pictures.every((p) => p.stride === 16 && p.fieldsOk), "each picture: 16-byte points, x y z float32, red green blue alpha uint8");
+    check(pictures.every((p) => p.cls.every((c) => c !== undefined)), "every point has one of the documented colours");
+    const states = messages.filter((m) => m.topic === "/vf2/state").map((m) => JSON.parse(m.data));
+    const last = states.at(-1);
+    if (mode === "coverage") {
+      const voxels = Number(JSON.parse(readFileSync(arg3, "utf8")).blast_voxels);
+      check(pictures.every((p) => p.cls.length === voxels && p.cls.every((c) => c !== "restricted")),
+            `every picture has the run's ${voxels} blast voxels (summary.json blast_voxels) and no restricted point`);
+      check(pictures[0].cls.every((c) => c === 0), "the first picture: every voxel not blasted");
+      let falls = 0;
+      for (let i = 1; i < pictures.length; ++i) pictures[i].cls.forEach((c, v) => { if (c < pictures[i - 1].cls[v]) ++falls; });
+      check(falls === 0, `no voxel's class falls between consecutive pictures (${falls} falls)`);
+      const fin = pictures.at(-1).cls;
+      const blasted = fin.filter((c) => c >= 2).length, over = fin.filter((c) => c === 3).length;
+      check(blasted > 0, `the last picture: ${blasted} voxels blasted, ${over} over-blasted, ${fin.filter((c) => c === 1).length} under target`);
+      check(last.coverage.blasted === blasted && last.coverage.over_blasted === over && last.coverage.voxels === voxels,
+            `the last /vf2/state's coverage (${JSON.stringify(last.coverage)}) = the last picture's counts`);
+      check(Math.abs(last.coverage.fraction - blasted / voxels) < 1e-12, `coverage fraction ${last.coverage.fraction} = ${blasted} / ${voxels}`);
+      const fr = states.map((s) => s.coverage.fraction);
+      check(fr.every((f, i) => f !== null && (i === 0 || f >= fr[i - 1])), "/vf2/state: the coverage fraction is measured in every snapshot and never falls");
+    } else {
+      const n = pictures[0].cls.length;
+      check(n > 0 && pictures.every((p) => p.cls.length === n && p.cls.every((c) => c === "restricted")),
+            `every picture: the ${n} restricted points in their colour, no coverage voxel`);
+      check(states.every((s) => s.coverage.fraction === null), "/vf2/state: coverage not measured (null) without a blast surface");
+      check(states.some((s) => s.blast_interlock.restricted_distance_m !== null), "/vf2/state: the interlock's restricted distance is measured");
+      const trips = last.blast_interlock.trips;
+      const summaryTrips = arg3 ? Number(JSON.parse(readFileSync(arg3, "utf8")).valve_interlock_trips) : NaN;
+      check(trips > 0 && (Number.isNaN(summaryTrips) || trips === summaryTrips), `/vf2/state: ${trips} interlock trip(s) (summary.json: ${summaryTrips})`);
+      check(states.some((s) => s.blast_interlock.holding), "/vf2/state: a snapshot with the interlock holding the valve shut");
+    }
   } else {
     console.error(`unknown mode ${mode}`);
     process.exit(2);

@@ -127,6 +127,14 @@ std::string state_schema() {
                                      {"clearance_m", array_of(object({{"name", text()}, {"found", boolean()},
                                                                       {"clearance", {{"type", {"number", "null"}}}}}))},
                                      {"intrusion_ticks", integer()},
+                                     {"blast_interlock", object({{"holding", boolean()},
+                                                                 {"restricted_distance_m", {{"type", {"number", "null"}}}},
+                                                                 {"trips", integer()}})},
+                                     {"coverage", object({{"fraction", {{"type", {"number", "null"}}}},
+                                                          {"voxels", integer()},
+                                                          {"blasted", integer()},
+                                                          {"over_blasted", integer()},
+                                                          {"status_changes", integer()}})},
                                      {"teleop", object({{"mode", {{"type", {"string", "null"}}}},
                                                         {"stream_length_m", {{"type", {"number", "null"}}}}})}}));
 }
@@ -312,6 +320,15 @@ std::string render_state(const runtime::ViewSnapshot& s) {
                       {"blast_valve", s.blast_valve},
                       {"clearance_m", caps},
                       {"intrusion_ticks", s.intrusion_ticks},
+                      // The interlock's verdict and what it judged (null: not measured, never 0).
+                      {"blast_interlock", {{"holding", s.valve_interlocked},
+                                           {"restricted_distance_m", std::isfinite(s.restricted_distance) ? ordered_json(s.restricted_distance) : ordered_json(nullptr)},
+                                           {"trips", s.interlock_trips}}},
+                      {"coverage", {{"fraction", std::isfinite(s.coverage) ? ordered_json(s.coverage) : ordered_json(nullptr)},
+                                    {"voxels", s.coverage_voxels},
+                                    {"blasted", s.coverage_blasted},
+                                    {"over_blasted", s.coverage_over},
+                                    {"status_changes", s.coverage_changes}}},
                       {"teleop", teleop_state(s)}}
       .dump();
 }
@@ -364,6 +381,7 @@ const std::vector<ChannelInfo>& channels() {
       {Topic::Timing, "/vf2/timing", "vf2.Timing", timing_schema()},
       {Topic::Haptic, "/vf2/haptic", "vf2.HapticForce", haptic_schema()},
       {Topic::Log, "/vf2/log", "foxglove.Log", log_schema()},
+      {Topic::Coverage, "/vf2/coverage", "foxglove.PointCloud", point_cloud_schema()},
   };
   return kChannels;
 }
@@ -376,7 +394,8 @@ std::string render(Topic topic, const runtime::ViewSnapshot& s) {
     case Topic::Timing: return render_timing(s);
     case Topic::Haptic: return render_haptic(s);
     case Topic::Map:
-    case Topic::Log: break;
+    case Topic::Log:
+    case Topic::Coverage: break;
   }
   return "{}";
 }
@@ -391,6 +410,42 @@ std::string render_map(const runtime::ViewMap& map, std::int64_t time_ns) {
                       {"fields", {{{"name", "x"}, {"offset", 0}, {"type", 7}},
                                   {{"name", "y"}, {"offset", 4}, {"type", 7}},
                                   {{"name", "z"}, {"offset", 8}, {"type", 7}}}},  // 7 = FLOAT32
+                      {"data", base64(bytes.data(), bytes.size())}}
+      .dump();
+}
+
+std::array<std::uint8_t, 4> coverage_colour(std::uint8_t status) {
+  switch (static_cast<CoverageStatus>(status)) {
+    case CoverageStatus::Untouched: return {220, 40, 40, 255};     // red: not blasted (the HIL plot's colour)
+    case CoverageStatus::UnderTarget: return {255, 165, 0, 255};   // orange: blasted, under the target dwell
+    case CoverageStatus::Blasted: return {40, 190, 60, 255};       // green: at the target
+    case CoverageStatus::OverBlasted: return {170, 60, 210, 255};  // purple: over-blasted
+  }
+  return {128, 128, 128, 255};
+}
+
+std::string render_coverage(const runtime::ViewCoverage& c, std::int64_t time_ns) {
+  // The restricted points first, then the voxels (the page and a test index them in that order).
+  const std::size_t voxels = c.have_coverage ? c.centres.size() : 0;
+  const std::size_t n = c.restricted.size() + voxels;
+  std::vector<std::uint8_t> bytes(n * 16);
+  auto put_point = [&](std::size_t i, const std::array<float, 3>& p, const std::array<std::uint8_t, 4>& rgba) {
+    std::memcpy(&bytes[16 * i], p.data(), 12);  // x86-64/aarch64: little-endian floats
+    std::memcpy(&bytes[16 * i + 12], rgba.data(), 4);
+  };
+  for (std::size_t i = 0; i < c.restricted.size(); ++i) put_point(i, c.restricted[i], kRestrictedColour);
+  for (std::size_t i = 0; i < voxels; ++i) put_point(c.restricted.size() + i, c.centres[i], coverage_colour(c.status[i]));
+  return ordered_json{{"timestamp", stamp(time_ns)},
+                      {"frame_id", "world"},
+                      {"pose", pose({0, 0, 0}, identity_quat())},
+                      {"point_stride", 16},
+                      {"fields", {{{"name", "x"}, {"offset", 0}, {"type", 7}},
+                                  {{"name", "y"}, {"offset", 4}, {"type", 7}},
+                                  {{"name", "z"}, {"offset", 8}, {"type", 7}},  // 7 = FLOAT32
+                                  {{"name", "red"}, {"offset", 12}, {"type", 1}},
+                                  {{"name", "green"}, {"offset", 13}, {"type", 1}},
+                                  {{"name", "blue"}, {"offset", 14}, {"type", 1}},
+                                  {{"name", "alpha"}, {"offset", 15}, {"type", 1}}}},  // 1 = UINT8
                       {"data", base64(bytes.data(), bytes.size())}}
       .dump();
 }

@@ -127,6 +127,7 @@ struct Client {
   std::size_t queued = 0;
   std::map<std::uint32_t, int> subscriptions;  // subscription id → Topic
   bool wants_map = false;
+  bool wants_coverage = false;  // the coverage picture now (on subscription), then when it changes
   Clock::time_point full_since{};
   bool full = false;
   std::string peer;
@@ -164,6 +165,8 @@ struct ViewServer::Impl {
   std::vector<Client> clients;
   LogFromSnapshots log;
   std::uint64_t map_generation_sent = 0;
+  std::uint64_t coverage_changes_sent = 0;
+  Clock::time_point coverage_sent_at{};
   std::uint32_t session_counter = 0;
   mutable std::mutex stats_mutex;  // non-RT: the server thread vs stats() readers
   ViewServerStats st;
@@ -321,6 +324,7 @@ struct ViewServer::Impl {
         }
         c.subscriptions[s["id"].get<std::uint32_t>()] = channel;
         if (channel == static_cast<int>(Topic::Map)) c.wants_map = true;  // the map now, then on every swap
+        if (channel == static_cast<int>(Topic::Coverage)) c.wants_coverage = true;
       }
       return;
     }
@@ -449,6 +453,12 @@ struct ViewServer::Impl {
     const auto lines = log.next(s);
     const bool new_map = s.map_generation != map_generation_sent;
     std::string map_json;
+    // The coverage picture (every voxel's status and the restricted points, 16 B a point): when it changed,
+    // at most every 0.5 s (it changes most ticks while blasting), and to a new subscriber at once.
+    const auto now = Clock::now();
+    const bool coverage_due = view.coverage_changes() != coverage_changes_sent && now - coverage_sent_at >= std::chrono::milliseconds(500);
+    std::string coverage_json;
+    std::uint64_t coverage_changes_now = coverage_changes_sent;
     for (Client& c : clients) {
       if (!c.websocket || c.closing) continue;
       for (const auto& [sub, topic] : c.subscriptions) {
@@ -469,6 +479,20 @@ struct ViewServer::Impl {
           c.wants_map = false;
           continue;
         }
+        if (topic == static_cast<int>(Topic::Coverage)) {
+          if (!(c.wants_coverage || coverage_due)) continue;
+          c.wants_coverage = true;
+          if (c.queued > cfg.max_queue_bytes / 2) continue;  // as the map: whole, when the queue has room
+          if (coverage_json.empty()) {
+            const runtime::ViewCoverage cov = view.coverage();
+            coverage_changes_now = cov.changes;
+            coverage_json = render_coverage(cov, s.time_ns);
+          }
+          queue(c, ws_frame(0x2, message_payload(sub, t, coverage_json)), false);
+          ++st.frames_sent;
+          c.wants_coverage = false;
+          continue;
+        }
         if (!done[topic]) {
           rendered[topic] = render(static_cast<Topic>(topic), s);
           done[topic] = true;
@@ -477,6 +501,10 @@ struct ViewServer::Impl {
       }
     }
     map_generation_sent = s.map_generation;
+    if (coverage_due) {
+      coverage_changes_sent = coverage_json.empty() ? view.coverage_changes() : coverage_changes_now;
+      coverage_sent_at = now;
+    }
   }
 
   void loop() {

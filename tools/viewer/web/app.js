@@ -130,6 +130,40 @@ function applyMap(pc) {
   view.mapPoints = n;
 }
 
+// --- /vf2/coverage: foxglove.PointCloud with red/green/blue/alpha uint8 fields → coloured points ----------
+// The restricted points come first (blue), then every coverage voxel coloured by its status (channels.cpp
+// coverage_colour: red untouched, orange under target, green blasted, purple over-blasted).
+let coverageCloud = null;
+const coverageNames = { "220,40,40": "untouched", "255,165,0": "under", "40,190,60": "blasted", "170,60,210": "over", "30,90,255": "restricted" };
+function applyCoverage(pc) {
+  const raw = atob(pc.data);
+  const bytes = new Uint8Array(raw.length);
+  for (let i = 0; i < raw.length; ++i) bytes[i] = raw.charCodeAt(i);
+  const n = Math.floor(bytes.length / pc.point_stride);
+  const xyz = new Float32Array(n * 3), rgb = new Float32Array(n * 3);
+  const dv = new DataView(bytes.buffer);
+  const off = Object.fromEntries(pc.fields.map((f) => [f.name, f.offset]));
+  const counts = { untouched: 0, under: 0, blasted: 0, over: 0, restricted: 0 };
+  for (let i = 0; i < n; ++i) {
+    const b = i * pc.point_stride;
+    xyz[3 * i] = dv.getFloat32(b + off.x, true);
+    xyz[3 * i + 1] = dv.getFloat32(b + off.y, true);
+    xyz[3 * i + 2] = dv.getFloat32(b + off.z, true);
+    const c = [bytes[b + off.red], bytes[b + off.green], bytes[b + off.blue]];
+    rgb.set([c[0] / 255, c[1] / 255, c[2] / 255], 3 * i);
+    const name = coverageNames[c.join(",")];
+    if (name) ++counts[name];
+  }
+  if (coverageCloud) scene.remove(coverageCloud);
+  const g = new THREE.BufferGeometry();
+  g.setAttribute("position", new THREE.BufferAttribute(xyz, 3));
+  g.setAttribute("color", new THREE.BufferAttribute(rgb, 3));
+  coverageCloud = new THREE.Points(g, new THREE.PointsMaterial({ size: 6, sizeAttenuation: false, vertexColors: THREE.VertexColors }));
+  scene.add(coverageCloud);
+  view.coverage = counts;
+  ++view.coverageUpdates;
+}
+
 // --- the panels ----------------------------------------------------------------------------------------
 function clearanceColour(found, c) {  // as tools/viewer channels.cpp clearance_colour
   if (!found) return "rgb(140,153,140)";
@@ -161,6 +195,15 @@ function applyState(s) {
     `${s.robot_link.error ? ", error " + s.robot_link.error : ""}</td></tr>` +
     `<tr><td>drive enable</td><td>${s.drive_enable ? "on" : "off"}</td></tr>` +
     `<tr><td>blast valve</td><td>${s.blast_valve ? "OPEN" : "closed"}</td></tr>`;
+  // Blasting: the interlock against restricted surfaces and the coverage (null = not measured, never 0).
+  const il = s.blast_interlock, cov = s.coverage;
+  const dist = il.restricted_distance_m === null ? "not measured" : `${(il.restricted_distance_m * 1000).toFixed(1)} mm`;
+  $("interlock").className = il.holding ? "bad" : "good";
+  $("interlock").textContent = `blast interlock: ${il.holding ? "HOLDING the valve shut" : "open"} — restricted surface ${dist}` +
+                               ` (${il.trips} trip(s))`;
+  $("coverage-bar").style.width = cov.fraction === null ? "0%" : `${cov.fraction * 100}%`;
+  $("coverage-text").textContent = cov.fraction === null ? "coverage: no blast surface in the map (not measured)"
+    : `coverage ${(cov.fraction * 100).toFixed(1)} % — ${cov.blasted} of ${cov.voxels} voxels blasted, ${cov.over_blasted} over-blasted`;
 }
 function applyHaptic(h) {
   const capacity = 1.8 * 9.80665;  // the Falcon's force capacity on Z, 1.8 kgf (Fig. 5.10)
@@ -181,9 +224,10 @@ function applyLog(l) {
 }
 
 // --- Foxglove WebSocket protocol v1 --------------------------------------------------------------------
-const view = (window.vf2 = { messages: 0, channels: {}, nozzle: null, mapPoints: 0 });
+const view = (window.vf2 = { messages: 0, channels: {}, nozzle: null, mapPoints: 0, coverage: null, coverageUpdates: 0 });
 const handlers = { "/vf2/scene": applyScene, "/vf2/map": applyMap, "/vf2/state": applyState,
-                   "/vf2/haptic": applyHaptic, "/vf2/timing": applyTiming, "/vf2/log": applyLog };
+                   "/vf2/haptic": applyHaptic, "/vf2/timing": applyTiming, "/vf2/log": applyLog,
+                   "/vf2/coverage": applyCoverage };
 function connect() {
   const ws = new WebSocket(`ws://${location.host}/${location.search}`, ["foxglove.websocket.v1"]);
   ws.binaryType = "arraybuffer";

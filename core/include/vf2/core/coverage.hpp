@@ -18,6 +18,15 @@
 // never allocates, visits at most the voxels of 2×2×2 coarse cells (`max_voxels_per_step()`, known after
 // load) and keeps the blasted / over-blasted counts incrementally. `report` (off the control thread:
 // the largest unblasted patch is a connected-component search) allocates nothing either.
+//
+// The live view (issue 20): each voxel also has a status byte (CoverageStatus) in a relaxed atomic, written
+// by `step` only for the footprint's voxels and only when the class changes (at most three stores per
+// voxel in a whole job: untouched → under target → blasted → over-blasted), read by any thread at any time
+// (`status`). A reader sees each byte either before or after a change, never torn; the classes only rise,
+// so a reader's picture is never ahead of the dwell and never older than its read. `status_changes()`
+// counts the changes (release), so a reader re-reads only when something changed. The centres are
+// written once by `load` and constant after it: publish the map to readers only after load.
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -72,6 +81,14 @@ struct CoverageReport {
   [[nodiscard]] double largest_unblasted_area() const { return static_cast<double>(largest_unblasted) * voxel_area; }
 };
 
+// What a voxel looks like to the operator (the view's colour), by its dwell against the target.
+enum class CoverageStatus : std::uint8_t {
+  Untouched = 0,    // dwell 0: never in the footprint with the valve open
+  UnderTarget = 1,  // 0 < dwell < target
+  Blasted = 2,      // target ≤ dwell ≤ factor × target
+  OverBlasted = 3,  // dwell > factor × target
+};
+
 class CoverageMap {
  public:
   // Throws std::invalid_argument (init time) with check_coverage_config's message.
@@ -100,6 +117,14 @@ class CoverageMap {
   [[nodiscard]] std::size_t max_voxels_per_step() const { return max_per_step_; }
   [[nodiscard]] Vec3 voxel_centre(std::size_t i) const { return centres_[i]; }
   [[nodiscard]] double dwell(std::size_t i) const { return dwell_[i]; }
+  // Any thread, any time (after load): voxel i's class, as the last step left it.
+  [[nodiscard]] CoverageStatus status(std::size_t i) const {
+    return static_cast<CoverageStatus>(status_[i].load(std::memory_order_relaxed));
+  }
+  // Any thread: how many status bytes step (or reset) has changed so far (acquire: the bytes it counts are visible).
+  [[nodiscard]] std::uint64_t status_changes() const { return status_changes_.load(std::memory_order_acquire); }
+  // Whether step keeps the status bytes (default on). Off only to measure what they cost (vf2bench coverage).
+  void set_status_publishing(bool on) { publish_status_ = on; }
   [[nodiscard]] const CoverageConfig& config() const { return cfg_; }
 
   // The figures over every voxel, or over the voxels whose centre lies in [lo, hi]. O(voxels · 26 · log
@@ -123,6 +148,9 @@ class CoverageMap {
   std::size_t size_ = 0;
   std::unique_ptr<Vec3[]> centres_;
   std::unique_ptr<double[]> dwell_;
+  std::unique_ptr<std::atomic<std::uint8_t>[]> status_;  // CoverageStatus per voxel, for readers on other threads
+  std::atomic<std::uint64_t> status_changes_{0};          // written by the stepping thread only
+  bool publish_status_ = true;
   std::unique_ptr<std::int32_t[]> ijk_;        // 3 per voxel
   std::unique_ptr<std::uint64_t[]> cell_of_;   // sorted ascending (voxels ordered by cell, then ijk)
   std::unique_ptr<std::uint64_t[]> voxel_key_; // within a cell, ascending

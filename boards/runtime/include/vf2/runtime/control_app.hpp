@@ -165,6 +165,9 @@ class ControlApp final : public rtos::Task {
   // interlock. Init, before the runner starts; nullptr = none (no stream field, the interlock open).
   void set_restricted_maps(field::MapExchange* restricted) { restricted_maps_ = restricted; }
   [[nodiscard]] const BlastInterlock& interlock() const { return interlock_; }
+  // What the interlock judged this tick: the stream ↔ restricted distance (m), NaN when not measured
+  // (no restricted map, a stale pose) — the telemetry's clearance_restricted.
+  [[nodiscard]] double restricted_distance() const;
   // The blast surface's coverage (issue 20), built by the board from the map's `blast` points: every tick
   // the valve output is on, the spot's footprint (the commanded pose this tick) adds its dwell, in the tick
   // (vf2bench `coverage` measured it beside the controller step: tools/vf2bench/README.md). Init, before

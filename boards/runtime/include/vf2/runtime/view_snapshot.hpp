@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "vf2/core/controller.hpp"
+#include "vf2/core/coverage.hpp"
 #include "vf2/core/supervisor.hpp"
 #include "vf2/hal/clock.hpp"
 #include "vf2/rtos/seqlock.hpp"
@@ -71,6 +72,13 @@ struct ViewSnapshot {
   std::array<double, 4> mapping_rotation{0, 0, 0, 1};  // quaternion x y z w
   double mapping_half_size = 0.0, k_sc = 0.0;
   std::uint64_t map_generation = 0;  // ViewPublisher::set_map calls so far
+  // Issue 20: the blast-valve interlock against restricted surfaces, and the blasting coverage.
+  bool valve_interlocked = false;     // the interlock holds the valve shut this tick
+  double restricted_distance = 0.0;   // m, what the interlock judged; NaN = not measured (no restricted map)
+  std::uint64_t interlock_trips = 0;
+  double coverage = 0.0;              // blasted fraction 0..1 of the blast surface; NaN = no coverage map
+  std::uint64_t coverage_voxels = 0, coverage_blasted = 0, coverage_over = 0;
+  std::uint64_t coverage_changes = 0; // CoverageMap::status_changes(): the per-voxel picture changed when this does
 };
 static_assert(std::is_trivially_copyable_v<ViewSnapshot>);
 
@@ -78,6 +86,16 @@ static_assert(std::is_trivially_copyable_v<ViewSnapshot>);
 struct ViewMap {
   std::vector<std::array<float, 3>> points;
   std::uint64_t generation = 0;
+};
+
+// The coverage voxels and the restricted points, for the viewer: what ViewPublisher::set_coverage and
+// set_restricted were given. The status bytes are read live from the CoverageMap (its relaxed atomics).
+struct ViewCoverage {
+  std::vector<std::array<float, 3>> centres;       // coverage voxel centres (m), constant after load
+  std::vector<std::uint8_t> status;                // CoverageStatus per voxel, as read (coverage_status())
+  std::vector<std::array<float, 3>> restricted;    // the map's restricted points (m)
+  std::uint64_t changes = 0;                       // CoverageMap::status_changes() when status was read
+  bool have_coverage = false;
 };
 
 // Between the control task and the view's readers. publish() runs on the control thread: a seqlock
@@ -110,6 +128,15 @@ class ViewPublisher {
   [[nodiscard]] std::uint64_t map_generation() const noexcept { return map_generation_.load(std::memory_order_acquire); }
   // A copy of the current map (non-RT, takes the map lock shared only with set_map).
   [[nodiscard]] ViewMap map() const;
+  // Init (before the runner starts, after CoverageMap::load): the coverage map whose status bytes the
+  // viewer reads (nullptr = none), and the restricted points to draw in their own colour.
+  void set_coverage(const CoverageMap* coverage);
+  void set_restricted(const std::vector<std::array<float, 3>>& points);
+  // Non-RT: the voxel centres, the restricted points and a fresh read of every status byte. The bytes
+  // are relaxed atomics written by the tick for its footprint's voxels only: no lock with the tick.
+  [[nodiscard]] ViewCoverage coverage() const;
+  // Non-RT: CoverageMap::status_changes() now (0 without a coverage map).
+  [[nodiscard]] std::uint64_t coverage_changes() const noexcept;
 
  private:
   rtos::Seqlock<ViewSnapshot> latest_;
@@ -122,8 +149,10 @@ class ViewPublisher {
   std::atomic<std::uint64_t> runner_overruns_{0};
   std::atomic<bool> timing_known_{false};
   std::atomic<std::uint64_t> map_generation_{0};
-  mutable std::mutex map_mutex_;  // non-RT only: set_map vs map()
+  mutable std::mutex map_mutex_;  // non-RT only: set_map vs map(), set_coverage/set_restricted vs coverage()
   ViewMap map_;
+  std::atomic<const CoverageMap*> coverage_map_{nullptr};
+  std::vector<std::array<float, 3>> coverage_centres_, restricted_points_;
 };
 
 }  // namespace vf2::runtime

@@ -10,8 +10,8 @@
 
 namespace vf2::viewer {
 
-enum class Topic : std::uint8_t { Transforms, Scene, Map, State, Timing, Haptic, Log };
-inline constexpr int kTopicCount = 7;
+enum class Topic : std::uint8_t { Transforms, Scene, Map, State, Timing, Haptic, Log, Coverage };
+inline constexpr int kTopicCount = 8;
 
 struct ChannelInfo {
   Topic topic;
@@ -27,6 +27,12 @@ struct ChannelInfo {
 [[nodiscard]] std::string render(Topic topic, const runtime::ViewSnapshot& s);
 // foxglove.PointCloud of the map (x, y, z float32, base64 in JSON).
 [[nodiscard]] std::string render_map(const runtime::ViewMap& map, std::int64_t time_ns);
+// foxglove.PointCloud of the coverage voxels coloured by their status and the restricted points in their
+// own colour (x, y, z float32; red, green, blue, alpha uint8: Foxglove's "RGBA (separate fields)" mode).
+[[nodiscard]] std::string render_coverage(const runtime::ViewCoverage& coverage, std::int64_t time_ns);
+// The colour of a coverage status (CoverageStatus as a byte) and of a restricted point, r g b a in 0..255.
+inline constexpr std::array<std::uint8_t, 4> kRestrictedColour{30, 90, 255, 255};  // blue: the stream must never hit it
+[[nodiscard]] std::array<std::uint8_t, 4> coverage_colour(std::uint8_t status);
 // foxglove.Log: level 1 debug … 5 fatal.
 [[nodiscard]] std::string render_log(std::int64_t time_ns, int level, const std::string& message);
 

@@ -41,6 +41,12 @@ class McapRecorder {
   std::uint16_t channel_[kTopicCount]{};
   LogFromSnapshots log_;
   std::uint64_t map_generation_written_ = 0;
+  // /vf2/coverage: the per-voxel picture, written on the first snapshot, then when it changed at most once a
+  // second of the tick clock, and once more at the end of the recording.
+  bool coverage_written_ = false;
+  std::uint64_t coverage_changes_written_ = 0;
+  std::int64_t coverage_written_ns_ = 0, last_time_ns_ = 0;
+  void write_coverage(std::int64_t time_ns);
   std::thread thread_;
   std::atomic<bool> stop_{false};
   bool finished_ = false;
