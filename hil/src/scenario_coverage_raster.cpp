@@ -199,6 +199,11 @@ ScenarioSummary run_coverage_raster_variant(const ScenarioOptions& opt, const Co
   sum.figures.emplace_back("valve_open_ticks", static_cast<double>(open_ticks));
   sum.figures.emplace_back("target_dwell_s_per_m2", params.coverage.target_dwell);
   sum.figures.emplace_back("coverage_visited_max", static_cast<double>(world.app->stats().coverage_visited_max));
+  // The control task's coverage is placed by FK of the reported joints; these ticks had no report yet.
+  // The control task's whole-surface counts at the end (what the live view's last picture must show).
+  sum.figures.emplace_back("controller_blasted_voxels", static_cast<double>(world.coverage->blasted()));
+  sum.figures.emplace_back("controller_over_blasted_voxels", static_cast<double>(world.coverage->over_blasted()));
+  sum.figures.emplace_back("coverage_commanded_ticks", static_cast<double>(world.app->stats().coverage_commanded_ticks));
   sum.figures.emplace_back("coverage_voxels_per_step_bound", static_cast<double>(world.coverage->max_voxels_per_step()));
 
   if (!finished) sum.failures.push_back("the raster was not followed to its end");

@@ -110,6 +110,10 @@ SimWorld::SimWorld(const ScenarioOptions& o, std::vector<MapPoint> cloud, const 
   board->power_on(clock.now());
 }
 
+SimWorld::~SimWorld() {
+  if (opt.view != nullptr) opt.view->detach_coverage();
+}
+
 void SimWorld::load_restricted(const std::vector<MapPoint>& points, std::size_t capacity) {
   field::MapConfig mc;  // the main map's grid (the constructor's), a capacity of its own
   mc.max_points = capacity;

@@ -425,6 +425,9 @@ def coverage(r):
 
     def ns(name):
         return num(need(runs, name, bench_rel)["cpu_ns_median"] / 1000.0, 2, "µs")
+    status_targets = need(b, "targets", bench_rel)[1:3]
+    status_verdict = ("not measured" if len(status_targets) != 2 else
+                      "met" if all(need(t, "met", bench_rel) for t in status_targets) else "**missed**")
     return (f"**Blasting coverage** (issue 20; `vf2hil run coverage-raster`, full run) {source_line(w, prov)}: PathFollow on "
             f"a raster planned from the spot's footprint (rows {get('row_spacing_mm')} mm apart, footprint radius "
             f"{get('planned_footprint_radius_mm')} mm, {get('path_speed_mm_s')} mm/s) blasted **{get('coverage_percent')} %** of "
@@ -436,7 +439,10 @@ def coverage(r):
             f"{ns('BM_Coverage_Step_q7_500')} (500 mm) against the controller step {ns('BM_Coverage_ControllerStep')}: "
             f"ratio {num(ratio, 3)} (target ≤ {num(limit, 2)}: {verdict}). It is updated in the tick all the same "
             "(a few µs of the 1 ms period; a reader of the telemetry ring would lose dwell whenever the ring drops a "
-            "record): core/README-field.md.\n")
+            "record): core/README-field.md. The live view's per-voxel status bytes, side by side with them switched "
+            f"off: with / without {num(need(b['results'], 'status_bytes_ratio_q7_200', bench_rel), 3)} (q7 200 mm), "
+            f"{num(need(b['results'], 'status_bytes_ratio_q7_500', bench_rel), 3)} (500 mm) (target ≤ 1.10: "
+            f"{status_verdict}).\n")
 
 
 @block("benchmarks")

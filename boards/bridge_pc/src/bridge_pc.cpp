@@ -342,6 +342,13 @@ int run_bridge_pc(const BridgePcOptions& opt) {
   if (restricted_count > 0) app.set_restricted_maps(&restricted_maps);
   app.set_coverage(coverage.get());
   if (opt.view != nullptr) opt.view->set_coverage(coverage.get());  // the live view reads its status bytes
+  // Before `coverage` is destroyed (declared after it: destroyed first), the view keeps its last picture.
+  struct DetachCoverage {
+    runtime::ViewPublisher* view;
+    ~DetachCoverage() {
+      if (view != nullptr) view->detach_coverage();
+    }
+  } detach_coverage{opt.view};
   if (!opt.path_file.empty()) {
     std::ifstream in(opt.path_file, std::ios::binary);
     std::stringstream text;

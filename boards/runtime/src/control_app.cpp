@@ -323,11 +323,29 @@ void ControlApp::tick(hal::Nanoseconds now) {
     ++stats_.ee_speed_samples;
   }
   if (blast) stats_.blast_seconds += p_.dt;  // the valve actually opened (not under the development override)
-  // Coverage: the footprint of the stream as commanded this tick, while the valve output is on (the value
-  // just written to the safety I/O). Bounded (≤ max_voxels_per_step voxels), no allocation.
+  // Coverage: the footprint of the stream while the valve output is on (the value just written to the
+  // safety I/O), from the real arm as the interlock judges it (4b): FK of the joints it last reported
+  // (J1–J6; J7, the stream length, is the virtual robot's — no sensor measures it). The arm lags the
+  // virtual robot, so the commanded pose would credit steel the nozzle has not reached yet. Before the
+  // first report (or a link that reports none, or a non-finite report) the commanded pose, counted in
+  // coverage_commanded_ticks. Bounded (one FK, ≤ max_voxels_per_step voxels), no allocation.
   if (coverage_ != nullptr && blast) {
-    const CoverageTick ct = coverage_->step(o.end_effector.p, o.end_effector.R.col(2),
-                                            controller_.robot().state().q[kJoints - 1], true, p_.dt);
+    const JointVec& q_virtual = controller_.robot().state().q;
+    Vec3 spot = o.end_effector.p;
+    Vec3 direction = o.end_effector.R.col(2);
+    bool measured = false;
+    if (fb.count > 0) {
+      JointVec q = q_virtual;
+      for (std::size_t j = 0; j < hal::kArmJoints; ++j) q[static_cast<int>(j)] = fb.q[j];
+      if (q.allFinite() && forward_kinematics(p_.controller.model, q, coverage_fk_) == Status::Ok) {
+        const int ee = p_.controller.model.end_effector_frame;
+        spot = coverage_fk_[ee].p;
+        direction = coverage_fk_[ee].R.col(2);
+        measured = true;
+      }
+    }
+    if (!measured) ++stats_.coverage_commanded_ticks;
+    const CoverageTick ct = coverage_->step(spot, direction, q_virtual[kJoints - 1], true, p_.dt);
     if (ct.status != Status::Ok) ++stats_.coverage_refusals;
     if (ct.blasting) ++stats_.coverage_ticks;
     if (ct.visited > stats_.coverage_visited_max) stats_.coverage_visited_max = ct.visited;

@@ -161,8 +161,10 @@ void ViewPublisher::set_map(const std::vector<std::array<float, 3>>& points) {
 }
 
 void ViewPublisher::set_coverage(const CoverageMap* coverage) {
-  std::lock_guard<std::mutex> lock(map_mutex_);
+  std::lock_guard<std::mutex> lock(map_mutex_);  // non-RT only: the viewer's readers hold it while they read
   coverage_centres_.clear();
+  detached_status_.clear();
+  detached_changes_ = 0;
   if (coverage != nullptr) {
     coverage_centres_.reserve(coverage->size());
     for (std::size_t i = 0; i < coverage->size(); ++i) {
@@ -170,7 +172,16 @@ void ViewPublisher::set_coverage(const CoverageMap* coverage) {
       coverage_centres_.push_back({static_cast<float>(c.x()), static_cast<float>(c.y()), static_cast<float>(c.z())});
     }
   }
-  coverage_map_.store(coverage, std::memory_order_release);
+  coverage_map_ = coverage;
+}
+
+void ViewPublisher::detach_coverage() {
+  std::lock_guard<std::mutex> lock(map_mutex_);
+  if (coverage_map_ == nullptr) return;
+  detached_changes_ = coverage_map_->status_changes();
+  detached_status_.resize(coverage_map_->size());
+  for (std::size_t i = 0; i < detached_status_.size(); ++i) detached_status_[i] = static_cast<std::uint8_t>(coverage_map_->status(i));
+  coverage_map_ = nullptr;
 }
 
 void ViewPublisher::set_restricted(const std::vector<std::array<float, 3>>& points) {
@@ -180,23 +191,30 @@ void ViewPublisher::set_restricted(const std::vector<std::array<float, 3>>& poin
 
 ViewCoverage ViewPublisher::coverage() const {
   ViewCoverage v;
-  {
-    std::lock_guard<std::mutex> lock(map_mutex_);  // non-RT only: against set_coverage/set_restricted
-    v.centres = coverage_centres_;
-    v.restricted = restricted_points_;
+  // The lock is the viewer's threads' and the board's (set/detach) only, never the tick's: the tick writes
+  // the status bytes, relaxed atomics, without it. Held while reading so the map cannot be detached under us.
+  std::lock_guard<std::mutex> lock(map_mutex_);
+  v.centres = coverage_centres_;
+  v.restricted = restricted_points_;
+  if (coverage_map_ == nullptr) {
+    if (!detached_status_.empty() && detached_status_.size() == v.centres.size()) {
+      v.have_coverage = true;
+      v.changes = detached_changes_;
+      v.status = detached_status_;
+    }
+    return v;
   }
-  const CoverageMap* cm = coverage_map_.load(std::memory_order_acquire);
-  if (cm == nullptr || cm->size() != v.centres.size()) return v;
+  if (coverage_map_->size() != v.centres.size()) return v;
   v.have_coverage = true;
-  v.changes = cm->status_changes();  // acquire first: every change it counts is visible below
+  v.changes = coverage_map_->status_changes();  // acquire first: every change it counts is visible below
   v.status.resize(v.centres.size());
-  for (std::size_t i = 0; i < v.status.size(); ++i) v.status[i] = static_cast<std::uint8_t>(cm->status(i));
+  for (std::size_t i = 0; i < v.status.size(); ++i) v.status[i] = static_cast<std::uint8_t>(coverage_map_->status(i));
   return v;
 }
 
-std::uint64_t ViewPublisher::coverage_changes() const noexcept {
-  const CoverageMap* cm = coverage_map_.load(std::memory_order_acquire);
-  return cm != nullptr ? cm->status_changes() : 0;
+std::uint64_t ViewPublisher::coverage_changes() const {
+  std::lock_guard<std::mutex> lock(map_mutex_);
+  return coverage_map_ != nullptr ? coverage_map_->status_changes() : detached_changes_;
 }
 
 ViewMap ViewPublisher::map() const {

@@ -207,16 +207,30 @@ try {
       const voxels = Number(JSON.parse(readFileSync(arg3, "utf8")).blast_voxels);
       check(pictures.every((p) => p.cls.length === voxels && p.cls.every((c) => c !== "restricted")),
             `every picture has the run's ${voxels} blast voxels (summary.json blast_voxels) and no restricted point`);
-      check(pictures[0].cls.every((c) => c === 0), "the first picture: every voxel not blasted");
+      const firstState = states[0];
+      check(firstState.coverage.blasted === 0, `the first snapshot: nothing blasted yet (${JSON.stringify(firstState.coverage)})`);
       let falls = 0;
       for (let i = 1; i < pictures.length; ++i) pictures[i].cls.forEach((c, v) => { if (c < pictures[i - 1].cls[v]) ++falls; });
       check(falls === 0, `no voxel's class falls between consecutive pictures (${falls} falls)`);
       const fin = pictures.at(-1).cls;
       const blasted = fin.filter((c) => c >= 2).length, over = fin.filter((c) => c === 3).length;
       check(blasted > 0, `the last picture: ${blasted} voxels blasted, ${over} over-blasted, ${fin.filter((c) => c === 1).length} under target`);
-      check(last.coverage.blasted === blasted && last.coverage.over_blasted === over && last.coverage.voxels === voxels,
-            `the last /vf2/state's coverage (${JSON.stringify(last.coverage)}) = the last picture's counts`);
-      check(Math.abs(last.coverage.fraction - blasted / voxels) < 1e-12, `coverage fraction ${last.coverage.fraction} = ${blasted} / ${voxels}`);
+      const summary = JSON.parse(readFileSync(arg3, "utf8"));
+      check(blasted === Number(summary.controller_blasted_voxels) && over === Number(summary.controller_over_blasted_voxels),
+            `the last picture's counts = the control task's at the end (summary.json: ${summary.controller_blasted_voxels} blasted, ${summary.controller_over_blasted_voxels} over-blasted)`);
+      // A picture is stamped with the newest snapshot the tick had published when its bytes were read: never
+      // behind the last recorded snapshot at or before its stamp, and pictures in time order.
+      const stateTimes = messages.filter((m) => m.topic === "/vf2/state").map((m) => [m.logTime, JSON.parse(m.data)]);
+      let behind = 0, unordered = 0;
+      pictures.forEach((p, i) => {
+        if (i > 0 && p.logTime < pictures[i - 1].logTime) ++unordered;
+        let st = null;
+        for (const [t, s] of stateTimes) if (t <= p.logTime) st = s; else break;
+        if (st && (p.cls.filter((c) => c >= 2).length < st.coverage.blasted || p.cls.filter((c) => c === 3).length < st.coverage.over_blasted)) ++behind;
+      });
+      check(unordered === 0 && behind === 0, `pictures in time order (${unordered} out of order), none behind the snapshot before its stamp (${behind} behind)`);
+      check(last.coverage.voxels === voxels && Math.abs(last.coverage.fraction - last.coverage.blasted / voxels) < 1e-12,
+            `the last /vf2/state: fraction ${last.coverage.fraction} = ${last.coverage.blasted} / ${voxels}`);
       const fr = states.map((s) => s.coverage.fraction);
       check(fr.every((f, i) => f !== null && (i === 0 || f >= fr[i - 1])), "/vf2/state: the coverage fraction is measured in every snapshot and never falls");
     } else {

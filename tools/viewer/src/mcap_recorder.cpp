@@ -1,5 +1,6 @@
 #include "vf2/viewer/mcap_recorder.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 
@@ -29,22 +30,25 @@ void McapRecorder::write_snapshot(const runtime::ViewSnapshot& s) {
   }
   for (Topic topic : {Topic::Transforms, Topic::Scene, Topic::State, Topic::Timing, Topic::Haptic}) put(topic, render(topic, s));
   for (const auto& line : log_.next(s)) put(Topic::Log, render_log(s.time_ns, line.level, line.message));
-  if (!coverage_written_ || (s.coverage_changes != coverage_changes_written_ && s.time_ns - coverage_written_ns_ >= 1'000'000'000))
+  if (!coverage_written_ || (s.coverage_changes != coverage_changes_written_ && s.time_ns >= coverage_written_ns_ + 1'000'000'000))
     write_coverage(s.time_ns);
   last_time_ns_ = s.time_ns;
   ++summary_.snapshots;
 }
 
-// The status bytes are read now, when the recorder writes this snapshot, not when the tick published it:
-// the classes only rise, so the picture is at least the snapshot's and at most as new as the tick is now
-// (the recorder trails the tick by at most its ring; the per-tick figures in /vf2/state are exact).
+// The status bytes are read now, while the tick may run on: the picture is stamped with the newest snapshot the
+// tick had published before the read (not with the drained snapshot, which the recorder can trail by up to
+// half its ring: ~34 s of simulated time in lockstep). So a picture is never behind its stamp (classes only
+// rise) and ahead of it only by the few µs the read takes; the per-tick figures in /vf2/state are exact.
 void McapRecorder::write_coverage(std::int64_t time_ns) {
+  runtime::ViewSnapshot newest;
+  const std::int64_t stamp = view_.latest(newest) ? std::max(newest.time_ns, time_ns) : time_ns;
   const runtime::ViewCoverage cov = view_.coverage();
-  const auto t = static_cast<std::uint64_t>(time_ns < 0 ? 0 : time_ns);
-  (void)writer_.write(channel_[static_cast<int>(Topic::Coverage)], t, t, render_coverage(cov, time_ns));
+  const auto t = static_cast<std::uint64_t>(stamp < 0 ? 0 : stamp);
+  (void)writer_.write(channel_[static_cast<int>(Topic::Coverage)], t, t, render_coverage(cov, stamp));
   coverage_written_ = true;
   coverage_changes_written_ = cov.changes;
-  coverage_written_ns_ = time_ns;
+  coverage_written_ns_ = stamp;
 }
 
 std::size_t McapRecorder::drain() {
@@ -74,7 +78,7 @@ McapRecordSummary McapRecorder::finish() {
   stop_.store(true);
   if (thread_.joinable()) thread_.join();
   (void)drain();
-  if (summary_.snapshots > 0 && view_.coverage_changes() != coverage_changes_written_) write_coverage(last_time_ns_);  // the final picture
+  if (summary_.snapshots > 0 && view_.coverage_changes() != coverage_changes_written_) write_coverage(last_time_ns_);  // the end's picture
   summary_.messages = writer_.stats().messages;
   summary_.dropped = view_.recorded_dropped();
   std::string error;

@@ -38,6 +38,8 @@ class SimWorld {
   // `board` defaults to default_sim_params(sim_firmware_dir(), opt.seed).
   SimWorld(const ScenarioOptions& opt, std::vector<MapPoint> cloud, const runtime::AppParams& params = default_app_params(),
            const SimBoardParams* board = nullptr);
+  // Hands the view its last coverage picture (ViewPublisher::detach_coverage) before the CoverageMap goes.
+  ~SimWorld();
 
   // Runs ticks until `limit` (simulated) or until `done(now)` is true after a tick. Honors
   // opt.stop_requested with a category 1 stop. Prints the live status line.

@@ -119,6 +119,7 @@ struct RunStats {
   std::uint64_t coverage_ticks = 0;
   std::uint32_t coverage_visited_max = 0;
   std::uint64_t coverage_refusals = 0;       // ticks whose footprint was refused (non-finite pose)
+  std::uint64_t coverage_commanded_ticks = 0;  // footprint ticks fed from the commanded pose (no usable report yet)
 };
 
 class ControlApp final : public rtos::Task {
@@ -169,8 +170,9 @@ class ControlApp final : public rtos::Task {
   // (no restricted map, a stale pose) — the telemetry's clearance_restricted.
   [[nodiscard]] double restricted_distance() const;
   // The blast surface's coverage (issue 20), built by the board from the map's `blast` points: every tick
-  // the valve output is on, the spot's footprint (the commanded pose this tick) adds its dwell, in the tick
-  // (vf2bench `coverage` measured it beside the controller step: tools/vf2bench/README.md). Init, before
+  // the valve output is on, the spot's footprint adds its dwell, in the tick
+  // (vf2bench `coverage` measured it beside the controller step: tools/vf2bench/README.md), placed by FK of
+  // the joints the arm last reported (the commanded pose until the first report). Init, before
   // the runner starts; nullptr = no coverage. Read it (report()) only when the runner has stopped.
   void set_coverage(CoverageMap* coverage) { coverage_ = coverage; }
   [[nodiscard]] const CoverageMap* coverage() const { return coverage_; }
@@ -211,6 +213,7 @@ class ControlApp final : public rtos::Task {
   std::atomic<std::uint8_t> state_{0};
   const field::OccupancyMap* checked_map_ = nullptr;
   const field::OccupancyMap* restricted_seen_ = nullptr;
+  FrameSet coverage_fk_{};  // scratch: FK of the reported joints for the coverage footprint
   bool restricted_stale_ = true;  // the stream distance is not of the current pose (reseat, new map, no step yet)
   // m, what the interlock judged this tick (4b: commanded pose, and the real arm's bound)
   double interlock_distance_ = std::numeric_limits<double>::infinity();

@@ -131,12 +131,15 @@ class ViewPublisher {
   // Init (before the runner starts, after CoverageMap::load): the coverage map whose status bytes the
   // viewer reads (nullptr = none), and the restricted points to draw in their own colour.
   void set_coverage(const CoverageMap* coverage);
+  // Non-RT, when the runner has stopped and before the CoverageMap is destroyed: its status bytes are
+  // copied once more and kept, so later readers (the recorder's last picture) see the end, never freed memory.
+  void detach_coverage();
   void set_restricted(const std::vector<std::array<float, 3>>& points);
   // Non-RT: the voxel centres, the restricted points and a fresh read of every status byte. The bytes
   // are relaxed atomics written by the tick for its footprint's voxels only: no lock with the tick.
   [[nodiscard]] ViewCoverage coverage() const;
   // Non-RT: CoverageMap::status_changes() now (0 without a coverage map).
-  [[nodiscard]] std::uint64_t coverage_changes() const noexcept;
+  [[nodiscard]] std::uint64_t coverage_changes() const;
 
  private:
   rtos::Seqlock<ViewSnapshot> latest_;
@@ -151,8 +154,10 @@ class ViewPublisher {
   std::atomic<std::uint64_t> map_generation_{0};
   mutable std::mutex map_mutex_;  // non-RT only: set_map vs map(), set_coverage/set_restricted vs coverage()
   ViewMap map_;
-  std::atomic<const CoverageMap*> coverage_map_{nullptr};
+  const CoverageMap* coverage_map_ = nullptr;  // under map_mutex_ (the tick never reads it here)
   std::vector<std::array<float, 3>> coverage_centres_, restricted_points_;
+  std::vector<std::uint8_t> detached_status_;  // detach_coverage's copy
+  std::uint64_t detached_changes_ = 0;
 };
 
 }  // namespace vf2::runtime

@@ -42,7 +42,8 @@ class McapRecorder {
   LogFromSnapshots log_;
   std::uint64_t map_generation_written_ = 0;
   // /vf2/coverage: the per-voxel picture, written on the first snapshot, then when it changed at most once a
-  // second of the tick clock, and once more at the end of the recording.
+  // second of the tick clock, and once more at the end of the recording; stamped with the newest published
+  // snapshot's time at the read (mcap_recorder.cpp).
   bool coverage_written_ = false;
   std::uint64_t coverage_changes_written_ = 0;
   std::int64_t coverage_written_ns_ = 0, last_time_ns_ = 0;
