@@ -2,8 +2,8 @@
 """The operator's page shows blasting coverage and restricted surfaces (issue 20), in headless Chromium as a
 person sees it: the pixels of the 3D view's canvas and the panel's text.
 
-1. coverage-raster --quick --realtime: before the valve opens, the blast face's voxels are drawn red
-   ("not blasted") and no pixel has the "blasted" green; while the raster blasts, green pixels appear and the
+1. coverage-raster --quick --realtime: the blast face's unblasted voxels are drawn red; between the first
+   picture the page draws and a later one (30 voxels more blasted), the "blasted" green pixels grow and the
    coverage text's percentage rises. Negative control: two screenshots of the frozen view ("freeze the view")
    have the same green pixel count although the run goes on.
 2. restricted-panel --quick --realtime: the panel's restricted points are drawn in their blue, the interlock
@@ -88,32 +88,33 @@ def coverage_run(d):
         d.get(url)
         wait = WebDriverWait(d, 60, poll_frequency=0.05)
         wait.until(lambda d: d.execute_script("return window.vf2.coverage") is not None)
+        # A: the first picture the page drew (the raster starts blasting as soon as the page connects).
+        time.sleep(0.3)  # a frame drawn with it
+        d.find_element(By.ID, "pause").click()  # freeze while the screenshot is taken
+        time.sleep(0.3)
         first = d.execute_script("return window.vf2.coverage")
-        time.sleep(0.5)  # a frame drawn with it
-        before = canvas(d)
-        text_before = d.find_element(By.ID, "coverage-text").text
-        g0, r0 = pixels_of(before, GREEN), pixels_of(before, RED)
-        save("coverage-before.png", before)
-        check(first["untouched"] > 0 and first["blasted"] == 0,
-              f"the first coverage picture: {first['untouched']} voxels not blasted, {first['blasted']} blasted")
-        check(r0 > 50, f"before blasting the blast face is drawn red: {r0} red pixels")
-        check(g0 < 20, f"before blasting no voxel is drawn blasted green: {g0} green pixels")
-        check(percent(d) is not None and percent(d) < 1.0, f"the coverage text before blasting: '{text_before}'")
-        # While the raster blasts: the page's picture gains blasted voxels (the server re-sends at most every 0.5 s).
+        text_a, pct_a = d.find_element(By.ID, "coverage-text").text, percent(d)
+        a = canvas(d)
+        d.find_element(By.ID, "pause").click()
+        g0, r0 = pixels_of(a, GREEN), pixels_of(a, RED)
+        pa = save("coverage-1.png", a)
+        check(first["untouched"] > 3000, f"the first coverage picture: {first}")
+        check(r0 > 1000, f"the blast face's unblasted voxels are drawn red: {r0} red pixels ({pa})")
+        check(pct_a is not None, f"the coverage text: '{text_a}'")
+        # B: once the raster has blasted 30 more voxels (the server re-sends the picture at most every 0.5 s).
         wait = WebDriverWait(d, 120, poll_frequency=0.1)
-        wait.until(lambda d: (d.execute_script("return window.vf2.coverage") or {}).get("blasted", 0) >= 8)
+        wait.until(lambda d: (d.execute_script("return window.vf2.coverage") or {}).get("blasted", 0) >= first["blasted"] + 30)
         time.sleep(0.3)
         d.find_element(By.ID, "pause").click()  # freeze: the negative control below
         time.sleep(0.3)
-        during = canvas(d)
+        b = canvas(d)
         counts = d.execute_script("return window.vf2.coverage")
-        pct = percent(d)
-        g1, r1 = pixels_of(during, GREEN), pixels_of(during, RED)
-        pa = save("coverage-during.png", during)
-        check(g1 > g0 + 40, f"while the raster blasts, blasted voxels turn green: {g0} -> {g1} green pixels ({pa})")
-        check(r1 < r0, f"... and fewer are red: {r0} -> {r1} red pixels")
-        check(pct is not None and pct > 0.0, f"the coverage text rises: '{text_before}' -> '{d.find_element(By.ID, 'coverage-text').text}'")
-        check(counts["blasted"] >= 8, f"the page's picture: {counts}")
+        text_b, pct_b = d.find_element(By.ID, "coverage-text").text, percent(d)
+        g1, r1 = pixels_of(b, GREEN), pixels_of(b, RED)
+        pb = save("coverage-2.png", b)
+        check(g1 > g0 + 100, f"while the raster blasts, more voxels are drawn blasted green: {g0} -> {g1} green pixels ({pb})")
+        check(pct_b is not None and pct_a is not None and pct_b > pct_a, f"the coverage text rises: '{text_a}' -> '{text_b}'")
+        check(counts["blasted"] >= first["blasted"] + 30, f"the page's picture: {first} -> {counts}")
         time.sleep(1.5)  # the run goes on; the frozen view must not
         frozen = canvas(d)
         gf = pixels_of(frozen, GREEN)
@@ -144,9 +145,10 @@ def restricted_run(d):
         seen_holding = []
 
         def tripped(d):
-            t = interlock.text
+            # Text and colour in one read: the page sets both in the same state update.
+            t, cls = d.execute_script("const e = document.getElementById('interlock'); return [e.textContent, e.className]")
             if "HOLDING" in t:
-                seen_holding.append((t, interlock.get_attribute("class")))
+                seen_holding.append((t, cls))
             m = re.search(r"\((\d+) trip", t)
             return m is not None and int(m.group(1)) > 0 and "mm" in t
 

@@ -198,7 +198,8 @@ try {
         cls.push(classOf[[raw[b + off.red.offset], raw[b + off.green.offset], raw[b + off.blue.offset]].join(",")]);
       return { logTime: m.logTime, stride: pc.point_stride, fieldsOk, cls };
     });
-    check(pictures.length >= 2, `/vf2/coverage: ${pictures.length} pictures`);
+    // Coverage changes while blasting: several pictures; the restricted points alone never change: one.
+    check(mode === "coverage" ? pictures.length >= 2 : pictures.length === 1, `/vf2/coverage: ${pictures.length} picture(s)`);
     check(pictures.every((p) => p.stride === 16 && p.fieldsOk), "each picture: 16-byte points, x y z float32, red green blue alpha uint8");
     check(pictures.every((p) => p.cls.every((c) => c !== undefined)), "every point has one of the documented colours");
     const states = messages.filter((m) => m.topic === "/vf2/state").map((m) => JSON.parse(m.data));

@@ -154,12 +154,25 @@ function applyCoverage(pc) {
     const name = coverageNames[c.join(",")];
     if (name) ++counts[name];
   }
-  if (coverageCloud) scene.remove(coverageCloud);
-  const g = new THREE.BufferGeometry();
-  g.setAttribute("position", new THREE.BufferAttribute(xyz, 3));
-  g.setAttribute("color", new THREE.BufferAttribute(rgb, 3));
-  coverageCloud = new THREE.Points(g, new THREE.PointsMaterial({ size: 6, sizeAttenuation: false, vertexColors: THREE.VertexColors }));
-  scene.add(coverageCloud);
+  // The same voxels come every time (only their colours change): reuse the geometry when the count holds.
+  const same = coverageCloud && coverageCloud.geometry.attributes.position.count === n;
+  if (same) {
+    coverageCloud.geometry.attributes.position.array.set(xyz);
+    coverageCloud.geometry.attributes.color.array.set(rgb);
+    coverageCloud.geometry.attributes.position.needsUpdate = true;
+    coverageCloud.geometry.attributes.color.needsUpdate = true;
+  } else {
+    if (coverageCloud) {
+      scene.remove(coverageCloud);
+      coverageCloud.geometry.dispose();
+      coverageCloud.material.dispose();
+    }
+    const g = new THREE.BufferGeometry();
+    g.setAttribute("position", new THREE.BufferAttribute(xyz, 3));
+    g.setAttribute("color", new THREE.BufferAttribute(rgb, 3));
+    coverageCloud = new THREE.Points(g, new THREE.PointsMaterial({ size: 6, sizeAttenuation: false, vertexColors: THREE.VertexColors }));
+    scene.add(coverageCloud);
+  }
   view.coverage = counts;
   ++view.coverageUpdates;
 }
