@@ -210,7 +210,10 @@ function applyState(s) {
     `<tr><td>blast valve</td><td>${s.blast_valve ? "OPEN" : "closed"}</td></tr>`;
   // Blasting: the interlock against restricted surfaces and the coverage (null = not measured, never 0).
   const il = s.blast_interlock, cov = s.coverage;
-  const dist = il.restricted_distance_m === null ? "not measured" : `${(il.restricted_distance_m * 1000).toFixed(1)} mm`;
+  // The interlock judges a lower bound for the real arm on its way to the command (core/README-field.md): below 0
+  // it says "may be touching", not a depth.
+  const d = il.restricted_distance_m;
+  const dist = d === null ? "not measured" : d < 0 ? "0 mm or less (the real arm's lower bound)" : `${(d * 1000).toFixed(1)} mm`;
   $("interlock").className = il.holding ? "bad" : "good";
   $("interlock").textContent = `blast interlock: ${il.holding ? "HOLDING the valve shut" : "open"} — restricted surface ${dist}` +
                                ` (${il.trips} trip(s))`;
