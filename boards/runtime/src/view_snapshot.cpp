@@ -1,5 +1,7 @@
 #include "vf2/runtime/view_snapshot.hpp"
 
+#include <limits>
+
 #include <Eigen/Geometry>
 #include <cmath>
 
@@ -122,6 +124,19 @@ void ViewPublisher::publish(hal::Nanoseconds now, const ControlApp& app, const S
   s.teleop_stream_length = teleop ? app.teleop().stream_length() : 0.0;
   put(s.nozzle, o.end_effector.p - o.q[6] * n);
   s.map_generation = map_generation_.load(std::memory_order_relaxed);
+  s.valve_interlocked = g.valve_interlocked;
+  s.restricted_distance = app.restricted_distance();
+  s.interlock_trips = st.valve_interlock_trips;
+  if (const CoverageMap* cm = app.coverage(); cm != nullptr) {  // the control thread steps it: plain reads
+    s.coverage = cm->coverage_fraction();
+    s.coverage_voxels = cm->size();
+    s.coverage_blasted = cm->blasted();
+    s.coverage_over = cm->over_blasted();
+    s.coverage_changes = cm->status_changes();
+  } else {
+    s.coverage = std::numeric_limits<double>::quiet_NaN();
+    s.coverage_voxels = s.coverage_blasted = s.coverage_over = s.coverage_changes = 0;
+  }
 
   latest_.store(s);
   if (record_period_ > 0 && now >= next_record_) {
@@ -143,6 +158,63 @@ void ViewPublisher::set_map(const std::vector<std::array<float, 3>>& points) {
   map_.points = points;
   map_.generation = map_generation_.load(std::memory_order_relaxed) + 1;
   map_generation_.store(map_.generation, std::memory_order_release);
+}
+
+void ViewPublisher::set_coverage(const CoverageMap* coverage) {
+  std::lock_guard<std::mutex> lock(map_mutex_);  // non-RT only: the viewer's readers hold it while they read
+  coverage_centres_.clear();
+  detached_status_.clear();
+  detached_changes_ = 0;
+  if (coverage != nullptr) {
+    coverage_centres_.reserve(coverage->size());
+    for (std::size_t i = 0; i < coverage->size(); ++i) {
+      const Vec3 c = coverage->voxel_centre(i);
+      coverage_centres_.push_back({static_cast<float>(c.x()), static_cast<float>(c.y()), static_cast<float>(c.z())});
+    }
+  }
+  coverage_map_ = coverage;
+}
+
+void ViewPublisher::detach_coverage() {
+  std::lock_guard<std::mutex> lock(map_mutex_);
+  if (coverage_map_ == nullptr) return;
+  detached_changes_ = coverage_map_->status_changes();
+  detached_status_.resize(coverage_map_->size());
+  for (std::size_t i = 0; i < detached_status_.size(); ++i) detached_status_[i] = static_cast<std::uint8_t>(coverage_map_->status(i));
+  coverage_map_ = nullptr;
+}
+
+void ViewPublisher::set_restricted(const std::vector<std::array<float, 3>>& points) {
+  std::lock_guard<std::mutex> lock(map_mutex_);
+  restricted_points_ = points;
+}
+
+ViewCoverage ViewPublisher::coverage() const {
+  ViewCoverage v;
+  // The lock is the viewer's threads' and the board's (set/detach) only, never the tick's: the tick writes
+  // the status bytes, relaxed atomics, without it. Held while reading so the map cannot be detached under us.
+  std::lock_guard<std::mutex> lock(map_mutex_);
+  v.centres = coverage_centres_;
+  v.restricted = restricted_points_;
+  if (coverage_map_ == nullptr) {
+    if (!detached_status_.empty() && detached_status_.size() == v.centres.size()) {
+      v.have_coverage = true;
+      v.changes = detached_changes_;
+      v.status = detached_status_;
+    }
+    return v;
+  }
+  if (coverage_map_->size() != v.centres.size()) return v;
+  v.have_coverage = true;
+  v.changes = coverage_map_->status_changes();  // acquire first: every change it counts is visible below
+  v.status.resize(v.centres.size());
+  for (std::size_t i = 0; i < v.status.size(); ++i) v.status[i] = static_cast<std::uint8_t>(coverage_map_->status(i));
+  return v;
+}
+
+std::uint64_t ViewPublisher::coverage_changes() const {
+  std::lock_guard<std::mutex> lock(map_mutex_);
+  return coverage_map_ != nullptr ? coverage_map_->status_changes() : detached_changes_;
 }
 
 ViewMap ViewPublisher::map() const {
