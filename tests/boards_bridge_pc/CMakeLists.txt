@@ -27,3 +27,17 @@ if(TARGET vf2d AND TARGET vf2map AND TARGET vf2hil AND NOT CMAKE_CROSSCOMPILING)
            COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/vf2d_session_plot.sh" $<TARGET_FILE:vf2d> $<TARGET_FILE:vf2map>
                    $<TARGET_FILE:vf2hil> "${CMAKE_SOURCE_DIR}/config")
 endif()
+
+# First motion (issue 19): the daemon as the packaged unit starts it (its ExecStart line, the bench's unsigned
+# copy of config/bridge_pc.toml at the 10 % override) with every device a mock in another process; the operator's
+# reset/teleop/stop through `vf2ctl session` (the viewer port's POST /api/request/<name>); motion, override, force
+# and hold measured on the mocks' wires; the negative control without the dead-man. About 35 s.
+if(TARGET vf2d AND TARGET vf2ctl AND TARGET vf2map AND TARGET vf2hil AND NOT CMAKE_CROSSCOMPILING)
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  add_test(NAME "vf2d bridge_pc: first motion at 10 % override with every device mocked across processes"
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_first_motion.py $<TARGET_FILE:vf2d>
+                   $<TARGET_FILE:vf2ctl> $<TARGET_FILE:vf2hil> $<TARGET_FILE:vf2map> "${CMAKE_SOURCE_DIR}/config"
+                   ${CMAKE_CURRENT_BINARY_DIR}/first_motion --unit "${CMAKE_SOURCE_DIR}/boards/bridge_pc/systemd/vf2d.service")
+  set_tests_properties("vf2d bridge_pc: first motion at 10 % override with every device mocked across processes"
+                       PROPERTIES TIMEOUT 300)
+endif()

@@ -29,6 +29,7 @@
 #include "vf2/boards/site_config.hpp"
 #include "vf2/config/config.hpp"
 #include "vf2/rtos/monotonic_clock.hpp"
+#include "vf2/runtime/operator_requests.hpp"
 #include "vf2/runtime/view_snapshot.hpp"
 #include "vf2/tools/cli_main.hpp"
 #include "vf2/version.hpp"
@@ -281,6 +282,10 @@ int main(int argc, char** argv) {
   opt.check_only = check;
   opt.stop_requested = &g_stop;
   opt.status_line = !no_status;
+  // The operator's requests arrive on the viewer's port (POST /api/request/<name>: the page, vf2ctl session).
+  vf2::runtime::OperatorRequests requests;
+  view.server.requests = &requests;
+  opt.requests = &requests;
   if (view.wanted() && !check) {
     if (!view.start()) return 1;
     opt.view = &view.publisher;

@@ -4,8 +4,10 @@
 // USB — so vf2d's bridge_pc board (`[falcon] device = "fd:N"`) runs its own driver against it: the firmware
 // upload with its echo check, homing, the 1 kHz runtime packets. The mock's side replays the controls on an
 // in-memory FtdiWire in order, so each byte keeps the baud rate the host had set when it wrote it.
-// The technician's hands: --home-at (pull the grip out past the index marks and back), --press (buttons).
-// Returns CMD's exit code; the counts of what crossed the wire go to stderr at the end.
+// The technician's hands: --home-at (pull the grip out past the index marks and back), --press (buttons),
+// --move (the grip moved in a straight line, e.g. the operator's first gentle motion).
+// Returns CMD's exit code; the counts of what crossed the wire go to stderr at the end, with the forces the
+// host's motor commands put on the grip (their peak, and when the first non-zero one arrived).
 #include <poll.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
@@ -40,6 +42,36 @@ struct Press {
   double from_s = 0, to_s = 0;
 };
 
+// The grip moved in a straight line from wherever it is at T0 to (X, Y, Z) mm at T1, then held there.
+struct Move {
+  vf2::Vec3 to{};
+  double from_s = 0, to_s = 0;
+};
+
+bool parse_move(const std::string& text, Move& m) {
+  // X,Y,Z@T0-T1 (mm, device frame; seconds)
+  const auto at = text.find('@');
+  const auto dash = text.find('-', at == std::string::npos ? 0 : at + 1);
+  if (at == std::string::npos || dash == std::string::npos) return false;
+  try {
+    std::stringstream xyz(text.substr(0, at));
+    double v[3];
+    for (double& c : v) {
+      std::string part;
+      if (!std::getline(xyz, part, ',')) return false;
+      std::size_t used = 0;
+      c = std::stod(part, &used);
+      if (used != part.size()) return false;
+    }
+    m.to = vf2::Vec3(v[0] * 1e-3, v[1] * 1e-3, v[2] * 1e-3);
+    m.from_s = std::stod(text.substr(at + 1, dash - at - 1));
+    m.to_s = std::stod(text.substr(dash + 1));
+  } catch (const std::exception&) {
+    return false;
+  }
+  return m.from_s >= 0 && m.from_s < m.to_s;
+}
+
 struct Options {
   std::vector<std::string> exec;
   int fd = 3;
@@ -47,6 +79,7 @@ struct Options {
   bool running = false;     // the firmware already runs (no upload needed)
   double home_at_s = -1.0;  // the technician's homing motion from this time
   std::vector<std::string> presses;
+  std::vector<std::string> moves;
   std::vector<double> grip_mm{0.0, 0.0, 0.0};
 };
 
@@ -74,6 +107,16 @@ int run(const Options& opt) {
       return 2;
     }
     presses.push_back(p);
+  }
+  std::vector<Move> moves;
+  for (const auto& t : opt.moves) {
+    Move m;
+    if (!parse_move(t, m) || (!moves.empty() && m.from_s < moves.back().to_s)) {
+      std::fprintf(stderr, "vf2hil mock-falcon: --move '%s': expected X,Y,Z@T0-T1 (mm; seconds, T0 < T1, after the move before)\n",
+                   t.c_str());
+      return 2;
+    }
+    moves.push_back(m);
   }
   vf2::mocks::MockFalconConfig cfg;
   if (!opt.image.empty()) {
@@ -104,8 +147,18 @@ int run(const Options& opt) {
   double home_back_at = -1.0;
   // The homing motion (as vf2ctl's mock): out to (0, 0, 35) mm past the index marks in 0.2 s, held until every
   // motor reports homed, back in 0.2 s — held rather than timed, so a stalled process cannot miss the marks.
+  // The operator's moves, each from where the one before ended (the first from --grip-mm).
+  auto moved_grip = [&](double t) -> vf2::Vec3 {
+    vf2::Vec3 p = grip;
+    for (const Move& m : moves) {
+      if (t < m.from_s) break;
+      const double frac = std::min(1.0, (t - m.from_s) / (m.to_s - m.from_s));
+      p = (1.0 - frac) * p + frac * m.to;
+    }
+    return p;
+  };
   auto grip_at = [&](double t) -> vf2::Vec3 {
-    if (opt.home_at_s < 0.0 || t < opt.home_at_s) return grip;
+    if (opt.home_at_s < 0.0 || t < opt.home_at_s) return moved_grip(t);
     const vf2::Vec3 out(0.0, 0.0, 0.035);
     if (home_back_at < 0.0) {
       if (mock.homed_mask() == vf2::hal::falcon::kAllMotorsHomed && t >= opt.home_at_s + 0.2) home_back_at = t;
@@ -113,8 +166,9 @@ int run(const Options& opt) {
       return (1.0 - frac) * grip + frac * out;
     }
     const double frac = std::max(0.0, 1.0 - (t - home_back_at) / 0.2);
-    return (1.0 - frac) * grip + frac * out;
+    return (1.0 - frac) * moved_grip(t) + frac * out;
   };
+  double peak_force = 0.0;  // N, the largest force the host's motor commands put on the grip
   std::array<std::uint8_t, vf2::drivers::falcon::kFdFtdiMaxMessage> buf{};
   std::uint64_t bad_messages = 0;
   bool peer_open = true;
@@ -145,6 +199,7 @@ int run(const Options& opt) {
     mock.set_buttons(static_cast<std::uint8_t>(bits));
     (void)mock.set_grip_position(grip_at(t));
     mock.step(now);
+    peak_force = std::max(peak_force, mock.cartesian_force().norm());
     // The device's bytes to the host, one datagram per read (at most the wire's capacity).
     for (int i = 0; peer_open && i < 8; ++i) {
       const auto r = host.read(std::span<std::uint8_t>(buf.data() + 1, vf2::drivers::falcon::kFdFtdiMaxData));
@@ -157,6 +212,12 @@ int run(const Options& opt) {
                static_cast<unsigned long long>(mock.host_packets()), static_cast<unsigned long long>(mock.bad_host_packets()),
                static_cast<unsigned long long>(mock.uploads_completed()), static_cast<unsigned>(mock.homed_mask()),
                static_cast<unsigned long long>(bad_messages));
+  const auto first_force = mock.wire_force().first_edge_to(true, 0);
+  if (first_force.at == vf2::mocks::WireSignal::kNever)
+    std::fprintf(stderr, "vf2hil mock-falcon: force: no non-zero force command received (peak 0 N)\n");
+  else
+    std::fprintf(stderr, "vf2hil mock-falcon: force: first non-zero force command at %.3f s, peak %.3f N on the grip\n",
+                 static_cast<double>(first_force.at) * 1e-9, peak_force);
   ::close(sock);
   return exit_code_of(status);
 }
@@ -170,8 +231,11 @@ const Registrar reg([](CLI::App& app, int& exit_code) {
   c->add_option("--image", opt->image, "the firmware image the bootloader expects (vf2d uploads [falcon] firmware_path)");
   c->add_flag("--running", opt->running, "the firmware already runs (as after an earlier load, power kept)");
   c->add_option("--home-at", opt->home_at_s, "seconds after start: pull the grip out past the index marks and back");
-  c->add_option("--press", opt->presses, "hold grip buttons BITS (1..15) from T0 to T1 s: BITS@T0-T1 (repeatable)");
+  c->add_option("--press", opt->presses, "hold grip buttons BITS (1..15) from T0 to T1 s: BITS@T0-T1 (repeatable)")
+      ->allow_extra_args(false);  // one value per --press: the command that follows is not taken as more presses
   c->add_option("--grip-mm", opt->grip_mm, "the grip's position, device frame, mm")->expected(3);
+  c->add_option("--move", opt->moves, "move the grip in a straight line to X,Y,Z mm (device frame) from T0 to T1 s: X,Y,Z@T0-T1 (repeatable, in order; a negative X as --move=-20,0,0@T0-T1)")
+      ->allow_extra_args(false);
   c->prefix_command();
   c->footer("The first argument that is not an option starts the command to run; it gets the Falcon as fd 3 (--fd N).");
   c->callback([c, opt, &exit_code] {

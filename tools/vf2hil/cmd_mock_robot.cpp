@@ -4,7 +4,9 @@
 // (PATH is a symlink to the pty's slave side, as `socat pty,link=PATH` would make).
 // Its "true robot" can differ from the host's model (--true-frame-b, --true-frame-alpha, --true-joint-offset),
 // so that `vf2ctl robot check-model` can be shown to find a wrong frame height or a wrong joint zero.
-// On exit it prints what crossed the line (JSON) on stdout.
+// On exit it prints what crossed the line (JSON) on stdout, with how the arm moved: the largest joint excursion
+// from where it started, when it first moved, and its peak joint speed (over 50 ms windows) beside the speed
+// the received override allows (the joint speeds at 100 % × the override).
 #include <poll.h>
 #include <pty.h>
 #include <sys/stat.h>
@@ -13,6 +15,8 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
+#include <algorithm>
 #include <csignal>
 #include <cstdio>
 #include <map>
@@ -131,12 +135,39 @@ int run(const Options& opt) {
                opt.v1 ? "v1 (no $P)" : "v1.1");
   std::fflush(stderr);
   const vf2::hal::Nanoseconds start = steady_ns();
+  const vf2::hal::ArmJoints q_start = mock.q();
+  double moved_max = 0.0;        // rad, the largest |q - q_start| of any joint
+  double peak_speed = 0.0;       // rad/s, the largest joint speed over a 50 ms window
+  double peak_speed_allowed = 0.0;  // rad/s, that joint's max speed × the override in force then
+  int peak_joint = -1;
+  double first_motion_s = -1.0;  // s after start: the first time a joint was 0.01° from where it started
+  vf2::hal::ArmJoints q_window = mock.q();
+  vf2::hal::Nanoseconds window_start = start;
   while (!g_stop.load()) {
     pollfd p{master, POLLIN, 0};
     const timespec wait{0, 100'000};
     (void)::ppoll(&p, 1, &wait, nullptr);
     const auto now = steady_ns();
     mock.step(now);
+    const vf2::hal::ArmJoints& q = mock.q();
+    for (std::size_t j = 0; j < q.size(); ++j) {
+      const double d = std::abs(q[j] - q_start[j]);
+      moved_max = std::max(moved_max, d);
+      if (first_motion_s < 0.0 && d > 0.01 * vf2::kDegToRad) first_motion_s = static_cast<double>(now - start) * 1e-9;
+    }
+    if (now - window_start >= 50'000'000) {
+      const double dt = static_cast<double>(now - window_start) * 1e-9;
+      for (std::size_t j = 0; j < q.size(); ++j) {
+        const double v = std::abs(q[j] - q_window[j]) / dt;
+        if (v > peak_speed) {
+          peak_speed = v;
+          peak_joint = static_cast<int>(j);
+          peak_speed_allowed = cfg.max_speed[j] * mock.speed_override();
+        }
+      }
+      q_window = q;
+      window_start = now;
+    }
     if (opt.seconds > 0.0 && static_cast<double>(now - start) * 1e-9 > opt.seconds) break;
   }
   ::unlink(opt.link.c_str());
@@ -150,11 +181,25 @@ int run(const Options& opt) {
   doc["holds"] = s.holds;
   doc["speed_changes"] = s.speed_changes;
   doc["pose_requests"] = s.pose_requests;
+  doc["rejected_targets"] = s.rejected_targets;
+  doc["watchdog_holds"] = s.watchdog_holds;
+  doc["buffer_overwrites"] = s.buffer_overwrites;
   doc["holding"] = mock.holding();
   doc["override_percent"] = vf2::tools::rounded(mock.speed_override() * 100.0, 3);
   vf2::tools::Json q = vf2::tools::Json::array();
   for (double v : mock.q()) q.push_back(vf2::tools::rounded(v / vf2::kDegToRad, 3));
   doc["joints_deg"] = q;
+  doc["moved_deg_max"] = vf2::tools::rounded(moved_max / vf2::kDegToRad, 3);
+  if (first_motion_s >= 0.0) doc["first_motion_s"] = vf2::tools::rounded(first_motion_s, 3);
+  else doc["first_motion_s"] = nullptr;  // never moved: not measured, not 0
+  doc["peak_joint_speed_deg_s"] = vf2::tools::rounded(peak_speed / vf2::kDegToRad, 3);
+  if (peak_joint >= 0) {
+    doc["peak_joint"] = peak_joint + 1;
+    doc["peak_joint_speed_allowed_deg_s"] = vf2::tools::rounded(peak_speed_allowed / vf2::kDegToRad, 3);
+  } else {
+    doc["peak_joint"] = nullptr;
+    doc["peak_joint_speed_allowed_deg_s"] = nullptr;
+  }
   std::puts(vf2::tools::json_text(doc).c_str());
   return 0;
 }

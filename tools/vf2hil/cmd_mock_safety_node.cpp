@@ -4,7 +4,10 @@
 // With --with-controller a stand-in for vf2d's side of the bus runs too: NMT start, the controller's
 // heartbeat (0x701) every 10 ms and RPDO1 asking for drive + blast valve while the node's inputs are healthy,
 // turned off in the same millisecond the node reports the e-stop (a reference, not vf2d's measured reaction).
-// --press-at / --release-at press and release the node's e-stop. Returns CMD's exit code.
+// --press-at / --release-at press and release the node's e-stop; --enable-at / --enable-off-at hold and release
+// the node's enable switch (the operator's second dead-man, [safety_io] enable_switch_wired). At the end the
+// RPDO1 outputs the node received (drive enable, blast valve: their edges in the node's clock) go to stderr as
+// one line. Returns CMD's exit code.
 #include <poll.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
@@ -37,6 +40,8 @@ struct Options {
   std::vector<std::string> exec;
   double press_at = -1.0;
   double release_at = -1.0;
+  double enable_at = -1.0;      // the enable switch held from this time (s after start)
+  double enable_off_at = -1.0;  // and released at this one
   bool with_controller = false;
   double controller_delay_ms = 0.0;  // the stand-in reacts to a press this much later (a negative control)
   int node_id = 16;
@@ -82,6 +87,9 @@ int run(const Options& opt) {
       node.release_estop();
       released = true;
     }
+    const bool enable = opt.enable_at >= 0 && now >= static_cast<Nanoseconds>(opt.enable_at * 1e9) &&
+                        !(opt.enable_off_at >= 0 && now >= static_cast<Nanoseconds>(opt.enable_off_at * 1e9));
+    node.set_enable_switch(enable);
     node.step(now);
     vf2::hal::CanFrame f;
     bool inputs_changed = false;
@@ -114,6 +122,26 @@ int run(const Options& opt) {
     while (wire.receive(f, 0) == vf2::hal::CanStatus::Ok) (void)bridge_ep.send(f);
     std::this_thread::sleep_for(std::chrono::microseconds(500));
   }
+  // What the node received on RPDO1, in its clock: where the controller's outputs stand, and their edges.
+  auto edges = [](const vf2::mocks::WireSignal& w) {  // in time order: each edge is to the other level
+    std::string t;
+    const auto first_on = w.first_edge_to(true, 0).at, first_off = w.first_edge_to(false, 0).at;
+    bool level = first_off == vf2::mocks::WireSignal::kNever || (first_on != vf2::mocks::WireSignal::kNever && first_on < first_off);
+    for (Nanoseconds from = 0;; level = !level) {
+      const auto e = w.first_edge_to(level, from);
+      if (e.at == vf2::mocks::WireSignal::kNever) break;
+      char b[48];
+      std::snprintf(b, sizeof b, "%s%s@%.3f", t.empty() ? "" : " ", level ? "on" : "off", static_cast<double>(e.at) * 1e-9);
+      t += b;
+      from = e.at + 1;
+    }
+    return t.empty() ? std::string("never received") : t;
+  };
+  const auto& de = node.wire_drive_enable();
+  const auto& bv = node.wire_blast_valve();
+  std::fprintf(stderr, "vf2hil mock-safety-node: RPDO1 drive enable %s (edges: %s); blast valve %s (edges: %s)\n",
+               !de.seen() ? "never received" : de.level() ? "on at the end" : "off at the end", edges(de).c_str(),
+               !bv.seen() ? "never received" : bv.level() ? "on at the end" : "off at the end", edges(bv).c_str());
   return exit_code_of(status);
 }
 
@@ -123,6 +151,8 @@ const Registrar reg([](CLI::App& app, int& exit_code) {
                                    "the mock CANopen safety node (real time) on a socketpair given to a command as fd 3 (--fd N)");
   c->add_option("--press-at", opt->press_at, "press the e-stop this many seconds after start");
   c->add_option("--release-at", opt->release_at, "release it");
+  c->add_option("--enable-at", opt->enable_at, "hold the node's enable switch (the second dead-man) from this many seconds after start");
+  c->add_option("--enable-off-at", opt->enable_off_at, "release the enable switch again");
   c->add_option("--controller-delay-ms", opt->controller_delay_ms,
                 "the stand-in controller turns its outputs off this much after the press (a slow controller)");
   c->add_option("--node-id", opt->node_id, "the node's CANopen id")->check(CLI::Range(1, 127));

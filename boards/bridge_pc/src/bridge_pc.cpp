@@ -28,6 +28,7 @@
 #include "vf2/rtos/monotonic_clock.hpp"
 #include "vf2/rtos/telemetry.hpp"
 #include "vf2/runtime/control_app.hpp"
+#include "vf2/runtime/operator_requests.hpp"
 #include "vf2/runtime/view_snapshot.hpp"
 #include "vf2/version.hpp"
 
@@ -371,8 +372,24 @@ int run_bridge_pc(const BridgePcOptions& opt) {
   bool stopping = false;
   std::vector<std::string> last_problem(3);
   std::vector<std::string> problems_seen;
+  SafetyState said_state = app.state();
   while (true) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    // The operator's requests reach the control task within 10 ms; the rest of the monitor runs every 100 ms.
+    for (int i = 0; i < 10; ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      if (opt.requests == nullptr) continue;
+      if (const std::uint32_t bits = opt.requests->forward_to(app); bits != 0) {
+        std::string names;
+        for (const auto& [n, r] : runtime::kRequestNames)
+          if ((bits & (1u << static_cast<unsigned>(r))) != 0) names += (names.empty() ? "" : ", ") + std::string(n);
+        say("operator request: " + names + " (in state " + to_string(app.state()) + ")");
+      }
+    }
+    // Every state change named in the log (the control task's state as the monitor samples it).
+    if (const SafetyState now_state = app.state(); now_state != said_state) {
+      say(std::string("state ") + to_string(said_state) + " -> " + to_string(now_state));
+      said_state = now_state;
+    }
     if (!stopping && opt.stop_requested != nullptr && opt.stop_requested->load()) {
       app.request(runtime::Request::Stop);
       stopping = true;

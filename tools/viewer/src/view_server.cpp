@@ -25,7 +25,9 @@
 #include <mutex>
 #include <sstream>
 
+#include "vf2/core/supervisor.hpp"
 #include "vf2/rtos/realtime.hpp"
+#include "vf2/runtime/operator_requests.hpp"
 #include "vf2/viewer/channels.hpp"
 
 namespace vf2::viewer {
@@ -222,8 +224,12 @@ struct ViewServer::Impl {
       h[lower(trim(line.substr(0, colon)))] = trim(line.substr(colon + 1));
     }
     if (version.rfind("HTTP/1.", 0) != 0) return refuse(c, 400, "Bad Request", "not an HTTP/1.x request");
-    if (method != "GET" && method != "HEAD")
-      return refuse(c, 405, "Method Not Allowed", "vf2d's viewer is read-only: " + method + " refused (GET only)");
+    // The one write: an operator request, when this daemon takes them (ViewServerConfig::requests).
+    const bool request_post = method == "POST" && cfg.requests != nullptr && target.rfind("/api/request/", 0) == 0;
+    if (method != "GET" && method != "HEAD" && !request_post)
+      return refuse(c, 405, "Method Not Allowed",
+                    "vf2d's viewer is read-only: " + method + " refused (GET only" +
+                        (cfg.requests != nullptr ? std::string(", and POST /api/request/<name>)") : std::string(")")));
     if (h.count("origin") != 0 && !origin_allowed(h["origin"]))
       return refuse(c, 403, "Forbidden", "Origin '" + h["origin"] + "' refused: only this server's own page may connect");
     std::string path = target, query;
@@ -253,6 +259,24 @@ struct ViewServer::Impl {
       open_session(c);
       return;
     }
+    if (request_post) {
+      const std::string name = path.substr(std::string("/api/request/").size());
+      runtime::Request r{};
+      if (!runtime::parse_request(name, r))
+        return refuse(c, 404, "Not Found", "no request '" + name + "' (reset, teleop, path, pause, resume, stop)");
+      cfg.requests->post(r);
+      ++st.operator_requests;
+      json doc = state_document();
+      doc["request"] = name;
+      queue(c, http_response(202, "Accepted", "application/json", doc.dump() + "\n"), false);
+      c.closing = true;
+      return;
+    }
+    if (path == "/api/state") {
+      queue(c, http_response(200, "OK", "application/json", state_document().dump() + "\n", method == "HEAD"), false);
+      c.closing = true;
+      return;
+    }
     const bool head_only = method == "HEAD";
     static const std::map<std::string, std::pair<std::string, std::string>> kFiles = {
         {"/", {"index.html", "text/html; charset=utf-8"}},
@@ -278,6 +302,27 @@ struct ViewServer::Impl {
     }
     queue(c, http_response(200, "OK", type, body, head_only), false);
     c.closing = true;
+  }
+
+  // The supervisor's state and what Teleop/PathFollow need, from the newest snapshot ("unknown" before the
+  // first tick): what `GET /api/state` and a request's reply say.
+  json state_document() const {
+    runtime::ViewSnapshot s;
+    if (view.published() == 0 || !view.latest(s))
+      return json{{"state", "unknown"}, {"reason", "no control tick yet"}, {"requests_accepted", cfg.requests != nullptr}};
+    return json{{"state", to_string(static_cast<SafetyState>(s.state))},
+                {"reason", to_string(static_cast<SafetyReason>(s.reason))},
+                {"tick", s.tick},
+                {"time_ns", s.time_ns},
+                {"enable_held", s.enable_held},
+                {"estop_ok", s.estop_ok},
+                {"heartbeat_ok", s.heartbeat_ok},
+                {"haptic_ok", s.haptic_ok},
+                {"robot_link_ok", s.robot_link_ok},
+                {"drive_enable", s.drive_enable},
+                {"motion", s.motion},
+                {"robot_commands", s.robot_commands},
+                {"requests_accepted", cfg.requests != nullptr}};
   }
 
   std::size_t clients_ws() const {

@@ -16,7 +16,8 @@
 #include "vf2/boards/site_config.hpp"
 
 namespace vf2::runtime {
-class ViewPublisher;  // vf2/runtime/view_snapshot.hpp
+class ViewPublisher;     // vf2/runtime/view_snapshot.hpp
+class OperatorRequests;  // vf2/runtime/operator_requests.hpp
 }
 
 namespace vf2::boards {
@@ -69,6 +70,9 @@ struct BridgePcOptions {
   bool status_line = true;
   // The operator's view (vf2d --view-port / --record): the control task's snapshot, the map. nullptr = none.
   runtime::ViewPublisher* view = nullptr;
+  // The operator's requests (vf2d: the viewer server's POST /api/request/<name>), handed to the control task
+  // every 10 ms and logged. nullptr = none (nothing but the signals can ask the daemon for anything).
+  runtime::OperatorRequests* requests = nullptr;
 };
 
 // Runs the site until a stop is requested (category 1 stop, then return). Returns the exit code:

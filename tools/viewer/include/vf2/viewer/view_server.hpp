@@ -1,6 +1,6 @@
 #pragma once
 // The viewer server: one non-real-time thread serving, on one TCP port, the operator's page over HTTP
-// (GET only) and the Foxglove WebSocket protocol v1 (subprotocol foxglove.websocket.v1) over RFC 6455.
+// (GET, and POST only for the operator's requests below) and the Foxglove WebSocket protocol v1 (subprotocol foxglove.websocket.v1) over RFC 6455.
 // Written over POSIX sockets rather than with libwebsockets (Debian: libwebsockets-dev) because the
 // server side of RFC 6455 that a read-only server needs is small (handshake, framing, ping/close), and it
 // keeps every limit here: the bounded send queue per client, the Origin and token checks, the refusal of
@@ -16,6 +16,14 @@
 // ?token= in the URL or "Authorization: Bearer"); an HTTP request with an Origin header that is not this
 // server's own (http://127.0.0.1:PORT, http://localhost:PORT, http://BIND:PORT) or a configured one is
 // refused with 403.
+//
+// Operator requests (the one place they arrive from outside the daemon; the page and `vf2ctl session` both use
+// it): `GET /api/state` answers the supervisor's state and what it needs, as the last snapshot shows them (JSON);
+// with `requests` set (the bridge PC's vf2d), `POST /api/request/<reset|teleop|path|pause|resume|stop>` posts
+// the request into that mailbox (202) for the board to hand to the control task. Without it every POST is
+// refused (405): the viewer stays read-only. The Origin and token checks above apply to both, so another
+// page in the operator's browser cannot post (a cross-site POST carries its Origin: 403). A request only
+// asks: the supervisor still needs the dead-man held for Teleop and PathFollow.
 #include <atomic>
 #include <cstdint>
 #include <memory>
@@ -24,6 +32,10 @@
 #include <vector>
 
 #include "vf2/runtime/view_snapshot.hpp"
+
+namespace vf2::runtime {
+class OperatorRequests;  // vf2/runtime/operator_requests.hpp
+}
 
 namespace vf2::viewer {
 
@@ -41,6 +53,8 @@ struct ViewServerConfig {
   // Pin the server thread to this CPU, away from the control thread's (as on the bridge PC: the control
   // thread on its own core, the viewer and the recorder on another); -1 = no affinity request.
   int cpu = -1;
+  // Where `POST /api/request/<name>` goes (see above); nullptr = read-only, every POST refused.
+  runtime::OperatorRequests* requests = nullptr;
 };
 
 struct ViewServerStats {
@@ -50,6 +64,7 @@ struct ViewServerStats {
   std::uint64_t frames_sent = 0;         // message frames queued to clients
   std::uint64_t frames_dropped = 0;      // message frames a full queue refused
   std::uint64_t http_requests = 0, http_refused = 0;
+  std::uint64_t operator_requests = 0;   // POST /api/request/<name> accepted
   std::uint64_t queued_bytes = 0;        // all clients' send queues now
   std::uint64_t samples = 0;             // snapshots taken
 };
