@@ -27,11 +27,12 @@ if(TARGET vf2hil)
   set_tests_properties("vf2ctl falcon: list, firmware, home, live, led, buttons, force and the jog dead-man against the mock Falcon"
                        PROPERTIES TIMEOUT 600)
   # docs/commissioning.md command by command against the mocks (the guide's own substitution table).
-  if(TARGET vf2d)
+  if(TARGET vf2d AND TARGET vf2map)
     add_test(NAME "docs: commissioning.md walked command by command against the mocks"
              COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_commissioning_guide.py ${VF2CTL}
                      $<TARGET_FILE:vf2hil> $<TARGET_FILE:vf2d> ${CMAKE_SOURCE_DIR}/docs/commissioning.md
-                     ${VF2_SOURCE_CONFIG_DIR} ${CMAKE_CURRENT_BINARY_DIR}/commissioning_guide ${PROJECT_VERSION})
+                     ${VF2_SOURCE_CONFIG_DIR} ${CMAKE_CURRENT_BINARY_DIR}/commissioning_guide ${PROJECT_VERSION}
+                     $<TARGET_FILE:vf2map>)
     set_tests_properties("docs: commissioning.md walked command by command against the mocks" PROPERTIES TIMEOUT 900)
   endif()
   # vf2ctl estop watch/press-test against vf2hil mock-safety-node over a socketpair (no SocketCAN here).

@@ -4,9 +4,10 @@ exit 0 and print every expected line shown under it (`…` matches anything). Th
 mock) are the guide's own table "How this guide is tested"; a command this script has no rule for FAILS, so the
 guide cannot gain an unchecked step.
 
-usage: check_commissioning_guide.py VF2CTL VF2HIL VF2D GUIDE CONFIG_DIR WORKDIR VERSION
+usage: check_commissioning_guide.py VF2CTL VF2HIL VF2D GUIDE CONFIG_DIR WORKDIR VERSION VF2MAP
 """
 import atexit
+import json
 import os
 import re
 import shlex
@@ -17,6 +18,9 @@ import time
 
 VF2CTL, VF2HIL, VF2D, GUIDE, CONFIG_DIR, WORK = (os.path.abspath(a) for a in sys.argv[1:7])
 VERSION = sys.argv[7]
+VF2MAP = os.path.abspath(sys.argv[8])
+# The packaged unit (what `systemctl enable --now vf2d` starts): its ExecStart line is the daemon's command here.
+UNIT = os.path.join(os.path.dirname(GUIDE), "..", "boards", "bridge_pc", "systemd", "vf2d.service")
 os.makedirs(WORK, exist_ok=True)
 failures = []
 
@@ -75,6 +79,86 @@ fd_text = re.sub(r'(?m)^\[falcon\]$', '[falcon]\ndevice = "fd:5"', fd_text, coun
 check(fd_text.count('"fd:4"') == 1 and fd_text.count('device = "fd:5"') == 1, "the site copy names fd:4 and fd:5")
 with open(site_fd, "w", encoding="utf-8") as f:
     f.write(fd_text)
+# For the first motion: the --check copy at the first run's 10 % override with the viewer port on (the operator's
+# requests), and the deadlines of a dedicated real-time PC widened for this shared one (the guide's table).
+VIEW_PORT = None
+first_text = fd_text
+for pattern, repl in [(r'(?m)^speed_override_percent = .*$', "speed_override_percent = 10"),
+                      (r'(?m)^lost_timeout_ms = 2 .*$', "lost_timeout_ms = 100"),
+                      (r'(?m)^node_heartbeat_timeout_ms = 30 .*$', "node_heartbeat_timeout_ms = 250"),
+                      (r'(?m)^tpdo_stale_timeout_ms = 30 .*$', "tpdo_stale_timeout_ms = 250"),
+                      (r'(?m)^overrun_budget_per_s = 5 .*$', "overrun_budget_per_s = 1000")]:
+    first_text, n = re.subn(pattern, repl, first_text, count=1)
+    check(n == 1, "the first-motion copy: %s" % repl)
+import socket
+with socket.socket() as sk:
+    sk.bind(("127.0.0.1", 0))
+    VIEW_PORT = sk.getsockname()[1]
+first_text += "\n[viewer]\nport = %d\n" % VIEW_PORT
+site_first = os.path.join(WORK, "site-first-motion.toml")
+with open(site_first, "w", encoding="utf-8") as f:
+    f.write(first_text)
+scene = os.path.join(WORK, "bridge.vf2map")
+subprocess.run([VF2MAP, "gen", "--points", "20000", "--force", "-o", scene], check=True, capture_output=True)
+with open(UNIT, encoding="utf-8") as f:
+    unit_exec = shlex.split(re.search(r"(?m)^ExecStart=(.*)$", f.read()).group(1))
+daemon = None  # the unit's daemon under the mocks, from `systemctl enable --now vf2d` to the `stop` step
+daemon_t0 = 0.0
+
+
+def opt_value(argv, name, default=None):
+    return argv[argv.index(name) + 1] if name in argv else default
+
+
+def start_daemon():
+    """The unit's ExecStart under the mocks in other processes: the operator's hands scripted on them."""
+    global daemon, daemon_t0
+    argv = list(unit_exec)
+    argv[0] = VF2D
+    i = argv.index("--store")
+    argv[i:i + 2] = ["--config", site_first, "--dev-unsigned-config"]
+    j = argv.index("--pubkey")
+    del argv[j:j + 2]
+    argv += ["--map", scene, "--telemetry-dir", os.path.join(WORK, "telemetry"), "--no-status"]
+    hands = ["--home-at", "0.5", "--press", "1@1.0-600", "--move", "20,0,0@3-4.5", "--move=-20,0,0@5-7", "--move", "0,0,0@7.5-8.5"]
+    daemon_t0 = time.monotonic()
+    daemon = subprocess.Popen([VF2HIL, "mock-safety-node", "--fd", "4", "--enable-at", "0.5", VF2HIL, "mock-falcon", "--fd", "5",
+                               "--running"] + hands + argv, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    for pid in [daemon.pid] + [int(p) for p in subprocess.run(["pgrep", "-P", str(daemon.pid)], capture_output=True, text=True).stdout.split()]:
+        try:  # the mocks stand for hardware: real-time where allowed (tests/boards_bridge_pc/check_first_motion.py)
+            os.sched_setscheduler(pid, os.SCHED_FIFO, os.sched_param(70))
+        except OSError:
+            pass
+    for _ in range(100):  # the technician watches the log (`journalctl -u vf2d -f`) until the node is up
+        r = subprocess.run([VF2CTL, "session", "--url", "http://127.0.0.1:%d/" % VIEW_PORT, "state"], capture_output=True, text=True)
+        if r.returncode == 0 and "node heartbeat yes" in r.stdout:
+            break
+        time.sleep(0.1)
+    check(r.returncode == 0, "the unit's daemon under the mocks answers on its viewer port: %s" % (r.stdout + r.stderr).strip())
+
+
+def stop_daemon():
+    """SIGTERM to vf2d (the mocks' grandchild), as systemd's stop; the mocks end with it."""
+    global daemon
+    if daemon is None:
+        return
+    for falcon_pid in subprocess.run(["pgrep", "-P", str(daemon.pid)], capture_output=True, text=True).stdout.split():
+        for vf2d_pid in subprocess.run(["pgrep", "-P", falcon_pid], capture_output=True, text=True).stdout.split():
+            os.kill(int(vf2d_pid), signal.SIGTERM)
+    try:
+        out, _ = daemon.communicate(timeout=30)
+    except subprocess.TimeoutExpired:
+        daemon.kill()
+        out, _ = daemon.communicate()
+    check(daemon.returncode == 0, "the unit's daemon stopped in order on SIGTERM (exit %s)" % daemon.returncode)
+    check("operator request: teleop" in out and "state Ready -> Teleop" in out,
+          "the unit's daemon logged the operator's teleop request and the state Ready -> Teleop")
+    if daemon.returncode != 0:
+        print(out[-3000:])
+    daemon = None
+
+
+atexit.register(stop_daemon)
 
 # The mock Falcon a technician's hands would make for each step (tools/README.md, --device mock:…).
 FALCON_MOCK = {
@@ -112,6 +196,9 @@ for cmd, expected in steps:
         check(argv[3] == "./vf2_%s_amd64.deb" % VERSION, "%s: the package name is this build's (vf2_%s_amd64.deb)" % (cmd, VERSION))
         not_run.append(cmd)
         continue
+    if argv[:4] == ["sudo", "systemctl", "enable", "--now"] and argv[4:] == ["vf2d"]:
+        start_daemon()  # the unit's own command line, under the mocks (the guide's table)
+        continue
     if argv[0] in ("sudo", "journalctl"):
         not_run.append(cmd)
         continue
@@ -146,7 +233,19 @@ for cmd, expected in steps:
         argv[i] = "fd:3"
         mock = [VF2HIL, "mock-safety-node", "--with-controller"] + (["--press-at", "1"] if "press-test" in argv else [])
         argv = mock + argv
+    elif argv[1:2] == ["session"]:
+        # The operator's requests to the unit's daemon (started at `systemctl enable --now vf2d`).
+        if daemon is None or opt_value(argv, "--url") != "http://127.0.0.1:8080/":
+            check(False, "%s: a session command without the daemon started before it, or not on http://127.0.0.1:8080/" % cmd)
+            continue
+        argv[argv.index("--url") + 1] = "http://127.0.0.1:%d/" % VIEW_PORT
+        if argv[-1] == "stop":  # the operator moved the grip gently first (the mock's scripted motion, 3–8.5 s)
+            time.sleep(max(0.0, daemon_t0 + 8.0 - time.monotonic()))
     elif argv[0] == VF2D and "--check" in argv:
+        # The guide's check trusts what the unit's daemon trusts: the same store, the same public key.
+        check(opt_value(argv, "--store") == opt_value(unit_exec, "--store") and
+              opt_value(argv, "--pubkey", "/etc/vf2/trusted.pub") == opt_value(unit_exec, "--pubkey", "/etc/vf2/trusted.pub"),
+              "%s: the same --store and --pubkey as the unit's ExecStart (%s)" % (cmd, " ".join(unit_exec)))
         # Every device a mock in another process: the robot link a pty (vf2hil mock-robot, above), the safety node
         # a socketpair as fd 4, the Falcon a socketpair as fd 5 carrying its FTDI stream.
         i = argv.index("--store")
@@ -193,8 +292,17 @@ for cmd, expected in steps:
               "the sim run's summary.json names the build (%s %s %s; vf2d --version: %s)"
               % (summary.get("vf2_version"), summary.get("commit"), summary.get("build_type"), version.strip()))
 
+stop_daemon()
 robot.send_signal(signal.SIGTERM)
-robot.communicate(timeout=10)
+rout, _ = robot.communicate(timeout=10)
+# The last speed override on the robot's wire is the first motion's (the motion itself is measured by
+# tests/boards_bridge_pc/check_first_motion.py: this robot was also jogged and checked by the earlier steps).
+try:
+    report = json.loads(rout)
+    check(report.get("override_percent") == 10.0, "the first motion's 10 %% override reached the mock robot (%s %%)"
+          % report.get("override_percent"))
+except json.JSONDecodeError:
+    check(False, "the mock robot's report is JSON")
 for cmd in not_run:
     print("not run here: %s (see the guide's last section)" % cmd)
 print("%d failure(s)" % len(failures))

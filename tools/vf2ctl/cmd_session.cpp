@@ -2,7 +2,9 @@
 // The operator's requests to a running vf2d without a browser: the same endpoints the operator's page uses on
 // vf2d's viewer port (tools/viewer/README.md, "Operator requests"): `POST /api/request/<name>` asks, `GET
 // /api/state` tells. REQUEST is `state` (print it), or reset | teleop | path | pause | resume | stop: posted, then
-// the state is watched until the request's state is reached or --timeout-s passes.
+// the state is watched until the request's state is reached or --timeout-s passes, the request asked again every
+// 250 ms meanwhile (not pause and stop, which act at once) (reset: Ready; teleop: Teleop;
+// path: PathFollow; pause: Hold; resume: Teleop or PathFollow; stop: EStopLatched, after the category 1 stop).
 // A request only asks: Teleop and PathFollow need the dead-man held (the Falcon's grip button and the safety
 // node's enable switch); when the state does not come, the command says what the supervisor saw.
 // Exit 0 the state reached (or printed), 1 not reached / the daemon refused or is unreachable, 2 usage.
@@ -138,7 +140,9 @@ bool reached(const std::string& request, const std::string& state) {
   if (request == "pause") return state == "Hold";
   if (request == "resume") return state == "Teleop" || state == "PathFollow";
   if (request == "stop") return state == "EStopLatched" || state == "Fault";  // a category 1 stop, then latched
-  if (request == "reset") return state == "Configured" || state == "Homing" || state == "Ready";
+  // A reset leads through Configured and Homing to Ready once the Falcon is homed: Ready is what the operator
+  // waits for (still Homing at the timeout: home the Falcon, `vf2ctl falcon home`).
+  if (request == "reset") return state == "Ready";
   return false;
 }
 
@@ -186,13 +190,22 @@ int run_session(const std::string& url_text, const std::string& token, const std
     return kExitFailed;
   }
   Json last = *before;
-  bool ok = reached(request, from) && request != "stop" && request != "reset";
+  bool ok = reached(request, from) && request != "stop" && request != "reset";  // those two act from any state
+  // The supervisor drops a request it cannot grant in that tick: reset, teleop, path and resume are asked again
+  // every 250 ms until their state comes or the timeout passes (the dead-man pressed a moment later, a device back
+  // from a short loss); pause and stop act in any state and are asked once.
+  const bool repeat = request != "stop" && request != "pause";
+  auto next_post = t0 + std::chrono::milliseconds(250);
   while (!ok && std::chrono::steady_clock::now() - t0 < std::chrono::duration<double>(timeout_s)) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
     const auto s = get_state(*url, why);
     if (!s) continue;
     last = *s;
     ok = reached(request, last["state"].get<std::string>());
+    if (!ok && repeat && std::chrono::steady_clock::now() >= next_post) {
+      (void)http(*url, "POST", "/api/request/" + request, 2.0);
+      next_post = std::chrono::steady_clock::now() + std::chrono::milliseconds(250);
+    }
   }
   const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const std::string to = last["state"].get<std::string>();
