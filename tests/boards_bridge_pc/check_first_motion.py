@@ -14,9 +14,9 @@ Measured on the wires, in the mocks' clocks (their exit reports), not inside vf2
     after the stop it holds (`$H`);
   * the mock Falcon: non-zero force commands arrived only after Teleop was granted;
   * the mock safety node: RPDO1 drive enable on, then off after the stop.
-Negative control (the same run with the dead-man button never pressed): `vf2ctl session teleop` is refused and
+Negative controls: the same run with the dead-man button never pressed — `vf2ctl session teleop` is refused and
 says the dead-man is not held, the robot receives no motion (excursion 0, no first-motion time) and the Falcon no
-force. A criterion that the control does not fail is reported as such.
+force; and the same first motion at 100 % override — the peak joint speed then exceeds the 10 % criterion.
 
 usage: check_first_motion.py VF2D VF2CTL VF2HIL VF2MAP CONFIG_DIR WORKDIR [--unit SYSTEMD_UNIT]
 """
@@ -56,7 +56,7 @@ def free_port():
         return s.getsockname()[1]
 
 
-def site_config(pty, port):
+def site_config(pty, port, override):
     """The site's configuration for the mocks: the guide's substitutions (docs/commissioning.md, its table)."""
     with open(os.path.join(CONFIG_DIR, "bridge_pc.toml"), encoding="utf-8") as f:
         text = f.read()
@@ -64,7 +64,7 @@ def site_config(pty, port):
         (r'(?m)^port = "/dev/ttyUSB0".*$', 'port = "%s"' % pty),
         (r'(?m)^baud = 38400.*$', "baud = 115200"),
         (r'(?m)^reply_timeout_ms = 0 .*$', "reply_timeout_ms = 200"),  # this machine is loaded
-        (r'(?m)^speed_override_percent = .*$', "speed_override_percent = %g" % OVERRIDE),  # the first run's override
+        (r'(?m)^speed_override_percent = .*$', "speed_override_percent = %g" % override),  # the first run's override
         (r'(?m)^interface = "can0".*$', 'interface = "fd:4"'),
         (r'(?m)^\[falcon\]$', '[falcon]\ndevice = "fd:5"'),
         # This machine is shared and not real time (no SCHED_FIFO for the mocks, 2 cores for everyone): the
@@ -118,7 +118,7 @@ def as_hardware(pid, what, priority=60):
         return False
 
 
-def run_once(name, deadman):
+def run_once(name, deadman, override=OVERRIDE):
     w = os.path.join(WORK, name)
     os.makedirs(w, exist_ok=True)
     pty = os.path.join(w, "ttyRC5")
@@ -127,7 +127,7 @@ def run_once(name, deadman):
     port = free_port()
     config = os.path.join(w, "site-first-motion.toml")
     with open(config, "w", encoding="utf-8") as f:
-        f.write(site_config(pty, port))
+        f.write(site_config(pty, port, override))
     map_file = os.path.join(w, "bridge.vf2map")
     subprocess.run([VF2MAP, "gen", "--points", "20000", "--force", "-o", map_file], check=True, capture_output=True)
     robot_t0 = time.monotonic()
@@ -297,6 +297,14 @@ check(nrob.get("moved_deg_max", -1) == 0.0 and nrob.get("first_motion_s", 0) is 
 check("no non-zero force command received" in n["falcon"], "negative control: the Falcon received no force (%s)" % n["falcon"])
 # The control must be able to fail the positive criteria: it would have failed these.
 check(not (nrob.get("moved_deg_max", 0) >= 1.0), "negative control fails the motion criterion")
+
+# --- negative control of the speed criterion: the same first motion at the shipped 100 % -------------------------
+f = run_once("override-100", deadman=True, override=100.0)
+frob = f["robot"]
+fpeak = frob.get("peak_joint_speed_deg_s", 0)
+check(frob.get("override_percent") == 100.0 and fpeak > limit * 1.05,
+      "speed negative control: at 100 %% override the peak joint speed %s deg/s exceeds the 10 %% criterion's %.1f deg/s "
+      "(the criterion can fail)" % (fpeak, limit * 1.05))
 
 print("%d failure(s)" % len(failures))
 sys.exit(1 if failures else 0)
