@@ -326,12 +326,8 @@ def to_int(text):
     return int(text.replace(",", ""))
 
 
-@block("reliability")
-def reliability(r):
-    out = ["**Reliability** (tools/vf2hil/RELIABILITY.md says how each campaign works and what each finding was):", "",
-           "| campaign | results | figures |", "|---|---|---|"]
-    # The fault campaign, possibly in several processes (one report each): summed.
-    folder = "tools/vf2hil/results/faults-1000"
+def fault_campaign_row(r, folder):
+    """One row of the reliability table from a fault campaign's reports (several processes: summed)."""
     prov = r.provenance(folder)
     reports = [Text(r, f"{folder}/{name}") for name in need(prov, "files", f"{folder}/provenance.json")]
     runs = sum(to_int(t.find(r"^vf2hil faults: (\d+) runs")) for t in reports)
@@ -349,10 +345,24 @@ def reliability(r):
             gated += int(row[2])
     seeds = sorted({int(x) for t in reports for x in t.all(r"^VIOLATION seed (\d+):")})
     clear_min = min(float(t.find(r"^minimum clearance per run \(m\): min ([0-9.e-]+)")) for t in reports)
-    out.append(f"| fault injection (`{prov['command']}`) | `{folder}/` (`{prov['commit'][:10]}`, {prov['date']}) | "
-               f"{runs:,} runs, {injected:,} faults injected, {must:,} of them must gate, {gated:,} gated (per-kind "
-               f"reaction times and bounds in the reports), **violations: {violations}**" + (f" (seeds {', '.join(map(str, seeds))})" if seeds else "")
-               + f"; smallest minimum clearance of a run {num(clear_min * 1e3, 1, 'mm')} |")
+    restricted = ""
+    if "restricted" in folder:
+        # Invariant 5: the closest jet with the valve open on its wire, over every run.
+        closest = min(float(t.find(r"closest stream with the valve open on its wire ([0-9.]+) mm")) for t in reports)
+        restricted = f"; restricted panel (invariant 5): closest jet with the valve open on its wire {num(closest, 1, 'mm')}"
+    return (f"| fault injection (`{prov['command']}`) | `{folder}/` (`{prov['commit'][:10]}`, {prov['date']}) | "
+            f"{runs:,} runs, {injected:,} faults injected, {must:,} of them must gate, {gated:,} gated (per-kind "
+            f"reaction times and bounds in the reports), **violations: {violations}**" + (f" (seeds {', '.join(map(str, seeds))})" if seeds else "")
+            + f"; smallest minimum clearance of a run {num(clear_min * 1e3, 1, 'mm')}{restricted} |")
+
+
+@block("reliability")
+def reliability(r):
+    out = ["**Reliability** (tools/vf2hil/RELIABILITY.md says how each campaign works and what each finding was):", "",
+           "| campaign | results | figures |", "|---|---|---|"]
+    # The fault campaigns, possibly in several processes (one report each): summed.
+    out.append(fault_campaign_row(r, "tools/vf2hil/results/faults-1000"))
+    out.append(fault_campaign_row(r, "tools/vf2hil/results/faults-restricted-1000"))
     # Adversarial operators.
     folder = "tools/vf2hil/results/adversarial-1000"
     prov = r.provenance(folder)
