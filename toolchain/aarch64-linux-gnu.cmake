@@ -12,7 +12,7 @@ set(CMAKE_LIBRARY_ARCHITECTURE aarch64-linux-gnu)
 # No fused multiply-add contraction: GCC fuses a*b+c into one fmadd on aarch64 by default (one rounding
 # instead of two), the x86-64 baseline has no FMA, so the same source computed other bits there — enough to
 # turn core's narrow-passage scenario (test_field_scenarios.cpp, scenario 5) from 187 °/s peak joint speed
-# under qemu back to the host's figure. Same inputs, same outputs on both targets.
+# under qemu (expected back to the host's figure; not yet re-run). Same inputs, same outputs on both targets.
 set(CMAKE_C_FLAGS_INIT "-ffp-contract=off")
 set(CMAKE_CXX_FLAGS_INIT "-ffp-contract=off")
 # The cross toolchain's own root, then the multiarch tree (/usr/lib/aarch64-linux-gnu, found through

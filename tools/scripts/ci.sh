@@ -40,19 +40,15 @@ skipped=()
 # driver tests: measured cold (no ccache hit, niced, beside four other engineers' builds) 1,868 s to configure and
 # build the four executables with their libraries — of which ~1,000 s the 48 test sources, the libraries being
 # the ones the tools build anyway — and 59 s to run them; a warm ccache makes the build a few seconds.
-# aarch64: NOT measured to the end yet. Session 6 (cold: no ccache entry for the cross compiler; -j1 niced beside
-# five other engineers' builds, load 14-20): configure 8 s, then 37 of 220 build steps in 33 min before it was
-# stopped. Session 7 (tools/scripts/results/aarch64-qemu.txt): Release (-O3, no -g), -j1 at nice 19 beside four
-# other engineers' builds (load 8-14): 90 of 225 steps in 64 min (23 of them ccache hits left by session 6), then
-# stopped at the session's end — the daemon, the tools and the tests were never linked, so nothing ran under qemu.
-# At the pace measured (~1.4 steps/min under that load) the whole cold build is ~160 min: 9600 s below is that
-# PROJECTION, not a measurement; the stage does not fit the default budget and prints SKIPPED. On an idle
-# 2-core machine with -j2 it is expected much shorter; replace 9600 with the time this stage prints.
+# aarch64: measured in session 8 (tools/scripts/results/aarch64-qemu.txt): the cold cross build (no ccache entry for
+# the cross compiler) ~2,950 s at -j2 beside three other engineers' builds, then 640 s for the tests, `--version` and
+# the quick main job under qemu: 3600 s below. It does not fit the default budget after the other stages (SKIPPED);
+# run it alone (VF2_CI_STAGES=aarch64). A warm ccache makes the build a few minutes.
 # deb-install: measured in parts (tools/scripts/results/deb-install-bookworm.txt): debootstrap 120 s (once; later runs
 # copy the pristine root, 2 s), apt install + the main job + the checks 6-30 s. The /usr-prefixed package build: 1,565 s
 # at -j1 nice 10 beside the asan stage's build (session 7, ccache partly warm: the install prefix reaches many
 # objects); 900 s assumes an idle machine with a warm ccache. Replace it with the time this stage prints.
-declare -A expected=([default]=0 [release]=2800 [asan]=1800 [tsan]=240 [fuzz]=420 [aarch64]=9600 [deb-install]=900)
+declare -A expected=([default]=0 [release]=2800 [asan]=1800 [tsan]=240 [fuzz]=420 [aarch64]=3600 [deb-install]=900)
 run_stage() {
   local name=$1; shift
   if (( SECONDS + ${expected[$name]:-0} > budget )); then

@@ -50,7 +50,7 @@ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_TOOLCHAIN_FILE="$root/toolchain/aa
 say "configured in $((SECONDS - t0)) s"
 t1=$SECONDS
 nice cmake --build "$build" --target "${targets[@]}" -j"$jobs"
-say "built ${targets[*]} in $((SECONDS - t1)) s (-j$jobs, $(awk '/^CMAKE_BUILD_TYPE:/ {split($0, a, "="); print a[2]}' "$build/CMakeCache.txt"), $(grep -c 'Building CXX' "$build/.ninja_log" 2>/dev/null || echo '?') objects in .ninja_log)"
+say "built ${targets[*]} in $((SECONDS - t1)) s (-j$jobs, $(awk '/^CMAKE_BUILD_TYPE:/ {split($0, a, "="); print a[2]}' "$build/CMakeCache.txt"), $(awk '$4 ~ /\.o$/' "$build/.ninja_log" 2>/dev/null | wc -l) objects in .ninja_log)"
 fi
 file "$build/tools/vf2d/vf2d" | grep -q "ARM aarch64" || { echo "cross-aarch64: vf2d is not an aarch64 executable" >&2; exit 1; }
 run() { qemu-aarch64-static -L / "$@"; }
