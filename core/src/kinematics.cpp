@@ -50,17 +50,7 @@ Pose frame_transform_cached(const FrameSpec& f, const FrameTrig& c, const JointV
 }  // namespace
 
 Pose frame_transform(const FrameSpec& f, const JointVec& q) {
-  double theta = f.theta;
-  double alpha = f.alpha;
-  double b = f.b;
-  const double v = joint_value(f, q);
-  switch (f.slot) {
-    case JointSlot::Theta: theta += v; break;
-    case JointSlot::Alpha: alpha += v; break;
-    case JointSlot::B: b += v; break;
-    case JointSlot::None: break;
-  }
-  return transform_from(std::cos(theta), std::sin(theta), std::cos(alpha), std::sin(alpha), f.a, b);
+  return frame_transform_cached(f, FrameTrig{}, q);  // no cache: cos/sin of both angles computed afresh
 }
 
 Status forward_kinematics(const RobotModel& m, const JointVec& q, FrameSet& out) {
