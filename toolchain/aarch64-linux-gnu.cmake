@@ -10,9 +10,11 @@ set(CMAKE_CXX_COMPILER aarch64-linux-gnu-g++)
 set(CMAKE_C_COMPILER aarch64-linux-gnu-gcc)
 set(CMAKE_LIBRARY_ARCHITECTURE aarch64-linux-gnu)
 # No fused multiply-add contraction: GCC fuses a*b+c into one fmadd on aarch64 by default (one rounding
-# instead of two), the x86-64 baseline has no FMA, so the same source computed other bits there — enough to
-# turn core's narrow-passage scenario (test_field_scenarios.cpp, scenario 5) from 187 °/s peak joint speed
-# under qemu (expected back to the host's figure; not yet re-run). Same inputs, same outputs on both targets.
+# instead of two); the x86-64 baseline has no FMA, so the same source computes other bits there. Not enough
+# alone (session 8, tools/scripts/results/aarch64-qemu.txt): core's narrow-passage scenario
+# (test_field_scenarios.cpp, scenario 5) peaks at 187 °/s under qemu without this flag and 146 °/s with it,
+# against 6 °/s on the host — another difference remains (libm's variants, char signedness, or undefined
+# behaviour: not found yet).
 set(CMAKE_C_FLAGS_INIT "-ffp-contract=off")
 set(CMAKE_CXX_FLAGS_INIT "-ffp-contract=off")
 # The cross toolchain's own root, then the multiarch tree (/usr/lib/aarch64-linux-gnu, found through
