@@ -13,8 +13,8 @@ set(CMAKE_LIBRARY_ARCHITECTURE aarch64-linux-gnu)
 # instead of two); the x86-64 baseline has no FMA, so the same source computes other bits there. Not enough
 # alone (session 8, tools/scripts/results/aarch64-qemu.txt): core's narrow-passage scenario
 # (test_field_scenarios.cpp, scenario 5) peaks at 187 °/s under qemu without this flag and 146 °/s with it,
-# against 6 °/s on the host — another difference remains (libm's variants, char signedness, or undefined
-# behaviour: not found yet).
+# against 6 °/s on the host; on the host itself a 1e-15 m change of that scenario's sweep gives 126 °/s: the
+# scenario passes on x86-64 by the luck of its rounding (results file; a finding for the field, not the port).
 set(CMAKE_C_FLAGS_INIT "-ffp-contract=off")
 set(CMAKE_CXX_FLAGS_INIT "-ffp-contract=off")
 # The cross toolchain's own root, then the multiarch tree (/usr/lib/aarch64-linux-gnu, found through
